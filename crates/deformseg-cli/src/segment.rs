@@ -1,0 +1,98 @@
+//! `deformseg segment`.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use deformseg::io::obj_sequence::ObjSequence;
+use deformseg::pipeline::{Reference, analyse};
+use deformseg::summary::Summary;
+
+use crate::args::SegmentArgs;
+use crate::atomic_write::write_atomically;
+use crate::table::format_table;
+
+pub fn run(args: &SegmentArgs) -> Result<()> {
+    let params = args.method.params().validate()?;
+    let sequence = open_input(&args.inputs)?;
+    let reference = parse_reference(args.reference.as_deref(), &sequence)?;
+    let analysis = analyse(&sequence, &reference, &params)?;
+    let summary = Summary::new(&analysis, &sequence, &reference, &params);
+    let json = summary.to_json();
+    if let Some(path) = &args.output {
+        let mut inputs: Vec<&Path> = sequence.files().iter().map(PathBuf::as_path).collect();
+        if let Reference::Mesh { name, .. } = &reference {
+            inputs.push(Path::new(name));
+        }
+        write_atomically(path, format!("{json}\n").as_bytes(), &inputs)?;
+    }
+    if args.json {
+        println!("{json}");
+    } else {
+        print!("{}", describe(&summary, &args.inputs));
+    }
+    Ok(())
+}
+
+fn open_input(inputs: &[PathBuf]) -> Result<ObjSequence> {
+    Ok(match inputs {
+        [single] => ObjSequence::open(single)?,
+        many => ObjSequence::from_files(many.to_vec())?,
+    })
+}
+
+/// `N` is a frame index; anything else is the path of a rest mesh.
+fn parse_reference(text: Option<&str>, sequence: &ObjSequence) -> Result<Reference> {
+    let Some(text) = text else {
+        return Ok(Reference::Frame(0));
+    };
+    if let Ok(index) = text.parse::<usize>() {
+        return Ok(Reference::Frame(index));
+    }
+    let positions = sequence
+        .load_reference(Path::new(text))
+        .with_context(|| format!("--reference {text}"))?;
+    Ok(Reference::Mesh {
+        name: text.to_owned(),
+        positions,
+    })
+}
+
+fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
+    let p = &summary.parameters;
+    let name = match inputs {
+        [single] => single.display().to_string(),
+        many => format!("{} files", many.len()),
+    };
+    let mut out = format!(
+        "{name}: {} frames, {} triangles ({} degenerate)\n\
+         θ1 = {}, θ2 = {}, δ = {:.6}, max D_s = {:.6}, ρ = {:.6}\n\n",
+        summary.frames,
+        summary.triangles,
+        summary.degenerate_triangles,
+        p.theta1,
+        p.theta2,
+        p.sigma,
+        p.max_dissimilarity,
+        p.rho
+    );
+    let rows: Vec<Vec<String>> = summary
+        .segments
+        .iter()
+        .enumerate()
+        .map(|(i, s)| {
+            vec![
+                (i + 1).to_string(),
+                s.start.to_string(),
+                s.end.to_string(),
+                s.frames.to_string(),
+                s.first_file.clone().unwrap_or_default(),
+            ]
+        })
+        .collect();
+    out += &format_table(&["segment", "first", "last", "frames", "first file"], &rows);
+    out += &format!(
+        "\n{} segments (frames are 0-based, last inclusive)\n",
+        rows.len()
+    );
+    out
+}

@@ -1,0 +1,262 @@
+//! The `deformseg` binary, run as a user would.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn deformseg(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_deformseg"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// Runs `demo --out` into a fresh folder and returns it.
+fn demo_folder(seed: u64) -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("creature");
+    let output = deformseg(&[
+        "demo",
+        "--seed",
+        &seed.to_string(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    dir
+}
+
+#[test]
+fn demo_reports_every_true_boundary_found_for_five_seeds() {
+    for seed in 1..=5 {
+        let output = deformseg(&["demo", "--seed", &seed.to_string()]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let text = stdout(&output);
+        assert!(
+            text.contains("all 7 true boundaries found within ±3 frames"),
+            "seed {seed}:\n{text}"
+        );
+        assert!(text.contains("no extra boundaries"), "seed {seed}:\n{text}");
+    }
+}
+
+#[test]
+fn segment_json_of_demo_output_matches_its_truth() {
+    let dir = demo_folder(2);
+    let folder = dir.path().join("creature");
+    let truth: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(folder.join("truth.json")).unwrap()).unwrap();
+    let output = deformseg(&[
+        "segment",
+        folder.to_str().unwrap(),
+        "--theta1",
+        "0.6",
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    for key in [
+        "frames",
+        "triangles",
+        "degenerate_triangles",
+        "parameters",
+        "segments",
+        "boundaries",
+    ] {
+        assert!(json.get(key).is_some(), "missing {key}");
+    }
+    let parameters = &json["parameters"];
+    for key in [
+        "theta1",
+        "theta2",
+        "reference",
+        "strain",
+        "sigma",
+        "rho",
+        "max_dissimilarity",
+    ] {
+        assert!(parameters.get(key).is_some(), "missing parameters.{key}");
+    }
+    assert_eq!(parameters["reference"], 0);
+    assert_eq!(parameters["strain"], "principal");
+    let found: Vec<i64> = json["boundaries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b.as_i64().unwrap())
+        .collect();
+    let expected: Vec<i64> = truth["boundaries"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|b| b.as_i64().unwrap())
+        .collect();
+    assert_eq!(found.len(), expected.len(), "{found:?} vs {expected:?}");
+    for (f, t) in found.iter().zip(&expected) {
+        assert!((f - t).abs() <= 3, "{found:?} vs {expected:?}");
+    }
+    let first = &json["segments"][0];
+    assert_eq!(first["start"], 0);
+    assert!(
+        first["first_file"]
+            .as_str()
+            .unwrap()
+            .ends_with("creature-0001.obj")
+    );
+    let frames = json["frames"].as_i64().unwrap();
+    let last = json["segments"].as_array().unwrap().last().unwrap();
+    assert_eq!(last["end"].as_i64().unwrap(), frames - 1);
+}
+
+#[test]
+fn table_lists_segments_with_their_first_file() {
+    let dir = demo_folder(1);
+    let folder = dir.path().join("creature");
+    let output = deformseg(&["segment", folder.to_str().unwrap()]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    assert!(
+        text.contains("segment  first  last  frames  first file"),
+        "{text}"
+    );
+    assert!(text.contains("creature-0001.obj"), "{text}");
+}
+
+#[test]
+fn output_file_is_written_and_never_over_an_input() {
+    let dir = demo_folder(3);
+    let folder = dir.path().join("creature");
+    let result = dir.path().join("result.json");
+    let output = deformseg(&[
+        "segment",
+        folder.to_str().unwrap(),
+        "--output",
+        result.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let written: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&result).unwrap()).unwrap();
+    assert_eq!(written["boundaries"][0], 0);
+
+    let frame = folder.join("creature-0002.obj");
+    let before = std::fs::read(&frame).unwrap();
+    let output = deformseg(&[
+        "segment",
+        folder.to_str().unwrap(),
+        "--output",
+        frame.to_str().unwrap(),
+    ]);
+    assert!(!output.status.success());
+    assert!(
+        stderr(&output).contains("refusing to overwrite an input"),
+        "{}",
+        stderr(&output)
+    );
+    assert_eq!(std::fs::read(&frame).unwrap(), before);
+}
+
+#[test]
+fn explicit_file_list_and_reference_choices_work() {
+    let dir = demo_folder(4);
+    let folder = dir.path().join("creature");
+    let files: Vec<String> = (1..=30)
+        .map(|i| {
+            folder
+                .join(format!("creature-{i:04}.obj"))
+                .display()
+                .to_string()
+        })
+        .collect();
+    let mut args: Vec<&str> = vec!["segment", "--json", "--reference", "5"];
+    args.extend(files.iter().map(String::as_str));
+    let output = deformseg(&args);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert_eq!(json["frames"], 30);
+    assert_eq!(json["parameters"]["reference"], 5);
+
+    let rest = folder.join("creature-0001.obj");
+    let output = deformseg(&[
+        "segment",
+        folder.to_str().unwrap(),
+        "--json",
+        "--reference",
+        rest.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert_eq!(json["parameters"]["reference"], rest.to_str().unwrap());
+}
+
+#[test]
+fn bad_input_and_parameters_fail_with_a_message_naming_them() {
+    let dir = demo_folder(5);
+    let folder = dir.path().join("creature");
+    let folder_text = folder.to_str().unwrap();
+
+    let output = deformseg(&["segment", folder_text, "--theta1", "1.5"]);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("theta1"), "{}", stderr(&output));
+
+    let output = deformseg(&["segment", folder_text, "--reference", "100000"]);
+    assert!(!output.status.success());
+    assert!(
+        stderr(&output).contains("reference frame 100000"),
+        "{}",
+        stderr(&output)
+    );
+
+    let broken = folder.join("creature-0007.obj");
+    let mut text = std::fs::read_to_string(&broken).unwrap();
+    text = text.replacen("v ", "v oops ", 1);
+    std::fs::write(&broken, text).unwrap();
+    let output = deformseg(&["segment", folder_text]);
+    assert!(!output.status.success());
+    let message = stderr(&output);
+    assert!(message.contains("creature-0007.obj:1:"), "{message}");
+
+    let output = deformseg(&[
+        "segment",
+        Path::new(folder_text).join("missing").to_str().unwrap(),
+    ]);
+    assert!(!output.status.success());
+    assert!(stderr(&output).contains("missing"), "{}", stderr(&output));
+}
+
+#[test]
+fn help_explains_every_flag_with_its_default() {
+    let output = deformseg(&["segment", "--help"]);
+    let text = stdout(&output);
+    for flag in [
+        "--theta1",
+        "--theta2",
+        "--reference",
+        "--strain",
+        "--sigma",
+        "--json",
+        "--output",
+    ] {
+        assert!(text.contains(flag), "{flag} missing from:\n{text}");
+    }
+    assert!(
+        text.contains("[default: 0.8]") && text.contains("[default: 0.02]"),
+        "{text}"
+    );
+    assert!(
+        text.contains("[default: principal]") && text.contains("[default: 0]"),
+        "{text}"
+    );
+    let output = deformseg(&["demo", "--help"]);
+    let text = stdout(&output);
+    assert!(
+        text.contains("--seed") && text.contains("[default: 1]") && text.contains("--out"),
+        "{text}"
+    );
+}

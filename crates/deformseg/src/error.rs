@@ -1,0 +1,140 @@
+//! The library's one error type.
+//!
+//! Every variant names what is at fault (file, line, frame, vertex, face, parameter) so that a
+//! message printed to a user says where to look. I/O errors keep the `std::io::Error` as their
+//! [`source`](std::error::Error::source).
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in deformseg.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A file could not be read or written.
+    #[error("{path}: {action}")]
+    Io {
+        /// The file or folder concerned.
+        path: PathBuf,
+        /// What was being done, e.g. "cannot read".
+        action: &'static str,
+        /// The operating system's reason.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A line of a text file is malformed.
+    #[error("{path}:{line}: {message}")]
+    Parse {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong with the line.
+        message: String,
+    },
+    /// A vertex coordinate is NaN or infinite.
+    #[error("{path}:{line}: frame {frame}, vertex {vertex}: coordinate is not finite")]
+    NonFiniteCoordinate {
+        /// The file.
+        path: PathBuf,
+        /// 1-based line number of the vertex.
+        line: usize,
+        /// 0-based frame index in the sequence (0 when the file is read on its own).
+        frame: usize,
+        /// 0-based vertex index.
+        vertex: usize,
+    },
+    /// A frame has another vertex count than the first frame.
+    #[error("{path}: has {found} vertices, but the first frame {first} has {expected}")]
+    VertexCountMismatch {
+        /// The frame's file.
+        path: PathBuf,
+        /// The first frame's file.
+        first: PathBuf,
+        /// Vertex count of the first frame.
+        expected: usize,
+        /// Vertex count of this frame.
+        found: usize,
+    },
+    /// A frame's triangle list differs from the first frame's.
+    #[error(
+        "{path}{}: triangle {triangle} is {}, but in the first frame {first} it is {}",
+        line.map(|l| format!(":{l}")).unwrap_or_default(),
+        describe_triangle(*found),
+        describe_triangle(*expected)
+    )]
+    ConnectivityMismatch {
+        /// The frame's file.
+        path: PathBuf,
+        /// 1-based line of the face that produced the differing triangle, when known.
+        line: Option<usize>,
+        /// The first frame's file.
+        first: PathBuf,
+        /// 0-based index of the first differing triangle (after fan triangulation).
+        triangle: usize,
+        /// The triangle in the first frame (1-based vertex indices), `None` if it has fewer.
+        expected: Option<[u32; 3]>,
+        /// The triangle in this frame (1-based vertex indices), `None` if it has fewer.
+        found: Option<[u32; 3]>,
+    },
+    /// The input holds no frame.
+    #[error("{path}: no frames found ({hint})")]
+    NoFrames {
+        /// The folder or list that was given.
+        path: PathBuf,
+        /// What was looked for.
+        hint: &'static str,
+    },
+    /// A mesh has no triangles, so no strain can be measured.
+    #[error("{name}: the mesh has no triangles")]
+    NoTriangles {
+        /// The file or input concerned.
+        name: String,
+    },
+    /// A parameter is outside its valid range.
+    #[error("invalid {name} = {value}: {reason}")]
+    InvalidParameter {
+        /// The parameter's name as the user sees it (e.g. "theta1").
+        name: &'static str,
+        /// The rejected value, as text.
+        value: String,
+        /// The valid range.
+        reason: &'static str,
+    },
+    /// The reference frame index is not a frame of the sequence.
+    #[error("reference frame {index} does not exist: the sequence has {frames} frames (0-based)")]
+    ReferenceOutOfRange {
+        /// The requested 0-based frame.
+        index: usize,
+        /// The number of frames.
+        frames: usize,
+    },
+    /// A strain value overflowed (coordinates of absurd magnitude).
+    #[error("frame {frame}, triangle {triangle}: strain is not finite (coordinates too large?)")]
+    NonFiniteStrain {
+        /// 0-based frame.
+        frame: usize,
+        /// 0-based triangle.
+        triangle: usize,
+    },
+}
+
+fn describe_triangle(triangle: Option<[u32; 3]>) -> String {
+    match triangle {
+        Some([a, b, c]) => format!("({a} {b} {c})"),
+        None => "missing".to_owned(),
+    }
+}
+
+/// The library's result type.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// Sets the frame index of a [`Error::NonFiniteCoordinate`], which a reader of one file
+    /// cannot know; other variants are returned unchanged.
+    pub fn in_frame(mut self, index: usize) -> Self {
+        if let Error::NonFiniteCoordinate { frame, .. } = &mut self {
+            *frame = index;
+        }
+        self
+    }
+}

@@ -1,0 +1,256 @@
+//! A deforming mesh stored as one OBJ file per frame.
+//!
+//! The first file fixes the connectivity; every other frame is parsed when the pipeline asks
+//! for it (from any thread) and must have the same vertex count and triangle list.
+
+use std::borrow::Cow;
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+use crate::io::natural_order::natural_cmp;
+use crate::io::obj::{self, ObjMesh};
+use crate::mesh::{Positions, Topology};
+use crate::sequence::FrameSource;
+
+/// Frames read from OBJ files, in the order given.
+#[derive(Debug, Clone)]
+pub struct ObjSequence {
+    files: Vec<PathBuf>,
+    topology: Topology,
+    first_positions: Positions,
+}
+
+impl ObjSequence {
+    /// A folder (its `*.obj` files, in natural order, subfolders ignored) or a single file.
+    pub fn open(input: &Path) -> Result<Self> {
+        if input.is_dir() {
+            Self::from_files(list_folder(input)?)
+        } else {
+            Self::from_files(vec![input.to_path_buf()])
+        }
+    }
+
+    /// An explicit list of frame files, in time order.
+    pub fn from_files(files: Vec<PathBuf>) -> Result<Self> {
+        let first = files.first().ok_or_else(|| Error::NoFrames {
+            path: PathBuf::from("<empty list>"),
+            hint: "no files given",
+        })?;
+        let mesh = obj::open(first)?;
+        if mesh.triangles.is_empty() {
+            return Err(Error::NoTriangles {
+                name: first.display().to_string(),
+            });
+        }
+        Ok(Self {
+            topology: mesh.topology(),
+            first_positions: mesh.positions,
+            files,
+        })
+    }
+
+    /// The frame files, in time order.
+    pub fn files(&self) -> &[PathBuf] {
+        &self.files
+    }
+
+    /// Reads a separate rest mesh, which must have the sequence's connectivity.
+    pub fn load_reference(&self, path: &Path) -> Result<Positions> {
+        let mesh = obj::open(path)?;
+        self.check_connectivity(path, &mesh)?;
+        Ok(mesh.positions)
+    }
+
+    fn check_connectivity(&self, path: &Path, mesh: &ObjMesh) -> Result<()> {
+        let first = &self.files[0];
+        if mesh.positions.len() != self.topology.vertex_count {
+            return Err(Error::VertexCountMismatch {
+                path: path.to_path_buf(),
+                first: first.clone(),
+                expected: self.topology.vertex_count,
+                found: mesh.positions.len(),
+            });
+        }
+        let expected = &self.topology.triangles;
+        let differing = (0..expected.len().max(mesh.triangles.len()))
+            .find(|&t| expected.get(t) != mesh.triangles.get(t));
+        match differing {
+            None => Ok(()),
+            Some(triangle) => Err(Error::ConnectivityMismatch {
+                path: path.to_path_buf(),
+                line: mesh.triangle_lines.get(triangle).map(|&l| l as usize),
+                first: first.clone(),
+                triangle,
+                expected: expected.get(triangle).map(one_based),
+                found: mesh.triangles.get(triangle).map(one_based),
+            }),
+        }
+    }
+}
+
+fn one_based(triangle: &[u32; 3]) -> [u32; 3] {
+    triangle.map(|i| i + 1)
+}
+
+/// The `*.obj` files (extension in any case) directly inside `folder`, in natural order.
+pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
+    let io_error = |source| Error::Io {
+        path: folder.to_path_buf(),
+        action: "cannot list folder",
+        source,
+    };
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(folder).map_err(io_error)? {
+        let entry = entry.map_err(io_error)?;
+        let path = entry.path();
+        let is_obj = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
+        if is_obj && path.is_file() {
+            files.push(path);
+        }
+    }
+    if files.is_empty() {
+        return Err(Error::NoFrames {
+            path: folder.to_path_buf(),
+            hint: "no *.obj files in the folder",
+        });
+    }
+    files.sort_by(|a, b| natural_cmp(&a.to_string_lossy(), &b.to_string_lossy()));
+    Ok(files)
+}
+
+impl FrameSource for ObjSequence {
+    fn frame_count(&self) -> usize {
+        self.files.len()
+    }
+
+    fn topology(&self) -> &Topology {
+        &self.topology
+    }
+
+    fn frame(&self, index: usize) -> Result<Cow<'_, [[f64; 3]]>> {
+        if index == 0 {
+            return Ok(Cow::Borrowed(&self.first_positions));
+        }
+        let path = &self.files[index];
+        let mesh = obj::open(path).map_err(|e| e.in_frame(index))?;
+        self.check_connectivity(path, &mesh)?;
+        Ok(Cow::Owned(mesh.positions))
+    }
+
+    fn frame_name(&self, index: usize) -> Option<String> {
+        Some(self.files[index].display().to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TRIANGLE: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n";
+
+    fn folder(files: &[(&str, &str)]) -> tempfile::TempDir {
+        let dir = tempfile::tempdir().unwrap();
+        for (name, text) in files {
+            std::fs::write(dir.path().join(name), text).unwrap();
+        }
+        dir
+    }
+
+    #[test]
+    fn folder_frames_come_in_natural_order_without_subfolders() {
+        let dir = folder(&[
+            ("f10.obj", TRIANGLE),
+            ("f2.obj", TRIANGLE),
+            ("f1.OBJ", TRIANGLE),
+        ]);
+        std::fs::create_dir(dir.path().join("sub.obj")).unwrap();
+        std::fs::write(dir.path().join("notes.txt"), "x").unwrap();
+        let sequence = ObjSequence::open(dir.path()).unwrap();
+        let names: Vec<_> = sequence
+            .files()
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, vec!["f1.OBJ", "f2.obj", "f10.obj"]);
+    }
+
+    #[test]
+    fn differing_face_names_file_and_face() {
+        let other = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 3 4\n";
+        let dir = folder(&[("a1.obj", TRIANGLE), ("a2.obj", other)]);
+        let sequence = ObjSequence::open(dir.path()).unwrap();
+        match sequence.frame(1).unwrap_err() {
+            Error::ConnectivityMismatch {
+                path,
+                line,
+                triangle,
+                expected,
+                found,
+                ..
+            } => {
+                assert!(path.ends_with("a2.obj"));
+                assert_eq!((line, triangle), (Some(6), 1));
+                assert_eq!((expected, found), (Some([2, 4, 3]), Some([2, 3, 4])));
+            }
+            other => panic!("expected a connectivity mismatch, got {other}"),
+        }
+    }
+
+    #[test]
+    fn missing_face_and_vertex_count_are_reported() {
+        let fewer_faces = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\n";
+        let fewer_vertices = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+        let dir = folder(&[
+            ("a1.obj", TRIANGLE),
+            ("a2.obj", fewer_faces),
+            ("a3.obj", fewer_vertices),
+        ]);
+        let sequence = ObjSequence::open(dir.path()).unwrap();
+        let message = sequence.frame(1).unwrap_err().to_string();
+        assert!(
+            message.contains("triangle 1") && message.contains("missing"),
+            "{message}"
+        );
+        assert!(matches!(
+            sequence.frame(2).unwrap_err(),
+            Error::VertexCountMismatch {
+                expected: 4,
+                found: 3,
+                ..
+            }
+        ));
+    }
+
+    #[test]
+    fn non_finite_coordinate_names_frame_and_vertex() {
+        let bad = "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n";
+        let dir = folder(&[("a1.obj", TRIANGLE), ("a2.obj", TRIANGLE), ("a3.obj", bad)]);
+        let sequence = ObjSequence::open(dir.path()).unwrap();
+        let error = sequence.frame(2).unwrap_err();
+        assert!(matches!(
+            error,
+            Error::NonFiniteCoordinate {
+                frame: 2,
+                vertex: 2,
+                line: 3,
+                ..
+            }
+        ));
+        let message = error.to_string();
+        assert!(
+            message.contains("a3.obj:3") && message.contains("frame 2, vertex 2"),
+            "{message}"
+        );
+    }
+
+    #[test]
+    fn empty_folder_is_an_error() {
+        let dir = folder(&[("readme.txt", "x")]);
+        assert!(matches!(
+            ObjSequence::open(dir.path()).unwrap_err(),
+            Error::NoFrames { .. }
+        ));
+    }
+}

@@ -1,0 +1,128 @@
+//! The method's parameters, checked once: [`Params`] is what a user asks for,
+//! [`ValidParams`] what the algorithm runs with and never rechecks.
+
+use crate::error::{Error, Result};
+use crate::strain::StrainMeasure;
+
+/// θ1 of the paper's Table 1 for its mesh sequences, and this tool's default.
+pub const DEFAULT_THETA1: f64 = 0.8;
+/// θ2 of the paper (§3.2).
+pub const DEFAULT_THETA2: f64 = 0.02;
+
+/// Parameters as given, not yet checked.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Params {
+    /// θ1: ρ = θ1 · max D_s. Valid in (0, 1].
+    pub theta1: f64,
+    /// θ2: segments shorter than θ2 · M frames are merged. Valid in [0, 1].
+    pub theta2: f64,
+    /// The per-triangle strain scalar.
+    pub strain: StrainMeasure,
+    /// δ of eq. (1) fixed by hand (finite, > 0); `None` to use the standard deviation of the
+    /// sequence's strains.
+    pub sigma: Option<f64>,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            theta1: DEFAULT_THETA1,
+            theta2: DEFAULT_THETA2,
+            strain: StrainMeasure::Principal,
+            sigma: None,
+        }
+    }
+}
+
+/// Parameters that passed [`Params::validate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValidParams(Params);
+
+impl Params {
+    /// Checks every parameter once.
+    ///
+    /// ```
+    /// use deformseg::params::Params;
+    /// assert!(Params { theta1: 0.0, ..Params::default() }.validate().is_err());
+    /// assert!(Params { theta1: 1.0, ..Params::default() }.validate().is_ok());
+    /// ```
+    pub fn validate(self) -> Result<ValidParams> {
+        if !(self.theta1 > 0.0 && self.theta1 <= 1.0) {
+            return Err(invalid("theta1", self.theta1, "θ1 must be in (0, 1]"));
+        }
+        if !(0.0..=1.0).contains(&self.theta2) {
+            return Err(invalid("theta2", self.theta2, "θ2 must be in [0, 1]"));
+        }
+        if let Some(sigma) = self.sigma {
+            if !(sigma.is_finite() && sigma > 0.0) {
+                return Err(invalid("sigma", sigma, "δ must be finite and > 0"));
+            }
+        }
+        Ok(ValidParams(self))
+    }
+}
+
+fn invalid(name: &'static str, value: f64, reason: &'static str) -> Error {
+    Error::InvalidParameter {
+        name,
+        value: value.to_string(),
+        reason,
+    }
+}
+
+impl ValidParams {
+    /// θ1, in (0, 1].
+    pub fn theta1(&self) -> f64 {
+        self.0.theta1
+    }
+
+    /// θ2, in [0, 1].
+    pub fn theta2(&self) -> f64 {
+        self.0.theta2
+    }
+
+    /// The strain scalar.
+    pub fn strain(&self) -> StrainMeasure {
+        self.0.strain
+    }
+
+    /// δ fixed by hand, if any.
+    pub fn sigma(&self) -> Option<f64> {
+        self.0.sigma
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn out_of_range_parameters_are_rejected() {
+        for theta1 in [0.0, -0.1, 1.01, f64::NAN] {
+            let error = Params {
+                theta1,
+                ..Params::default()
+            }
+            .validate()
+            .unwrap_err();
+            assert!(
+                matches!(error, Error::InvalidParameter { name: "theta1", .. }),
+                "{error}"
+            );
+        }
+        for theta2 in [-0.5, 1.5, f64::NAN] {
+            let bad = Params {
+                theta2,
+                ..Params::default()
+            };
+            assert!(bad.validate().is_err());
+        }
+        for sigma in [0.0, -1.0, f64::INFINITY] {
+            let bad = Params {
+                sigma: Some(sigma),
+                ..Params::default()
+            };
+            assert!(bad.validate().is_err());
+        }
+    }
+}

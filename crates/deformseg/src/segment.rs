@@ -1,0 +1,255 @@
+//! The paper's Algorithm 1: longest sub-sequences below ρ first.
+//!
+//! The paper's listing mixes indices relative to the current interval with absolute ones;
+//! here every index is absolute. On an interval [h, t], for l from t − h + 1 down to 1, the
+//! window of length l inside [h, t] with the smallest D_s (the earliest on ties) is taken if
+//! D_s < ρ; its frames form a segment, and [h, p − 1] and [p + l, t] are segmented the same
+//! way. An explicit work list replaces the recursion, so that long sequences cannot overflow
+//! the stack.
+//!
+//! Scanning every length costs O(L²) per interval, O(M³) in all when every frame ends alone.
+//! [`temporal_segmentation`] makes the same choices in O(L) per interval instead: since D_s
+//! only grows as a window widens, each start p has a reach r(p), the last q with
+//! D_s(p, q) < ρ, and r never decreases with p. The longest qualifying length inside [h, t]
+//! is the largest min(r(p), t) − p + 1, and only the windows of that length need comparing.
+//! [`temporal_segmentation_by_scan`] is the listing itself, kept so that tests check the two
+//! against each other.
+
+use crate::matrix::SquareMatrix;
+
+/// A segment of frames `start..=end` (0-based, `end` inclusive).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+pub struct Segment {
+    /// First frame.
+    pub start: usize,
+    /// Last frame (inclusive).
+    pub end: usize,
+}
+
+impl Segment {
+    /// Number of frames in the segment.
+    pub fn len(&self) -> usize {
+        self.end - self.start + 1
+    }
+
+    /// Always false: a segment holds at least one frame.
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+}
+
+/// Algorithm 1 on the whole sequence (D_s: M × M): the segments in time order, covering every
+/// frame exactly once. With `rho` = 0 no window can qualify (the test is strict), and the
+/// whole sequence is returned as one segment.
+pub fn temporal_segmentation(within: &SquareMatrix, rho: f64) -> Vec<Segment> {
+    let frames = within.size();
+    if frames == 0 {
+        return Vec::new();
+    }
+    if rho <= 0.0 {
+        return vec![Segment {
+            start: 0,
+            end: frames - 1,
+        }];
+    }
+    let reach = reaches(within, rho);
+    let mut segments = Vec::new();
+    let mut pending = vec![(0, frames - 1)];
+    while let Some((head, tail)) = pending.pop() {
+        let length = (head..=tail)
+            .map(|p| reach[p].min(tail) - p + 1)
+            .max()
+            .expect("intervals on the work list are never empty");
+        let start = (head..=tail + 1 - length)
+            .min_by(|&a, &b| {
+                within
+                    .get(a, a + length - 1)
+                    .total_cmp(&within.get(b, b + length - 1))
+            })
+            .expect("a window of the longest length exists");
+        let segment = Segment {
+            start,
+            end: start + length - 1,
+        };
+        segments.push(segment);
+        push_interval(&mut pending, head, start);
+        push_interval(&mut pending, segment.end + 1, tail + 1);
+    }
+    segments.sort_by_key(|s| s.start);
+    segments
+}
+
+/// For every start p, the last q ≥ p with D_s(p, q) < ρ (ρ > 0, so q = p always qualifies).
+fn reaches(within: &SquareMatrix, rho: f64) -> Vec<usize> {
+    let frames = within.size();
+    let mut reach = Vec::with_capacity(frames);
+    let mut q = 0;
+    for p in 0..frames {
+        q = q.max(p);
+        while q + 1 < frames && within.get(p, q + 1) < rho {
+            q += 1;
+        }
+        reach.push(q);
+    }
+    reach
+}
+
+/// Pushes the half-open interval [from, to) if it holds a frame.
+fn push_interval(pending: &mut Vec<(usize, usize)>, from: usize, to: usize) {
+    if from < to {
+        pending.push((from, to - 1));
+    }
+}
+
+/// Algorithm 1 exactly as listed (with absolute indices): every length from the longest down,
+/// every window of that length. O(M³) in the worst case; the reference for tests.
+pub fn temporal_segmentation_by_scan(within: &SquareMatrix, rho: f64) -> Vec<Segment> {
+    let frames = within.size();
+    if frames == 0 {
+        return Vec::new();
+    }
+    if rho <= 0.0 {
+        return vec![Segment {
+            start: 0,
+            end: frames - 1,
+        }];
+    }
+    let mut segments = Vec::new();
+    let mut pending = vec![(0, frames - 1)];
+    while let Some((head, tail)) = pending.pop() {
+        for length in (1..=tail - head + 1).rev() {
+            let mut best = (f64::INFINITY, head);
+            for p in head..=tail + 1 - length {
+                let value = within.get(p, p + length - 1);
+                if value < best.0 {
+                    best = (value, p);
+                }
+            }
+            if best.0 < rho {
+                let start = best.1;
+                segments.push(Segment {
+                    start,
+                    end: start + length - 1,
+                });
+                push_interval(&mut pending, head, start);
+                push_interval(&mut pending, start + length, tail + 1);
+                break;
+            }
+        }
+    }
+    segments.sort_by_key(|s| s.start);
+    segments
+}
+
+/// The first frame of every segment (so the list starts with 0).
+pub fn boundaries(segments: &[Segment]) -> Vec<usize> {
+    segments.iter().map(|s| s.start).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::within_segment::within_segment_dissimilarity;
+    use proptest::prelude::*;
+
+    /// D_f of frames in blocks: 0.1 inside a block, `between` across blocks.
+    pub(crate) fn block_matrix(lengths: &[usize], between: f64) -> SquareMatrix {
+        let labels: Vec<usize> = lengths
+            .iter()
+            .enumerate()
+            .flat_map(|(block, &n)| std::iter::repeat_n(block, n))
+            .collect();
+        let frames = labels.len();
+        let mut df = SquareMatrix::zeros(frames);
+        for p in 0..frames {
+            for q in 0..frames {
+                if p != q {
+                    df.set(p, q, if labels[p] == labels[q] { 0.1 } else { between });
+                }
+            }
+        }
+        df
+    }
+
+    fn starts(segments: &[Segment]) -> Vec<usize> {
+        boundaries(segments)
+    }
+
+    #[test]
+    fn block_matrix_gives_its_blocks() {
+        let ds = within_segment_dissimilarity(&block_matrix(&[5, 12, 3, 9], 1.0));
+        let segments = temporal_segmentation(&ds, 0.8);
+        assert_eq!(starts(&segments), vec![0, 5, 17, 20]);
+        assert_eq!(segments.last().unwrap().end, 28);
+        assert_eq!(segments, temporal_segmentation_by_scan(&ds, 0.8));
+    }
+
+    #[test]
+    fn longest_window_is_taken_first() {
+        // Two blocks (0..4 and 4..10) whose cross pairs are only mildly dissimilar (0.5),
+        // with frames 0 and 9 far apart (1.0).
+        let mut df = block_matrix(&[4, 6], 0.5);
+        df.set(0, 9, 1.0);
+        df.set(9, 0, 1.0);
+        let ds = within_segment_dissimilarity(&df);
+        // ρ = 0.8: every window except those holding both 0 and 9 qualifies; the longest is
+        // length 9, at 0..=8 (earliest of the two with D_s = 0.5), leaving frame 9 alone.
+        let segments = temporal_segmentation(&ds, 0.8);
+        assert_eq!(starts(&segments), vec![0, 9]);
+    }
+
+    #[test]
+    fn ties_take_the_earliest_window() {
+        // Only single frames qualify; all have D_s = 0, so each interval takes its first.
+        let ds = within_segment_dissimilarity(&block_matrix(&[1, 1, 1], 1.0));
+        assert_eq!(starts(&temporal_segmentation(&ds, 0.5)), vec![0, 1, 2]);
+        // Two windows of length 2 with equal D_s: [0, 1] and [1, 2]; the earliest is kept,
+        // so frame 2 forms the second segment.
+        let df = SquareMatrix::from_row_major(3, vec![0., 0.2, 0.9, 0.2, 0., 0.2, 0.9, 0.2, 0.]);
+        let ds = within_segment_dissimilarity(&df);
+        assert_eq!(starts(&temporal_segmentation(&ds, 0.5)), vec![0, 2]);
+        assert_eq!(starts(&temporal_segmentation_by_scan(&ds, 0.5)), vec![0, 2]);
+    }
+
+    #[test]
+    fn zero_rho_gives_one_segment() {
+        let ds = SquareMatrix::zeros(7);
+        assert_eq!(
+            temporal_segmentation(&ds, 0.0),
+            vec![Segment { start: 0, end: 6 }]
+        );
+    }
+
+    fn random_within(values: Vec<u8>, frames: usize) -> SquareMatrix {
+        let mut df = SquareMatrix::zeros(frames);
+        let mut next = values.into_iter().cycle();
+        for p in 0..frames {
+            for q in p + 1..frames {
+                // Few distinct values, so that ties are common.
+                df.set(p, q, f64::from(next.next().unwrap_or(0) % 8));
+            }
+        }
+        df.mirror_upper();
+        within_segment_dissimilarity(&df)
+    }
+
+    proptest! {
+        #[test]
+        fn reach_route_equals_listing(
+            frames in 1usize..40,
+            values in proptest::collection::vec(any::<u8>(), 1..200),
+            rho in 0.0f64..9.0,
+        ) {
+            let ds = random_within(values, frames);
+            let fast = temporal_segmentation(&ds, rho);
+            prop_assert_eq!(&fast, &temporal_segmentation_by_scan(&ds, rho));
+            // Every frame in exactly one segment.
+            let mut next = 0;
+            for s in &fast {
+                prop_assert_eq!(s.start, next);
+                next = s.end + 1;
+            }
+            prop_assert_eq!(next, frames);
+        }
+    }
+}

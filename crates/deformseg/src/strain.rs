@@ -1,0 +1,405 @@
+//! Per-triangle strain of a frame against a reference frame (the descriptor of the paper's
+//! §3.1, after Luo et al. 2014).
+//!
+//! For a triangle (a, b, c) the reference edges e1 = b − a, e2 = c − a are written in an
+//! orthonormal basis of the reference triangle's plane, giving the 2 × 2 matrix X. With the
+//! deformed edges E' = [e1', e2'] (3 × 2), the deformation gradient is F = E' X⁻¹ (3 × 2) and
+//! the right Cauchy–Green tensor C = FᵀF (2 × 2). Its eigenvalues are the squared principal
+//! stretches σ1² ≥ σ2². Both are invariant under translation and rotation of either frame.
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::mesh::Topology;
+
+/// Which scalar summarises a triangle's deformation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StrainMeasure {
+    /// max(|σ1 − 1|, |σ2 − 1|): the largest absolute principal strain (default).
+    #[default]
+    Principal,
+    /// ‖½(C − I)‖_F: the Frobenius norm of the Green–Lagrange strain tensor.
+    Green,
+}
+
+impl StrainMeasure {
+    /// The name used on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            StrainMeasure::Principal => "principal",
+            StrainMeasure::Green => "green",
+        }
+    }
+}
+
+/// A triangle whose reference area is at most this fraction of the mean reference area is
+/// degenerate.
+pub const DEGENERATE_AREA_FRACTION: f64 = 1e-12;
+
+/// What the reference frame contributes to every strain: X⁻¹ for each triangle.
+#[derive(Debug, Clone)]
+pub struct ReferenceShape {
+    /// N entries of X⁻¹ = [[i00, i01], [0, i11]] (X is upper triangular in the basis used);
+    /// `None` for a degenerate triangle.
+    inverse_edges: Vec<Option<[f64; 3]>>,
+    degenerate: usize,
+}
+
+impl ReferenceShape {
+    /// Precomputes X⁻¹ for every triangle of the reference positions (V × 3).
+    ///
+    /// A triangle whose area is not finite, or at most [`DEGENERATE_AREA_FRACTION`] × the mean
+    /// area of the finite ones, is degenerate: its strain is 0 in every frame.
+    pub fn new(positions: &[[f64; 3]], topology: &Topology) -> Self {
+        let areas: Vec<f64> = topology
+            .triangles
+            .iter()
+            .map(|&t| {
+                let (e1, e2) = edges(positions, t);
+                0.5 * norm(cross(e1, e2))
+            })
+            .collect();
+        let finite: Vec<f64> = areas.iter().copied().filter(|a| a.is_finite()).collect();
+        let mean_area = finite.iter().sum::<f64>() / finite.len().max(1) as f64;
+        let threshold = DEGENERATE_AREA_FRACTION * mean_area;
+        let inverse_edges: Vec<Option<[f64; 3]>> = topology
+            .triangles
+            .iter()
+            .zip(&areas)
+            .map(|(&t, &area)| {
+                if !area.is_finite() || area <= threshold {
+                    None
+                } else {
+                    inverse_reference_edges(positions, t)
+                }
+            })
+            .collect();
+        let degenerate = inverse_edges.iter().filter(|x| x.is_none()).count();
+        Self {
+            inverse_edges,
+            degenerate,
+        }
+    }
+
+    /// Number of degenerate triangles.
+    pub fn degenerate_count(&self) -> usize {
+        self.degenerate
+    }
+
+    /// Number of triangles N.
+    pub fn triangle_count(&self) -> usize {
+        self.inverse_edges.len()
+    }
+
+    /// Writes the N strains of one frame (positions: V × 3, same connectivity) into `out`.
+    ///
+    /// Returns the index of the first triangle whose strain is not finite, which can only
+    /// happen when coordinates are so large that their squares overflow.
+    pub fn frame_strains(
+        &self,
+        positions: &[[f64; 3]],
+        topology: &Topology,
+        measure: StrainMeasure,
+        out: &mut [f64],
+    ) -> std::result::Result<(), usize> {
+        for (index, ((&triangle, inverse), slot)) in topology
+            .triangles
+            .iter()
+            .zip(&self.inverse_edges)
+            .zip(out.iter_mut())
+            .enumerate()
+        {
+            *slot = match inverse {
+                None => 0.0,
+                Some(inverse) => triangle_strain(positions, triangle, inverse, measure),
+            };
+            if !slot.is_finite() {
+                return Err(index);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// X⁻¹ of one triangle, as (i00, i01, i11); `None` when the triangle has no plane.
+///
+/// With u = e1/|e1| and w the unit vector in the plane orthogonal to u,
+/// X = [[|e1|, e2·u], [0, e2·w]], an upper-triangular matrix with a closed-form inverse.
+fn inverse_reference_edges(positions: &[[f64; 3]], triangle: [u32; 3]) -> Option<[f64; 3]> {
+    let (e1, e2) = edges(positions, triangle);
+    let length = norm(e1);
+    let along = dot(e2, e1) / length;
+    let height = norm(cross(e1, e2)) / length;
+    let inverse = [1.0 / length, -along / (length * height), 1.0 / height];
+    inverse.iter().all(|v| v.is_finite()).then_some(inverse)
+}
+
+/// The strain of one triangle against its reference (X⁻¹ given).
+fn triangle_strain(
+    positions: &[[f64; 3]],
+    triangle: [u32; 3],
+    inverse: &[f64; 3],
+    measure: StrainMeasure,
+) -> f64 {
+    let (d1, d2) = edges(positions, triangle);
+    let [i00, i01, i11] = *inverse;
+    // F = E' X⁻¹: column 0 is i00·e1', column 1 is i01·e1' + i11·e2'.
+    let f0 = scale(d1, i00);
+    let f1 = add(scale(d1, i01), scale(d2, i11));
+    let (c00, c01, c11) = (dot(f0, f0), dot(f0, f1), dot(f1, f1));
+    match measure {
+        StrainMeasure::Principal => {
+            let mean = 0.5 * (c00 + c11);
+            let radius = (0.25 * (c00 - c11) * (c00 - c11) + c01 * c01).sqrt();
+            let stretch_major = (mean + radius).max(0.0).sqrt();
+            let stretch_minor = (mean - radius).max(0.0).sqrt();
+            (stretch_major - 1.0).abs().max((stretch_minor - 1.0).abs())
+        }
+        StrainMeasure::Green => {
+            0.5 * ((c00 - 1.0).powi(2) + 2.0 * c01 * c01 + (c11 - 1.0).powi(2)).sqrt()
+        }
+    }
+}
+
+/// The strains of a whole sequence: M frames × N triangles, frame-major, dimensionless.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrainMatrix {
+    frames: usize,
+    triangles: usize,
+    values: Vec<f64>,
+}
+
+impl StrainMatrix {
+    /// Wraps M × N frame-major values.
+    ///
+    /// # Panics
+    /// If `values.len()` is not `frames * triangles`.
+    pub fn from_frame_major(frames: usize, triangles: usize, values: Vec<f64>) -> Self {
+        assert_eq!(
+            values.len(),
+            frames * triangles,
+            "values must hold M × N entries"
+        );
+        Self {
+            frames,
+            triangles,
+            values,
+        }
+    }
+
+    /// M, the number of frames.
+    pub fn frames(&self) -> usize {
+        self.frames
+    }
+
+    /// N, the number of triangles.
+    pub fn triangles(&self) -> usize {
+        self.triangles
+    }
+
+    /// The N values of frame `frame`.
+    pub fn frame(&self, frame: usize) -> &[f64] {
+        &self.values[frame * self.triangles..(frame + 1) * self.triangles]
+    }
+
+    /// All M × N values, frame-major.
+    pub fn as_slice(&self) -> &[f64] {
+        &self.values
+    }
+
+    /// All M × N values, frame-major, mutable.
+    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+        &mut self.values
+    }
+}
+
+/// The strains of one frame (V × 3 positions) against `reference`, as an [`Error`] on overflow.
+pub fn frame_strains(
+    reference: &ReferenceShape,
+    positions: &[[f64; 3]],
+    topology: &Topology,
+    measure: StrainMeasure,
+    frame: usize,
+    out: &mut [f64],
+) -> Result<()> {
+    reference
+        .frame_strains(positions, topology, measure, out)
+        .map_err(|triangle| Error::NonFiniteStrain { frame, triangle })
+}
+
+fn edges(positions: &[[f64; 3]], [a, b, c]: [u32; 3]) -> ([f64; 3], [f64; 3]) {
+    let a = positions[a as usize];
+    let b = positions[b as usize];
+    let c = positions[c as usize];
+    (sub(b, a), sub(c, a))
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn single_triangle() -> (Vec<[f64; 3]>, Topology) {
+        let positions = vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.3, 0.8, 0.0]];
+        let topology = Topology {
+            vertex_count: 3,
+            triangles: vec![[0, 1, 2]],
+        };
+        (positions, topology)
+    }
+
+    fn strain_of(
+        reference: &[[f64; 3]],
+        deformed: &[[f64; 3]],
+        topology: &Topology,
+        measure: StrainMeasure,
+    ) -> Vec<f64> {
+        let shape = ReferenceShape::new(reference, topology);
+        let mut out = vec![f64::NAN; topology.triangle_count()];
+        shape
+            .frame_strains(deformed, topology, measure, &mut out)
+            .unwrap();
+        out
+    }
+
+    /// A random rotation (unit quaternion) applied to a point, plus a translation.
+    fn rigid(point: [f64; 3], q: [f64; 4], t: [f64; 3]) -> [f64; 3] {
+        let [w, x, y, z] = q;
+        let r = [
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y - w * z),
+                2.0 * (x * z + w * y),
+            ],
+            [
+                2.0 * (x * y + w * z),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z - w * x),
+            ],
+            [
+                2.0 * (x * z - w * y),
+                2.0 * (y * z + w * x),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
+        ];
+        let mut out = t;
+        for (row, value) in r.iter().zip(out.iter_mut()) {
+            *value += dot(*row, point);
+        }
+        out
+    }
+
+    #[test]
+    fn rigid_motion_gives_zero_strain() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let positions: Vec<[f64; 3]> = (0..60)
+            .map(|_| std::array::from_fn(|_| rng.random_range(-1.0..1.0)))
+            .collect();
+        let topology = Topology {
+            vertex_count: 60,
+            triangles: (0..20).map(|i| [3 * i, 3 * i + 1, 3 * i + 2]).collect(),
+        };
+        for _ in 0..50 {
+            let q: [f64; 4] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+            let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+            let q = q.map(|v| v / n);
+            let t: [f64; 3] = std::array::from_fn(|_| rng.random_range(-10.0..10.0));
+            let moved: Vec<[f64; 3]> = positions.iter().map(|&p| rigid(p, q, t)).collect();
+            for measure in [StrainMeasure::Principal, StrainMeasure::Green] {
+                for s in strain_of(&positions, &moved, &topology, measure) {
+                    assert!(s.abs() < 1e-12, "rigid motion gave strain {s}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn uniform_stretch_by_k_gives_k_minus_one() {
+        let (positions, topology) = single_triangle();
+        for k in [1.5, 2.0, 3.25] {
+            let stretched: Vec<[f64; 3]> = positions.iter().map(|&p| scale(p, k)).collect();
+            let s = strain_of(&positions, &stretched, &topology, StrainMeasure::Principal)[0];
+            assert!((s - (k - 1.0)).abs() < 1e-12, "k = {k}: strain {s}");
+            let g = strain_of(&positions, &stretched, &topology, StrainMeasure::Green)[0];
+            let expected = 0.5 * (k * k - 1.0) * 2f64.sqrt();
+            assert!((g - expected).abs() < 1e-12, "k = {k}: green {g}");
+        }
+    }
+
+    #[test]
+    fn compression_gives_positive_strain() {
+        let (positions, topology) = single_triangle();
+        let compressed: Vec<[f64; 3]> = positions.iter().map(|&p| scale(p, 0.6)).collect();
+        let s = strain_of(&positions, &compressed, &topology, StrainMeasure::Principal)[0];
+        assert!((s - 0.4).abs() < 1e-12, "strain {s}");
+        // A stretch along x alone: σ1 = 2 along x, σ2 = 1.
+        let one_way: Vec<[f64; 3]> = positions.iter().map(|p| [2.0 * p[0], p[1], p[2]]).collect();
+        let s = strain_of(&positions, &one_way, &topology, StrainMeasure::Principal)[0];
+        assert!((s - 1.0).abs() < 1e-12, "strain {s}");
+    }
+
+    #[test]
+    fn degenerate_reference_triangle_gives_no_nan() {
+        let positions = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [2.0, 0.0, 0.0], // collinear with 0 and 1
+            [f64::MAX, 0.0, 0.0],
+        ];
+        let topology = Topology {
+            vertex_count: 5,
+            triangles: vec![[0, 1, 2], [0, 1, 3], [1, 1, 2], [0, 4, 2]],
+        };
+        let shape = ReferenceShape::new(&positions, &topology);
+        assert_eq!(shape.degenerate_count(), 3);
+        let deformed: Vec<[f64; 3]> = positions
+            .iter()
+            .map(|p| [p[0].min(10.0) * 1.3, p[1], p[2] + p[0].min(10.0)])
+            .collect();
+        let mut out = vec![f64::NAN; 4];
+        shape
+            .frame_strains(&deformed, &topology, StrainMeasure::Principal, &mut out)
+            .unwrap();
+        assert!(out.iter().all(|s| s.is_finite()), "{out:?}");
+        assert_eq!(&out[1..], &[0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn collapsed_deformed_triangle_has_finite_strain() {
+        let (positions, topology) = single_triangle();
+        let collapsed = vec![[0.0; 3]; 3];
+        let s = strain_of(&positions, &collapsed, &topology, StrainMeasure::Principal)[0];
+        assert_eq!(s, 1.0);
+    }
+}

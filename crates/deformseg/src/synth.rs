@@ -1,0 +1,505 @@
+//! A procedural deforming mesh with known truth: a four-legged creature of tubes skinned to
+//! bone chains by linear blend skinning, performing a script of distinct actions.
+//!
+//! The creature has a torso, a neck, a tail and four legs, each a chain of bones wrapped in a
+//! tube of rings (`sides` vertices a ring, `rings_per_bone` rings a bone). Each chain starts
+//! with a short stub fixed to the body, so that a rotation at the chain's root bends the tube
+//! there. A vertex near a joint is blended between the two bones that meet at it, which is
+//! what makes LBS tubes strain at joints and stay rigid elsewhere.
+//!
+//! Every action poses one part of the body: a leg bends and holds, the tail wags, the neck
+//! curls, the spine arches. Between two actions the joint angles move from the old pose to
+//! the new one over `transition_frames` frames (smoothstep); the first action starts from the
+//! rest pose, so frame 0, the default reference, is the creature at rest. The truth boundary
+//! of an action is the middle frame of the transition into it (frame 0 for the first action).
+//!
+//! Positions are in metres; the creature stands about 1.3 m tall, its torso along +x, +y up.
+
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::mesh::{Positions, Topology};
+use crate::sequence::Sequence;
+
+/// What to generate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SynthConfig {
+    /// Seed of every random choice (proportions, action order, lengths, amplitudes).
+    pub seed: u64,
+    /// Number of actions in the script.
+    pub actions: usize,
+    /// Shortest action, in frames.
+    pub min_action_frames: usize,
+    /// Longest action, in frames.
+    pub max_action_frames: usize,
+    /// Frames over which one pose turns into the next.
+    pub transition_frames: usize,
+    /// Vertices around each ring of a tube (≥ 3).
+    pub sides: usize,
+    /// Rings along each bone (≥ 1).
+    pub rings_per_bone: usize,
+}
+
+impl Default for SynthConfig {
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            actions: 7,
+            min_action_frames: 24,
+            max_action_frames: 40,
+            transition_frames: 4,
+            sides: 12,
+            rings_per_bone: 6,
+        }
+    }
+}
+
+/// A generated sequence and its truth.
+#[derive(Debug, Clone)]
+pub struct Synthetic {
+    /// The deforming mesh.
+    pub sequence: Sequence,
+    /// True boundaries: the first frame of every action, 0-based, starting with 0.
+    pub boundaries: Vec<usize>,
+    /// The actions in time order, with their frame ranges.
+    pub actions: Vec<ActionSpan>,
+}
+
+/// One action of the script.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct ActionSpan {
+    /// First frame (a truth boundary).
+    pub start: usize,
+    /// Last frame, inclusive.
+    pub end: usize,
+    /// What the creature does.
+    pub label: String,
+}
+
+/// The kinds of action, each posing a different part of the body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Action {
+    BendLeg(usize),
+    WagTail,
+    CurlNeck,
+    ArchSpine,
+}
+
+impl Action {
+    fn label(self) -> String {
+        match self {
+            Action::BendLeg(leg) => format!("{} leg bends and holds", LEG_NAMES[leg]),
+            Action::WagTail => "tail wags".to_owned(),
+            Action::CurlNeck => "neck curls and holds".to_owned(),
+            Action::ArchSpine => "spine arches and holds".to_owned(),
+        }
+    }
+}
+
+const LEG_NAMES: [&str; 4] = ["front-left", "front-right", "rear-left", "rear-right"];
+const TORSO: usize = 0;
+const NECK: usize = 1;
+const TAIL: usize = 2;
+const FIRST_LEG: usize = 3;
+
+/// A chain of bones in its rest pose, and the tube around it.
+#[derive(Debug, Clone)]
+struct Chain {
+    root: [f64; 3],
+    direction: [f64; 3],
+    /// Axis of "pitch" bending (perpendicular to `direction`).
+    pitch_axis: [f64; 3],
+    /// Axis of "yaw" bending (perpendicular to both).
+    yaw_axis: [f64; 3],
+    /// Bone lengths; the stub before bone 0 is half of bone 0.
+    bones: Vec<f64>,
+    radius: f64,
+}
+
+/// Joint angles of one chain: per bone, (pitch, yaw) in radians at the bone's first joint.
+type ChainPose = Vec<[f64; 2]>;
+type Pose = Vec<ChainPose>;
+
+/// Generates the creature and its script.
+///
+/// ```
+/// let creature = deformseg::synth::creature(&deformseg::synth::SynthConfig::default());
+/// assert_eq!(creature.boundaries[0], 0);
+/// assert_eq!(creature.actions.len(), creature.boundaries.len());
+/// ```
+pub fn creature(config: &SynthConfig) -> Synthetic {
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    let chains = body_plan(&mut rng);
+    let (topology, skin) = build_tubes(&chains, config.sides.max(3), config.rings_per_bone.max(1));
+    let script = script(&mut rng, config.actions.max(1));
+    let lengths: Vec<usize> = script
+        .iter()
+        .map(|_| {
+            rng.random_range(
+                config.min_action_frames..=config.max_action_frames.max(config.min_action_frames),
+            )
+        })
+        .collect();
+    let amplitude: Vec<f64> = script
+        .iter()
+        .map(|_| rng.random_range(0.85..1.15))
+        .collect();
+
+    let rest = rest_pose(&chains);
+    let mut frames = Vec::new();
+    let mut previous = rest.clone();
+    let mut starts = Vec::new();
+    for (index, (&action, &length)) in script.iter().zip(&lengths).enumerate() {
+        starts.push(frames.len());
+        let transition = config.transition_frames;
+        for k in 0..length {
+            let target = action_pose(&chains, action, amplitude[index], k);
+            let pose = if k < transition {
+                blend(&previous, &target, smoothstep(k as f64 / transition as f64))
+            } else {
+                target
+            };
+            frames.push(skin_positions(&chains, &skin, &pose));
+            if k + 1 == length {
+                previous = pose;
+            }
+        }
+    }
+    let half = config.transition_frames / 2;
+    let boundaries: Vec<usize> = starts
+        .iter()
+        .enumerate()
+        .map(|(i, &s)| if i == 0 { 0 } else { s + half })
+        .collect();
+    let actions = script
+        .iter()
+        .enumerate()
+        .map(|(i, a)| ActionSpan {
+            start: boundaries[i],
+            end: boundaries.get(i + 1).map_or(frames.len() - 1, |&b| b - 1),
+            label: a.label(),
+        })
+        .collect();
+    let sequence = Sequence::new(topology, frames).expect("the generator builds valid frames");
+    Synthetic {
+        sequence,
+        boundaries,
+        actions,
+    }
+}
+
+/// A random order of actions in which no action follows itself.
+fn script(rng: &mut ChaCha8Rng, count: usize) -> Vec<Action> {
+    let kinds = [
+        Action::BendLeg(0),
+        Action::BendLeg(1),
+        Action::BendLeg(2),
+        Action::BendLeg(3),
+        Action::WagTail,
+        Action::CurlNeck,
+        Action::ArchSpine,
+    ];
+    let mut script: Vec<Action> = Vec::with_capacity(count);
+    while script.len() < count {
+        let mut round = kinds.to_vec();
+        round.shuffle(rng);
+        for action in round {
+            if script.len() < count && script.last() != Some(&action) {
+                script.push(action);
+            }
+        }
+    }
+    script
+}
+
+fn body_plan(rng: &mut ChaCha8Rng) -> Vec<Chain> {
+    let mut vary = |x: f64| x * rng.random_range(0.85..1.15);
+    let z = [0.0, 0.0, 1.0];
+    let y = [0.0, 1.0, 0.0];
+    let torso_bone = vary(0.55);
+    let mut chains = vec![
+        Chain {
+            root: [-torso_bone * 1.25, 1.0, 0.0],
+            direction: [1.0, 0.0, 0.0],
+            pitch_axis: z,
+            yaw_axis: y,
+            bones: vec![torso_bone, torso_bone],
+            radius: vary(0.22),
+        },
+        Chain {
+            root: [torso_bone * 1.05, 1.1, 0.0],
+            direction: normalise([0.55, 0.85, 0.0]),
+            pitch_axis: z,
+            yaw_axis: normalise([-0.85, 0.55, 0.0]),
+            bones: vec![vary(0.2); 3],
+            radius: vary(0.09),
+        },
+        Chain {
+            root: [-torso_bone * 1.3, 1.05, 0.0],
+            direction: normalise([-0.85, 0.35, 0.0]),
+            pitch_axis: z,
+            yaw_axis: normalise([0.35, 0.85, 0.0]),
+            bones: vec![vary(0.2); 3],
+            radius: vary(0.06),
+        },
+    ];
+    let leg = vary(0.4);
+    for (x, side) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
+        chains.push(Chain {
+            root: [x * torso_bone * 0.8, 0.85, side * 0.14],
+            direction: [0.0, -1.0, 0.0],
+            pitch_axis: z,
+            yaw_axis: [1.0, 0.0, 0.0],
+            bones: vec![leg, leg],
+            radius: vary(0.08),
+        });
+    }
+    chains
+}
+
+fn rest_pose(chains: &[Chain]) -> Pose {
+    chains
+        .iter()
+        .map(|c| vec![[0.0, 0.0]; c.bones.len()])
+        .collect()
+}
+
+/// The pose an action holds `k` frames after it starts.
+fn action_pose(chains: &[Chain], action: Action, amplitude: f64, k: usize) -> Pose {
+    let mut pose = rest_pose(chains);
+    let degrees = |d: f64| d.to_radians() * amplitude;
+    match action {
+        Action::BendLeg(leg) => {
+            let front = leg < 2;
+            let (hip, knee) = if front { (-35.0, 80.0) } else { (35.0, -80.0) };
+            pose[FIRST_LEG + leg] = vec![[degrees(hip), 0.0], [degrees(knee), 0.0]];
+        }
+        Action::WagTail => {
+            let phase = k as f64 * std::f64::consts::TAU / 16.0;
+            pose[TAIL] = (0..3)
+                .map(|j| {
+                    [
+                        degrees(20.0),
+                        degrees(28.0) * (phase - 0.6 * j as f64).sin(),
+                    ]
+                })
+                .collect();
+        }
+        Action::CurlNeck => pose[NECK] = vec![[degrees(-40.0), 0.0]; 3],
+        Action::ArchSpine => pose[TORSO] = vec![[0.0, 0.0], [degrees(30.0), degrees(15.0)]],
+    }
+    pose
+}
+
+fn blend(from: &Pose, to: &Pose, w: f64) -> Pose {
+    from.iter()
+        .zip(to)
+        .map(|(a, b)| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| [x[0] + w * (y[0] - x[0]), x[1] + w * (y[1] - x[1])])
+                .collect()
+        })
+        .collect()
+}
+
+fn smoothstep(t: f64) -> f64 {
+    let t = t.clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// Per vertex: its rest position, its chain, and up to two (bone, weight) pairs, where bone
+/// `None` is the body the chain hangs from (never moves).
+#[derive(Debug, Clone)]
+struct SkinVertex {
+    rest: [f64; 3],
+    chain: usize,
+    influences: [(Option<usize>, f64); 2],
+}
+
+fn build_tubes(
+    chains: &[Chain],
+    sides: usize,
+    rings_per_bone: usize,
+) -> (Topology, Vec<SkinVertex>) {
+    let mut skin = Vec::new();
+    let mut triangles = Vec::new();
+    for (index, chain) in chains.iter().enumerate() {
+        let stub = 0.5 * chain.bones[0];
+        // Joint positions along the chain's length, the stub's start at 0.
+        let mut joints = vec![0.0, stub];
+        for &length in &chain.bones {
+            joints.push(joints.last().unwrap() + length);
+        }
+        let total = *joints.last().unwrap();
+        let rings = rings_per_bone * chain.bones.len() + rings_per_bone / 2 + 1;
+        let side_a = chain.pitch_axis;
+        let side_b = cross(chain.direction, side_a);
+        let first = skin.len();
+        for ring in 0..rings {
+            let s = total * ring as f64 / (rings - 1) as f64;
+            let taper = 1.0 - 0.35 * s / total;
+            let centre = add(chain.root, scale(chain.direction, s));
+            let influences = ring_influences(&joints, s);
+            for side in 0..sides {
+                let angle = std::f64::consts::TAU * side as f64 / sides as f64;
+                let offset = add(scale(side_a, angle.cos()), scale(side_b, angle.sin()));
+                skin.push(SkinVertex {
+                    rest: add(centre, scale(offset, chain.radius * taper)),
+                    chain: index,
+                    influences,
+                });
+            }
+        }
+        for ring in 0..rings - 1 {
+            for side in 0..sides {
+                let at = |r: usize, k: usize| (first + r * sides + k % sides) as u32;
+                let (a, b) = (at(ring, side), at(ring, side + 1));
+                let (c, d) = (at(ring + 1, side), at(ring + 1, side + 1));
+                triangles.push([a, b, d]);
+                triangles.push([a, d, c]);
+            }
+        }
+    }
+    let topology = Topology {
+        vertex_count: skin.len(),
+        triangles,
+    };
+    (topology, skin)
+}
+
+/// Skinning weights at arc length `s`: the bone that holds `s`, blended with its neighbour
+/// within a third of a bone of each joint.
+fn ring_influences(joints: &[f64], s: f64) -> [(Option<usize>, f64); 2] {
+    // Segment k of `joints` (from joints[k] to joints[k + 1]) is the stub for k = 0 (bone
+    // `None`) and bone k − 1 otherwise.
+    let bone_of = |segment: usize| segment.checked_sub(1);
+    let segments = joints.len() - 1;
+    let mut nearest = (f64::INFINITY, 1);
+    for (j, &joint) in joints.iter().enumerate().take(segments).skip(1) {
+        let distance = (s - joint).abs();
+        if distance < nearest.0 {
+            nearest = (distance, j);
+        }
+    }
+    let (_, joint) = nearest;
+    let width = (joints[joint + 1] - joints[joint]).min(joints[joint] - joints[joint - 1]) / 3.0;
+    let after = smoothstep(((s - joints[joint]) / width + 1.0) * 0.5);
+    [(bone_of(joint - 1), 1.0 - after), (bone_of(joint), after)]
+}
+
+/// Linear blend skinning of every vertex under `pose`.
+fn skin_positions(chains: &[Chain], skin: &[SkinVertex], pose: &Pose) -> Positions {
+    let transforms: Vec<Vec<BoneTransform>> = chains
+        .iter()
+        .zip(pose)
+        .map(|(chain, angles)| chain_transforms(chain, angles))
+        .collect();
+    skin.iter()
+        .map(|v| {
+            let mut out = [0.0; 3];
+            for &(bone, weight) in &v.influences {
+                if weight == 0.0 {
+                    continue;
+                }
+                let moved = match bone {
+                    None => v.rest,
+                    Some(b) => transforms[v.chain][b].apply(v.rest),
+                };
+                out = add(out, scale(moved, weight));
+            }
+            out
+        })
+        .collect()
+}
+
+/// x ↦ posed_joint + rotation · (x − rest_joint).
+#[derive(Debug, Clone, Copy)]
+struct BoneTransform {
+    rest_joint: [f64; 3],
+    posed_joint: [f64; 3],
+    rotation: [[f64; 3]; 3],
+}
+
+impl BoneTransform {
+    fn apply(&self, x: [f64; 3]) -> [f64; 3] {
+        add(
+            self.posed_joint,
+            mat_vec(&self.rotation, sub(x, self.rest_joint)),
+        )
+    }
+}
+
+/// Forward kinematics of one chain: every bone's rotation is its parent's times its own joint
+/// rotation (pitch, then yaw, about the chain's rest axes).
+fn chain_transforms(chain: &Chain, angles: &[[f64; 2]]) -> Vec<BoneTransform> {
+    let stub = 0.5 * chain.bones[0];
+    let mut rest_joint = add(chain.root, scale(chain.direction, stub));
+    let mut posed_joint = rest_joint;
+    let mut rotation = IDENTITY;
+    let mut out = Vec::with_capacity(chain.bones.len());
+    for (&length, &[pitch, yaw]) in chain.bones.iter().zip(angles) {
+        let local = mat_mul(
+            &axis_angle(chain.pitch_axis, pitch),
+            &axis_angle(chain.yaw_axis, yaw),
+        );
+        rotation = mat_mul(&rotation, &local);
+        out.push(BoneTransform {
+            rest_joint,
+            posed_joint,
+            rotation,
+        });
+        let bone = scale(chain.direction, length);
+        rest_joint = add(rest_joint, bone);
+        posed_joint = add(posed_joint, mat_vec(&rotation, bone));
+    }
+    out
+}
+
+const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+/// Rodrigues' rotation about a unit axis.
+fn axis_angle(axis: [f64; 3], angle: f64) -> [[f64; 3]; 3] {
+    let (s, c) = angle.sin_cos();
+    let [x, y, z] = axis;
+    let t = 1.0 - c;
+    [
+        [c + x * x * t, x * y * t - z * s, x * z * t + y * s],
+        [y * x * t + z * s, c + y * y * t, y * z * t - x * s],
+        [z * x * t - y * s, z * y * t + x * s, c + z * z * t],
+    ]
+}
+
+fn mat_mul(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+fn mat_vec(a: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|i| a[i][0] * v[0] + a[i][1] * v[1] + a[i][2] * v[2])
+}
+
+fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn normalise(a: [f64; 3]) -> [f64; 3] {
+    let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    scale(a, 1.0 / n)
+}

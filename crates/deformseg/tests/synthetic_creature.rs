@@ -1,0 +1,65 @@
+//! The synthetic creature's true action boundaries are found by the whole pipeline.
+
+use deformseg::metrics::{nearest_within, unmatched};
+use deformseg::params::Params;
+use deformseg::pipeline::{Reference, analyse};
+use deformseg::synth::{SynthConfig, creature};
+
+/// The θ1 this test states: the demo's (see docs/method.md for why it is below 0.8).
+const THETA1: f64 = 0.6;
+const TOLERANCE: usize = 3;
+
+#[test]
+fn every_true_boundary_is_found_within_three_frames_for_six_seeds() {
+    let params = Params {
+        theta1: THETA1,
+        ..Params::default()
+    }
+    .validate()
+    .unwrap();
+    for seed in 1..=6 {
+        let synthetic = creature(&SynthConfig {
+            seed,
+            ..SynthConfig::default()
+        });
+        let analysis = analyse(&synthetic.sequence, &Reference::Frame(0), &params).unwrap();
+        let found = analysis.boundaries();
+        let matches = nearest_within(&synthetic.boundaries, &found, TOLERANCE);
+        assert!(
+            matches.iter().all(Option::is_some),
+            "seed {seed}: truth {:?}, found {found:?}",
+            synthetic.boundaries
+        );
+        assert!(
+            unmatched(&found, &synthetic.boundaries, TOLERANCE).is_empty(),
+            "seed {seed}: extra boundaries in {found:?} (truth {:?})",
+            synthetic.boundaries
+        );
+    }
+}
+
+#[test]
+fn generator_is_deterministic_and_its_truth_is_consistent() {
+    let config = SynthConfig {
+        seed: 42,
+        ..SynthConfig::default()
+    };
+    let (a, b) = (creature(&config), creature(&config));
+    assert_eq!(a.sequence, b.sequence);
+    assert_eq!(a.boundaries, b.boundaries);
+    let frames = a.sequence.frames().len();
+    assert_eq!(a.actions.first().unwrap().start, 0);
+    assert_eq!(a.actions.last().unwrap().end, frames - 1);
+    for pair in a.actions.windows(2) {
+        assert_eq!(pair[0].end + 1, pair[1].start);
+    }
+}
+
+#[test]
+fn rest_frame_is_the_reference_and_has_zero_strain() {
+    let synthetic = creature(&SynthConfig::default());
+    let params = Params::default().validate().unwrap();
+    let analysis = analyse(&synthetic.sequence, &Reference::Frame(0), &params).unwrap();
+    assert!(analysis.strains.frame(0).iter().all(|&s| s.abs() < 1e-12));
+    assert_eq!(analysis.degenerate_triangles, 0);
+}
