@@ -35,7 +35,7 @@ pub struct MethodArgs {
     #[arg(long, value_enum, default_value_t = StrainArg::Principal)]
     pub strain: StrainArg,
     /// Fix δ of eq. (1) instead of using the strains' standard deviation (lets several
-    /// sequences share one scale).
+    /// sequences share one scale). [default: the standard deviation of all M × N strains]
     #[arg(long, value_name = "VALUE")]
     pub sigma: Option<f64>,
 }

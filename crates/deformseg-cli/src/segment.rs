@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use deformseg::io::obj_sequence::ObjSequence;
-use deformseg::pipeline::{Reference, analyse};
+use deformseg::pipeline::{Reference, Timings, analyse};
 use deformseg::summary::Summary;
 
 use crate::args::SegmentArgs;
@@ -29,6 +29,7 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         println!("{json}");
     } else {
         print!("{}", describe(&summary, &args.inputs));
+        println!("{}", describe_timings(&analysis.timings));
     }
     Ok(())
 }
@@ -95,4 +96,16 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
         rows.len()
     );
     out
+}
+
+fn describe_timings(timings: &Timings) -> String {
+    let ms = |d: std::time::Duration| format!("{:.1} ms", d.as_secs_f64() * 1e3);
+    format!(
+        "time: reading and strain {}, eq. (1) {}, D_f {}, D_s {}, Algorithm 1 and merge {}",
+        ms(timings.strain),
+        ms(timings.normalise),
+        ms(timings.frame_dissimilarity),
+        ms(timings.within_segment),
+        ms(timings.segmentation)
+    )
 }
