@@ -5,37 +5,53 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use deformseg::io::obj;
 use deformseg::metrics::{nearest_within, unmatched};
-use deformseg::params::Params;
-use deformseg::pipeline::{Reference, analyse};
-use deformseg::synth::{self, SynthConfig, Synthetic};
+use deformseg::params::{MatrixPath, Params};
+use deformseg::pipeline::{Analysis, Reference, analyse};
+use deformseg::synth::{self, ActionSpan, Animation, SynthConfig, Synthetic};
 
 use crate::args::DemoArgs;
-use crate::table::format_table;
+use crate::table::{describe_timings, format_table};
 
 /// How far (in frames) a found boundary may be from a true one.
 pub const TOLERANCE: usize = 3;
+/// Rows of the comparison table shown for long scripts.
+const MAX_ROWS: usize = 40;
 
 pub fn run(args: &DemoArgs) -> Result<()> {
     let params = Params {
         theta1: args.theta1,
-        ..Params::default()
+        theta2: args.theta2,
+        ..args.compute.params()
     }
     .validate()?;
-    let creature = synth::creature(&SynthConfig {
+    let config = SynthConfig {
         seed: args.seed,
+        frames: args.frames,
+        triangles: args.triangles,
         ..SynthConfig::default()
-    });
-    if let Some(dir) = &args.out {
-        write_creature(dir, &creature)?;
-    }
-    let analysis = analyse(&creature.sequence, &Reference::Frame(0), &params)?;
-    let found = analysis.boundaries();
+    };
+    // Posed on demand, unless the frames are wanted on disk anyway.
+    let animation = Animation::new(&config);
+    let analysis = match &args.out {
+        Some(dir) => {
+            let creature = synth::creature(&config);
+            write_creature(dir, &creature)?;
+            analyse(&creature.sequence, &Reference::Frame(0), &params)?
+        }
+        None => analyse(&animation, &Reference::Frame(0), &params)?,
+    };
+    let actions = animation.actions();
     println!(
-        "synthetic creature, seed {}: {} frames, {} triangles, {} actions",
+        "synthetic creature, seed {}: {} frames, {} triangles, {} actions ({} matrices)",
         args.seed,
         analysis.frames(),
         analysis.triangles(),
-        creature.actions.len()
+        actions.len(),
+        if analysis.path == MatrixPath::Banded {
+            "banded"
+        } else {
+            "dense"
+        }
     );
     println!(
         "θ1 = {}, θ2 = {}, max D_s = {:.4}, ρ = {:.4}\n",
@@ -44,11 +60,28 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         analysis.max_dissimilarity,
         analysis.rho
     );
-    let matches = nearest_within(&creature.boundaries, &found, TOLERANCE);
-    let rows: Vec<Vec<String>> = creature
-        .actions
+    print_comparison(&actions, &animation.boundaries(), &analysis);
+    println!("{}", describe_timings(&analysis.timings));
+    if let Some(dir) = &args.out {
+        println!(
+            "\nwrote {} frames and truth.json to {}; segment them with:\n  deformseg segment {} --theta1 {}",
+            analysis.frames(),
+            dir.display(),
+            dir.display(),
+            params.theta1()
+        );
+    }
+    Ok(())
+}
+
+/// Each true action beside the boundary found for it, the found segments, and the verdict.
+fn print_comparison(actions: &[ActionSpan], truth: &[usize], analysis: &Analysis) {
+    let found = analysis.boundaries();
+    let matches = nearest_within(truth, &found, TOLERANCE);
+    let rows: Vec<Vec<String>> = actions
         .iter()
         .zip(&matches)
+        .take(MAX_ROWS)
         .map(|(action, found)| {
             let (first, offset) = match found {
                 Some(f) => (
@@ -65,47 +98,43 @@ pub fn run(args: &DemoArgs) -> Result<()> {
             ]
         })
         .collect();
-    print!(
-        "{}",
-        format_table(
-            &["true action", "true frames", "found start", "offset"],
-            &rows
-        )
-    );
-    let segments: Vec<String> = analysis
+    let header = ["true action", "true frames", "found start", "offset"];
+    print!("{}", format_table(&header, &rows));
+    if actions.len() > MAX_ROWS {
+        println!("… {} more actions", actions.len() - MAX_ROWS);
+    }
+    let shown: Vec<String> = analysis
         .segments
         .iter()
+        .take(MAX_ROWS)
         .map(|s| format!("{}–{}", s.start, s.end))
         .collect();
-    println!("\nfound segments: {}", segments.join(", "));
+    let more = analysis.segments.len().saturating_sub(MAX_ROWS);
+    let ellipsis = if more > 0 {
+        format!(", … {more} more")
+    } else {
+        String::new()
+    };
+    println!("\nfound segments: {}{ellipsis}", shown.join(", "));
     let missed = matches.iter().filter(|m| m.is_none()).count();
-    let extra = unmatched(&found, &creature.boundaries, TOLERANCE);
     if missed == 0 {
         println!(
             "all {} true boundaries found within ±{TOLERANCE} frames",
-            creature.boundaries.len()
+            truth.len()
         );
     } else {
         println!(
             "{missed} of {} true boundaries missed (not within ±{TOLERANCE} frames)",
-            creature.boundaries.len()
+            truth.len()
         );
     }
+    let extra = unmatched(&found, truth, TOLERANCE);
     if extra.is_empty() {
         println!("no extra boundaries");
     } else {
-        println!("extra boundaries: {extra:?}");
+        let listed = &extra[..extra.len().min(MAX_ROWS)];
+        println!("{} extra boundaries: {listed:?}", extra.len());
     }
-    if let Some(dir) = &args.out {
-        println!(
-            "\nwrote {} frames and truth.json to {}; segment them with:\n  deformseg segment {} --theta1 {}",
-            analysis.frames(),
-            dir.display(),
-            dir.display(),
-            params.theta1()
-        );
-    }
-    Ok(())
 }
 
 /// Frames as `creature-0001.obj`…, and `truth.json` with the boundaries and labelled segments.

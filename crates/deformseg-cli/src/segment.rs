@@ -4,12 +4,12 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use deformseg::io::obj_sequence::ObjSequence;
-use deformseg::pipeline::{Reference, Timings, analyse};
+use deformseg::pipeline::{Reference, analyse};
 use deformseg::summary::Summary;
 
 use crate::args::SegmentArgs;
 use crate::atomic_write::write_atomically;
-use crate::table::format_table;
+use crate::table::{describe_timings, format_table};
 
 pub fn run(args: &SegmentArgs) -> Result<()> {
     let params = args.method.params().validate()?;
@@ -96,16 +96,4 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
         rows.len()
     );
     out
-}
-
-fn describe_timings(timings: &Timings) -> String {
-    let ms = |d: std::time::Duration| format!("{:.1} ms", d.as_secs_f64() * 1e3);
-    format!(
-        "time: reading and strain {}, eq. (1) {}, D_f {}, D_s {}, Algorithm 1 and merge {}",
-        ms(timings.strain),
-        ms(timings.normalise),
-        ms(timings.frame_dissimilarity),
-        ms(timings.within_segment),
-        ms(timings.segmentation)
-    )
 }

@@ -260,3 +260,49 @@ fn help_explains_every_flag_with_its_default() {
         "{text}"
     );
 }
+
+#[test]
+fn json_is_byte_identical_whatever_the_threads_and_the_path() {
+    let dir = demo_folder(6);
+    let folder = dir.path().join("creature");
+    let run = |threads: &str, matrices: &str| {
+        let output = Command::new(env!("CARGO_BIN_EXE_deformseg"))
+            .env("RAYON_NUM_THREADS", threads)
+            .args([
+                "segment",
+                folder.to_str().unwrap(),
+                "--json",
+                "--theta1",
+                "0.6",
+            ])
+            .args(["--matrices", matrices])
+            .output()
+            .unwrap();
+        assert!(output.status.success(), "{}", stderr(&output));
+        output.stdout
+    };
+    let reference = run("1", "dense");
+    assert!(!reference.is_empty());
+    for (threads, matrices) in [("2", "dense"), ("1", "banded"), ("2", "banded")] {
+        assert!(
+            run(threads, matrices) == reference,
+            "{threads} threads, {matrices}: the JSON differs"
+        );
+    }
+}
+
+#[test]
+fn memory_budget_accepts_units_and_rejects_nonsense() {
+    let dir = demo_folder(7);
+    let folder = dir.path().join("creature");
+    let folder = folder.to_str().unwrap();
+    let output = deformseg(&["segment", folder, "--json", "--memory-budget", "1K"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let output = deformseg(&["segment", folder, "--memory-budget", "lots"]);
+    assert!(!output.status.success());
+    assert!(
+        stderr(&output).contains("--memory-budget"),
+        "{}",
+        stderr(&output)
+    );
+}

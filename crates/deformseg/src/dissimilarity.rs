@@ -1,21 +1,291 @@
-//! Frame dissimilarities D_f, the paper's eq. (2), from one Gram matrix.
+//! Frame dissimilarities D_f, the paper's eq. (2), from Gram-matrix tiles.
 //!
 //! D_f(p, q) = ‖s̄^p − s̄^q‖₂ over the N normalised triangle strains. Expanding the square,
-//! D_f(p, q)² = G(p, p) + G(q, q) − 2 G(p, q) with G = S̄ S̄ᵀ (M × M), which a GEMM computes at
-//! the machine's speed instead of M² loops over N triangles. Before the product every
-//! triangle's mean over the frames is subtracted: distances do not change, but the entries of
-//! G shrink, and with them the cancellation error of the expansion for near-identical frames.
+//! D_f(p, q)² = ‖y_p‖² + ‖y_q‖² − 2 y_p·y_q, where the dot products of a block of frames with
+//! another are one GEMM (faer) instead of a loop over N triangles per pair. Before that every
+//! triangle's mean over the frames is subtracted (y = s̄ − mean): distances do not change, but
+//! the dot products shrink, and with them the cancellation error for near-identical frames.
+//!
+//! **One value per pair, whichever path asks.** The frames are cut into blocks of [`TILE`]
+//! on a fixed grid, and D_f(p, q) (p < q) is always the entry of the tile (p / TILE,
+//! q / TILE), computed by [`FrameVectors::distance_tile`] with a single-threaded GEMM of that
+//! tile's fixed shape. The dense matrix, the banded path and the all-pairs maximum therefore
+//! see bit-identical values, on any number of threads, and reach identical decisions.
 
-use faer::linalg::matmul::triangular::{BlockStructure, matmul};
+use std::ops::Range;
+
+use faer::linalg::matmul::matmul;
 use faer::{Accum, MatMut, MatRef, Par};
+use rayon::prelude::*;
 
 use crate::matrix::SquareMatrix;
 use crate::strain::StrainMatrix;
 
-/// Eq. (2): the M × M frame dissimilarities of normalised strains (M frames × N triangles).
-///
-/// The result is exactly symmetric with a zero diagonal; squared distances that rounding makes
-/// negative are clamped to 0.
+/// Frames per tile side: 256 × 256 dot products of N values per GEMM call.
+pub const TILE: usize = 256;
+
+/// Frames summed per task when taking the triangle means.
+const MEAN_GROUP: usize = 64;
+
+/// The centred frame vectors y_p = s̄^p − mean (M frames × N triangles, frame-major) and their
+/// squared norms, from which every D_f is computed.
+#[derive(Debug, Clone)]
+pub struct FrameVectors {
+    frames: usize,
+    triangles: usize,
+    values: Vec<f64>,
+    squared_norms: Vec<f64>,
+}
+
+/// One tile of D_f: `rows` × `columns` values, row-major.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tile {
+    /// Frames of the tile's rows.
+    pub rows: Range<usize>,
+    /// Frames of the tile's columns.
+    pub columns: Range<usize>,
+    /// D_f(p, q) at `(p − rows.start) * columns.len() + (q − columns.start)`.
+    pub values: Vec<f64>,
+}
+
+impl Tile {
+    /// D_f(p, q) for p in `rows`, q in `columns`.
+    #[inline]
+    pub fn get(&self, p: usize, q: usize) -> f64 {
+        self.values[(p - self.rows.start) * self.columns.len() + (q - self.columns.start)]
+    }
+}
+
+impl FrameVectors {
+    /// Centres normalised strains (M × N) in place. Every sum runs in a fixed order, so the
+    /// result does not depend on the number of threads.
+    pub fn new(normalised: StrainMatrix) -> Self {
+        let (frames, triangles) = (normalised.frames(), normalised.triangles());
+        let mut values = normalised.into_values();
+        let width = triangles.max(1);
+        // Triangle means: sums over fixed groups of frames in parallel, then the groups' sums
+        // in order.
+        let group_sums: Vec<Vec<f64>> = values
+            .par_chunks(width * MEAN_GROUP)
+            .map(|group| {
+                let mut sums = vec![0.0; triangles];
+                for frame in group.chunks_exact(width) {
+                    for (sum, v) in sums.iter_mut().zip(frame) {
+                        *sum += v;
+                    }
+                }
+                sums
+            })
+            .collect();
+        let mut mean = vec![0.0; triangles];
+        for sums in &group_sums {
+            for (m, s) in mean.iter_mut().zip(sums) {
+                *m += s;
+            }
+        }
+        mean.iter_mut().for_each(|m| *m /= frames.max(1) as f64);
+        let squared_norms = values
+            .par_chunks_exact_mut(width)
+            .map(|frame| {
+                let mut norm = 0.0;
+                for (v, m) in frame.iter_mut().zip(&mean) {
+                    *v -= m;
+                    norm += *v * *v;
+                }
+                norm
+            })
+            .collect();
+        Self {
+            frames,
+            triangles,
+            values,
+            squared_norms,
+        }
+    }
+
+    /// M, the number of frames.
+    pub fn frames(&self) -> usize {
+        self.frames
+    }
+
+    /// Number of tile blocks along each side: ⌈M / TILE⌉.
+    pub fn blocks(&self) -> usize {
+        self.frames.div_ceil(TILE)
+    }
+
+    /// The frames of block `block`.
+    pub fn block(&self, block: usize) -> Range<usize> {
+        block * TILE..((block + 1) * TILE).min(self.frames)
+    }
+
+    /// The block holding frame `frame`.
+    pub fn block_of(frame: usize) -> usize {
+        frame / TILE
+    }
+
+    /// D_f on tile (row_block, column_block), with row_block ≤ column_block. Entries below the
+    /// diagonal of a diagonal tile are not meaningful; the diagonal is exactly 0.
+    pub fn distance_tile(&self, row_block: usize, column_block: usize) -> Tile {
+        let (rows, columns) = (self.block(row_block), self.block(column_block));
+        let mut values = self.squared_distance_tile(&rows, &columns);
+        values.iter_mut().for_each(|v| *v = v.sqrt());
+        Tile {
+            rows,
+            columns,
+            values,
+        }
+    }
+
+    /// D_f² on a tile: ‖y_p‖² + (‖y_q‖² − 2 y_p·y_q), clamped at 0, and 0 where p = q;
+    /// row-major. The grouping of the sum is part of the definition: it lets
+    /// [`Self::max_dissimilarity`] add ‖y_p‖² once per row and still find the same maximum.
+    fn squared_distance_tile(&self, rows: &Range<usize>, columns: &Range<usize>) -> Vec<f64> {
+        let mut dots = self.dot_tile(rows, columns);
+        let c = columns.len();
+        for (i, p) in rows.clone().enumerate() {
+            let row = &mut dots[i * c..(i + 1) * c];
+            for (value, q) in row.iter_mut().zip(columns.clone()) {
+                *value = if p == q {
+                    0.0
+                } else {
+                    (self.squared_norms[p] + (self.squared_norms[q] - 2.0 * *value)).max(0.0)
+                };
+            }
+        }
+        dots
+    }
+
+    /// The dot products y_p·y_q of a tile, row-major, by one single-threaded GEMM.
+    fn dot_tile(&self, rows: &Range<usize>, columns: &Range<usize>) -> Vec<f64> {
+        let n = self.triangles;
+        let (r, c) = (rows.len(), columns.len());
+        // Row-major frames × N is column-major N × frames: one column per frame.
+        let left =
+            MatRef::from_column_major_slice(&self.values[rows.start * n..rows.end * n], n, r);
+        let right =
+            MatRef::from_column_major_slice(&self.values[columns.start * n..columns.end * n], n, c);
+        // The product is stored column-major c × r, i.e. row-major r × c.
+        let mut dots = vec![0.0; r * c];
+        matmul(
+            MatMut::from_column_major_slice_mut(&mut dots, c, r),
+            Accum::Replace,
+            right.transpose(),
+            left,
+            1.0,
+            Par::Seq,
+        );
+        dots
+    }
+
+    /// The largest D_f² of an off-diagonal tile, equal to the largest entry of
+    /// [`Self::squared_distance_tile`]: rounding is monotone, so
+    /// max_q fl(a + b_q) = fl(a + max_q b_q), and the clamp at 0 commutes with the maximum.
+    fn largest_square_off_diagonal(&self, rows: &Range<usize>, columns: &Range<usize>) -> f64 {
+        let dots = self.dot_tile(rows, columns);
+        let c = columns.len();
+        let norms = &self.squared_norms[columns.clone()];
+        let mut best = f64::NEG_INFINITY;
+        for (i, p) in rows.clone().enumerate() {
+            let mut row_best = f64::NEG_INFINITY;
+            for (dot, norm) in dots[i * c..(i + 1) * c].iter().zip(norms) {
+                let value = norm - 2.0 * dot;
+                row_best = if value > row_best { value } else { row_best };
+            }
+            let value = self.squared_norms[p] + row_best;
+            best = if value > best { value } else { best };
+        }
+        best.max(0.0)
+    }
+
+    /// The upper tiles (row_block ≤ column_block) of the grid.
+    fn upper_tiles(&self) -> Vec<(usize, usize)> {
+        let blocks = self.blocks();
+        (0..blocks)
+            .flat_map(|i| (i..blocks).map(move |j| (i, j)))
+            .collect()
+    }
+
+    /// max D_f over all pairs, tile by tile in parallel, storing no tile.
+    pub fn max_dissimilarity(&self) -> f64 {
+        let largest_square = self
+            .upper_tiles()
+            .into_par_iter()
+            .map(|(i, j)| {
+                let (rows, columns) = (self.block(i), self.block(j));
+                if i == j {
+                    // Only the pairs p < q: the entries below the diagonal swap the roles of
+                    // p and q, and so round differently from the canonical value.
+                    let squares = self.squared_distance_tile(&rows, &columns);
+                    let width = columns.len();
+                    (0..rows.len())
+                        .flat_map(|a| (a + 1..width).map(move |b| (a, b)))
+                        .map(|(a, b)| squares[a * width + b])
+                        .fold(0.0, f64::max)
+                } else {
+                    self.largest_square_off_diagonal(&rows, &columns)
+                }
+            })
+            .reduce(|| 0.0, f64::max);
+        // sqrt is monotone and correctly rounded: the root of the largest square is the
+        // largest of the roots that the tiles would give.
+        largest_square.sqrt()
+    }
+
+    /// max D_f(m, n) over m in `rows`, n in `columns` (rows entirely before columns).
+    pub fn max_over_rectangle(&self, rows: Range<usize>, columns: Range<usize>) -> f64 {
+        let row_blocks = Self::block_of(rows.start)..=Self::block_of(rows.end - 1);
+        let column_blocks = Self::block_of(columns.start)..=Self::block_of(columns.end - 1);
+        let pairs: Vec<(usize, usize)> = row_blocks
+            .flat_map(|i| column_blocks.clone().map(move |j| (i, j)))
+            .collect();
+        pairs
+            .into_par_iter()
+            .map(|(i, j)| {
+                let tile = self.distance_tile(i, j);
+                let mut best = 0.0f64;
+                for p in rows.start.max(tile.rows.start)..rows.end.min(tile.rows.end) {
+                    for q in
+                        columns.start.max(tile.columns.start)..columns.end.min(tile.columns.end)
+                    {
+                        best = best.max(tile.get(p, q));
+                    }
+                }
+                best
+            })
+            .reduce(|| 0.0, f64::max)
+    }
+
+    /// The dense M × M matrix of D_f, from every upper tile (row blocks in parallel, each
+    /// writing its own rows), mirrored.
+    pub fn dense(&self) -> SquareMatrix {
+        let frames = self.frames;
+        let mut matrix = SquareMatrix::zeros(frames);
+        if frames == 0 {
+            return matrix;
+        }
+        matrix
+            .as_mut_slice()
+            .par_chunks_mut(TILE * frames)
+            .enumerate()
+            .for_each(|(i, rows)| {
+                for j in i..self.blocks() {
+                    let tile = self.distance_tile(i, j);
+                    for p in tile.rows.clone() {
+                        let row = &mut rows[(p - tile.rows.start) * frames..];
+                        for q in tile.columns.clone().filter(|&q| q > p) {
+                            row[q] = tile.get(p, q);
+                        }
+                    }
+                }
+            });
+        matrix.mirror_upper();
+        matrix
+    }
+}
+
+/// Eq. (2): the dense M × M frame dissimilarities of normalised strains (M frames × N
+/// triangles). Exactly symmetric, zero diagonal, squared distances that rounding makes
+/// negative clamped to 0.
 ///
 /// ```
 /// use deformseg::strain::StrainMatrix;
@@ -25,57 +295,7 @@ use crate::strain::StrainMatrix;
 /// assert_eq!(df.get(1, 1), 0.0);
 /// ```
 pub fn frame_dissimilarity(normalised: &StrainMatrix) -> SquareMatrix {
-    let frames = normalised.frames();
-    let gram = centred_gram(normalised);
-    let mut distances = SquareMatrix::zeros(frames);
-    for p in 0..frames {
-        for q in p + 1..frames {
-            let squared = gram[p * frames + p] + gram[q * frames + q] - 2.0 * gram[p * frames + q];
-            distances.set(p, q, squared.max(0.0).sqrt());
-        }
-    }
-    distances.mirror_upper();
-    distances
-}
-
-/// The upper triangle (q ≥ p) of G = Y Yᵀ (M × M, row-major), Y the frame vectors minus their
-/// mean; the entries below the diagonal are left at 0.
-fn centred_gram(normalised: &StrainMatrix) -> Vec<f64> {
-    let (frames, triangles) = (normalised.frames(), normalised.triangles());
-    let mut centred = normalised.as_slice().to_vec();
-    let mut mean = vec![0.0; triangles];
-    for frame in centred.chunks_exact(triangles.max(1)) {
-        for (m, v) in mean.iter_mut().zip(frame) {
-            *m += v;
-        }
-    }
-    mean.iter_mut().for_each(|m| *m /= frames.max(1) as f64);
-    for frame in centred.chunks_exact_mut(triangles.max(1)) {
-        for (v, m) in frame.iter_mut().zip(&mean) {
-            *v -= m;
-        }
-    }
-    let mut gram = vec![0.0; frames * frames];
-    if triangles == 0 {
-        return gram;
-    }
-    // Row-major M × N is column-major N × M: `vectors` has one column per frame.
-    let vectors = MatRef::from_column_major_slice(&centred, triangles, frames);
-    let product = MatMut::from_column_major_slice_mut(&mut gram, frames, frames);
-    // Only half of the symmetric product is computed: the column-major lower triangle, which
-    // is the row-major upper triangle of the same buffer.
-    matmul(
-        product,
-        BlockStructure::TriangularLower,
-        Accum::Replace,
-        vectors.transpose(),
-        BlockStructure::Rectangular,
-        vectors,
-        BlockStructure::Rectangular,
-        1.0,
-        Par::rayon(0),
-    );
-    gram
+    FrameVectors::new(normalised.clone()).dense()
 }
 
 /// D_f by the definition: one loop over the N triangles per pair. O(M² N); for tests.
@@ -102,14 +322,18 @@ mod tests {
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
+    fn random_strains(rng: &mut ChaCha8Rng, frames: usize, triangles: usize) -> StrainMatrix {
+        let values = (0..frames * triangles)
+            .map(|_| rng.random_range(0.0..1.0))
+            .collect();
+        StrainMatrix::from_frame_major(frames, triangles, values)
+    }
+
     #[test]
     fn gram_route_equals_direct_route() {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        for (frames, triangles) in [(1, 5), (2, 1), (17, 40), (90, 333)] {
-            let values = (0..frames * triangles)
-                .map(|_| rng.random_range(0.0..1.0))
-                .collect();
-            let strains = StrainMatrix::from_frame_major(frames, triangles, values);
+        for (frames, triangles) in [(1, 5), (2, 1), (17, 40), (90, 333), (300, 7)] {
+            let strains = random_strains(&mut rng, frames, triangles);
             let fast = frame_dissimilarity(&strains);
             let slow = frame_dissimilarity_direct(&strains);
             for p in 0..frames {
@@ -120,6 +344,23 @@ mod tests {
                     assert!(error < 1e-10, "({p}, {q}): {error}");
                 }
             }
+        }
+    }
+
+    #[test]
+    fn tile_maximum_and_rectangles_equal_the_dense_matrix() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let vectors = FrameVectors::new(random_strains(&mut rng, 2 * TILE + 37, 9));
+        let dense = vectors.dense();
+        assert_eq!(vectors.max_dissimilarity(), dense.max());
+        for (rows, columns) in [(0..3, 3..9), (250..260, 260..600), (10..511, 511..549)] {
+            let mut expected = 0.0f64;
+            for p in rows.clone() {
+                for q in columns.clone() {
+                    expected = expected.max(dense.get(p, q));
+                }
+            }
+            assert_eq!(vectors.max_over_rectangle(rows, columns), expected);
         }
     }
 

@@ -19,6 +19,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod band;
 pub mod dissimilarity;
 pub mod error;
 pub mod io;

@@ -9,20 +9,32 @@ use crate::segment::Segment;
 ///
 /// `segments` must cover the frames in time order; `within` is D_s (M × M).
 pub fn merge_short_segments(
-    mut segments: Vec<Segment>,
+    segments: Vec<Segment>,
     within: &SquareMatrix,
     min_frames: f64,
+) -> Vec<Segment> {
+    merge_short_segments_by(segments, min_frames, |left, right| {
+        within.get(left.start, right.end)
+    })
+}
+
+/// The merge rule of [`merge_short_segments`], with `merged_within(left, right)` giving D_s of
+/// the union of two adjacent segments (left just before right).
+pub fn merge_short_segments_by(
+    mut segments: Vec<Segment>,
+    min_frames: f64,
+    mut merged_within: impl FnMut(Segment, Segment) -> f64,
 ) -> Vec<Segment> {
     while segments.len() > 1 {
         let Some(index) = shortest_below(&segments, min_frames) else {
             break;
         };
         let short = segments[index];
-        let merged_before = (index > 0).then(|| within.get(segments[index - 1].start, short.end));
-        let merged_after = segments
+        let before = (index > 0).then(|| merged_within(segments[index - 1], short));
+        let after = segments
             .get(index + 1)
-            .map(|next| within.get(short.start, next.end));
-        let into_earlier = match (merged_before, merged_after) {
+            .map(|&next| merged_within(short, next));
+        let into_earlier = match (before, after) {
             (Some(before), Some(after)) => before <= after,
             (Some(_), None) => true,
             (None, _) => false,

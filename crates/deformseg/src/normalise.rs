@@ -1,5 +1,20 @@
 //! Gaussian normalisation of strains, the paper's eq. (1).
 
+use rayon::prelude::*;
+
+/// Values summed per parallel task. Fixed, so that sums (and every result after them) are
+/// the same whatever the number of threads.
+const CHUNK: usize = 1 << 16;
+
+/// Σ f(v) over `values`, in fixed chunks summed in parallel, then the chunk sums in order.
+fn chunked_sum(values: &[f64], f: impl Fn(f64) -> f64 + Sync) -> f64 {
+    let partial: Vec<f64> = values
+        .par_chunks(CHUNK)
+        .map(|chunk| chunk.iter().map(|&v| f(v)).sum())
+        .collect();
+    partial.iter().sum()
+}
+
 /// The population standard deviation δ of `values` (divisor N, not N − 1), by two passes in
 /// `f64` so that large sequences of small strains do not lose precision. 0 for no values.
 pub fn population_std(values: &[f64]) -> f64 {
@@ -7,8 +22,8 @@ pub fn population_std(values: &[f64]) -> f64 {
         return 0.0;
     }
     let count = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / count;
-    let variance = values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / count;
+    let mean = chunked_sum(values, |v| v) / count;
+    let variance = chunked_sum(values, |v| (v - mean) * (v - mean)) / count;
     variance.sqrt()
 }
 
@@ -29,9 +44,11 @@ pub fn gaussian_normalise(strains: &mut [f64], sigma: f64) {
         return;
     }
     let factor = -0.5 / (sigma * sigma);
-    for s in strains {
-        *s = (factor * *s * *s).exp();
-    }
+    strains.par_chunks_mut(CHUNK).for_each(|chunk| {
+        for s in chunk {
+            *s = (factor * *s * *s).exp();
+        }
+    });
 }
 
 #[cfg(test)]

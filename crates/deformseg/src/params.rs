@@ -21,6 +21,35 @@ pub struct Params {
     /// δ of eq. (1) fixed by hand (finite, > 0); `None` to use the standard deviation of the
     /// sequence's strains.
     pub sigma: Option<f64>,
+    /// Dense M × M matrices, the band around the diagonal, or whichever fits the budget.
+    pub matrices: MatrixPath,
+    /// Bytes the dense matrices (D_f and D_s, 16 M² bytes) may take before `Auto` picks the
+    /// band. Must be > 0.
+    pub memory_budget: u64,
+}
+
+/// How D_f and D_s are computed and kept. Both paths give identical segments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MatrixPath {
+    /// Dense when 16 M² bytes fit the memory budget, banded otherwise.
+    #[default]
+    Auto,
+    /// The full M × M matrices (needed to draw them).
+    Dense,
+    /// Only the band below ρ around the diagonal: memory ∝ M × longest reach.
+    Banded,
+}
+
+/// A quarter of the machine's memory (from /proc/meminfo), or 4 GiB where that is unknown.
+pub fn default_memory_budget() -> u64 {
+    let total = std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|text| {
+            let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+            let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+            Some(kib * 1024)
+        });
+    total.map_or(4 << 30, |bytes| bytes / 4)
 }
 
 impl Default for Params {
@@ -30,6 +59,8 @@ impl Default for Params {
             theta2: DEFAULT_THETA2,
             strain: StrainMeasure::Principal,
             sigma: None,
+            matrices: MatrixPath::Auto,
+            memory_budget: default_memory_budget(),
         }
     }
 }
@@ -57,6 +88,13 @@ impl Params {
             if !(sigma.is_finite() && sigma > 0.0) {
                 return Err(invalid("sigma", sigma, "δ must be finite and > 0"));
             }
+        }
+        if self.memory_budget == 0 {
+            return Err(Error::InvalidParameter {
+                name: "memory-budget",
+                value: "0".to_owned(),
+                reason: "the memory budget must be > 0 bytes",
+            });
         }
         Ok(ValidParams(self))
     }
@@ -89,6 +127,21 @@ impl ValidParams {
     /// δ fixed by hand, if any.
     pub fn sigma(&self) -> Option<f64> {
         self.0.sigma
+    }
+
+    /// The path actually taken for M frames: `Auto` resolved against the memory budget.
+    pub fn matrix_path(&self, frames: usize) -> MatrixPath {
+        match self.0.matrices {
+            MatrixPath::Auto => {
+                let dense_bytes = 16u128 * (frames as u128) * (frames as u128);
+                if dense_bytes <= u128::from(self.0.memory_budget) {
+                    MatrixPath::Dense
+                } else {
+                    MatrixPath::Banded
+                }
+            }
+            chosen => chosen,
+        }
     }
 }
 

@@ -1,18 +1,20 @@
 //! The whole method, from frames to segments: strain (§3.1), eq. (1), eq. (2), eq. (3),
 //! the threshold ρ, Algorithm 1 and the merging of short segments (§3.2).
 
+use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use crate::dissimilarity::frame_dissimilarity;
+use crate::band::Band;
+use crate::dissimilarity::FrameVectors;
 use crate::error::{Error, Result};
 use crate::matrix::SquareMatrix;
-use crate::merge::merge_short_segments;
+use crate::merge::{merge_short_segments, merge_short_segments_by};
 use crate::mesh::Positions;
 use crate::normalise::{gaussian_normalise, population_std};
-use crate::params::ValidParams;
-use crate::segment::{Segment, temporal_segmentation};
+use crate::params::{MatrixPath, ValidParams};
+use crate::segment::{Segment, segment_by_reach, temporal_segmentation};
 use crate::sequence::FrameSource;
 use crate::strain::{ReferenceShape, StrainMatrix, frame_strains};
 use crate::within_segment::within_segment_dissimilarity;
@@ -42,11 +44,11 @@ impl Default for Reference {
 pub struct Timings {
     /// Reading the frames and computing their strains (one parallel pass).
     pub strain: Duration,
-    /// Eq. (1).
+    /// Eq. (1), and centring the frame vectors.
     pub normalise: Duration,
-    /// Eq. (2).
+    /// Eq. (2): the dense D_f, or (banded) the all-pairs maximum.
     pub frame_dissimilarity: Duration,
-    /// Eq. (3).
+    /// Eq. (3): the dense D_s, or the band of D_f and D_s below ρ.
     pub within_segment: Duration,
     /// Algorithm 1 and the merge of short segments.
     pub segmentation: Duration,
@@ -61,10 +63,14 @@ pub struct Analysis {
     pub strains: StrainMatrix,
     /// δ of eq. (1): given, or the population standard deviation of all M × N strains.
     pub sigma: f64,
-    /// D_f, eq. (2): M × M.
-    pub frame_dissimilarity: SquareMatrix,
-    /// D_s, eq. (3): M × M.
-    pub within_segment: SquareMatrix,
+    /// The path taken: [`MatrixPath::Dense`] or [`MatrixPath::Banded`].
+    pub path: MatrixPath,
+    /// D_f, eq. (2): M × M (dense path only).
+    pub frame_dissimilarity: Option<SquareMatrix>,
+    /// D_s, eq. (3): M × M (dense path only).
+    pub within_segment: Option<SquareMatrix>,
+    /// Number of D_s values the banded path kept (banded path only).
+    pub band_values: Option<usize>,
     /// max D_s (= max D_f).
     pub max_dissimilarity: f64,
     /// ρ = θ1 · max D_s.
@@ -94,6 +100,17 @@ impl Analysis {
     }
 }
 
+/// What the matrix stages hand back, on either path.
+struct Matrices {
+    frame_dissimilarity: Option<SquareMatrix>,
+    within_segment: Option<SquareMatrix>,
+    band_values: Option<usize>,
+    max_dissimilarity: f64,
+    rho: f64,
+    unmerged: Vec<Segment>,
+    segments: Vec<Segment>,
+}
+
 /// Runs the method on `source`.
 ///
 /// ```
@@ -117,52 +134,153 @@ pub fn analyse(
         });
     }
     let clock = Instant::now();
+    let (strains, degenerate) = measure_strains(source, reference, params)?;
+    let strain_time = clock.elapsed();
+    let mut analysis = analyse_strains(strains, params);
+    analysis.degenerate_triangles = degenerate;
+    analysis.timings.strain = strain_time;
+    Ok(analysis)
+}
+
+/// The strains of every frame of `source` against `reference` (M × N), and the number of
+/// degenerate triangles: the first stage of [`analyse`], alone.
+pub fn measure_strains(
+    source: &dyn FrameSource,
+    reference: &Reference,
+    params: &ValidParams,
+) -> Result<(StrainMatrix, usize)> {
     let shape = reference_shape(source, reference)?;
     let strains = sequence_strains(source, &shape, params)?;
-    let strain_time = clock.elapsed();
+    Ok((strains, shape.degenerate_count()))
+}
 
+/// Runs the method from eq. (1) on, on strains already measured (M frames × N triangles,
+/// M ≥ 1). `degenerate_triangles` is left at 0.
+pub fn analyse_strains(strains: StrainMatrix, params: &ValidParams) -> Analysis {
+    let frames = strains.frames();
+    let mut timings = Timings::default();
     let clock = Instant::now();
     let sigma = params
         .sigma()
         .unwrap_or_else(|| population_std(strains.as_slice()));
     let mut normalised = strains.clone();
     gaussian_normalise(normalised.as_mut_slice(), sigma);
-    let normalise_time = clock.elapsed();
+    let vectors = FrameVectors::new(normalised);
+    timings.normalise = clock.elapsed();
 
+    let path = match params.matrix_path(frames) {
+        MatrixPath::Banded => MatrixPath::Banded,
+        _ => MatrixPath::Dense,
+    };
+    let matrices = match path {
+        MatrixPath::Banded => banded(&vectors, params, &mut timings),
+        _ => dense(&vectors, params, &mut timings),
+    };
+    Analysis {
+        degenerate_triangles: 0,
+        strains,
+        sigma,
+        path,
+        frame_dissimilarity: matrices.frame_dissimilarity,
+        within_segment: matrices.within_segment,
+        band_values: matrices.band_values,
+        max_dissimilarity: matrices.max_dissimilarity,
+        rho: matrices.rho,
+        unmerged: matrices.unmerged,
+        segments: matrices.segments,
+        timings,
+    }
+}
+
+/// Eq. (2) and (3) as M × M matrices, then Algorithm 1 and the merge.
+fn dense(vectors: &FrameVectors, params: &ValidParams, timings: &mut Timings) -> Matrices {
+    let frames = vectors.frames();
     let clock = Instant::now();
-    let frame = frame_dissimilarity(&normalised);
-    drop(normalised);
-    let frame_time = clock.elapsed();
+    let frame = vectors.dense();
+    timings.frame_dissimilarity = clock.elapsed();
 
     let clock = Instant::now();
     let within = within_segment_dissimilarity(&frame);
-    let within_time = clock.elapsed();
+    timings.within_segment = clock.elapsed();
 
     let clock = Instant::now();
     let max_dissimilarity = within.max();
     let rho = params.theta1() * max_dissimilarity;
     let unmerged = temporal_segmentation(&within, rho);
     let segments = merge_short_segments(unmerged.clone(), &within, params.theta2() * frames as f64);
-    let segmentation_time = clock.elapsed();
-
-    Ok(Analysis {
-        degenerate_triangles: shape.degenerate_count(),
-        strains,
-        sigma,
-        frame_dissimilarity: frame,
-        within_segment: within,
+    timings.segmentation = clock.elapsed();
+    Matrices {
+        frame_dissimilarity: Some(frame),
+        within_segment: Some(within),
+        band_values: None,
         max_dissimilarity,
         rho,
         unmerged,
         segments,
-        timings: Timings {
-            strain: strain_time,
-            normalise: normalise_time,
-            frame_dissimilarity: frame_time,
-            within_segment: within_time,
-            segmentation: segmentation_time,
+    }
+}
+
+/// The all-pairs maximum by tiles, the band below ρ, then Algorithm 1 on the reaches and the
+/// merge with D_s of merged segments computed from tiles on demand.
+fn banded(vectors: &FrameVectors, params: &ValidParams, timings: &mut Timings) -> Matrices {
+    let frames = vectors.frames();
+    let clock = Instant::now();
+    let max_dissimilarity = vectors.max_dissimilarity();
+    let rho = params.theta1() * max_dissimilarity;
+    timings.frame_dissimilarity = clock.elapsed();
+
+    let whole = vec![Segment {
+        start: 0,
+        end: frames - 1,
+    }];
+    if rho <= 0.0 {
+        return Matrices {
+            frame_dissimilarity: None,
+            within_segment: None,
+            band_values: None,
+            max_dissimilarity,
+            rho,
+            unmerged: whole.clone(),
+            segments: whole,
+        };
+    }
+    let clock = Instant::now();
+    let band = Band::new(vectors, rho);
+    timings.within_segment = clock.elapsed();
+
+    let clock = Instant::now();
+    let unmerged = segment_by_reach(band.reach(), |p, q| band.within(p, q));
+    let mut merged_values: HashMap<(usize, usize), f64> = HashMap::new();
+    let within_of = |s: Segment, merged: &HashMap<(usize, usize), f64>| {
+        if s.end <= band.reach()[s.start] {
+            band.within(s.start, s.end)
+        } else {
+            merged[&(s.start, s.end)]
+        }
+    };
+    let segments = merge_short_segments_by(
+        unmerged.clone(),
+        params.theta2() * frames as f64,
+        |left, right| {
+            let cross =
+                vectors.max_over_rectangle(left.start..left.end + 1, right.start..right.end + 1);
+            let value = within_of(left, &merged_values)
+                .max(within_of(right, &merged_values))
+                .max(cross);
+            merged_values.insert((left.start, right.end), value);
+            value
         },
-    })
+    );
+    timings.segmentation = clock.elapsed();
+    Matrices {
+        frame_dissimilarity: None,
+        within_segment: None,
+        band_values: Some(band.stored_values()),
+        max_dissimilarity,
+        rho,
+        unmerged,
+        segments,
+    }
 }
 
 fn reference_shape(source: &dyn FrameSource, reference: &Reference) -> Result<ReferenceShape> {

@@ -8,10 +8,13 @@
 //! the stack.
 //!
 //! Scanning every length costs O(L²) per interval, O(M³) in all when every frame ends alone.
-//! [`temporal_segmentation`] makes the same choices in O(L) per interval instead: since D_s
-//! only grows as a window widens, each start p has a reach r(p), the last q with
-//! D_s(p, q) < ρ, and r never decreases with p. The longest qualifying length inside [h, t]
-//! is the largest min(r(p), t) − p + 1, and only the windows of that length need comparing.
+//! [`segment_by_reach`] makes the same choices from two facts: D_s only grows as a window
+//! widens, so each start p has a reach r(p), the last q with D_s(p, q) < ρ; and r never
+//! decreases with p. Inside [h, t] the starts with r(p) ≥ t form a suffix beginning at p_t
+//! (binary search), whose longest window is [p_t, t]; before p_t the longest window from p
+//! has length r(p) − p + 1, whose range maximum a sparse table answers in O(1). The windows
+//! of the longest length are then found by descending the table, and only they are compared.
+//! Each interval costs O(log M) per window of the longest length, instead of O(L²).
 //! [`temporal_segmentation_by_scan`] is the listing itself, kept so that tests check the two
 //! against each other.
 
@@ -38,9 +41,9 @@ impl Segment {
     }
 }
 
-/// Algorithm 1 on the whole sequence (D_s: M × M): the segments in time order, covering every
-/// frame exactly once. With `rho` = 0 no window can qualify (the test is strict), and the
-/// whole sequence is returned as one segment.
+/// Algorithm 1 on a dense D_s (M × M): the segments in time order, covering every frame
+/// exactly once. With `rho` ≤ 0 no window can qualify (the test is strict), and the whole
+/// sequence is one segment.
 pub fn temporal_segmentation(within: &SquareMatrix, rho: f64) -> Vec<Segment> {
     let frames = within.size();
     if frames == 0 {
@@ -52,35 +55,112 @@ pub fn temporal_segmentation(within: &SquareMatrix, rho: f64) -> Vec<Segment> {
             end: frames - 1,
         }];
     }
-    let reach = reaches(within, rho);
+    segment_by_reach(&reaches(within, rho), |p, q| within.get(p, q))
+}
+
+/// Algorithm 1 from the reaches r(p) (non-decreasing, r(p) ≥ p) and D_s of the qualifying
+/// windows: `within(p, q)` is only asked for q ≤ r(p).
+pub fn segment_by_reach(reach: &[usize], within: impl Fn(usize, usize) -> f64) -> Vec<Segment> {
+    let frames = reach.len();
+    if frames == 0 {
+        return Vec::new();
+    }
+    let lengths: Vec<usize> = reach.iter().enumerate().map(|(p, &r)| r - p + 1).collect();
+    let table = RangeMax::new(&lengths);
     let mut segments = Vec::new();
     let mut pending = vec![(0, frames - 1)];
     while let Some((head, tail)) = pending.pop() {
-        let length = (head..=tail)
-            .map(|p| reach[p].min(tail) - p + 1)
-            .max()
-            .expect("intervals on the work list are never empty");
-        let start = (head..=tail + 1 - length)
-            .min_by(|&a, &b| {
-                within
-                    .get(a, a + length - 1)
-                    .total_cmp(&within.get(b, b + length - 1))
-            })
-            .expect("a window of the longest length exists");
-        let segment = Segment {
+        let (start, length) = longest_window(reach, &table, head, tail, &within);
+        segments.push(Segment {
             start,
             end: start + length - 1,
-        };
-        segments.push(segment);
+        });
         push_interval(&mut pending, head, start);
-        push_interval(&mut pending, segment.end + 1, tail + 1);
+        push_interval(&mut pending, start + length, tail + 1);
     }
     segments.sort_by_key(|s| s.start);
     segments
 }
 
+/// Inside [head, tail]: the longest qualifying window, the one with the smallest D_s among
+/// those of that length (the earliest on ties), as (start, length).
+fn longest_window(
+    reach: &[usize],
+    table: &RangeMax,
+    head: usize,
+    tail: usize,
+    within: &impl Fn(usize, usize) -> f64,
+) -> (usize, usize) {
+    // First start whose reach covers the tail; reach[tail] ≥ tail, so it exists.
+    let suffix = head + reach[head..=tail].partition_point(|&r| r < tail);
+    let suffix_length = tail - suffix + 1;
+    let prefix_length = if suffix > head {
+        table.max(head, suffix - 1)
+    } else {
+        0
+    };
+    let length = suffix_length.max(prefix_length);
+    let mut candidates = Vec::new();
+    if suffix > head {
+        table.indices_at_least(head, suffix - 1, length, &mut candidates);
+    }
+    if suffix_length == length {
+        candidates.push(suffix);
+    }
+    let mut best = (f64::INFINITY, usize::MAX);
+    for p in candidates {
+        let value = within(p, p + length - 1);
+        if value < best.0 {
+            best = (value, p);
+        }
+    }
+    (best.1, length)
+}
+
+/// A sparse table of range maxima over a fixed array.
+struct RangeMax {
+    levels: Vec<Vec<usize>>,
+}
+
+impl RangeMax {
+    fn new(values: &[usize]) -> Self {
+        let mut levels = vec![values.to_vec()];
+        let mut width = 1;
+        while 2 * width <= values.len() {
+            let previous = levels.last().expect("level 0 exists");
+            let next = (0..=values.len() - 2 * width)
+                .map(|i| previous[i].max(previous[i + width]))
+                .collect();
+            levels.push(next);
+            width *= 2;
+        }
+        Self { levels }
+    }
+
+    /// max of values[a..=b].
+    fn max(&self, a: usize, b: usize) -> usize {
+        let level = (b - a + 1).ilog2() as usize;
+        let width = 1 << level;
+        self.levels[level][a].max(self.levels[level][b + 1 - width])
+    }
+
+    /// Appends, in increasing order, every i in [a, b] with values[i] ≥ threshold.
+    fn indices_at_least(&self, a: usize, b: usize, threshold: usize, out: &mut Vec<usize>) {
+        if self.max(a, b) < threshold {
+            return;
+        }
+        if a == b {
+            out.push(a);
+            return;
+        }
+        let middle = a + (b - a) / 2;
+        self.indices_at_least(a, middle, threshold, out);
+        self.indices_at_least(middle + 1, b, threshold, out);
+    }
+}
+
 /// For every start p, the last q ≥ p with D_s(p, q) < ρ (ρ > 0, so q = p always qualifies).
-fn reaches(within: &SquareMatrix, rho: f64) -> Vec<usize> {
+pub fn reaches(within: &SquareMatrix, rho: f64) -> Vec<usize> {
     let frames = within.size();
     let mut reach = Vec::with_capacity(frames);
     let mut q = 0;

@@ -208,6 +208,11 @@ impl StrainMatrix {
         &self.values
     }
 
+    /// The M × N values, frame-major, by value.
+    pub fn into_values(self) -> Vec<f64> {
+        self.values
+    }
+
     /// All M × N values, frame-major, mutable.
     pub fn as_mut_slice(&mut self) -> &mut [f64] {
         &mut self.values

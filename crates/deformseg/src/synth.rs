@@ -15,19 +15,22 @@
 //!
 //! Positions are in metres; the creature stands about 1.3 m tall, its torso along +x, +y up.
 
+use std::borrow::Cow;
+
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 
 use crate::mesh::{Positions, Topology};
-use crate::sequence::Sequence;
+use crate::sequence::{FrameSource, Sequence};
 
 /// What to generate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SynthConfig {
     /// Seed of every random choice (proportions, action order, lengths, amplitudes).
     pub seed: u64,
-    /// Number of actions in the script.
+    /// Number of actions in the script (ignored when `frames` is set).
     pub actions: usize,
     /// Shortest action, in frames.
     pub min_action_frames: usize,
@@ -35,10 +38,15 @@ pub struct SynthConfig {
     pub max_action_frames: usize,
     /// Frames over which one pose turns into the next.
     pub transition_frames: usize,
-    /// Vertices around each ring of a tube (≥ 3).
+    /// Vertices around each ring of a tube (≥ 3; ignored when `triangles` is set).
     pub sides: usize,
-    /// Rings along each bone (≥ 1).
+    /// Rings along each bone (≥ 1; ignored when `triangles` is set).
     pub rings_per_bone: usize,
+    /// Exactly this many frames: actions are added until they fill it, the last one cut.
+    pub frames: Option<usize>,
+    /// Exactly this many triangles: the tubes are made fine enough, then the triangle list is
+    /// cut to length (the vertices stay).
+    pub triangles: Option<usize>,
 }
 
 impl Default for SynthConfig {
@@ -51,11 +59,13 @@ impl Default for SynthConfig {
             transition_frames: 4,
             sides: 12,
             rings_per_bone: 6,
+            frames: None,
+            triangles: None,
         }
     }
 }
 
-/// A generated sequence and its truth.
+/// A generated sequence, held in memory, and its truth.
 #[derive(Debug, Clone)]
 pub struct Synthetic {
     /// The deforming mesh.
@@ -121,7 +131,115 @@ struct Chain {
 type ChainPose = Vec<[f64; 2]>;
 type Pose = Vec<ChainPose>;
 
-/// Generates the creature and its script.
+/// One scripted action: what, from which frame, for how long, how strongly, and the pose it
+/// starts from (the previous action's last pose).
+#[derive(Debug, Clone)]
+struct Scripted {
+    action: Action,
+    start: usize,
+    length: usize,
+    amplitude: f64,
+    from: Pose,
+}
+
+/// The creature as a [`FrameSource`] that poses each frame when asked, holding no positions:
+/// any length costs the same memory.
+#[derive(Debug, Clone)]
+pub struct Animation {
+    chains: Vec<Chain>,
+    skin: Vec<SkinVertex>,
+    topology: Topology,
+    script: Vec<Scripted>,
+    frames: usize,
+    transition: usize,
+}
+
+impl Animation {
+    /// Builds the creature and its script.
+    pub fn new(config: &SynthConfig) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+        let chains = body_plan(&mut rng);
+        let (sides, rings) = match config.triangles {
+            Some(n) => resolution_for(n),
+            None => (config.sides.max(3), config.rings_per_bone.max(1)),
+        };
+        let (mut topology, skin) = build_tubes(&chains, sides, rings);
+        if let Some(n) = config.triangles {
+            topology.triangles.truncate(n);
+        }
+        let (script, frames) = build_script(&mut rng, &chains, config);
+        Self {
+            chains,
+            skin,
+            topology,
+            script,
+            frames,
+            transition: config.transition_frames,
+        }
+    }
+
+    /// True boundaries: the middle of each transition, 0 for the first action.
+    pub fn boundaries(&self) -> Vec<usize> {
+        let half = self.transition / 2;
+        self.script
+            .iter()
+            .enumerate()
+            .map(|(i, s)| if i == 0 { 0 } else { s.start + half })
+            .collect()
+    }
+
+    /// The actions with their true frame ranges.
+    pub fn actions(&self) -> Vec<ActionSpan> {
+        let boundaries = self.boundaries();
+        self.script
+            .iter()
+            .enumerate()
+            .map(|(i, s)| ActionSpan {
+                start: boundaries[i],
+                end: boundaries.get(i + 1).map_or(self.frames - 1, |&b| b - 1),
+                label: s.action.label(),
+            })
+            .collect()
+    }
+
+    /// The pose at frame `index`.
+    fn pose(&self, index: usize) -> Pose {
+        let at = self.script.partition_point(|s| s.start <= index) - 1;
+        let scripted = &self.script[at];
+        let k = index - scripted.start;
+        let target = action_pose(&self.chains, scripted.action, scripted.amplitude, k);
+        if k < self.transition {
+            blend(
+                &scripted.from,
+                &target,
+                smoothstep(k as f64 / self.transition as f64),
+            )
+        } else {
+            target
+        }
+    }
+
+    /// The V × 3 positions of frame `index`.
+    pub fn positions(&self, index: usize) -> Positions {
+        skin_positions(&self.chains, &self.skin, &self.pose(index))
+    }
+}
+
+impl FrameSource for Animation {
+    fn frame_count(&self) -> usize {
+        self.frames
+    }
+
+    fn topology(&self) -> &Topology {
+        &self.topology
+    }
+
+    fn frame(&self, index: usize) -> crate::Result<Cow<'_, [[f64; 3]]>> {
+        Ok(Cow::Owned(self.positions(index)))
+    }
+}
+
+/// Generates the creature and its script, every frame in memory.
 ///
 /// ```
 /// let creature = deformseg::synth::creature(&deformseg::synth::SynthConfig::default());
@@ -129,69 +247,81 @@ type Pose = Vec<ChainPose>;
 /// assert_eq!(creature.actions.len(), creature.boundaries.len());
 /// ```
 pub fn creature(config: &SynthConfig) -> Synthetic {
-    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let chains = body_plan(&mut rng);
-    let (topology, skin) = build_tubes(&chains, config.sides.max(3), config.rings_per_bone.max(1));
-    let script = script(&mut rng, config.actions.max(1));
-    let lengths: Vec<usize> = script
-        .iter()
-        .map(|_| {
-            rng.random_range(
-                config.min_action_frames..=config.max_action_frames.max(config.min_action_frames),
-            )
-        })
+    let animation = Animation::new(config);
+    let frames: Vec<Positions> = (0..animation.frames)
+        .into_par_iter()
+        .map(|i| animation.positions(i))
         .collect();
-    let amplitude: Vec<f64> = script
-        .iter()
-        .map(|_| rng.random_range(0.85..1.15))
-        .collect();
-
-    let rest = rest_pose(&chains);
-    let mut frames = Vec::new();
-    let mut previous = rest.clone();
-    let mut starts = Vec::new();
-    for (index, (&action, &length)) in script.iter().zip(&lengths).enumerate() {
-        starts.push(frames.len());
-        let transition = config.transition_frames;
-        for k in 0..length {
-            let target = action_pose(&chains, action, amplitude[index], k);
-            let pose = if k < transition {
-                blend(&previous, &target, smoothstep(k as f64 / transition as f64))
-            } else {
-                target
-            };
-            frames.push(skin_positions(&chains, &skin, &pose));
-            if k + 1 == length {
-                previous = pose;
-            }
-        }
-    }
-    let half = config.transition_frames / 2;
-    let boundaries: Vec<usize> = starts
-        .iter()
-        .enumerate()
-        .map(|(i, &s)| if i == 0 { 0 } else { s + half })
-        .collect();
-    let actions = script
-        .iter()
-        .enumerate()
-        .map(|(i, a)| ActionSpan {
-            start: boundaries[i],
-            end: boundaries.get(i + 1).map_or(frames.len() - 1, |&b| b - 1),
-            label: a.label(),
-        })
-        .collect();
-    let sequence = Sequence::new(topology, frames).expect("the generator builds valid frames");
+    let sequence = Sequence::new(animation.topology.clone(), frames)
+        .expect("the generator builds valid frames");
     Synthetic {
         sequence,
-        boundaries,
-        actions,
+        boundaries: animation.boundaries(),
+        actions: animation.actions(),
     }
 }
 
-/// A random order of actions in which no action follows itself.
-fn script(rng: &mut ChaCha8Rng, count: usize) -> Vec<Action> {
-    let kinds = [
+/// Sides and rings per bone (even) for at least `triangles` triangles: a creature has
+/// 2 · sides · Σ(rings − 1) = 39 · sides · rings_per_bone of them.
+fn resolution_for(triangles: usize) -> (usize, usize) {
+    let per_unit = 39;
+    let units = triangles.div_ceil(per_unit).max(8);
+    let sides = ((units as f64).sqrt().ceil() as usize).max(4);
+    let rings = units.div_ceil(sides).next_multiple_of(2).max(2);
+    (sides, rings)
+}
+
+/// The script's actions, each starting from its predecessor's last pose, and the frame count.
+fn build_script(
+    rng: &mut ChaCha8Rng,
+    chains: &[Chain],
+    config: &SynthConfig,
+) -> (Vec<Scripted>, usize) {
+    let shortest = config.min_action_frames.max(config.transition_frames + 1);
+    let longest = config.max_action_frames.max(shortest);
+    let wanted = config.frames;
+    let mut script: Vec<Scripted> = Vec::new();
+    let mut order: Vec<Action> = Vec::new();
+    let mut frames = 0;
+    loop {
+        let done = match wanted {
+            Some(total) => frames >= total,
+            None => script.len() >= config.actions.max(1),
+        };
+        if done {
+            break;
+        }
+        if order.is_empty() {
+            order = shuffled_round(rng, script.last().map(|s| s.action));
+        }
+        let action = order.pop().expect("a round is never empty");
+        let length = rng.random_range(shortest..=longest);
+        let amplitude = rng.random_range(0.85..1.15);
+        let from = match script.last() {
+            Some(previous) => action_pose(
+                chains,
+                previous.action,
+                previous.amplitude,
+                previous.length - 1,
+            ),
+            None => rest_pose(chains),
+        };
+        script.push(Scripted {
+            action,
+            start: frames,
+            length,
+            amplitude,
+            from,
+        });
+        frames += length;
+    }
+    (script, wanted.unwrap_or(frames))
+}
+
+/// The seven actions in a random order that does not start with `last`, so that no action
+/// follows itself.
+fn shuffled_round(rng: &mut ChaCha8Rng, last: Option<Action>) -> Vec<Action> {
+    let mut round = vec![
         Action::BendLeg(0),
         Action::BendLeg(1),
         Action::BendLeg(2),
@@ -200,17 +330,12 @@ fn script(rng: &mut ChaCha8Rng, count: usize) -> Vec<Action> {
         Action::CurlNeck,
         Action::ArchSpine,
     ];
-    let mut script: Vec<Action> = Vec::with_capacity(count);
-    while script.len() < count {
-        let mut round = kinds.to_vec();
-        round.shuffle(rng);
-        for action in round {
-            if script.len() < count && script.last() != Some(&action) {
-                script.push(action);
-            }
-        }
+    round.shuffle(rng);
+    // Actions are popped from the end: keep the repeat away from there.
+    if round.last() == last.as_ref() {
+        round.swap(0, 6);
     }
-    script
+    round
 }
 
 fn body_plan(rng: &mut ChaCha8Rng) -> Vec<Chain> {

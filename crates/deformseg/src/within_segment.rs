@@ -17,10 +17,14 @@ use crate::matrix::SquareMatrix;
 pub fn within_segment_dissimilarity(frame_dissimilarity: &SquareMatrix) -> SquareMatrix {
     let frames = frame_dissimilarity.size();
     let mut within = SquareMatrix::zeros(frames);
-    for p in (0..frames).rev() {
+    let values = within.as_mut_slice();
+    for p in (0..frames.saturating_sub(1)).rev() {
+        let (upper, lower) = values.split_at_mut((p + 1) * frames);
+        let row = &mut upper[p * frames..];
+        let below = &lower[..frames];
+        let frame_row = frame_dissimilarity.row(p);
         for q in p + 1..frames {
-            let inner = within.get(p + 1, q).max(within.get(p, q - 1));
-            within.set(p, q, inner.max(frame_dissimilarity.get(p, q)));
+            row[q] = below[q].max(row[q - 1]).max(frame_row[q]);
         }
     }
     within.mirror_upper();

@@ -108,7 +108,7 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjMesh> {
     };
     let mut polygon = Vec::with_capacity(8);
     let mut highest = (0u32, 0usize); // largest positive index seen, and its line
-    for (index, raw) in bytes.split(|&b| b == b'\n').enumerate() {
+    for (index, raw) in lines(bytes).enumerate() {
         let line = index + 1;
         let error = |message: String| Error::Parse {
             path: path.to_path_buf(),
@@ -166,9 +166,24 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjMesh> {
     Ok(mesh)
 }
 
+/// The lines of `bytes`, split at `\n` with SIMD search (memchr).
+fn lines(bytes: &[u8]) -> impl Iterator<Item = &[u8]> {
+    let mut start = 0;
+    let mut ends = memchr::memchr_iter(b'\n', bytes);
+    std::iter::from_fn(move || {
+        if start > bytes.len() {
+            return None;
+        }
+        let end = ends.next().unwrap_or(bytes.len());
+        let line = &bytes[start..end];
+        start = end + 1;
+        Some(line)
+    })
+}
+
 /// The line without its comment and without a trailing carriage return.
 fn strip_comment(raw: &[u8]) -> &[u8] {
-    let end = raw.iter().position(|&b| b == b'#').unwrap_or(raw.len());
+    let end = memchr::memchr(b'#', raw).unwrap_or(raw.len());
     let text = &raw[..end];
     text.strip_suffix(b"\r").unwrap_or(text)
 }
@@ -236,10 +251,12 @@ fn parse_face(
         let end = rest.iter().position(|&b| is_space(b)).unwrap_or(rest.len());
         let (entry, tail) = rest.split_at(end);
         rest = tail;
-        let position = entry.split(|&b| b == b'/').next().unwrap_or(entry);
-        check_entry_form(entry)?;
-        let index = parse_index(position)
-            .ok_or_else(|| format!("'{}' is not a vertex index", String::from_utf8_lossy(entry)))?;
+        let index = parse_entry(entry).ok_or_else(|| {
+            format!(
+                "'{}' is not a face entry (i, i/j, i//k or i/j/k)",
+                String::from_utf8_lossy(entry)
+            )
+        })?;
         let resolved = resolve_index(index, vertices_so_far)?;
         if resolved + 1 > highest.0 {
             *highest = (resolved + 1, line);
@@ -255,23 +272,18 @@ fn parse_face(
     Ok(())
 }
 
-/// `i`, `i/j`, `i//k` or `i/j/k`, each part an optionally negative integer.
-fn check_entry_form(entry: &[u8]) -> std::result::Result<(), String> {
-    let parts: Vec<&[u8]> = entry.split(|&b| b == b'/').collect();
-    let valid = |part: &[u8]| parse_index(part).is_some();
-    let well_formed = match parts.as_slice() {
-        [v] => valid(v),
-        [v, t] => valid(v) && valid(t),
-        [v, t, n] => valid(v) && (t.is_empty() || valid(t)) && valid(n),
-        _ => false,
-    };
-    if well_formed {
-        Ok(())
-    } else {
-        Err(format!(
-            "'{}' is not a face entry (i, i/j, i//k or i/j/k)",
-            String::from_utf8_lossy(entry)
-        ))
+/// The vertex index of a face entry `i`, `i/j`, `i//k` or `i/j/k` (each part an optionally
+/// negative integer; only the forms are checked for j and k).
+fn parse_entry(entry: &[u8]) -> Option<i64> {
+    let mut parts = entry.splitn(3, |&b| b == b'/');
+    let vertex = parse_index(parts.next()?)?;
+    match (parts.next(), parts.next()) {
+        (None, _) => Some(vertex),
+        (Some(texture), None) => parse_index(texture).map(|_| vertex),
+        (Some(texture), Some(normal)) => {
+            let texture_ok = texture.is_empty() || parse_index(texture).is_some();
+            (texture_ok && parse_index(normal).is_some()).then_some(vertex)
+        }
     }
 }
 
