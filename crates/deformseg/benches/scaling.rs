@@ -8,8 +8,11 @@
 
 use std::time::{Duration, Instant};
 
+use deformseg::dissimilarity::FrameVectors;
+use deformseg::normalise::{gaussian_normalise, population_std};
 use deformseg::params::Params;
-use deformseg::pipeline::{Analysis, Reference, analyse};
+use deformseg::pipeline::{Analysis, Reference, analyse, measure_strains};
+use deformseg::strain::StrainMatrix;
 use deformseg::synth::{Animation, SynthConfig};
 
 fn median(mut values: Vec<Duration>) -> Duration {
@@ -43,6 +46,72 @@ fn point(frames: usize, triangles: usize, runs: usize) -> (Analysis, Duration, D
         last = Some(analysis);
     }
     (last.unwrap(), median(totals), median(frame_stage))
+}
+
+/// Normalised, centred frame vectors of the creature.
+fn creature_vectors(frames: usize, triangles: usize) -> FrameVectors {
+    let animation = Animation::new(&SynthConfig {
+        seed: 5,
+        frames: Some(frames),
+        triangles: Some(triangles),
+        ..SynthConfig::default()
+    });
+    let params = Params::default().validate().unwrap();
+    let (mut strains, _) = measure_strains(&animation, &Reference::Frame(0), &params).unwrap();
+    let sigma = population_std(strains.as_slice());
+    gaussian_normalise(strains.as_mut_slice(), sigma);
+    FrameVectors::new(strains)
+}
+
+/// A slow random drift (a deterministic walk), where consecutive frames are close and the
+/// sequence spreads far: the case triangle-inequality pruning is made for.
+fn drift_vectors(frames: usize, triangles: usize) -> FrameVectors {
+    let mut values = vec![0.0; frames * triangles];
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    for p in 1..frames {
+        for t in 0..triangles {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let step = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.49;
+            values[p * triangles + t] = values[(p - 1) * triangles + t] + 0.01 * step;
+        }
+    }
+    FrameVectors::new(StrainMatrix::from_frame_major(frames, triangles, values))
+}
+
+fn time_median(runs: usize, mut f: impl FnMut() -> f64) -> (f64, Duration) {
+    let mut times = Vec::new();
+    let mut value = 0.0;
+    for _ in 0..runs {
+        let clock = Instant::now();
+        value = f();
+        times.push(clock.elapsed());
+    }
+    (value, median(times))
+}
+
+fn max_by_tiles_or_pruning(runs: usize) {
+    println!(
+        "\n| max D_f over all pairs, 30000 × 300 | all tiles | pruned by the triangle inequality | chosen by the pipeline |"
+    );
+    println!("|---|---:|---:|---:|");
+    for (name, vectors) in [
+        ("synthetic creature", creature_vectors(30_000, 300)),
+        ("slow random drift", drift_vectors(30_000, 300)),
+    ] {
+        let (all, all_time) = time_median(runs, || vectors.max_dissimilarity_all_tiles());
+        let (pruned, pruned_time) = time_median(runs, || vectors.max_dissimilarity_pruned());
+        let (chosen, chosen_time) = time_median(runs, || vectors.max_dissimilarity());
+        assert_eq!(all, pruned, "{name}: the two maxima differ");
+        assert_eq!(all, chosen, "{name}: the two maxima differ");
+        println!(
+            "| {name} | {:.3} s | {:.3} s | {:.3} s |",
+            all_time.as_secs_f64(),
+            pruned_time.as_secs_f64(),
+            chosen_time.as_secs_f64()
+        );
+    }
 }
 
 fn main() {
@@ -79,4 +148,5 @@ fn main() {
                 .map_or("-".to_owned(), |v| v.to_string())
         );
     }
+    max_by_tiles_or_pruning(if quick { 1 } else { 3 });
 }

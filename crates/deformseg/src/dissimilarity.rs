@@ -37,6 +37,15 @@ pub struct FrameVectors {
     squared_norms: Vec<f64>,
 }
 
+/// A tile's upper bound on D_f from the triangle inequality.
+#[derive(Debug, Clone, Copy)]
+struct TileBound {
+    bound: f64,
+    /// D_f of the two blocks' first frames: a real pair, so a lower bound of the maximum.
+    centres: f64,
+    tile: (usize, usize),
+}
+
 /// One tile of D_f: `rows` × `columns` values, row-major.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Tile {
@@ -205,30 +214,117 @@ impl FrameVectors {
             .collect()
     }
 
-    /// max D_f over all pairs, tile by tile in parallel, storing no tile.
+    /// max D_f over all pairs, storing no tile: by [`Self::max_dissimilarity_pruned`] when
+    /// its bounds rule out at least half of the tiles, else by
+    /// [`Self::max_dissimilarity_all_tiles`] (which then wastes no time on ordering). Both
+    /// give the same value.
     pub fn max_dissimilarity(&self) -> f64 {
+        let bounds = self.tile_bounds();
+        // Pairs of block starts are real pairs: their largest distance is a lower bound.
+        let floor = bounds.iter().map(|b| b.centres).fold(0.0, f64::max) * (1.0 - 1e-9);
+        let open = bounds.iter().filter(|b| b.bound >= floor).count();
+        if 2 * open <= bounds.len() {
+            self.max_over_bounded_tiles(bounds)
+        } else {
+            self.max_dissimilarity_all_tiles()
+        }
+    }
+
+    /// max D_f over all pairs, every tile in parallel, storing no tile.
+    pub fn max_dissimilarity_all_tiles(&self) -> f64 {
         let largest_square = self
             .upper_tiles()
             .into_par_iter()
-            .map(|(i, j)| {
-                let (rows, columns) = (self.block(i), self.block(j));
-                if i == j {
-                    // Only the pairs p < q: the entries below the diagonal swap the roles of
-                    // p and q, and so round differently from the canonical value.
-                    let squares = self.squared_distance_tile(&rows, &columns);
-                    let width = columns.len();
-                    (0..rows.len())
-                        .flat_map(|a| (a + 1..width).map(move |b| (a, b)))
-                        .map(|(a, b)| squares[a * width + b])
-                        .fold(0.0, f64::max)
-                } else {
-                    self.largest_square_off_diagonal(&rows, &columns)
-                }
-            })
+            .map(|(i, j)| self.tile_largest_square(i, j))
             .reduce(|| 0.0, f64::max);
         // sqrt is monotone and correctly rounded: the root of the largest square is the
         // largest of the roots that the tiles would give.
         largest_square.sqrt()
+    }
+
+    /// The largest canonical D_f² of tile (i, j), i ≤ j, over its pairs p < q.
+    fn tile_largest_square(&self, i: usize, j: usize) -> f64 {
+        let (rows, columns) = (self.block(i), self.block(j));
+        if i != j {
+            return self.largest_square_off_diagonal(&rows, &columns);
+        }
+        // Only the pairs p < q: the entries below the diagonal swap the roles of p and q,
+        // and so round differently from the canonical value.
+        let squares = self.squared_distance_tile(&rows, &columns);
+        let width = columns.len();
+        (0..rows.len())
+            .flat_map(|a| (a + 1..width).map(move |b| (a, b)))
+            .map(|(a, b)| squares[a * width + b])
+            .fold(0.0, f64::max)
+    }
+
+    /// max D_f as [`Self::max_dissimilarity`], skipping tiles that the triangle inequality
+    /// rules out: with r_I the largest distance of block I's frames from its first frame c_I,
+    /// every pair of tile (I, J) has D_f ≤ D(c_I, c_J) + r_I + r_J. Tiles are computed in
+    /// order of that bound until the bound falls below the best value found. Exact (the
+    /// bounds get a margin for rounding), and faster only where blocks are tight compared
+    /// with the spread of the whole sequence; see BENCHMARKS.md.
+    pub fn max_dissimilarity_pruned(&self) -> f64 {
+        self.max_over_bounded_tiles(self.tile_bounds())
+    }
+
+    /// For every upper tile, D(c_I, c_J) and the bound D(c_I, c_J) + r_I + r_J (with a margin
+    /// for rounding).
+    fn tile_bounds(&self) -> Vec<TileBound> {
+        let centre = |b: usize| b * TILE;
+        let radius: Vec<f64> = (0..self.blocks())
+            .into_par_iter()
+            .map(|b| {
+                self.block(b)
+                    .map(|p| self.direct_distance(p, centre(b)))
+                    .fold(0.0, f64::max)
+            })
+            .collect();
+        self.upper_tiles()
+            .into_par_iter()
+            .map(|(i, j)| {
+                let centres = self.direct_distance(centre(i), centre(j));
+                let bound = (centres + radius[i] + radius[j]) * (1.0 + 1e-9) + 1e-12;
+                TileBound {
+                    bound,
+                    centres,
+                    tile: (i, j),
+                }
+            })
+            .collect()
+    }
+
+    /// Tiles in decreasing order of their bound, until the bound falls below the best found.
+    fn max_over_bounded_tiles(&self, mut bounds: Vec<TileBound>) -> f64 {
+        bounds.sort_by(|a, b| b.bound.total_cmp(&a.bound));
+        let mut best_square = 0.0f64;
+        let batch = 4 * rayon::current_num_threads();
+        for chunk in bounds.chunks(batch) {
+            if chunk[0].bound * chunk[0].bound < best_square {
+                break;
+            }
+            let found = chunk
+                .par_iter()
+                .filter(|b| b.bound * b.bound >= best_square)
+                .map(|b| self.tile_largest_square(b.tile.0, b.tile.1))
+                .reduce(|| 0.0, f64::max);
+            best_square = best_square.max(found);
+        }
+        best_square.sqrt()
+    }
+
+    /// ‖y_p − y_q‖ by its definition (for bounds, not for decisions).
+    fn direct_distance(&self, p: usize, q: usize) -> f64 {
+        let n = self.triangles;
+        let (a, b) = (
+            &self.values[p * n..(p + 1) * n],
+            &self.values[q * n..(q + 1) * n],
+        );
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y) * (x - y))
+            .sum::<f64>()
+            .sqrt()
     }
 
     /// max D_f(m, n) over m in `rows`, n in `columns` (rows entirely before columns).
@@ -353,6 +449,8 @@ mod tests {
         let vectors = FrameVectors::new(random_strains(&mut rng, 2 * TILE + 37, 9));
         let dense = vectors.dense();
         assert_eq!(vectors.max_dissimilarity(), dense.max());
+        assert_eq!(vectors.max_dissimilarity_all_tiles(), dense.max());
+        assert_eq!(vectors.max_dissimilarity_pruned(), dense.max());
         for (rows, columns) in [(0..3, 3..9), (250..260, 260..600), (10..511, 511..549)] {
             let mut expected = 0.0f64;
             for p in rows.clone() {
@@ -362,6 +460,25 @@ mod tests {
             }
             assert_eq!(vectors.max_over_rectangle(rows, columns), expected);
         }
+    }
+
+    #[test]
+    fn pruned_maximum_equals_all_tiles_on_a_drifting_sequence() {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let (frames, triangles) = (5 * TILE + 11, 4);
+        let mut values = vec![0.0; frames * triangles];
+        for p in 1..frames {
+            for t in 0..triangles {
+                values[p * triangles + t] =
+                    values[(p - 1) * triangles + t] + rng.random_range(-0.01..0.011);
+            }
+        }
+        let vectors = FrameVectors::new(StrainMatrix::from_frame_major(frames, triangles, values));
+        assert_eq!(
+            vectors.max_dissimilarity_pruned(),
+            vectors.max_dissimilarity_all_tiles()
+        );
+        assert_eq!(vectors.max_dissimilarity(), vectors.dense().max());
     }
 
     #[test]
