@@ -114,6 +114,36 @@ fn max_by_tiles_or_pruning(runs: usize) {
     }
 }
 
+/// One 256 × 256 × 300 tile GEMM in f64 on one thread, as the pipeline runs it: the
+/// practical peak of one core, against which the D_f stage's GFLOP/s compare.
+fn single_core_gemm(runs: usize) {
+    use faer::linalg::matmul::matmul;
+    use faer::{Accum, MatMut, MatRef, Par};
+    let (tile, depth) = (256, 300);
+    let a: Vec<f64> = (0..tile * depth).map(|i| (i % 97) as f64 / 97.0).collect();
+    let b: Vec<f64> = (0..tile * depth).map(|i| (i % 89) as f64 / 89.0).collect();
+    let mut c = vec![0.0; tile * tile];
+    let repeats = 200;
+    let (_, time) = time_median(runs, || {
+        for _ in 0..repeats {
+            matmul(
+                MatMut::from_column_major_slice_mut(&mut c, tile, tile),
+                Accum::Replace,
+                MatRef::from_column_major_slice(&a, depth, tile).transpose(),
+                MatRef::from_column_major_slice(&b, depth, tile),
+                1.0,
+                Par::Seq,
+            );
+        }
+        c[0]
+    });
+    let flops = 2.0 * (tile * tile * depth) as f64 * repeats as f64;
+    println!(
+        "\none {tile} × {tile} × {depth} f64 tile GEMM on one thread: {:.0} GFLOP/s",
+        flops / time.as_secs_f64() / 1e9
+    );
+}
+
 fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     println!(
@@ -149,4 +179,5 @@ fn main() {
         );
     }
     max_by_tiles_or_pruning(if quick { 1 } else { 3 });
+    single_core_gemm(if quick { 1 } else { 5 });
 }
