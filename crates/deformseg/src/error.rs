@@ -84,6 +84,12 @@ pub enum Error {
         /// What was looked for.
         hint: &'static str,
     },
+    /// A sequence built in memory is inconsistent.
+    #[error("invalid sequence: {message}")]
+    InvalidSequence {
+        /// What is wrong, naming the frame, vertex or triangle.
+        message: String,
+    },
     /// A mesh has no triangles, so no strain can be measured.
     #[error("{name}: the mesh has no triangles")]
     NoTriangles {

@@ -14,7 +14,7 @@ use crate::merge::{merge_short_segments, merge_short_segments_by};
 use crate::mesh::Positions;
 use crate::normalise::{gaussian_normalise, population_std};
 use crate::params::{MatrixPath, ValidParams};
-use crate::segment::{Segment, segment_by_reach, temporal_segmentation};
+use crate::segment::{Segment, segment_by_reach, temporal_segmentation, without_windows};
 use crate::sequence::FrameSource;
 use crate::strain::{ReferenceShape, StrainMatrix, frame_strains};
 use crate::within_segment::within_segment_dissimilarity;
@@ -229,11 +229,7 @@ fn banded(vectors: &FrameVectors, params: &ValidParams, timings: &mut Timings) -
     let rho = params.theta1() * max_dissimilarity;
     timings.frame_dissimilarity = clock.elapsed();
 
-    let whole = vec![Segment {
-        start: 0,
-        end: frames - 1,
-    }];
-    if rho <= 0.0 {
+    if let Some(whole) = without_windows(frames, rho) {
         return Matrices {
             frame_dissimilarity: None,
             within_segment: None,

@@ -45,17 +45,23 @@ impl Segment {
 /// exactly once. With `rho` ≤ 0 no window can qualify (the test is strict), and the whole
 /// sequence is one segment.
 pub fn temporal_segmentation(within: &SquareMatrix, rho: f64) -> Vec<Segment> {
-    let frames = within.size();
-    if frames == 0 {
-        return Vec::new();
-    }
-    if rho <= 0.0 {
-        return vec![Segment {
-            start: 0,
-            end: frames - 1,
-        }];
+    if let Some(segments) = without_windows(within.size(), rho) {
+        return segments;
     }
     segment_by_reach(&reaches(within, rho), |p, q| within.get(p, q))
+}
+
+/// The segmentation when no window needs comparing: none for no frames, and the whole
+/// sequence when ρ ≤ 0 (then no window qualifies, the test being strict).
+pub fn without_windows(frames: usize, rho: f64) -> Option<Vec<Segment>> {
+    match frames {
+        0 => Some(Vec::new()),
+        _ if rho <= 0.0 => Some(vec![Segment {
+            start: 0,
+            end: frames - 1,
+        }]),
+        _ => None,
+    }
 }
 
 /// Algorithm 1 from the reaches r(p) (non-decreasing, r(p) ≥ p) and D_s of the qualifying
@@ -184,16 +190,10 @@ fn push_interval(pending: &mut Vec<(usize, usize)>, from: usize, to: usize) {
 /// Algorithm 1 exactly as listed (with absolute indices): every length from the longest down,
 /// every window of that length. O(M³) in the worst case; the reference for tests.
 pub fn temporal_segmentation_by_scan(within: &SquareMatrix, rho: f64) -> Vec<Segment> {
+    if let Some(segments) = without_windows(within.size(), rho) {
+        return segments;
+    }
     let frames = within.size();
-    if frames == 0 {
-        return Vec::new();
-    }
-    if rho <= 0.0 {
-        return vec![Segment {
-            start: 0,
-            end: frames - 1,
-        }];
-    }
     let mut segments = Vec::new();
     let mut pending = vec![(0, frames - 1)];
     while let Some((head, tail)) = pending.pop() {

@@ -45,18 +45,17 @@ impl Sequence {
             .enumerate()
             .find(|(_, tri)| tri.iter().any(|&i| i as usize >= vertices))
         {
-            return Err(Error::InvalidParameter {
-                name: "triangles",
-                value: format!("triangle {t}"),
-                reason: "a vertex index is out of range",
+            return Err(Error::InvalidSequence {
+                message: format!("triangle {t} has a vertex index ≥ the vertex count {vertices}"),
             });
         }
         for (index, frame) in frames.iter().enumerate() {
             if frame.len() != vertices {
-                return Err(Error::InvalidParameter {
-                    name: "frames",
-                    value: format!("frame {index} has {} vertices", frame.len()),
-                    reason: "every frame needs the topology's vertex count",
+                return Err(Error::InvalidSequence {
+                    message: format!(
+                        "frame {index} has {} vertices, the topology {vertices}",
+                        frame.len()
+                    ),
                 });
             }
             if let Some(vertex) = frame.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
