@@ -3,10 +3,13 @@
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use deformseg::baseline::Method;
+use deformseg::evaluate::FeatureKind;
 use deformseg::params::{
     DEFAULT_THETA1, DEFAULT_THETA2, MatrixPath, Params, default_memory_budget,
 };
 use deformseg::strain::StrainMeasure;
+use deformseg::synth::BodyPlan;
 
 /// Temporal segmentation of deforming meshes (Luo, Seo, Cordier).
 #[derive(Debug, Parser)]
@@ -22,14 +25,53 @@ pub enum Command {
     Segment(SegmentArgs),
     /// Generate a synthetic creature with known action boundaries, segment it, and compare.
     Demo(DemoArgs),
+    /// Run several methods on a sequence with known boundaries and score each one; or, with
+    /// --suite, on the synthetic suite and the shared data, writing docs/results.md.
+    Evaluate(EvaluateArgs),
+    /// Learn θ1 from labelled sequences: the θ1 interval that maximises the mean F1, found
+    /// exactly (the segmentation only changes where ρ crosses a value of D_s).
+    FitTheta(FitThetaArgs),
+}
+
+/// θ1 as given: a number in (0, 1], or `auto`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Theta1Arg {
+    /// A value.
+    Value(f64),
+    /// The middle of the widest θ1 interval with a constant number of segments.
+    Auto,
+}
+
+impl std::str::FromStr for Theta1Arg {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, String> {
+        if text.eq_ignore_ascii_case("auto") {
+            return Ok(Theta1Arg::Auto);
+        }
+        text.parse()
+            .map(Theta1Arg::Value)
+            .map_err(|_| format!("'{text}' is neither a number nor 'auto'"))
+    }
+}
+
+impl std::fmt::Display for Theta1Arg {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Theta1Arg::Value(v) => write!(f, "{v}"),
+            Theta1Arg::Auto => write!(f, "auto"),
+        }
+    }
 }
 
 /// The method's parameters, shared by every command that segments.
 #[derive(Debug, clap::Args)]
 pub struct MethodArgs {
-    /// θ1 in (0, 1]: a window is a segment when its D_s is below ρ = θ1 · max D_s.
-    #[arg(long, default_value_t = DEFAULT_THETA1)]
-    pub theta1: f64,
+    /// θ1 in (0, 1]: a window is a segment when its D_s is below ρ = θ1 · max D_s; or
+    /// `auto`: the middle of the widest θ1 interval over which the number of segments stays
+    /// the same (needs the dense matrices).
+    #[arg(long, default_value_t = Theta1Arg::Value(DEFAULT_THETA1))]
+    pub theta1: Theta1Arg,
     /// θ2 in [0, 1]: segments shorter than θ2 · M frames are merged into a neighbour.
     #[arg(long, default_value_t = DEFAULT_THETA2)]
     pub theta2: f64,
@@ -47,7 +89,10 @@ pub struct MethodArgs {
 impl MethodArgs {
     pub fn params(&self) -> Params {
         Params {
-            theta1: self.theta1,
+            theta1: match self.theta1 {
+                Theta1Arg::Value(v) => v,
+                Theta1Arg::Auto => DEFAULT_THETA1,
+            },
             theta2: self.theta2,
             strain: self.strain.into(),
             sigma: self.sigma,
@@ -159,6 +204,106 @@ pub struct SegmentArgs {
     /// Also write the JSON document to FILE (atomically; never over an input).
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// The segmentation method: the paper's, or a baseline (Barbič et al.'s PCA or PPCA, PCA
+    /// both ways as Lin et al., PELT), each with defaults scaled to the sequence.
+    #[arg(long = "method", value_enum, default_value_t = MethodArg::Paper)]
+    pub method_choice: MethodArg,
+    /// What the baselines see of each frame.
+    #[arg(long, value_enum, default_value_t = FeaturesArg::Strains)]
+    pub features: FeaturesArg,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum MethodArg {
+    /// Luo, Seo, Cordier: Algorithm 1 on D_s.
+    Paper,
+    /// Barbič et al. 2004, PCA.
+    Pca,
+    /// Barbič et al. 2004, probabilistic PCA.
+    Ppca,
+    /// PCA forwards and backwards, cuts united (Lin et al. 2011).
+    PcaBoth,
+    /// PELT, piecewise-constant mean, BIC penalty.
+    Pelt,
+}
+
+impl From<MethodArg> for Method {
+    fn from(value: MethodArg) -> Self {
+        match value {
+            MethodArg::Paper => Method::Paper,
+            MethodArg::Pca => Method::Pca,
+            MethodArg::Ppca => Method::Ppca,
+            MethodArg::PcaBoth => Method::PcaBoth,
+            MethodArg::Pelt => Method::Pelt,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum FeaturesArg {
+    /// The normalised strains of eq. (1), as the paper's method sees the frames.
+    Strains,
+    /// Vertex positions rigidly aligned to the reference frame.
+    Positions,
+}
+
+impl From<FeaturesArg> for FeatureKind {
+    fn from(value: FeaturesArg) -> Self {
+        match value {
+            FeaturesArg::Strains => FeatureKind::Strains,
+            FeaturesArg::Positions => FeatureKind::Positions,
+        }
+    }
+}
+
+#[derive(Debug, clap::Args)]
+pub struct EvaluateArgs {
+    /// A folder of OBJ frames, or the frame files (not with --suite).
+    #[arg(value_name = "INPUT", required_unless_present = "suite")]
+    pub inputs: Vec<PathBuf>,
+    /// The true boundaries: JSON {"boundaries": [...]} or {"segments": [{"start", "end",
+    /// "label"}]}, as `deformseg demo --out` writes.
+    #[arg(long, value_name = "FILE", required_unless_present = "suite")]
+    pub truth: Option<PathBuf>,
+    /// The methods to run, comma-separated.
+    #[arg(long, value_enum, value_delimiter = ',', default_values_t = [MethodArg::Paper, MethodArg::Pca, MethodArg::Ppca, MethodArg::PcaBoth, MethodArg::Pelt])]
+    pub methods: Vec<MethodArg>,
+    /// A found boundary matches a true one within ±this many frames.
+    #[arg(long, default_value_t = 3)]
+    pub tolerance: usize,
+    /// What the baselines see of each frame.
+    #[arg(long, value_enum, default_value_t = FeaturesArg::Strains)]
+    pub features: FeaturesArg,
+    /// Print JSON instead of a Markdown table.
+    #[arg(long)]
+    pub json: bool,
+    /// Run every method on the synthetic suite and the shared data instead, and write the
+    /// results to --results.
+    #[arg(long)]
+    pub suite: bool,
+    /// Where --suite writes its Markdown.
+    #[arg(long, value_name = "FILE", default_value = "docs/results.md")]
+    pub results: PathBuf,
+    #[command(flatten)]
+    pub method: MethodArgs,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct FitThetaArgs {
+    /// Folders of OBJ frames, one per labelled sequence.
+    #[arg(required = true, value_name = "INPUT")]
+    pub inputs: Vec<PathBuf>,
+    /// One truth file per input, in the same order.
+    #[arg(long, required = true, num_args = 1.., value_name = "FILE")]
+    pub truth: Vec<PathBuf>,
+    /// A found boundary matches a true one within ±this many frames.
+    #[arg(long, default_value_t = 3)]
+    pub tolerance: usize,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub method: MethodArgs,
 }
 
 #[derive(Debug, clap::Args)]
@@ -185,9 +330,35 @@ pub struct DemoArgs {
     /// Exactly this many triangles instead of the default creature's 2808.
     #[arg(long, value_name = "N")]
     pub triangles: Option<usize>,
+    /// The creature's body plan.
+    #[arg(long, value_enum, default_value_t = BodyArg::Quadruped)]
+    pub body: BodyArg,
+    /// Gaussian noise added to every vertex coordinate, in metres.
+    #[arg(long, default_value_t = 0.0)]
+    pub noise: f64,
     #[command(flatten)]
     pub compute: ComputeArgs,
 }
 
 /// θ1 at which the demo creature segments correctly (see docs/method.md).
 pub const DEMO_THETA1: f64 = 0.6;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum BodyArg {
+    /// Torso, neck, tail, four legs.
+    Quadruped,
+    /// Upright torso, head, two arms, two legs.
+    Biped,
+    /// A long body of eight bones and a head.
+    Serpent,
+}
+
+impl From<BodyArg> for BodyPlan {
+    fn from(value: BodyArg) -> Self {
+        match value {
+            BodyArg::Quadruped => BodyPlan::Quadruped,
+            BodyArg::Biped => BodyPlan::Biped,
+            BodyArg::Serpent => BodyPlan::Serpent,
+        }
+    }
+}

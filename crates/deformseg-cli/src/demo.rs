@@ -28,6 +28,8 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         seed: args.seed,
         frames: args.frames,
         triangles: args.triangles,
+        body: args.body.into(),
+        noise: args.noise,
         ..SynthConfig::default()
     };
     // Posed on demand, unless the frames are wanted on disk anyway.

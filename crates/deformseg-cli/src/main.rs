@@ -6,16 +6,21 @@
 mod args;
 mod atomic_write;
 mod demo;
+mod evaluate;
+mod fit_theta;
 mod segment;
 mod table;
 
 use clap::Parser;
 
 fn main() -> std::process::ExitCode {
+    restore_default_sigpipe();
     let cli = args::Cli::parse();
     let outcome = match cli.command {
         args::Command::Segment(args) => segment::run(&args),
         args::Command::Demo(args) => demo::run(&args),
+        args::Command::Evaluate(args) => evaluate::run(&args),
+        args::Command::FitTheta(args) => fit_theta::run(&args),
     };
     match outcome {
         Ok(()) => std::process::ExitCode::SUCCESS,
@@ -23,5 +28,15 @@ fn main() -> std::process::ExitCode {
             eprintln!("deformseg: error: {error:#}");
             std::process::ExitCode::FAILURE
         }
+    }
+}
+
+/// Rust ignores SIGPIPE, so printing into a closed pipe (`deformseg … | head`) would panic;
+/// the default action ends the process quietly, as command-line tools do.
+fn restore_default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in main, before any thread exists; SIG_DFL is a valid action.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
 }

@@ -3,11 +3,14 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
+use deformseg::baseline::Method;
+use deformseg::evaluate::run_method;
+use deformseg::fit_theta::analyse_with_auto_theta1;
 use deformseg::io::obj_sequence::ObjSequence;
 use deformseg::pipeline::{Reference, analyse};
 use deformseg::summary::Summary;
 
-use crate::args::SegmentArgs;
+use crate::args::{SegmentArgs, Theta1Arg};
 use crate::atomic_write::write_atomically;
 use crate::table::{describe_timings, format_table};
 
@@ -15,8 +18,24 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     let params = args.method.params().validate()?;
     let sequence = open_input(&args.inputs)?;
     let reference = parse_reference(args.reference.as_deref(), &sequence)?;
-    let analysis = analyse(&sequence, &reference, &params)?;
-    let summary = Summary::new(&analysis, &sequence, &reference, &params);
+    let method = Method::from(args.method_choice);
+    let (summary, timings) = if method == Method::Paper {
+        let (analysis, params) = match args.method.theta1 {
+            Theta1Arg::Auto => {
+                let (analysis, theta1) = analyse_with_auto_theta1(&sequence, &reference, &params)?;
+                (analysis, params.dense().with_theta1(theta1)?)
+            }
+            Theta1Arg::Value(_) => (analyse(&sequence, &reference, &params)?, params),
+        };
+        let summary = Summary::new(&analysis, &sequence, &reference, &params);
+        (summary, Some(analysis.timings))
+    } else {
+        let tolerance = crate::demo::TOLERANCE;
+        let features = args.features.into();
+        let run = run_method(method, &sequence, &reference, &params, features, tolerance)?;
+        let summary = Summary::from_boundaries(method, &run.boundaries, &sequence, 0);
+        (summary, None)
+    };
     let json = summary.to_json();
     if let Some(path) = &args.output {
         let mut inputs: Vec<&Path> = sequence.files().iter().map(PathBuf::as_path).collect();
@@ -29,12 +48,14 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         println!("{json}");
     } else {
         print!("{}", describe(&summary, &args.inputs));
-        println!("{}", describe_timings(&analysis.timings));
+        if let Some(timings) = timings {
+            println!("{}", describe_timings(&timings));
+        }
     }
     Ok(())
 }
 
-fn open_input(inputs: &[PathBuf]) -> Result<ObjSequence> {
+pub fn open_input(inputs: &[PathBuf]) -> Result<ObjSequence> {
     Ok(match inputs {
         [single] => ObjSequence::open(single)?,
         many => ObjSequence::from_files(many.to_vec())?,
@@ -42,7 +63,7 @@ fn open_input(inputs: &[PathBuf]) -> Result<ObjSequence> {
 }
 
 /// `N` is a frame index; anything else is the path of a rest mesh.
-fn parse_reference(text: Option<&str>, sequence: &ObjSequence) -> Result<Reference> {
+pub fn parse_reference(text: Option<&str>, sequence: &ObjSequence) -> Result<Reference> {
     let Some(text) = text else {
         return Ok(Reference::Frame(0));
     };
@@ -59,23 +80,24 @@ fn parse_reference(text: Option<&str>, sequence: &ObjSequence) -> Result<Referen
 }
 
 fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
-    let p = &summary.parameters;
     let name = match inputs {
         [single] => single.display().to_string(),
         many => format!("{} files", many.len()),
     };
     let mut out = format!(
-        "{name}: {} frames, {} triangles ({} degenerate)\n\
-         θ1 = {}, θ2 = {}, δ = {:.6}, max D_s = {:.6}, ρ = {:.6}\n\n",
+        "{name}: {} frames, {} triangles ({} degenerate), method {}\n",
         summary.frames,
         summary.triangles,
         summary.degenerate_triangles,
-        p.theta1,
-        p.theta2,
-        p.sigma,
-        p.max_dissimilarity,
-        p.rho
+        summary.method.name()
     );
+    if let Some(p) = &summary.parameters {
+        out += &format!(
+            "θ1 = {}, θ2 = {}, δ = {:.6}, max D_s = {:.6}, ρ = {:.6}\n",
+            p.theta1, p.theta2, p.sigma, p.max_dissimilarity, p.rho
+        );
+    }
+    out += "\n";
     let rows: Vec<Vec<String>> = summary
         .segments
         .iter()

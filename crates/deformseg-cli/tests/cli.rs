@@ -306,3 +306,129 @@ fn memory_budget_accepts_units_and_rejects_nonsense() {
         stderr(&output)
     );
 }
+
+#[test]
+fn evaluate_scores_every_method_against_the_demo_truth() {
+    let dir = demo_folder(8);
+    let folder = dir.path().join("creature");
+    let truth = folder.join("truth.json");
+    let output = deformseg(&[
+        "evaluate",
+        folder.to_str().unwrap(),
+        "--truth",
+        truth.to_str().unwrap(),
+        "--theta1",
+        "0.6",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = stdout(&output);
+    for method in [
+        "| paper |",
+        "| pca |",
+        "| ppca |",
+        "| pca-both |",
+        "| pelt |",
+    ] {
+        assert!(text.contains(method), "{method} missing:\n{text}");
+    }
+    let output = deformseg(&[
+        "evaluate",
+        folder.to_str().unwrap(),
+        "--truth",
+        truth.to_str().unwrap(),
+        "--theta1",
+        "0.6",
+        "--methods",
+        "paper,pelt",
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    let rows = json.as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0]["method"], "paper");
+    assert_eq!(rows[0]["scores"]["f1"], 1.0);
+    assert_eq!(rows[1]["method"], "pelt");
+}
+
+#[test]
+fn fit_theta_finds_an_interval_that_recovers_the_truth() {
+    let dir = demo_folder(9);
+    let folder = dir.path().join("creature");
+    let truth = folder.join("truth.json");
+    let output = deformseg(&[
+        "fit-theta",
+        folder.to_str().unwrap(),
+        "--truth",
+        truth.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert_eq!(json["f1"], 1.0, "{json}");
+    let (low, high) = (
+        json["best"][0].as_f64().unwrap(),
+        json["best"][1].as_f64().unwrap(),
+    );
+    assert!(low < high && high <= 1.0);
+    // The middle of the interval, given back to `segment`, reproduces the truth.
+    let theta = format!("{}", 0.5 * (low + high));
+    let output = deformseg(&[
+        "evaluate",
+        folder.to_str().unwrap(),
+        "--truth",
+        truth.to_str().unwrap(),
+        "--methods",
+        "paper",
+        "--json",
+        "--theta1",
+        &theta,
+    ]);
+    let rows: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    assert_eq!(rows[0]["scores"]["f1"], 1.0);
+
+    let output = deformseg(&[
+        "fit-theta",
+        folder.to_str().unwrap(),
+        "--truth",
+        truth.to_str().unwrap(),
+        truth.to_str().unwrap(),
+    ]);
+    assert!(!output.status.success());
+    assert!(
+        stderr(&output).contains("one truth file per input"),
+        "{}",
+        stderr(&output)
+    );
+}
+
+#[test]
+fn segment_runs_baselines_and_auto_theta1() {
+    let dir = demo_folder(10);
+    let folder = dir.path().join("creature");
+    let folder = folder.to_str().unwrap();
+    for method in ["pca", "ppca", "pca-both", "pelt"] {
+        let output = deformseg(&["segment", folder, "--method", method, "--json"]);
+        assert!(output.status.success(), "{method}: {}", stderr(&output));
+        let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+        assert_eq!(json["method"], method);
+        assert_eq!(json["boundaries"][0], 0);
+        assert!(json.get("parameters").is_none());
+    }
+    let output = deformseg(&[
+        "segment",
+        folder,
+        "--method",
+        "pca",
+        "--features",
+        "positions",
+        "--json",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let output = deformseg(&["segment", folder, "--theta1", "auto", "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    let theta1 = json["parameters"]["theta1"].as_f64().unwrap();
+    assert!(theta1 > 0.0 && theta1 <= 1.0, "{theta1}");
+    assert_eq!(json["method"], "paper");
+}

@@ -20,8 +20,11 @@
 #![deny(missing_docs)]
 
 pub mod band;
+pub mod baseline;
 pub mod dissimilarity;
 pub mod error;
+pub mod evaluate;
+pub mod fit_theta;
 pub mod io;
 pub mod matrix;
 pub mod merge;
@@ -33,8 +36,10 @@ pub mod pipeline;
 pub mod segment;
 pub mod sequence;
 pub mod strain;
+pub mod suite;
 pub mod summary;
 pub mod synth;
+pub mod truth;
 pub mod within_segment;
 
 pub use error::{Error, Result};

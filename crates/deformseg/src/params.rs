@@ -129,6 +129,19 @@ impl ValidParams {
         self.0.sigma
     }
 
+    /// These parameters with another θ1 (checked like any other).
+    pub fn with_theta1(&self, theta1: f64) -> Result<ValidParams> {
+        Params { theta1, ..self.0 }.validate()
+    }
+
+    /// These parameters with the dense path forced.
+    pub fn dense(&self) -> ValidParams {
+        ValidParams(Params {
+            matrices: MatrixPath::Dense,
+            ..self.0
+        })
+    }
+
     /// The path actually taken for M frames: `Auto` resolved against the memory budget.
     pub fn matrix_path(&self, frames: usize) -> MatrixPath {
         match self.0.matrices {

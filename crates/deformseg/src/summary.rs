@@ -5,6 +5,7 @@
 
 use serde::Serialize;
 
+use crate::baseline::Method;
 use crate::params::ValidParams;
 use crate::pipeline::{Analysis, Reference};
 use crate::sequence::FrameSource;
@@ -19,8 +20,11 @@ pub struct Summary {
     pub triangles: usize,
     /// Triangles with (near) zero reference area.
     pub degenerate_triangles: usize,
-    /// What the method ran with.
-    pub parameters: SummaryParameters,
+    /// The method that segmented.
+    pub method: Method,
+    /// What the paper's method ran with (absent for the baselines).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub parameters: Option<SummaryParameters>,
     /// The segments in time order.
     pub segments: Vec<SummarySegment>,
     /// First frame of every segment.
@@ -81,30 +85,54 @@ impl Summary {
             Reference::Frame(index) => ReferenceLabel::Frame(*index),
             Reference::Mesh { name, .. } => ReferenceLabel::File(name.clone()),
         };
+        let mut summary = Self::from_boundaries(
+            Method::Paper,
+            &analysis.boundaries(),
+            source,
+            analysis.degenerate_triangles,
+        );
+        summary.parameters = Some(SummaryParameters {
+            theta1: params.theta1(),
+            theta2: params.theta2(),
+            reference,
+            strain: params.strain(),
+            sigma: analysis.sigma,
+            rho: analysis.rho,
+            max_dissimilarity: analysis.max_dissimilarity,
+        });
+        summary
+    }
+
+    /// The document for any method's boundaries (sorted, starting with 0) on `source`.
+    pub fn from_boundaries(
+        method: Method,
+        boundaries: &[usize],
+        source: &dyn FrameSource,
+        degenerate_triangles: usize,
+    ) -> Self {
+        let frames = source.frame_count();
+        let ends = boundaries
+            .iter()
+            .skip(1)
+            .map(|&b| b - 1)
+            .chain([frames - 1]);
         Self {
-            frames: analysis.frames(),
-            triangles: analysis.triangles(),
-            degenerate_triangles: analysis.degenerate_triangles,
-            parameters: SummaryParameters {
-                theta1: params.theta1(),
-                theta2: params.theta2(),
-                reference,
-                strain: params.strain(),
-                sigma: analysis.sigma,
-                rho: analysis.rho,
-                max_dissimilarity: analysis.max_dissimilarity,
-            },
-            segments: analysis
-                .segments
+            frames,
+            triangles: source.topology().triangle_count(),
+            degenerate_triangles,
+            method,
+            parameters: None,
+            segments: boundaries
                 .iter()
-                .map(|s| SummarySegment {
-                    start: s.start,
-                    end: s.end,
-                    frames: s.len(),
-                    first_file: source.frame_name(s.start),
+                .zip(ends)
+                .map(|(&start, end)| SummarySegment {
+                    start,
+                    end,
+                    frames: end - start + 1,
+                    first_file: source.frame_name(start),
                 })
                 .collect(),
-            boundaries: analysis.boundaries(),
+            boundaries: boundaries.to_vec(),
         }
     }
 

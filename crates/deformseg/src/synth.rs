@@ -26,7 +26,7 @@ use crate::mesh::{Positions, Topology};
 use crate::sequence::{FrameSource, Sequence};
 
 /// What to generate.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SynthConfig {
     /// Seed of every random choice (proportions, action order, lengths, amplitudes).
     pub seed: u64,
@@ -47,6 +47,13 @@ pub struct SynthConfig {
     /// Exactly this many triangles: the tubes are made fine enough, then the triangle list is
     /// cut to length (the vertices stay).
     pub triangles: Option<usize>,
+    /// The body plan.
+    pub body: BodyPlan,
+    /// Standard deviation of Gaussian noise added to every vertex coordinate of every frame,
+    /// in metres (0: none). Deterministic for a seed, whatever order frames are asked in.
+    pub noise: f64,
+    /// Frames per second: action and transition lengths are given at 30 fps and scaled.
+    pub frame_rate: f64,
 }
 
 impl Default for SynthConfig {
@@ -61,6 +68,9 @@ impl Default for SynthConfig {
             rings_per_bone: 6,
             frames: None,
             triangles: None,
+            body: BodyPlan::Quadruped,
+            noise: 0.0,
+            frame_rate: 30.0,
         }
     }
 }
@@ -87,31 +97,49 @@ pub struct ActionSpan {
     pub label: String,
 }
 
-/// The kinds of action, each posing a different part of the body.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Action {
-    BendLeg(usize),
-    WagTail,
-    CurlNeck,
-    ArchSpine,
+/// What an action does to one chain: the joint angles it holds (degrees, per bone, pitch then
+/// yaw), and an optional oscillation on top.
+#[derive(Debug, Clone, PartialEq)]
+struct ActionSpec {
+    label: &'static str,
+    chain: usize,
+    hold: Vec<[f64; 2]>,
+    wag: Option<Wag>,
 }
 
-impl Action {
-    fn label(self) -> String {
-        match self {
-            Action::BendLeg(leg) => format!("{} leg bends and holds", LEG_NAMES[leg]),
-            Action::WagTail => "tail wags".to_owned(),
-            Action::CurlNeck => "neck curls and holds".to_owned(),
-            Action::ArchSpine => "spine arches and holds".to_owned(),
-        }
-    }
+/// An oscillation: amplitude (degrees, pitch and yaw) × sin(2π k / period − lag · joint).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Wag {
+    amplitude: [f64; 2],
+    period: f64,
+    lag: f64,
 }
 
-const LEG_NAMES: [&str; 4] = ["front-left", "front-right", "rear-left", "rear-right"];
-const TORSO: usize = 0;
-const NECK: usize = 1;
-const TAIL: usize = 2;
-const FIRST_LEG: usize = 3;
+/// A body: its chains and the actions it can perform.
+#[derive(Debug, Clone)]
+struct Body {
+    chains: Vec<Chain>,
+    actions: Vec<ActionSpec>,
+}
+
+/// The body plans `synth` can build.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BodyPlan {
+    /// Torso, neck, tail and four legs; legs bend, the tail wags, the neck curls, the spine
+    /// arches (7 actions).
+    #[default]
+    Quadruped,
+    /// Upright torso, head, two arms and two legs; arms raise, knees bend, the torso bows,
+    /// the head nods, an arm waves (7 actions).
+    Biped,
+    /// One long body of eight bones and a head; sections coil, the front rears up, a wave
+    /// runs along the body, the head turns (6 actions).
+    Serpent,
+}
+
+/// An action of the script: an index into the body's actions.
+type Action = usize;
 
 /// A chain of bones in its rest pose, and the tube around it.
 #[derive(Debug, Clone)]
@@ -146,35 +174,51 @@ struct Scripted {
 /// any length costs the same memory.
 #[derive(Debug, Clone)]
 pub struct Animation {
-    chains: Vec<Chain>,
+    body: Body,
     skin: Vec<SkinVertex>,
     topology: Topology,
     script: Vec<Scripted>,
     frames: usize,
     transition: usize,
+    noise: f64,
+    seed: u64,
 }
 
 impl Animation {
     /// Builds the creature and its script.
     pub fn new(config: &SynthConfig) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-        let chains = body_plan(&mut rng);
+        let body = match config.body {
+            BodyPlan::Quadruped => quadruped(&mut rng),
+            BodyPlan::Biped => biped(&mut rng),
+            BodyPlan::Serpent => serpent(&mut rng),
+        };
         let (sides, rings) = match config.triangles {
-            Some(n) => resolution_for(n),
+            Some(n) => resolution_for(n, &body.chains),
             None => (config.sides.max(3), config.rings_per_bone.max(1)),
         };
-        let (mut topology, skin) = build_tubes(&chains, sides, rings);
+        let (mut topology, skin) = build_tubes(&body.chains, sides, rings);
         if let Some(n) = config.triangles {
             topology.triangles.truncate(n);
         }
-        let (script, frames) = build_script(&mut rng, &chains, config);
+        let rate = config.frame_rate.max(1.0) / 30.0;
+        let scaled = |frames: usize| ((frames as f64 * rate).round() as usize).max(1);
+        let timing = SynthConfig {
+            min_action_frames: scaled(config.min_action_frames),
+            max_action_frames: scaled(config.max_action_frames),
+            transition_frames: scaled(config.transition_frames),
+            ..*config
+        };
+        let (script, frames) = build_script(&mut rng, &body, &timing);
         Self {
-            chains,
+            body,
             skin,
             topology,
             script,
             frames,
-            transition: config.transition_frames,
+            transition: timing.transition_frames,
+            noise: config.noise,
+            seed: config.seed,
         }
     }
 
@@ -197,7 +241,7 @@ impl Animation {
             .map(|(i, s)| ActionSpan {
                 start: boundaries[i],
                 end: boundaries.get(i + 1).map_or(self.frames - 1, |&b| b - 1),
-                label: s.action.label(),
+                label: self.body.actions[s.action].label.to_owned(),
             })
             .collect()
     }
@@ -207,7 +251,7 @@ impl Animation {
         let at = self.script.partition_point(|s| s.start <= index) - 1;
         let scripted = &self.script[at];
         let k = index - scripted.start;
-        let target = action_pose(&self.chains, scripted.action, scripted.amplitude, k);
+        let target = action_pose(&self.body, scripted.action, scripted.amplitude, k);
         if k < self.transition {
             blend(
                 &scripted.from,
@@ -221,8 +265,31 @@ impl Animation {
 
     /// The V × 3 positions of frame `index`.
     pub fn positions(&self, index: usize) -> Positions {
-        skin_positions(&self.chains, &self.skin, &self.pose(index))
+        let mut positions = skin_positions(&self.body.chains, &self.skin, &self.pose(index));
+        if self.noise > 0.0 {
+            for (vertex, p) in positions.iter_mut().enumerate() {
+                for (axis, c) in p.iter_mut().enumerate() {
+                    *c += self.noise * gaussian(self.seed, index, vertex, axis);
+                }
+            }
+        }
+        positions
     }
+}
+
+/// A standard normal value fixed by (seed, frame, vertex, axis): Box–Muller on two uniforms
+/// from a SplitMix64 hash, so that frames can be posed in any order.
+fn gaussian(seed: u64, frame: usize, vertex: usize, axis: usize) -> f64 {
+    let mix = |mut z: u64| {
+        z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        z ^ (z >> 31)
+    };
+    let key = mix(seed ^ mix(frame as u64 ^ mix(vertex as u64 ^ mix(axis as u64))));
+    let u1 = ((mix(key) >> 11) as f64 + 0.5) / (1u64 << 53) as f64;
+    let u2 = ((mix(key ^ 1) >> 11) as f64) / (1u64 << 53) as f64;
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
 impl FrameSource for Animation {
@@ -261,10 +328,11 @@ pub fn creature(config: &SynthConfig) -> Synthetic {
     }
 }
 
-/// Sides and rings per bone (even) for at least `triangles` triangles: a creature has
-/// 2 · sides · Σ(rings − 1) = 39 · sides · rings_per_bone of them.
-fn resolution_for(triangles: usize) -> (usize, usize) {
-    let per_unit = 39;
+/// Sides and rings per bone (even) for at least `triangles` triangles: with B bones in C
+/// chains, a creature has 2 · sides · Σ(rings − 1) = sides · rings_per_bone · (2B + C).
+fn resolution_for(triangles: usize, chains: &[Chain]) -> (usize, usize) {
+    let bones: usize = chains.iter().map(|c| c.bones.len()).sum();
+    let per_unit = 2 * bones + chains.len();
     let units = triangles.div_ceil(per_unit).max(8);
     let sides = ((units as f64).sqrt().ceil() as usize).max(4);
     let rings = units.div_ceil(sides).next_multiple_of(2).max(2);
@@ -272,11 +340,7 @@ fn resolution_for(triangles: usize) -> (usize, usize) {
 }
 
 /// The script's actions, each starting from its predecessor's last pose, and the frame count.
-fn build_script(
-    rng: &mut ChaCha8Rng,
-    chains: &[Chain],
-    config: &SynthConfig,
-) -> (Vec<Scripted>, usize) {
+fn build_script(rng: &mut ChaCha8Rng, body: &Body, config: &SynthConfig) -> (Vec<Scripted>, usize) {
     let shortest = config.min_action_frames.max(config.transition_frames + 1);
     let longest = config.max_action_frames.max(shortest);
     let wanted = config.frames;
@@ -292,19 +356,19 @@ fn build_script(
             break;
         }
         if order.is_empty() {
-            order = shuffled_round(rng, script.last().map(|s| s.action));
+            order = shuffled_round(rng, body.actions.len(), script.last().map(|s| s.action));
         }
         let action = order.pop().expect("a round is never empty");
         let length = rng.random_range(shortest..=longest);
         let amplitude = rng.random_range(0.85..1.15);
         let from = match script.last() {
             Some(previous) => action_pose(
-                chains,
+                body,
                 previous.action,
                 previous.amplitude,
                 previous.length - 1,
             ),
-            None => rest_pose(chains),
+            None => rest_pose(&body.chains),
         };
         script.push(Scripted {
             action,
@@ -318,31 +382,41 @@ fn build_script(
     (script, wanted.unwrap_or(frames))
 }
 
-/// The seven actions in a random order that does not start with `last`, so that no action
-/// follows itself.
-fn shuffled_round(rng: &mut ChaCha8Rng, last: Option<Action>) -> Vec<Action> {
-    let mut round = vec![
-        Action::BendLeg(0),
-        Action::BendLeg(1),
-        Action::BendLeg(2),
-        Action::BendLeg(3),
-        Action::WagTail,
-        Action::CurlNeck,
-        Action::ArchSpine,
-    ];
+/// The body's `count` actions in a random order that does not start with `last`, so that no
+/// action follows itself.
+fn shuffled_round(rng: &mut ChaCha8Rng, count: usize, last: Option<Action>) -> Vec<Action> {
+    let mut round: Vec<Action> = (0..count).collect();
     round.shuffle(rng);
     // Actions are popped from the end: keep the repeat away from there.
     if round.last() == last.as_ref() {
-        round.swap(0, 6);
+        round.swap(0, count - 1);
     }
     round
 }
 
-fn body_plan(rng: &mut ChaCha8Rng) -> Vec<Chain> {
-    let mut vary = |x: f64| x * rng.random_range(0.85..1.15);
+/// Scales a length by the creature's random proportions (±15%).
+fn vary(rng: &mut ChaCha8Rng, x: f64) -> f64 {
+    x * rng.random_range(0.85..1.15)
+}
+
+fn hold(label: &'static str, chain: usize, hold: Vec<[f64; 2]>) -> ActionSpec {
+    ActionSpec {
+        label,
+        chain,
+        hold,
+        wag: None,
+    }
+}
+
+fn quadruped(rng: &mut ChaCha8Rng) -> Body {
     let z = [0.0, 0.0, 1.0];
     let y = [0.0, 1.0, 0.0];
-    let torso_bone = vary(0.55);
+    let torso_bone = vary(rng, 0.55);
+    let torso_radius = vary(rng, 0.22);
+    let neck_bone = vary(rng, 0.2);
+    let neck_radius = vary(rng, 0.09);
+    let tail_bone = vary(rng, 0.2);
+    let tail_radius = vary(rng, 0.06);
     let mut chains = vec![
         Chain {
             root: [-torso_bone * 1.25, 1.0, 0.0],
@@ -350,26 +424,26 @@ fn body_plan(rng: &mut ChaCha8Rng) -> Vec<Chain> {
             pitch_axis: z,
             yaw_axis: y,
             bones: vec![torso_bone, torso_bone],
-            radius: vary(0.22),
+            radius: torso_radius,
         },
         Chain {
             root: [torso_bone * 1.05, 1.1, 0.0],
             direction: normalise([0.55, 0.85, 0.0]),
             pitch_axis: z,
             yaw_axis: normalise([-0.85, 0.55, 0.0]),
-            bones: vec![vary(0.2); 3],
-            radius: vary(0.09),
+            bones: vec![neck_bone; 3],
+            radius: neck_radius,
         },
         Chain {
             root: [-torso_bone * 1.3, 1.05, 0.0],
             direction: normalise([-0.85, 0.35, 0.0]),
             pitch_axis: z,
             yaw_axis: normalise([0.35, 0.85, 0.0]),
-            bones: vec![vary(0.2); 3],
-            radius: vary(0.06),
+            bones: vec![tail_bone; 3],
+            radius: tail_radius,
         },
     ];
-    let leg = vary(0.4);
+    let leg = vary(rng, 0.4);
     for (x, side) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
         chains.push(Chain {
             root: [x * torso_bone * 0.8, 0.85, side * 0.14],
@@ -377,10 +451,190 @@ fn body_plan(rng: &mut ChaCha8Rng) -> Vec<Chain> {
             pitch_axis: z,
             yaw_axis: [1.0, 0.0, 0.0],
             bones: vec![leg, leg],
-            radius: vary(0.08),
+            radius: vary(rng, 0.08),
         });
     }
-    chains
+    let front = vec![[-35.0, 0.0], [80.0, 0.0]];
+    let rear = vec![[35.0, 0.0], [-80.0, 0.0]];
+    let actions = vec![
+        hold("front-left leg bends and holds", 3, front.clone()),
+        hold("front-right leg bends and holds", 4, front),
+        hold("rear-left leg bends and holds", 5, rear.clone()),
+        hold("rear-right leg bends and holds", 6, rear),
+        ActionSpec {
+            label: "tail wags",
+            chain: 2,
+            hold: vec![[20.0, 0.0]; 3],
+            wag: Some(Wag {
+                amplitude: [0.0, 28.0],
+                period: 16.0,
+                lag: 0.6,
+            }),
+        },
+        hold("neck curls and holds", 1, vec![[-40.0, 0.0]; 3]),
+        hold("spine arches and holds", 0, vec![[0.0, 0.0], [30.0, 15.0]]),
+    ];
+    Body { chains, actions }
+}
+
+fn biped(rng: &mut ChaCha8Rng) -> Body {
+    let (x, y, z) = ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
+    let torso = vary(rng, 0.3);
+    let top = 0.9 + 2.0 * torso;
+    let arm = vary(rng, 0.28);
+    let leg = vary(rng, 0.42);
+    let torso_radius = vary(rng, 0.16);
+    let head_bone = vary(rng, 0.12);
+    let head_radius = vary(rng, 0.08);
+    let mut chains = vec![
+        Chain {
+            root: [0.0, 0.9, 0.0],
+            direction: y,
+            pitch_axis: z,
+            yaw_axis: x,
+            bones: vec![torso, torso],
+            radius: torso_radius,
+        },
+        Chain {
+            root: [0.0, top + 0.04, 0.0],
+            direction: y,
+            pitch_axis: z,
+            yaw_axis: x,
+            bones: vec![head_bone; 2],
+            radius: head_radius,
+        },
+    ];
+    for side in [1.0, -1.0] {
+        chains.push(Chain {
+            root: [0.0, top - 0.06, side * 0.2],
+            direction: [0.0, 0.0, side],
+            pitch_axis: x,
+            yaw_axis: y,
+            bones: vec![arm, arm],
+            radius: vary(rng, 0.05),
+        });
+    }
+    for side in [1.0, -1.0] {
+        chains.push(Chain {
+            root: [0.0, 0.86, side * 0.1],
+            direction: [0.0, -1.0, 0.0],
+            pitch_axis: z,
+            yaw_axis: x,
+            bones: vec![leg, leg],
+            radius: vary(rng, 0.07),
+        });
+    }
+    let actions = vec![
+        hold(
+            "left arm raises and holds",
+            2,
+            vec![[60.0, 0.0], [40.0, 0.0]],
+        ),
+        hold(
+            "right arm raises and holds",
+            3,
+            vec![[-60.0, 0.0], [-40.0, 0.0]],
+        ),
+        hold(
+            "left knee bends and holds",
+            4,
+            vec![[-30.0, 0.0], [75.0, 0.0]],
+        ),
+        hold(
+            "right knee bends and holds",
+            5,
+            vec![[-30.0, 0.0], [75.0, 0.0]],
+        ),
+        hold("torso bows and holds", 0, vec![[0.0, 0.0], [40.0, 0.0]]),
+        ActionSpec {
+            label: "head nods",
+            chain: 1,
+            hold: vec![[15.0, 0.0], [15.0, 0.0]],
+            wag: Some(Wag {
+                amplitude: [20.0, 0.0],
+                period: 12.0,
+                lag: 0.5,
+            }),
+        },
+        ActionSpec {
+            label: "right arm waves",
+            chain: 3,
+            hold: vec![[-70.0, 0.0], [-30.0, 0.0]],
+            wag: Some(Wag {
+                amplitude: [0.0, 30.0],
+                period: 10.0,
+                lag: 0.8,
+            }),
+        },
+    ];
+    Body { chains, actions }
+}
+
+fn serpent(rng: &mut ChaCha8Rng) -> Body {
+    let (y, z) = ([0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
+    let bone = vary(rng, 0.3);
+    let body_radius = vary(rng, 0.09);
+    let head_bone = vary(rng, 0.1);
+    let head_radius = vary(rng, 0.07);
+    let chains = vec![
+        Chain {
+            root: [-4.0 * bone, 0.15, 0.0],
+            direction: [1.0, 0.0, 0.0],
+            pitch_axis: z,
+            yaw_axis: y,
+            bones: vec![bone; 8],
+            radius: body_radius,
+        },
+        Chain {
+            root: [4.6 * bone, 0.18, 0.0],
+            direction: [1.0, 0.0, 0.0],
+            pitch_axis: z,
+            yaw_axis: y,
+            bones: vec![head_bone; 2],
+            radius: head_radius,
+        },
+    ];
+    let section = |from: usize, to: usize, angle: [f64; 2]| -> Vec<[f64; 2]> {
+        (0..8)
+            .map(|b| {
+                if (from..to).contains(&b) {
+                    angle
+                } else {
+                    [0.0, 0.0]
+                }
+            })
+            .collect()
+    };
+    let actions = vec![
+        hold(
+            "rear section coils and holds",
+            0,
+            section(0, 3, [0.0, -40.0]),
+        ),
+        hold(
+            "middle section coils and holds",
+            0,
+            section(3, 5, [0.0, 45.0]),
+        ),
+        hold(
+            "front section coils and holds",
+            0,
+            section(5, 8, [0.0, 35.0]),
+        ),
+        hold("front rears up and holds", 0, section(5, 8, [25.0, 0.0])),
+        ActionSpec {
+            label: "a wave runs along the body",
+            chain: 0,
+            hold: vec![[0.0, 0.0]; 8],
+            wag: Some(Wag {
+                amplitude: [0.0, 22.0],
+                period: 20.0,
+                lag: 0.8,
+            }),
+        },
+        hold("head turns and holds", 1, vec![[0.0, 40.0], [0.0, 30.0]]),
+    ];
+    Body { chains, actions }
 }
 
 fn rest_pose(chains: &[Chain]) -> Pose {
@@ -391,29 +645,25 @@ fn rest_pose(chains: &[Chain]) -> Pose {
 }
 
 /// The pose an action holds `k` frames after it starts.
-fn action_pose(chains: &[Chain], action: Action, amplitude: f64, k: usize) -> Pose {
-    let mut pose = rest_pose(chains);
-    let degrees = |d: f64| d.to_radians() * amplitude;
-    match action {
-        Action::BendLeg(leg) => {
-            let front = leg < 2;
-            let (hip, knee) = if front { (-35.0, 80.0) } else { (35.0, -80.0) };
-            pose[FIRST_LEG + leg] = vec![[degrees(hip), 0.0], [degrees(knee), 0.0]];
-        }
-        Action::WagTail => {
-            let phase = k as f64 * std::f64::consts::TAU / 16.0;
-            pose[TAIL] = (0..3)
-                .map(|j| {
-                    [
-                        degrees(20.0),
-                        degrees(28.0) * (phase - 0.6 * j as f64).sin(),
-                    ]
-                })
-                .collect();
-        }
-        Action::CurlNeck => pose[NECK] = vec![[degrees(-40.0), 0.0]; 3],
-        Action::ArchSpine => pose[TORSO] = vec![[0.0, 0.0], [degrees(30.0), degrees(15.0)]],
-    }
+fn action_pose(body: &Body, action: Action, amplitude: f64, k: usize) -> Pose {
+    let spec = &body.actions[action];
+    let mut pose = rest_pose(&body.chains);
+    let radians = |d: f64| d.to_radians() * amplitude;
+    pose[spec.chain] = spec
+        .hold
+        .iter()
+        .enumerate()
+        .map(|(joint, &[pitch, yaw])| {
+            let swing = spec.wag.map_or(0.0, |w| {
+                (k as f64 * std::f64::consts::TAU / w.period - w.lag * joint as f64).sin()
+            });
+            let [a_pitch, a_yaw] = spec.wag.map_or([0.0, 0.0], |w| w.amplitude);
+            [
+                radians(pitch + a_pitch * swing),
+                radians(yaw + a_yaw * swing),
+            ]
+        })
+        .collect();
     pose
 }
 

@@ -63,3 +63,41 @@ fn rest_frame_is_the_reference_and_has_zero_strain() {
     assert!(analysis.strains.frame(0).iter().all(|&s| s.abs() < 1e-12));
     assert_eq!(analysis.degenerate_triangles, 0);
 }
+
+#[test]
+fn every_body_plan_has_consistent_truth_and_noise_is_deterministic() {
+    use deformseg::sequence::FrameSource;
+    use deformseg::synth::{Animation, BodyPlan};
+    for body in [BodyPlan::Quadruped, BodyPlan::Biped, BodyPlan::Serpent] {
+        let config = SynthConfig {
+            body,
+            noise: 0.001,
+            frame_rate: 60.0,
+            ..SynthConfig::default()
+        };
+        let animation = Animation::new(&config);
+        let actions = animation.actions();
+        assert_eq!(actions.len(), 7, "{body:?}");
+        assert_eq!(actions.last().unwrap().end, animation.frame_count() - 1);
+        for pair in actions.windows(2) {
+            assert_eq!(pair[0].end + 1, pair[1].start);
+            assert_ne!(
+                pair[0].label, pair[1].label,
+                "{body:?}: an action follows itself"
+            );
+        }
+        // 60 fps doubles the 24–40-frame actions.
+        assert!(
+            actions.iter().all(|a| a.end - a.start + 1 >= 40),
+            "{body:?}"
+        );
+        // The same frame twice, in any order, has the same noise.
+        assert_eq!(animation.frame(5).unwrap(), animation.frame(5).unwrap());
+        let quiet = Animation::new(&SynthConfig {
+            noise: 0.0,
+            ..config
+        });
+        assert_ne!(animation.frame(5).unwrap(), quiet.frame(5).unwrap());
+    }
+    assert!(deformseg::suite::cases().len() >= 20);
+}

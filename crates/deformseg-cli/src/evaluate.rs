@@ -1,0 +1,72 @@
+//! `deformseg evaluate`: every method on one labelled sequence, or the whole suite.
+
+use anyhow::{Result, bail};
+use deformseg::baseline::Method;
+use deformseg::evaluate::{Evaluation, evaluate};
+use deformseg::suite;
+
+use crate::args::EvaluateArgs;
+use crate::atomic_write::write_atomically;
+use crate::segment::{open_input, parse_reference};
+
+pub fn run(args: &EvaluateArgs) -> Result<()> {
+    let params = args.method.params().validate()?;
+    if args.suite {
+        let shared = std::path::Path::new("../shared/data");
+        let report = suite::run(&params, args.tolerance, shared)?;
+        let markdown = report.to_markdown();
+        write_atomically(&args.results, markdown.as_bytes(), &[])?;
+        print!("{markdown}");
+        eprintln!("wrote {}", args.results.display());
+        return Ok(());
+    }
+    let Some(truth_path) = &args.truth else {
+        bail!("--truth is needed (or --suite)");
+    };
+    let truth = deformseg::truth::open(truth_path)?;
+    let sequence = open_input(&args.inputs)?;
+    let reference = parse_reference(None, &sequence)?;
+    let methods: Vec<Method> = args.methods.iter().map(|&m| m.into()).collect();
+    let results = evaluate(
+        &methods,
+        &sequence,
+        &reference,
+        &params,
+        args.features.into(),
+        &truth.boundaries,
+        args.tolerance,
+    )?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&results)?);
+    } else {
+        print!(
+            "{}",
+            markdown_table(&results, &truth.boundaries, args.tolerance)
+        );
+    }
+    Ok(())
+}
+
+/// One row per method: its boundaries, every metric and its time.
+pub fn markdown_table(results: &[Evaluation], truth: &[usize], tolerance: usize) -> String {
+    let mut out = format!("truth: {truth:?}; matches within ±{tolerance} frames\n\n");
+    out += "| method | boundaries | precision | recall | F1 | missed | extra | Hausdorff | Rand index | time |\n";
+    out += "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for e in results {
+        let s = &e.scores;
+        out += &format!(
+            "| {} | {:?} | {:.3} | {:.3} | {:.3} | {} | {} | {} | {:.3} | {:.3} s |\n",
+            e.run.method.name(),
+            e.run.boundaries,
+            s.precision,
+            s.recall,
+            s.f1,
+            s.missed,
+            s.extra,
+            s.hausdorff,
+            s.rand_index,
+            e.run.seconds
+        );
+    }
+    out
+}

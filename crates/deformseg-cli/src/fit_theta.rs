@@ -1,0 +1,51 @@
+//! `deformseg fit-theta`: the θ1 that maximises the mean F1 over labelled sequences.
+
+use anyhow::{Result, bail};
+use deformseg::fit_theta::{fit, sweep};
+use deformseg::pipeline::{Reference, analyse};
+
+use crate::args::FitThetaArgs;
+use crate::segment::open_input;
+
+pub fn run(args: &FitThetaArgs) -> Result<()> {
+    if args.inputs.len() != args.truth.len() {
+        bail!(
+            "{} inputs but {} truth files: give one truth file per input, in the same order",
+            args.inputs.len(),
+            args.truth.len()
+        );
+    }
+    let params = args.method.params().validate()?.dense();
+    let mut sequences = Vec::new();
+    for (input, truth_path) in args.inputs.iter().zip(&args.truth) {
+        let truth = deformseg::truth::open(truth_path)?;
+        let sequence = open_input(std::slice::from_ref(input))?;
+        let analysis = analyse(&sequence, &Reference::Frame(0), &params)?;
+        let within = analysis
+            .within_segment
+            .as_ref()
+            .expect("the dense path keeps D_s");
+        let intervals = sweep(within, params.theta2() * analysis.frames() as f64);
+        sequences.push((intervals, truth.boundaries, analysis.frames()));
+    }
+    let result = fit(&sequences, args.tolerance);
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&result)?);
+        return Ok(());
+    }
+    println!(
+        "best θ1: ({:.6}, {:.6}], mean F1 {:.4} over {} sequence(s), ±{} frames",
+        result.best.0,
+        result.best.1,
+        result.f1,
+        sequences.len(),
+        args.tolerance
+    );
+    println!(
+        "\nmean F1 as a function of θ1:\n\n| θ1 from (excl.) | to (incl.) | mean F1 |\n|---:|---:|---:|"
+    );
+    for (low, high, f1) in &result.curve {
+        println!("| {low:.6} | {high:.6} | {f1:.4} |");
+    }
+    Ok(())
+}

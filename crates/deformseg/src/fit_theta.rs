@@ -1,0 +1,245 @@
+//! Choosing θ1: learned from labelled sequences (the paper's future work), or unsupervised.
+//!
+//! The segmentation depends on θ1 only through which windows satisfy D_s < ρ = θ1 · max D_s,
+//! so it can change only where ρ crosses a value of D_s. With v_0 = 0 < v_1 < … < v_L the
+//! distinct values of D_s, every θ1 in (v_k / max, v_{k+1} / max] gives the segmentation of
+//! the windows with D_s ≤ v_k. [`sweep`] computes the segmentation of each such interval
+//! once, in parallel, so any function of it (F1 against truth, the number of segments) is
+//! known exactly for every θ1 in (0, 1], without a grid.
+
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::error::Result;
+use crate::matrix::SquareMatrix;
+use crate::merge::merge_short_segments;
+use crate::metrics::score;
+use crate::params::ValidParams;
+use crate::pipeline::{Analysis, Reference, analyse, analyse_strains};
+use crate::segment::{boundaries, reaches, segment_by_reach};
+use crate::sequence::FrameSource;
+
+/// The θ1 interval (low, high] over which the segmentation is `boundaries`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ThetaInterval {
+    /// Exclusive lower end.
+    pub low: f64,
+    /// Inclusive upper end.
+    pub high: f64,
+    /// The boundaries (merge of short segments included).
+    pub boundaries: Vec<usize>,
+}
+
+/// Every distinct segmentation over θ1 in (0, 1], with its interval, in increasing θ1.
+/// `min_frames` is θ2 · M.
+pub fn sweep(within: &SquareMatrix, min_frames: f64) -> Vec<ThetaInterval> {
+    let max = within.max();
+    let frames = within.size();
+    if frames == 0 || max <= 0.0 {
+        return vec![ThetaInterval {
+            low: 0.0,
+            high: 1.0,
+            boundaries: if frames == 0 { Vec::new() } else { vec![0] },
+        }];
+    }
+    let values = distinct_values(within);
+    values
+        .par_windows(2)
+        .map(|pair| {
+            // D_s ≤ v_k  ⟺  D_s < next_up(v_k).
+            let rho = pair[0].next_up();
+            let reach = reaches(within, rho);
+            let segments = segment_by_reach(&reach, |p, q| within.get(p, q));
+            let merged = merge_short_segments(segments, within, min_frames);
+            ThetaInterval {
+                low: pair[0] / max,
+                high: pair[1] / max,
+                boundaries: boundaries(&merged),
+            }
+        })
+        .collect()
+}
+
+/// The distinct values of D_s above the diagonal, with 0, sorted.
+fn distinct_values(within: &SquareMatrix) -> Vec<f64> {
+    let frames = within.size();
+    let mut values: Vec<f64> = (0..frames)
+        .into_par_iter()
+        .flat_map_iter(|p| {
+            let row = &within.row(p)[p..];
+            let mut distinct: Vec<f64> = row.to_vec();
+            distinct.dedup();
+            distinct
+        })
+        .collect();
+    values.par_sort_unstable_by(f64::total_cmp);
+    values.dedup();
+    values
+}
+
+/// The best θ1 interval for labelled sequences and the mean F1 over all intervals.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ThetaFit {
+    /// The widest of the intervals with the highest mean F1: (low, high].
+    pub best: (f64, f64),
+    /// The mean F1 there.
+    pub f1: f64,
+    /// The mean F1 as a step function of θ1: (low, high, F1), increasing θ1, adjacent steps
+    /// with equal F1 joined.
+    pub curve: Vec<(f64, f64, f64)>,
+}
+
+/// The θ1 that maximises the mean F1 (±`tolerance` frames) over labelled sequences: for
+/// each, its sweep and its true boundaries.
+pub fn fit(sequences: &[(Vec<ThetaInterval>, Vec<usize>, usize)], tolerance: usize) -> ThetaFit {
+    // Per sequence, F1 on each of its intervals.
+    let steps: Vec<Vec<(f64, f64, f64)>> = sequences
+        .iter()
+        .map(|(intervals, truth, frames)| {
+            intervals
+                .iter()
+                .map(|i| {
+                    (
+                        i.low,
+                        i.high,
+                        score(&i.boundaries, truth, *frames, tolerance).f1,
+                    )
+                })
+                .collect()
+        })
+        .collect();
+    // Breakpoints of every sequence together; the mean F1 is constant between them.
+    let mut cuts: Vec<f64> = steps.iter().flatten().map(|s| s.1).collect();
+    cuts.push(0.0);
+    cuts.sort_by(f64::total_cmp);
+    cuts.dedup();
+    let mut curve: Vec<(f64, f64, f64)> = Vec::new();
+    for pair in cuts.windows(2) {
+        let (low, high) = (pair[0], pair[1]);
+        let mean = steps.iter().map(|s| f1_at(s, high)).sum::<f64>() / steps.len().max(1) as f64;
+        match curve.last_mut() {
+            Some(last) if last.2 == mean => last.1 = high,
+            _ => curve.push((low, high, mean)),
+        }
+    }
+    let top = curve.iter().map(|c| c.2).fold(f64::NEG_INFINITY, f64::max);
+    let best = curve
+        .iter()
+        .filter(|c| c.2 == top)
+        .max_by(|a, b| (a.1 - a.0).total_cmp(&(b.1 - b.0)))
+        .copied()
+        .unwrap_or((0.0, 1.0, 0.0));
+    ThetaFit {
+        best: (best.0, best.1),
+        f1: best.2,
+        curve,
+    }
+}
+
+/// F1 of a step function at θ (in (low, high] of one step).
+fn f1_at(steps: &[(f64, f64, f64)], theta: f64) -> f64 {
+    steps
+        .iter()
+        .find(|s| theta > s.0 && theta <= s.1)
+        .map_or(0.0, |s| s.2)
+}
+
+/// The unsupervised choice: the middle of the widest θ1 interval over which the number of
+/// segments stays the same, among those with at least 2 segments and at most M/2 (one
+/// segment, or nearly one per frame, says nothing about the motion). Falls back to 0.8.
+pub fn auto_theta1(intervals: &[ThetaInterval], frames: usize) -> f64 {
+    let mut runs: Vec<(f64, f64, usize)> = Vec::new();
+    for i in intervals {
+        let count = i.boundaries.len();
+        match runs.last_mut() {
+            Some(last) if last.2 == count => last.1 = i.high,
+            _ => runs.push((i.low, i.high, count)),
+        }
+    }
+    runs.into_iter()
+        .filter(|r| r.2 >= 2 && r.2 <= (frames / 2).max(2))
+        .max_by(|a, b| (a.1 - a.0).total_cmp(&(b.1 - b.0)))
+        .map_or(crate::params::DEFAULT_THETA1, |r| 0.5 * (r.0 + r.1))
+}
+
+/// Runs the method with θ1 chosen by [`auto_theta1`] (on the dense matrices): the analysis
+/// and the θ1 it used.
+pub fn analyse_with_auto_theta1(
+    source: &dyn FrameSource,
+    reference: &Reference,
+    params: &ValidParams,
+) -> Result<(Analysis, f64)> {
+    let dense = params.dense();
+    let first = analyse(source, reference, &dense)?;
+    let within = first
+        .within_segment
+        .as_ref()
+        .expect("the dense path keeps D_s");
+    let intervals = sweep(within, dense.theta2() * first.frames() as f64);
+    let theta1 = auto_theta1(&intervals, first.frames());
+    let chosen = dense.with_theta1(theta1)?;
+    let degenerate = first.degenerate_triangles;
+    let strain_time = first.timings.strain;
+    let mut analysis = analyse_strains(first.strains, &chosen);
+    analysis.degenerate_triangles = degenerate;
+    analysis.timings.strain = strain_time;
+    Ok((analysis, theta1))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::segment::temporal_segmentation;
+    use crate::within_segment::within_segment_dissimilarity;
+
+    fn within_of_blocks() -> SquareMatrix {
+        // Three blocks; the first two closer (0.5) than the third (1.0).
+        let labels = [0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 2, 2];
+        let mut df = SquareMatrix::zeros(12);
+        for p in 0..12 {
+            for q in 0..12 {
+                let value = match (labels[p], labels[q]) {
+                    (a, b) if a == b => 0.1 * (p.abs_diff(q) as f64 / 12.0),
+                    (0, 1) | (1, 0) => 0.5,
+                    _ => 1.0,
+                };
+                if p != q {
+                    df.set(p, q, value);
+                }
+            }
+        }
+        within_segment_dissimilarity(&df)
+    }
+
+    #[test]
+    fn sweep_matches_algorithm_1_at_every_theta() {
+        let within = within_of_blocks();
+        let intervals = sweep(&within, 0.0);
+        assert_eq!(intervals.first().unwrap().low, 0.0);
+        assert_eq!(intervals.last().unwrap().high, 1.0);
+        for i in &intervals {
+            for theta in [i.high, 0.5 * (i.low + i.high)] {
+                let direct = boundaries(&temporal_segmentation(&within, theta * within.max()));
+                assert_eq!(direct, i.boundaries, "θ1 = {theta}");
+            }
+        }
+    }
+
+    #[test]
+    fn fit_finds_the_interval_that_gives_the_truth() {
+        let within = within_of_blocks();
+        let intervals = sweep(&within, 0.0);
+        let fit = fit(&[(intervals.clone(), vec![0, 4, 7], 12)], 0);
+        assert_eq!(fit.f1, 1.0);
+        // Between 0.5 and 1.0 the first two blocks merge; at or below 0.5 they are apart.
+        assert!(
+            fit.best.1 <= 0.5 && fit.best.0 < fit.best.1,
+            "{:?}",
+            fit.best
+        );
+        let theta = 0.5 * (fit.best.0 + fit.best.1);
+        let direct = boundaries(&temporal_segmentation(&within, theta * within.max()));
+        assert_eq!(direct, vec![0, 4, 7]);
+        assert!(auto_theta1(&intervals, 12) > 0.0);
+    }
+}
