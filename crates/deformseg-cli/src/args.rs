@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use deformseg::baseline::Method;
+use deformseg::baseline::{BaselineOptions, Method};
 use deformseg::evaluate::FeatureKind;
 use deformseg::params::{
     DEFAULT_THETA1, DEFAULT_THETA2, MatrixPath, Params, default_memory_budget,
@@ -211,6 +211,60 @@ pub struct SegmentArgs {
     /// What the baselines see of each frame.
     #[arg(long, value_enum, default_value_t = FeaturesArg::Strains)]
     pub features: FeaturesArg,
+    #[command(flatten)]
+    pub baselines: BaselineArgs,
+}
+
+/// The baselines' parameters (unset: scaled to the sequence, see docs/evaluation.md).
+#[derive(Debug, clap::Args)]
+pub struct BaselineArgs {
+    /// PCA: k, frames of the initial fit. [default: M/7 in [4, 240]]
+    #[arg(long, value_name = "K")]
+    pub pca_initial: Option<usize>,
+    /// PCA: ℓ, lag of the error's derivative. [default: k/4, at least 2]
+    #[arg(long, value_name = "L")]
+    pub pca_lag: Option<usize>,
+    /// PCA: τ, energy the kept components hold. [default: 0.9]
+    #[arg(long, value_name = "TAU")]
+    pub pca_energy: Option<f64>,
+    /// PCA: k_σ, the cut threshold in standard deviations. [default: 3]
+    #[arg(long, value_name = "K_SIGMA")]
+    pub pca_deviations: Option<f64>,
+    /// PPCA: K0, the first window. [default: M/7 in [4, 240]]
+    #[arg(long, value_name = "K0")]
+    pub ppca_initial: Option<usize>,
+    /// PPCA: T, frames after the window whose Mahalanobis distance is averaged. [default: K0/2]
+    #[arg(long, value_name = "T")]
+    pub ppca_ahead: Option<usize>,
+    /// PPCA: Δ, the step of K. [default: 1]
+    #[arg(long, value_name = "DELTA")]
+    pub ppca_step: Option<usize>,
+    /// PPCA: τ. [default: 0.95]
+    #[arg(long, value_name = "TAU")]
+    pub ppca_energy: Option<f64>,
+    /// PPCA: how far past K0 the window may grow from one start. [default: 10 K0]
+    #[arg(long, value_name = "FRAMES")]
+    pub ppca_horizon: Option<usize>,
+    /// PELT: penalty per segment. [default: BIC, σ² · D · ln M]
+    #[arg(long, value_name = "BETA")]
+    pub pelt_penalty: Option<f64>,
+}
+
+impl BaselineArgs {
+    pub fn options(&self) -> BaselineOptions {
+        BaselineOptions {
+            pca_initial: self.pca_initial,
+            pca_lag: self.pca_lag,
+            pca_energy: self.pca_energy,
+            pca_deviations: self.pca_deviations,
+            ppca_initial: self.ppca_initial,
+            ppca_ahead: self.ppca_ahead,
+            ppca_step: self.ppca_step,
+            ppca_energy: self.ppca_energy,
+            ppca_horizon: self.ppca_horizon,
+            pelt_penalty: self.pelt_penalty,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -286,6 +340,8 @@ pub struct EvaluateArgs {
     pub results: PathBuf,
     #[command(flatten)]
     pub method: MethodArgs,
+    #[command(flatten)]
+    pub baselines: BaselineArgs,
 }
 
 #[derive(Debug, clap::Args)]

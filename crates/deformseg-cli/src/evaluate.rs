@@ -2,7 +2,7 @@
 
 use anyhow::{Result, bail};
 use deformseg::baseline::Method;
-use deformseg::evaluate::{Evaluation, evaluate};
+use deformseg::evaluate::{Evaluation, RunOptions, evaluate};
 use deformseg::suite;
 
 use crate::args::EvaluateArgs;
@@ -27,15 +27,13 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     let sequence = open_input(&args.inputs)?;
     let reference = parse_reference(None, &sequence)?;
     let methods: Vec<Method> = args.methods.iter().map(|&m| m.into()).collect();
-    let results = evaluate(
-        &methods,
-        &sequence,
-        &reference,
-        &params,
-        args.features.into(),
-        &truth.boundaries,
-        args.tolerance,
-    )?;
+    let options = RunOptions {
+        params: &params,
+        features: args.features.into(),
+        baselines: args.baselines.options(),
+        tolerance: args.tolerance,
+    };
+    let results = evaluate(&methods, &sequence, &reference, &options, &truth.boundaries)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&results)?);
     } else {

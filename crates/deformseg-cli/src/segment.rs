@@ -4,7 +4,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use deformseg::baseline::Method;
-use deformseg::evaluate::run_method;
+use deformseg::evaluate::{RunOptions, run_method};
 use deformseg::fit_theta::analyse_with_auto_theta1;
 use deformseg::io::obj_sequence::ObjSequence;
 use deformseg::pipeline::{Reference, analyse};
@@ -30,9 +30,13 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         let summary = Summary::new(&analysis, &sequence, &reference, &params);
         (summary, Some(analysis.timings))
     } else {
-        let tolerance = crate::demo::TOLERANCE;
-        let features = args.features.into();
-        let run = run_method(method, &sequence, &reference, &params, features, tolerance)?;
+        let options = RunOptions {
+            params: &params,
+            features: args.features.into(),
+            baselines: args.baselines.options(),
+            tolerance: crate::demo::TOLERANCE,
+        };
+        let run = run_method(method, &sequence, &reference, &options)?;
         let summary = Summary::from_boundaries(method, &run.boundaries, &sequence, 0);
         (summary, None)
     };

@@ -4,7 +4,7 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::baseline::{Features, Method};
+use crate::baseline::{BaselineOptions, Features, Method};
 use crate::error::Result;
 use crate::metrics::{Scores, score};
 use crate::normalise::population_std;
@@ -34,17 +34,29 @@ pub struct MethodRun {
     pub seconds: f64,
 }
 
-/// Runs `method` on `source`. The paper's method uses `params` (θ1, θ2, strain, δ); the
-/// baselines use the normalised strains (or aligned positions) with their default
-/// parameters scaled to the sequence, `tolerance` merging the two-way cuts.
+/// How a method runs: the paper's parameters, what the baselines see, their options, and the
+/// tolerance that merges two-way cuts.
+#[derive(Debug, Clone, Copy)]
+pub struct RunOptions<'a> {
+    /// The paper's parameters (θ1, θ2, strain, δ, matrices); the strain and δ also shape
+    /// the baselines' strain features.
+    pub params: &'a ValidParams,
+    /// What the baselines see of each frame.
+    pub features: FeatureKind,
+    /// The baselines' parameters.
+    pub baselines: BaselineOptions,
+    /// Frames within which the two-way cuts merge.
+    pub tolerance: usize,
+}
+
+/// Runs `method` on `source`.
 pub fn run_method(
     method: Method,
     source: &dyn FrameSource,
     reference: &Reference,
-    params: &ValidParams,
-    features: FeatureKind,
-    tolerance: usize,
+    options: &RunOptions<'_>,
 ) -> Result<MethodRun> {
+    let (params, features, tolerance) = (options.params, options.features, options.tolerance);
     let clock = Instant::now();
     let boundaries = match method {
         Method::Paper => analyse(source, reference, params)?.boundaries(),
@@ -66,7 +78,7 @@ pub fn run_method(
                 }
             };
             baseline
-                .run_baseline(&vectors, tolerance)
+                .run_baseline(&vectors, &options.baselines, tolerance)
                 .expect("every method but the paper's is a baseline")
         }
     };
@@ -87,21 +99,21 @@ pub struct Evaluation {
     pub scores: Scores,
 }
 
-/// Runs every method in `methods` and scores it against `truth` (boundaries with 0).
+/// Runs every method in `methods` and scores it against `truth` (boundaries with 0), within
+/// ±`options.tolerance` frames.
 pub fn evaluate(
     methods: &[Method],
     source: &dyn FrameSource,
     reference: &Reference,
-    params: &ValidParams,
-    features: FeatureKind,
+    options: &RunOptions<'_>,
     truth: &[usize],
-    tolerance: usize,
 ) -> Result<Vec<Evaluation>> {
     methods
         .iter()
         .map(|&method| {
-            let run = run_method(method, source, reference, params, features, tolerance)?;
-            let scores = score(&run.boundaries, truth, source.frame_count(), tolerance);
+            let run = run_method(method, source, reference, options)?;
+            let frames = source.frame_count();
+            let scores = score(&run.boundaries, truth, frames, options.tolerance);
             Ok(Evaluation { run, scores })
         })
         .collect()

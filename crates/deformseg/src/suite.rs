@@ -6,9 +6,10 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::baseline::BaselineOptions;
 use crate::baseline::Method;
 use crate::error::Result;
-use crate::evaluate::{FeatureKind, run_method};
+use crate::evaluate::{FeatureKind, RunOptions, run_method};
 use crate::fit_theta::{ThetaInterval, auto_theta1, fit, sweep};
 use crate::io::obj_sequence::ObjSequence;
 use crate::metrics::{Scores, score};
@@ -187,9 +188,7 @@ fn score_methods(
                 method,
                 source,
                 &Reference::Frame(0),
-                params,
-                FeatureKind::Strains,
-                tolerance,
+                &options(params, tolerance),
             )?;
             Ok(Row {
                 method,
@@ -217,9 +216,7 @@ fn horse_consistency(
             method,
             &sequence,
             &Reference::Frame(0),
-            params,
-            FeatureKind::Strains,
-            tolerance,
+            &options(params, tolerance),
         )?;
         let first: Vec<usize> = run
             .boundaries
@@ -241,6 +238,16 @@ fn horse_consistency(
         });
     }
     Ok(Some(out))
+}
+
+/// The suite runs every baseline with its defaults, on the normalised strains.
+fn options(params: &ValidParams, tolerance: usize) -> RunOptions<'_> {
+    RunOptions {
+        params,
+        features: FeatureKind::Strains,
+        baselines: BaselineOptions::default(),
+        tolerance,
+    }
 }
 
 fn with_zero(mut boundaries: Vec<usize>) -> Vec<usize> {

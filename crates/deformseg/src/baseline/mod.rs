@@ -55,18 +55,89 @@ impl Method {
         }
     }
 
-    /// Runs a baseline (not [`Method::Paper`], which needs the pipeline) with its default
-    /// parameters scaled to the sequence, `tolerance` frames merging the two-way cuts.
-    pub fn run_baseline(self, features: &Features, tolerance: usize) -> Option<Vec<usize>> {
+    /// Runs a baseline (not [`Method::Paper`], which needs the pipeline) with `options`
+    /// (defaults scaled to the sequence where unset), `tolerance` frames merging the two-way
+    /// cuts.
+    pub fn run_baseline(
+        self,
+        features: &Features,
+        options: &BaselineOptions,
+        tolerance: usize,
+    ) -> Option<Vec<usize>> {
         let frames = features.frames();
         Some(match self {
             Method::Paper => return None,
-            Method::Pca => pca::segment(features, &pca::PcaParams::scaled(frames)),
-            Method::Ppca => ppca::segment(features, &ppca::PpcaParams::scaled(frames)),
-            Method::PcaBoth => {
-                both_ways::segment(features, &pca::PcaParams::scaled(frames), tolerance)
-            }
-            Method::Pelt => pelt::segment(features, None),
+            Method::Pca => pca::segment(features, &options.pca(frames)),
+            Method::Ppca => ppca::segment(features, &options.ppca(frames)),
+            Method::PcaBoth => both_ways::segment(features, &options.pca(frames), tolerance),
+            Method::Pelt => pelt::segment(features, options.pelt_penalty),
         })
+    }
+}
+
+/// The baselines' parameters; each one left `None` takes its default scaled to the sequence
+/// ([`pca::PcaParams::scaled`], [`ppca::PpcaParams::scaled`], BIC for PELT).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct BaselineOptions {
+    /// PCA: k, frames of the initial fit.
+    pub pca_initial: Option<usize>,
+    /// PCA: ℓ, lag of the error's derivative.
+    pub pca_lag: Option<usize>,
+    /// PCA: τ, energy of the kept components.
+    pub pca_energy: Option<f64>,
+    /// PCA: k_σ, the cut threshold in standard deviations.
+    pub pca_deviations: Option<f64>,
+    /// PPCA: K0, the first window.
+    pub ppca_initial: Option<usize>,
+    /// PPCA: T, frames ahead.
+    pub ppca_ahead: Option<usize>,
+    /// PPCA: Δ, step of K.
+    pub ppca_step: Option<usize>,
+    /// PPCA: τ.
+    pub ppca_energy: Option<f64>,
+    /// PPCA: how far past K0 the window may grow from one start.
+    pub ppca_horizon: Option<usize>,
+    /// PELT: the penalty β per segment.
+    pub pelt_penalty: Option<f64>,
+}
+
+impl BaselineOptions {
+    /// PCA parameters for M frames.
+    pub fn pca(&self, frames: usize) -> pca::PcaParams {
+        let scaled = pca::PcaParams::scaled(frames);
+        let initial = self.pca_initial.unwrap_or(scaled.initial).max(2);
+        pca::PcaParams {
+            initial,
+            lag: self
+                .pca_lag
+                .unwrap_or(if self.pca_initial.is_some() {
+                    (initial / 4).max(2)
+                } else {
+                    scaled.lag
+                })
+                .max(1),
+            energy: self.pca_energy.unwrap_or(scaled.energy),
+            deviations: self.pca_deviations.unwrap_or(scaled.deviations),
+        }
+    }
+
+    /// PPCA parameters for M frames.
+    pub fn ppca(&self, frames: usize) -> ppca::PpcaParams {
+        let scaled = ppca::PpcaParams::scaled(frames);
+        let initial = self.ppca_initial.unwrap_or(scaled.initial).max(2);
+        ppca::PpcaParams {
+            initial,
+            ahead: self
+                .ppca_ahead
+                .unwrap_or(if self.ppca_initial.is_some() {
+                    (initial / 2).max(2)
+                } else {
+                    scaled.ahead
+                })
+                .max(1),
+            step: self.ppca_step.unwrap_or(scaled.step).max(1),
+            energy: self.ppca_energy.unwrap_or(scaled.energy),
+            horizon: self.ppca_horizon.unwrap_or(10 * initial),
+        }
     }
 }

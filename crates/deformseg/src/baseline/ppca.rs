@@ -7,7 +7,8 @@
 //! (x − μ)ᵀ C⁻¹ (x − μ) = Σ_j ((x − μ)·v_j)² / λ_j + (‖x − μ‖² − Σ_j ((x − μ)·v_j)²) / σ².
 //! A cut is placed at the first peak of H that follows a valley and rises above it by more
 //! than R = (H_max − H_min) / 10 (over the values of H from this start); the search restarts
-//! at the cut.
+//! at the cut. To bound the cost, H is computed for K up to K0 + horizon (default 10 K0)
+//! from each start: each value needs an eigendecomposition of the window.
 
 use super::Features;
 use super::window::WindowPca;
@@ -23,6 +24,8 @@ pub struct PpcaParams {
     pub step: usize,
     /// τ (Barbič: 0.95).
     pub energy: f64,
+    /// How far past K0 the window may grow from one start before the search gives up.
+    pub horizon: usize,
 }
 
 impl PpcaParams {
@@ -35,6 +38,7 @@ impl PpcaParams {
             ahead: (initial / 2).max(2),
             step: 1,
             energy: 0.95,
+            horizon: 10 * initial,
         }
     }
 }
@@ -54,7 +58,7 @@ fn next_cut(features: &Features, start: usize, params: &PpcaParams) -> Option<us
     let frames = features.frames();
     let mut curve: Vec<(usize, f64)> = Vec::new();
     let mut k = params.initial.max(2);
-    while start + k + params.ahead <= frames {
+    while start + k + params.ahead <= frames && k <= params.initial + params.horizon {
         curve.push((k, mean_mahalanobis(features, start, k, params)));
         k += params.step.max(1);
     }
@@ -136,6 +140,7 @@ mod tests {
             ahead: 10,
             step: 1,
             energy: 0.95,
+            horizon: 100,
         };
         let boundaries = segment(&features, &params);
         assert!(
