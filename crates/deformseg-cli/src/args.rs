@@ -107,7 +107,7 @@ pub struct ComputeArgs {
     /// dense: full M × M D_f and D_s; banded: only the band below ρ around the diagonal
     /// (memory ∝ M × longest segment); auto: dense when 16·M² bytes fit --memory-budget.
     #[arg(long, value_enum, default_value_t = MatricesArg::Auto)]
-    pub matrices: MatricesArg,
+    pub compute: MatricesArg,
     /// Memory the dense matrices may take before auto picks the band, in bytes or with a
     /// K, M, G suffix (powers of 1024). [default: a quarter of this machine's memory]
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
@@ -117,7 +117,7 @@ pub struct ComputeArgs {
 impl ComputeArgs {
     pub fn params(&self) -> Params {
         Params {
-            matrices: self.matrices.into(),
+            matrices: self.compute.into(),
             memory_budget: self.memory_budget.unwrap_or_else(default_memory_budget),
             ..Params::default()
         }
@@ -204,6 +204,22 @@ pub struct SegmentArgs {
     /// Also write the JSON document to FILE (atomically; never over an input).
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+    /// Draw D_f and D_s side by side (the paper's Figure 2) with the segments, as PNG.
+    #[arg(long, value_name = "OUT.png")]
+    pub heatmap: Option<PathBuf>,
+    /// Write D_f and D_s (and, with --strains, the raw strains) as a NumPy .npz archive.
+    #[arg(long, value_name = "OUT.npz")]
+    pub matrices: Option<PathBuf>,
+    /// With --matrices: also store the strains (M × N) as `strains`.
+    #[arg(long)]
+    pub strains: bool,
+    /// Write a self-contained HTML report: input, parameters, timings, heatmaps, a timeline,
+    /// the segments, and a 3D viewer that plays the animation coloured by segment.
+    #[arg(long, value_name = "OUT.html")]
+    pub report: Option<PathBuf>,
+    /// Largest report, in megabytes: frames are subsampled and positions quantised to fit.
+    #[arg(long, value_name = "MB", default_value_t = 25.0)]
+    pub report_max_mb: f64,
     /// The segmentation method: the paper's, or a baseline (Barbič et al.'s PCA or PPCA, PCA
     /// both ways as Lin et al., PELT), each with defaults scaled to the sequence.
     #[arg(long = "method", value_enum, default_value_t = MethodArg::Paper)]

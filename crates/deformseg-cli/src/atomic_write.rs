@@ -23,6 +23,15 @@ pub fn write_atomically(path: &Path, bytes: &[u8], inputs: &[&Path]) -> Result<(
         .with_context(|| format!("{}: cannot create a temporary file", folder.display()))?;
     file.write_all(bytes)
         .with_context(|| format!("{}: cannot write", path.display()))?;
+    // Temporary files are private (0600); an output is an ordinary file.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let permissions = std::fs::Permissions::from_mode(0o644);
+        file.as_file()
+            .set_permissions(permissions)
+            .with_context(|| format!("{}: cannot set permissions", path.display()))?;
+    }
     file.persist(path)
         .with_context(|| format!("{}: cannot write", path.display()))?;
     Ok(())

@@ -5,9 +5,13 @@
 
 mod args;
 mod atomic_write;
+mod canvas;
 mod demo;
 mod evaluate;
 mod fit_theta;
+mod heatmap;
+mod npz;
+mod report;
 mod segment;
 mod table;
 

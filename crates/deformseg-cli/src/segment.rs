@@ -2,24 +2,25 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use deformseg::baseline::Method;
 use deformseg::evaluate::{RunOptions, run_method};
 use deformseg::fit_theta::analyse_with_auto_theta1;
 use deformseg::io::obj_sequence::ObjSequence;
-use deformseg::pipeline::{Reference, analyse};
+use deformseg::pipeline::{Analysis, Reference, analyse};
 use deformseg::summary::Summary;
 
 use crate::args::{SegmentArgs, Theta1Arg};
 use crate::atomic_write::write_atomically;
 use crate::table::{describe_timings, format_table};
+use crate::{heatmap, npz, report};
 
 pub fn run(args: &SegmentArgs) -> Result<()> {
     let params = args.method.params().validate()?;
     let sequence = open_input(&args.inputs)?;
     let reference = parse_reference(args.reference.as_deref(), &sequence)?;
     let method = Method::from(args.method_choice);
-    let (summary, timings) = if method == Method::Paper {
+    let (summary, timings, analysis) = if method == Method::Paper {
         let (analysis, params) = match args.method.theta1 {
             Theta1Arg::Auto => {
                 let (analysis, theta1) = analyse_with_auto_theta1(&sequence, &reference, &params)?;
@@ -28,7 +29,7 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
             Theta1Arg::Value(_) => (analyse(&sequence, &reference, &params)?, params),
         };
         let summary = Summary::new(&analysis, &sequence, &reference, &params);
-        (summary, Some(analysis.timings))
+        (summary, Some(analysis.timings), Some(analysis))
     } else {
         let options = RunOptions {
             params: &params,
@@ -38,14 +39,19 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         };
         let run = run_method(method, &sequence, &reference, &options)?;
         let summary = Summary::from_boundaries(method, &run.boundaries, &sequence, 0);
-        (summary, None)
+        (summary, None, None)
     };
+    let inputs: Vec<&Path> = input_paths(&sequence, &reference);
+    if args.heatmap.is_some() || args.matrices.is_some() || args.report.is_some() {
+        let Some(analysis) = &analysis else {
+            bail!(
+                "--heatmap, --matrices and --report draw the paper's matrices: use --method paper"
+            );
+        };
+        write_pictures(args, &sequence, analysis, &summary, &inputs)?;
+    }
     let json = summary.to_json();
     if let Some(path) = &args.output {
-        let mut inputs: Vec<&Path> = sequence.files().iter().map(PathBuf::as_path).collect();
-        if let Reference::Mesh { name, .. } = &reference {
-            inputs.push(Path::new(name));
-        }
         write_atomically(path, format!("{json}\n").as_bytes(), &inputs)?;
     }
     if args.json {
@@ -57,6 +63,94 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Every file the run reads, which no output may overwrite.
+fn input_paths<'a>(sequence: &'a ObjSequence, reference: &'a Reference) -> Vec<&'a Path> {
+    let mut inputs: Vec<&Path> = sequence.files().iter().map(PathBuf::as_path).collect();
+    if let Reference::Mesh { name, .. } = reference {
+        inputs.push(Path::new(name));
+    }
+    inputs
+}
+
+/// The heatmap PNG, the matrices' .npz and the HTML report, as asked.
+fn write_pictures(
+    args: &SegmentArgs,
+    sequence: &ObjSequence,
+    analysis: &Analysis,
+    summary: &Summary,
+    inputs: &[&Path],
+) -> Result<()> {
+    let (Some(frame), Some(within)) = (&analysis.frame_dissimilarity, &analysis.within_segment)
+    else {
+        bail!("the heatmaps, matrices and report need the dense matrices: add --compute dense");
+    };
+    let name = input_name(&args.inputs);
+    if let Some(path) = &args.heatmap {
+        let picture = heatmap::render(&heatmap::Heatmap {
+            title: heatmap_title(&name, summary, analysis),
+            frame_dissimilarity: frame,
+            within_segment: within,
+            segments: &analysis.segments,
+            rho: analysis.rho,
+        });
+        write_atomically(path, &picture.png()?, inputs)?;
+    }
+    if let Some(path) = &args.matrices {
+        let m = analysis.frames();
+        let mut arrays = vec![
+            npz::Array {
+                name: "frame_dissimilarity",
+                shape: vec![m, m],
+                values: frame.as_slice(),
+            },
+            npz::Array {
+                name: "within_segment",
+                shape: vec![m, m],
+                values: within.as_slice(),
+            },
+        ];
+        if args.strains {
+            arrays.push(npz::Array {
+                name: "strains",
+                shape: vec![m, analysis.triangles()],
+                values: analysis.strains.as_slice(),
+            });
+        }
+        write_atomically(path, &npz::npz(&arrays)?, inputs)?;
+    }
+    if let Some(path) = &args.report {
+        let html = report::render(&report::ReportInput {
+            name: &name,
+            sequence,
+            analysis,
+            summary,
+            heatmap_title: heatmap_title(&name, summary, analysis),
+            max_bytes: (args.report_max_mb * 1e6) as usize,
+        })?;
+        write_atomically(path, html.as_bytes(), inputs)?;
+    }
+    Ok(())
+}
+
+fn input_name(inputs: &[PathBuf]) -> String {
+    match inputs {
+        [single] => single.file_name().map_or_else(
+            || single.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        ),
+        many => format!("{} files", many.len()),
+    }
+}
+
+fn heatmap_title(name: &str, summary: &Summary, analysis: &Analysis) -> String {
+    let theta1 = summary.parameters.as_ref().map_or(0.0, |p| p.theta1);
+    format!(
+        "{name}: theta1 = {theta1}, rho = {:.3}, {} segments",
+        analysis.rho,
+        analysis.segments.len()
+    )
 }
 
 pub fn open_input(inputs: &[PathBuf]) -> Result<ObjSequence> {

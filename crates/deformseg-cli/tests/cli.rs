@@ -275,7 +275,7 @@ fn json_is_byte_identical_whatever_the_threads_and_the_path() {
                 "--theta1",
                 "0.6",
             ])
-            .args(["--matrices", matrices])
+            .args(["--compute", matrices])
             .output()
             .unwrap();
         assert!(output.status.success(), "{}", stderr(&output));
@@ -431,4 +431,177 @@ fn segment_runs_baselines_and_auto_theta1() {
     let theta1 = json["parameters"]["theta1"].as_f64().unwrap();
     assert!(theta1 > 0.0 && theta1 <= 1.0, "{theta1}");
     assert_eq!(json["method"], "paper");
+}
+
+/// Decodes an RGB PNG: (width, height, pixels).
+fn read_png(path: &Path) -> (usize, usize, Vec<u8>) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut pixels = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut pixels).unwrap();
+    (info.width as usize, info.height as usize, pixels)
+}
+
+#[test]
+fn heatmap_outlines_segments_and_matrices_load_as_npz() {
+    let dir = demo_folder(11);
+    let folder = dir.path().join("creature");
+    let picture = dir.path().join("heat.png");
+    let archive = dir.path().join("matrices.npz");
+    let output = deformseg(&[
+        "segment",
+        folder.to_str().unwrap(),
+        "--theta1",
+        "0.6",
+        "--json",
+        "--heatmap",
+        picture.to_str().unwrap(),
+        "--matrices",
+        archive.to_str().unwrap(),
+        "--strains",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    let frames = json["frames"].as_u64().unwrap() as usize;
+    let (width, height, pixels) = read_png(&picture);
+    // Two square panels of 600 / M pixels a frame (2 here), a colour bar, margins.
+    let cell = 600 / frames;
+    assert!(
+        width > 2 * cell * frames + 100 && height > cell * frames + 100,
+        "{width} × {height}"
+    );
+    let pixel = |x: usize, y: usize| &pixels[(y * width + x) * 3..(y * width + x) * 3 + 3];
+    // The second segment's square on the D_f panel (which starts at x = 90, y = 70): its
+    // top edge is white, its interior is not.
+    let segment = &json["segments"][1];
+    let (start, end) = (
+        segment["start"].as_u64().unwrap() as usize,
+        segment["end"].as_u64().unwrap() as usize,
+    );
+    let (x0, y0) = (90 + start * cell, 70 + start * cell);
+    let middle = 90 + (start + end) / 2 * cell;
+    assert_eq!(pixel(middle, y0), &[255, 255, 255], "boundary pixel");
+    let inside = pixel(middle, 70 + (start + end) / 2 * cell);
+    assert_ne!(inside, &[255, 255, 255], "interior pixel");
+    assert_ne!(pixel(x0 + 3, y0 + 3), pixel(x0, y0));
+
+    let bytes = std::fs::read(&archive).unwrap();
+    assert_eq!(&bytes[..2], b"PK");
+    for name in [
+        "frame_dissimilarity.npy",
+        "within_segment.npy",
+        "strains.npy",
+    ] {
+        let needle = name.as_bytes();
+        assert!(
+            bytes.windows(needle.len()).any(|w| w == needle),
+            "{name} missing"
+        );
+    }
+    // Uncompressed f64 arrays: 2 M² + M N values at least.
+    let triangles = json["triangles"].as_u64().unwrap() as usize;
+    assert!(bytes.len() > (2 * frames * frames + frames * triangles) * 8);
+}
+
+#[test]
+fn report_works_in_a_real_browser() {
+    let browser = std::env::var("CHROMIUM").unwrap_or_else(|_| "/usr/bin/chromium".to_owned());
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/browser/report.mjs");
+    let modules =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/browser/node_modules/playwright-core");
+    let node = Command::new("node").arg("--version").output();
+    let missing: Vec<&str> = [
+        (!Path::new(&browser).exists()).then_some("chromium (apt-get install chromium)"),
+        node.is_err().then_some("node"),
+        (!modules.exists())
+            .then_some("playwright-core (npm ci --prefix crates/deformseg-cli/tests/browser)"),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    if !missing.is_empty() {
+        let message = format!("NO BROWSER TEST: missing {}", missing.join(", "));
+        assert!(
+            std::env::var("CI").is_err(),
+            "{message}; .ci/run installs them"
+        );
+        println!("{message}; skipped");
+        return;
+    }
+    let dir = demo_folder(12);
+    let folder = dir.path().join("creature");
+    let report = dir.path().join("report.html");
+    let output = deformseg(&[
+        "segment",
+        folder.to_str().unwrap(),
+        "--theta1",
+        "0.6",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let html = std::fs::read_to_string(&report).unwrap();
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "the report must not reach the network"
+    );
+    let artefacts = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report-screenshots");
+    std::fs::create_dir_all(&artefacts).unwrap();
+    let run = Command::new("node")
+        .arg(&script)
+        .arg(&report)
+        .arg(&artefacts)
+        .env("CHROMIUM", &browser)
+        .output()
+        .unwrap();
+    let result = stdout(&run);
+    assert!(
+        run.status.success(),
+        "browser checks failed: {result}\n{}",
+        stderr(&run)
+    );
+    let checks: serde_json::Value = serde_json::from_str(result.lines().last().unwrap()).unwrap();
+    for (name, passed) in checks["checks"].as_object().unwrap() {
+        assert_eq!(passed, true, "{name} failed: {result}");
+    }
+    assert!(artefacts.join("report-start.png").exists());
+    println!("screenshots in {}", artefacts.display());
+}
+
+#[test]
+fn report_fits_its_size_limit_by_subsampling_frames() {
+    let dir = demo_folder(13);
+    let folder = dir.path().join("creature");
+    let report = dir.path().join("small.html");
+    let output = deformseg(&[
+        "segment",
+        folder.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+        "--report-max-mb",
+        "1",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let html = std::fs::read_to_string(&report).unwrap();
+    assert!(html.len() <= 1_000_000, "{} bytes", html.len());
+    assert!(
+        html.contains("frames are embedded (every"),
+        "no notice of the subsampling"
+    );
+    assert!(html.contains("quantised to 16 bits"));
+
+    let output = deformseg(&[
+        "segment",
+        folder.to_str().unwrap(),
+        "--report",
+        report.to_str().unwrap(),
+        "--compute",
+        "banded",
+    ]);
+    assert!(!output.status.success());
+    assert!(
+        stderr(&output).contains("--compute dense"),
+        "{}",
+        stderr(&output)
+    );
 }

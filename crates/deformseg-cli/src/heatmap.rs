@@ -1,0 +1,201 @@
+//! The paper's Figure 2: D_f and D_s side by side as colour pictures, segments outlined on
+//! the diagonal, one colour bar with ρ marked.
+//!
+//! A matrix larger than the panel is reduced by the maximum of each block of frames, so that
+//! no peak disappears; a small one gets square cells of several pixels per frame pair.
+
+use deformseg::matrix::SquareMatrix;
+use deformseg::segment::Segment;
+
+use crate::canvas::{Canvas, Rgb, viridis};
+
+/// Largest panel side, in pixels.
+const PANEL: usize = 600;
+const TEXT: usize = 2;
+const INK: Rgb = [30, 30, 30];
+const OUTLINE: Rgb = [255, 255, 255];
+const LEFT: usize = 90;
+const TOP: usize = 70;
+const GAP: usize = 50;
+const BAR: usize = 24;
+
+/// What the picture shows.
+pub struct Heatmap<'a> {
+    pub title: String,
+    pub frame_dissimilarity: &'a SquareMatrix,
+    pub within_segment: &'a SquareMatrix,
+    pub segments: &'a [Segment],
+    pub rho: f64,
+}
+
+/// How frames map to pixels: `block` frames per cell, `cell` pixels per cell side.
+#[derive(Debug, Clone, Copy)]
+pub struct Scale {
+    pub block: usize,
+    pub cell: usize,
+    pub cells: usize,
+}
+
+impl Scale {
+    pub fn for_frames(frames: usize) -> Self {
+        let frames = frames.max(1);
+        if frames <= PANEL {
+            Self {
+                block: 1,
+                cell: (PANEL / frames).max(1),
+                cells: frames,
+            }
+        } else {
+            let block = frames.div_ceil(PANEL);
+            Self {
+                block,
+                cell: 1,
+                cells: frames.div_ceil(block),
+            }
+        }
+    }
+
+    pub fn side(&self) -> usize {
+        self.cells * self.cell
+    }
+
+    /// Pixel offset of frame boundary `frame` (the left edge of frame `frame`).
+    pub fn offset(&self, frame: usize) -> usize {
+        frame.div_ceil(self.block).min(self.cells) * self.cell
+    }
+}
+
+/// Where the two panels sit, for tests and the report.
+pub struct Layout {
+    pub scale: Scale,
+    pub panels: [(usize, usize); 2],
+}
+
+pub fn layout(frames: usize) -> Layout {
+    let scale = Scale::for_frames(frames);
+    let second = LEFT + scale.side() + GAP;
+    Layout {
+        scale,
+        panels: [(LEFT, TOP), (second, TOP)],
+    }
+}
+
+pub fn render(heatmap: &Heatmap<'_>) -> Canvas {
+    let frames = heatmap.frame_dissimilarity.size();
+    let layout = layout(frames);
+    let side = layout.scale.side();
+    let bar_x = layout.panels[1].0 + side + GAP;
+    let width = (bar_x + BAR + 200).max(LEFT + Canvas::text_width(&heatmap.title, TEXT) + 20);
+    let height = TOP + side + 70;
+    let mut canvas = Canvas::new(width, height, [255, 255, 255]);
+    let max = heatmap.within_segment.max().max(f64::MIN_POSITIVE);
+    canvas.text(LEFT, 12, &heatmap.title, TEXT, INK);
+    let names = ["D_f (eq. 2)", "D_s (eq. 3)"];
+    let matrices = [heatmap.frame_dissimilarity, heatmap.within_segment];
+    for ((&(x, y), matrix), name) in layout.panels.iter().zip(matrices).zip(names) {
+        canvas.text(x, y - 26, name, TEXT, INK);
+        draw_matrix(&mut canvas, matrix, layout.scale, x, y, max);
+        for s in heatmap.segments {
+            let (a, b) = (layout.scale.offset(s.start), layout.scale.offset(s.end + 1));
+            let thickness = if layout.scale.cell >= 4 { 2 } else { 1 };
+            canvas.outline(x + a, y + a, b - a, b - a, thickness, OUTLINE);
+        }
+        draw_ticks(&mut canvas, frames, layout.scale, x, y, x == LEFT);
+    }
+    draw_colour_bar(&mut canvas, bar_x, TOP, side, max, heatmap.rho);
+    let caption = "frame (0-based)";
+    canvas.text(
+        LEFT + side / 2 - Canvas::text_width(caption, TEXT) / 2,
+        TOP + side + 44,
+        caption,
+        TEXT,
+        INK,
+    );
+    canvas
+}
+
+/// Each cell coloured by the maximum of its block of frame pairs.
+fn draw_matrix(
+    canvas: &mut Canvas,
+    matrix: &SquareMatrix,
+    scale: Scale,
+    x: usize,
+    y: usize,
+    max: f64,
+) {
+    let frames = matrix.size();
+    for i in 0..scale.cells {
+        let rows = i * scale.block..((i + 1) * scale.block).min(frames);
+        for j in 0..scale.cells {
+            let columns = j * scale.block..((j + 1) * scale.block).min(frames);
+            let mut value = 0.0f64;
+            for p in rows.clone() {
+                for q in columns.clone() {
+                    value = value.max(matrix.get(p, q));
+                }
+            }
+            let colour = viridis(value / max);
+            canvas.fill_rect(
+                x + j * scale.cell,
+                y + i * scale.cell,
+                scale.cell,
+                scale.cell,
+                colour,
+            );
+        }
+    }
+}
+
+/// Frame numbers every round step along the bottom (and the left, for the first panel).
+fn draw_ticks(canvas: &mut Canvas, frames: usize, scale: Scale, x: usize, y: usize, left: bool) {
+    let side = scale.side();
+    let pixels_per_frame = side as f64 / frames.max(1) as f64;
+    let step = [
+        1, 2, 5, 10, 20, 25, 50, 100, 200, 250, 500, 1000, 2000, 5000, 10_000, 20_000, 50_000,
+    ]
+    .into_iter()
+    .find(|&s| s as f64 * pixels_per_frame >= 70.0)
+    .unwrap_or(100_000);
+    for frame in (0..frames).step_by(step) {
+        let at = (frame as f64 * pixels_per_frame + pixels_per_frame / 2.0) as usize;
+        let label = frame.to_string();
+        let w = Canvas::text_width(&label, TEXT);
+        canvas.fill_rect(x + at, y + side, 1, 6, INK);
+        canvas.text(
+            (x + at).saturating_sub(w / 2),
+            y + side + 10,
+            &label,
+            TEXT,
+            INK,
+        );
+        if left {
+            canvas.fill_rect(x - 6, y + at, 6, 1, INK);
+            canvas.text(
+                x.saturating_sub(10 + w),
+                (y + at).saturating_sub(8),
+                &label,
+                TEXT,
+                INK,
+            );
+        }
+    }
+}
+
+/// The colour bar from 0 (bottom) to max D_s (top), with ρ marked.
+fn draw_colour_bar(canvas: &mut Canvas, x: usize, y: usize, height: usize, max: f64, rho: f64) {
+    for row in 0..height {
+        let t = 1.0 - row as f64 / (height.max(2) - 1) as f64;
+        canvas.fill_rect(x, y + row, BAR, 1, viridis(t));
+    }
+    canvas.text(x + BAR + 8, y, &format!("{max:.3}"), TEXT, INK);
+    canvas.text(x + BAR + 8, y + height - 16, "0", TEXT, INK);
+    let at = y + ((1.0 - (rho / max).clamp(0.0, 1.0)) * (height - 1) as f64) as usize;
+    canvas.fill_rect(x - 6, at, BAR + 12, 2, [220, 30, 30]);
+    canvas.text(
+        x + BAR + 8,
+        at.saturating_sub(8),
+        &format!("rho {rho:.3}"),
+        TEXT,
+        [200, 20, 20],
+    );
+}
