@@ -374,6 +374,9 @@ pub struct FitThetaArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Also draw the mean F1 against θ1 as a PNG, the best interval shaded.
+    #[arg(long, value_name = "OUT.png")]
+    pub plot: Option<PathBuf>,
     #[command(flatten)]
     pub method: MethodArgs,
 }

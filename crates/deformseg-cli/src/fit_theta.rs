@@ -5,7 +5,9 @@ use deformseg::fit_theta::{fit, sweep};
 use deformseg::pipeline::{Reference, analyse};
 
 use crate::args::FitThetaArgs;
+use crate::atomic_write::write_atomically;
 use crate::segment::open_input;
+use crate::theta_plot;
 
 pub fn run(args: &FitThetaArgs) -> Result<()> {
     if args.inputs.len() != args.truth.len() {
@@ -29,6 +31,15 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
         sequences.push((intervals, truth.boundaries, analysis.frames()));
     }
     let result = fit(&sequences, args.tolerance);
+    if let Some(path) = &args.plot {
+        let title = format!(
+            "best F1 {:.3} on ({:.3}, {:.3}]",
+            result.f1, result.best.0, result.best.1
+        );
+        let picture = theta_plot::render(&result.curve, result.best, &title);
+        let inputs: Vec<&std::path::Path> = args.truth.iter().map(|p| p.as_path()).collect();
+        write_atomically(path, &picture.png()?, &inputs)?;
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&result)?);
         return Ok(());

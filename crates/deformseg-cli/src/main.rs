@@ -14,6 +14,7 @@ mod npz;
 mod report;
 mod segment;
 mod table;
+mod theta_plot;
 
 use clap::Parser;
 

@@ -356,14 +356,19 @@ fn fit_theta_finds_an_interval_that_recovers_the_truth() {
     let dir = demo_folder(9);
     let folder = dir.path().join("creature");
     let truth = folder.join("truth.json");
+    let plot = dir.path().join("f1.png");
     let output = deformseg(&[
         "fit-theta",
         folder.to_str().unwrap(),
         "--truth",
         truth.to_str().unwrap(),
         "--json",
+        "--plot",
+        plot.to_str().unwrap(),
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
+    let (width, height, _) = read_png(&plot);
+    assert_eq!((width, height), (720, 360));
     let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
     assert_eq!(json["f1"], 1.0, "{json}");
     let (low, high) = (
