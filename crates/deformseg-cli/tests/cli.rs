@@ -18,6 +18,12 @@ fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
+/// The command failed, and its message says `text`.
+fn assert_fails_with(output: &Output, text: &str) {
+    assert!(!output.status.success(), "expected a failure");
+    assert!(stderr(output).contains(text), "{}", stderr(output));
+}
+
 /// Runs `demo --out` into a fresh folder and returns it.
 fn demo_folder(seed: u64) -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
@@ -153,12 +159,7 @@ fn output_file_is_written_and_never_over_an_input() {
         "--output",
         frame.to_str().unwrap(),
     ]);
-    assert!(!output.status.success());
-    assert!(
-        stderr(&output).contains("refusing to overwrite an input"),
-        "{}",
-        stderr(&output)
-    );
+    assert_fails_with(&output, "refusing to overwrite an input");
     assert_eq!(std::fs::read(&frame).unwrap(), before);
 }
 
@@ -202,16 +203,10 @@ fn bad_input_and_parameters_fail_with_a_message_naming_them() {
     let folder_text = folder.to_str().unwrap();
 
     let output = deformseg(&["segment", folder_text, "--theta1", "1.5"]);
-    assert!(!output.status.success());
-    assert!(stderr(&output).contains("theta1"), "{}", stderr(&output));
+    assert_fails_with(&output, "theta1");
 
     let output = deformseg(&["segment", folder_text, "--reference", "100000"]);
-    assert!(!output.status.success());
-    assert!(
-        stderr(&output).contains("reference frame 100000"),
-        "{}",
-        stderr(&output)
-    );
+    assert_fails_with(&output, "reference frame 100000");
 
     let broken = folder.join("creature-0007.obj");
     let mut text = std::fs::read_to_string(&broken).unwrap();
@@ -226,8 +221,7 @@ fn bad_input_and_parameters_fail_with_a_message_naming_them() {
         "segment",
         Path::new(folder_text).join("missing").to_str().unwrap(),
     ]);
-    assert!(!output.status.success());
-    assert!(stderr(&output).contains("missing"), "{}", stderr(&output));
+    assert_fails_with(&output, "missing");
 }
 
 #[test]
@@ -299,12 +293,7 @@ fn memory_budget_accepts_units_and_rejects_nonsense() {
     let output = deformseg(&["segment", folder, "--json", "--memory-budget", "1K"]);
     assert!(output.status.success(), "{}", stderr(&output));
     let output = deformseg(&["segment", folder, "--memory-budget", "lots"]);
-    assert!(!output.status.success());
-    assert!(
-        stderr(&output).contains("--memory-budget"),
-        "{}",
-        stderr(&output)
-    );
+    assert_fails_with(&output, "--memory-budget");
 }
 
 #[test]
@@ -399,12 +388,7 @@ fn fit_theta_finds_an_interval_that_recovers_the_truth() {
         truth.to_str().unwrap(),
         truth.to_str().unwrap(),
     ]);
-    assert!(!output.status.success());
-    assert!(
-        stderr(&output).contains("one truth file per input"),
-        "{}",
-        stderr(&output)
-    );
+    assert_fails_with(&output, "one truth file per input");
 }
 
 #[test]
@@ -603,10 +587,5 @@ fn report_fits_its_size_limit_by_subsampling_frames() {
         "--compute",
         "banded",
     ]);
-    assert!(!output.status.success());
-    assert!(
-        stderr(&output).contains("--compute dense"),
-        "{}",
-        stderr(&output)
-    );
+    assert_fails_with(&output, "--compute dense");
 }

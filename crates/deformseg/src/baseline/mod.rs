@@ -18,6 +18,12 @@ pub mod window;
 
 pub use features::Features;
 
+/// The first window of Barbič's methods scaled to M frames: M/7 (the paper used 7 for its
+/// 51-frame Camel), within Barbič's 240 frames and at least 4.
+pub fn scaled_initial(frames: usize) -> usize {
+    (frames / 7).clamp(4, 240)
+}
+
 /// The segmentation methods `deformseg` offers.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]

@@ -32,7 +32,7 @@ impl PpcaParams {
     /// Defaults scaled to M frames like [`super::pca::PcaParams::scaled`]: K0 = M/7 in
     /// [4, 240], T = K0/2 (at least 2), Δ = 1, τ = 0.95.
     pub fn scaled(frames: usize) -> Self {
-        let initial = (frames / 7).clamp(4, 240);
+        let initial = super::scaled_initial(frames);
         Self {
             initial,
             ahead: (initial / 2).max(2),
