@@ -106,8 +106,8 @@ impl MethodArgs {
 pub struct ComputeArgs {
     /// dense: full M × M D_f and D_s; banded: only the band below ρ around the diagonal
     /// (memory ∝ M × longest segment); auto: dense when 16·M² bytes fit --memory-budget.
-    #[arg(long, value_enum, default_value_t = MatricesArg::Auto)]
-    pub compute: MatricesArg,
+    #[arg(long, value_enum, default_value_t = ComputeArg::Auto)]
+    pub compute: ComputeArg,
     /// Memory the dense matrices may take before auto picks the band, in bytes or with a
     /// K, M, G suffix (powers of 1024). [default: a quarter of this machine's memory]
     #[arg(long, value_name = "SIZE", value_parser = parse_size)]
@@ -125,7 +125,7 @@ impl ComputeArgs {
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum MatricesArg {
+pub enum ComputeArg {
     /// Dense when it fits the memory budget, banded otherwise.
     Auto,
     /// Full M × M matrices.
@@ -134,12 +134,12 @@ pub enum MatricesArg {
     Banded,
 }
 
-impl From<MatricesArg> for MatrixPath {
-    fn from(value: MatricesArg) -> Self {
+impl From<ComputeArg> for MatrixPath {
+    fn from(value: ComputeArg) -> Self {
         match value {
-            MatricesArg::Auto => MatrixPath::Auto,
-            MatricesArg::Dense => MatrixPath::Dense,
-            MatricesArg::Banded => MatrixPath::Banded,
+            ComputeArg::Auto => MatrixPath::Auto,
+            ComputeArg::Dense => MatrixPath::Dense,
+            ComputeArg::Banded => MatrixPath::Banded,
         }
     }
 }
