@@ -15,7 +15,7 @@ use crate::matrix::SquareMatrix;
 use crate::merge::merge_short_segments;
 use crate::metrics::score;
 use crate::params::ValidParams;
-use crate::pipeline::{Analysis, Reference, analyse, analyse_strains};
+use crate::pipeline::{Analysis, Reference, analyse};
 use crate::segment::{boundaries, reaches, segment_by_reach};
 use crate::sequence::FrameSource;
 
@@ -178,11 +178,9 @@ pub fn analyse_with_auto_theta1(
     let intervals = sweep(within, dense.theta2() * first.frames() as f64);
     let theta1 = auto_theta1(&intervals, first.frames());
     let chosen = dense.with_theta1(theta1)?;
-    let degenerate = first.degenerate_triangles;
-    let strain_time = first.timings.strain;
-    let mut analysis = analyse_strains(first.strains, &chosen);
-    analysis.degenerate_triangles = degenerate;
-    analysis.timings.strain = strain_time;
+    let analysis = first
+        .resegmented(&chosen)
+        .expect("the dense path keeps D_s");
     Ok((analysis, theta1))
 }
 

@@ -205,9 +205,7 @@ fn dense(vectors: &FrameVectors, params: &ValidParams, timings: &mut Timings) ->
 
     let clock = Instant::now();
     let max_dissimilarity = within.max();
-    let rho = params.theta1() * max_dissimilarity;
-    let unmerged = temporal_segmentation(&within, rho);
-    let segments = merge_short_segments(unmerged.clone(), &within, params.theta2() * frames as f64);
+    let (rho, unmerged, segments) = segment_dense(&within, params, frames);
     timings.segmentation = clock.elapsed();
     Matrices {
         frame_dissimilarity: Some(frame),
@@ -217,6 +215,33 @@ fn dense(vectors: &FrameVectors, params: &ValidParams, timings: &mut Timings) ->
         rho,
         unmerged,
         segments,
+    }
+}
+
+/// ρ, Algorithm 1 and the merge on a dense D_s.
+fn segment_dense(
+    within: &SquareMatrix,
+    params: &ValidParams,
+    frames: usize,
+) -> (f64, Vec<Segment>, Vec<Segment>) {
+    let rho = params.theta1() * within.max();
+    let unmerged = temporal_segmentation(within, rho);
+    let segments = merge_short_segments(unmerged.clone(), within, params.theta2() * frames as f64);
+    (rho, unmerged, segments)
+}
+
+impl Analysis {
+    /// The same analysis segmented with other θ1 and θ2, reusing its dense D_f and D_s
+    /// (which do not depend on them); `None` on the banded path, which keeps no D_s.
+    pub fn resegmented(mut self, params: &ValidParams) -> Option<Analysis> {
+        let within = self.within_segment.as_ref()?;
+        let clock = Instant::now();
+        let (rho, unmerged, segments) = segment_dense(within, params, self.frames());
+        self.rho = rho;
+        self.unmerged = unmerged;
+        self.segments = segments;
+        self.timings.segmentation = clock.elapsed();
+        Some(self)
     }
 }
 

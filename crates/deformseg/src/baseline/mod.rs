@@ -108,42 +108,28 @@ pub struct BaselineOptions {
 }
 
 impl BaselineOptions {
-    /// PCA parameters for M frames.
+    /// PCA parameters for M frames: the defaults for the first window, overridden where set.
     pub fn pca(&self, frames: usize) -> pca::PcaParams {
-        let scaled = pca::PcaParams::scaled(frames);
-        let initial = self.pca_initial.unwrap_or(scaled.initial).max(2);
+        let initial = self.pca_initial.unwrap_or(scaled_initial(frames)).max(2);
+        let defaults = pca::PcaParams::with_initial(initial);
         pca::PcaParams {
             initial,
-            lag: self
-                .pca_lag
-                .unwrap_or(if self.pca_initial.is_some() {
-                    (initial / 4).max(2)
-                } else {
-                    scaled.lag
-                })
-                .max(1),
-            energy: self.pca_energy.unwrap_or(scaled.energy),
-            deviations: self.pca_deviations.unwrap_or(scaled.deviations),
+            lag: self.pca_lag.unwrap_or(defaults.lag).max(1),
+            energy: self.pca_energy.unwrap_or(defaults.energy),
+            deviations: self.pca_deviations.unwrap_or(defaults.deviations),
         }
     }
 
-    /// PPCA parameters for M frames.
+    /// PPCA parameters for M frames: the defaults for the first window, overridden where set.
     pub fn ppca(&self, frames: usize) -> ppca::PpcaParams {
-        let scaled = ppca::PpcaParams::scaled(frames);
-        let initial = self.ppca_initial.unwrap_or(scaled.initial).max(2);
+        let initial = self.ppca_initial.unwrap_or(scaled_initial(frames)).max(2);
+        let defaults = ppca::PpcaParams::with_initial(initial);
         ppca::PpcaParams {
             initial,
-            ahead: self
-                .ppca_ahead
-                .unwrap_or(if self.ppca_initial.is_some() {
-                    (initial / 2).max(2)
-                } else {
-                    scaled.ahead
-                })
-                .max(1),
-            step: self.ppca_step.unwrap_or(scaled.step).max(1),
-            energy: self.ppca_energy.unwrap_or(scaled.energy),
-            horizon: self.ppca_horizon.unwrap_or(10 * initial),
+            ahead: self.ppca_ahead.unwrap_or(defaults.ahead).max(1),
+            step: self.ppca_step.unwrap_or(defaults.step).max(1),
+            energy: self.ppca_energy.unwrap_or(defaults.energy),
+            horizon: self.ppca_horizon.unwrap_or(defaults.horizon),
         }
     }
 }

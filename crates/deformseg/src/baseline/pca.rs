@@ -30,7 +30,11 @@ impl PcaParams {
     /// Defaults scaled to a sequence of M frames: k = M/7 (the paper used k = 7 for its
     /// 51-frame Camel), clamped to [4, 240]; ℓ = k/4, at least 2; τ = 0.9; k_σ = 3.
     pub fn scaled(frames: usize) -> Self {
-        let initial = super::scaled_initial(frames);
+        Self::with_initial(super::scaled_initial(frames))
+    }
+
+    /// The defaults for a first fit of k frames: ℓ = k/4 (at least 2), τ = 0.9, k_σ = 3.
+    pub fn with_initial(initial: usize) -> Self {
         Self {
             initial,
             lag: (initial / 4).max(2),

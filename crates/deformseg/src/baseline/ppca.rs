@@ -32,7 +32,12 @@ impl PpcaParams {
     /// Defaults scaled to M frames like [`super::pca::PcaParams::scaled`]: K0 = M/7 in
     /// [4, 240], T = K0/2 (at least 2), Δ = 1, τ = 0.95.
     pub fn scaled(frames: usize) -> Self {
-        let initial = super::scaled_initial(frames);
+        Self::with_initial(super::scaled_initial(frames))
+    }
+
+    /// The defaults for a first window of K0 frames: T = K0/2 (at least 2), Δ = 1,
+    /// τ = 0.95, horizon 10 K0.
+    pub fn with_initial(initial: usize) -> Self {
         Self {
             initial,
             ahead: (initial / 2).max(2),
