@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use clap::{Parser, Subcommand, ValueEnum};
 use deformseg::baseline::{BaselineOptions, Method};
 use deformseg::evaluate::FeatureKind;
+use deformseg::io::gltf::GltfOptions;
+use deformseg::io::input::InputOptions;
 use deformseg::params::{
     DEFAULT_THETA1, DEFAULT_THETA2, MatrixPath, Params, default_memory_budget,
 };
@@ -21,8 +23,15 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Split a deforming mesh (a folder of OBJ frames, or a list of OBJ files) into segments.
+    /// Split a deforming mesh into segments: a folder of OBJ, PLY or OFF frames, a list of
+    /// such files, a PC2 or MDD point cache, a .npy or .npz array, or a glTF/GLB animation.
     Segment(SegmentArgs),
+    /// Describe an input: format, frames, vertices, triangles, degenerate triangles, frame
+    /// rate, duration, bounding box and clips.
+    Info(InfoArgs),
+    /// Convert an input to an OBJ folder, PC2, MDD, PLY folder or NPZ, chosen by OUTPUT's
+    /// extension (a path without one is a folder of OBJ frames; `DIR.ply` a folder of PLY).
+    Convert(ConvertArgs),
     /// Generate a synthetic creature with known action boundaries, segment it, and compare.
     Demo(DemoArgs),
     /// Run several methods on a sequence with known boundaries and score each one; or, with
@@ -31,6 +40,70 @@ pub enum Command {
     /// Learn θ1 from labelled sequences: the θ1 interval that maximises the mean F1, found
     /// exactly (the segmentation only changes where ρ crosses a value of D_s).
     FitTheta(FitThetaArgs),
+}
+
+/// The input of a command, and how to read it.
+#[derive(Debug, clap::Args)]
+pub struct InputArgs {
+    /// A folder of OBJ, PLY or OFF frames (natural order, subfolders ignored); or the frame
+    /// files in time order; or one .pc2, .mdd, .npy, .npz, .gltf or .glb file. The format is
+    /// recognised by its first bytes, else by its extension.
+    #[arg(required = true, value_name = "INPUT")]
+    pub inputs: Vec<PathBuf>,
+    #[command(flatten)]
+    pub reading: ReadingArgs,
+}
+
+/// How to read inputs whose format needs more than the file.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ReadingArgs {
+    /// For a PC2, MDD or .npy input: a mesh (OBJ, PLY or OFF) whose triangles the frames
+    /// share; its vertex count must equal the point count.
+    #[arg(long, value_name = "MESH")]
+    pub topology: Option<PathBuf>,
+    /// For a glTF input: frames per second at which animations are sampled.
+    #[arg(long, default_value_t = 30.0)]
+    pub fps: f64,
+    /// For a glTF input: sample only this animation. [default: every animation, one after
+    /// another, in file order]
+    #[arg(long, value_name = "NAME")]
+    pub animation: Option<String>,
+}
+
+impl ReadingArgs {
+    /// The library's reading options.
+    pub fn options(&self) -> InputOptions {
+        InputOptions {
+            topology: self.topology.clone(),
+            gltf: GltfOptions {
+                fps: self.fps,
+                animation: self.animation.clone(),
+            },
+        }
+    }
+}
+
+#[derive(Debug, clap::Args)]
+pub struct InfoArgs {
+    #[command(flatten)]
+    pub input: InputArgs,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ConvertArgs {
+    /// Any input `segment` takes, then the output: `DIR` or `DIR.obj` (a folder of OBJ
+    /// frames), `DIR.ply` (a folder of binary PLY frames), `FILE.pc2`, `FILE.mdd` or
+    /// `FILE.npz`. The output is written atomically and never over an input.
+    #[arg(required = true, num_args = 2.., value_name = "INPUT... OUTPUT")]
+    pub paths: Vec<PathBuf>,
+    #[command(flatten)]
+    pub reading: ReadingArgs,
+    /// Frames per second recorded in an MDD output, when the input does not know its own.
+    #[arg(long, default_value_t = 30.0)]
+    pub output_fps: f64,
 }
 
 /// θ1 as given: a number in (0, 1], or `auto`.
@@ -188,10 +261,8 @@ impl From<StrainArg> for StrainMeasure {
 
 #[derive(Debug, clap::Args)]
 pub struct SegmentArgs {
-    /// A folder of OBJ frames (its *.obj files in natural order, subfolders ignored), or the
-    /// OBJ files of the frames in time order.
-    #[arg(required = true, value_name = "INPUT")]
-    pub inputs: Vec<PathBuf>,
+    #[command(flatten)]
+    pub input: InputArgs,
     #[command(flatten)]
     pub method: MethodArgs,
     /// The reference frame: a 0-based frame index, or an OBJ rest mesh with the sequence's
@@ -328,12 +399,15 @@ impl From<FeaturesArg> for FeatureKind {
 
 #[derive(Debug, clap::Args)]
 pub struct EvaluateArgs {
-    /// A folder of OBJ frames, or the frame files (not with --suite).
+    /// Any input `segment` takes (not with --suite).
     #[arg(value_name = "INPUT", required_unless_present = "suite")]
     pub inputs: Vec<PathBuf>,
+    #[command(flatten)]
+    pub reading: ReadingArgs,
     /// The true boundaries: JSON {"boundaries": [...]} or {"segments": [{"start", "end",
-    /// "label"}]}, as `deformseg demo --out` writes.
-    #[arg(long, value_name = "FILE", required_unless_present = "suite")]
+    /// "label"}]}, as `deformseg demo --out` writes. For a glTF input with several
+    /// animations it may be left out: the animations' first frames are the truth.
+    #[arg(long, value_name = "FILE")]
     pub truth: Option<PathBuf>,
     /// The methods to run, comma-separated.
     #[arg(long, value_enum, value_delimiter = ',', default_values_t = [MethodArg::Paper, MethodArg::Pca, MethodArg::Ppca, MethodArg::PcaBoth, MethodArg::Pelt])]
@@ -362,9 +436,11 @@ pub struct EvaluateArgs {
 
 #[derive(Debug, clap::Args)]
 pub struct FitThetaArgs {
-    /// Folders of OBJ frames, one per labelled sequence.
+    /// One input per labelled sequence (any input `segment` takes, each a single path).
     #[arg(required = true, value_name = "INPUT")]
     pub inputs: Vec<PathBuf>,
+    #[command(flatten)]
+    pub reading: ReadingArgs,
     /// One truth file per input, in the same order.
     #[arg(long, required = true, num_args = 1.., value_name = "FILE")]
     pub truth: Vec<PathBuf>,

@@ -20,12 +20,14 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         eprintln!("wrote {}", args.results.display());
         return Ok(());
     }
-    let Some(truth_path) = &args.truth else {
-        bail!("--truth is needed (or --suite)");
+    let input = open_input(&args.inputs, &args.reading)?;
+    let truth = match &args.truth {
+        Some(path) => deformseg::truth::open(path)?.boundaries,
+        None if input.clips.len() > 1 => input.clips.iter().map(|c| c.first).collect(),
+        None => bail!("--truth is needed (or --suite, or a glTF input with several animations)"),
     };
-    let truth = deformseg::truth::open(truth_path)?;
-    let sequence = open_input(&args.inputs)?;
-    let reference = parse_reference(None, &sequence)?;
+    let reference = parse_reference(None, &input)?;
+    let sequence = input.source();
     let methods: Vec<Method> = args.methods.iter().map(|&m| m.into()).collect();
     let options = RunOptions {
         params: &params,
@@ -33,13 +35,13 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         baselines: args.baselines.options(),
         tolerance: args.tolerance,
     };
-    let results = evaluate(&methods, &sequence, &reference, &options, &truth.boundaries)?;
+    let results = evaluate(&methods, sequence, &reference, &options, &truth)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&results)?);
     } else {
         print!(
             "{}",
-            markdown_table(&results, &truth.boundaries, args.tolerance)
+            markdown_table(&results, &truth, args.tolerance)
         );
     }
     Ok(())

@@ -21,8 +21,8 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
     let mut sequences = Vec::new();
     for (input, truth_path) in args.inputs.iter().zip(&args.truth) {
         let truth = deformseg::truth::open(truth_path)?;
-        let sequence = open_input(std::slice::from_ref(input))?;
-        let analysis = analyse(&sequence, &Reference::Frame(0), &params)?;
+        let input = open_input(std::slice::from_ref(input), &args.reading)?;
+        let analysis = analyse(input.source(), &Reference::Frame(0), &params)?;
         let within = analysis
             .within_segment
             .as_ref()

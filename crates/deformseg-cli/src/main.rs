@@ -6,11 +6,14 @@
 mod args;
 mod atomic_write;
 mod canvas;
+mod convert;
 mod demo;
 mod evaluate;
 mod fit_theta;
 mod heatmap;
+mod info;
 mod npz;
+mod progress;
 mod report;
 mod segment;
 mod table;
@@ -23,6 +26,8 @@ fn main() -> std::process::ExitCode {
     let cli = args::Cli::parse();
     let outcome = match cli.command {
         args::Command::Segment(args) => segment::run(&args),
+        args::Command::Info(args) => info::run(&args),
+        args::Command::Convert(args) => convert::run(&args),
         args::Command::Demo(args) => demo::run(&args),
         args::Command::Evaluate(args) => evaluate::run(&args),
         args::Command::FitTheta(args) => fit_theta::run(&args),

@@ -13,7 +13,6 @@ use std::borrow::Cow;
 use anyhow::Result;
 use base64::Engine;
 use base64::engine::general_purpose::STANDARD;
-use deformseg::io::obj_sequence::ObjSequence;
 use deformseg::pipeline::Analysis;
 use deformseg::sequence::FrameSource;
 use deformseg::summary::Summary;
@@ -27,7 +26,7 @@ const TEMPLATE: &str = include_str!("report.html");
 /// What the report shows.
 pub struct ReportInput<'a> {
     pub name: &'a str,
-    pub sequence: &'a ObjSequence,
+    pub sequence: &'a dyn FrameSource,
     pub analysis: &'a Analysis,
     pub summary: &'a Summary,
     pub heatmap_title: String,
@@ -141,7 +140,7 @@ struct Geometry {
 }
 
 /// The kept frames' positions as little-endian u16 per coordinate over the bounding box.
-fn geometry(sequence: &ObjSequence, kept: &[usize]) -> Result<Geometry> {
+fn geometry(sequence: &dyn FrameSource, kept: &[usize]) -> Result<Geometry> {
     let frames: Vec<Cow<'_, [[f64; 3]]>> = kept
         .par_iter()
         .map(|&i| sequence.frame(i))
@@ -172,7 +171,7 @@ fn geometry(sequence: &ObjSequence, kept: &[usize]) -> Result<Geometry> {
     })
 }
 
-fn index_bytes(sequence: &ObjSequence) -> Vec<u8> {
+fn index_bytes(sequence: &dyn FrameSource) -> Vec<u8> {
     sequence
         .topology()
         .triangles

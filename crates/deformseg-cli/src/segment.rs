@@ -6,29 +6,34 @@ use anyhow::{Context, Result, bail};
 use deformseg::baseline::Method;
 use deformseg::evaluate::{RunOptions, run_method};
 use deformseg::fit_theta::analyse_with_auto_theta1;
-use deformseg::io::obj_sequence::ObjSequence;
+use deformseg::io::input::Input;
 use deformseg::pipeline::{Analysis, Reference, analyse};
 use deformseg::summary::Summary;
 
-use crate::args::{SegmentArgs, Theta1Arg};
+use deformseg::sequence::FrameSource;
+
+use crate::args::{ReadingArgs, SegmentArgs, Theta1Arg};
 use crate::atomic_write::write_atomically;
+use crate::progress::Observed;
 use crate::table::{describe_timings, format_table};
 use crate::{heatmap, npz, report};
 
 pub fn run(args: &SegmentArgs) -> Result<()> {
     let params = args.method.params().validate()?;
-    let sequence = open_input(&args.inputs)?;
-    let reference = parse_reference(args.reference.as_deref(), &sequence)?;
+    let input = open_input(&args.input.inputs, &args.input.reading)?;
+    let input = Observed::wrap_input(input, "reading frames", !args.json);
+    let sequence = input.source();
+    let reference = parse_reference(args.reference.as_deref(), &input)?;
     let method = Method::from(args.method_choice);
     let (summary, timings, analysis) = if method == Method::Paper {
         let (analysis, params) = match args.method.theta1 {
             Theta1Arg::Auto => {
-                let (analysis, theta1) = analyse_with_auto_theta1(&sequence, &reference, &params)?;
+                let (analysis, theta1) = analyse_with_auto_theta1(sequence, &reference, &params)?;
                 (analysis, params.dense().with_theta1(theta1)?)
             }
-            Theta1Arg::Value(_) => (analyse(&sequence, &reference, &params)?, params),
+            Theta1Arg::Value(_) => (analyse(sequence, &reference, &params)?, params),
         };
-        let summary = Summary::new(&analysis, &sequence, &reference, &params);
+        let summary = Summary::new(&analysis, sequence, &reference, &params);
         (summary, Some(analysis.timings), Some(analysis))
     } else {
         let options = RunOptions {
@@ -37,18 +42,19 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
             baselines: args.baselines.options(),
             tolerance: crate::demo::TOLERANCE,
         };
-        let run = run_method(method, &sequence, &reference, &options)?;
-        let summary = Summary::from_boundaries(method, &run.boundaries, &sequence, 0);
+        let run = run_method(method, sequence, &reference, &options)?;
+        let summary = Summary::from_boundaries(method, &run.boundaries, sequence, 0);
         (summary, None, None)
     };
-    let inputs: Vec<&Path> = input_paths(&sequence, &reference);
+    let summary = summary.with_clips(input.clips.clone());
+    let inputs: Vec<&Path> = input_paths(&input, &reference);
     if args.heatmap.is_some() || args.matrices.is_some() || args.report.is_some() {
         let Some(analysis) = &analysis else {
             bail!(
                 "--heatmap, --matrices and --report draw the paper's matrices: use --method paper"
             );
         };
-        write_pictures(args, &sequence, analysis, &summary, &inputs)?;
+        write_pictures(args, sequence, analysis, &summary, &inputs)?;
     }
     let json = summary.to_json();
     if let Some(path) = &args.output {
@@ -57,7 +63,10 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     if args.json {
         println!("{json}");
     } else {
-        print!("{}", describe(&summary, &args.inputs));
+        for notice in &input.notices {
+            eprintln!("deformseg: note: {notice}");
+        }
+        print!("{}", describe(&summary, &args.input.inputs));
         if let Some(timings) = timings {
             println!("{}", describe_timings(&timings));
         }
@@ -66,8 +75,8 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
 }
 
 /// Every file the run reads, which no output may overwrite.
-fn input_paths<'a>(sequence: &'a ObjSequence, reference: &'a Reference) -> Vec<&'a Path> {
-    let mut inputs: Vec<&Path> = sequence.files().iter().map(PathBuf::as_path).collect();
+pub fn input_paths<'a>(input: &'a Input, reference: &'a Reference) -> Vec<&'a Path> {
+    let mut inputs: Vec<&Path> = input.files.iter().map(PathBuf::as_path).collect();
     if let Reference::Mesh { name, .. } = reference {
         inputs.push(Path::new(name));
     }
@@ -77,7 +86,7 @@ fn input_paths<'a>(sequence: &'a ObjSequence, reference: &'a Reference) -> Vec<&
 /// The heatmap PNG, the matrices' .npz and the HTML report, as asked.
 fn write_pictures(
     args: &SegmentArgs,
-    sequence: &ObjSequence,
+    sequence: &dyn FrameSource,
     analysis: &Analysis,
     summary: &Summary,
     inputs: &[&Path],
@@ -86,7 +95,7 @@ fn write_pictures(
     else {
         bail!("the heatmaps, matrices and report need the dense matrices: add --compute dense");
     };
-    let name = input_name(&args.inputs);
+    let name = input_name(&args.input.inputs);
     if let Some(path) = &args.heatmap {
         let picture = heatmap::render(&heatmap::Heatmap {
             title: heatmap_title(&name, summary, analysis),
@@ -153,15 +162,13 @@ fn heatmap_title(name: &str, summary: &Summary, analysis: &Analysis) -> String {
     )
 }
 
-pub fn open_input(inputs: &[PathBuf]) -> Result<ObjSequence> {
-    Ok(match inputs {
-        [single] => ObjSequence::open(single)?,
-        many => ObjSequence::from_files(many.to_vec())?,
-    })
+/// Opens any input the library reads.
+pub fn open_input(inputs: &[PathBuf], reading: &ReadingArgs) -> Result<Input> {
+    Ok(deformseg::io::input::open(inputs, &reading.options())?)
 }
 
 /// `N` is a frame index; anything else is the path of a rest mesh.
-pub fn parse_reference(text: Option<&str>, sequence: &ObjSequence) -> Result<Reference> {
+pub fn parse_reference(text: Option<&str>, sequence: &Input) -> Result<Reference> {
     let Some(text) = text else {
         return Ok(Reference::Frame(0));
     };

@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use deformseg::dissimilarity::FrameVectors;
 use deformseg::io::obj;
-use deformseg::io::obj_sequence::ObjSequence;
+use deformseg::io::mesh_files::MeshFiles;
 use deformseg::merge::merge_short_segments;
 use deformseg::normalise::{gaussian_normalise, population_std};
 use deformseg::params::{MatrixPath, Params, ValidParams};
@@ -39,10 +39,10 @@ fn synthetic(triangles: usize, frames: usize) -> Sequence {
     .sequence
 }
 
-fn horse_gallop() -> Option<ObjSequence> {
+fn horse_gallop() -> Option<MeshFiles> {
     let folder =
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/horse-gallop");
-    ObjSequence::open(&folder).ok()
+    MeshFiles::open(&folder).ok()
 }
 
 fn dense_params() -> ValidParams {
@@ -145,7 +145,7 @@ fn table_1(c: &mut Criterion) {
                 b.iter(|| {
                     let folder = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
                         .join("../../../shared/data/horse-gallop");
-                    let sequence = ObjSequence::open(&folder).unwrap();
+                    let sequence = MeshFiles::open(&folder).unwrap();
                     analyse(&sequence, &Reference::Frame(0), &params).unwrap()
                 })
             });

@@ -114,6 +114,74 @@ pub enum Error {
         /// The number of frames.
         frames: usize,
     },
+    /// A binary file is malformed at a byte offset: truncated, a count that disagrees with
+    /// the file's size or would need absurd memory, a bad magic number or an unknown type.
+    #[error("{path}: byte {offset}: {message}")]
+    Binary {
+        /// The file.
+        path: PathBuf,
+        /// 0-based byte offset of the value at fault.
+        offset: u64,
+        /// What is wrong.
+        message: String,
+    },
+    /// A coordinate of a binary frame is NaN or infinite.
+    #[error("{path}: byte {offset}: frame {frame}, vertex {vertex}: coordinate is not finite")]
+    NonFiniteSample {
+        /// The file.
+        path: PathBuf,
+        /// 0-based byte offset of the coordinate.
+        offset: u64,
+        /// 0-based frame.
+        frame: usize,
+        /// 0-based vertex.
+        vertex: usize,
+    },
+    /// A face refers to a vertex that does not exist.
+    #[error("{path}: {location}: face {face} refers to vertex {index}, but there are {vertices} vertices")]
+    IndexOutOfRange {
+        /// The file.
+        path: PathBuf,
+        /// Where the face is: "line 12" or "byte 4096".
+        location: String,
+        /// 0-based face (polygon) index.
+        face: usize,
+        /// The offending vertex index (0-based, as stored).
+        index: i64,
+        /// The vertex count.
+        vertices: usize,
+    },
+    /// A point cache or vertex array has another point count than its topology mesh.
+    #[error("{path} has {points} points per frame, but the topology {topology} has {vertices} vertices")]
+    PointCountMismatch {
+        /// The cache.
+        path: PathBuf,
+        /// The topology mesh.
+        topology: PathBuf,
+        /// Points per frame in the cache.
+        points: usize,
+        /// Vertices of the topology mesh.
+        vertices: usize,
+    },
+    /// A glTF document is inconsistent: the location names the accessor, node, mesh,
+    /// skin or animation channel at fault.
+    #[error("{path}: {location}: {message}")]
+    Gltf {
+        /// The file.
+        path: PathBuf,
+        /// E.g. "accessor 3", "animation 0 (Walk), channel 5".
+        location: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The input's format could not be recognised, or lacks something its format needs.
+    #[error("{path}: {message}")]
+    Unsupported {
+        /// The file or folder.
+        path: PathBuf,
+        /// What is wrong and what would work.
+        message: String,
+    },
     /// A strain value overflowed (coordinates of absurd magnitude).
     #[error("frame {frame}, triangle {triangle}: strain is not finite (coordinates too large?)")]
     NonFiniteStrain {

@@ -25,6 +25,7 @@ pub mod dissimilarity;
 pub mod error;
 pub mod evaluate;
 pub mod fit_theta;
+pub mod input_info;
 pub mod io;
 pub mod matrix;
 pub mod merge;

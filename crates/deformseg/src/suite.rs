@@ -11,7 +11,7 @@ use crate::baseline::Method;
 use crate::error::Result;
 use crate::evaluate::{FeatureKind, RunOptions, run_method};
 use crate::fit_theta::{ThetaInterval, auto_theta1, fit, sweep};
-use crate::io::obj_sequence::ObjSequence;
+use crate::io::mesh_files::MeshFiles;
 use crate::metrics::{Scores, score};
 use crate::params::ValidParams;
 use crate::pipeline::{Reference, analyse};
@@ -208,7 +208,7 @@ fn horse_consistency(
     if !folder.is_dir() {
         return Ok(None);
     }
-    let sequence = ObjSequence::open(&folder)?;
+    let sequence = MeshFiles::open(&folder)?;
     let period = 24;
     let mut out = Vec::new();
     for method in Method::ALL {
@@ -262,7 +262,7 @@ fn fox_scores(shared: &Path, params: &ValidParams, tolerance: usize) -> Result<O
     if !folder.is_dir() {
         return Ok(None);
     }
-    let sequence = ObjSequence::open(&folder)?;
+    let sequence = MeshFiles::open(&folder)?;
     score_methods(&sequence, params, &[0, 214, 324], tolerance).map(Some)
 }
 

@@ -6,6 +6,7 @@
 use serde::Serialize;
 
 use crate::baseline::Method;
+use crate::io::gltf::Clip;
 use crate::params::ValidParams;
 use crate::pipeline::{Analysis, Reference};
 use crate::sequence::FrameSource;
@@ -29,6 +30,9 @@ pub struct Summary {
     pub segments: Vec<SummarySegment>,
     /// First frame of every segment.
     pub boundaries: Vec<usize>,
+    /// The input's known clips (a glTF document's animations), when it has them.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub clips: Vec<Clip>,
 }
 
 /// The parameters, given and derived.
@@ -133,7 +137,14 @@ impl Summary {
                 })
                 .collect(),
             boundaries: boundaries.to_vec(),
+            clips: Vec::new(),
         }
+    }
+
+    /// The same document listing the input's clips.
+    pub fn with_clips(mut self, clips: Vec<Clip>) -> Self {
+        self.clips = clips;
+        self
     }
 
     /// The document as pretty-printed JSON.

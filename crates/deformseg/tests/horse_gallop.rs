@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use deformseg::io::obj_sequence::ObjSequence;
+use deformseg::io::mesh_files::MeshFiles;
 use deformseg::params::Params;
 use deformseg::pipeline::{Reference, analyse};
 
@@ -38,7 +38,7 @@ fn assert_periodic(boundaries: &[usize], frames: usize, theta1: f64) {
 #[test]
 fn two_gallop_cycles_segment_identically() {
     let Some(folder) = data_folder() else { return };
-    let sequence = ObjSequence::open(&folder).unwrap();
+    let sequence = MeshFiles::open(&folder).unwrap();
     assert_eq!(sequence.files().len(), 48);
     for theta1 in [0.6, 0.7, 0.8, 0.9] {
         let params = Params {

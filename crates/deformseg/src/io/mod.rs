@@ -1,5 +1,19 @@
-//! Readers and writers of mesh files.
+//! Readers and writers of mesh files and deforming-mesh containers.
+//!
+//! Each format has its own module with `read(impl Read)` doing the work and `open(path)`
+//! wrapping it; [`input::open`] picks the reader for any input by extension or content.
 
+pub mod byte_source;
+pub mod gltf;
+pub mod input;
+pub mod mdd;
+pub mod mesh_file;
+pub mod mesh_files;
 pub mod natural_order;
+pub mod npy;
+pub mod npz;
 pub mod obj;
-pub mod obj_sequence;
+pub mod off;
+pub mod pc2;
+pub mod ply;
+pub mod point_cache;

@@ -15,28 +15,9 @@ use std::io::{Read, Write};
 use std::path::Path;
 
 use crate::error::{Error, Result};
-use crate::mesh::{Positions, Topology};
+pub use crate::io::mesh_file::MeshFile;
+use crate::mesh::Topology;
 
-/// One OBJ file's geometry.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ObjMesh {
-    /// V vertex positions, in file order.
-    pub positions: Positions,
-    /// N triangles (0-based vertex indices), polygons fan-triangulated.
-    pub triangles: Vec<[u32; 3]>,
-    /// For each triangle, the 1-based line of the face it came from.
-    pub triangle_lines: Vec<u32>,
-}
-
-impl ObjMesh {
-    /// The connectivity of this mesh.
-    pub fn topology(&self) -> Topology {
-        Topology {
-            vertex_count: self.positions.len(),
-            triangles: self.triangles.clone(),
-        }
-    }
-}
 
 /// Statements ignored because they carry nothing the method uses.
 const IGNORED: &[&[u8]] = &[
@@ -78,7 +59,7 @@ const IGNORED: &[&[u8]] = &[
 ];
 
 /// Parses OBJ text from `reader`; errors name the file as `<reader>`.
-pub fn read(mut reader: impl Read) -> Result<ObjMesh> {
+pub fn read(mut reader: impl Read) -> Result<MeshFile> {
     let name = Path::new("<reader>");
     let mut bytes = Vec::new();
     reader.read_to_end(&mut bytes).map_err(|source| Error::Io {
@@ -90,7 +71,7 @@ pub fn read(mut reader: impl Read) -> Result<ObjMesh> {
 }
 
 /// Reads and parses the OBJ file at `path`.
-pub fn open(path: &Path) -> Result<ObjMesh> {
+pub fn open(path: &Path) -> Result<MeshFile> {
     let bytes = std::fs::read(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         action: "cannot read",
@@ -100,8 +81,8 @@ pub fn open(path: &Path) -> Result<ObjMesh> {
 }
 
 /// Parses OBJ text held in memory; `path` names the file in errors.
-pub fn parse(bytes: &[u8], path: &Path) -> Result<ObjMesh> {
-    let mut mesh = ObjMesh {
+pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
+    let mut mesh = MeshFile {
         positions: Vec::with_capacity(bytes.len() / 40),
         triangles: Vec::with_capacity(bytes.len() / 20),
         triangle_lines: Vec::new(),
@@ -342,7 +323,7 @@ pub fn write(
 mod tests {
     use super::*;
 
-    fn parse_text(text: &str) -> Result<ObjMesh> {
+    fn parse_text(text: &str) -> Result<MeshFile> {
         read(text.as_bytes())
     }
 

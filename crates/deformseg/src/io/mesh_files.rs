@@ -1,4 +1,4 @@
-//! A deforming mesh stored as one OBJ file per frame.
+//! A deforming mesh stored as one mesh file (OBJ, PLY or OFF) per frame.
 //!
 //! The first file fixes the connectivity; every other frame is parsed when the pipeline asks
 //! for it (from any thread) and must have the same vertex count and triangle list.
@@ -8,20 +8,21 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::io::natural_order::natural_cmp;
-use crate::io::obj::{self, ObjMesh};
+use crate::io::mesh_file::{self, MeshFile, MeshFormat};
 use crate::mesh::{Positions, Topology};
 use crate::sequence::FrameSource;
 
-/// Frames read from OBJ files, in the order given.
+/// Frames read from mesh files, in the order given.
 #[derive(Debug, Clone)]
-pub struct ObjSequence {
+pub struct MeshFiles {
     files: Vec<PathBuf>,
     topology: Topology,
     first_positions: Positions,
 }
 
-impl ObjSequence {
-    /// A folder (its `*.obj` files, in natural order, subfolders ignored) or a single file.
+impl MeshFiles {
+    /// A folder (its `*.obj`, `*.ply` or `*.off` files, in natural order, subfolders
+    /// ignored) or a single file.
     pub fn open(input: &Path) -> Result<Self> {
         if input.is_dir() {
             Self::from_files(list_folder(input)?)
@@ -36,7 +37,7 @@ impl ObjSequence {
             path: PathBuf::from("<empty list>"),
             hint: "no files given",
         })?;
-        let mesh = obj::open(first)?;
+        let mesh = mesh_file::open(first)?;
         if mesh.triangles.is_empty() {
             return Err(Error::NoTriangles {
                 name: first.display().to_string(),
@@ -56,12 +57,12 @@ impl ObjSequence {
 
     /// Reads a separate rest mesh, which must have the sequence's connectivity.
     pub fn load_reference(&self, path: &Path) -> Result<Positions> {
-        let mesh = obj::open(path)?;
+        let mesh = mesh_file::open(path)?;
         self.check_connectivity(path, &mesh)?;
         Ok(mesh.positions)
     }
 
-    fn check_connectivity(&self, path: &Path, mesh: &ObjMesh) -> Result<()> {
+    fn check_connectivity(&self, path: &Path, mesh: &MeshFile) -> Result<()> {
         let first = &self.files[0];
         if mesh.positions.len() != self.topology.vertex_count {
             return Err(Error::VertexCountMismatch {
@@ -92,35 +93,56 @@ fn one_based(triangle: &[u32; 3]) -> [u32; 3] {
     triangle.map(|i| i + 1)
 }
 
-/// The `*.obj` files (extension in any case) directly inside `folder`, in natural order.
+/// The mesh files directly inside `folder`, in natural order: those of the one single-mesh
+/// format (OBJ, PLY or OFF, extension in any case) the folder holds. A folder mixing formats
+/// is an error, since which files are frames would be a guess.
 pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
     let io_error = |source| Error::Io {
         path: folder.to_path_buf(),
         action: "cannot list folder",
         source,
     };
-    let mut files = Vec::new();
+    let mut by_format: Vec<(MeshFormat, Vec<PathBuf>)> = Vec::new();
     for entry in std::fs::read_dir(folder).map_err(io_error)? {
-        let entry = entry.map_err(io_error)?;
-        let path = entry.path();
-        let is_obj = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("obj"));
-        if is_obj && path.is_file() {
-            files.push(path);
+        let path = entry.map_err(io_error)?.path();
+        let Some(format) = MeshFormat::from_extension(&path) else {
+            continue;
+        };
+        if !path.is_file() {
+            continue;
+        }
+        match by_format.iter_mut().find(|(f, _)| *f == format) {
+            Some((_, files)) => files.push(path),
+            None => by_format.push((format, vec![path])),
         }
     }
-    if files.is_empty() {
-        return Err(Error::NoFrames {
-            path: folder.to_path_buf(),
-            hint: "no *.obj files in the folder",
-        });
-    }
+    let mut files = match by_format.len() {
+        0 => {
+            return Err(Error::NoFrames {
+                path: folder.to_path_buf(),
+                hint: "no *.obj, *.ply or *.off files in the folder",
+            });
+        }
+        1 => by_format.pop().expect("one format").1,
+        _ => {
+            let counts: Vec<String> = by_format
+                .iter()
+                .map(|(f, files)| format!("{} *.{}", files.len(), f.extension()))
+                .collect();
+            return Err(Error::Unsupported {
+                path: folder.to_path_buf(),
+                message: format!(
+                    "the folder mixes mesh formats ({}); list the frame files explicitly",
+                    counts.join(", ")
+                ),
+            });
+        }
+    };
     files.sort_by(|a, b| natural_cmp(&a.to_string_lossy(), &b.to_string_lossy()));
     Ok(files)
 }
 
-impl FrameSource for ObjSequence {
+impl FrameSource for MeshFiles {
     fn frame_count(&self) -> usize {
         self.files.len()
     }
@@ -134,7 +156,7 @@ impl FrameSource for ObjSequence {
             return Ok(Cow::Borrowed(&self.first_positions));
         }
         let path = &self.files[index];
-        let mesh = obj::open(path).map_err(|e| e.in_frame(index))?;
+        let mesh = mesh_file::open(path).map_err(|e| e.in_frame(index))?;
         self.check_connectivity(path, &mesh)?;
         Ok(Cow::Owned(mesh.positions))
     }
@@ -142,6 +164,41 @@ impl FrameSource for ObjSequence {
     fn frame_name(&self, index: usize) -> Option<String> {
         Some(self.files[index].display().to_string())
     }
+}
+
+/// Writes every frame of `source` into `folder` (which must exist) as `frame-0001.ext`, … in
+/// `format`, and returns the files written. PLY coordinates are float64 when `double`, else
+/// float32; OBJ and OFF write shortest round-trip decimals.
+pub fn write_folder(
+    source: &dyn FrameSource,
+    folder: &Path,
+    format: MeshFormat,
+    double: bool,
+) -> Result<Vec<PathBuf>> {
+    let frames = source.frame_count();
+    let width = frames.to_string().len().max(4);
+    let topology = source.topology();
+    (0..frames)
+        .map(|index| {
+            let positions = source.frame(index).map_err(|e| e.in_frame(index))?;
+            let path = folder.join(format!("frame-{:0width$}.{}", index + 1, format.extension()));
+            let io_error = |source| Error::Io {
+                path: path.clone(),
+                action: "cannot write",
+                source,
+            };
+            let file = std::fs::File::create(&path).map_err(io_error)?;
+            let mut writer = std::io::BufWriter::new(file);
+            match format {
+                MeshFormat::Obj => crate::io::obj::write(&mut writer, &positions, topology),
+                MeshFormat::Ply => crate::io::ply::write(&mut writer, &positions, topology, double),
+                MeshFormat::Off => crate::io::off::write(&mut writer, &positions, topology),
+            }
+            .and_then(|()| std::io::Write::flush(&mut writer))
+            .map_err(io_error)?;
+            Ok(path)
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -167,7 +224,7 @@ mod tests {
         ]);
         std::fs::create_dir(dir.path().join("sub.obj")).unwrap();
         std::fs::write(dir.path().join("notes.txt"), "x").unwrap();
-        let sequence = ObjSequence::open(dir.path()).unwrap();
+        let sequence = MeshFiles::open(dir.path()).unwrap();
         let names: Vec<_> = sequence
             .files()
             .iter()
@@ -180,7 +237,7 @@ mod tests {
     fn differing_face_names_file_and_face() {
         let other = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 3 4\n";
         let dir = folder(&[("a1.obj", TRIANGLE), ("a2.obj", other)]);
-        let sequence = ObjSequence::open(dir.path()).unwrap();
+        let sequence = MeshFiles::open(dir.path()).unwrap();
         match sequence.frame(1).unwrap_err() {
             Error::ConnectivityMismatch {
                 path,
@@ -207,7 +264,7 @@ mod tests {
             ("a2.obj", fewer_faces),
             ("a3.obj", fewer_vertices),
         ]);
-        let sequence = ObjSequence::open(dir.path()).unwrap();
+        let sequence = MeshFiles::open(dir.path()).unwrap();
         let message = sequence.frame(1).unwrap_err().to_string();
         assert!(
             message.contains("triangle 1") && message.contains("missing"),
@@ -227,7 +284,7 @@ mod tests {
     fn non_finite_coordinate_names_frame_and_vertex() {
         let bad = "v 0 0 0\nv 1 0 0\nv 0 nan 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n";
         let dir = folder(&[("a1.obj", TRIANGLE), ("a2.obj", TRIANGLE), ("a3.obj", bad)]);
-        let sequence = ObjSequence::open(dir.path()).unwrap();
+        let sequence = MeshFiles::open(dir.path()).unwrap();
         let error = sequence.frame(2).unwrap_err();
         assert!(matches!(
             error,
@@ -249,7 +306,7 @@ mod tests {
     fn empty_folder_is_an_error() {
         let dir = folder(&[("readme.txt", "x")]);
         assert!(matches!(
-            ObjSequence::open(dir.path()).unwrap_err(),
+            MeshFiles::open(dir.path()).unwrap_err(),
             Error::NoFrames { .. }
         ));
     }

@@ -1,0 +1,99 @@
+//! `deformseg convert`: any input to an OBJ, PLY or OFF folder, PC2, MDD or NPZ.
+
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, bail};
+use deformseg::io::mesh_file::MeshFormat;
+use deformseg::io::mesh_files::write_folder;
+use deformseg::io::{mdd, npz, pc2};
+
+use crate::args::ConvertArgs;
+use crate::atomic_write::{write_file_atomically, write_folder_atomically};
+use crate::progress::Observed;
+use crate::segment::open_input;
+
+/// What an output path asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Output {
+    Folder(MeshFormat),
+    Pc2,
+    Mdd,
+    Npz,
+}
+
+impl Output {
+    fn from_path(path: &Path) -> Result<Self> {
+        let extension = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        Ok(match extension.as_deref() {
+            None | Some("obj") => Output::Folder(MeshFormat::Obj),
+            Some("ply") => Output::Folder(MeshFormat::Ply),
+            Some("off") => Output::Folder(MeshFormat::Off),
+            Some("pc2") => Output::Pc2,
+            Some("mdd") => Output::Mdd,
+            Some("npz") => Output::Npz,
+            Some(other) => bail!(
+                "{}: cannot write .{other}; write a folder (no extension, .obj, .ply or .off), .pc2, .mdd or .npz",
+                path.display()
+            ),
+        })
+    }
+}
+
+pub fn run(args: &ConvertArgs) -> Result<()> {
+    let (output, inputs): (&PathBuf, &[PathBuf]) = args.paths.split_last().expect("clap requires 2");
+    let kind = Output::from_path(output)?;
+    let input = open_input(inputs, &args.reading)?;
+    let double = input.double_precision;
+    let frame_rate = input.frame_rate.unwrap_or(args.output_fps);
+    let files = input.files.clone();
+    let read: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
+    let notices = input.notices.clone();
+    let input = Observed::wrap_input(input, "converting", true);
+    let source = input.source();
+    if source.topology().triangles.is_empty() && !matches!(kind, Output::Pc2 | Output::Mdd) {
+        bail!("the input has no triangles: give --topology MESH, or convert to .pc2 or .mdd");
+    }
+    match kind {
+        Output::Folder(format) => write_folder_atomically(output, &read, |folder| {
+            write_folder(source, folder, format, double)?;
+            Ok(())
+        })?,
+        Output::Pc2 => write_file_atomically(output, &read, |file| {
+            write_streamed(file, |w| pc2::write(w, source, 0.0), output)
+        })?,
+        Output::Mdd => write_file_atomically(output, &read, |file| {
+            write_streamed(file, |w| mdd::write(w, source, frame_rate), output)
+        })?,
+        Output::Npz => write_file_atomically(output, &read, |file| {
+            npz::write(BufWriter::new(file), source, double)
+                .with_context(|| format!("{}: cannot write", output.display()))
+        })?,
+    }
+    for notice in notices {
+        eprintln!("deformseg: note: {notice}");
+    }
+    eprintln!(
+        "wrote {} frames of {} vertices to {}",
+        source.frame_count(),
+        source.topology().vertex_count,
+        output.display()
+    );
+    Ok(())
+}
+
+fn write_streamed(
+    file: &mut std::fs::File,
+    write: impl FnOnce(&mut BufWriter<&mut std::fs::File>) -> deformseg::Result<()>,
+    output: &Path,
+) -> Result<()> {
+    let mut writer = BufWriter::with_capacity(1 << 20, file);
+    write(&mut writer).with_context(|| format!("{}: cannot write", output.display()))?;
+    writer
+        .flush()
+        .with_context(|| format!("{}: cannot write", output.display()))
+}
+

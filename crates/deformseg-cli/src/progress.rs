@@ -1,0 +1,86 @@
+//! A progress bar on stderr for long reads: shown only on a terminal, only once the work has
+//! taken about a second, and never with --json.
+
+use std::borrow::Cow;
+use std::io::IsTerminal;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use deformseg::io::input::Input;
+use deformseg::mesh::Topology;
+use deformseg::sequence::FrameSource;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+/// Work shorter than this shows no bar.
+const DELAY: Duration = Duration::from_secs(1);
+
+/// A frame source that advances a progress bar for every frame read.
+pub struct Observed {
+    inner: Box<dyn FrameSource + Send>,
+    bar: ProgressBar,
+    started: Instant,
+    shown: AtomicBool,
+    terminal: bool,
+}
+
+impl Observed {
+    /// `input` with its source observed by a bar labelled `label` (when `enabled`).
+    pub fn wrap_input(mut input: Input, label: &str, enabled: bool) -> Input {
+        let terminal = enabled && std::io::stderr().is_terminal();
+        if !terminal {
+            return input;
+        }
+        let frames = input.source.frame_count() as u64;
+        let bar = ProgressBar::with_draw_target(Some(frames), ProgressDrawTarget::hidden());
+        let style = ProgressStyle::with_template(
+            "{msg} {bar:40} {pos}/{len} frames ({per_sec}, eta {eta})",
+        )
+        .expect("a valid template");
+        bar.set_style(style);
+        bar.set_message(label.to_owned());
+        input.source = Box::new(Observed {
+            inner: input.source,
+            bar,
+            started: Instant::now(),
+            shown: AtomicBool::new(false),
+            terminal,
+        });
+        input
+    }
+
+    fn tick(&self) {
+        if self.terminal
+            && self.started.elapsed() >= DELAY
+            && !self.shown.swap(true, Ordering::Relaxed)
+        {
+            self.bar.set_draw_target(ProgressDrawTarget::stderr());
+        }
+        self.bar.inc(1);
+    }
+}
+
+impl Drop for Observed {
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl FrameSource for Observed {
+    fn frame_count(&self) -> usize {
+        self.inner.frame_count()
+    }
+
+    fn topology(&self) -> &Topology {
+        self.inner.topology()
+    }
+
+    fn frame(&self, index: usize) -> deformseg::Result<Cow<'_, [[f64; 3]]>> {
+        let frame = self.inner.frame(index);
+        self.tick();
+        frame
+    }
+
+    fn frame_name(&self, index: usize) -> Option<String> {
+        self.inner.frame_name(index)
+    }
+}

@@ -1,0 +1,212 @@
+//! glTF 2.0 (`.gltf` with external or data-URI buffers, and `.glb`): a scene's animations
+//! evaluated into a deforming mesh.
+//!
+//! The `gltf` crate parses and validates the document; its evaluation is ours: the node
+//! hierarchy and world transforms, animation channels on translation, rotation, scale and
+//! morph weights ([`sample`]), linear blend skinning (JOINTS_n/WEIGHTS_n, inverse bind
+//! matrices) and morph targets. Every triangle primitive of every mesh instance in the scene
+//! is joined into one vertex and triangle set, placed by its node (a skinned mesh by its
+//! joints, as the specification requires).
+//!
+//! Frames are sampled at `fps` over one animation, or over every animation in file order, one
+//! after another; each animation is a [`Clip`]. A frame is evaluated when asked for, so a long
+//! animation is never held in memory. A document with no animation is one frame at rest.
+
+mod accessor;
+mod buffers;
+pub mod sample;
+mod scene;
+
+use std::borrow::Cow;
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::io::byte_source::collect;
+use crate::mesh::Topology;
+use crate::sequence::FrameSource;
+
+pub use scene::Scene;
+
+/// The most frames a document may be sampled into (hostile key times could ask for more).
+pub const MAX_FRAMES: usize = 10_000_000;
+
+/// How to turn a document's animations into frames.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GltfOptions {
+    /// Frames per second at which animations are sampled.
+    pub fps: f64,
+    /// The one animation to sample, by name; `None` samples all of them in file order.
+    pub animation: Option<String>,
+}
+
+impl Default for GltfOptions {
+    fn default() -> Self {
+        Self {
+            fps: 30.0,
+            animation: None,
+        }
+    }
+}
+
+/// One animation's place in the sampled sequence: known boundaries.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Clip {
+    /// The animation's name (or "animation N" if it has none).
+    pub name: String,
+    /// Its first frame (0-based).
+    pub first: usize,
+    /// Its last frame (inclusive).
+    pub last: usize,
+}
+
+/// A glTF scene sampled into frames: a [`FrameSource`].
+pub struct GltfSequence {
+    scene: Scene,
+    /// For each frame: the animation playing (None at rest) and the time in seconds.
+    plan: Vec<(Option<usize>, f64)>,
+    clips: Vec<Clip>,
+    fps: f64,
+    notices: Vec<String>,
+}
+
+/// Reads a `.glb` or `.gltf` (with data-URI buffers only) from any reader.
+pub fn read(reader: impl std::io::Read, options: &GltfOptions) -> Result<GltfSequence> {
+    let path = Path::new("<gltf>");
+    load(&collect(reader, path)?, None, path, options)
+}
+
+/// Opens a `.glb` or `.gltf`; external buffers are read from beside it.
+pub fn open(path: &Path, options: &GltfOptions) -> Result<GltfSequence> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        action: "cannot read",
+        source,
+    })?;
+    load(&bytes, path.parent(), path, options)
+}
+
+fn load(bytes: &[u8], base: Option<&Path>, path: &Path, options: &GltfOptions) -> Result<GltfSequence> {
+    if !(options.fps.is_finite() && options.fps > 0.0) {
+        return Err(Error::InvalidParameter {
+            name: "fps",
+            value: options.fps.to_string(),
+            reason: "must be a positive number",
+        });
+    }
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| document_error(path, e))?;
+    let buffers = buffers::resolve(&gltf.document, gltf.blob.clone(), base, path)?;
+    let scene = Scene::new(&gltf.document, &buffers, path)?;
+    GltfSequence::plan(scene, options, path)
+}
+
+/// The `gltf` crate's error, with the JSON path of a validation failure as the location.
+fn document_error(path: &Path, error: gltf::Error) -> Error {
+    let (location, message) = match &error {
+        gltf::Error::Validation(failures) => {
+            let (json_path, reason) = &failures[0];
+            let more = match failures.len() {
+                1 => String::new(),
+                n => format!(" (and {} more problems)", n - 1),
+            };
+            (json_path.to_string(), format!("{reason}{more}"))
+        }
+        other => ("document".to_owned(), other.to_string()),
+    };
+    Error::Gltf {
+        path: path.to_path_buf(),
+        location,
+        message,
+    }
+}
+
+impl GltfSequence {
+    fn plan(scene: Scene, options: &GltfOptions, path: &Path) -> Result<Self> {
+        let chosen: Vec<usize> = match &options.animation {
+            Some(name) => {
+                let index = scene.animation_index(name).ok_or_else(|| Error::Unsupported {
+                    path: path.to_path_buf(),
+                    message: format!(
+                        "no animation named {name:?}; the file has {:?}",
+                        scene.animation_names()
+                    ),
+                })?;
+                vec![index]
+            }
+            None => (0..scene.animation_count()).collect(),
+        };
+        let mut plan = Vec::new();
+        let mut clips = Vec::new();
+        let mut notices = Vec::new();
+        for &animation in &chosen {
+            let (start, end) = scene.animation_span(animation);
+            let span = ((end - start) * options.fps + 1e-6).floor();
+            if span + plan.len() as f64 >= MAX_FRAMES as f64 {
+                return Err(Error::Gltf {
+                    path: path.to_path_buf(),
+                    location: format!("animation {animation}"),
+                    message: format!(
+                        "spans {:.3} s: at {} fps that makes more than {MAX_FRAMES} frames",
+                        end - start,
+                        options.fps
+                    ),
+                });
+            }
+            let frames = span as usize + 1;
+            let first = plan.len();
+            plan.extend((0..frames).map(|k| (Some(animation), start + k as f64 / options.fps)));
+            clips.push(Clip {
+                name: scene.animation_name(animation),
+                first,
+                last: plan.len() - 1,
+            });
+        }
+        if plan.is_empty() {
+            notices.push("the file has no animation: it is read as one frame at rest".to_owned());
+            plan.push((None, 0.0));
+        }
+        Ok(Self {
+            scene,
+            plan,
+            clips,
+            fps: options.fps,
+            notices,
+        })
+    }
+
+    /// The animations sampled, with their first and last frames.
+    pub fn clips(&self) -> &[Clip] {
+        &self.clips
+    }
+
+    /// Things the user should know (e.g. that there was no animation).
+    pub fn notices(&self) -> &[String] {
+        &self.notices
+    }
+
+    /// The sampling rate, frames per second.
+    pub fn fps(&self) -> f64 {
+        self.fps
+    }
+
+    /// The evaluated scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+}
+
+impl FrameSource for GltfSequence {
+    fn frame_count(&self) -> usize {
+        self.plan.len()
+    }
+
+    fn topology(&self) -> &Topology {
+        self.scene.topology()
+    }
+
+    fn frame(&self, index: usize) -> Result<Cow<'_, [[f64; 3]]>> {
+        let (animation, time) = self.plan[index];
+        self.scene.pose(animation, time).map(Cow::Owned)
+    }
+}

@@ -1,0 +1,283 @@
+//! Opening any input: a folder or list of mesh files (OBJ, PLY, OFF), a point cache (PC2,
+//! MDD), a NumPy array (NPY, NPZ) or a glTF document (glTF, GLB), recognised by its first
+//! bytes and, where a format has no signature (MDD, `.gltf` JSON, OBJ), by its extension.
+
+use std::path::{Path, PathBuf};
+
+use serde::Serialize;
+
+use crate::error::{Error, Result};
+use crate::io::gltf::{self, Clip, GltfOptions};
+use crate::io::mesh_file::{self, MeshFormat};
+use crate::io::mesh_files::MeshFiles;
+use crate::io::{mdd, npy, npz, pc2};
+use crate::mesh::{Positions, Topology};
+use crate::sequence::FrameSource;
+
+/// The formats an input can be in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Format {
+    /// One OBJ file per frame.
+    Obj,
+    /// One PLY file per frame.
+    Ply,
+    /// One OFF file per frame.
+    Off,
+    /// A PC2 point cache.
+    Pc2,
+    /// An MDD point cache.
+    Mdd,
+    /// A `.npy` vertex array.
+    Npy,
+    /// A `.npz` of vertices and faces.
+    Npz,
+    /// glTF 2.0, JSON or binary.
+    Gltf,
+}
+
+impl Format {
+    /// The lower-case name used in output.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Obj => "obj",
+            Self::Ply => "ply",
+            Self::Off => "off",
+            Self::Pc2 => "pc2",
+            Self::Mdd => "mdd",
+            Self::Npy => "npy",
+            Self::Npz => "npz",
+            Self::Gltf => "gltf",
+        }
+    }
+}
+
+/// What a reader needs besides the input itself.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct InputOptions {
+    /// A mesh (OBJ, PLY or OFF) giving the triangles of a point cache or `.npy`.
+    pub topology: Option<PathBuf>,
+    /// How to sample a glTF document's animations.
+    pub gltf: GltfOptions,
+}
+
+/// An opened input: its frames and what its format says about them.
+pub struct Input {
+    /// The frames.
+    pub source: Box<dyn FrameSource + Send>,
+    /// The format they were read from.
+    pub format: Format,
+    /// Every file that was read (never to be written over).
+    pub files: Vec<PathBuf>,
+    /// Frames per second, where the format records it.
+    pub frame_rate: Option<f64>,
+    /// Known boundaries: a glTF document's animations.
+    pub clips: Vec<Clip>,
+    /// Things the user should know about how the input was read.
+    pub notices: Vec<String>,
+    /// Whether coordinates carry float64 precision (writers then keep it).
+    pub double_precision: bool,
+}
+
+impl std::fmt::Debug for Input {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Input")
+            .field("format", &self.format)
+            .field("frames", &self.source.frame_count())
+            .field("files", &self.files)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Input {
+    /// The frames.
+    pub fn source(&self) -> &dyn FrameSource {
+        self.source.as_ref()
+    }
+
+    /// Reads a rest mesh (any single-mesh format) for use as the reference; it must have the
+    /// input's vertex count, and its triangles, if it has any, must be the input's.
+    pub fn load_reference(&self, path: &Path) -> Result<Positions> {
+        let mesh = mesh_file::open(path)?;
+        let topology = self.source.topology();
+        if mesh.positions.len() != topology.vertex_count {
+            return Err(Error::VertexCountMismatch {
+                path: path.to_path_buf(),
+                first: self.files[0].clone(),
+                expected: topology.vertex_count,
+                found: mesh.positions.len(),
+            });
+        }
+        if !mesh.triangles.is_empty() && mesh.triangles != topology.triangles {
+            let triangle = (0..mesh.triangles.len().max(topology.triangles.len()))
+                .find(|&t| mesh.triangles.get(t) != topology.triangles.get(t))
+                .unwrap_or(0);
+            return Err(Error::ConnectivityMismatch {
+                path: path.to_path_buf(),
+                line: mesh.triangle_lines.get(triangle).map(|&l| l as usize),
+                first: self.files[0].clone(),
+                triangle,
+                expected: topology.triangles.get(triangle).map(|t| t.map(|i| i + 1)),
+                found: mesh.triangles.get(triangle).map(|t| t.map(|i| i + 1)),
+            });
+        }
+        Ok(mesh.positions)
+    }
+}
+
+/// The format of the single file `path`, from its first bytes, else its extension.
+pub fn detect(path: &Path) -> Result<Format> {
+    let mut head = [0u8; 16];
+    let length = {
+        use std::io::Read;
+        let mut file = std::fs::File::open(path).map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            action: "cannot open",
+            source,
+        })?;
+        let mut filled = 0;
+        while filled < head.len() {
+            match file.read(&mut head[filled..]) {
+                Ok(0) => break,
+                Ok(n) => filled += n,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(source) => {
+                    return Err(Error::Io {
+                        path: path.to_path_buf(),
+                        action: "cannot read",
+                        source,
+                    });
+                }
+            }
+        }
+        filled
+    };
+    let head = &head[..length];
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    Ok(if head.starts_with(pc2::MAGIC) {
+        Format::Pc2
+    } else if head.starts_with(b"glTF") {
+        Format::Gltf
+    } else if head.starts_with(npy::MAGIC) {
+        Format::Npy
+    } else if head.starts_with(b"PK\x03\x04") || head.starts_with(b"PK\x05\x06") {
+        Format::Npz
+    } else if head.starts_with(b"ply") {
+        Format::Ply
+    } else {
+        match extension.as_str() {
+            "mdd" => Format::Mdd,
+            "gltf" | "glb" => Format::Gltf,
+            "npy" => Format::Npy,
+            "npz" => Format::Npz,
+            "pc2" => Format::Pc2,
+            "off" => Format::Off,
+            "ply" => Format::Ply,
+            "obj" => Format::Obj,
+            _ if crate::io::off::looks_like_off(head) => Format::Off,
+            _ => {
+                return Err(Error::Unsupported {
+                    path: path.to_path_buf(),
+                    message: "unknown format: expected a folder of .obj/.ply/.off frames, or a .pc2, .mdd, .npy, .npz, .gltf or .glb file".into(),
+                });
+            }
+        }
+    })
+}
+
+/// Opens `inputs`: one folder, one file, or a list of mesh files in time order.
+pub fn open(inputs: &[PathBuf], options: &InputOptions) -> Result<Input> {
+    match inputs {
+        [] => Err(Error::NoFrames {
+            path: PathBuf::from("<no input>"),
+            hint: "no input given",
+        }),
+        [single] if single.is_dir() => mesh_input(MeshFiles::open(single)?),
+        [single] => open_file(single, options),
+        many => mesh_input(MeshFiles::from_files(many.to_vec())?),
+    }
+}
+
+fn mesh_input(files: MeshFiles) -> Result<Input> {
+    let format = match MeshFormat::from_extension(&files.files()[0]) {
+        Some(MeshFormat::Ply) => Format::Ply,
+        Some(MeshFormat::Off) => Format::Off,
+        _ => Format::Obj,
+    };
+    Ok(Input {
+        files: files.files().to_vec(),
+        source: Box::new(files),
+        format,
+        frame_rate: None,
+        clips: Vec::new(),
+        notices: Vec::new(),
+        double_precision: format != Format::Ply,
+    })
+}
+
+/// Reads the topology mesh of a point cache or vertex array, if one was given.
+fn topology_of(options: &InputOptions) -> Result<Option<(Topology, PathBuf)>> {
+    options
+        .topology
+        .as_ref()
+        .map(|path| Ok((mesh_file::open(path)?.topology(), path.clone())))
+        .transpose()
+}
+
+fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
+    let format = detect(path)?;
+    let mut files = vec![path.to_path_buf()];
+    let topology = topology_of(options)?;
+    if let Some((_, topology_path)) = &topology {
+        files.push(topology_path.clone());
+    }
+    let input = |source: Box<dyn FrameSource + Send>, frame_rate, double_precision| Input {
+        source,
+        format,
+        files: files.clone(),
+        frame_rate,
+        clips: Vec::new(),
+        notices: Vec::new(),
+        double_precision,
+    };
+    Ok(match format {
+        Format::Obj | Format::Ply | Format::Off => {
+            let mut opened = mesh_input(MeshFiles::from_files(vec![path.to_path_buf()])?)?;
+            opened.format = format;
+            opened
+        }
+        Format::Pc2 | Format::Mdd => {
+            let mut cache = if format == Format::Pc2 { pc2::open(path)? } else { mdd::open(path)? };
+            if let Some((topology, topology_path)) = topology {
+                cache = cache.with_topology(topology, &topology_path)?;
+            }
+            let rate = cache.frame_rate();
+            input(Box::new(cache), rate, false)
+        }
+        Format::Npy => {
+            let mut array = npy::open(path)?;
+            if let Some((topology, topology_path)) = topology {
+                array = array.with_topology(topology, &topology_path)?;
+            }
+            let double = array.is_double();
+            input(Box::new(array), None, double)
+        }
+        Format::Npz => {
+            let array = npz::open(path)?;
+            let double = array.is_double();
+            input(Box::new(array), None, double)
+        }
+        Format::Gltf => {
+            let sequence = gltf::open(path, &options.gltf)?;
+            let (clips, notices) = (sequence.clips().to_vec(), sequence.notices().to_vec());
+            let mut opened = input(Box::new(sequence), Some(options.gltf.fps), false);
+            opened.clips = clips;
+            opened.notices = notices;
+            opened
+        }
+    })
+}

@@ -1,0 +1,214 @@
+//! OFF (Object File Format, Geomview's): one mesh per file, as text.
+//!
+//! `OFF` (or `COFF`, `NOFF`, `CNOFF`, `STOFF`...: any keyword ending in `OFF` but `4OFF` and
+//! `nOFF`), optionally followed on the same line by the counts; then `V F E`; then V vertex
+//! lines whose first three numbers are x y z (colours, normals or texture coordinates after
+//! them are ignored); then F face lines `n i1 … in` (0-based indices, a colour after them
+//! ignored), fan-triangulated. `#` starts a comment. Errors name the line.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::error::{Error, Result};
+use crate::io::byte_source::collect;
+use crate::io::mesh_file::MeshFile;
+use crate::mesh::Topology;
+
+/// Reads an OFF mesh from any reader.
+pub fn read(reader: impl std::io::Read) -> Result<MeshFile> {
+    let path = Path::new("<off>");
+    parse(&collect(reader, path)?, path)
+}
+
+/// Reads the OFF file at `path`.
+pub fn open(path: &Path) -> Result<MeshFile> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        action: "cannot read",
+        source,
+    })?;
+    parse(&bytes, path)
+}
+
+/// Whether `bytes` start (after comments and blank lines) with an OFF keyword.
+pub fn looks_like_off(bytes: &[u8]) -> bool {
+    let mut lines = Lines::new(bytes);
+    matches!(lines.next(), Some((_, words)) if words.first().is_some_and(|w| is_keyword(w)))
+}
+
+fn is_keyword(word: &[u8]) -> bool {
+    word.ends_with(b"OFF") && !word.ends_with(b"4OFF") && !word.ends_with(b"nOFF")
+}
+
+/// Non-empty lines with comments removed, split into words, with their 1-based numbers.
+struct Lines<'a> {
+    rest: &'a [u8],
+    line: usize,
+}
+
+impl<'a> Lines<'a> {
+    fn new(bytes: &'a [u8]) -> Self {
+        Self {
+            rest: bytes,
+            line: 0,
+        }
+    }
+}
+
+impl<'a> Iterator for Lines<'a> {
+    type Item = (usize, Vec<&'a [u8]>);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        while !self.rest.is_empty() {
+            let end = memchr::memchr(b'\n', self.rest).unwrap_or(self.rest.len());
+            let raw = &self.rest[..end];
+            self.rest = self.rest.get(end + 1..).unwrap_or(&[]);
+            self.line += 1;
+            let text = match memchr::memchr(b'#', raw) {
+                Some(hash) => &raw[..hash],
+                None => raw,
+            };
+            let words: Vec<&[u8]> = text
+                .split(|b| b.is_ascii_whitespace())
+                .filter(|w| !w.is_empty())
+                .collect();
+            if !words.is_empty() {
+                return Some((self.line, words));
+            }
+        }
+        None
+    }
+}
+
+/// Parses the OFF file `bytes`, whose name `path` is used in errors.
+pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
+    let error = |line: usize, message: String| Error::Parse {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    let mut lines = Lines::new(bytes);
+    let (line, words) = lines
+        .next()
+        .ok_or_else(|| error(1, "empty file: no OFF keyword".into()))?;
+    if !is_keyword(words[0]) {
+        return Err(error(line, "not an OFF file: the first word is not OFF".into()));
+    }
+    let (count_line, counts) = if words.len() > 1 {
+        (line, words[1..].to_vec())
+    } else {
+        lines
+            .next()
+            .ok_or_else(|| error(line + 1, "the file ends before the counts line".into()))?
+    };
+    let count = |k: usize, what: &str| -> Result<usize> {
+        let word = counts
+            .get(k)
+            .ok_or_else(|| error(count_line, format!("the counts line has no {what}")))?;
+        parse_integer(word)
+            .and_then(|n| usize::try_from(n).ok())
+            .ok_or_else(|| error(count_line, format!("{what} {:?} is not a count", String::from_utf8_lossy(word))))
+    };
+    let (vertices, faces) = (count(0, "vertex count")?, count(1, "face count")?);
+    // Each vertex or face takes at least one line of two bytes: reject counts the file cannot
+    // hold before reserving memory for them.
+    if vertices.saturating_add(faces).saturating_mul(2) > bytes.len() {
+        return Err(error(count_line, format!("{vertices} vertices and {faces} faces cannot fit in a file of {} bytes", bytes.len())));
+    }
+    let mut mesh = MeshFile {
+        positions: Vec::with_capacity(vertices),
+        triangles: Vec::with_capacity(faces),
+        triangle_lines: Vec::with_capacity(faces),
+    };
+    for vertex in 0..vertices {
+        let (line, words) = lines
+            .next()
+            .ok_or_else(|| error(lines.line + 1, format!("the file ends at vertex {vertex} of {vertices}")))?;
+        if words.len() < 3 {
+            return Err(error(line, format!("vertex {vertex} has {} numbers, not 3", words.len())));
+        }
+        let mut position = [0.0; 3];
+        for (axis, word) in position.iter_mut().zip(&words) {
+            *axis = fast_float2::parse::<f64, _>(word)
+                .map_err(|_| error(line, format!("{:?} is not a number", String::from_utf8_lossy(word))))?;
+        }
+        if position.iter().any(|c| !c.is_finite()) {
+            return Err(Error::NonFiniteCoordinate {
+                path: path.to_path_buf(),
+                line,
+                frame: 0,
+                vertex,
+            });
+        }
+        mesh.positions.push(position);
+    }
+    for face in 0..faces {
+        let (line, words) = lines
+            .next()
+            .ok_or_else(|| error(lines.line + 1, format!("the file ends at face {face} of {faces}")))?;
+        read_face(&words, line, face, vertices, path, &mut mesh)?;
+    }
+    Ok(mesh)
+}
+
+fn parse_integer(word: &[u8]) -> Option<i64> {
+    std::str::from_utf8(word).ok()?.parse().ok()
+}
+
+fn read_face(
+    words: &[&[u8]],
+    line: usize,
+    face: usize,
+    vertices: usize,
+    path: &Path,
+    mesh: &mut MeshFile,
+) -> Result<()> {
+    let error = |message: String| Error::Parse {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    let n = parse_integer(words[0])
+        .and_then(|n| usize::try_from(n).ok())
+        .ok_or_else(|| error(format!("face {face}: {:?} is not a vertex count", String::from_utf8_lossy(words[0]))))?;
+    if n < 3 {
+        return Err(error(format!("face {face} has {n} vertices; a face needs at least 3")));
+    }
+    if words.len() < n + 1 {
+        return Err(error(format!("face {face} declares {n} vertices but lists {}", words.len() - 1)));
+    }
+    let mut corners = Vec::with_capacity(n);
+    for word in &words[1..=n] {
+        let index = parse_integer(word)
+            .ok_or_else(|| error(format!("face {face}: {:?} is not an index", String::from_utf8_lossy(word))))?;
+        if index < 0 || index as u64 >= vertices as u64 {
+            return Err(Error::IndexOutOfRange {
+                path: path.to_path_buf(),
+                location: format!("line {line}"),
+                face,
+                index,
+                vertices,
+            });
+        }
+        corners.push(index as u32);
+    }
+    for k in 1..n - 1 {
+        mesh.triangles.push([corners[0], corners[k], corners[k + 1]]);
+        mesh.triangle_lines.push(line as u32);
+    }
+    Ok(())
+}
+
+/// Writes one mesh as OFF text, with shortest round-trip decimal coordinates.
+pub fn write(mut writer: impl Write, positions: &[[f64; 3]], topology: &Topology) -> std::io::Result<()> {
+    use std::fmt::Write as _;
+    let mut text = String::with_capacity(positions.len() * 40 + topology.triangles.len() * 20);
+    let _ = writeln!(text, "OFF\n{} {} 0", positions.len(), topology.triangles.len());
+    for [x, y, z] in positions {
+        let _ = writeln!(text, "{x} {y} {z}");
+    }
+    for [a, b, c] in &topology.triangles {
+        let _ = writeln!(text, "3 {a} {b} {c}");
+    }
+    writer.write_all(text.as_bytes())
+}

@@ -1,0 +1,608 @@
+//! Stanford PLY: one mesh per file, ascii or binary (little- or big-endian).
+//!
+//! Read: the `vertex` element's `x`, `y`, `z` (any numeric type), and the `face` element's
+//! `vertex_indices` or `vertex_index` list (any integer count and item types), polygons
+//! fan-triangulated. Every other element and property is walked over and ignored. Counts
+//! from the header are checked against the bytes that remain before anything is allocated
+//! for them. Errors name the line (ascii) or byte offset (binary) at fault.
+//!
+//! Hand-written: the PLY crates on crates.io either read everything into dynamically typed
+//! property maps (slow for millions of vertices) or do not report where a file is wrong.
+
+use std::io::Write;
+use std::path::Path;
+
+use crate::error::{Error, Result};
+use crate::io::byte_source::collect;
+use crate::io::mesh_file::MeshFile;
+use crate::mesh::Topology;
+
+/// Reads a PLY mesh from any reader.
+pub fn read(reader: impl std::io::Read) -> Result<MeshFile> {
+    let path = Path::new("<ply>");
+    parse(&collect(reader, path)?, path)
+}
+
+/// Reads the PLY file at `path`.
+pub fn open(path: &Path) -> Result<MeshFile> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        action: "cannot read",
+        source,
+    })?;
+    parse(&bytes, path)
+}
+
+/// How the body is encoded.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Encoding {
+    /// Whitespace-separated text.
+    Ascii,
+    /// Little-endian binary.
+    LittleEndian,
+    /// Big-endian binary.
+    BigEndian,
+}
+
+/// A scalar type of the PLY header.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ScalarType {
+    /// int8 / char
+    I8,
+    /// uint8 / uchar
+    U8,
+    /// int16 / short
+    I16,
+    /// uint16 / ushort
+    U16,
+    /// int32 / int
+    I32,
+    /// uint32 / uint
+    U32,
+    /// float32 / float
+    F32,
+    /// float64 / double
+    F64,
+}
+
+impl ScalarType {
+    fn from_name(name: &str) -> Option<Self> {
+        Some(match name {
+            "char" | "int8" => Self::I8,
+            "uchar" | "uint8" => Self::U8,
+            "short" | "int16" => Self::I16,
+            "ushort" | "uint16" => Self::U16,
+            "int" | "int32" => Self::I32,
+            "uint" | "uint32" => Self::U32,
+            "float" | "float32" => Self::F32,
+            "double" | "float64" => Self::F64,
+            _ => return None,
+        })
+    }
+
+    fn size(self) -> usize {
+        match self {
+            Self::I8 | Self::U8 => 1,
+            Self::I16 | Self::U16 => 2,
+            Self::I32 | Self::U32 | Self::F32 => 4,
+            Self::F64 => 8,
+        }
+    }
+
+    fn is_integer(self) -> bool {
+        !matches!(self, Self::F32 | Self::F64)
+    }
+}
+
+#[derive(Debug, Clone)]
+enum Property {
+    Scalar {
+        name: String,
+        kind: ScalarType,
+    },
+    List {
+        name: String,
+        count: ScalarType,
+        item: ScalarType,
+    },
+}
+
+impl Property {
+    fn name(&self) -> &str {
+        match self {
+            Property::Scalar { name, .. } | Property::List { name, .. } => name,
+        }
+    }
+
+    /// Fewest bytes (binary) an item of this property can take.
+    fn min_bytes(&self) -> usize {
+        match self {
+            Property::Scalar { kind, .. } => kind.size(),
+            Property::List { count, .. } => count.size(),
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+struct Element {
+    name: String,
+    count: u64,
+    properties: Vec<Property>,
+    /// 1-based header line, for errors.
+    line: usize,
+}
+
+/// The parsed header.
+#[derive(Debug, Clone)]
+struct Header {
+    encoding: Encoding,
+    elements: Vec<Element>,
+    /// Byte offset of the body.
+    body: usize,
+    /// Lines in the header (the body's first line is `lines + 1`).
+    lines: usize,
+}
+
+fn header_error(path: &Path, line: usize, message: impl Into<String>) -> Error {
+    Error::Parse {
+        path: path.to_path_buf(),
+        line,
+        message: message.into(),
+    }
+}
+
+fn parse_header(bytes: &[u8], path: &Path) -> Result<Header> {
+    if !bytes.starts_with(b"ply") {
+        return Err(header_error(path, 1, "not a PLY file: it does not start with \"ply\""));
+    }
+    let mut encoding = None;
+    let mut elements: Vec<Element> = Vec::new();
+    let mut position = 0;
+    let mut line_number = 0;
+    loop {
+        let Some(length) = memchr::memchr(b'\n', &bytes[position..]) else {
+            return Err(header_error(path, line_number + 1, "the header has no end_header line"));
+        };
+        line_number += 1;
+        let raw = &bytes[position..position + length];
+        position += length + 1;
+        let text = std::str::from_utf8(raw)
+            .map_err(|_| header_error(path, line_number, "header line is not UTF-8"))?
+            .trim_end_matches('\r');
+        let words: Vec<&str> = text.split_ascii_whitespace().collect();
+        match words.as_slice() {
+            ["ply"] if line_number == 1 => {}
+            [] | ["comment", ..] | ["obj_info", ..] => {}
+            ["format", kind, _version] => {
+                encoding = Some(match *kind {
+                    "ascii" => Encoding::Ascii,
+                    "binary_little_endian" => Encoding::LittleEndian,
+                    "binary_big_endian" => Encoding::BigEndian,
+                    other => {
+                        return Err(header_error(path, line_number, format!("unknown format {other:?}")));
+                    }
+                });
+            }
+            ["element", name, count] => {
+                let count = count.parse::<u64>().map_err(|_| {
+                    header_error(path, line_number, format!("element count {count:?} is not a number"))
+                })?;
+                elements.push(Element {
+                    name: (*name).to_owned(),
+                    count,
+                    properties: Vec::new(),
+                    line: line_number,
+                });
+            }
+            ["property", rest @ ..] => {
+                let property = parse_property(rest)
+                    .ok_or_else(|| header_error(path, line_number, format!("malformed property line {text:?}")))?;
+                elements
+                    .last_mut()
+                    .ok_or_else(|| header_error(path, line_number, "a property before any element"))?
+                    .properties
+                    .push(property);
+            }
+            ["end_header"] => break,
+            _ => return Err(header_error(path, line_number, format!("unexpected header line {text:?}"))),
+        }
+    }
+    let encoding =
+        encoding.ok_or_else(|| header_error(path, line_number, "the header has no format line"))?;
+    Ok(Header {
+        encoding,
+        elements,
+        body: position,
+        lines: line_number,
+    })
+}
+
+fn parse_property(words: &[&str]) -> Option<Property> {
+    match words {
+        ["list", count, item, name] => {
+            let (count, item) = (ScalarType::from_name(count)?, ScalarType::from_name(item)?);
+            count.is_integer().then(|| Property::List {
+                name: (*name).to_owned(),
+                count,
+                item,
+            })
+        }
+        [kind, name] => Some(Property::Scalar {
+            name: (*name).to_owned(),
+            kind: ScalarType::from_name(kind)?,
+        }),
+        _ => None,
+    }
+}
+
+/// Parses the PLY file `bytes`, whose name `path` is used in errors.
+pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
+    let header = parse_header(bytes, path)?;
+    let mut body = Body::new(bytes, &header, path);
+    let mut mesh = MeshFile {
+        positions: Vec::new(),
+        triangles: Vec::new(),
+        triangle_lines: Vec::new(),
+    };
+    let mut seen_vertices = false;
+    for element in &header.elements {
+        body.check_count(element)?;
+        match element.name.as_str() {
+            "vertex" => {
+                read_vertices(&mut body, element, &mut mesh)?;
+                seen_vertices = true;
+            }
+            "face" => {
+                if !seen_vertices {
+                    return Err(header_error(path, element.line, "the face element comes before the vertex element"));
+                }
+                read_faces(&mut body, element, &mut mesh)?;
+            }
+            _ => {
+                for _ in 0..element.count {
+                    for property in &element.properties {
+                        body.skip(property)?;
+                    }
+                }
+            }
+        }
+    }
+    if !seen_vertices {
+        return Err(header_error(path, header.lines, "the header declares no vertex element"));
+    }
+    Ok(mesh)
+}
+
+fn read_vertices(body: &mut Body, element: &Element, mesh: &mut MeshFile) -> Result<()> {
+    let axis_of = |name: &str| ["x", "y", "z"].iter().position(|&a| a == name);
+    for axis in ["x", "y", "z"] {
+        let present = element
+            .properties
+            .iter()
+            .any(|p| matches!(p, Property::Scalar { name, .. } if name == axis));
+        if !present {
+            return Err(header_error(body.path, element.line, format!("the vertex element has no scalar property {axis}")));
+        }
+    }
+    mesh.positions.reserve(body.capacity_for(element));
+    for vertex in 0..element.count as usize {
+        let mut position = [0.0; 3];
+        let start = body.location();
+        for property in &element.properties {
+            match (property, axis_of(property.name())) {
+                (Property::Scalar { kind, .. }, Some(axis)) => position[axis] = body.number(*kind)?,
+                _ => body.skip(property)?,
+            }
+        }
+        if position.iter().any(|c| !c.is_finite()) {
+            return Err(body.non_finite(start, vertex));
+        }
+        mesh.positions.push(position);
+    }
+    Ok(())
+}
+
+fn read_faces(body: &mut Body, element: &Element, mesh: &mut MeshFile) -> Result<()> {
+    let is_index_list = |p: &Property| {
+        matches!(p, Property::List { name, item, .. }
+            if (name == "vertex_indices" || name == "vertex_index") && item.is_integer())
+    };
+    if !element.properties.iter().any(is_index_list) {
+        return Err(header_error(body.path, element.line, "the face element has no integer list vertex_indices or vertex_index"));
+    }
+    let vertices = mesh.positions.len();
+    mesh.triangles.reserve(body.capacity_for(element));
+    let mut corners = Vec::new();
+    for face in 0..element.count as usize {
+        let start = body.location();
+        for property in &element.properties {
+            match property {
+                Property::List { count, item, .. } if is_index_list(property) => {
+                    corners.clear();
+                    let n = body.list_length(*count, *item)?;
+                    for _ in 0..n {
+                        let index = body.integer(*item)?;
+                        if index < 0 || index as u64 >= vertices as u64 {
+                            return Err(Error::IndexOutOfRange {
+                                path: body.path.to_path_buf(),
+                                location: start.describe(),
+                                face,
+                                index,
+                                vertices,
+                            });
+                        }
+                        corners.push(index as u32);
+                    }
+                }
+                _ => body.skip(property)?,
+            }
+        }
+        if corners.len() < 3 {
+            return Err(body.error_at(start, format!("face {face} has {} vertices; a face needs at least 3", corners.len())));
+        }
+        for k in 1..corners.len() - 1 {
+            mesh.triangles.push([corners[0], corners[k], corners[k + 1]]);
+            if let Location::Line(line) = start {
+                mesh.triangle_lines.push(line as u32);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Where a value is: a line of an ascii body or a byte of a binary one.
+#[derive(Debug, Clone, Copy)]
+enum Location {
+    Line(usize),
+    Byte(usize),
+}
+
+impl Location {
+    fn describe(self) -> String {
+        match self {
+            Location::Line(line) => format!("line {line}"),
+            Location::Byte(offset) => format!("byte {offset}"),
+        }
+    }
+}
+
+/// A cursor over the body, ascii or binary.
+struct Body<'a> {
+    bytes: &'a [u8],
+    position: usize,
+    line: usize,
+    encoding: Encoding,
+    path: &'a Path,
+}
+
+impl<'a> Body<'a> {
+    fn new(bytes: &'a [u8], header: &Header, path: &'a Path) -> Self {
+        Self {
+            bytes,
+            position: header.body,
+            line: header.lines + 1,
+            encoding: header.encoding,
+            path,
+        }
+    }
+
+    fn location(&mut self) -> Location {
+        match self.encoding {
+            Encoding::Ascii => {
+                self.skip_space();
+                Location::Line(self.line)
+            }
+            _ => Location::Byte(self.position),
+        }
+    }
+
+    fn error_at(&self, location: Location, message: String) -> Error {
+        match location {
+            Location::Line(line) => Error::Parse {
+                path: self.path.to_path_buf(),
+                line,
+                message,
+            },
+            Location::Byte(offset) => Error::Binary {
+                path: self.path.to_path_buf(),
+                offset: offset as u64,
+                message,
+            },
+        }
+    }
+
+    fn non_finite(&self, location: Location, vertex: usize) -> Error {
+        match location {
+            Location::Line(line) => Error::NonFiniteCoordinate {
+                path: self.path.to_path_buf(),
+                line,
+                frame: 0,
+                vertex,
+            },
+            Location::Byte(offset) => Error::NonFiniteSample {
+                path: self.path.to_path_buf(),
+                offset: offset as u64,
+                frame: 0,
+                vertex,
+            },
+        }
+    }
+
+    fn remaining(&self) -> usize {
+        self.bytes.len() - self.position
+    }
+
+    /// Rejects an element whose count could not fit in the bytes that remain: each item takes
+    /// at least its properties' smallest sizes (binary), or two bytes per value (ascii).
+    fn check_count(&mut self, element: &Element) -> Result<()> {
+        let per_item: usize = match self.encoding {
+            Encoding::Ascii => 2 * element.properties.len(),
+            _ => element.properties.iter().map(Property::min_bytes).sum(),
+        };
+        let needed = element.count.saturating_mul(per_item as u64);
+        if needed > self.remaining() as u64 + 1 {
+            let location = self.location();
+            return Err(self.error_at(
+                location,
+                format!(
+                    "{} {} elements (declared on header line {}) need at least {needed} bytes, but {} remain",
+                    element.count,
+                    element.name,
+                    element.line,
+                    self.remaining()
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// How many items to reserve for: the count, already checked against the remaining bytes.
+    fn capacity_for(&self, element: &Element) -> usize {
+        element.count.min(self.remaining() as u64) as usize
+    }
+
+    fn skip_space(&mut self) {
+        while let Some(&b) = self.bytes.get(self.position) {
+            match b {
+                b'\n' => self.line += 1,
+                b' ' | b'\t' | b'\r' => {}
+                _ => break,
+            }
+            self.position += 1;
+        }
+    }
+
+    fn token(&mut self) -> Result<&'a [u8]> {
+        self.skip_space();
+        let start = self.position;
+        while self
+            .bytes
+            .get(self.position)
+            .is_some_and(|b| !b.is_ascii_whitespace())
+        {
+            self.position += 1;
+        }
+        if start == self.position {
+            return Err(self.error_at(Location::Line(self.line), "the file ends before the data the header declares".into()));
+        }
+        Ok(&self.bytes[start..self.position])
+    }
+
+    fn binary<const N: usize>(&mut self) -> Result<[u8; N]> {
+        let Some(chunk) = self.bytes.get(self.position..self.position + N) else {
+            return Err(self.error_at(
+                Location::Byte(self.position),
+                "the file ends before the data the header declares".into(),
+            ));
+        };
+        self.position += N;
+        let mut array: [u8; N] = chunk.try_into().expect("N bytes");
+        if self.encoding == Encoding::BigEndian {
+            array.reverse();
+        }
+        Ok(array)
+    }
+
+    /// A value of type `kind` as f64 (integers exactly up to 2⁵³).
+    fn number(&mut self, kind: ScalarType) -> Result<f64> {
+        if self.encoding == Encoding::Ascii {
+            let line = self.line;
+            let token = self.token()?;
+            return fast_float2::parse::<f64, _>(token).map_err(|_| {
+                self.error_at(Location::Line(line), format!("{:?} is not a number", String::from_utf8_lossy(token)))
+            });
+        }
+        Ok(match kind {
+            ScalarType::F32 => f64::from(f32::from_le_bytes(self.binary()?)),
+            ScalarType::F64 => f64::from_le_bytes(self.binary()?),
+            _ => self.integer(kind)? as f64,
+        })
+    }
+
+    /// An integer of type `kind` (a float type is read and must hold an integer).
+    fn integer(&mut self, kind: ScalarType) -> Result<i64> {
+        if self.encoding == Encoding::Ascii {
+            let line = self.line;
+            let token = self.token()?;
+            return std::str::from_utf8(token)
+                .ok()
+                .and_then(|t| t.parse::<i64>().ok())
+                .ok_or_else(|| {
+                    self.error_at(Location::Line(line), format!("{:?} is not an integer", String::from_utf8_lossy(token)))
+                });
+        }
+        let start = self.position;
+        Ok(match kind {
+            ScalarType::I8 => i64::from(i8::from_le_bytes(self.binary()?)),
+            ScalarType::U8 => i64::from(u8::from_le_bytes(self.binary()?)),
+            ScalarType::I16 => i64::from(i16::from_le_bytes(self.binary()?)),
+            ScalarType::U16 => i64::from(u16::from_le_bytes(self.binary()?)),
+            ScalarType::I32 => i64::from(i32::from_le_bytes(self.binary()?)),
+            ScalarType::U32 => i64::from(u32::from_le_bytes(self.binary()?)),
+            ScalarType::F32 | ScalarType::F64 => {
+                return Err(self.error_at(Location::Byte(start), "an integer type was expected".into()));
+            }
+        })
+    }
+
+    /// A list's length, checked against the bytes that remain.
+    fn list_length(&mut self, count: ScalarType, item: ScalarType) -> Result<usize> {
+        let location = self.location();
+        let n = self.integer(count)?;
+        let item_bytes = match self.encoding {
+            Encoding::Ascii => 2,
+            _ => item.size() as i64,
+        };
+        if n < 0 || n.saturating_mul(item_bytes) > self.remaining() as i64 + 1 {
+            return Err(self.error_at(location, format!("a list of {n} items cannot fit in the {} bytes that remain", self.remaining())));
+        }
+        Ok(n as usize)
+    }
+
+    fn skip(&mut self, property: &Property) -> Result<()> {
+        match property {
+            Property::Scalar { kind, .. } => {
+                self.number(*kind)?;
+            }
+            Property::List { count, item, .. } => {
+                let n = self.list_length(*count, *item)?;
+                for _ in 0..n {
+                    self.number(*item)?;
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Writes one mesh as binary little-endian PLY, coordinates as float32 (`double: false`) or
+/// float64, faces as uchar-counted int lists.
+pub fn write(
+    mut writer: impl Write,
+    positions: &[[f64; 3]],
+    topology: &Topology,
+    double: bool,
+) -> std::io::Result<()> {
+    let kind = if double { "double" } else { "float" };
+    let header = format!(
+        "ply\nformat binary_little_endian 1.0\ncomment written by deformseg\nelement vertex {}\nproperty {kind} x\nproperty {kind} y\nproperty {kind} z\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+        positions.len(),
+        topology.triangles.len()
+    );
+    let mut body = Vec::with_capacity(header.len() + positions.len() * 24 + topology.triangles.len() * 13);
+    body.extend_from_slice(header.as_bytes());
+    for &coordinate in positions.iter().flatten() {
+        if double {
+            body.extend_from_slice(&coordinate.to_le_bytes());
+        } else {
+            body.extend_from_slice(&(coordinate as f32).to_le_bytes());
+        }
+    }
+    for triangle in &topology.triangles {
+        body.push(3);
+        for &index in triangle {
+            body.extend_from_slice(&(index as i32).to_le_bytes());
+        }
+    }
+    writer.write_all(&body)
+}
