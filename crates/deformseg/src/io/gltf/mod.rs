@@ -96,9 +96,31 @@ fn load(bytes: &[u8], base: Option<&Path>, path: &Path, options: &GltfOptions) -
         });
     }
     let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| document_error(path, e))?;
+    check_channel_targets(gltf.document.as_json(), path)?;
     let buffers = buffers::resolve(&gltf.document, gltf.blob.clone(), base, path)?;
     let scene = Scene::new(&gltf.document, &buffers, path)?;
     GltfSequence::plan(scene, options, path)
+}
+
+/// The `gltf` crate validates every index but the node of an animation channel's target,
+/// and panics on a bad one when asked for it; so that one is checked here.
+fn check_channel_targets(root: &gltf::json::Root, path: &Path) -> Result<()> {
+    for (a, animation) in root.animations.iter().enumerate() {
+        for (c, channel) in animation.channels.iter().enumerate() {
+            let node = channel.target.node.value();
+            if node >= root.nodes.len() {
+                return Err(Error::Gltf {
+                    path: path.to_path_buf(),
+                    location: format!("animations[{a}].channels[{c}].target.node"),
+                    message: format!(
+                        "targets node {node}, but the document has {} nodes",
+                        root.nodes.len()
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The `gltf` crate's error, with the JSON path of a validation failure as the location.

@@ -165,15 +165,16 @@ impl Scene {
         (0..self.animations.len()).find(|&i| self.animation_name(i) == name)
     }
 
-    /// First and last key time of animation `index`, over all its channels, in seconds.
+    /// The time span sampled for animation `index`, in seconds: from 0 (where an animation's
+    /// timeline starts; before its first key the first value holds) to its last key time
+    /// over all channels.
     pub fn animation_span(&self, index: usize) -> (f64, f64) {
-        let channels = &self.animations[index].channels;
-        let start = channels.iter().map(|c| c.keys.times[0]).fold(f64::INFINITY, f64::min);
-        let end = channels
+        let end = self.animations[index]
+            .channels
             .iter()
             .map(|c| *c.keys.times.last().expect("keys"))
-            .fold(f64::NEG_INFINITY, f64::max);
-        if start.is_finite() { (start, end) } else { (0.0, 0.0) }
+            .fold(0.0, f64::max);
+        (0.0, end)
     }
 
     /// Every vertex's position at `time` seconds into `animation` (None: at rest).
