@@ -1,5 +1,5 @@
-//! NumPy `.npz` archives: a zip of `.npy` arrays (format 1.0, little-endian f64, C order),
-//! stored uncompressed so numpy can memory-map them.
+//! NumPy `.npz` archives of result matrices: a zip of `.npy` arrays (format 1.0,
+//! little-endian f64 or f32, C order), stored uncompressed so numpy can memory-map them.
 
 use std::io::{Cursor, Write};
 
@@ -10,27 +10,26 @@ use zip::write::SimpleFileOptions;
 pub struct Array<'a> {
     pub name: &'a str,
     pub shape: Vec<usize>,
-    pub values: &'a [f64],
+    pub values: Values<'a>,
+}
+
+/// An array's values, in the precision they are held.
+pub enum Values<'a> {
+    F64(&'a [f64]),
+    F32(&'a [f32]),
 }
 
 /// The bytes of an `.npy` file holding `values` with `shape`.
-pub fn npy(shape: &[usize], values: &[f64]) -> Vec<u8> {
-    let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
-    let shape_text = match dims.len() {
-        1 => format!("({},)", dims[0]),
-        _ => format!("({})", dims.join(", ")),
+pub fn npy(shape: &[usize], values: &Values<'_>) -> Vec<u8> {
+    let (descr, count, size) = match values {
+        Values::F64(v) => ("<f8", v.len(), 8),
+        Values::F32(v) => ("<f4", v.len(), 4),
     };
-    let mut header = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': {shape_text}, }}");
-    // Magic (6) + version (2) + length (2) + header + newline, padded to a multiple of 64.
-    let unpadded = 10 + header.len() + 1;
-    header.push_str(&" ".repeat(unpadded.next_multiple_of(64) - unpadded));
-    header.push('\n');
-    let mut bytes = Vec::with_capacity(10 + header.len() + values.len() * 8);
-    bytes.extend_from_slice(b"\x93NUMPY\x01\x00");
-    bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
-    bytes.extend_from_slice(header.as_bytes());
-    for v in values {
-        bytes.extend_from_slice(&v.to_le_bytes());
+    let mut bytes = Vec::with_capacity(128 + count * size);
+    deformseg::io::npy::write_header(&mut bytes, descr, shape).expect("writing to memory");
+    match values {
+        Values::F64(v) => v.iter().for_each(|x| bytes.extend_from_slice(&x.to_le_bytes())),
+        Values::F32(v) => v.iter().for_each(|x| bytes.extend_from_slice(&x.to_le_bytes())),
     }
     bytes
 }
@@ -46,7 +45,7 @@ pub fn npz(arrays: &[Array<'_>]) -> Result<Vec<u8>> {
             .start_file(format!("{}.npy", array.name), options)
             .context("cannot write the archive")?;
         writer
-            .write_all(&npy(&array.shape, array.values))
+            .write_all(&npy(&array.shape, &array.values))
             .context("cannot write the archive")?;
     }
     Ok(writer
@@ -61,7 +60,7 @@ mod tests {
 
     #[test]
     fn npy_header_is_aligned_and_readable() {
-        let bytes = npy(&[2, 3], &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+        let bytes = npy(&[2, 3], &Values::F64(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]));
         assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
         let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
         assert_eq!((10 + header_len) % 64, 0);

@@ -187,12 +187,15 @@ struct Strains {
 
 /// Strains of the kept frames scaled to 0–255 by the largest (99th percentile) strain.
 fn quantised_strains(analysis: &Analysis, kept: &[usize]) -> Strains {
-    let mut sample: Vec<f64> = analysis
+    let strains = analysis
         .strains
+        .as_ref()
+        .expect("the report asks the analysis to keep its strains");
+    let mut sample: Vec<f64> = strains
         .as_slice()
         .iter()
         .step_by(7)
-        .copied()
+        .map(|&s| f64::from(s))
         .collect();
     sample.sort_by(f64::total_cmp);
     let max = sample
@@ -202,8 +205,8 @@ fn quantised_strains(analysis: &Analysis, kept: &[usize]) -> Strains {
         .max(1e-9);
     let values = kept
         .iter()
-        .flat_map(|&f| analysis.strains.frame(f).iter())
-        .map(|s| ((s / max).clamp(0.0, 1.0) * 255.0).round() as u8)
+        .flat_map(|&f| strains.frame(f).iter())
+        .map(|&s| ((f64::from(s) / max).clamp(0.0, 1.0) * 255.0).round() as u8)
         .collect();
     Strains { values, max }
 }

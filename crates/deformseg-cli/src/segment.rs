@@ -19,7 +19,12 @@ use crate::table::{describe_timings, format_table};
 use crate::{heatmap, npz, report};
 
 pub fn run(args: &SegmentArgs) -> Result<()> {
-    let params = args.method.params().validate()?;
+    let params = deformseg::params::Params {
+        // The raw strains are held only for the outputs that show them.
+        keep_strains: args.strains || args.report.is_some(),
+        ..args.method.params()
+    }
+    .validate()?;
     let input = open_input(&args.input.inputs, &args.input.reading)?;
     let input = Observed::wrap_input(input, "reading frames", !args.json);
     let sequence = input.source();
@@ -112,19 +117,25 @@ fn write_pictures(
             npz::Array {
                 name: "frame_dissimilarity",
                 shape: vec![m, m],
-                values: frame.as_slice(),
+                values: npz::Values::F64(frame.as_slice()),
             },
             npz::Array {
                 name: "within_segment",
                 shape: vec![m, m],
-                values: within.as_slice(),
+                values: npz::Values::F64(within.as_slice()),
             },
         ];
         if args.strains {
             arrays.push(npz::Array {
                 name: "strains",
                 shape: vec![m, analysis.triangles()],
-                values: analysis.strains.as_slice(),
+                values: npz::Values::F32(
+                    analysis
+                        .strains
+                        .as_ref()
+                        .context("the analysis keeps strains when --strains is given")?
+                        .as_slice(),
+                ),
             });
         }
         write_atomically(path, &npz::npz(&arrays)?, inputs)?;

@@ -487,9 +487,9 @@ fn heatmap_outlines_segments_and_matrices_load_as_npz() {
             "{name} missing"
         );
     }
-    // Uncompressed f64 arrays: 2 M² + M N values at least.
+    // Uncompressed arrays: 2 M² f64 matrices and M N f32 strains at least.
     let triangles = json["triangles"].as_u64().unwrap() as usize;
-    assert!(bytes.len() > (2 * frames * frames + frames * triangles) * 8);
+    assert!(bytes.len() > 2 * frames * frames * 8 + frames * triangles * 4);
 }
 
 #[test]

@@ -66,7 +66,7 @@ fn creature_vectors(frames: usize, triangles: usize) -> FrameVectors {
 /// A slow random drift (a deterministic walk), where consecutive frames are close and the
 /// sequence spreads far: the case triangle-inequality pruning is made for.
 fn drift_vectors(frames: usize, triangles: usize) -> FrameVectors {
-    let mut values = vec![0.0; frames * triangles];
+    let mut values = vec![0.0f32; frames * triangles];
     let mut state = 0x9e37_79b9_7f4a_7c15u64;
     for p in 1..frames {
         for t in 0..triangles {
@@ -74,7 +74,7 @@ fn drift_vectors(frames: usize, triangles: usize) -> FrameVectors {
             state ^= state >> 7;
             state ^= state << 17;
             let step = (state >> 11) as f64 / (1u64 << 53) as f64 - 0.49;
-            values[p * triangles + t] = values[(p - 1) * triangles + t] + 0.01 * step;
+            values[p * triangles + t] = values[(p - 1) * triangles + t] + (0.01 * step) as f32;
         }
     }
     FrameVectors::new(StrainMatrix::from_frame_major(frames, triangles, values))

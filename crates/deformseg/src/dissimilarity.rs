@@ -6,6 +6,11 @@
 //! triangle's mean over the frames is subtracted (y = s̄ − mean): distances do not change, but
 //! the dot products shrink, and with them the cancellation error for near-identical frames.
 //!
+//! The normalised strains stay in their `f32` storage (one copy of M × N, the strains' own
+//! buffer); each GEMM reads them in fixed chunks of [`DEPTH`] triangles, widened to `f64` and
+//! centred there, accumulating in `f64`. So no `f64` copy of the whole matrix is ever made,
+//! and the Gram route agrees with the definition on the stored values to `f64` rounding.
+//!
 //! **One value per pair, whichever path asks.** The frames are cut into blocks of [`TILE`]
 //! on a fixed grid, and D_f(p, q) (p < q) is always the entry of the tile (p / TILE,
 //! q / TILE), computed by [`FrameVectors::distance_tile`] with a single-threaded GEMM of that
@@ -24,16 +29,21 @@ use crate::strain::StrainMatrix;
 /// Frames per tile side: 256 × 256 dot products of N values per GEMM call.
 pub const TILE: usize = 256;
 
+/// Triangles per chunk of a tile's GEMM: two 256 × 4096 `f64` panels (16 MB) per thread.
+pub const DEPTH: usize = 4096;
+
 /// Frames summed per task when taking the triangle means.
 const MEAN_GROUP: usize = 64;
 
-/// The centred frame vectors y_p = s̄^p − mean (M frames × N triangles, frame-major) and their
-/// squared norms, from which every D_f is computed.
+/// The frame vectors s̄^p (M frames × N triangles, frame-major, `f32`), each triangle's mean
+/// over the frames (N, `f64`), and the squared norms of the centred vectors y_p = s̄^p − mean
+/// (M, `f64`), from which every D_f is computed.
 #[derive(Debug, Clone)]
 pub struct FrameVectors {
     frames: usize,
     triangles: usize,
-    values: Vec<f64>,
+    values: Vec<f32>,
+    mean: Vec<f64>,
     squared_norms: Vec<f64>,
 }
 
@@ -66,11 +76,11 @@ impl Tile {
 }
 
 impl FrameVectors {
-    /// Centres normalised strains (M × N) in place. Every sum runs in a fixed order, so the
-    /// result does not depend on the number of threads.
+    /// Takes normalised strains (M × N) and their triangle means. Every sum runs in a fixed
+    /// order, so the result does not depend on the number of threads.
     pub fn new(normalised: StrainMatrix) -> Self {
         let (frames, triangles) = (normalised.frames(), normalised.triangles());
-        let mut values = normalised.into_values();
+        let values = normalised.into_values();
         let width = triangles.max(1);
         // Triangle means: sums over fixed groups of frames in parallel, then the groups' sums
         // in order.
@@ -79,8 +89,8 @@ impl FrameVectors {
             .map(|group| {
                 let mut sums = vec![0.0; triangles];
                 for frame in group.chunks_exact(width) {
-                    for (sum, v) in sums.iter_mut().zip(frame) {
-                        *sum += v;
+                    for (sum, &v) in sums.iter_mut().zip(frame) {
+                        *sum += f64::from(v);
                     }
                 }
                 sums
@@ -94,20 +104,20 @@ impl FrameVectors {
         }
         mean.iter_mut().for_each(|m| *m /= frames.max(1) as f64);
         let squared_norms = values
-            .par_chunks_exact_mut(width)
+            .par_chunks_exact(width)
             .map(|frame| {
-                let mut norm = 0.0;
-                for (v, m) in frame.iter_mut().zip(&mean) {
-                    *v -= m;
-                    norm += *v * *v;
-                }
-                norm
+                frame
+                    .iter()
+                    .zip(&mean)
+                    .map(|(&v, m)| (f64::from(v) - m).powi(2))
+                    .sum()
             })
             .collect();
         Self {
             frames,
             triangles,
             values,
+            mean,
             squared_norms,
         }
     }
@@ -164,26 +174,42 @@ impl FrameVectors {
         dots
     }
 
-    /// The dot products y_p·y_q of a tile, row-major, by one single-threaded GEMM.
+    /// The dot products y_p·y_q of a tile, row-major: single-threaded GEMMs over fixed chunks
+    /// of [`DEPTH`] triangles, widened and centred, accumulated in chunk order.
     fn dot_tile(&self, rows: &Range<usize>, columns: &Range<usize>) -> Vec<f64> {
         let n = self.triangles;
         let (r, c) = (rows.len(), columns.len());
-        // Row-major frames × N is column-major N × frames: one column per frame.
-        let left =
-            MatRef::from_column_major_slice(&self.values[rows.start * n..rows.end * n], n, r);
-        let right =
-            MatRef::from_column_major_slice(&self.values[columns.start * n..columns.end * n], n, c);
-        // The product is stored column-major c × r, i.e. row-major r × c.
         let mut dots = vec![0.0; r * c];
-        matmul(
-            MatMut::from_column_major_slice_mut(&mut dots, c, r),
-            Accum::Replace,
-            right.transpose(),
-            left,
-            1.0,
-            Par::Seq,
-        );
+        let (mut left, mut right) = (Vec::new(), Vec::new());
+        for start in (0..n).step_by(DEPTH) {
+            let depth = DEPTH.min(n - start);
+            self.widen(rows, start, depth, &mut left);
+            self.widen(columns, start, depth, &mut right);
+            // Each frame's chunk is one column of a depth × frames column-major matrix; the
+            // product is stored column-major c × r, i.e. row-major r × c.
+            let accumulate = if start == 0 { Accum::Replace } else { Accum::Add };
+            matmul(
+                MatMut::from_column_major_slice_mut(&mut dots, c, r),
+                accumulate,
+                MatRef::from_column_major_slice(&right, depth, c).transpose(),
+                MatRef::from_column_major_slice(&left, depth, r),
+                1.0,
+                Par::Seq,
+            );
+        }
         dots
+    }
+
+    /// Triangles `start..start + depth` of each frame in `frames`, widened to `f64` and
+    /// centred (y = s̄ − mean), frame after frame.
+    fn widen(&self, frames: &Range<usize>, start: usize, depth: usize, out: &mut Vec<f64>) {
+        let n = self.triangles;
+        let mean = &self.mean[start..start + depth];
+        out.clear();
+        for frame in frames.clone() {
+            let row = &self.values[frame * n + start..frame * n + start + depth];
+            out.extend(row.iter().zip(mean).map(|(&v, m)| f64::from(v) - m));
+        }
     }
 
     /// The largest D_f² of an off-diagonal tile, equal to the largest entry of
@@ -322,7 +348,7 @@ impl FrameVectors {
         );
         a.iter()
             .zip(b)
-            .map(|(x, y)| (x - y) * (x - y))
+            .map(|(&x, &y)| (f64::from(x) - f64::from(y)).powi(2))
             .sum::<f64>()
             .sqrt()
     }
@@ -404,7 +430,7 @@ pub fn frame_dissimilarity_direct(normalised: &StrainMatrix) -> SquareMatrix {
                 .frame(p)
                 .iter()
                 .zip(normalised.frame(q))
-                .map(|(a, b)| (a - b) * (a - b))
+                .map(|(&a, &b)| (f64::from(a) - f64::from(b)).powi(2))
                 .sum();
             distances.set(p, q, squared.sqrt());
         }
@@ -483,7 +509,7 @@ mod tests {
 
     #[test]
     fn identical_frames_have_zero_dissimilarity() {
-        let frame: Vec<f64> = (0..1000).map(|i| (i as f64 * 0.37).sin().abs()).collect();
+        let frame: Vec<f32> = (0..1000).map(|i| (i as f32 * 0.37).sin().abs()).collect();
         let values = [frame.clone(), frame].concat();
         let strains = StrainMatrix::from_frame_major(2, 1000, values);
         assert_eq!(frame_dissimilarity(&strains).get(0, 1), 0.0);

@@ -7,17 +7,17 @@ use rayon::prelude::*;
 const CHUNK: usize = 1 << 16;
 
 /// Σ f(v) over `values`, in fixed chunks summed in parallel, then the chunk sums in order.
-fn chunked_sum(values: &[f64], f: impl Fn(f64) -> f64 + Sync) -> f64 {
+fn chunked_sum(values: &[f32], f: impl Fn(f64) -> f64 + Sync) -> f64 {
     let partial: Vec<f64> = values
         .par_chunks(CHUNK)
-        .map(|chunk| chunk.iter().map(|&v| f(v)).sum())
+        .map(|chunk| chunk.iter().map(|&v| f(f64::from(v))).sum())
         .collect();
     partial.iter().sum()
 }
 
 /// The population standard deviation δ of `values` (divisor N, not N − 1), by two passes in
 /// `f64` so that large sequences of small strains do not lose precision. 0 for no values.
-pub fn population_std(values: &[f64]) -> f64 {
+pub fn population_std(values: &[f32]) -> f64 {
     if values.is_empty() {
         return 0.0;
     }
@@ -27,26 +27,30 @@ pub fn population_std(values: &[f64]) -> f64 {
     variance.sqrt()
 }
 
-/// Eq. (1): replaces every strain s by s̄ = exp(−0.5 · s² / δ²), a value in [0, 1], 1 for an
-/// undeformed triangle and towards 0 for a heavily strained (or abnormal) one.
-///
-/// δ = 0 (nothing deforms) makes every s̄ equal to 1.
+/// Eq. (1) for one strain: s̄ = exp(−0.5 · s² / δ²), a value in [0, 1], 1 for an undeformed
+/// triangle and towards 0 for a heavily strained (or abnormal) one; 1 when δ = 0 (nothing
+/// deforms).
 ///
 /// ```
-/// let mut strains = vec![0.0, 1.0, 2.0];
-/// deformseg::normalise::gaussian_normalise(&mut strains, 1.0);
-/// assert_eq!(strains[0], 1.0);
-/// assert!((strains[1] - (-0.5f64).exp()).abs() < 1e-15);
+/// use deformseg::normalise::normalised;
+/// assert_eq!(normalised(0.0, 1.0), 1.0);
+/// assert!((normalised(1.0, 1.0) - (-0.5f64).exp()).abs() < 1e-15);
+/// assert_eq!(normalised(3.0, 0.0), 1.0);
 /// ```
-pub fn gaussian_normalise(strains: &mut [f64], sigma: f64) {
+#[inline]
+pub fn normalised(strain: f64, sigma: f64) -> f64 {
     if sigma == 0.0 {
-        strains.fill(1.0);
-        return;
+        return 1.0;
     }
-    let factor = -0.5 / (sigma * sigma);
+    (-0.5 * strain * strain / (sigma * sigma)).exp()
+}
+
+/// Eq. (1) in place on stored strains: each s becomes [`normalised`]`(s, δ)`, computed in
+/// `f64` and rounded to `f32` for storage.
+pub fn gaussian_normalise(strains: &mut [f32], sigma: f64) {
     strains.par_chunks_mut(CHUNK).for_each(|chunk| {
         for s in chunk {
-            *s = (factor * *s * *s).exp();
+            *s = normalised(f64::from(*s), sigma) as f32;
         }
     });
 }

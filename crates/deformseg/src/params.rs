@@ -26,6 +26,10 @@ pub struct Params {
     /// Bytes the dense matrices (D_f and D_s, 16 M² bytes) may take before `Auto` picks the
     /// band. Must be > 0.
     pub memory_budget: u64,
+    /// Whether [`crate::pipeline::Analysis`] keeps the raw strains (M × N `f32`). Without
+    /// them, eq. (1) runs in place on the one strain buffer, so a long sequence needs half
+    /// the memory.
+    pub keep_strains: bool,
 }
 
 /// How D_f and D_s are computed and kept. Both paths give identical segments.
@@ -61,6 +65,7 @@ impl Default for Params {
             sigma: None,
             matrices: MatrixPath::Auto,
             memory_budget: default_memory_budget(),
+            keep_strains: true,
         }
     }
 }
@@ -117,6 +122,11 @@ impl ValidParams {
     /// θ2, in [0, 1].
     pub fn theta2(&self) -> f64 {
         self.0.theta2
+    }
+
+    /// Whether the analysis keeps the raw strains.
+    pub fn keep_strains(&self) -> bool {
+        self.0.keep_strains
     }
 
     /// The strain scalar.

@@ -59,8 +59,12 @@ pub struct Timings {
 pub struct Analysis {
     /// Triangles whose reference area is (near) zero: strain 0 in every frame.
     pub degenerate_triangles: usize,
-    /// Raw strains s: M frames × N triangles.
-    pub strains: StrainMatrix,
+    /// M, the number of frames.
+    pub frame_count: usize,
+    /// N, the number of triangles.
+    pub triangle_count: usize,
+    /// Raw strains s: M frames × N triangles; `None` unless [`ValidParams::keep_strains`].
+    pub strains: Option<StrainMatrix>,
     /// δ of eq. (1): given, or the population standard deviation of all M × N strains.
     pub sigma: f64,
     /// The path taken: [`MatrixPath::Dense`] or [`MatrixPath::Banded`].
@@ -86,12 +90,12 @@ pub struct Analysis {
 impl Analysis {
     /// M, the number of frames.
     pub fn frames(&self) -> usize {
-        self.strains.frames()
+        self.frame_count
     }
 
     /// N, the number of triangles.
     pub fn triangles(&self) -> usize {
-        self.strains.triangles()
+        self.triangle_count
     }
 
     /// The first frame of every segment, starting with 0.
@@ -155,15 +159,17 @@ pub fn measure_strains(
 }
 
 /// Runs the method from eq. (1) on, on strains already measured (M frames × N triangles,
-/// M ≥ 1). `degenerate_triangles` is left at 0.
+/// M ≥ 1). `degenerate_triangles` is left at 0. Eq. (1) and the centring run in place on
+/// `strains`' buffer, which is copied first only if the strains are to be kept.
 pub fn analyse_strains(strains: StrainMatrix, params: &ValidParams) -> Analysis {
-    let frames = strains.frames();
+    let (frames, triangles) = (strains.frames(), strains.triangles());
     let mut timings = Timings::default();
     let clock = Instant::now();
     let sigma = params
         .sigma()
         .unwrap_or_else(|| population_std(strains.as_slice()));
-    let mut normalised = strains.clone();
+    let kept = params.keep_strains().then(|| strains.clone());
+    let mut normalised = strains;
     gaussian_normalise(normalised.as_mut_slice(), sigma);
     let vectors = FrameVectors::new(normalised);
     timings.normalise = clock.elapsed();
@@ -178,7 +184,9 @@ pub fn analyse_strains(strains: StrainMatrix, params: &ValidParams) -> Analysis 
     };
     Analysis {
         degenerate_triangles: 0,
-        strains,
+        frame_count: frames,
+        triangle_count: triangles,
+        strains: kept,
         sigma,
         path,
         frame_dissimilarity: matrices.frame_dissimilarity,
@@ -345,7 +353,7 @@ fn sequence_strains(
 ) -> Result<StrainMatrix> {
     let (frames, triangles) = (source.frame_count(), shape.triangle_count());
     let topology = source.topology();
-    let mut values = vec![0.0; frames * triangles];
+    let mut values = vec![0.0f32; frames * triangles];
     let outcomes: Vec<Result<()>> = values
         .par_chunks_mut(triangles)
         .enumerate()

@@ -92,16 +92,17 @@ impl ReferenceShape {
         self.inverse_edges.len()
     }
 
-    /// Writes the N strains of one frame (positions: V × 3, same connectivity) into `out`.
+    /// Writes the N strains of one frame (positions: V × 3, same connectivity) into `out`,
+    /// each computed in `f64` and stored as `T` (`f32` in a [`StrainMatrix`]).
     ///
     /// Returns the index of the first triangle whose strain is not finite, which can only
     /// happen when coordinates are so large that their squares overflow.
-    pub fn frame_strains(
+    pub fn frame_strains<T: StoredStrain>(
         &self,
         positions: &[[f64; 3]],
         topology: &Topology,
         measure: StrainMeasure,
-        out: &mut [f64],
+        out: &mut [T],
     ) -> std::result::Result<(), usize> {
         for (index, ((&triangle, inverse), slot)) in topology
             .triangles
@@ -110,11 +111,12 @@ impl ReferenceShape {
             .zip(out.iter_mut())
             .enumerate()
         {
-            *slot = match inverse {
+            let strain = match inverse {
                 None => 0.0,
                 Some(inverse) => triangle_strain(positions, triangle, inverse, measure),
             };
-            if !slot.is_finite() {
+            *slot = T::store(strain);
+            if !slot.finite() {
                 return Err(index);
             }
         }
@@ -162,12 +164,42 @@ fn triangle_strain(
     }
 }
 
+/// A floating-point type strains are stored in.
+pub trait StoredStrain: Copy {
+    /// `value` rounded to this type.
+    fn store(value: f64) -> Self;
+    /// Whether the stored value is finite.
+    fn finite(self) -> bool;
+}
+
+impl StoredStrain for f32 {
+    fn store(value: f64) -> Self {
+        value as f32
+    }
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+}
+
+impl StoredStrain for f64 {
+    fn store(value: f64) -> Self {
+        value
+    }
+    fn finite(self) -> bool {
+        self.is_finite()
+    }
+}
+
 /// The strains of a whole sequence: M frames × N triangles, frame-major, dimensionless.
+///
+/// Stored as `f32`: each strain is computed in `f64` and rounded once, which halves the
+/// memory of long sequences (5,000 frames × 200,000 triangles is 4 GB) and keeps about seven
+/// significant digits, far more than the method's decisions depend on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StrainMatrix {
     frames: usize,
     triangles: usize,
-    values: Vec<f64>,
+    values: Vec<f32>,
 }
 
 impl StrainMatrix {
@@ -175,7 +207,7 @@ impl StrainMatrix {
     ///
     /// # Panics
     /// If `values.len()` is not `frames * triangles`.
-    pub fn from_frame_major(frames: usize, triangles: usize, values: Vec<f64>) -> Self {
+    pub fn from_frame_major(frames: usize, triangles: usize, values: Vec<f32>) -> Self {
         assert_eq!(
             values.len(),
             frames * triangles,
@@ -199,22 +231,22 @@ impl StrainMatrix {
     }
 
     /// The N values of frame `frame`.
-    pub fn frame(&self, frame: usize) -> &[f64] {
+    pub fn frame(&self, frame: usize) -> &[f32] {
         &self.values[frame * self.triangles..(frame + 1) * self.triangles]
     }
 
     /// All M × N values, frame-major.
-    pub fn as_slice(&self) -> &[f64] {
+    pub fn as_slice(&self) -> &[f32] {
         &self.values
     }
 
     /// The M × N values, frame-major, by value.
-    pub fn into_values(self) -> Vec<f64> {
+    pub fn into_values(self) -> Vec<f32> {
         self.values
     }
 
     /// All M × N values, frame-major, mutable.
-    pub fn as_mut_slice(&mut self) -> &mut [f64] {
+    pub fn as_mut_slice(&mut self) -> &mut [f32] {
         &mut self.values
     }
 }
@@ -226,7 +258,7 @@ pub fn frame_strains(
     topology: &Topology,
     measure: StrainMeasure,
     frame: usize,
-    out: &mut [f64],
+    out: &mut [f32],
 ) -> Result<()> {
     reference
         .frame_strains(positions, topology, measure, out)

@@ -45,7 +45,7 @@ fn walk(frames: usize, triangles: usize, steps: &[u8]) -> StrainMatrix {
             if step % 5 == 0 {
                 *level = step % 4;
             }
-            values[p * triangles + t] = f64::from(*level) * 0.25;
+            values[p * triangles + t] = f32::from(*level) * 0.25;
         }
     }
     StrainMatrix::from_frame_major(frames, triangles, values)
@@ -94,7 +94,7 @@ fn paths_agree_when_all_frames_are_one_segment() {
 fn paths_agree_when_every_frame_is_its_own_segment() {
     // Frames alternate between two far-apart states: with a tiny θ1 only single frames
     // qualify.
-    let values: Vec<f64> = (0..400)
+    let values: Vec<f32> = (0..400)
         .map(|p| if p % 2 == 0 { 0.0 } else { 3.0 })
         .collect();
     let strains = StrainMatrix::from_frame_major(400, 1, values);

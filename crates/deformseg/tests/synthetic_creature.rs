@@ -60,7 +60,7 @@ fn rest_frame_is_the_reference_and_has_zero_strain() {
     let synthetic = creature(&SynthConfig::default());
     let params = Params::default().validate().unwrap();
     let analysis = analyse(&synthetic.sequence, &Reference::Frame(0), &params).unwrap();
-    assert!(analysis.strains.frame(0).iter().all(|&s| s.abs() < 1e-12));
+    assert!(analysis.strains.as_ref().unwrap().frame(0).iter().all(|&s| s.abs() < 1e-12));
     assert_eq!(analysis.degenerate_triangles, 0);
 }
 

@@ -5,7 +5,7 @@ use std::borrow::Cow;
 use faer::Mat;
 
 use crate::error::Result;
-use crate::normalise::gaussian_normalise;
+use crate::normalise::normalised;
 use crate::sequence::FrameSource;
 use crate::strain::StrainMatrix;
 
@@ -37,8 +37,11 @@ impl Features {
 
     /// The paper's vectors: normalised strains s̄^p = exp(−0.5 s² / δ²) (eq. 1).
     pub fn normalised_strains(strains: &StrainMatrix, sigma: f64) -> Self {
-        let mut values = strains.as_slice().to_vec();
-        gaussian_normalise(&mut values, sigma);
+        let values = strains
+            .as_slice()
+            .iter()
+            .map(|&s| normalised(f64::from(s), sigma))
+            .collect();
         Self::new(strains.frames(), strains.triangles(), values)
     }
 

@@ -258,6 +258,9 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
                 }
                 read_faces(&mut body, element, &mut mesh)?;
             }
+            // An element without properties holds no data, whatever its count (which could
+            // otherwise make an endless loop of reading nothing).
+            _ if element.properties.is_empty() => {}
             _ => {
                 for _ in 0..element.count {
                     for property in &element.properties {
@@ -605,4 +608,46 @@ pub fn write(
         }
     }
     writer.write_all(&body)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn element_without_properties_and_a_huge_count_reads_nothing_at_once() {
+        // Found by fuzzing: 4·10¹² items of nothing made an endless loop.
+        let text = b"ply\nformat ascii 1.0\nelement junk 4000000000000\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+        let mesh = read(text.as_slice()).unwrap();
+        assert_eq!(mesh.triangles, vec![[0, 1, 2]]);
+    }
+
+    #[test]
+    fn other_elements_and_properties_are_walked_over() {
+        let text = b"ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 3\nproperty uchar red\nproperty float x\nproperty float y\nproperty float z\nproperty list uchar float extra\nelement face 1\nproperty uchar flags\nproperty list uchar uint vertex_index\nelement edge 1\nproperty int a\nend_header\n9 0 0 0 2 5 5\n9 1 0 0 0\n9 0 1 0 1 7\n4 3 0 1 2\n7\n";
+        let mesh = read(text.as_slice()).unwrap();
+        assert_eq!(mesh.positions, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
+        assert_eq!((mesh.triangles, mesh.triangle_lines), (vec![[0, 1, 2]], vec![19]));
+    }
+
+    #[test]
+    fn binary_big_and_little_endian_read_the_same_mesh() {
+        let header = |order: &str| format!("ply\nformat binary_{order}_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar ushort vertex_indices\nend_header\n");
+        let coordinates = [0.0f32, 0.0, 0.0, 1.5, 0.0, 0.0, 0.0, 2.5, 0.0];
+        let mut little = header("little").into_bytes();
+        let mut big = header("big").into_bytes();
+        for c in coordinates {
+            little.extend_from_slice(&c.to_le_bytes());
+            big.extend_from_slice(&c.to_be_bytes());
+        }
+        little.push(3);
+        big.push(3);
+        for i in [0u16, 1, 2] {
+            little.extend_from_slice(&i.to_le_bytes());
+            big.extend_from_slice(&i.to_be_bytes());
+        }
+        let (a, b) = (read(little.as_slice()).unwrap(), read(big.as_slice()).unwrap());
+        assert_eq!(a, b);
+        assert_eq!(a.positions[2], [0.0, 2.5, 0.0]);
+    }
 }
