@@ -97,7 +97,7 @@ pub struct ConvertArgs {
     /// Any input `segment` takes, then the output: `DIR` or `DIR.obj` (a folder of OBJ
     /// frames), `DIR.ply` (a folder of binary PLY frames), `FILE.pc2`, `FILE.mdd` or
     /// `FILE.npz`. The output is written atomically and never over an input.
-    #[arg(required = true, num_args = 2.., value_name = "INPUT... OUTPUT")]
+    #[arg(required = true, value_name = "INPUT... OUTPUT")]
     pub paths: Vec<PathBuf>,
     #[command(flatten)]
     pub reading: ReadingArgs,
@@ -466,6 +466,10 @@ pub struct DemoArgs {
     /// be empty if it exists).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
+    /// With --out: the frames' format: a folder of OBJ, PLY or OFF files, or one PC2 or MDD
+    /// cache (with `topology.obj`) or NPZ archive.
+    #[arg(long, value_enum, default_value_t = OutFormat::Obj)]
+    pub out_format: OutFormat,
     /// θ1 in (0, 1] for the demo. Lower than `segment`'s 0.8 because mid-transition frames,
     /// where two body parts bend at once, set max D_s.
     #[arg(long, default_value_t = DEMO_THETA1)]
@@ -493,6 +497,31 @@ pub struct DemoArgs {
 
 /// θ1 at which the demo creature segments correctly (see docs/method.md).
 pub const DEMO_THETA1: f64 = 0.6;
+
+/// The formats `demo --out` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum OutFormat {
+    Obj,
+    Ply,
+    Off,
+    Pc2,
+    Mdd,
+    Npz,
+}
+
+impl OutFormat {
+    /// The extension of the files written.
+    pub fn extension(self) -> &'static str {
+        match self {
+            OutFormat::Obj => "obj",
+            OutFormat::Ply => "ply",
+            OutFormat::Off => "off",
+            OutFormat::Pc2 => "pc2",
+            OutFormat::Mdd => "mdd",
+            OutFormat::Npz => "npz",
+        }
+    }
+}
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum BodyArg {

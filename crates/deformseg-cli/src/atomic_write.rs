@@ -55,7 +55,12 @@ pub fn write_folder_atomically(
     let folder = tempfile::Builder::new()
         .prefix(".deformseg-")
         .tempdir_in(parent(path))
-        .with_context(|| format!("{}: cannot create a temporary folder", parent(path).display()))?;
+        .with_context(|| {
+            format!(
+                "{}: cannot create a temporary folder",
+                parent(path).display()
+            )
+        })?;
     fill(folder.path())?;
     make_ordinary(folder.path(), 0o755)?;
     if path.exists() {

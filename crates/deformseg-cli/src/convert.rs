@@ -44,7 +44,8 @@ impl Output {
 }
 
 pub fn run(args: &ConvertArgs) -> Result<()> {
-    let (output, inputs): (&PathBuf, &[PathBuf]) = args.paths.split_last().expect("clap requires 2");
+    let (output, inputs): (&PathBuf, &[PathBuf]) =
+        args.paths.split_last().expect("clap requires 2");
     let kind = Output::from_path(output)?;
     let input = open_input(inputs, &args.reading)?;
     let double = input.double_precision;
@@ -59,7 +60,7 @@ pub fn run(args: &ConvertArgs) -> Result<()> {
     }
     match kind {
         Output::Folder(format) => write_folder_atomically(output, &read, |folder| {
-            write_folder(source, folder, format, double)?;
+            write_folder(source, folder, "frame", format, double)?;
             Ok(())
         })?,
         Output::Pc2 => write_file_atomically(output, &read, |file| {
@@ -96,4 +97,3 @@ fn write_streamed(
         .flush()
         .with_context(|| format!("{}: cannot write", output.display()))
 }
-

@@ -1,15 +1,19 @@
 //! `deformseg demo`: the synthetic creature, segmented and compared with its truth.
 
+use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
-use deformseg::io::obj;
+use deformseg::io::mesh_file::MeshFormat;
+use deformseg::io::mesh_files::write_folder;
+use deformseg::io::{mdd, npz, obj, pc2};
 use deformseg::metrics::{nearest_within, unmatched};
 use deformseg::params::{MatrixPath, Params};
 use deformseg::pipeline::{Analysis, Reference, analyse};
-use deformseg::synth::{self, ActionSpan, Animation, SynthConfig, Synthetic};
+use deformseg::sequence::FrameSource;
+use deformseg::synth::{ActionSpan, Animation, SynthConfig};
 
-use crate::args::DemoArgs;
+use crate::args::{DemoArgs, OutFormat};
 use crate::table::{describe_timings, format_table};
 
 /// How far (in frames) a found boundary may be from a true one.
@@ -21,6 +25,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     let params = Params {
         theta1: args.theta1,
         theta2: args.theta2,
+        keep_strains: false,
         ..args.compute.params()
     }
     .validate()?;
@@ -32,16 +37,12 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         noise: args.noise,
         ..SynthConfig::default()
     };
-    // Posed on demand, unless the frames are wanted on disk anyway.
+    // Posed on demand, for writing as for segmenting: no frame is held longer than needed.
     let animation = Animation::new(&config);
-    let analysis = match &args.out {
-        Some(dir) => {
-            let creature = synth::creature(&config);
-            write_creature(dir, &creature)?;
-            analyse(&creature.sequence, &Reference::Frame(0), &params)?
-        }
-        None => analyse(&animation, &Reference::Frame(0), &params)?,
-    };
+    if let Some(dir) = &args.out {
+        write_creature(dir, &animation, args.out_format, config.frame_rate)?;
+    }
+    let analysis = analyse(&animation, &Reference::Frame(0), &params)?;
     let actions = animation.actions();
     println!(
         "synthetic creature, seed {}: {} frames, {} triangles, {} actions ({} matrices)",
@@ -65,10 +66,18 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     print_comparison(&actions, &animation.boundaries(), &analysis);
     println!("{}", describe_timings(&analysis.timings));
     if let Some(dir) = &args.out {
+        let input = match args.out_format {
+            OutFormat::Obj | OutFormat::Ply | OutFormat::Off => dir.display().to_string(),
+            OutFormat::Pc2 | OutFormat::Mdd => {
+                let cache = dir.join(format!("creature.{}", args.out_format.extension()));
+                let topology = dir.join("topology.obj");
+                format!("{} --topology {}", cache.display(), topology.display())
+            }
+            OutFormat::Npz => dir.join("creature.npz").display().to_string(),
+        };
         println!(
-            "\nwrote {} frames and truth.json to {}; segment them with:\n  deformseg segment {} --theta1 {}",
+            "\nwrote {} frames and truth.json to {}; segment them with:\n  deformseg segment {input} --theta1 {}",
             analysis.frames(),
-            dir.display(),
             dir.display(),
             params.theta1()
         );
@@ -139,8 +148,15 @@ fn print_comparison(actions: &[ActionSpan], truth: &[usize], analysis: &Analysis
     }
 }
 
-/// Frames as `creature-0001.obj`…, and `truth.json` with the boundaries and labelled segments.
-fn write_creature(dir: &Path, creature: &Synthetic) -> Result<()> {
+/// The frames (`creature-0001.obj`… for a folder format; `creature.pc2`, `.mdd` or `.npz`
+/// with `topology.obj` for the caches), and `truth.json` with the boundaries and labelled
+/// segments.
+fn write_creature(
+    dir: &Path,
+    animation: &Animation,
+    format: OutFormat,
+    frame_rate: f64,
+) -> Result<()> {
     if dir.exists() {
         let mut entries = std::fs::read_dir(dir).with_context(|| format!("{}", dir.display()))?;
         if entries.next().is_some() {
@@ -151,17 +167,48 @@ fn write_creature(dir: &Path, creature: &Synthetic) -> Result<()> {
         }
     }
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
-    let topology = deformseg::sequence::FrameSource::topology(&creature.sequence);
-    for (index, frame) in creature.sequence.frames().iter().enumerate() {
-        let path = dir.join(format!("creature-{:04}.obj", index + 1));
+    let file = |name: &str| -> Result<std::io::BufWriter<std::fs::File>> {
+        let path = dir.join(name);
         let file = std::fs::File::create(&path)
             .with_context(|| format!("{}: cannot create", path.display()))?;
-        obj::write(std::io::BufWriter::new(file), frame, topology)
-            .with_context(|| format!("{}: cannot write", path.display()))?;
+        Ok(std::io::BufWriter::with_capacity(1 << 20, file))
+    };
+    let cache_topology = || -> Result<()> {
+        let first = animation.frame(0)?;
+        obj::write(file("topology.obj")?, &first, animation.topology())
+            .context("topology.obj: cannot write")
+    };
+    match format {
+        OutFormat::Obj | OutFormat::Ply | OutFormat::Off => {
+            let mesh = match format {
+                OutFormat::Ply => MeshFormat::Ply,
+                OutFormat::Off => MeshFormat::Off,
+                _ => MeshFormat::Obj,
+            };
+            write_folder(animation, dir, "creature", mesh, true)?;
+        }
+        OutFormat::Pc2 => {
+            let mut writer = file("creature.pc2")?;
+            pc2::write(&mut writer, animation, 0.0)?;
+            writer.flush().context("creature.pc2: cannot write")?;
+            cache_topology()?;
+        }
+        OutFormat::Mdd => {
+            let mut writer = file("creature.mdd")?;
+            mdd::write(&mut writer, animation, frame_rate)?;
+            writer.flush().context("creature.mdd: cannot write")?;
+            cache_topology()?;
+        }
+        OutFormat::Npz => {
+            let path = dir.join("creature.npz");
+            let file = std::fs::File::create(&path)
+                .with_context(|| format!("{}: cannot create", path.display()))?;
+            npz::write(std::io::BufWriter::new(file), animation, true)?;
+        }
     }
     let truth = serde_json::json!({
-        "boundaries": creature.boundaries,
-        "segments": creature.actions,
+        "boundaries": animation.boundaries(),
+        "segments": animation.actions(),
     });
     let path = dir.join("truth.json");
     std::fs::write(&path, serde_json::to_string_pretty(&truth)? + "\n")

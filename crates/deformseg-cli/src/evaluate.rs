@@ -39,10 +39,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     if args.json {
         println!("{}", serde_json::to_string_pretty(&results)?);
     } else {
-        print!(
-            "{}",
-            markdown_table(&results, &truth, args.tolerance)
-        );
+        print!("{}", markdown_table(&results, &truth, args.tolerance));
     }
     Ok(())
 }

@@ -26,7 +26,11 @@ fn text(info: &InputInfo) -> String {
     out += &format!(
         "triangles: {}{}\n",
         info.triangles,
-        if info.triangles == 0 { " (give --topology MESH for the triangles)" } else { "" }
+        if info.triangles == 0 {
+            " (give --topology MESH for the triangles)"
+        } else {
+            ""
+        }
     );
     out += &format!("degenerate triangles: {}\n", info.degenerate_triangles);
     if let (Some(rate), Some(duration)) = (info.frame_rate, info.duration) {

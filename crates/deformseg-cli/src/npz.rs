@@ -28,8 +28,12 @@ pub fn npy(shape: &[usize], values: &Values<'_>) -> Vec<u8> {
     let mut bytes = Vec::with_capacity(128 + count * size);
     deformseg::io::npy::write_header(&mut bytes, descr, shape).expect("writing to memory");
     match values {
-        Values::F64(v) => v.iter().for_each(|x| bytes.extend_from_slice(&x.to_le_bytes())),
-        Values::F32(v) => v.iter().for_each(|x| bytes.extend_from_slice(&x.to_le_bytes())),
+        Values::F64(v) => v
+            .iter()
+            .for_each(|x| bytes.extend_from_slice(&x.to_le_bytes())),
+        Values::F32(v) => v
+            .iter()
+            .for_each(|x| bytes.extend_from_slice(&x.to_le_bytes())),
     }
     bytes
 }

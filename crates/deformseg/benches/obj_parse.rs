@@ -6,8 +6,8 @@
 use std::path::{Path, PathBuf};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use deformseg::io::obj;
 use deformseg::io::mesh_files::list_folder;
+use deformseg::io::obj;
 use deformseg::sequence::FrameSource;
 use deformseg::synth::{SynthConfig, creature};
 use rayon::prelude::*;

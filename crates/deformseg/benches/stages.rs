@@ -7,8 +7,8 @@ use std::path::PathBuf;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use deformseg::dissimilarity::FrameVectors;
-use deformseg::io::obj;
 use deformseg::io::mesh_files::MeshFiles;
+use deformseg::io::obj;
 use deformseg::merge::merge_short_segments;
 use deformseg::normalise::{gaussian_normalise, population_std};
 use deformseg::params::{MatrixPath, Params, ValidParams};

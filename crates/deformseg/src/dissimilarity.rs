@@ -187,7 +187,11 @@ impl FrameVectors {
             self.widen(columns, start, depth, &mut right);
             // Each frame's chunk is one column of a depth × frames column-major matrix; the
             // product is stored column-major c × r, i.e. row-major r × c.
-            let accumulate = if start == 0 { Accum::Replace } else { Accum::Add };
+            let accumulate = if start == 0 {
+                Accum::Replace
+            } else {
+                Accum::Add
+            };
             matmul(
                 MatMut::from_column_major_slice_mut(&mut dots, c, r),
                 accumulate,

@@ -138,7 +138,9 @@ pub enum Error {
         vertex: usize,
     },
     /// A face refers to a vertex that does not exist.
-    #[error("{path}: {location}: face {face} refers to vertex {index}, but there are {vertices} vertices")]
+    #[error(
+        "{path}: {location}: face {face} refers to vertex {index}, but there are {vertices} vertices"
+    )]
     IndexOutOfRange {
         /// The file.
         path: PathBuf,
@@ -152,7 +154,9 @@ pub enum Error {
         vertices: usize,
     },
     /// A point cache or vertex array has another point count than its topology mesh.
-    #[error("{path} has {points} points per frame, but the topology {topology} has {vertices} vertices")]
+    #[error(
+        "{path} has {points} points per frame, but the topology {topology} has {vertices} vertices"
+    )]
     PointCountMismatch {
         /// The cache.
         path: PathBuf,

@@ -26,9 +26,9 @@ pub struct Params {
     /// Bytes the dense matrices (D_f and D_s, 16 M² bytes) may take before `Auto` picks the
     /// band. Must be > 0.
     pub memory_budget: u64,
-    /// Whether [`crate::pipeline::Analysis`] keeps the raw strains (M × N `f32`). Without
-    /// them, eq. (1) runs in place on the one strain buffer, so a long sequence needs half
-    /// the memory.
+    /// Whether [`crate::pipeline::Analysis`] keeps the raw strains (M × N `f32`); off by
+    /// default. Without them, eq. (1) runs in place on the one strain buffer, so a long
+    /// sequence needs half the memory.
     pub keep_strains: bool,
 }
 
@@ -65,7 +65,7 @@ impl Default for Params {
             sigma: None,
             matrices: MatrixPath::Auto,
             memory_budget: default_memory_budget(),
-            keep_strains: true,
+            keep_strains: false,
         }
     }
 }

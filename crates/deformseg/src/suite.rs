@@ -11,6 +11,7 @@ use crate::baseline::Method;
 use crate::error::Result;
 use crate::evaluate::{FeatureKind, RunOptions, run_method};
 use crate::fit_theta::{ThetaInterval, auto_theta1, fit, sweep};
+use crate::io::gltf::{self, GltfOptions};
 use crate::io::mesh_files::MeshFiles;
 use crate::metrics::{Scores, score};
 use crate::params::ValidParams;
@@ -68,6 +69,8 @@ pub struct Row {
     pub scores: Scores,
     /// Seconds.
     pub seconds: f64,
+    /// The boundaries it found.
+    pub boundaries: Vec<usize>,
 }
 
 /// horse-gallop's consistency for one method: its boundaries and the F1 (±1 frame) of the
@@ -106,6 +109,8 @@ pub struct Report {
     pub consistency: Option<Vec<Consistency>>,
     /// fox-baked against its motion-speed changes (frames 214 and 324, 0-based).
     pub fox: Option<Vec<Row>>,
+    /// RobotExpressive's 14 animations back to back, against their first frames.
+    pub robot: Option<(Vec<usize>, Vec<Row>)>,
     /// Seconds the whole suite took.
     pub seconds: f64,
 }
@@ -160,6 +165,7 @@ pub fn run(params: &ValidParams, tolerance: usize, shared: &Path) -> Result<Repo
     ];
     let consistency = horse_consistency(shared, params, tolerance)?;
     let fox = fox_scores(shared, params, tolerance)?;
+    let robot = robot_scores(shared, params, tolerance)?;
     Ok(Report {
         tolerance,
         synthetic: per_case
@@ -170,6 +176,7 @@ pub fn run(params: &ValidParams, tolerance: usize, shared: &Path) -> Result<Repo
         theta_choices,
         consistency,
         fox,
+        robot,
         seconds: clock.elapsed().as_secs_f64(),
     })
 }
@@ -194,6 +201,7 @@ fn score_methods(
                 method,
                 scores: score(&run.boundaries, truth, source.frame_count(), tolerance),
                 seconds: run.seconds,
+                boundaries: run.boundaries,
             })
         })
         .collect()
@@ -264,6 +272,23 @@ fn fox_scores(shared: &Path, params: &ValidParams, tolerance: usize) -> Result<O
     }
     let sequence = MeshFiles::open(&folder)?;
     score_methods(&sequence, params, &[0, 214, 324], tolerance).map(Some)
+}
+
+/// RobotExpressive sampled at 30 fps, every animation in file order; the clips' first frames
+/// are the truth.
+fn robot_scores(
+    shared: &Path,
+    params: &ValidParams,
+    tolerance: usize,
+) -> Result<Option<(Vec<usize>, Vec<Row>)>> {
+    let path = shared.join("gltf/RobotExpressive.glb");
+    if !path.is_file() {
+        return Ok(None);
+    }
+    let sequence = gltf::open(&path, &GltfOptions::default())?;
+    let truth: Vec<usize> = sequence.clips().iter().map(|c| c.first).collect();
+    let rows = score_methods(&sequence, params, &truth, tolerance)?;
+    Ok(Some((truth, rows)))
 }
 
 impl Report {
@@ -364,6 +389,28 @@ impl Report {
                 }
             }
             None => out += "\nfox-baked: skipped (../shared/data/fox-baked is absent).\n",
+        }
+        match &self.robot {
+            Some((truth, rows)) => {
+                out += &format!(
+                    "\nRobotExpressive.glb, its 14 animations sampled at 30 fps one after another; the truth is \
+                     each animation's first frame {truth:?} (glTF clips, not hand labels; many of the robot's \
+                     parts are rigid, so strain sees little of their motion):\n\n\
+                     | method | boundaries | F1 | Hausdorff | Rand index | time |\n|---|---|---:|---:|---:|---:|\n"
+                );
+                for r in rows {
+                    out += &format!(
+                        "| {} | {:?} | {:.3} | {} | {:.3} | {:.3} s |\n",
+                        r.method.name(),
+                        r.boundaries,
+                        r.scores.f1,
+                        r.scores.hausdorff,
+                        r.scores.rand_index,
+                        r.seconds
+                    );
+                }
+            }
+            None => out += "\nRobotExpressive: skipped (../shared/data/gltf is absent).\n",
         }
         out
     }

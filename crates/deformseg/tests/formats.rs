@@ -50,7 +50,7 @@ fn write_all(sequence: &Sequence, dir: &Path) -> Vec<(Format, Vec<PathBuf>, Inpu
     for format in [MeshFormat::Obj, MeshFormat::Ply, MeshFormat::Off] {
         let folder = dir.join(format.extension());
         std::fs::create_dir(&folder).unwrap();
-        write_folder(sequence, &folder, format, false).unwrap();
+        write_folder(sequence, &folder, "frame", format, false).unwrap();
         let kind = match format {
             MeshFormat::Obj => Format::Obj,
             MeshFormat::Ply => Format::Ply,
@@ -85,7 +85,10 @@ fn every_writer_reads_back_identical() {
         let input = input::open(&inputs, &options).unwrap();
         assert_eq!(input.format, format, "{inputs:?}");
         assert_eq!(input.source().topology(), sequence.topology(), "{format:?}");
-        assert!(frames_of(input.source()) == expected, "{format:?} frames differ");
+        assert!(
+            frames_of(input.source()) == expected,
+            "{format:?} frames differ"
+        );
     }
 }
 
@@ -99,13 +102,17 @@ fn segmenting_from_every_format_gives_the_same_boundaries() {
     .validate()
     .unwrap();
     let reference = Reference::Frame(0);
-    let in_memory = analyse(&sequence, &reference, &params).unwrap().boundaries();
+    let in_memory = analyse(&sequence, &reference, &params)
+        .unwrap()
+        .boundaries();
     // A real segmentation to compare, not a trivial one.
     assert!(in_memory.len() > 2, "{in_memory:?} vs truth {truth:?}");
     let dir = tempfile::tempdir().unwrap();
     for (format, inputs, options) in write_all(&sequence, dir.path()) {
         let input = input::open(&inputs, &options).unwrap();
-        let boundaries = analyse(input.source(), &reference, &params).unwrap().boundaries();
+        let boundaries = analyse(input.source(), &reference, &params)
+            .unwrap()
+            .boundaries();
         assert_eq!(boundaries, in_memory, "{format:?}");
     }
 }
@@ -121,7 +128,10 @@ fn point_cache_and_array_headers_carry_their_counts_and_rates() {
     let mut bytes = Vec::new();
     pc2::write(&mut bytes, &sequence, 1.0).unwrap();
     assert_eq!(&bytes[..12], pc2::MAGIC);
-    assert_eq!(bytes.len(), 32 + sequence.frame_count() * sequence.topology().vertex_count * 12);
+    assert_eq!(
+        bytes.len(),
+        32 + sequence.frame_count() * sequence.topology().vertex_count * 12
+    );
 }
 
 // ---- bad input, one test per class ----
@@ -140,7 +150,11 @@ fn pc2_bytes(points: i32, frames: i32, data: &[u8]) -> Vec<u8> {
 
 fn expect_binary(result: deformseg::Result<impl Sized>, offset: u64, words: &str) {
     match result {
-        Err(Error::Binary { offset: found, message, .. }) => {
+        Err(Error::Binary {
+            offset: found,
+            message,
+            ..
+        }) => {
             assert_eq!(found, offset, "{message}");
             assert!(message.contains(words), "{message}");
         }
@@ -152,7 +166,11 @@ fn expect_binary(result: deformseg::Result<impl Sized>, offset: u64, words: &str
 #[test]
 fn truncated_files_are_rejected_at_the_offset_where_data_is_missing() {
     // PC2: 2 frames of 1 point need 24 bytes after the 32-byte header; 20 are there.
-    expect_binary(pc2::read(pc2_bytes(1, 2, &[0; 20]).as_slice()), 32, "remain");
+    expect_binary(
+        pc2::read(pc2_bytes(1, 2, &[0; 20]).as_slice()),
+        32,
+        "remain",
+    );
     // PC2 header itself cut short.
     expect_binary(pc2::read(&pc2_bytes(1, 2, &[])[..20]), 0, "remain");
     // Binary PLY: 3 vertices declared, the file ends inside the second.
@@ -162,7 +180,10 @@ fn truncated_files_are_rejected_at_the_offset_where_data_is_missing() {
     expect_binary(ply::read(ply.as_slice()), body, "need at least 36 bytes");
     // OFF: two vertices declared, one given.
     match off::read(b"OFF\n2 0 0\n0 0 0\n".as_slice()) {
-        Err(Error::Parse { line, message, .. }) => assert!(line == 4 && message.contains("vertex 1"), "{line}: {message}"),
+        Err(Error::Parse { line, message, .. }) => assert!(
+            line == 4 && message.contains("vertex 1"),
+            "{line}: {message}"
+        ),
         other => panic!("expected a parse error, got {other:?}"),
     }
     // NPY: shape (2, 1, 3) float32 needs 24 data bytes.
@@ -188,32 +209,54 @@ fn counts_that_disagree_with_the_file_size_are_rejected() {
 #[test]
 fn absurd_counts_are_rejected_before_allocating() {
     // Two billion points: 24 GB per frame, in a 44-byte file.
-    expect_binary(pc2::read(pc2_bytes(i32::MAX, 1, &[0; 12]).as_slice()), 32, "remain");
+    expect_binary(
+        pc2::read(pc2_bytes(i32::MAX, 1, &[0; 12]).as_slice()),
+        32,
+        "remain",
+    );
     // A negative count.
     expect_binary(pc2::read(pc2_bytes(-5, 1, &[]).as_slice()), 16, "negative");
     // PLY: four billion vertices declared in a tiny file.
     let ply = b"ply\nformat ascii 1.0\nelement vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n";
     match ply::read(ply.as_slice()) {
-        Err(Error::Parse { line, message, .. }) => assert!(line == 8 && message.contains("4000000000"), "{line}: {message}"),
+        Err(Error::Parse { line, message, .. }) => assert!(
+            line == 8 && message.contains("4000000000"),
+            "{line}: {message}"
+        ),
         other => panic!("expected a parse error, got {other:?}"),
     }
     // NPY: shape of 10¹⁸ bytes.
     let mut array = Vec::new();
     npy::write_header(&mut array, "<f8", &[1_000_000_000, 1_000_000_000, 3]).unwrap();
     match npy::read(array.as_slice()) {
-        Err(Error::Binary { message, .. }) => assert!(message.contains("remain") || message.contains("overflow"), "{message}"),
+        Err(Error::Binary { message, .. }) => assert!(
+            message.contains("remain") || message.contains("overflow"),
+            "{message}"
+        ),
         other => panic!("expected a binary error, got {:?}", other.err()),
     }
     // OFF: a billion vertices declared in a few bytes.
     match off::read(b"OFF\n1000000000 1 0\n".as_slice()) {
-        Err(Error::Parse { line: 2, message, .. }) => assert!(message.contains("cannot fit"), "{message}"),
+        Err(Error::Parse {
+            line: 2, message, ..
+        }) => assert!(message.contains("cannot fit"), "{message}"),
         other => panic!("expected a parse error, got {other:?}"),
     }
 }
 
-fn expect_index_error(result: deformseg::Result<impl Sized>, location: &str, face: usize, index: i64) {
+fn expect_index_error(
+    result: deformseg::Result<impl Sized>,
+    location: &str,
+    face: usize,
+    index: i64,
+) {
     match result {
-        Err(Error::IndexOutOfRange { location: found, face: f, index: i, .. }) => {
+        Err(Error::IndexOutOfRange {
+            location: found,
+            face: f,
+            index: i,
+            ..
+        }) => {
             assert_eq!((found.as_str(), f, i), (location, face, index));
         }
         Err(other) => panic!("expected an index error, got {other}"),
@@ -235,7 +278,12 @@ fn face_indices_out_of_range_name_the_face_and_where_it_is() {
         binary.extend_from_slice(&i.to_be_bytes());
     }
     expect_index_error(ply::read(binary.as_slice()), &format!("byte {face}"), 0, 5);
-    expect_index_error(off::read(b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 -1\n".as_slice()), "line 6", 0, -1);
+    expect_index_error(
+        off::read(b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 -1\n".as_slice()),
+        "line 6",
+        0,
+        -1,
+    );
 }
 
 #[test]
@@ -246,14 +294,30 @@ fn non_finite_coordinates_name_frame_vertex_and_offset() {
     let cache = pc2::read(pc2_bytes(1, 2, &data).as_slice()).unwrap();
     assert!(cache.frame(0).is_ok());
     match cache.frame(1) {
-        Err(Error::NonFiniteSample { offset, frame, vertex, .. }) => assert_eq!((offset, frame, vertex), (32 + 16, 1, 0)),
+        Err(Error::NonFiniteSample {
+            offset,
+            frame,
+            vertex,
+            ..
+        }) => assert_eq!((offset, frame, vertex), (32 + 16, 1, 0)),
         other => panic!("expected a non-finite sample, got {other:?}"),
     }
     let ply = b"ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n1 inf 0\n";
-    assert!(matches!(ply::read(ply.as_slice()), Err(Error::NonFiniteCoordinate { line: 9, vertex: 1, .. })));
+    assert!(matches!(
+        ply::read(ply.as_slice()),
+        Err(Error::NonFiniteCoordinate {
+            line: 9,
+            vertex: 1,
+            ..
+        })
+    ));
     assert!(matches!(
         off::read(b"OFF\n3 0 0\n0 0 0\n1 0 0\nnan 1 0\n".as_slice()),
-        Err(Error::NonFiniteCoordinate { line: 5, vertex: 2, .. })
+        Err(Error::NonFiniteCoordinate {
+            line: 5,
+            vertex: 2,
+            ..
+        })
     ));
 }
 
@@ -265,7 +329,12 @@ fn a_point_count_that_disagrees_with_the_topology_is_rejected() {
         triangles: vec![[0, 1, 2]],
     };
     match cache.with_topology(triangle, Path::new("triangle.obj")) {
-        Err(Error::PointCountMismatch { points, vertices, topology, .. }) => {
+        Err(Error::PointCountMismatch {
+            points,
+            vertices,
+            topology,
+            ..
+        }) => {
             assert_eq!((points, vertices), (4, 3));
             assert_eq!(topology, Path::new("triangle.obj"));
         }
@@ -288,10 +357,19 @@ fn npz_faces_out_of_range_name_the_byte() {
     npz::write(&mut cursor, &triangle, false).unwrap();
     let mut bytes = cursor.into_inner();
     // The last face index (int32 2) is the archive's faces.npy data before the directory.
-    let at = bytes.windows(12).rposition(|w| w == [0, 0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0]).unwrap();
+    let at = bytes
+        .windows(12)
+        .rposition(|w| w == [0, 0, 0, 0, 1, 0, 0, 0, 2, 0, 0, 0])
+        .unwrap();
     bytes[at + 8] = 9;
     match npz::read(bytes.as_slice()) {
-        Err(Error::IndexOutOfRange { face: 0, index: 9, vertices: 3, location, .. }) => assert!(location.starts_with("byte "), "{location}"),
+        Err(Error::IndexOutOfRange {
+            face: 0,
+            index: 9,
+            vertices: 3,
+            location,
+            ..
+        }) => assert!(location.starts_with("byte "), "{location}"),
         other => panic!("expected an index error, got {:?}", other.err()),
     }
 }

@@ -20,7 +20,8 @@ impl Builder {
     fn floats(&mut self, values: &[f32], kind: &str, components: usize) -> usize {
         let offset = self.bin.len();
         self.bin.extend(values.iter().flat_map(|v| v.to_le_bytes()));
-        self.views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": values.len() * 4}));
+        self.views
+            .push(json!({"buffer": 0, "byteOffset": offset, "byteLength": values.len() * 4}));
         let mut accessor = json!({
             "bufferView": self.views.len() - 1,
             "componentType": 5126,
@@ -29,8 +30,12 @@ impl Builder {
         });
         if kind == "VEC3" {
             let column = |a: usize| values.iter().skip(a).step_by(3).copied();
-            let min: Vec<f32> = (0..3).map(|a| column(a).fold(f32::INFINITY, f32::min)).collect();
-            let max: Vec<f32> = (0..3).map(|a| column(a).fold(f32::NEG_INFINITY, f32::max)).collect();
+            let min: Vec<f32> = (0..3)
+                .map(|a| column(a).fold(f32::INFINITY, f32::min))
+                .collect();
+            let max: Vec<f32> = (0..3)
+                .map(|a| column(a).fold(f32::NEG_INFINITY, f32::max))
+                .collect();
             accessor["min"] = json!(min);
             accessor["max"] = json!(max);
         }
@@ -45,7 +50,8 @@ impl Builder {
         while self.bin.len() % 4 != 0 {
             self.bin.push(0);
         }
-        self.views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": values.len()}));
+        self.views
+            .push(json!({"buffer": 0, "byteOffset": offset, "byteLength": values.len()}));
         self.accessors.push(json!({
             "bufferView": self.views.len() - 1,
             "componentType": 5121,
@@ -100,14 +106,24 @@ fn assert_close(found: &[[f64; 3]], expected: &[[f64; 3]]) {
     assert_eq!(found.len(), expected.len());
     for (f, e) in found.iter().zip(expected) {
         for a in 0..3 {
-            assert!((f[a] - e[a]).abs() < 1e-6, "found {found:?}, expected {expected:?}");
+            assert!(
+                (f[a] - e[a]).abs() < 1e-6,
+                "found {found:?}, expected {expected:?}"
+            );
         }
     }
 }
 
 /// A triangle on node 1, child of node 0, whose channel (`path`, `values`, `interpolation`)
 /// is on node `target`, keys at 0 and 1 s (three for cubic splines per key).
-fn animated_triangle(target: usize, path: &str, kind: &str, components: usize, values: &[f32], interpolation: &str) -> Vec<u8> {
+fn animated_triangle(
+    target: usize,
+    path: &str,
+    kind: &str,
+    components: usize,
+    values: &[f32],
+    interpolation: &str,
+) -> Vec<u8> {
     let mut b = Builder::default();
     let positions = b.floats(&TRIANGLE, "VEC3", 3);
     let times = b.floats(&[0.0, 1.0], "SCALAR", 1);
@@ -130,35 +146,80 @@ fn animated_triangle(target: usize, path: &str, kind: &str, components: usize, v
 
 #[test]
 fn linear_translation_of_a_parent_moves_the_child_through_the_hierarchy() {
-    let bytes = animated_triangle(0, "translation", "VEC3", 3, &[0.0, 0.0, 0.0, 4.0, 0.0, 0.0], "LINEAR");
+    let bytes = animated_triangle(
+        0,
+        "translation",
+        "VEC3",
+        3,
+        &[0.0, 0.0, 0.0, 4.0, 0.0, 0.0],
+        "LINEAR",
+    );
     let sequence = at_two_fps(&bytes);
     assert_eq!(sequence.frame_count(), 3);
     // World = T(parent) · S(child = 2): vertex v ↦ 2v + parent translation.
-    assert_close(&sequence.frame(0).unwrap(), &[[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]]);
-    assert_close(&sequence.frame(1).unwrap(), &[[2.0, 0.0, 0.0], [4.0, 0.0, 0.0], [2.0, 2.0, 0.0]]);
-    assert_close(&sequence.frame(2).unwrap(), &[[4.0, 0.0, 0.0], [6.0, 0.0, 0.0], [4.0, 2.0, 0.0]]);
+    assert_close(
+        &sequence.frame(0).unwrap(),
+        &[[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 2.0, 0.0]],
+    );
+    assert_close(
+        &sequence.frame(1).unwrap(),
+        &[[2.0, 0.0, 0.0], [4.0, 0.0, 0.0], [2.0, 2.0, 0.0]],
+    );
+    assert_close(
+        &sequence.frame(2).unwrap(),
+        &[[4.0, 0.0, 0.0], [6.0, 0.0, 0.0], [4.0, 2.0, 0.0]],
+    );
     assert_eq!(sequence.clips()[0].name, "move");
-    assert_eq!((sequence.clips()[0].first, sequence.clips()[0].last), (0, 2));
+    assert_eq!(
+        (sequence.clips()[0].first, sequence.clips()[0].last),
+        (0, 2)
+    );
 }
 
 #[test]
 fn linear_rotation_is_spherical() {
     // 0° to 90° about z on the child (scale 2, under the parent's z = 5).
     let half = std::f32::consts::FRAC_1_SQRT_2;
-    let bytes = animated_triangle(1, "rotation", "VEC4", 4, &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, half, half], "LINEAR");
+    let bytes = animated_triangle(
+        1,
+        "rotation",
+        "VEC4",
+        4,
+        &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, half, half],
+        "LINEAR",
+    );
     let sequence = at_two_fps(&bytes);
     // Halfway: 45°. (1, 0, 0) · 2 ↦ (√2, √2, 0); (0, 1, 0) · 2 ↦ (−√2, √2, 0); then z + 5.
     let r = std::f64::consts::SQRT_2;
-    assert_close(&sequence.frame(1).unwrap(), &[[0.0, 0.0, 5.0], [r, r, 5.0], [-r, r, 5.0]]);
-    assert_close(&sequence.frame(2).unwrap(), &[[0.0, 0.0, 5.0], [0.0, 2.0, 5.0], [-2.0, 0.0, 5.0]]);
+    assert_close(
+        &sequence.frame(1).unwrap(),
+        &[[0.0, 0.0, 5.0], [r, r, 5.0], [-r, r, 5.0]],
+    );
+    assert_close(
+        &sequence.frame(2).unwrap(),
+        &[[0.0, 0.0, 5.0], [0.0, 2.0, 5.0], [-2.0, 0.0, 5.0]],
+    );
 }
 
 #[test]
 fn step_scale_holds_until_the_next_key() {
-    let bytes = animated_triangle(1, "scale", "VEC3", 3, &[1.0, 1.0, 1.0, 3.0, 3.0, 3.0], "STEP");
+    let bytes = animated_triangle(
+        1,
+        "scale",
+        "VEC3",
+        3,
+        &[1.0, 1.0, 1.0, 3.0, 3.0, 3.0],
+        "STEP",
+    );
     let sequence = at_two_fps(&bytes);
-    assert_close(&sequence.frame(1).unwrap(), &[[0.0, 0.0, 5.0], [1.0, 0.0, 5.0], [0.0, 1.0, 5.0]]);
-    assert_close(&sequence.frame(2).unwrap(), &[[0.0, 0.0, 5.0], [3.0, 0.0, 5.0], [0.0, 3.0, 5.0]]);
+    assert_close(
+        &sequence.frame(1).unwrap(),
+        &[[0.0, 0.0, 5.0], [1.0, 0.0, 5.0], [0.0, 1.0, 5.0]],
+    );
+    assert_close(
+        &sequence.frame(2).unwrap(),
+        &[[0.0, 0.0, 5.0], [3.0, 0.0, 5.0], [0.0, 3.0, 5.0]],
+    );
 }
 
 #[test]
@@ -171,8 +232,14 @@ fn cubic_spline_translation_follows_the_hermite_curve() {
     ];
     let bytes = animated_triangle(0, "translation", "VEC3", 3, &values, "CUBICSPLINE");
     let sequence = at_two_fps(&bytes);
-    assert_close(&sequence.frame(1).unwrap(), &[[0.875, 0.0, 0.0], [2.875, 0.0, 0.0], [0.875, 2.0, 0.0]]);
-    assert_close(&sequence.frame(2).unwrap(), &[[1.0, 0.0, 0.0], [3.0, 0.0, 0.0], [1.0, 2.0, 0.0]]);
+    assert_close(
+        &sequence.frame(1).unwrap(),
+        &[[0.875, 0.0, 0.0], [2.875, 0.0, 0.0], [0.875, 2.0, 0.0]],
+    );
+    assert_close(
+        &sequence.frame(2).unwrap(),
+        &[[1.0, 0.0, 0.0], [3.0, 0.0, 0.0], [1.0, 2.0, 0.0]],
+    );
 }
 
 #[test]
@@ -181,7 +248,11 @@ fn skinning_blends_joint_transforms_by_weight() {
     let positions = b.floats(&TRIANGLE, "VEC3", 3);
     // Vertex 0 on joint 0, vertex 1 on joint 1, vertex 2 half and half.
     let joints = b.bytes(&[0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0], "VEC4", 4);
-    let weights = b.floats(&[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0], "VEC4", 4);
+    let weights = b.floats(
+        &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0],
+        "VEC4",
+        4,
+    );
     // Joint 1 rests at x = 1; its inverse bind matrix undoes that.
     let inverse_bind = b.floats(
         &[
@@ -209,9 +280,15 @@ fn skinning_blends_joint_transforms_by_weight() {
     }));
     let sequence = at_two_fps(&bytes);
     // At rest the skin reproduces the mesh (the mesh node's own translation is ignored).
-    assert_close(&sequence.frame(0).unwrap(), &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
+    assert_close(
+        &sequence.frame(0).unwrap(),
+        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+    );
     // At 1 s joint 1 moved by (0, 4, 0): vertex 1 moves by all of it, vertex 2 by half.
-    assert_close(&sequence.frame(2).unwrap(), &[[0.0, 0.0, 0.0], [1.0, 4.0, 0.0], [0.0, 3.0, 0.0]]);
+    assert_close(
+        &sequence.frame(2).unwrap(),
+        &[[0.0, 0.0, 0.0], [1.0, 4.0, 0.0], [0.0, 3.0, 0.0]],
+    );
 }
 
 #[test]
@@ -233,9 +310,18 @@ fn morph_weights_add_weighted_target_displacements() {
         }]
     }));
     let sequence = at_two_fps(&bytes);
-    assert_close(&sequence.frame(0).unwrap(), &[[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
-    assert_close(&sequence.frame(1).unwrap(), &[[0.0, 0.0, 0.5], [1.5, 0.0, 0.5], [0.0, 1.0, 0.5]]);
-    assert_close(&sequence.frame(2).unwrap(), &[[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [0.0, 1.0, 1.0]]);
+    assert_close(
+        &sequence.frame(0).unwrap(),
+        &[[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+    );
+    assert_close(
+        &sequence.frame(1).unwrap(),
+        &[[0.0, 0.0, 0.5], [1.5, 0.0, 0.5], [0.0, 1.0, 0.5]],
+    );
+    assert_close(
+        &sequence.frame(2).unwrap(),
+        &[[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [0.0, 1.0, 1.0]],
+    );
 }
 
 #[test]
@@ -245,10 +331,12 @@ fn two_animations_are_sampled_one_after_another_as_clips() {
     let short = b.floats(&[0.0, 1.0], "SCALAR", 1);
     let long = b.floats(&[0.0, 2.0], "SCALAR", 1);
     let moves = b.floats(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0], "VEC3", 3);
-    let channel = |sampler_input| json!({
-        "samplers": [{"input": sampler_input, "output": moves}],
-        "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]
-    });
+    let channel = |sampler_input| {
+        json!({
+            "samplers": [{"input": sampler_input, "output": moves}],
+            "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]
+        })
+    };
     let mut first = channel(short);
     first["name"] = json!("first");
     let bytes = b.glb(json!({
@@ -258,9 +346,20 @@ fn two_animations_are_sampled_one_after_another_as_clips() {
         "animations": [first, channel(long)]
     }));
     let sequence = at_two_fps(&bytes);
-    let clips: Vec<_> = sequence.clips().iter().map(|c| (c.name.as_str(), c.first, c.last)).collect();
+    let clips: Vec<_> = sequence
+        .clips()
+        .iter()
+        .map(|c| (c.name.as_str(), c.first, c.last))
+        .collect();
     assert_eq!(clips, vec![("first", 0, 2), ("animation 1", 3, 7)]);
-    let only = gltf::read(bytes.as_slice(), &GltfOptions { fps: 2.0, animation: Some("animation 1".into()) }).unwrap();
+    let only = gltf::read(
+        bytes.as_slice(),
+        &GltfOptions {
+            fps: 2.0,
+            animation: Some("animation 1".into()),
+        },
+    )
+    .unwrap();
     assert_eq!(only.frame_count(), 5);
 }
 
@@ -276,7 +375,10 @@ fn a_document_without_animation_is_one_frame_with_a_notice() {
     let sequence = at_two_fps(&bytes);
     assert_eq!(sequence.frame_count(), 1);
     assert!(sequence.notices()[0].contains("no animation"));
-    assert_close(&sequence.frame(0).unwrap(), &[[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [0.0, 1.0, 1.0]]);
+    assert_close(
+        &sequence.frame(0).unwrap(),
+        &[[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [0.0, 1.0, 1.0]],
+    );
 }
 
 #[test]
@@ -284,7 +386,10 @@ fn gltf_json_with_a_data_uri_buffer_reads_like_glb() {
     use base64::Engine as _;
     let mut b = Builder::default();
     let positions = b.floats(&TRIANGLE, "VEC3", 3);
-    let uri = format!("data:application/octet-stream;base64,{}", base64::engine::general_purpose::STANDARD.encode(&b.bin));
+    let uri = format!(
+        "data:application/octet-stream;base64,{}",
+        base64::engine::general_purpose::STANDARD.encode(&b.bin)
+    );
     let document = json!({
         "asset": {"version": "2.0"},
         "buffers": [{"byteLength": b.bin.len(), "uri": uri}],
@@ -296,13 +401,18 @@ fn gltf_json_with_a_data_uri_buffer_reads_like_glb() {
     });
     let text = serde_json::to_vec(&document).unwrap();
     let sequence = gltf::read(text.as_slice(), &GltfOptions::default()).unwrap();
-    assert_close(&sequence.frame(0).unwrap(), &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
+    assert_close(
+        &sequence.frame(0).unwrap(),
+        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+    );
     assert_eq!(sequence.topology().triangles, vec![[0, 1, 2]]);
 }
 
 fn gltf_error(bytes: &[u8]) -> (String, String) {
     match gltf::read(bytes, &GltfOptions::default()) {
-        Err(Error::Gltf { location, message, .. }) => (location, message),
+        Err(Error::Gltf {
+            location, message, ..
+        }) => (location, message),
         Err(other) => panic!("expected a glTF error, got {other}"),
         Ok(_) => panic!("expected an error"),
     }
@@ -312,7 +422,10 @@ fn gltf_error(bytes: &[u8]) -> (String, String) {
 fn an_animation_targeting_a_missing_node_names_the_channel() {
     let bytes = animated_triangle(7, "translation", "VEC3", 3, &[0.0; 6], "LINEAR");
     let (location, _) = gltf_error(&bytes);
-    assert!(location.contains("animations[0].channels[0].target.node"), "{location}");
+    assert!(
+        location.contains("animations[0].channels[0].target.node"),
+        "{location}"
+    );
 }
 
 #[test]
@@ -321,7 +434,10 @@ fn an_accessor_of_the_wrong_type_names_the_accessor() {
     let bytes = animated_triangle(0, "translation", "VEC4", 4, &[0.0; 8], "LINEAR");
     let (location, message) = gltf_error(&bytes);
     assert_eq!(location, "accessor 2");
-    assert!(message.contains("animation output") && message.contains("Vec4"), "{message}");
+    assert!(
+        message.contains("animation output") && message.contains("Vec4"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -350,13 +466,19 @@ fn a_node_cycle_is_an_error_not_a_hang() {
     }));
     let (location, message) = gltf_error(&bytes);
     assert!(location.starts_with("node "), "{location}");
-    assert!(message.contains("forest") || message.contains("cycle"), "{message}");
+    assert!(
+        message.contains("forest") || message.contains("cycle"),
+        "{message}"
+    );
 }
 
 #[test]
 fn a_truncated_glb_is_an_error() {
     let bytes = animated_triangle(0, "translation", "VEC3", 3, &[0.0; 6], "LINEAR");
     for length in [0, 11, 20, bytes.len() / 2, bytes.len() - 1] {
-        assert!(gltf::read(&bytes[..length], &GltfOptions::default()).is_err(), "length {length}");
+        assert!(
+            gltf::read(&bytes[..length], &GltfOptions::default()).is_err(),
+            "length {length}"
+        );
     }
 }

@@ -10,11 +10,16 @@ use deformseg::sequence::FrameSource;
 use deformseg::strain::ReferenceShape;
 
 fn shared(relative: &str) -> Option<PathBuf> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data").join(relative);
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data")
+        .join(relative);
     if path.exists() {
         Some(path)
     } else {
-        println!("skipped: {} is absent (a fresh clone has no ../shared)", path.display());
+        println!(
+            "skipped: {} is absent (a fresh clone has no ../shared)",
+            path.display()
+        );
         None
     }
 }
@@ -26,7 +31,9 @@ const ROBOT_CLIPS: [&str; 14] = [
 
 #[test]
 fn robot_expressive_yields_its_fourteen_named_clips_back_to_back() {
-    let Some(path) = shared("gltf/RobotExpressive.glb") else { return };
+    let Some(path) = shared("gltf/RobotExpressive.glb") else {
+        return;
+    };
     let sequence = gltf::open(&path, &GltfOptions::default()).unwrap();
     let names: Vec<&str> = sequence.clips().iter().map(|c| c.name.as_str()).collect();
     assert_eq!(names, ROBOT_CLIPS);
@@ -42,7 +49,14 @@ fn robot_expressive_yields_its_fourteen_named_clips_back_to_back() {
         assert_eq!(frame.len(), sequence.topology().vertex_count);
         assert!(frame.iter().flatten().all(|c| c.is_finite()));
     }
-    let one = gltf::open(&path, &GltfOptions { fps: 30.0, animation: Some("Wave".into()) }).unwrap();
+    let one = gltf::open(
+        &path,
+        &GltfOptions {
+            fps: 30.0,
+            animation: Some("Wave".into()),
+        },
+    )
+    .unwrap();
     assert_eq!(one.clips().len(), 1);
     let wave = &sequence.clips()[12];
     assert_eq!(one.frame_count(), wave.last - wave.first + 1);
@@ -52,27 +66,43 @@ fn robot_expressive_yields_its_fourteen_named_clips_back_to_back() {
 /// size on every side: a running fox stays within that.
 fn plausible_box(frames: &[Vec<[f64; 3]>]) -> ([f64; 3], [f64; 3]) {
     let first = &frames[0];
-    let low: [f64; 3] = std::array::from_fn(|a| first.iter().map(|p| p[a]).fold(f64::INFINITY, f64::min));
-    let high: [f64; 3] = std::array::from_fn(|a| first.iter().map(|p| p[a]).fold(f64::NEG_INFINITY, f64::max));
+    let low: [f64; 3] =
+        std::array::from_fn(|a| first.iter().map(|p| p[a]).fold(f64::INFINITY, f64::min));
+    let high: [f64; 3] =
+        std::array::from_fn(|a| first.iter().map(|p| p[a]).fold(f64::NEG_INFINITY, f64::max));
     let size: Vec<f64> = (0..3).map(|a| high[a] - low[a]).collect();
     let reach = size.iter().cloned().fold(0.0, f64::max) * 0.5;
-    (std::array::from_fn(|a| low[a] - reach), std::array::from_fn(|a| high[a] + reach))
+    (
+        std::array::from_fn(|a| low[a] - reach),
+        std::array::from_fn(|a| high[a] + reach),
+    )
 }
 
 #[test]
 fn fox_is_one_skinned_animation_with_plausible_frames_and_sound_triangles() {
-    let Some(path) = shared("gltf/Fox.glb") else { return };
+    let Some(path) = shared("gltf/Fox.glb") else {
+        return;
+    };
     let sequence = gltf::open(&path, &GltfOptions::default()).unwrap();
     assert_eq!(sequence.clips().len(), 1);
     assert!(sequence.frame_count() > 400, "{}", sequence.frame_count());
-    let frames: Vec<Vec<[f64; 3]>> = (0..sequence.frame_count()).map(|i| sequence.frame(i).unwrap().into_owned()).collect();
+    let frames: Vec<Vec<[f64; 3]>> = (0..sequence.frame_count())
+        .map(|i| sequence.frame(i).unwrap().into_owned())
+        .collect();
     let (low, high) = plausible_box(&frames);
     for (index, frame) in frames.iter().enumerate() {
         for p in frame {
-            assert!((0..3).all(|a| p[a] >= low[a] && p[a] <= high[a]), "frame {index}: {p:?} outside {low:?}..{high:?}");
+            assert!(
+                (0..3).all(|a| p[a] >= low[a] && p[a] <= high[a]),
+                "frame {index}: {p:?} outside {low:?}..{high:?}"
+            );
         }
         let shape = ReferenceShape::new(frame, sequence.topology());
-        assert_eq!(shape.degenerate_count(), 0, "frame {index} has degenerate triangles");
+        assert_eq!(
+            shape.degenerate_count(),
+            0,
+            "frame {index} has degenerate triangles"
+        );
     }
 }
 
@@ -82,7 +112,9 @@ fn fox_is_one_skinned_animation_with_plausible_frames_and_sound_triangles() {
 /// Both sample the take from 0 s at 30 fps; its LINEAR keys start at 0.04 s.
 #[test]
 fn fox_matches_an_independent_bake() {
-    let (Some(path), Some(baked)) = (shared("gltf/Fox.glb"), shared("fox-baked")) else { return };
+    let (Some(path), Some(baked)) = (shared("gltf/Fox.glb"), shared("fox-baked")) else {
+        return;
+    };
     let sequence = gltf::open(&path, &GltfOptions::default()).unwrap();
     let baked = MeshFiles::open(&baked).unwrap();
     let ours0 = sequence.frame(0).unwrap();
@@ -110,7 +142,10 @@ fn fox_matches_an_independent_bake() {
         }
     }
     println!("largest deviation from the bake: {worst:.2e} (fox length {size:.3})");
-    assert!(worst < 1e-5 * size, "largest deviation {worst} against size {size}");
+    assert!(
+        worst < 1e-5 * size,
+        "largest deviation {worst} against size {size}"
+    );
 }
 
 fn distance(a: &[f64; 3], b: &[f64; 3]) -> f64 {

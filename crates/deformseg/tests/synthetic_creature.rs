@@ -58,9 +58,22 @@ fn generator_is_deterministic_and_its_truth_is_consistent() {
 #[test]
 fn rest_frame_is_the_reference_and_has_zero_strain() {
     let synthetic = creature(&SynthConfig::default());
-    let params = Params::default().validate().unwrap();
+    let params = Params {
+        keep_strains: true,
+        ..Params::default()
+    }
+    .validate()
+    .unwrap();
     let analysis = analyse(&synthetic.sequence, &Reference::Frame(0), &params).unwrap();
-    assert!(analysis.strains.as_ref().unwrap().frame(0).iter().all(|&s| s.abs() < 1e-12));
+    assert!(
+        analysis
+            .strains
+            .as_ref()
+            .unwrap()
+            .frame(0)
+            .iter()
+            .all(|&s| s.abs() < 1e-12)
+    );
     assert_eq!(analysis.degenerate_triangles, 0);
 }
 
@@ -100,4 +113,21 @@ fn every_body_plan_has_consistent_truth_and_noise_is_deterministic() {
         assert_ne!(animation.frame(5).unwrap(), quiet.frame(5).unwrap());
     }
     assert!(deformseg::suite::cases().len() >= 20);
+}
+
+#[test]
+fn strains_are_dropped_unless_asked_for() {
+    let synthetic = creature(&SynthConfig::default());
+    let params = Params::default().validate().unwrap();
+    let analysis = analyse(&synthetic.sequence, &Reference::Frame(0), &params).unwrap();
+    assert!(analysis.strains.is_none());
+    let kept = Params {
+        keep_strains: true,
+        ..Params::default()
+    }
+    .validate()
+    .unwrap();
+    let with = analyse(&synthetic.sequence, &Reference::Frame(0), &kept).unwrap();
+    assert_eq!(with.strains.as_ref().unwrap().frames(), with.frames());
+    assert_eq!(with.boundaries(), analysis.boundaries());
 }

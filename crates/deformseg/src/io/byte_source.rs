@@ -95,7 +95,10 @@ pub struct Window<B> {
 impl<B: ByteSource> Window<B> {
     /// The bytes `start..start + length` of `inner`; fails if they are not all there.
     pub fn new(inner: B, start: u64, length: u64, path: &Path) -> Result<Self> {
-        if start.checked_add(length).is_none_or(|end| end > inner.len()) {
+        if start
+            .checked_add(length)
+            .is_none_or(|end| end > inner.len())
+        {
             return Err(Error::Binary {
                 path: path.to_path_buf(),
                 offset: start,
@@ -127,14 +130,21 @@ impl<B: ByteSource> ByteSource for Window<B> {
 }
 
 /// Reads `length` bytes at `offset`, or says which bytes of `path` are missing.
-pub fn read_bytes(source: &dyn ByteSource, path: &Path, offset: u64, length: usize) -> Result<Vec<u8>> {
+pub fn read_bytes(
+    source: &dyn ByteSource,
+    path: &Path,
+    offset: u64,
+    length: usize,
+) -> Result<Vec<u8>> {
     check_available(source, path, offset, length as u64, "data")?;
     let mut buffer = vec![0; length];
-    source.read_at(offset, &mut buffer).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        action: "cannot read",
-        source,
-    })?;
+    source
+        .read_at(offset, &mut buffer)
+        .map_err(|source| Error::Io {
+            path: path.to_path_buf(),
+            action: "cannot read",
+            source,
+        })?;
     Ok(buffer)
 }
 

@@ -251,7 +251,11 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
             opened
         }
         Format::Pc2 | Format::Mdd => {
-            let mut cache = if format == Format::Pc2 { pc2::open(path)? } else { mdd::open(path)? };
+            let mut cache = if format == Format::Pc2 {
+                pc2::open(path)?
+            } else {
+                mdd::open(path)?
+            };
             if let Some((topology, topology_path)) = topology {
                 cache = cache.with_topology(topology, &topology_path)?;
             }

@@ -7,8 +7,8 @@ use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::io::natural_order::natural_cmp;
 use crate::io::mesh_file::{self, MeshFile, MeshFormat};
+use crate::io::natural_order::natural_cmp;
 use crate::mesh::{Positions, Topology};
 use crate::sequence::FrameSource;
 
@@ -166,12 +166,13 @@ impl FrameSource for MeshFiles {
     }
 }
 
-/// Writes every frame of `source` into `folder` (which must exist) as `frame-0001.ext`, … in
-/// `format`, and returns the files written. PLY coordinates are float64 when `double`, else
-/// float32; OBJ and OFF write shortest round-trip decimals.
+/// Writes every frame of `source` into `folder` (which must exist) as `{stem}-0001.ext`, …
+/// in `format`, and returns the files written. PLY coordinates are float64 when `double`,
+/// else float32; OBJ and OFF write shortest round-trip decimals.
 pub fn write_folder(
     source: &dyn FrameSource,
     folder: &Path,
+    stem: &str,
     format: MeshFormat,
     double: bool,
 ) -> Result<Vec<PathBuf>> {
@@ -181,7 +182,8 @@ pub fn write_folder(
     (0..frames)
         .map(|index| {
             let positions = source.frame(index).map_err(|e| e.in_frame(index))?;
-            let path = folder.join(format!("frame-{:0width$}.{}", index + 1, format.extension()));
+            let name = format!("{stem}-{:0width$}.{}", index + 1, format.extension());
+            let path = folder.join(name);
             let io_error = |source| Error::Io {
                 path: path.clone(),
                 action: "cannot write",

@@ -58,22 +58,36 @@ fn binary_error(path: &Path, offset: u64, message: impl Into<String>) -> Error {
 pub fn parse_header(bytes: &dyn ByteSource, path: &Path) -> Result<NpyHeader> {
     let prefix = read_bytes(bytes, path, 0, 10)?;
     if &prefix[..6] != MAGIC {
-        return Err(binary_error(path, 0, "not a .npy file: it does not start with \\x93NUMPY"));
+        return Err(binary_error(
+            path,
+            0,
+            "not a .npy file: it does not start with \\x93NUMPY",
+        ));
     }
     let (length, start) = match prefix[6] {
         1 => (u16::from_le_bytes([prefix[8], prefix[9]]) as usize, 10),
         2 | 3 => {
             let wide = read_bytes(bytes, path, 8, 4)?;
-            (u32::from_le_bytes(wide.try_into().expect("4 bytes")) as usize, 12)
+            (
+                u32::from_le_bytes(wide.try_into().expect("4 bytes")) as usize,
+                12,
+            )
         }
-        version => return Err(binary_error(path, 6, format!("unknown .npy version {version}"))),
+        version => {
+            return Err(binary_error(
+                path,
+                6,
+                format!("unknown .npy version {version}"),
+            ));
+        }
     };
     check_available(bytes, path, start, length as u64, ".npy header")?;
     let text = read_bytes(bytes, path, start, length)?;
     let text = std::str::from_utf8(&text)
         .map_err(|_| binary_error(path, start, "the .npy header is not text"))?;
     let at = |message: String| binary_error(path, start, message);
-    let descr = dict_value(text, "descr").ok_or_else(|| at(format!("no 'descr' in header {text:?}")))?;
+    let descr =
+        dict_value(text, "descr").ok_or_else(|| at(format!("no 'descr' in header {text:?}")))?;
     let dtype = parse_dtype(descr).ok_or_else(|| at(format!("unsupported dtype {descr}")))?;
     let fortran_order = match dict_value(text, "fortran_order") {
         Some("True") => true,
@@ -102,7 +116,9 @@ pub fn parse_header(bytes: &dyn ByteSource, path: &Path) -> Result<NpyHeader> {
 /// parenthesised tuple with its parentheses, or a bare word.
 fn dict_value<'a>(text: &'a str, key: &str) -> Option<&'a str> {
     let quoted = [format!("'{key}'"), format!("\"{key}\"")];
-    let after = quoted.iter().find_map(|k| text.find(k.as_str()).map(|i| &text[i + k.len()..]))?;
+    let after = quoted
+        .iter()
+        .find_map(|k| text.find(k.as_str()).map(|i| &text[i + k.len()..]))?;
     let after = after.trim_start().strip_prefix(':')?.trim_start();
     match after.chars().next()? {
         quote @ ('\'' | '"') => {
@@ -190,16 +206,28 @@ impl<B: ByteSource> VertexArray<B> {
         let header = parse_header(&bytes, path)?;
         let fits = matches!(header.shape.as_slice(), [_, _, 3]) && header.dtype.kind == b'f';
         if !fits {
-            return Err(binary_error(path, 0, format!(
-                "vertices must be float32 or float64 of shape (frames, vertices, 3); this array is {:?} of shape {:?}",
-                header.dtype, header.shape
-            )));
+            return Err(binary_error(
+                path,
+                0,
+                format!(
+                    "vertices must be float32 or float64 of shape (frames, vertices, 3); this array is {:?} of shape {:?}",
+                    header.dtype, header.shape
+                ),
+            ));
         }
         if header.shape[1] == 0 {
-            return Err(binary_error(path, 0, format!("the vertex array has shape {:?}: no vertices", header.shape)));
+            return Err(binary_error(
+                path,
+                0,
+                format!("the vertex array has shape {:?}: no vertices", header.shape),
+            ));
         }
         if header.fortran_order {
-            return Err(binary_error(path, 0, "the vertex array is Fortran-ordered; save it with np.ascontiguousarray"));
+            return Err(binary_error(
+                path,
+                0,
+                "the vertex array is Fortran-ordered; save it with np.ascontiguousarray",
+            ));
         }
         let topology = Topology {
             vertex_count: header.shape[1],
@@ -248,11 +276,13 @@ impl<B: ByteSource> FrameSource for VertexArray<B> {
         let frame_bytes = self.header.shape[1] * 3 * dtype.size;
         let offset = self.header.data_offset + (index * frame_bytes) as u64;
         let mut block = vec![0; frame_bytes];
-        self.bytes.read_at(offset, &mut block).map_err(|source| Error::Io {
-            path: self.path.clone(),
-            action: "cannot read a frame",
-            source,
-        })?;
+        self.bytes
+            .read_at(offset, &mut block)
+            .map_err(|source| Error::Io {
+                path: self.path.clone(),
+                action: "cannot read a frame",
+                source,
+            })?;
         let values: Vec<f64> = decode_f64(&block, dtype).collect();
         let mut positions = Vec::with_capacity(values.len() / 3);
         for (vertex, xyz) in values.chunks_exact(3).enumerate() {
@@ -287,10 +317,14 @@ pub fn read_faces(bytes: &dyn ByteSource, path: &Path, vertices: usize) -> Resul
     let faces = match (header.shape.as_slice(), header.dtype.kind) {
         ([faces, 3], b'i' | b'u') => *faces,
         _ => {
-            return Err(binary_error(path, 0, format!(
-                "faces must be integers of shape (faces, 3); this array is {:?} of shape {:?}",
-                header.dtype, header.shape
-            )));
+            return Err(binary_error(
+                path,
+                0,
+                format!(
+                    "faces must be integers of shape (faces, 3); this array is {:?} of shape {:?}",
+                    header.dtype, header.shape
+                ),
+            ));
         }
     };
     let size = header.dtype.size;
@@ -319,7 +353,11 @@ pub fn read_faces(bytes: &dyn ByteSource, path: &Path, vertices: usize) -> Resul
             for (corner, slot) in triangle.iter_mut().enumerate() {
                 let index = element(face, corner);
                 if index < 0 || index >= vertices as i128 {
-                    let position = if header.fortran_order { corner * faces + face } else { face * 3 + corner };
+                    let position = if header.fortran_order {
+                        corner * faces + face
+                    } else {
+                        face * 3 + corner
+                    };
                     return Err(Error::IndexOutOfRange {
                         path: path.to_path_buf(),
                         location: format!("byte {}", header.data_offset + (position * size) as u64),
@@ -339,7 +377,11 @@ pub fn read_faces(bytes: &dyn ByteSource, path: &Path, vertices: usize) -> Resul
 /// so that the data starts on a 64-byte boundary.
 pub fn write_header(mut writer: impl Write, descr: &str, shape: &[usize]) -> std::io::Result<()> {
     let dims: Vec<String> = shape.iter().map(|d| d.to_string()).collect();
-    let tuple = if dims.len() == 1 { format!("({},)", dims[0]) } else { format!("({})", dims.join(", ")) };
+    let tuple = if dims.len() == 1 {
+        format!("({},)", dims[0])
+    } else {
+        format!("({})", dims.join(", "))
+    };
     let mut dict = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {tuple}, }}");
     let unpadded = 10 + dict.len() + 1;
     dict.push_str(&" ".repeat(unpadded.next_multiple_of(64) - unpadded));

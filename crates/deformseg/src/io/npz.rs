@@ -102,7 +102,9 @@ fn member(
                 archive.file_names().take(8).collect::<Vec<_>>()
             ),
         })?;
-    let mut file = archive.by_name(&entry_name).map_err(|e| archive_error(path, e))?;
+    let mut file = archive
+        .by_name(&entry_name)
+        .map_err(|e| archive_error(path, e))?;
     let size = file.size();
     if file.compression() == CompressionMethod::Stored && !into_memory {
         return Ok(Member::Stored {
@@ -110,7 +112,12 @@ fn member(
             size,
         });
     }
-    if size > file.compressed_size().saturating_mul(DEFLATE_MAX_RATIO).saturating_add(1024) {
+    if size
+        > file
+            .compressed_size()
+            .saturating_mul(DEFLATE_MAX_RATIO)
+            .saturating_add(1024)
+    {
         return Err(Error::Binary {
             path: path.to_path_buf(),
             offset: file.data_start(),
@@ -139,7 +146,9 @@ fn assemble<B: ByteSource>(
     path: &Path,
 ) -> Result<VertexArray<ArchiveBytes<B>>> {
     let source = match vertices {
-        Member::Stored { start, size } => ArchiveBytes::Stored(Window::new(bytes, start, size, path)?),
+        Member::Stored { start, size } => {
+            ArchiveBytes::Stored(Window::new(bytes, start, size, path)?)
+        }
         Member::Inflated(inflated) => ArchiveBytes::Inflated(inflated),
     };
     let array = VertexArray::new(source, path)?;
@@ -167,19 +176,31 @@ pub fn write(writer: impl Write + Seek, source: &dyn FrameSource, double: bool) 
         .large_file(true);
     let topology = source.topology();
     let (frames, vertices) = (source.frame_count(), topology.vertex_count);
-    archive.start_file("vertices.npy", options).map_err(zip_error)?;
+    archive
+        .start_file("vertices.npy", options)
+        .map_err(zip_error)?;
     let descr = if double { "<f8" } else { "<f4" };
     npy::write_header(&mut archive, descr, &[frames, vertices, 3]).map_err(io)?;
     for index in 0..frames {
         let frame = source.frame(index)?;
         let block: Vec<u8> = if double {
-            frame.iter().flatten().flat_map(|c| c.to_le_bytes()).collect()
+            frame
+                .iter()
+                .flatten()
+                .flat_map(|c| c.to_le_bytes())
+                .collect()
         } else {
-            frame.iter().flatten().flat_map(|&c| (c as f32).to_le_bytes()).collect()
+            frame
+                .iter()
+                .flatten()
+                .flat_map(|&c| (c as f32).to_le_bytes())
+                .collect()
         };
         archive.write_all(&block).map_err(io)?;
     }
-    archive.start_file("faces.npy", options).map_err(zip_error)?;
+    archive
+        .start_file("faces.npy", options)
+        .map_err(zip_error)?;
     npy::write_header(&mut archive, "<i4", &[topology.triangles.len(), 3]).map_err(io)?;
     let faces: Vec<u8> = topology
         .triangles

@@ -18,7 +18,6 @@ use crate::error::{Error, Result};
 pub use crate::io::mesh_file::MeshFile;
 use crate::mesh::Topology;
 
-
 /// Statements ignored because they carry nothing the method uses.
 const IGNORED: &[&[u8]] = &[
     b"vt",

@@ -92,7 +92,10 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
         .next()
         .ok_or_else(|| error(1, "empty file: no OFF keyword".into()))?;
     if !is_keyword(words[0]) {
-        return Err(error(line, "not an OFF file: the first word is not OFF".into()));
+        return Err(error(
+            line,
+            "not an OFF file: the first word is not OFF".into(),
+        ));
     }
     let (count_line, counts) = if words.len() > 1 {
         (line, words[1..].to_vec())
@@ -107,13 +110,24 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
             .ok_or_else(|| error(count_line, format!("the counts line has no {what}")))?;
         parse_integer(word)
             .and_then(|n| usize::try_from(n).ok())
-            .ok_or_else(|| error(count_line, format!("{what} {:?} is not a count", String::from_utf8_lossy(word))))
+            .ok_or_else(|| {
+                error(
+                    count_line,
+                    format!("{what} {:?} is not a count", String::from_utf8_lossy(word)),
+                )
+            })
     };
     let (vertices, faces) = (count(0, "vertex count")?, count(1, "face count")?);
     // Each vertex or face takes at least one line of two bytes: reject counts the file cannot
     // hold before reserving memory for them.
     if vertices.saturating_add(faces).saturating_mul(2) > bytes.len() {
-        return Err(error(count_line, format!("{vertices} vertices and {faces} faces cannot fit in a file of {} bytes", bytes.len())));
+        return Err(error(
+            count_line,
+            format!(
+                "{vertices} vertices and {faces} faces cannot fit in a file of {} bytes",
+                bytes.len()
+            ),
+        ));
     }
     let mut mesh = MeshFile {
         positions: Vec::with_capacity(vertices),
@@ -121,16 +135,26 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
         triangle_lines: Vec::with_capacity(faces),
     };
     for vertex in 0..vertices {
-        let (line, words) = lines
-            .next()
-            .ok_or_else(|| error(lines.line + 1, format!("the file ends at vertex {vertex} of {vertices}")))?;
+        let (line, words) = lines.next().ok_or_else(|| {
+            error(
+                lines.line + 1,
+                format!("the file ends at vertex {vertex} of {vertices}"),
+            )
+        })?;
         if words.len() < 3 {
-            return Err(error(line, format!("vertex {vertex} has {} numbers, not 3", words.len())));
+            return Err(error(
+                line,
+                format!("vertex {vertex} has {} numbers, not 3", words.len()),
+            ));
         }
         let mut position = [0.0; 3];
         for (axis, word) in position.iter_mut().zip(&words) {
-            *axis = fast_float2::parse::<f64, _>(word)
-                .map_err(|_| error(line, format!("{:?} is not a number", String::from_utf8_lossy(word))))?;
+            *axis = fast_float2::parse::<f64, _>(word).map_err(|_| {
+                error(
+                    line,
+                    format!("{:?} is not a number", String::from_utf8_lossy(word)),
+                )
+            })?;
         }
         if position.iter().any(|c| !c.is_finite()) {
             return Err(Error::NonFiniteCoordinate {
@@ -143,9 +167,12 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
         mesh.positions.push(position);
     }
     for face in 0..faces {
-        let (line, words) = lines
-            .next()
-            .ok_or_else(|| error(lines.line + 1, format!("the file ends at face {face} of {faces}")))?;
+        let (line, words) = lines.next().ok_or_else(|| {
+            error(
+                lines.line + 1,
+                format!("the file ends at face {face} of {faces}"),
+            )
+        })?;
         read_face(&words, line, face, vertices, path, &mut mesh)?;
     }
     Ok(mesh)
@@ -170,17 +197,31 @@ fn read_face(
     };
     let n = parse_integer(words[0])
         .and_then(|n| usize::try_from(n).ok())
-        .ok_or_else(|| error(format!("face {face}: {:?} is not a vertex count", String::from_utf8_lossy(words[0]))))?;
+        .ok_or_else(|| {
+            error(format!(
+                "face {face}: {:?} is not a vertex count",
+                String::from_utf8_lossy(words[0])
+            ))
+        })?;
     if n < 3 {
-        return Err(error(format!("face {face} has {n} vertices; a face needs at least 3")));
+        return Err(error(format!(
+            "face {face} has {n} vertices; a face needs at least 3"
+        )));
     }
     if words.len() < n + 1 {
-        return Err(error(format!("face {face} declares {n} vertices but lists {}", words.len() - 1)));
+        return Err(error(format!(
+            "face {face} declares {n} vertices but lists {}",
+            words.len() - 1
+        )));
     }
     let mut corners = Vec::with_capacity(n);
     for word in &words[1..=n] {
-        let index = parse_integer(word)
-            .ok_or_else(|| error(format!("face {face}: {:?} is not an index", String::from_utf8_lossy(word))))?;
+        let index = parse_integer(word).ok_or_else(|| {
+            error(format!(
+                "face {face}: {:?} is not an index",
+                String::from_utf8_lossy(word)
+            ))
+        })?;
         if index < 0 || index as u64 >= vertices as u64 {
             return Err(Error::IndexOutOfRange {
                 path: path.to_path_buf(),
@@ -193,17 +234,27 @@ fn read_face(
         corners.push(index as u32);
     }
     for k in 1..n - 1 {
-        mesh.triangles.push([corners[0], corners[k], corners[k + 1]]);
+        mesh.triangles
+            .push([corners[0], corners[k], corners[k + 1]]);
         mesh.triangle_lines.push(line as u32);
     }
     Ok(())
 }
 
 /// Writes one mesh as OFF text, with shortest round-trip decimal coordinates.
-pub fn write(mut writer: impl Write, positions: &[[f64; 3]], topology: &Topology) -> std::io::Result<()> {
+pub fn write(
+    mut writer: impl Write,
+    positions: &[[f64; 3]],
+    topology: &Topology,
+) -> std::io::Result<()> {
     use std::fmt::Write as _;
     let mut text = String::with_capacity(positions.len() * 40 + topology.triangles.len() * 20);
-    let _ = writeln!(text, "OFF\n{} {} 0", positions.len(), topology.triangles.len());
+    let _ = writeln!(
+        text,
+        "OFF\n{} {} 0",
+        positions.len(),
+        topology.triangles.len()
+    );
     for [x, y, z] in positions {
         let _ = writeln!(text, "{x} {y} {z}");
     }

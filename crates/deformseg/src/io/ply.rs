@@ -153,7 +153,11 @@ fn header_error(path: &Path, line: usize, message: impl Into<String>) -> Error {
 
 fn parse_header(bytes: &[u8], path: &Path) -> Result<Header> {
     if !bytes.starts_with(b"ply") {
-        return Err(header_error(path, 1, "not a PLY file: it does not start with \"ply\""));
+        return Err(header_error(
+            path,
+            1,
+            "not a PLY file: it does not start with \"ply\"",
+        ));
     }
     let mut encoding = None;
     let mut elements: Vec<Element> = Vec::new();
@@ -161,7 +165,11 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header> {
     let mut line_number = 0;
     loop {
         let Some(length) = memchr::memchr(b'\n', &bytes[position..]) else {
-            return Err(header_error(path, line_number + 1, "the header has no end_header line"));
+            return Err(header_error(
+                path,
+                line_number + 1,
+                "the header has no end_header line",
+            ));
         };
         line_number += 1;
         let raw = &bytes[position..position + length];
@@ -179,13 +187,21 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header> {
                     "binary_little_endian" => Encoding::LittleEndian,
                     "binary_big_endian" => Encoding::BigEndian,
                     other => {
-                        return Err(header_error(path, line_number, format!("unknown format {other:?}")));
+                        return Err(header_error(
+                            path,
+                            line_number,
+                            format!("unknown format {other:?}"),
+                        ));
                     }
                 });
             }
             ["element", name, count] => {
                 let count = count.parse::<u64>().map_err(|_| {
-                    header_error(path, line_number, format!("element count {count:?} is not a number"))
+                    header_error(
+                        path,
+                        line_number,
+                        format!("element count {count:?} is not a number"),
+                    )
                 })?;
                 elements.push(Element {
                     name: (*name).to_owned(),
@@ -195,16 +211,29 @@ fn parse_header(bytes: &[u8], path: &Path) -> Result<Header> {
                 });
             }
             ["property", rest @ ..] => {
-                let property = parse_property(rest)
-                    .ok_or_else(|| header_error(path, line_number, format!("malformed property line {text:?}")))?;
+                let property = parse_property(rest).ok_or_else(|| {
+                    header_error(
+                        path,
+                        line_number,
+                        format!("malformed property line {text:?}"),
+                    )
+                })?;
                 elements
                     .last_mut()
-                    .ok_or_else(|| header_error(path, line_number, "a property before any element"))?
+                    .ok_or_else(|| {
+                        header_error(path, line_number, "a property before any element")
+                    })?
                     .properties
                     .push(property);
             }
             ["end_header"] => break,
-            _ => return Err(header_error(path, line_number, format!("unexpected header line {text:?}"))),
+            _ => {
+                return Err(header_error(
+                    path,
+                    line_number,
+                    format!("unexpected header line {text:?}"),
+                ));
+            }
         }
     }
     let encoding =
@@ -254,7 +283,11 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
             }
             "face" => {
                 if !seen_vertices {
-                    return Err(header_error(path, element.line, "the face element comes before the vertex element"));
+                    return Err(header_error(
+                        path,
+                        element.line,
+                        "the face element comes before the vertex element",
+                    ));
                 }
                 read_faces(&mut body, element, &mut mesh)?;
             }
@@ -271,7 +304,11 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
         }
     }
     if !seen_vertices {
-        return Err(header_error(path, header.lines, "the header declares no vertex element"));
+        return Err(header_error(
+            path,
+            header.lines,
+            "the header declares no vertex element",
+        ));
     }
     Ok(mesh)
 }
@@ -284,7 +321,11 @@ fn read_vertices(body: &mut Body, element: &Element, mesh: &mut MeshFile) -> Res
             .iter()
             .any(|p| matches!(p, Property::Scalar { name, .. } if name == axis));
         if !present {
-            return Err(header_error(body.path, element.line, format!("the vertex element has no scalar property {axis}")));
+            return Err(header_error(
+                body.path,
+                element.line,
+                format!("the vertex element has no scalar property {axis}"),
+            ));
         }
     }
     mesh.positions.reserve(body.capacity_for(element));
@@ -293,7 +334,9 @@ fn read_vertices(body: &mut Body, element: &Element, mesh: &mut MeshFile) -> Res
         let start = body.location();
         for property in &element.properties {
             match (property, axis_of(property.name())) {
-                (Property::Scalar { kind, .. }, Some(axis)) => position[axis] = body.number(*kind)?,
+                (Property::Scalar { kind, .. }, Some(axis)) => {
+                    position[axis] = body.number(*kind)?
+                }
                 _ => body.skip(property)?,
             }
         }
@@ -311,7 +354,11 @@ fn read_faces(body: &mut Body, element: &Element, mesh: &mut MeshFile) -> Result
             if (name == "vertex_indices" || name == "vertex_index") && item.is_integer())
     };
     if !element.properties.iter().any(is_index_list) {
-        return Err(header_error(body.path, element.line, "the face element has no integer list vertex_indices or vertex_index"));
+        return Err(header_error(
+            body.path,
+            element.line,
+            "the face element has no integer list vertex_indices or vertex_index",
+        ));
     }
     let vertices = mesh.positions.len();
     mesh.triangles.reserve(body.capacity_for(element));
@@ -341,10 +388,17 @@ fn read_faces(body: &mut Body, element: &Element, mesh: &mut MeshFile) -> Result
             }
         }
         if corners.len() < 3 {
-            return Err(body.error_at(start, format!("face {face} has {} vertices; a face needs at least 3", corners.len())));
+            return Err(body.error_at(
+                start,
+                format!(
+                    "face {face} has {} vertices; a face needs at least 3",
+                    corners.len()
+                ),
+            ));
         }
         for k in 1..corners.len() - 1 {
-            mesh.triangles.push([corners[0], corners[k], corners[k + 1]]);
+            mesh.triangles
+                .push([corners[0], corners[k], corners[k + 1]]);
             if let Location::Line(line) = start {
                 mesh.triangle_lines.push(line as u32);
             }
@@ -486,7 +540,10 @@ impl<'a> Body<'a> {
             self.position += 1;
         }
         if start == self.position {
-            return Err(self.error_at(Location::Line(self.line), "the file ends before the data the header declares".into()));
+            return Err(self.error_at(
+                Location::Line(self.line),
+                "the file ends before the data the header declares".into(),
+            ));
         }
         Ok(&self.bytes[start..self.position])
     }
@@ -512,7 +569,10 @@ impl<'a> Body<'a> {
             let line = self.line;
             let token = self.token()?;
             return fast_float2::parse::<f64, _>(token).map_err(|_| {
-                self.error_at(Location::Line(line), format!("{:?} is not a number", String::from_utf8_lossy(token)))
+                self.error_at(
+                    Location::Line(line),
+                    format!("{:?} is not a number", String::from_utf8_lossy(token)),
+                )
             });
         }
         Ok(match kind {
@@ -531,7 +591,10 @@ impl<'a> Body<'a> {
                 .ok()
                 .and_then(|t| t.parse::<i64>().ok())
                 .ok_or_else(|| {
-                    self.error_at(Location::Line(line), format!("{:?} is not an integer", String::from_utf8_lossy(token)))
+                    self.error_at(
+                        Location::Line(line),
+                        format!("{:?} is not an integer", String::from_utf8_lossy(token)),
+                    )
                 });
         }
         let start = self.position;
@@ -543,7 +606,9 @@ impl<'a> Body<'a> {
             ScalarType::I32 => i64::from(i32::from_le_bytes(self.binary()?)),
             ScalarType::U32 => i64::from(u32::from_le_bytes(self.binary()?)),
             ScalarType::F32 | ScalarType::F64 => {
-                return Err(self.error_at(Location::Byte(start), "an integer type was expected".into()));
+                return Err(
+                    self.error_at(Location::Byte(start), "an integer type was expected".into())
+                );
             }
         })
     }
@@ -557,7 +622,13 @@ impl<'a> Body<'a> {
             _ => item.size() as i64,
         };
         if n < 0 || n.saturating_mul(item_bytes) > self.remaining() as i64 + 1 {
-            return Err(self.error_at(location, format!("a list of {n} items cannot fit in the {} bytes that remain", self.remaining())));
+            return Err(self.error_at(
+                location,
+                format!(
+                    "a list of {n} items cannot fit in the {} bytes that remain",
+                    self.remaining()
+                ),
+            ));
         }
         Ok(n as usize)
     }
@@ -592,7 +663,8 @@ pub fn write(
         positions.len(),
         topology.triangles.len()
     );
-    let mut body = Vec::with_capacity(header.len() + positions.len() * 24 + topology.triangles.len() * 13);
+    let mut body =
+        Vec::with_capacity(header.len() + positions.len() * 24 + topology.triangles.len() * 13);
     body.extend_from_slice(header.as_bytes());
     for &coordinate in positions.iter().flatten() {
         if double {
@@ -626,13 +698,23 @@ mod tests {
     fn other_elements_and_properties_are_walked_over() {
         let text = b"ply\nformat ascii 1.0\ncomment made by hand\nelement vertex 3\nproperty uchar red\nproperty float x\nproperty float y\nproperty float z\nproperty list uchar float extra\nelement face 1\nproperty uchar flags\nproperty list uchar uint vertex_index\nelement edge 1\nproperty int a\nend_header\n9 0 0 0 2 5 5\n9 1 0 0 0\n9 0 1 0 1 7\n4 3 0 1 2\n7\n";
         let mesh = read(text.as_slice()).unwrap();
-        assert_eq!(mesh.positions, vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]);
-        assert_eq!((mesh.triangles, mesh.triangle_lines), (vec![[0, 1, 2]], vec![19]));
+        assert_eq!(
+            mesh.positions,
+            vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+        );
+        assert_eq!(
+            (mesh.triangles, mesh.triangle_lines),
+            (vec![[0, 1, 2]], vec![19])
+        );
     }
 
     #[test]
     fn binary_big_and_little_endian_read_the_same_mesh() {
-        let header = |order: &str| format!("ply\nformat binary_{order}_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar ushort vertex_indices\nend_header\n");
+        let header = |order: &str| {
+            format!(
+                "ply\nformat binary_{order}_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\nproperty list uchar ushort vertex_indices\nend_header\n"
+            )
+        };
         let coordinates = [0.0f32, 0.0, 0.0, 1.5, 0.0, 0.0, 0.0, 2.5, 0.0];
         let mut little = header("little").into_bytes();
         let mut big = header("big").into_bytes();
@@ -646,7 +728,10 @@ mod tests {
             little.extend_from_slice(&i.to_le_bytes());
             big.extend_from_slice(&i.to_be_bytes());
         }
-        let (a, b) = (read(little.as_slice()).unwrap(), read(big.as_slice()).unwrap());
+        let (a, b) = (
+            read(little.as_slice()).unwrap(),
+            read(big.as_slice()).unwrap(),
+        );
         assert_eq!(a, b);
         assert_eq!(a.positions[2], [0.0, 2.5, 0.0]);
     }

@@ -143,7 +143,12 @@ impl Accessors<'_> {
         let bytes = &buffer[view.offset()..view.offset() + view.length()];
         let stride = view.stride().unwrap_or(element);
         if stride < element {
-            return Err(self.error(accessor, format!("its view's stride {stride} is smaller than its element of {element} bytes")));
+            return Err(self.error(
+                accessor,
+                format!(
+                    "its view's stride {stride} is smaller than its element of {element} bytes"
+                ),
+            ));
         }
         let needed = match count {
             0 => Some(0),
@@ -181,18 +186,28 @@ impl Accessors<'_> {
             gltf::accessor::sparse::IndexType::U32 => 4,
         };
         let count = sparse.count();
-        let index_bytes = self.strided(accessor, &indices.view(), indices.offset(), count, index_size)?;
+        let index_bytes = self.strided(
+            accessor,
+            &indices.view(),
+            indices.offset(),
+            count,
+            index_size,
+        )?;
         let values = sparse.values();
-        let value_bytes = self.strided(accessor, &values.view(), values.offset(), count, element)?;
+        let value_bytes =
+            self.strided(accessor, &values.view(), values.offset(), count, element)?;
         let elements = packed.len() / element.max(1);
         for (k, index) in index_bytes.chunks_exact(index_size).enumerate() {
             let mut wide = [0u8; 4];
             wide[..index_size].copy_from_slice(index);
             let target = u32::from_le_bytes(wide) as usize;
             if target >= elements {
-                return Err(self.error(accessor, format!(
-                    "sparse index {k} is {target}, but the accessor has {elements} elements"
-                )));
+                return Err(self.error(
+                    accessor,
+                    format!(
+                        "sparse index {k} is {target}, but the accessor has {elements} elements"
+                    ),
+                ));
             }
             packed[target * element..(target + 1) * element]
                 .copy_from_slice(&value_bytes[k * element..(k + 1) * element]);

@@ -25,9 +25,9 @@ pub fn resolve(
                 message,
             };
             let data = match buffer.source() {
-                gltf::buffer::Source::Bin => blob
-                    .take()
-                    .ok_or_else(|| error("refers to the GLB binary chunk, which is missing".into()))?,
+                gltf::buffer::Source::Bin => blob.take().ok_or_else(|| {
+                    error("refers to the GLB binary chunk, which is missing".into())
+                })?,
                 gltf::buffer::Source::Uri(uri) => load_uri(uri, base).map_err(error)?,
             };
             if data.len() < buffer.length() {
@@ -52,7 +52,9 @@ fn load_uri(uri: &str, base: Option<&Path>) -> std::result::Result<Vec<u8>, Stri
             .map_err(|e| format!("its base64 data URI is malformed: {e}"));
     }
     let base = base.ok_or_else(|| {
-        format!("refers to the external file {uri:?}, which cannot be found without the document's path")
+        format!(
+            "refers to the external file {uri:?}, which cannot be found without the document's path"
+        )
     })?;
     let file = base.join(percent_decode(uri));
     std::fs::read(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))

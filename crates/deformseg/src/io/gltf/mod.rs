@@ -87,7 +87,12 @@ pub fn open(path: &Path, options: &GltfOptions) -> Result<GltfSequence> {
     load(&bytes, path.parent(), path, options)
 }
 
-fn load(bytes: &[u8], base: Option<&Path>, path: &Path, options: &GltfOptions) -> Result<GltfSequence> {
+fn load(
+    bytes: &[u8],
+    base: Option<&Path>,
+    path: &Path,
+    options: &GltfOptions,
+) -> Result<GltfSequence> {
     if !(options.fps.is_finite() && options.fps > 0.0) {
         return Err(Error::InvalidParameter {
             name: "fps",
@@ -147,13 +152,15 @@ impl GltfSequence {
     fn plan(scene: Scene, options: &GltfOptions, path: &Path) -> Result<Self> {
         let chosen: Vec<usize> = match &options.animation {
             Some(name) => {
-                let index = scene.animation_index(name).ok_or_else(|| Error::Unsupported {
-                    path: path.to_path_buf(),
-                    message: format!(
-                        "no animation named {name:?}; the file has {:?}",
-                        scene.animation_names()
-                    ),
-                })?;
+                let index = scene
+                    .animation_index(name)
+                    .ok_or_else(|| Error::Unsupported {
+                        path: path.to_path_buf(),
+                        message: format!(
+                            "no animation named {name:?}; the file has {:?}",
+                            scene.animation_names()
+                        ),
+                    })?;
                 vec![index]
             }
             None => (0..scene.animation_count()).collect(),

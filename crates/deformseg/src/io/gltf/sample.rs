@@ -62,7 +62,9 @@ impl Keys {
             let s = (t - self.times[k]) / interval;
             match self.interpolation {
                 Interpolation::Step => out.copy_from_slice(self.value(k)),
-                Interpolation::Linear if self.rotation => slerp(self.value(k), self.value(k + 1), s, out),
+                Interpolation::Linear if self.rotation => {
+                    slerp(self.value(k), self.value(k + 1), s, out)
+                }
                 Interpolation::Linear => {
                     for ((o, a), b) in out.iter_mut().zip(self.value(k)).zip(self.value(k + 1)) {
                         *o = (1.0 - s) * a + s * b;
@@ -86,7 +88,12 @@ impl Keys {
             -2.0 * s3 + 3.0 * s2,
             interval * (s3 - s2),
         ];
-        let (v0, b0, v1, a1) = (self.value(k), self.out_tangent(k), self.value(k + 1), self.in_tangent(k + 1));
+        let (v0, b0, v1, a1) = (
+            self.value(k),
+            self.out_tangent(k),
+            self.value(k + 1),
+            self.in_tangent(k + 1),
+        );
         for (i, o) in out.iter_mut().enumerate() {
             *o = weights[0] * v0[i] + weights[1] * b0[i] + weights[2] * v1[i] + weights[3] * a1[i];
         }
@@ -138,7 +145,14 @@ mod tests {
     fn step_holds_the_earlier_key() {
         let k = keys(Interpolation::Step, vec![1.0, 5.0, 9.0], 1);
         let mut out = [0.0];
-        for (t, want) in [(-1.0, 1.0), (0.5, 1.0), (1.0, 5.0), (2.9, 5.0), (3.0, 9.0), (7.0, 9.0)] {
+        for (t, want) in [
+            (-1.0, 1.0),
+            (0.5, 1.0),
+            (1.0, 5.0),
+            (2.9, 5.0),
+            (3.0, 9.0),
+            (7.0, 9.0),
+        ] {
             k.sample(t, &mut out);
             assert_eq!(out[0], want, "t = {t}");
         }

@@ -108,8 +108,19 @@ impl Scene {
             let Some(mesh) = node.mesh() else { continue };
             for primitive in mesh.primitives() {
                 let location = format!("mesh {} primitive {}", mesh.index(), primitive.index());
-                let offset = parts.iter().map(|p: &Part| p.positions.len()).sum::<usize>();
-                let Some(part) = read_part(&node, &primitive, &accessors, &location, offset, &mut triangles)? else {
+                let offset = parts
+                    .iter()
+                    .map(|p: &Part| p.positions.len())
+                    .sum::<usize>();
+                let Some(part) = read_part(
+                    &node,
+                    &primitive,
+                    &accessors,
+                    &location,
+                    offset,
+                    &mut triangles,
+                )?
+                else {
                     continue;
                 };
                 if let Some(skin) = part.skin {
@@ -157,7 +168,9 @@ impl Scene {
 
     /// Every animation's name, in file order.
     pub fn animation_names(&self) -> Vec<String> {
-        (0..self.animations.len()).map(|i| self.animation_name(i)).collect()
+        (0..self.animations.len())
+            .map(|i| self.animation_name(i))
+            .collect()
     }
 
     /// The animation called `name`.
@@ -259,16 +272,23 @@ fn hierarchy(document: &gltf::Document, path: &Path) -> Result<Vec<(usize, Optio
     for node in document.nodes() {
         for child in node.children() {
             if child.index() == node.index() || parent[child.index()].is_some() {
-                return Err(located(path, format!("node {}", child.index()), format!(
-                    "is a child of node {} and also of node {}: the node hierarchy must be a forest",
-                    parent[child.index()].unwrap_or(node.index()),
-                    node.index()
-                )));
+                return Err(located(
+                    path,
+                    format!("node {}", child.index()),
+                    format!(
+                        "is a child of node {} and also of node {}: the node hierarchy must be a forest",
+                        parent[child.index()].unwrap_or(node.index()),
+                        node.index()
+                    ),
+                ));
             }
             parent[child.index()] = Some(node.index());
         }
     }
-    let mut order: Vec<(usize, Option<usize>)> = (0..count).filter(|&n| parent[n].is_none()).map(|n| (n, None)).collect();
+    let mut order: Vec<(usize, Option<usize>)> = (0..count)
+        .filter(|&n| parent[n].is_none())
+        .map(|n| (n, None))
+        .collect();
     let mut next = 0;
     while next < order.len() {
         let (node, _) = order[next];
@@ -278,9 +298,15 @@ fn hierarchy(document: &gltf::Document, path: &Path) -> Result<Vec<(usize, Optio
         }
     }
     if order.len() < count {
-        let placed: Vec<bool> = (0..count).map(|n| order.iter().any(|&(m, _)| m == n)).collect();
+        let placed: Vec<bool> = (0..count)
+            .map(|n| order.iter().any(|&(m, _)| m == n))
+            .collect();
         let on_cycle = placed.iter().position(|p| !p).expect("a missing node");
-        return Err(located(path, format!("node {on_cycle}"), "is its own ancestor: the node hierarchy has a cycle"));
+        return Err(located(
+            path,
+            format!("node {on_cycle}"),
+            "is its own ancestor: the node hierarchy has a cycle",
+        ));
     }
     Ok(order)
 }
@@ -288,7 +314,9 @@ fn hierarchy(document: &gltf::Document, path: &Path) -> Result<Vec<(usize, Optio
 /// Which nodes the default scene (or the first, or else every root) reaches.
 fn scene_nodes(document: &gltf::Document) -> Vec<bool> {
     let mut reached = vec![false; document.nodes().len()];
-    let scene = document.default_scene().or_else(|| document.scenes().next());
+    let scene = document
+        .default_scene()
+        .or_else(|| document.scenes().next());
     let mut stack: Vec<gltf::Node> = match scene {
         Some(scene) => scene.nodes().collect(),
         None => document.nodes().collect(),
@@ -306,13 +334,22 @@ fn read_skin(skin: &gltf::Skin, accessors: &Accessors) -> Result<Skin> {
     let inverse_bind = match skin.inverse_bind_matrices() {
         None => vec![DMat4::IDENTITY; joints.len()],
         Some(accessor) => {
-            let (values, _) = accessors.floats(&accessor, "inverse bind matrices", &[Dimensions::Mat4], false)?;
+            let (values, _) = accessors.floats(
+                &accessor,
+                "inverse bind matrices",
+                &[Dimensions::Mat4],
+                false,
+            )?;
             if values.len() != 16 * joints.len() {
-                return Err(located(accessors.path, format!("skin {}", skin.index()), format!(
-                    "has {} joints but {} inverse bind matrices",
-                    joints.len(),
-                    values.len() / 16
-                )));
+                return Err(located(
+                    accessors.path,
+                    format!("skin {}", skin.index()),
+                    format!(
+                        "has {} joints but {} inverse bind matrices",
+                        joints.len(),
+                        values.len() / 16
+                    ),
+                ));
             }
             values
                 .chunks_exact(16)
@@ -320,7 +357,10 @@ fn read_skin(skin: &gltf::Skin, accessors: &Accessors) -> Result<Skin> {
                 .collect()
         }
     };
-    Ok(Skin { joints, inverse_bind })
+    Ok(Skin {
+        joints,
+        inverse_bind,
+    })
 }
 
 /// Reads one primitive into a part, appending its triangles (offset by `offset`) to
@@ -333,7 +373,10 @@ fn read_part(
     offset: usize,
     triangles: &mut Vec<[u32; 3]>,
 ) -> Result<Option<Part>> {
-    if !matches!(primitive.mode(), Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan) {
+    if !matches!(
+        primitive.mode(),
+        Mode::Triangles | Mode::TriangleStrip | Mode::TriangleFan
+    ) {
         return Ok(None);
     }
     let path = accessors.path;
@@ -343,13 +386,23 @@ fn read_part(
     let positions = vectors(accessors, &position_accessor, "POSITION")?;
     let vertices = positions.len();
     let corners: Vec<u32> = match primitive.indices() {
-        Some(indices) => accessors.integers(&indices, "indices", Dimensions::Scalar, &[DataType::U8, DataType::U16, DataType::U32])?,
+        Some(indices) => accessors.integers(
+            &indices,
+            "indices",
+            Dimensions::Scalar,
+            &[DataType::U8, DataType::U16, DataType::U32],
+        )?,
         None => (0..vertices as u32).collect(),
     };
     if let Some(&bad) = corners.iter().find(|&&i| i as usize >= vertices) {
-        return Err(located(path, location.to_owned(), format!("an index is {bad}, but the primitive has {vertices} vertices")));
+        return Err(located(
+            path,
+            location.to_owned(),
+            format!("an index is {bad}, but the primitive has {vertices} vertices"),
+        ));
     }
-    let first = u32::try_from(offset).map_err(|_| located(path, location.to_owned(), "too many vertices"))?;
+    let first = u32::try_from(offset)
+        .map_err(|_| located(path, location.to_owned(), "too many vertices"))?;
     triangles.extend(assemble(primitive.mode(), &corners).map(|t| t.map(|i| i + first)));
     let targets = primitive
         .morph_targets()
@@ -358,7 +411,14 @@ fn read_part(
             Some(accessor) => {
                 let deltas = vectors(accessors, &accessor, "morph target POSITION")?;
                 if deltas.len() != vertices {
-                    return Err(located(path, location.to_owned(), format!("morph target {k} has {} positions for {vertices} vertices", deltas.len())));
+                    return Err(located(
+                        path,
+                        location.to_owned(),
+                        format!(
+                            "morph target {k} has {} positions for {vertices} vertices",
+                            deltas.len()
+                        ),
+                    ));
                 }
                 Ok(deltas)
             }
@@ -386,7 +446,11 @@ fn vectors(accessors: &Accessors, accessor: &gltf::Accessor, role: &str) -> Resu
         .map(|c| DVec3::new(f64::from(c[0]), f64::from(c[1]), f64::from(c[2])))
         .collect();
     if let Some(bad) = points.iter().position(|p| !p.is_finite()) {
-        return Err(located(accessors.path, format!("accessor {}", accessor.index()), format!("{role} element {bad} is not finite")));
+        return Err(located(
+            accessors.path,
+            format!("accessor {}", accessor.index()),
+            format!("{role} element {bad} is not finite"),
+        ));
     }
     Ok(points)
 }
@@ -401,7 +465,10 @@ fn assemble(mode: Mode, corners: &[u32]) -> Box<dyn Iterator<Item = [u32; 3]> + 
                 [corners[k + 1], corners[k], corners[k + 2]]
             }
         })),
-        Mode::TriangleFan => Box::new((1..corners.len().saturating_sub(1)).map(move |k| [corners[0], corners[k], corners[k + 1]])),
+        Mode::TriangleFan => Box::new(
+            (1..corners.len().saturating_sub(1))
+                .map(move |k| [corners[0], corners[k], corners[k + 1]]),
+        ),
         _ => Box::new(corners.chunks_exact(3).map(|c| [c[0], c[1], c[2]])),
     }
 }
@@ -414,13 +481,27 @@ fn read_influences(
 ) -> Result<Vec<Vec<(u32, f64)>>> {
     let mut influences = vec![Vec::new(); vertices];
     for set in 0.. {
-        let (Some(joints), Some(weights)) = (primitive.get(&Semantic::Joints(set)), primitive.get(&Semantic::Weights(set))) else {
+        let (Some(joints), Some(weights)) = (
+            primitive.get(&Semantic::Joints(set)),
+            primitive.get(&Semantic::Weights(set)),
+        ) else {
             break;
         };
-        let joints = accessors.integers(&joints, "JOINTS", Dimensions::Vec4, &[DataType::U8, DataType::U16])?;
+        let joints = accessors.integers(
+            &joints,
+            "JOINTS",
+            Dimensions::Vec4,
+            &[DataType::U8, DataType::U16],
+        )?;
         let (weights, _) = accessors.floats(&weights, "WEIGHTS", &[Dimensions::Vec4], true)?;
         if joints.len() != 4 * vertices || weights.len() != 4 * vertices {
-            return Err(located(accessors.path, location.to_owned(), format!("JOINTS_{set} or WEIGHTS_{set} does not have one element per vertex ({vertices})")));
+            return Err(located(
+                accessors.path,
+                location.to_owned(),
+                format!(
+                    "JOINTS_{set} or WEIGHTS_{set} does not have one element per vertex ({vertices})"
+                ),
+            ));
         }
         for (vertex, list) in influences.iter_mut().enumerate() {
             for k in 4 * vertex..4 * vertex + 4 {
@@ -431,7 +512,11 @@ fn read_influences(
         }
     }
     if influences.iter().all(Vec::is_empty) {
-        return Err(located(accessors.path, location.to_owned(), "is skinned but has no JOINTS_0/WEIGHTS_0"));
+        return Err(located(
+            accessors.path,
+            location.to_owned(),
+            "is skinned but has no JOINTS_0/WEIGHTS_0",
+        ));
     }
     Ok(influences)
 }
@@ -440,13 +525,21 @@ fn check_influences(part: &Part, skin: &Skin, path: &Path, location: &str) -> Re
     let joints = skin.joints.len() as u32;
     for (vertex, list) in part.influences.iter().enumerate() {
         if let Some(&(slot, _)) = list.iter().find(|&&(slot, _)| slot >= joints) {
-            return Err(located(path, location.to_owned(), format!("vertex {vertex} uses joint {slot}, but the skin has {joints} joints")));
+            return Err(located(
+                path,
+                location.to_owned(),
+                format!("vertex {vertex} uses joint {slot}, but the skin has {joints} joints"),
+            ));
         }
     }
     Ok(())
 }
 
-fn read_animation(animation: &gltf::Animation, accessors: &Accessors, path: &Path) -> Result<Animation> {
+fn read_animation(
+    animation: &gltf::Animation,
+    accessors: &Accessors,
+    path: &Path,
+) -> Result<Animation> {
     let name = animation.name().map(str::to_owned);
     let label = match &name {
         Some(n) => format!("animation {} ({n})", animation.index()),
@@ -455,33 +548,55 @@ fn read_animation(animation: &gltf::Animation, accessors: &Accessors, path: &Pat
     let channels = animation
         .channels()
         .enumerate()
-        .map(|(k, channel)| read_channel(&channel, accessors, path, &format!("{label}, channel {k}")))
+        .map(|(k, channel)| {
+            read_channel(&channel, accessors, path, &format!("{label}, channel {k}"))
+        })
         .collect::<Result<Vec<_>>>()?;
     Ok(Animation { name, channels })
 }
 
-fn read_channel(channel: &gltf::animation::Channel, accessors: &Accessors, path: &Path, location: &str) -> Result<Channel> {
+fn read_channel(
+    channel: &gltf::animation::Channel,
+    accessors: &Accessors,
+    path: &Path,
+    location: &str,
+) -> Result<Channel> {
     let error = |message: String| located(path, location.to_owned(), message);
     let sampler = channel.sampler();
     let target = channel.target();
     let property = target.property();
-    let (times, _) = accessors.floats(&sampler.input(), "animation input", &[Dimensions::Scalar], false)?;
+    let (times, _) = accessors.floats(
+        &sampler.input(),
+        "animation input",
+        &[Dimensions::Scalar],
+        false,
+    )?;
     let times: Vec<f64> = times.into_iter().map(f64::from).collect();
     if times.is_empty() {
         return Err(error("has no keys".into()));
     }
-    if let Some(k) = times.windows(2).position(|w| !(w[1] > w[0])) {
-        return Err(error(format!("key times must increase, but key {} is {} after {}", k + 1, times[k + 1], times[k])));
-    }
     if times.iter().any(|t| !t.is_finite()) {
         return Err(error("a key time is not finite".into()));
+    }
+    if let Some(k) = times.windows(2).position(|w| w[1] <= w[0]) {
+        return Err(error(format!(
+            "key times must increase, but key {} is {} after {}",
+            k + 1,
+            times[k + 1],
+            times[k]
+        )));
     }
     let dimensions = match property {
         Property::Translation | Property::Scale => Dimensions::Vec3,
         Property::Rotation => Dimensions::Vec4,
         Property::MorphTargetWeights => Dimensions::Scalar,
     };
-    let (values, _) = accessors.floats(&sampler.output(), "animation output", &[dimensions], property != Property::Translation && property != Property::Scale)?;
+    let (values, _) = accessors.floats(
+        &sampler.output(),
+        "animation output",
+        &[dimensions],
+        property != Property::Translation && property != Property::Scale,
+    )?;
     if values.iter().any(|v| !v.is_finite()) {
         return Err(error("an output value is not finite".into()));
     }
@@ -490,18 +605,29 @@ fn read_channel(channel: &gltf::animation::Channel, accessors: &Accessors, path:
         gltf::animation::Interpolation::Linear => Interpolation::Linear,
         gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
     };
-    let per_key = if interpolation == Interpolation::CubicSpline { 3 } else { 1 };
+    let per_key = if interpolation == Interpolation::CubicSpline {
+        3
+    } else {
+        1
+    };
     let elements = values.len() / dimensions.multiplicity();
     let width = match property {
         Property::MorphTargetWeights => {
             if elements % (per_key * times.len()) != 0 || elements == 0 {
-                return Err(error(format!("{elements} weights for {} keys is not a whole number per key", times.len())));
+                return Err(error(format!(
+                    "{elements} weights for {} keys is not a whole number per key",
+                    times.len()
+                )));
             }
             elements / (per_key * times.len())
         }
         _ => {
             if elements != per_key * times.len() {
-                return Err(error(format!("{elements} output values for {} keys; {} were expected", times.len(), per_key * times.len())));
+                return Err(error(format!(
+                    "{elements} output values for {} keys; {} were expected",
+                    times.len(),
+                    per_key * times.len()
+                )));
             }
             dimensions.multiplicity()
         }

@@ -1,0 +1,246 @@
+//! `info`, `convert` and `segment` on every format, as a user would run them.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn deformseg(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_deformseg"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn run_ok(args: &[&str]) -> String {
+    let output = deformseg(args);
+    assert!(
+        output.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    String::from_utf8_lossy(&output.stdout).into_owned()
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    serde_json::from_str(&run_ok(args)).unwrap()
+}
+
+fn text(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+/// A small creature as PC2 with its topology, in a fresh folder.
+fn creature_cache() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("c");
+    run_ok(&[
+        "demo",
+        "--seed",
+        "3",
+        "--frames",
+        "120",
+        "--triangles",
+        "600",
+        "--out",
+        text(&out),
+        "--out-format",
+        "pc2",
+    ]);
+    dir
+}
+
+#[test]
+fn every_convert_output_segments_to_the_same_boundaries() {
+    let dir = creature_cache();
+    let cache = dir.path().join("c/creature.pc2");
+    let topology = dir.path().join("c/topology.obj");
+    let segment = |inputs: &[&str]| -> serde_json::Value {
+        let mut args = vec!["segment"];
+        args.extend_from_slice(inputs);
+        args.extend_from_slice(&["--theta1", "0.6", "--json"]);
+        json(&args)["boundaries"].clone()
+    };
+    let expected = segment(&[text(&cache), "--topology", text(&topology)]);
+    assert!(expected.as_array().unwrap().len() > 2, "{expected}");
+    for output in [
+        "frames",
+        "frames.ply",
+        "frames.off",
+        "again.pc2",
+        "cache.mdd",
+        "arrays.npz",
+    ] {
+        let target = dir.path().join(output);
+        let converted = deformseg(&[
+            "convert",
+            text(&cache),
+            "--topology",
+            text(&topology),
+            text(&target),
+        ]);
+        assert!(
+            converted.status.success(),
+            "{output}: {}",
+            String::from_utf8_lossy(&converted.stderr)
+        );
+        let boundaries = match output {
+            "again.pc2" | "cache.mdd" => segment(&[text(&target), "--topology", text(&topology)]),
+            _ => segment(&[text(&target)]),
+        };
+        assert_eq!(boundaries, expected, "{output}");
+    }
+    // PC2 → PC2 is bit-exact.
+    assert_eq!(
+        std::fs::read(&cache).unwrap(),
+        std::fs::read(dir.path().join("again.pc2")).unwrap()
+    );
+}
+
+#[test]
+fn info_describes_a_point_cache_and_a_folder() {
+    let dir = creature_cache();
+    let cache = dir.path().join("c/creature.pc2");
+    let topology = dir.path().join("c/topology.obj");
+    let info = json(&[
+        "info",
+        text(&cache),
+        "--topology",
+        text(&topology),
+        "--json",
+    ]);
+    assert_eq!(info["format"], "pc2");
+    assert_eq!(info["frames"], 120);
+    assert!(info["triangles"].as_u64().unwrap() > 500);
+    assert_eq!(info["degenerate_triangles"], 0);
+    let low = info["bounding_box"][0].as_array().unwrap();
+    let high = info["bounding_box"][1].as_array().unwrap();
+    assert!((0..3).all(|a| low[a].as_f64().unwrap() < high[a].as_f64().unwrap()));
+    // Without a topology the cache is still described, with no triangles.
+    let bare = run_ok(&["info", text(&cache)]);
+    assert!(
+        bare.contains("triangles: 0 (give --topology MESH"),
+        "{bare}"
+    );
+    // An MDD records its frame rate.
+    let mdd = dir.path().join("c.mdd");
+    run_ok(&[
+        "convert",
+        text(&cache),
+        "--topology",
+        text(&topology),
+        "--output-fps",
+        "25",
+        text(&mdd),
+    ]);
+    let info = json(&["info", text(&mdd), "--json"]);
+    assert!(
+        (info["frame_rate"].as_f64().unwrap() - 25.0).abs() < 1e-3,
+        "{info}"
+    );
+    assert!(
+        (info["duration"].as_f64().unwrap() - 119.0 / 25.0).abs() < 1e-3,
+        "{info}"
+    );
+}
+
+#[test]
+fn convert_never_writes_over_its_input_nor_into_a_full_folder() {
+    let dir = creature_cache();
+    let cache = dir.path().join("c/creature.pc2");
+    let topology = dir.path().join("c/topology.obj");
+    let before = std::fs::read(&cache).unwrap();
+    let output = deformseg(&[
+        "convert",
+        text(&cache),
+        "--topology",
+        text(&topology),
+        text(&cache),
+    ]);
+    assert!(!output.status.success());
+    assert!(String::from_utf8_lossy(&output.stderr).contains("refusing to overwrite an input"));
+    assert_eq!(std::fs::read(&cache).unwrap(), before);
+    // The folder holding the input is refused too.
+    let folder = dir.path().join("c");
+    let output = deformseg(&[
+        "convert",
+        text(&cache),
+        "--topology",
+        text(&topology),
+        text(&folder),
+    ]);
+    assert!(!output.status.success());
+    assert_eq!(std::fs::read(&cache).unwrap(), before);
+    // No triangles, no mesh folder.
+    let output = deformseg(&["convert", text(&cache), text(&dir.path().join("x.ply"))]);
+    assert!(String::from_utf8_lossy(&output.stderr).contains("--topology"));
+}
+
+#[test]
+fn segment_json_of_a_gltf_lists_its_clips() {
+    let glb = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/seeds/gltf/seed.glb");
+    let result = json(&["segment", text(&glb), "--fps", "10", "--json"]);
+    let clips = result["clips"].as_array().unwrap();
+    let names: Vec<&str> = clips.iter().map(|c| c["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["a", "b", "animation 2"]);
+    assert_eq!(clips[0]["first"], 0);
+    assert_eq!(clips[1]["first"], clips[0]["last"].as_u64().unwrap() + 1);
+    assert_eq!(result["frames"], clips[2]["last"].as_u64().unwrap() + 1);
+    // One animation by name.
+    let one = json(&[
+        "segment",
+        text(&glb),
+        "--fps",
+        "10",
+        "--animation",
+        "b",
+        "--json",
+    ]);
+    assert_eq!(one["clips"].as_array().unwrap().len(), 1);
+    let missing = deformseg(&["segment", text(&glb), "--animation", "nope"]);
+    assert!(String::from_utf8_lossy(&missing.stderr).contains("no animation named \"nope\""));
+}
+
+#[test]
+fn json_output_has_nothing_on_stderr() {
+    let dir = creature_cache();
+    let cache = dir.path().join("c/creature.pc2");
+    let topology = dir.path().join("c/topology.obj");
+    let output = deformseg(&[
+        "segment",
+        text(&cache),
+        "--topology",
+        text(&topology),
+        "--json",
+    ]);
+    assert!(output.status.success());
+    assert!(
+        output.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    serde_json::from_slice::<serde_json::Value>(&output.stdout).unwrap();
+}
+
+#[test]
+fn bad_inputs_fail_with_the_file_and_place() {
+    let dir = tempfile::tempdir().unwrap();
+    let truncated = dir.path().join("short.pc2");
+    let mut bytes = b"POINTCACHE2\0".to_vec();
+    for v in [1i32, 10] {
+        bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    bytes.extend_from_slice(&0f32.to_le_bytes());
+    bytes.extend_from_slice(&1f32.to_le_bytes());
+    bytes.extend_from_slice(&3i32.to_le_bytes());
+    std::fs::write(&truncated, &bytes).unwrap();
+    let output = deformseg(&["info", text(&truncated)]);
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("short.pc2: byte 32") && message.contains("360 bytes"),
+        "{message}"
+    );
+    let unknown = dir.path().join("notes.txt");
+    std::fs::write(&unknown, "hello").unwrap();
+    let message =
+        String::from_utf8_lossy(&deformseg(&["info", text(&unknown)]).stderr).into_owned();
+    assert!(message.contains("notes.txt: unknown format"), "{message}");
+}
