@@ -482,3 +482,41 @@ fn a_truncated_glb_is_an_error() {
         );
     }
 }
+
+#[test]
+fn a_pose_that_overflows_is_an_error_not_a_frame_of_infinities() {
+    // Found by fuzzing: finite values whose product overflows gave frames of infinities and
+    // NaNs. Here ten nested scales of 3e38 pass f64's range (and 0 · ∞ is NaN at vertex 0).
+    let mut b = Builder::default();
+    let positions = b.floats(&TRIANGLE, "VEC3", 3);
+    let big = [3e38f32, 3e38, 3e38];
+    let times = b.floats(&[0.0, 1.0], "SCALAR", 1);
+    let scales = b.floats(&[big, big].concat(), "VEC3", 3);
+    let nodes: Vec<serde_json::Value> = (0..10)
+        .map(|k| {
+            if k < 9 {
+                json!({"children": [k + 1], "scale": big})
+            } else {
+                json!({"mesh": 0, "scale": big})
+            }
+        })
+        .collect();
+    let bytes = b.glb(json!({
+        "scenes": [{"nodes": [0]}],
+        "nodes": nodes,
+        "meshes": [{"primitives": [{"attributes": {"POSITION": positions}}]}],
+        "animations": [{
+            "samplers": [{"input": times, "output": scales}],
+            "channels": [{"sampler": 0, "target": {"node": 9, "path": "scale"}}]
+        }]
+    }));
+    let sequence = at_two_fps(&bytes);
+    match sequence.frame(0) {
+        Err(Error::Gltf { location, message, .. }) => {
+            assert_eq!(location, "animation 0 at 0 s");
+            assert!(message.contains("vertex 0 is not finite"), "{message}");
+        }
+        other => panic!("expected a glTF error, got {other:?}"),
+    }
+}
+

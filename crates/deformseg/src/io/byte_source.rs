@@ -170,7 +170,16 @@ pub fn check_available(
     Ok(())
 }
 
-/// Reads everything from `reader` into memory: the first rung of every binary reader.
+/// Reads the whole file at `path`: what every `open(path)` of a whole-file format starts with.
+pub fn read_file(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        action: "cannot read",
+        source,
+    })
+}
+
+/// Reads everything from `reader` into memory: the first rung of every reader.
 pub fn collect(mut reader: impl std::io::Read, path: &Path) -> Result<Vec<u8>> {
     let mut bytes = Vec::new();
     reader.read_to_end(&mut bytes).map_err(|source| Error::Io {

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::io::{obj, off, ply};
 use crate::mesh::{Positions, Topology};
 
@@ -73,11 +73,7 @@ impl MeshFormat {
 /// Reads a mesh file in the format its extension names, or, for an unknown extension, the
 /// one its first bytes show (`ply`, `OFF`), else OBJ.
 pub fn open(path: &Path) -> Result<MeshFile> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        action: "cannot read",
-        source,
-    })?;
+    let bytes = crate::io::byte_source::read_file(path)?;
     let format = MeshFormat::from_extension(path).unwrap_or_else(|| sniff(&bytes));
     format.parse(&bytes, path)
 }

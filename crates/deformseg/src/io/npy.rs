@@ -275,14 +275,7 @@ impl<B: ByteSource> FrameSource for VertexArray<B> {
         let dtype = self.header.dtype;
         let frame_bytes = self.header.shape[1] * 3 * dtype.size;
         let offset = self.header.data_offset + (index * frame_bytes) as u64;
-        let mut block = vec![0; frame_bytes];
-        self.bytes
-            .read_at(offset, &mut block)
-            .map_err(|source| Error::Io {
-                path: self.path.clone(),
-                action: "cannot read a frame",
-                source,
-            })?;
+        let block = read_bytes(&self.bytes, &self.path, offset, frame_bytes)?;
         let values: Vec<f64> = decode_f64(&block, dtype).collect();
         let mut positions = Vec::with_capacity(values.len() / 3);
         for (vertex, xyz) in values.chunks_exact(3).enumerate() {

@@ -58,24 +58,14 @@ const IGNORED: &[&[u8]] = &[
 ];
 
 /// Parses OBJ text from `reader`; errors name the file as `<reader>`.
-pub fn read(mut reader: impl Read) -> Result<MeshFile> {
+pub fn read(reader: impl Read) -> Result<MeshFile> {
     let name = Path::new("<reader>");
-    let mut bytes = Vec::new();
-    reader.read_to_end(&mut bytes).map_err(|source| Error::Io {
-        path: name.to_path_buf(),
-        action: "cannot read",
-        source,
-    })?;
-    parse(&bytes, name)
+    parse(&crate::io::byte_source::collect(reader, name)?, name)
 }
 
 /// Reads and parses the OBJ file at `path`.
 pub fn open(path: &Path) -> Result<MeshFile> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        action: "cannot read",
-        source,
-    })?;
+    let bytes = crate::io::byte_source::read_file(path)?;
     parse(&bytes, path)
 }
 

@@ -22,11 +22,7 @@ pub fn read(reader: impl std::io::Read) -> Result<MeshFile> {
 
 /// Reads the OFF file at `path`.
 pub fn open(path: &Path) -> Result<MeshFile> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        action: "cannot read",
-        source,
-    })?;
+    let bytes = crate::io::byte_source::read_file(path)?;
     parse(&bytes, path)
 }
 

@@ -8,7 +8,7 @@ use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::io::byte_source::{ByteSource, check_available};
+use crate::io::byte_source::{ByteSource, check_available, read_bytes};
 use crate::mesh::Topology;
 use crate::sequence::FrameSource;
 
@@ -182,14 +182,7 @@ impl<B: ByteSource> FrameSource for PointCache<B> {
     fn frame(&self, index: usize) -> Result<Cow<'_, [[f64; 3]]>> {
         let length = self.layout.frame_bytes();
         let offset = self.layout.data_offset + index as u64 * length;
-        let mut block = vec![0; length as usize];
-        self.bytes
-            .read_at(offset, &mut block)
-            .map_err(|source| Error::Io {
-                path: self.path.clone(),
-                action: "cannot read a frame",
-                source,
-            })?;
+        let block = read_bytes(&self.bytes, &self.path, offset, length as usize)?;
         decode_block(&block, self.layout.big_endian, &self.path, offset, index).map(Cow::Owned)
     }
 }

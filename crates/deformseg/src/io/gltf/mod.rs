@@ -79,11 +79,7 @@ pub fn read(reader: impl std::io::Read, options: &GltfOptions) -> Result<GltfSeq
 
 /// Opens a `.glb` or `.gltf`; external buffers are read from beside it.
 pub fn open(path: &Path, options: &GltfOptions) -> Result<GltfSequence> {
-    let bytes = std::fs::read(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        action: "cannot read",
-        source,
-    })?;
+    let bytes = crate::io::byte_source::read_file(path)?;
     load(&bytes, path.parent(), path, options)
 }
 

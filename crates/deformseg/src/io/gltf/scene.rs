@@ -1,7 +1,7 @@
 //! A glTF scene ready to be posed: nodes and their rest transforms, the triangle primitives
 //! of its mesh instances, skins and animation channels, all read and checked once.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use glam::{DMat4, DQuat, DVec3};
 use gltf::accessor::{DataType, Dimensions};
@@ -72,6 +72,8 @@ pub struct Scene {
     skins: Vec<Skin>,
     animations: Vec<Animation>,
     topology: Topology,
+    /// The file, for errors.
+    path: PathBuf,
 }
 
 fn located(path: &Path, location: String, message: impl Into<String>) -> Error {
@@ -145,6 +147,7 @@ impl Scene {
                 vertex_count,
                 triangles,
             },
+            path: path.to_path_buf(),
         })
     }
 
@@ -208,6 +211,17 @@ impl Scene {
         let mut positions = Vec::with_capacity(self.topology.vertex_count);
         for part in &self.parts {
             self.pose_part(part, &world, &weights[part.node], &mut positions);
+        }
+        // Finite inputs can still overflow (a scale of 1e30 on a scale of 1e30).
+        if let Some(vertex) = positions.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
+            return Err(Error::Gltf {
+                path: self.path.clone(),
+                location: match animation {
+                    Some(a) => format!("animation {a} at {time} s"),
+                    None => "the rest pose".to_owned(),
+                },
+                message: format!("vertex {vertex} is not finite once transformed (values too large)"),
+            });
         }
         Ok(positions)
     }
