@@ -512,7 +512,9 @@ fn a_pose_that_overflows_is_an_error_not_a_frame_of_infinities() {
     }));
     let sequence = at_two_fps(&bytes);
     match sequence.frame(0) {
-        Err(Error::Gltf { location, message, .. }) => {
+        Err(Error::Gltf {
+            location, message, ..
+        }) => {
             assert_eq!(location, "animation 0 at 0 s");
             assert!(message.contains("vertex 0 is not finite"), "{message}");
         }
@@ -520,3 +522,18 @@ fn a_pose_that_overflows_is_an_error_not_a_frame_of_infinities() {
     }
 }
 
+#[test]
+fn a_primitive_naming_a_missing_accessor_is_an_error_not_a_panic() {
+    // Found by fuzzing: the gltf crate's own validation indexed the POSITION accessor
+    // unchecked and panicked.
+    let mut b = Builder::default();
+    b.floats(&TRIANGLE, "VEC3", 3);
+    let bytes = b.glb(json!({
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 9}}]}]
+    }));
+    let (location, message) = gltf_error(&bytes);
+    assert_eq!(location, "meshes[0].primitives[0]");
+    assert!(message.contains("accessor 9"), "{message}");
+}

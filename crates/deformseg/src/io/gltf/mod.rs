@@ -96,28 +96,56 @@ fn load(
             reason: "must be a positive number",
         });
     }
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| document_error(path, e))?;
-    check_channel_targets(gltf.document.as_json(), path)?;
-    let buffers = buffers::resolve(&gltf.document, gltf.blob.clone(), base, path)?;
-    let scene = Scene::new(&gltf.document, &buffers, path)?;
+    // Parsed without validation first: the crate's validation itself indexes a POSITION
+    // accessor unchecked, and skips animation channel targets; those are checked here, then
+    // the crate validates the rest.
+    let gltf =
+        gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| document_error(path, e))?;
+    check_unvalidated_indices(gltf.document.as_json(), path)?;
+    let document = gltf::Document::from_json(gltf.document.into_json())
+        .map_err(|e| document_error(path, e))?;
+    let buffers = buffers::resolve(&document, gltf.blob, base, path)?;
+    let scene = Scene::new(&document, &buffers, path)?;
     GltfSequence::plan(scene, options, path)
 }
 
-/// The `gltf` crate validates every index but the node of an animation channel's target,
-/// and panics on a bad one when asked for it; so that one is checked here.
-fn check_channel_targets(root: &gltf::json::Root, path: &Path) -> Result<()> {
+/// The indices the `gltf` crate's validation does not check before using: every primitive
+/// attribute's accessor (its validation reads POSITION's unchecked) and every animation
+/// channel's target node (its `Channel::node` panics on a bad one).
+fn check_unvalidated_indices(root: &gltf::json::Root, path: &Path) -> Result<()> {
+    let out_of_range = |location: String, index: usize, count: usize, what: &str| Error::Gltf {
+        path: path.to_path_buf(),
+        location,
+        message: format!("refers to {what} {index}, but the document has {count}"),
+    };
+    for (m, mesh) in root.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            let targets = primitive.targets.iter().flatten();
+            let target_accessors = targets.flat_map(|t| [&t.positions, &t.normals, &t.tangents]);
+            let accessors = primitive
+                .attributes
+                .values()
+                .chain(target_accessors.flatten())
+                .chain(primitive.indices.iter());
+            for accessor in accessors {
+                if accessor.value() >= root.accessors.len() {
+                    let location = format!("meshes[{m}].primitives[{p}]");
+                    return Err(out_of_range(
+                        location,
+                        accessor.value(),
+                        root.accessors.len(),
+                        "accessor",
+                    ));
+                }
+            }
+        }
+    }
     for (a, animation) in root.animations.iter().enumerate() {
         for (c, channel) in animation.channels.iter().enumerate() {
             let node = channel.target.node.value();
             if node >= root.nodes.len() {
-                return Err(Error::Gltf {
-                    path: path.to_path_buf(),
-                    location: format!("animations[{a}].channels[{c}].target.node"),
-                    message: format!(
-                        "targets node {node}, but the document has {} nodes",
-                        root.nodes.len()
-                    ),
-                });
+                let location = format!("animations[{a}].channels[{c}].target.node");
+                return Err(out_of_range(location, node, root.nodes.len(), "node"));
             }
         }
     }

@@ -213,14 +213,19 @@ impl Scene {
             self.pose_part(part, &world, &weights[part.node], &mut positions);
         }
         // Finite inputs can still overflow (a scale of 1e30 on a scale of 1e30).
-        if let Some(vertex) = positions.iter().position(|p| p.iter().any(|c| !c.is_finite())) {
+        if let Some(vertex) = positions
+            .iter()
+            .position(|p| p.iter().any(|c| !c.is_finite()))
+        {
             return Err(Error::Gltf {
                 path: self.path.clone(),
                 location: match animation {
                     Some(a) => format!("animation {a} at {time} s"),
                     None => "the rest pose".to_owned(),
                 },
-                message: format!("vertex {vertex} is not finite once transformed (values too large)"),
+                message: format!(
+                    "vertex {vertex} is not finite once transformed (values too large)"
+                ),
             });
         }
         Ok(positions)
