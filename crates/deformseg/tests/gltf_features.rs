@@ -537,3 +537,15 @@ fn a_primitive_naming_a_missing_accessor_is_an_error_not_a_panic() {
     assert_eq!(location, "meshes[0].primitives[0]");
     assert!(message.contains("accessor 9"), "{message}");
 }
+
+#[test]
+fn an_unknown_animation_path_is_an_error_not_a_panic() {
+    // Found by fuzzing: the gltf crate unwraps the target path, which its validation lets
+    // through when it is not one of the four.
+    let bytes = animated_triangle(0, "pointer", "VEC3", 3, &[0.0; 6], "LINEAR");
+    let (location, message) = gltf_error(&bytes);
+    assert_eq!(
+        location, "animations[0].channels[0].target.path",
+        "{message}"
+    );
+}

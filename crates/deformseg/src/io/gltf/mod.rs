@@ -109,9 +109,9 @@ fn load(
     GltfSequence::plan(scene, options, path)
 }
 
-/// The indices the `gltf` crate's validation does not check before using: every primitive
-/// attribute's accessor (its validation reads POSITION's unchecked) and every animation
-/// channel's target node (its `Channel::node` panics on a bad one).
+/// What the `gltf` crate's validation does not check before using: every primitive
+/// attribute's accessor (its validation reads POSITION's unchecked), and every animation
+/// channel's target node and path (its `Channel` panics on a bad one).
 fn check_unvalidated_indices(root: &gltf::json::Root, path: &Path) -> Result<()> {
     let out_of_range = |location: String, index: usize, count: usize, what: &str| Error::Gltf {
         path: path.to_path_buf(),
@@ -146,6 +146,16 @@ fn check_unvalidated_indices(root: &gltf::json::Root, path: &Path) -> Result<()>
             if node >= root.nodes.len() {
                 let location = format!("animations[{a}].channels[{c}].target.node");
                 return Err(out_of_range(location, node, root.nodes.len(), "node"));
+            }
+            if !matches!(
+                channel.target.path,
+                gltf::json::validation::Checked::Valid(_)
+            ) {
+                return Err(Error::Gltf {
+                    path: path.to_path_buf(),
+                    location: format!("animations[{a}].channels[{c}].target.path"),
+                    message: "is not translation, rotation, scale or weights".into(),
+                });
             }
         }
     }
