@@ -11,14 +11,21 @@ use deformseg::mesh::Topology;
 use deformseg::sequence::FrameSource;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-/// Work shorter than this shows no bar.
-const DELAY: Duration = Duration::from_secs(1);
+/// Work shorter than this shows no bar; `DEFORMSEG_PROGRESS_DELAY_MS` overrides it (tests
+/// set 0 to see the bar on a small input).
+fn delay() -> Duration {
+    std::env::var("DEFORMSEG_PROGRESS_DELAY_MS")
+        .ok()
+        .and_then(|ms| ms.parse().ok())
+        .map_or(Duration::from_secs(1), Duration::from_millis)
+}
 
 /// A frame source that advances a progress bar for every frame read.
 pub struct Observed {
     inner: Box<dyn FrameSource + Send>,
     bar: ProgressBar,
     started: Instant,
+    delay: Duration,
     shown: AtomicBool,
     terminal: bool,
 }
@@ -42,6 +49,7 @@ impl Observed {
             inner: input.source,
             bar,
             started: Instant::now(),
+            delay: delay(),
             shown: AtomicBool::new(false),
             terminal,
         });
@@ -50,7 +58,7 @@ impl Observed {
 
     fn tick(&self) {
         if self.terminal
-            && self.started.elapsed() >= DELAY
+            && self.started.elapsed() >= self.delay
             && !self.shown.swap(true, Ordering::Relaxed)
         {
             self.bar.set_draw_target(ProgressDrawTarget::stderr());

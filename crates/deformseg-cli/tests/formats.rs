@@ -244,3 +244,38 @@ fn bad_inputs_fail_with_the_file_and_place() {
         String::from_utf8_lossy(&deformseg(&["info", text(&unknown)]).stderr).into_owned();
     assert!(message.contains("notes.txt: unknown format"), "{message}");
 }
+
+/// Runs `args` on a pseudo-terminal (util-linux `script`), returning what the terminal saw.
+fn on_a_terminal(args: &[&str]) -> Option<String> {
+    let mut command = vec![env!("CARGO_BIN_EXE_deformseg").to_owned()];
+    command.extend(args.iter().map(|a| format!("'{a}'")));
+    let output = Command::new("script")
+        .args(["-qec", &command.join(" "), "/dev/null"])
+        .env("DEFORMSEG_PROGRESS_DELAY_MS", "0")
+        .output()
+        .ok()?;
+    Some(String::from_utf8_lossy(&output.stdout).into_owned())
+}
+
+#[test]
+fn a_terminal_shows_a_progress_bar_but_json_output_does_not() {
+    let dir = creature_cache();
+    let cache = dir.path().join("c/creature.pc2");
+    let topology = dir.path().join("c/topology.obj");
+    let args = ["info", text(&cache), "--topology", text(&topology)];
+    let Some(seen) = on_a_terminal(&args) else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "util-linux `script` is missing in CI"
+        );
+        println!("skipped: util-linux `script` is not installed");
+        return;
+    };
+    assert!(
+        seen.contains("reading") && seen.contains("frames"),
+        "{seen}"
+    );
+    let seen = on_a_terminal(&[&args[..], &["--json"]].concat()).unwrap();
+    assert!(!seen.contains("reading"), "{seen}");
+    assert!(seen.contains("\"frames\": 120"), "{seen}");
+}
