@@ -549,3 +549,32 @@ fn an_unknown_animation_path_is_an_error_not_a_panic() {
         "{message}"
     );
 }
+
+#[test]
+fn gltf_json_with_an_external_buffer_reads_it_from_beside_the_file() {
+    let mut b = Builder::default();
+    let positions = b.floats(&TRIANGLE, "VEC3", 3);
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("mesh data.bin"), &b.bin).unwrap();
+    let document = json!({
+        "asset": {"version": "2.0"},
+        "buffers": [{"byteLength": b.bin.len(), "uri": "mesh%20data.bin"}],
+        "bufferViews": b.views,
+        "accessors": b.accessors,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0, "translation": [0.0, 2.0, 0.0]}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": positions}}]}]
+    });
+    let path = dir.path().join("scene.gltf");
+    std::fs::write(&path, serde_json::to_vec(&document).unwrap()).unwrap();
+    let sequence = gltf::open(&path, &GltfOptions::default()).unwrap();
+    assert_close(
+        &sequence.frame(0).unwrap(),
+        &[[0.0, 2.0, 0.0], [1.0, 2.0, 0.0], [0.0, 3.0, 0.0]],
+    );
+    // From a reader there is no folder to look in: the error says so.
+    let bytes = std::fs::read(&path).unwrap();
+    let (location, message) = gltf_error(&bytes);
+    assert_eq!(location, "buffer 0");
+    assert!(message.contains("external file"), "{message}");
+}
