@@ -29,8 +29,9 @@ use crate::strain::StrainMatrix;
 /// Frames per tile side: 256 × 256 dot products of N values per GEMM call.
 pub const TILE: usize = 256;
 
-/// Triangles per chunk of a tile's GEMM: two 256 × 4096 `f64` panels (16 MB) per thread.
-pub const DEPTH: usize = 4096;
+/// Triangles per chunk of a tile's GEMM: two 256 × 256 `f64` panels (1 MB) per thread, which stay
+/// in cache (measured: 4096 was 25% slower at 10,000 × 20,000, one chunk of N over 2× slower).
+pub const DEPTH: usize = 256;
 
 /// Frames summed per task when taking the triangle means.
 const MEAN_GROUP: usize = 64;

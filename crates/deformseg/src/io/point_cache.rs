@@ -140,34 +140,35 @@ pub fn decode_block(
     block_offset: u64,
     frame: usize,
 ) -> Result<Vec<[f64; 3]>> {
-    let decode = |bytes: [u8; 4]| {
-        if big_endian {
+    let decode = |bytes: &[u8]| {
+        let bytes: [u8; 4] = bytes.try_into().expect("4 bytes");
+        f64::from(if big_endian {
             f32::from_be_bytes(bytes)
         } else {
             f32::from_le_bytes(bytes)
-        }
-    };
-    block
-        .chunks_exact(12)
-        .enumerate()
-        .map(|(vertex, point)| {
-            let mut position = [0.0; 3];
-            for (axis, value) in position.iter_mut().enumerate() {
-                let bytes = point[axis * 4..axis * 4 + 4].try_into().expect("4 bytes");
-                let coordinate = decode(bytes);
-                if !coordinate.is_finite() {
-                    return Err(Error::NonFiniteSample {
-                        path: path.to_path_buf(),
-                        offset: block_offset + (vertex * 12 + axis * 4) as u64,
-                        frame,
-                        vertex,
-                    });
-                }
-                *value = f64::from(coordinate);
-            }
-            Ok(position)
         })
-        .collect()
+    };
+    let mut positions = Vec::with_capacity(block.len() / 12);
+    positions.extend(
+        block
+            .chunks_exact(12)
+            .map(|p| [decode(&p[0..4]), decode(&p[4..8]), decode(&p[8..12])]),
+    );
+    // Checked after decoding, in one pass the compiler can vectorise; located only on failure.
+    if !positions.iter().flatten().all(|c| c.is_finite()) {
+        let index = positions
+            .iter()
+            .flatten()
+            .position(|c| !c.is_finite())
+            .expect("one");
+        return Err(Error::NonFiniteSample {
+            path: path.to_path_buf(),
+            offset: block_offset + index as u64 * 4,
+            frame,
+            vertex: index / 3,
+        });
+    }
+    Ok(positions)
 }
 
 impl<B: ByteSource> FrameSource for PointCache<B> {
