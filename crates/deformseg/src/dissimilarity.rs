@@ -182,10 +182,15 @@ impl FrameVectors {
         let (r, c) = (rows.len(), columns.len());
         let mut dots = vec![0.0; r * c];
         let (mut left, mut right) = (Vec::new(), Vec::new());
+        // A diagonal tile multiplies a panel by itself: widened once, used as both operands.
+        let diagonal = rows == columns;
         for start in (0..n).step_by(DEPTH) {
             let depth = DEPTH.min(n - start);
             self.widen(rows, start, depth, &mut left);
-            self.widen(columns, start, depth, &mut right);
+            if !diagonal {
+                self.widen(columns, start, depth, &mut right);
+            }
+            let right = if diagonal { &left } else { &right };
             // Each frame's chunk is one column of a depth × frames column-major matrix; the
             // product is stored column-major c × r, i.e. row-major r × c.
             let accumulate = if start == 0 {
@@ -196,7 +201,7 @@ impl FrameVectors {
             matmul(
                 MatMut::from_column_major_slice_mut(&mut dots, c, r),
                 accumulate,
-                MatRef::from_column_major_slice(&right, depth, c).transpose(),
+                MatRef::from_column_major_slice(right, depth, c).transpose(),
                 MatRef::from_column_major_slice(&left, depth, r),
                 1.0,
                 Par::Seq,
