@@ -95,19 +95,7 @@ pub struct Window<B> {
 impl<B: ByteSource> Window<B> {
     /// The bytes `start..start + length` of `inner`; fails if they are not all there.
     pub fn new(inner: B, start: u64, length: u64, path: &Path) -> Result<Self> {
-        if start
-            .checked_add(length)
-            .is_none_or(|end| end > inner.len())
-        {
-            return Err(Error::Binary {
-                path: path.to_path_buf(),
-                offset: start,
-                message: format!(
-                    "{length} bytes are declared here, but the file has {}",
-                    inner.len()
-                ),
-            });
-        }
+        check_available(&inner, path, start, length, "archive member")?;
         Ok(Self {
             inner,
             start,

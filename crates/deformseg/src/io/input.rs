@@ -9,7 +9,7 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::io::gltf::{self, Clip, GltfOptions};
 use crate::io::mesh_file::{self, MeshFormat};
-use crate::io::mesh_files::MeshFiles;
+use crate::io::mesh_files::{MeshFiles, check_triangles, check_vertex_count};
 use crate::io::{mdd, npy, npz, pc2};
 use crate::mesh::{Positions, Topology};
 use crate::sequence::FrameSource;
@@ -99,27 +99,10 @@ impl Input {
     /// input's vertex count, and its triangles, if it has any, must be the input's.
     pub fn load_reference(&self, path: &Path) -> Result<Positions> {
         let mesh = mesh_file::open(path)?;
-        let topology = self.source.topology();
-        if mesh.positions.len() != topology.vertex_count {
-            return Err(Error::VertexCountMismatch {
-                path: path.to_path_buf(),
-                first: self.files[0].clone(),
-                expected: topology.vertex_count,
-                found: mesh.positions.len(),
-            });
-        }
-        if !mesh.triangles.is_empty() && mesh.triangles != topology.triangles {
-            let triangle = (0..mesh.triangles.len().max(topology.triangles.len()))
-                .find(|&t| mesh.triangles.get(t) != topology.triangles.get(t))
-                .unwrap_or(0);
-            return Err(Error::ConnectivityMismatch {
-                path: path.to_path_buf(),
-                line: mesh.triangle_lines.get(triangle).map(|&l| l as usize),
-                first: self.files[0].clone(),
-                triangle,
-                expected: topology.triangles.get(triangle).map(|t| t.map(|i| i + 1)),
-                found: mesh.triangles.get(triangle).map(|t| t.map(|i| i + 1)),
-            });
+        let (topology, first) = (self.source.topology(), &self.files[0]);
+        check_vertex_count(path, mesh.positions.len(), topology, first)?;
+        if !mesh.triangles.is_empty() {
+            check_triangles(path, &mesh, topology, first)?;
         }
         Ok(mesh.positions)
     }
@@ -127,32 +110,20 @@ impl Input {
 
 /// The format of the single file `path`, from its first bytes, else its extension.
 pub fn detect(path: &Path) -> Result<Format> {
-    let mut head = [0u8; 16];
-    let length = {
-        use std::io::Read;
-        let mut file = std::fs::File::open(path).map_err(|source| Error::Io {
+    let mut head = Vec::with_capacity(16);
+    let file = std::fs::File::open(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        action: "cannot open",
+        source,
+    })?;
+    std::io::Read::read_to_end(&mut std::io::Read::take(file, 16), &mut head).map_err(
+        |source| Error::Io {
             path: path.to_path_buf(),
-            action: "cannot open",
+            action: "cannot read",
             source,
-        })?;
-        let mut filled = 0;
-        while filled < head.len() {
-            match file.read(&mut head[filled..]) {
-                Ok(0) => break,
-                Ok(n) => filled += n,
-                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
-                Err(source) => {
-                    return Err(Error::Io {
-                        path: path.to_path_buf(),
-                        action: "cannot read",
-                        source,
-                    });
-                }
-            }
-        }
-        filled
-    };
-    let head = &head[..length];
+        },
+    )?;
+    let head = head.as_slice();
     let extension = path
         .extension()
         .and_then(|e| e.to_str())

@@ -64,28 +64,51 @@ impl MeshFiles {
 
     fn check_connectivity(&self, path: &Path, mesh: &MeshFile) -> Result<()> {
         let first = &self.files[0];
-        if mesh.positions.len() != self.topology.vertex_count {
-            return Err(Error::VertexCountMismatch {
-                path: path.to_path_buf(),
-                first: first.clone(),
-                expected: self.topology.vertex_count,
-                found: mesh.positions.len(),
-            });
-        }
-        let expected = &self.topology.triangles;
-        let differing = (0..expected.len().max(mesh.triangles.len()))
-            .find(|&t| expected.get(t) != mesh.triangles.get(t));
-        match differing {
-            None => Ok(()),
-            Some(triangle) => Err(Error::ConnectivityMismatch {
-                path: path.to_path_buf(),
-                line: mesh.triangle_lines.get(triangle).map(|&l| l as usize),
-                first: first.clone(),
-                triangle,
-                expected: expected.get(triangle).map(one_based),
-                found: mesh.triangles.get(triangle).map(one_based),
-            }),
-        }
+        check_vertex_count(path, mesh.positions.len(), &self.topology, first)?;
+        check_triangles(path, mesh, &self.topology, first)
+    }
+}
+
+/// Fails unless a mesh read from `path` has `topology`'s vertex count (`first` names the file
+/// that fixed it).
+pub fn check_vertex_count(
+    path: &Path,
+    found: usize,
+    topology: &Topology,
+    first: &Path,
+) -> Result<()> {
+    if found != topology.vertex_count {
+        return Err(Error::VertexCountMismatch {
+            path: path.to_path_buf(),
+            first: first.to_path_buf(),
+            expected: topology.vertex_count,
+            found,
+        });
+    }
+    Ok(())
+}
+
+/// Fails unless `mesh` (read from `path`) has `topology`'s triangles, in order; the error
+/// names the first differing triangle and its line.
+pub fn check_triangles(
+    path: &Path,
+    mesh: &MeshFile,
+    topology: &Topology,
+    first: &Path,
+) -> Result<()> {
+    let expected = &topology.triangles;
+    let differing = (0..expected.len().max(mesh.triangles.len()))
+        .find(|&t| expected.get(t) != mesh.triangles.get(t));
+    match differing {
+        None => Ok(()),
+        Some(triangle) => Err(Error::ConnectivityMismatch {
+            path: path.to_path_buf(),
+            line: mesh.triangle_lines.get(triangle).map(|&l| l as usize),
+            first: first.to_path_buf(),
+            triangle,
+            expected: expected.get(triangle).map(one_based),
+            found: mesh.triangles.get(triangle).map(one_based),
+        }),
     }
 }
 

@@ -333,27 +333,24 @@ pub fn read_faces(bytes: &dyn ByteSource, path: &Path, vertices: usize) -> Resul
             decode_integer(array, header.dtype)
         })
         .collect();
-    let element = |face: usize, corner: usize| {
+    // Where element (face, corner) is stored, in either order.
+    let position = |face: usize, corner: usize| {
         if header.fortran_order {
-            values[corner * faces + face]
+            corner * faces + face
         } else {
-            values[face * 3 + corner]
+            face * 3 + corner
         }
     };
     (0..faces)
         .map(|face| {
             let mut triangle = [0u32; 3];
             for (corner, slot) in triangle.iter_mut().enumerate() {
-                let index = element(face, corner);
+                let at = position(face, corner);
+                let index = values[at];
                 if index < 0 || index >= vertices as i128 {
-                    let position = if header.fortran_order {
-                        corner * faces + face
-                    } else {
-                        face * 3 + corner
-                    };
                     return Err(Error::IndexOutOfRange {
                         path: path.to_path_buf(),
-                        location: format!("byte {}", header.data_offset + (position * size) as u64),
+                        location: format!("byte {}", header.data_offset + (at * size) as u64),
                         face,
                         index: index.clamp(i64::MIN as i128, i64::MAX as i128) as i64,
                         vertices,
