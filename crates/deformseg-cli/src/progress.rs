@@ -1,4 +1,5 @@
-//! A progress bar on stderr for long reads: shown only on a terminal, only once the work has
+//! A progress bar on stderr for long reads: shown only on a terminal that can draw one (TERM
+//! set and not `dumb`, the rule indicatif's `console` applies too), only once the work has
 //! taken about a second, and never with --json.
 
 use std::borrow::Cow;
@@ -20,6 +21,11 @@ fn delay() -> Duration {
         .map_or(Duration::from_secs(1), Duration::from_millis)
 }
 
+/// Whether TERM names a terminal that moves its cursor: unset or `dumb` does not.
+fn can_draw() -> bool {
+    std::env::var_os("TERM").is_some_and(|term| term != "dumb")
+}
+
 /// A frame source that advances a progress bar for every frame read.
 pub struct Observed {
     inner: Box<dyn FrameSource + Send>,
@@ -33,7 +39,7 @@ pub struct Observed {
 impl Observed {
     /// `input` with its source observed by a bar labelled `label` (when `enabled`).
     pub fn wrap_input(mut input: Input, label: &str, enabled: bool) -> Input {
-        let terminal = enabled && std::io::stderr().is_terminal();
+        let terminal = enabled && std::io::stderr().is_terminal() && can_draw();
         if !terminal {
             return input;
         }

@@ -245,13 +245,16 @@ fn bad_inputs_fail_with_the_file_and_place() {
     assert!(message.contains("notes.txt: unknown format"), "{message}");
 }
 
-/// Runs `args` on a pseudo-terminal (util-linux `script`), returning what the terminal saw.
-fn on_a_terminal(args: &[&str]) -> Option<String> {
+/// Runs `args` on a pseudo-terminal (util-linux `script`) of type `term`, returning what the
+/// terminal saw. TERM is always set: CI runs with it unset, and an unset or `dumb` TERM
+/// rightly gets no bar.
+fn on_a_terminal(term: &str, args: &[&str]) -> Option<String> {
     let mut command = vec![env!("CARGO_BIN_EXE_deformseg").to_owned()];
     command.extend(args.iter().map(|a| format!("'{a}'")));
     let output = Command::new("script")
         .args(["-qec", &command.join(" "), "/dev/null"])
         .env("DEFORMSEG_PROGRESS_DELAY_MS", "0")
+        .env("TERM", term)
         .output()
         .ok()?;
     Some(String::from_utf8_lossy(&output.stdout).into_owned())
@@ -263,7 +266,7 @@ fn a_terminal_shows_a_progress_bar_but_json_output_does_not() {
     let cache = dir.path().join("c/creature.pc2");
     let topology = dir.path().join("c/topology.obj");
     let args = ["info", text(&cache), "--topology", text(&topology)];
-    let Some(seen) = on_a_terminal(&args) else {
+    let Some(seen) = on_a_terminal("xterm-256color", &args) else {
         assert!(
             std::env::var_os("CI").is_none(),
             "util-linux `script` is missing in CI"
@@ -275,7 +278,10 @@ fn a_terminal_shows_a_progress_bar_but_json_output_does_not() {
         seen.contains("reading") && seen.contains("frames"),
         "{seen}"
     );
-    let seen = on_a_terminal(&[&args[..], &["--json"]].concat()).unwrap();
+    let seen = on_a_terminal("xterm-256color", &[&args[..], &["--json"]].concat()).unwrap();
     assert!(!seen.contains("reading"), "{seen}");
     assert!(seen.contains("\"frames\": 120"), "{seen}");
+    let seen = on_a_terminal("dumb", &args).unwrap();
+    assert!(!seen.contains("reading"), "{seen}");
+    assert!(seen.contains("frames: 120"), "{seen}");
 }
