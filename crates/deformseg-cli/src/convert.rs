@@ -10,7 +10,7 @@ use deformseg::io::{mdd, npz, pc2};
 
 use crate::args::ConvertArgs;
 use crate::atomic_write::{write_file_atomically, write_folder_atomically};
-use crate::progress::Observed;
+use crate::progress::{Bars, Observed};
 use crate::segment::open_input;
 
 /// What an output path asks for.
@@ -53,7 +53,7 @@ pub fn run(args: &ConvertArgs) -> Result<()> {
     let files = input.files.clone();
     let read: Vec<&Path> = files.iter().map(PathBuf::as_path).collect();
     let notices = input.notices.clone();
-    let input = Observed::wrap_input(input, "converting", true);
+    let input = Observed::wrap_input(input, "converting", &Bars::new(true));
     let source = input.source();
     if source.topology().triangles.is_empty() && !matches!(kind, Output::Pc2 | Output::Mdd) {
         bail!("the input has no triangles: give --topology MESH, or convert to .pc2 or .mdd");

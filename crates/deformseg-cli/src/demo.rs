@@ -9,11 +9,12 @@ use deformseg::io::mesh_files::write_folder;
 use deformseg::io::{mdd, npz, obj, pc2};
 use deformseg::metrics::{nearest_within, unmatched};
 use deformseg::params::{MatrixPath, Params};
-use deformseg::pipeline::{Analysis, Reference, analyse};
+use deformseg::pipeline::{Analysis, Reference, analyse_reporting};
 use deformseg::sequence::FrameSource;
 use deformseg::synth::{ActionSpan, Animation, SynthConfig};
 
 use crate::args::{DemoArgs, OutFormat};
+use crate::progress::Bars;
 use crate::table::{describe_timings, format_table};
 
 /// How far (in frames) a found boundary may be from a true one.
@@ -42,7 +43,9 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     if let Some(dir) = &args.out {
         write_creature(dir, &animation, args.out_format, config.frame_rate)?;
     }
-    let analysis = analyse(&animation, &Reference::Frame(0), &params)?;
+    let bars = Bars::new(true);
+    let analysis = analyse_reporting(&animation, &Reference::Frame(0), &params, &bars)?;
+    bars.finish();
     let actions = animation.actions();
     println!(
         "synthetic creature, seed {}: {} frames, {} triangles, {} actions ({} matrices)",

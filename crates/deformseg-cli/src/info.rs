@@ -4,12 +4,12 @@ use anyhow::Result;
 use deformseg::input_info::{InputInfo, describe};
 
 use crate::args::InfoArgs;
-use crate::progress::Observed;
+use crate::progress::{Bars, Observed};
 use crate::segment::open_input;
 
 pub fn run(args: &InfoArgs) -> Result<()> {
     let mut input = open_input(&args.input.inputs, &args.input.reading)?;
-    input = Observed::wrap_input(input, "reading", !args.json);
+    input = Observed::wrap_input(input, "reading", &Bars::new(!args.json));
     let info = describe(&input)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&info)?);

@@ -7,14 +7,14 @@ use deformseg::baseline::Method;
 use deformseg::evaluate::{RunOptions, run_method};
 use deformseg::fit_theta::analyse_with_auto_theta1;
 use deformseg::io::input::Input;
-use deformseg::pipeline::{Analysis, Reference, analyse};
+use deformseg::pipeline::{Analysis, Reference, analyse_reporting};
 use deformseg::summary::Summary;
 
 use deformseg::sequence::FrameSource;
 
 use crate::args::{ReadingArgs, SegmentArgs, Theta1Arg};
 use crate::atomic_write::write_atomically;
-use crate::progress::Observed;
+use crate::progress::{Bars, Observed};
 use crate::table::{describe_timings, format_table};
 use crate::{heatmap, npz, report};
 
@@ -25,19 +25,28 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         ..args.method.params()
     }
     .validate()?;
-    let input = open_input(&args.input.inputs, &args.input.reading)?;
-    let input = Observed::wrap_input(input, "reading frames", !args.json);
+    let bars = Bars::new(!args.json);
+    let mut input = open_input(&args.input.inputs, &args.input.reading)?;
+    let method = Method::from(args.method_choice);
+    if method != Method::Paper {
+        // The baselines read frames without reporting; the paper's pipeline reports itself.
+        input = Observed::wrap_input(input, "reading frames", &bars);
+    }
     let sequence = input.source();
     let reference = parse_reference(args.reference.as_deref(), &input)?;
-    let method = Method::from(args.method_choice);
     let (summary, timings, analysis) = if method == Method::Paper {
         let (analysis, params) = match args.method.theta1 {
             Theta1Arg::Auto => {
-                let (analysis, theta1) = analyse_with_auto_theta1(sequence, &reference, &params)?;
+                let (analysis, theta1) =
+                    analyse_with_auto_theta1(sequence, &reference, &params, &bars)?;
                 (analysis, params.dense().with_theta1(theta1)?)
             }
-            Theta1Arg::Value(_) => (analyse(sequence, &reference, &params)?, params),
+            Theta1Arg::Value(_) => (
+                analyse_reporting(sequence, &reference, &params, &bars)?,
+                params,
+            ),
         };
+        bars.finish();
         let summary = Summary::new(&analysis, sequence, &reference, &params);
         (summary, Some(analysis.timings), Some(analysis))
     } else {

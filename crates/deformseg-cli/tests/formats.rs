@@ -285,3 +285,40 @@ fn a_terminal_shows_a_progress_bar_but_json_output_does_not() {
     assert!(!seen.contains("reading"), "{seen}");
     assert!(seen.contains("frames: 120"), "{seen}");
 }
+
+#[test]
+fn a_terminal_shows_a_bar_for_every_long_stage_of_segment() {
+    let dir = creature_cache();
+    let cache = dir.path().join("c/creature.pc2");
+    let topology = dir.path().join("c/topology.obj");
+    let segment = ["segment", text(&cache), "--topology", text(&topology)];
+    let Some(seen) = on_a_terminal(
+        "xterm-256color",
+        &[&segment[..], &["--compute", "banded"]].concat(),
+    ) else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "util-linux `script` is missing in CI"
+        );
+        println!("skipped: util-linux `script` is not installed");
+        return;
+    };
+    for stage in ["reading frames", "frame dissimilarities", "band below rho"] {
+        assert!(seen.contains(stage), "no {stage:?} bar in {seen}");
+    }
+    let seen = on_a_terminal(
+        "xterm-256color",
+        &[&segment[..], &["--compute", "dense"]].concat(),
+    )
+    .unwrap();
+    assert!(
+        seen.contains("frame dissimilarities") && !seen.contains("band below rho"),
+        "{seen}"
+    );
+    let seen = on_a_terminal("xterm-256color", &[&segment[..], &["--json"]].concat()).unwrap();
+    assert!(
+        !seen.contains("reading") && !seen.contains("tiles"),
+        "{seen}"
+    );
+    assert!(seen.contains("\"segments\""), "{seen}");
+}

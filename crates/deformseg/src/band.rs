@@ -13,6 +13,7 @@
 use rayon::prelude::*;
 
 use crate::dissimilarity::FrameVectors;
+use crate::progress::{Progress, Silent, Stage};
 
 /// D_s(p, q) for every start p and q in p..=r(p), and the reaches r.
 #[derive(Debug, Clone)]
@@ -38,9 +39,19 @@ impl Column {
 impl Band {
     /// Computes the band of D_f below ρ (> 0), the reaches, and D_s inside the band.
     pub fn new(vectors: &FrameVectors, rho: f64) -> Self {
+        Self::new_reporting(vectors, rho, &Silent)
+    }
+
+    /// [`Self::new`], advancing `progress` by one per column block of [`Stage::Band`].
+    pub fn new_reporting(vectors: &FrameVectors, rho: f64, progress: &dyn Progress) -> Self {
+        progress.start(Stage::Band, vectors.blocks() as u64);
         let columns: Vec<Column> = (0..vectors.blocks())
             .into_par_iter()
-            .flat_map_iter(|block| scan_column_block(vectors, block, rho))
+            .flat_map_iter(|block| {
+                let scanned = scan_column_block(vectors, block, rho);
+                progress.advance(1);
+                scanned
+            })
             .collect();
         let reach = reaches(&columns);
         let (offsets, within) = within_rows(&columns, &reach);

@@ -24,6 +24,7 @@ use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
 
 use crate::matrix::SquareMatrix;
+use crate::progress::{Progress, Silent, Stage};
 use crate::strain::StrainMatrix;
 
 /// Frames per tile side: 256 × 256 dot products of N values per GEMM call.
@@ -255,23 +256,39 @@ impl FrameVectors {
     /// [`Self::max_dissimilarity_all_tiles`] (which then wastes no time on ordering). Both
     /// give the same value.
     pub fn max_dissimilarity(&self) -> f64 {
+        self.max_dissimilarity_reporting(&Silent)
+    }
+
+    /// [`Self::max_dissimilarity`], reporting [`Stage::FrameDissimilarity`] tile by tile to
+    /// `progress` (tiles ruled out count as done).
+    pub fn max_dissimilarity_reporting(&self, progress: &dyn Progress) -> f64 {
         let bounds = self.tile_bounds();
+        progress.start(Stage::FrameDissimilarity, bounds.len() as u64);
         // Pairs of block starts are real pairs: their largest distance is a lower bound.
         let floor = bounds.iter().map(|b| b.centres).fold(0.0, f64::max) * (1.0 - 1e-9);
         let open = bounds.iter().filter(|b| b.bound >= floor).count();
         if 2 * open <= bounds.len() {
-            self.max_over_bounded_tiles(bounds)
+            self.max_over_bounded_tiles(bounds, progress)
         } else {
-            self.max_dissimilarity_all_tiles()
+            self.max_over_all_tiles(progress)
         }
     }
 
     /// max D_f over all pairs, every tile in parallel, storing no tile.
     pub fn max_dissimilarity_all_tiles(&self) -> f64 {
+        self.max_over_all_tiles(&Silent)
+    }
+
+    /// [`Self::max_dissimilarity_all_tiles`], advancing `progress` by one per tile.
+    fn max_over_all_tiles(&self, progress: &dyn Progress) -> f64 {
         let largest_square = self
             .upper_tiles()
             .into_par_iter()
-            .map(|(i, j)| self.tile_largest_square(i, j))
+            .map(|(i, j)| {
+                let square = self.tile_largest_square(i, j);
+                progress.advance(1);
+                square
+            })
             .reduce(|| 0.0, f64::max);
         // sqrt is monotone and correctly rounded: the root of the largest square is the
         // largest of the roots that the tiles would give.
@@ -301,7 +318,7 @@ impl FrameVectors {
     /// bounds get a margin for rounding), and faster only where blocks are tight compared
     /// with the spread of the whole sequence; see BENCHMARKS.md.
     pub fn max_dissimilarity_pruned(&self) -> f64 {
-        self.max_over_bounded_tiles(self.tile_bounds())
+        self.max_over_bounded_tiles(self.tile_bounds(), &Silent)
     }
 
     /// For every upper tile, D(c_I, c_J) and the bound D(c_I, c_J) + r_I + r_J (with a margin
@@ -331,10 +348,12 @@ impl FrameVectors {
     }
 
     /// Tiles in decreasing order of their bound, until the bound falls below the best found.
-    fn max_over_bounded_tiles(&self, mut bounds: Vec<TileBound>) -> f64 {
+    /// Tiles ruled out are reported to `progress` as done.
+    fn max_over_bounded_tiles(&self, mut bounds: Vec<TileBound>, progress: &dyn Progress) -> f64 {
         bounds.sort_by(|a, b| b.bound.total_cmp(&a.bound));
         let mut best_square = 0.0f64;
         let batch = 4 * rayon::current_num_threads();
+        let mut done = 0;
         for chunk in bounds.chunks(batch) {
             if chunk[0].bound * chunk[0].bound < best_square {
                 break;
@@ -345,7 +364,10 @@ impl FrameVectors {
                 .map(|b| self.tile_largest_square(b.tile.0, b.tile.1))
                 .reduce(|| 0.0, f64::max);
             best_square = best_square.max(found);
+            progress.advance(chunk.len() as u64);
+            done += chunk.len();
         }
+        progress.advance((bounds.len() - done) as u64);
         best_square.sqrt()
     }
 
@@ -390,7 +412,17 @@ impl FrameVectors {
     /// The dense M × M matrix of D_f, from every upper tile (row blocks in parallel, each
     /// writing its own rows), mirrored.
     pub fn dense(&self) -> SquareMatrix {
+        self.dense_reporting(&Silent)
+    }
+
+    /// [`Self::dense`], advancing `progress` by one per tile of [`Stage::FrameDissimilarity`].
+    pub fn dense_reporting(&self, progress: &dyn Progress) -> SquareMatrix {
         let frames = self.frames;
+        let blocks = self.blocks();
+        progress.start(
+            Stage::FrameDissimilarity,
+            (blocks * (blocks + 1) / 2) as u64,
+        );
         let mut matrix = SquareMatrix::zeros(frames);
         if frames == 0 {
             return matrix;
@@ -400,7 +432,7 @@ impl FrameVectors {
             .par_chunks_mut(TILE * frames)
             .enumerate()
             .for_each(|(i, rows)| {
-                for j in i..self.blocks() {
+                for j in i..blocks {
                     let tile = self.distance_tile(i, j);
                     for p in tile.rows.clone() {
                         let row = &mut rows[(p - tile.rows.start) * frames..];
@@ -408,6 +440,7 @@ impl FrameVectors {
                             row[q] = tile.get(p, q);
                         }
                     }
+                    progress.advance(1);
                 }
             });
         matrix.mirror_upper();
@@ -451,6 +484,7 @@ pub fn frame_dissimilarity_direct(normalised: &StrainMatrix) -> SquareMatrix {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::progress::record::Recorded;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -515,6 +549,12 @@ mod tests {
             vectors.max_dissimilarity_all_tiles()
         );
         assert_eq!(vectors.max_dissimilarity(), vectors.dense().max());
+        // Tiles the bounds rule out are reported as done: the count still reaches 21.
+        let recorded = Recorded::default();
+        let maximum = vectors.max_dissimilarity_reporting(&recorded);
+        assert_eq!(maximum, vectors.max_dissimilarity_all_tiles());
+        let stages = recorded.stages.into_inner().unwrap();
+        assert_eq!(stages, vec![(Stage::FrameDissimilarity, 21, 21)]);
     }
 
     #[test]

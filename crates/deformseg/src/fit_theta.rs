@@ -15,7 +15,8 @@ use crate::matrix::SquareMatrix;
 use crate::merge::merge_short_segments;
 use crate::metrics::score;
 use crate::params::ValidParams;
-use crate::pipeline::{Analysis, Reference, analyse};
+use crate::pipeline::{Analysis, Reference, analyse_reporting};
+use crate::progress::Progress;
 use crate::segment::{boundaries, reaches, segment_by_reach};
 use crate::sequence::FrameSource;
 
@@ -163,14 +164,15 @@ pub fn auto_theta1(intervals: &[ThetaInterval], frames: usize) -> f64 {
 }
 
 /// Runs the method with θ1 chosen by [`auto_theta1`] (on the dense matrices): the analysis
-/// and the θ1 it used.
+/// and the θ1 it used. `progress` hears of the long stages (see [`crate::progress`]).
 pub fn analyse_with_auto_theta1(
     source: &dyn FrameSource,
     reference: &Reference,
     params: &ValidParams,
+    progress: &dyn Progress,
 ) -> Result<(Analysis, f64)> {
     let dense = params.dense();
-    let first = analyse(source, reference, &dense)?;
+    let first = analyse_reporting(source, reference, &dense, progress)?;
     let within = first
         .within_segment
         .as_ref()

@@ -34,6 +34,7 @@ pub mod metrics;
 pub mod normalise;
 pub mod params;
 pub mod pipeline;
+pub mod progress;
 pub mod segment;
 pub mod sequence;
 pub mod strain;

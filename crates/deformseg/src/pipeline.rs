@@ -14,6 +14,7 @@ use crate::merge::{merge_short_segments, merge_short_segments_by};
 use crate::mesh::Positions;
 use crate::normalise::{gaussian_normalise, population_std};
 use crate::params::{MatrixPath, ValidParams};
+use crate::progress::{Progress, Silent, Stage};
 use crate::segment::{Segment, segment_by_reach, temporal_segmentation, without_windows};
 use crate::sequence::FrameSource;
 use crate::strain::{ReferenceShape, StrainMatrix, frame_strains};
@@ -130,6 +131,17 @@ pub fn analyse(
     reference: &Reference,
     params: &ValidParams,
 ) -> Result<Analysis> {
+    analyse_reporting(source, reference, params, &Silent)
+}
+
+/// [`analyse`], telling `progress` how far the strains, D_f and band stages have got (see
+/// [`crate::progress`]).
+pub fn analyse_reporting(
+    source: &dyn FrameSource,
+    reference: &Reference,
+    params: &ValidParams,
+    progress: &dyn Progress,
+) -> Result<Analysis> {
     let frames = source.frame_count();
     if frames == 0 {
         return Err(Error::NoFrames {
@@ -138,10 +150,11 @@ pub fn analyse(
         });
     }
     let clock = Instant::now();
-    let (strains, degenerate) = measure_strains(source, reference, params)?;
+    let shape = reference_shape(source, reference)?;
+    let strains = sequence_strains(source, &shape, params, progress)?;
     let strain_time = clock.elapsed();
-    let mut analysis = analyse_strains(strains, params);
-    analysis.degenerate_triangles = degenerate;
+    let mut analysis = analyse_strains_reporting(strains, params, progress);
+    analysis.degenerate_triangles = shape.degenerate_count();
     analysis.timings.strain = strain_time;
     Ok(analysis)
 }
@@ -154,7 +167,7 @@ pub fn measure_strains(
     params: &ValidParams,
 ) -> Result<(StrainMatrix, usize)> {
     let shape = reference_shape(source, reference)?;
-    let strains = sequence_strains(source, &shape, params)?;
+    let strains = sequence_strains(source, &shape, params, &Silent)?;
     Ok((strains, shape.degenerate_count()))
 }
 
@@ -162,6 +175,15 @@ pub fn measure_strains(
 /// M ≥ 1). `degenerate_triangles` is left at 0. Eq. (1) and the centring run in place on
 /// `strains`' buffer, which is copied first only if the strains are to be kept.
 pub fn analyse_strains(strains: StrainMatrix, params: &ValidParams) -> Analysis {
+    analyse_strains_reporting(strains, params, &Silent)
+}
+
+/// [`analyse_strains`], reporting the D_f and band stages to `progress`.
+fn analyse_strains_reporting(
+    strains: StrainMatrix,
+    params: &ValidParams,
+    progress: &dyn Progress,
+) -> Analysis {
     let (frames, triangles) = (strains.frames(), strains.triangles());
     let mut timings = Timings::default();
     let clock = Instant::now();
@@ -179,8 +201,8 @@ pub fn analyse_strains(strains: StrainMatrix, params: &ValidParams) -> Analysis 
         _ => MatrixPath::Dense,
     };
     let matrices = match path {
-        MatrixPath::Banded => banded(&vectors, params, &mut timings),
-        _ => dense(&vectors, params, &mut timings),
+        MatrixPath::Banded => banded(&vectors, params, &mut timings, progress),
+        _ => dense(&vectors, params, &mut timings, progress),
     };
     Analysis {
         degenerate_triangles: 0,
@@ -201,10 +223,15 @@ pub fn analyse_strains(strains: StrainMatrix, params: &ValidParams) -> Analysis 
 }
 
 /// Eq. (2) and (3) as M × M matrices, then Algorithm 1 and the merge.
-fn dense(vectors: &FrameVectors, params: &ValidParams, timings: &mut Timings) -> Matrices {
+fn dense(
+    vectors: &FrameVectors,
+    params: &ValidParams,
+    timings: &mut Timings,
+    progress: &dyn Progress,
+) -> Matrices {
     let frames = vectors.frames();
     let clock = Instant::now();
-    let frame = vectors.dense();
+    let frame = vectors.dense_reporting(progress);
     timings.frame_dissimilarity = clock.elapsed();
 
     let clock = Instant::now();
@@ -255,10 +282,15 @@ impl Analysis {
 
 /// The all-pairs maximum by tiles, the band below ρ, then Algorithm 1 on the reaches and the
 /// merge with D_s of merged segments computed from tiles on demand.
-fn banded(vectors: &FrameVectors, params: &ValidParams, timings: &mut Timings) -> Matrices {
+fn banded(
+    vectors: &FrameVectors,
+    params: &ValidParams,
+    timings: &mut Timings,
+    progress: &dyn Progress,
+) -> Matrices {
     let frames = vectors.frames();
     let clock = Instant::now();
-    let max_dissimilarity = vectors.max_dissimilarity();
+    let max_dissimilarity = vectors.max_dissimilarity_reporting(progress);
     let rho = params.theta1() * max_dissimilarity;
     timings.frame_dissimilarity = clock.elapsed();
 
@@ -274,7 +306,7 @@ fn banded(vectors: &FrameVectors, params: &ValidParams, timings: &mut Timings) -
         };
     }
     let clock = Instant::now();
-    let band = Band::new(vectors, rho);
+    let band = Band::new_reporting(vectors, rho, progress);
     timings.within_segment = clock.elapsed();
 
     let clock = Instant::now();
@@ -350,8 +382,10 @@ fn sequence_strains(
     source: &dyn FrameSource,
     shape: &ReferenceShape,
     params: &ValidParams,
+    progress: &dyn Progress,
 ) -> Result<StrainMatrix> {
     let (frames, triangles) = (source.frame_count(), shape.triangle_count());
+    progress.start(Stage::Strains, frames as u64);
     let topology = source.topology();
     let mut values = vec![0.0f32; frames * triangles];
     let outcomes: Vec<Result<()>> = values
@@ -359,9 +393,69 @@ fn sequence_strains(
         .enumerate()
         .map(|(index, row)| {
             let positions = source.frame(index).map_err(|e| e.in_frame(index))?;
-            frame_strains(shape, &positions, topology, params.strain(), index, row)
+            let measured = frame_strains(shape, &positions, topology, params.strain(), index, row);
+            progress.advance(1);
+            measured
         })
         .collect();
     outcomes.into_iter().collect::<Result<()>>()?;
     Ok(StrainMatrix::from_frame_major(frames, triangles, values))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+    use crate::progress::record::{Recorded, Report};
+    use crate::synth::{SynthConfig, creature};
+
+    /// The stages `params` reports on a 600-frame creature (3 blocks of frames), and the
+    /// boundaries found with and without a receiver.
+    fn reported(matrices: MatrixPath) -> (Vec<Report>, Vec<usize>, Vec<usize>) {
+        let config = SynthConfig {
+            frames: Some(600),
+            triangles: Some(400),
+            ..SynthConfig::default()
+        };
+        let animation = creature(&config);
+        let params = Params {
+            matrices,
+            ..Params::default()
+        }
+        .validate()
+        .unwrap();
+        let recorded = Recorded::default();
+        let reference = Reference::default();
+        let seen = analyse_reporting(&animation.sequence, &reference, &params, &recorded);
+        let silent = analyse(&animation.sequence, &reference, &params).unwrap();
+        let stages = recorded.stages.into_inner().unwrap();
+        (stages, seen.unwrap().boundaries(), silent.boundaries())
+    }
+
+    #[test]
+    fn dense_path_reports_every_frame_and_tile_once() {
+        let (stages, seen, silent) = reported(MatrixPath::Dense);
+        assert_eq!(
+            stages,
+            vec![
+                (Stage::Strains, 600, 600),
+                (Stage::FrameDissimilarity, 6, 6)
+            ]
+        );
+        assert_eq!(seen, silent);
+    }
+
+    #[test]
+    fn banded_path_reports_every_tile_and_block_once() {
+        let (stages, seen, silent) = reported(MatrixPath::Banded);
+        assert_eq!(
+            stages,
+            vec![
+                (Stage::Strains, 600, 600),
+                (Stage::FrameDissimilarity, 6, 6),
+                (Stage::Band, 3, 3)
+            ]
+        );
+        assert_eq!(seen, silent);
+    }
 }
