@@ -1,6 +1,7 @@
 //! glTF evaluation, one hand-made GLB per feature, each checked against positions worked out
 //! by hand: node TRS animation through a hierarchy, each interpolation mode, skinning, morph
-//! targets; and the errors of malformed documents, with their locations.
+//! targets, quantised positions (KHR_mesh_quantization); required extensions accepted or
+//! refused by name; and the errors of malformed documents, with their locations.
 
 use deformseg::Error;
 use deformseg::io::gltf::{self, GltfOptions, GltfSequence};
@@ -57,6 +58,36 @@ impl Builder {
             "componentType": 5121,
             "count": values.len() / components,
             "type": kind,
+        }));
+        self.accessors.len() - 1
+    }
+
+    /// A VEC3 accessor of 8- or 16-bit integers (`component_type` 5120–5123), each element
+    /// padded to 4 bytes as the specification's alignment rule asks.
+    fn integer_vectors(&mut self, values: &[i32], component_type: u32, normalized: bool) -> usize {
+        let size: usize = if component_type <= 5121 { 1 } else { 2 };
+        let stride = (3 * size).next_multiple_of(4);
+        let offset = self.bin.len();
+        for element in values.chunks_exact(3) {
+            for &v in element {
+                let bytes = (v as i16).to_le_bytes();
+                self.bin.extend_from_slice(&bytes[..size]);
+            }
+            self.bin.resize(self.bin.len() + stride - 3 * size, 0);
+        }
+        self.views.push(json!({"buffer": 0, "byteOffset": offset,
+            "byteLength": self.bin.len() - offset, "byteStride": stride}));
+        let column = |a: usize| values.iter().skip(a).step_by(3).copied();
+        let min: Vec<i32> = (0..3).map(|a| column(a).min().unwrap()).collect();
+        let max: Vec<i32> = (0..3).map(|a| column(a).max().unwrap()).collect();
+        self.accessors.push(json!({
+            "bufferView": self.views.len() - 1,
+            "componentType": component_type,
+            "normalized": normalized,
+            "count": values.len() / 3,
+            "type": "VEC3",
+            "min": min,
+            "max": max,
         }));
         self.accessors.len() - 1
     }
@@ -577,4 +608,95 @@ fn gltf_json_with_an_external_buffer_reads_it_from_beside_the_file() {
     let (location, message) = gltf_error(&bytes);
     assert_eq!(location, "buffer 0");
     assert!(message.contains("external file"), "{message}");
+}
+
+/// Two quantised triangles: SHORT positions scaled by their node (0.001), and normalised
+/// UNSIGNED_BYTE positions with a normalised BYTE morph target, animated from weight 0 to 1.
+fn quantised_triangles(extensions: Value) -> Vec<u8> {
+    let mut b = Builder::default();
+    let shorts = b.integer_vectors(&[0, 0, 0, 1000, 0, 0, 0, -1000, 0], 5122, false);
+    let unsigned = b.integer_vectors(&[0, 0, 0, 255, 0, 0, 0, 255, 0], 5121, true);
+    // -128 normalises to max(-128 / 127, -1) = -1; 127 to 1.
+    let lift = b.integer_vectors(&[0, 0, 127, 0, 0, 127, 0, 0, -128], 5120, true);
+    let times = b.floats(&[0.0, 1.0], "SCALAR", 1);
+    let weights = b.floats(&[0.0, 1.0], "SCALAR", 1);
+    let mut document = json!({
+        "scenes": [{"nodes": [0, 1]}],
+        "nodes": [
+            {"mesh": 0, "scale": [0.001, 0.001, 0.001]},
+            {"mesh": 1, "translation": [0.0, 0.0, 5.0]}
+        ],
+        "meshes": [
+            {"primitives": [{"attributes": {"POSITION": shorts}}]},
+            {"primitives": [{"attributes": {"POSITION": unsigned}, "targets": [{"POSITION": lift}]}],
+             "weights": [0.0]}
+        ],
+        "animations": [{
+            "samplers": [{"input": times, "output": weights}],
+            "channels": [{"sampler": 0, "target": {"node": 1, "path": "weights"}}]
+        }]
+    });
+    for (key, value) in extensions.as_object().unwrap() {
+        document[key] = value.clone();
+    }
+    b.glb(document)
+}
+
+#[test]
+fn quantised_positions_and_displacements_are_dequantised() {
+    let quantised = json!({
+        "extensionsUsed": ["KHR_mesh_quantization"],
+        "extensionsRequired": ["KHR_mesh_quantization"]
+    });
+    let sequence = at_two_fps(&quantised_triangles(quantised));
+    let expected = |lift: f64| {
+        vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 5.0 + lift],
+            [1.0, 0.0, 5.0 + lift],
+            [0.0, 1.0, 5.0 - lift],
+        ]
+    };
+    assert_close(&sequence.frame(0).unwrap(), &expected(0.0));
+    assert_close(&sequence.frame(1).unwrap(), &expected(0.5));
+    assert_close(&sequence.frame(2).unwrap(), &expected(1.0));
+}
+
+#[test]
+fn integer_positions_without_the_quantization_extension_are_refused() {
+    let (location, message) = gltf_error(&quantised_triangles(json!({})));
+    assert_eq!(location, "accessor 0");
+    assert!(
+        message.contains("POSITION") && message.contains("of float; it is Vec3 of I16"),
+        "{message}"
+    );
+}
+
+#[test]
+fn a_required_compression_extension_is_refused_by_name() {
+    let required = json!({
+        "extensionsUsed": ["KHR_mesh_quantization", "KHR_draco_mesh_compression"],
+        "extensionsRequired": ["KHR_mesh_quantization", "KHR_draco_mesh_compression"]
+    });
+    match gltf::read(&quantised_triangles(required)[..], &GltfOptions::default()) {
+        Err(Error::Unsupported { message, .. }) => assert!(
+            message.contains("extensionsRequired[1] is \"KHR_draco_mesh_compression\"")
+                && message.contains("without mesh compression"),
+            "{message}"
+        ),
+        Err(other) => panic!("expected an unsupported extension, got {other}"),
+        Ok(_) => panic!("a Draco file must not read as positions"),
+    }
+}
+
+#[test]
+fn required_appearance_extensions_do_not_stop_reading() {
+    let required = json!({
+        "extensionsUsed": ["KHR_mesh_quantization", "KHR_materials_unlit", "KHR_texture_transform"],
+        "extensionsRequired": ["KHR_materials_unlit", "KHR_mesh_quantization", "KHR_texture_transform"]
+    });
+    let sequence = at_two_fps(&quantised_triangles(required));
+    assert_eq!(sequence.frame_count(), 3);
 }

@@ -18,6 +18,8 @@ pub struct Accessors<'a> {
     pub buffers: &'a [Vec<u8>],
     /// The file, for errors.
     pub path: &'a Path,
+    /// KHR_mesh_quantization is in use: positions and displacements may be integers.
+    pub quantized: bool,
 }
 
 fn component_size(data_type: DataType) -> usize {
@@ -38,31 +40,30 @@ impl Accessors<'_> {
     }
 
     /// Floats of an accessor used as `role`, whose type must be one of `dimensions` and whose
-    /// components are f32 or normalised integers (when `normalised_ok`). Flattened, element-
-    /// major; the dimension is returned with them.
+    /// component types `components` allows. Flattened, element-major; the dimension is
+    /// returned with them.
     pub fn floats(
         &self,
         accessor: &gltf::Accessor,
         role: &str,
         dimensions: &[Dimensions],
-        normalised_ok: bool,
+        components: Components,
     ) -> Result<(Vec<f32>, usize)> {
-        let data_type = accessor.data_type();
-        let fits_type = data_type == DataType::F32
-            || (normalised_ok && accessor.normalized() && data_type != DataType::U32);
-        if !dimensions.contains(&accessor.dimensions()) || !fits_type {
+        let (data_type, normalized) = (accessor.data_type(), accessor.normalized());
+        if !dimensions.contains(&accessor.dimensions()) || !components.allows(data_type, normalized)
+        {
             return Err(self.error(accessor, format!(
-                "used as {role}, it must be {dimensions:?} of float{}; it is {:?} of {data_type:?}{}",
-                if normalised_ok { " or normalised integers" } else { "" },
+                "used as {role}, it must be {dimensions:?} of {}; it is {:?} of {data_type:?}{}",
+                components.describe(),
                 accessor.dimensions(),
-                if accessor.normalized() { " (normalised)" } else { "" }
+                if normalized { " (normalised)" } else { "" }
             )));
         }
         let width = accessor.dimensions().multiplicity();
         let raw = self.elements(accessor)?;
         let values = raw
             .chunks_exact(component_size(data_type))
-            .map(|c| decode_float(c, data_type))
+            .map(|c| decode_float(c, data_type, normalized))
             .collect();
         Ok((values, width))
     }
@@ -217,13 +218,68 @@ impl Accessors<'_> {
 }
 
 /// One component as f32: f32 as is, normalised integers as the glTF specification maps them.
-fn decode_float(bytes: &[u8], data_type: DataType) -> f32 {
-    match data_type {
-        DataType::F32 => f32::from_le_bytes(bytes.try_into().expect("4 bytes")),
-        DataType::U8 => f32::from(bytes[0]) / 255.0,
-        DataType::I8 => (f32::from(bytes[0] as i8) / 127.0).max(-1.0),
-        DataType::U16 => f32::from(u16::from_le_bytes([bytes[0], bytes[1]])) / 65535.0,
-        DataType::I16 => (f32::from(i16::from_le_bytes([bytes[0], bytes[1]])) / 32767.0).max(-1.0),
-        DataType::U32 => u32::from_le_bytes(bytes.try_into().expect("4 bytes")) as f32,
+/// A component as a float: normalised integers by the specification's equations
+/// (`max(c / 127, -1)` and the like), other integers by value.
+fn decode_float(bytes: &[u8], data_type: DataType, normalized: bool) -> f32 {
+    let (value, scale, floor) = match data_type {
+        DataType::F32 => return f32::from_le_bytes(bytes.try_into().expect("4 bytes")),
+        DataType::U32 => return u32::from_le_bytes(bytes.try_into().expect("4 bytes")) as f32,
+        DataType::U8 => (f32::from(bytes[0]), 255.0, 0.0),
+        DataType::I8 => (f32::from(bytes[0] as i8), 127.0, -1.0),
+        DataType::U16 => (
+            f32::from(u16::from_le_bytes([bytes[0], bytes[1]])),
+            65535.0,
+            0.0,
+        ),
+        DataType::I16 => (
+            f32::from(i16::from_le_bytes([bytes[0], bytes[1]])),
+            32767.0,
+            -1.0,
+        ),
+    };
+    if normalized {
+        (value / scale).max(floor)
+    } else {
+        value
+    }
+}
+
+/// The component types an accessor may have for its use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Components {
+    /// FLOAT only (core glTF positions, key times, translations, scales, matrices).
+    Float,
+    /// FLOAT or a normalised 8- or 16-bit integer (rotations, weights, skin weights).
+    FloatOrNormalised,
+    /// KHR_mesh_quantization's POSITION: FLOAT or any 8- or 16-bit integer, normalised or not.
+    QuantisedPosition,
+    /// KHR_mesh_quantization's morph target POSITION: FLOAT or a signed 8- or 16-bit integer,
+    /// normalised or not.
+    QuantisedDisplacement,
+}
+
+impl Components {
+    fn allows(self, data_type: DataType, normalized: bool) -> bool {
+        let small = matches!(
+            data_type,
+            DataType::I8 | DataType::U8 | DataType::I16 | DataType::U16
+        );
+        let signed = matches!(data_type, DataType::I8 | DataType::I16);
+        data_type == DataType::F32
+            || match self {
+                Components::Float => false,
+                Components::FloatOrNormalised => small && normalized,
+                Components::QuantisedPosition => small,
+                Components::QuantisedDisplacement => signed,
+            }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            Components::Float => "float",
+            Components::FloatOrNormalised => "float or normalised 8- or 16-bit integers",
+            Components::QuantisedPosition => "float or 8- or 16-bit integers",
+            Components::QuantisedDisplacement => "float or signed 8- or 16-bit integers",
+        }
     }
 }

@@ -14,6 +14,7 @@
 
 mod accessor;
 mod buffers;
+mod extensions;
 pub mod sample;
 mod scene;
 
@@ -102,10 +103,11 @@ fn load(
     let gltf =
         gltf::Gltf::from_slice_without_validation(bytes).map_err(|e| document_error(path, e))?;
     check_unvalidated_indices(gltf.document.as_json(), path)?;
-    let document = gltf::Document::from_json(gltf.document.into_json())
-        .map_err(|e| document_error(path, e))?;
+    let mut root = gltf.document.into_json();
+    let geometry = extensions::take_required(&mut root, path)?;
+    let document = gltf::Document::from_json(root).map_err(|e| document_error(path, e))?;
     let buffers = buffers::resolve(&document, gltf.blob, base, path)?;
-    let scene = Scene::new(&document, &buffers, path)?;
+    let scene = Scene::new(&document, &buffers, path, geometry)?;
     GltfSequence::plan(scene, options, path)
 }
 

@@ -8,7 +8,8 @@ use gltf::accessor::{DataType, Dimensions};
 use gltf::animation::Property;
 use gltf::mesh::{Mode, Semantic};
 
-use super::accessor::Accessors;
+use super::accessor::{Accessors, Components};
+use super::extensions::Geometry;
 use super::sample::{Interpolation, Keys};
 use crate::error::{Error, Result};
 use crate::mesh::Topology;
@@ -86,8 +87,18 @@ fn located(path: &Path, location: String, message: impl Into<String>) -> Error {
 
 impl Scene {
     /// Reads every node, primitive, skin and animation of `document`'s default scene.
-    pub fn new(document: &gltf::Document, buffers: &[Vec<u8>], path: &Path) -> Result<Self> {
-        let accessors = Accessors { buffers, path };
+    /// `geometry` says what the required extensions change.
+    pub fn new(
+        document: &gltf::Document,
+        buffers: &[Vec<u8>],
+        path: &Path,
+        geometry: Geometry,
+    ) -> Result<Self> {
+        let accessors = Accessors {
+            buffers,
+            path,
+            quantized: geometry.quantized,
+        };
         let rest = document.nodes().map(|node| rest_transform(&node)).collect();
         let order = hierarchy(document, path)?;
         let rest_weights = document
@@ -357,7 +368,7 @@ fn read_skin(skin: &gltf::Skin, accessors: &Accessors) -> Result<Skin> {
                 &accessor,
                 "inverse bind matrices",
                 &[Dimensions::Mat4],
-                false,
+                Components::Float,
             )?;
             if values.len() != 16 * joints.len() {
                 return Err(located(
@@ -402,7 +413,12 @@ fn read_part(
     let position_accessor = primitive
         .get(&Semantic::Positions)
         .ok_or_else(|| located(path, location.to_owned(), "has no POSITION attribute"))?;
-    let positions = vectors(accessors, &position_accessor, "POSITION")?;
+    let components = if accessors.quantized {
+        Components::QuantisedPosition
+    } else {
+        Components::Float
+    };
+    let positions = vectors(accessors, &position_accessor, "POSITION", components)?;
     let vertices = positions.len();
     let corners: Vec<u32> = match primitive.indices() {
         Some(indices) => accessors.integers(
@@ -428,7 +444,12 @@ fn read_part(
         .enumerate()
         .map(|(k, target)| match target.positions() {
             Some(accessor) => {
-                let deltas = vectors(accessors, &accessor, "morph target POSITION")?;
+                let components = if accessors.quantized {
+                    Components::QuantisedDisplacement
+                } else {
+                    Components::Float
+                };
+                let deltas = vectors(accessors, &accessor, "morph target POSITION", components)?;
                 if deltas.len() != vertices {
                     return Err(located(
                         path,
@@ -458,8 +479,13 @@ fn read_part(
     }))
 }
 
-fn vectors(accessors: &Accessors, accessor: &gltf::Accessor, role: &str) -> Result<Vec<DVec3>> {
-    let (values, _) = accessors.floats(accessor, role, &[Dimensions::Vec3], false)?;
+fn vectors(
+    accessors: &Accessors,
+    accessor: &gltf::Accessor,
+    role: &str,
+    components: Components,
+) -> Result<Vec<DVec3>> {
+    let (values, _) = accessors.floats(accessor, role, &[Dimensions::Vec3], components)?;
     let points: Vec<DVec3> = values
         .chunks_exact(3)
         .map(|c| DVec3::new(f64::from(c[0]), f64::from(c[1]), f64::from(c[2])))
@@ -512,7 +538,12 @@ fn read_influences(
             Dimensions::Vec4,
             &[DataType::U8, DataType::U16],
         )?;
-        let (weights, _) = accessors.floats(&weights, "WEIGHTS", &[Dimensions::Vec4], true)?;
+        let (weights, _) = accessors.floats(
+            &weights,
+            "WEIGHTS",
+            &[Dimensions::Vec4],
+            Components::FloatOrNormalised,
+        )?;
         if joints.len() != 4 * vertices || weights.len() != 4 * vertices {
             return Err(located(
                 accessors.path,
@@ -588,7 +619,7 @@ fn read_channel(
         &sampler.input(),
         "animation input",
         &[Dimensions::Scalar],
-        false,
+        Components::Float,
     )?;
     let times: Vec<f64> = times.into_iter().map(f64::from).collect();
     if times.is_empty() {
@@ -614,7 +645,11 @@ fn read_channel(
         &sampler.output(),
         "animation output",
         &[dimensions],
-        property != Property::Translation && property != Property::Scale,
+        if property == Property::Translation || property == Property::Scale {
+            Components::Float
+        } else {
+            Components::FloatOrNormalised
+        },
     )?;
     if values.iter().any(|v| !v.is_finite()) {
         return Err(error("an output value is not finite".into()));
