@@ -373,3 +373,64 @@ fn npz_faces_out_of_range_name_the_byte() {
         other => panic!("expected an index error, got {:?}", other.err()),
     }
 }
+
+/// A float32 `.npy` of `frames` in Fortran order (what `np.save` writes for a transposed
+/// array): element (m, v, a) at m + M·(v + V·a). Returns the bytes and the data offset.
+fn fortran_npy(frames: &[Vec<[f64; 3]>]) -> (Vec<u8>, usize) {
+    let (m, v) = (frames.len(), frames[0].len());
+    let mut bytes = Vec::new();
+    npy::write_header(&mut bytes, "<f4", &[m, v, 3]).unwrap();
+    let (c_order, fortran) = (b"'fortran_order': False, ", b"'fortran_order': True,  ");
+    let at = bytes
+        .windows(c_order.len())
+        .position(|w| w == c_order)
+        .expect("write_header writes C order");
+    bytes[at..at + fortran.len()].copy_from_slice(fortran);
+    let data = bytes.len();
+    for axis in 0..3 {
+        for vertex in 0..v {
+            for frame in frames {
+                bytes.extend_from_slice(&(frame[vertex][axis] as f32).to_le_bytes());
+            }
+        }
+    }
+    (bytes, data)
+}
+
+#[test]
+fn a_fortran_ordered_vertex_array_reads_like_a_c_ordered_one() {
+    let (sequence, _) = creature();
+    let frames = frames_of(&sequence);
+    let (bytes, _) = fortran_npy(&frames);
+    let array = npy::read(bytes.as_slice()).unwrap();
+    let notice = array.notice().expect("a notice that it was held in memory");
+    assert!(notice.contains("Fortran-ordered"), "{notice}");
+    assert_eq!(frames_of(&array), frames);
+    // The C-ordered twin, as every writer makes it, streams and has nothing to say.
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("c.npz");
+    npz::write(std::fs::File::create(&path).unwrap(), &sequence, false).unwrap();
+    let c_ordered = npz::open(&path).unwrap();
+    assert!(c_ordered.notice().is_none());
+    assert_eq!(frames_of(&c_ordered), frames);
+}
+
+#[test]
+fn a_non_finite_value_in_a_fortran_array_names_its_own_byte() {
+    let frames = vec![vec![[0.0; 3]; 4]; 3];
+    let (mut bytes, data) = fortran_npy(&frames);
+    // Frame 1, vertex 2, y: element 1 + 3·(2 + 4·1) = 19.
+    let at = data + 19 * 4;
+    bytes[at..at + 4].copy_from_slice(&f32::INFINITY.to_le_bytes());
+    let array = npy::read(bytes.as_slice()).unwrap();
+    assert!(array.frame(0).is_ok() && array.frame(2).is_ok());
+    match array.frame(1) {
+        Err(Error::NonFiniteSample {
+            offset,
+            frame,
+            vertex,
+            ..
+        }) => assert_eq!((offset, frame, vertex), (at as u64, 1, 2)),
+        other => panic!("expected a non-finite sample, got {other:?}"),
+    }
+}

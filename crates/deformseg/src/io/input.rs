@@ -238,13 +238,17 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
             if let Some((topology, topology_path)) = topology {
                 array = array.with_topology(topology, &topology_path)?;
             }
-            let double = array.is_double();
-            input(Box::new(array), None, double)
+            let (double, notice) = (array.is_double(), array.notice());
+            let mut opened = input(Box::new(array), None, double);
+            opened.notices.extend(notice);
+            opened
         }
         Format::Npz => {
             let array = npz::open(path)?;
-            let double = array.is_double();
-            input(Box::new(array), None, double)
+            let (double, notice) = (array.is_double(), array.notice());
+            let mut opened = input(Box::new(array), None, double);
+            opened.notices.extend(notice);
+            opened
         }
         Format::Gltf => {
             let sequence = gltf::open(path, &options.gltf)?;

@@ -6,8 +6,10 @@
 //! V, 3), }` padded with spaces, then the data. The dict is parsed by hand (it is a fixed,
 //! tiny grammar); no crate reads it lazily from a positioned source.
 //!
-//! Fortran-ordered vertex arrays are rejected (a frame would be scattered over the whole
-//! file); save them with `np.ascontiguousarray`. Fortran-ordered face arrays are read.
+//! A Fortran-ordered vertex array (what `np.save` writes for a transposed or
+//! `np.asfortranarray` array) scatters each frame over the whole file, so it is read into memory once
+//! and reordered there, with a notice ([`VertexArray::notice`]); a C-ordered one is read
+//! frame by frame. Fortran-ordered face arrays are read as they are.
 
 use std::borrow::Cow;
 use std::io::Write;
@@ -198,10 +200,14 @@ pub struct VertexArray<B> {
     path: PathBuf,
     header: NpyHeader,
     topology: Topology,
+    /// A Fortran-ordered array's data, reordered to C order (M × V × 3 elements, in the
+    /// file's dtype); `None` for a C-ordered array, read from `bytes` frame by frame.
+    reordered: Option<Vec<u8>>,
 }
 
 impl<B: ByteSource> VertexArray<B> {
-    /// Checks that `bytes` hold a C-ordered float array of shape M × V × 3.
+    /// Checks that `bytes` hold a float array of shape M × V × 3 (reordering a
+    /// Fortran-ordered one in memory).
     pub fn new(bytes: B, path: &Path) -> Result<Self> {
         let header = parse_header(&bytes, path)?;
         let fits = matches!(header.shape.as_slice(), [_, _, 3]) && header.dtype.kind == b'f';
@@ -222,13 +228,11 @@ impl<B: ByteSource> VertexArray<B> {
                 format!("the vertex array has shape {:?}: no vertices", header.shape),
             ));
         }
-        if header.fortran_order {
-            return Err(binary_error(
-                path,
-                0,
-                "the vertex array is Fortran-ordered; save it with np.ascontiguousarray",
-            ));
-        }
+        let reordered = if header.fortran_order {
+            Some(to_c_order(&bytes, path, &header)?)
+        } else {
+            None
+        };
         let topology = Topology {
             vertex_count: header.shape[1],
             triangles: Vec::new(),
@@ -238,7 +242,33 @@ impl<B: ByteSource> VertexArray<B> {
             path: path.to_path_buf(),
             header,
             topology,
+            reordered,
         })
+    }
+
+    /// What the reader did that a user should know: a Fortran-ordered array held in memory.
+    pub fn notice(&self) -> Option<String> {
+        self.reordered.as_ref().map(|data| {
+            let size = match data.len() {
+                bytes if bytes < 1_000_000 => format!("{bytes} bytes"),
+                bytes => format!("{:.1} MB", bytes as f64 / 1e6),
+            };
+            format!(
+                "{}: the vertex array is Fortran-ordered, so all of it ({size}) was read into memory; save it with np.ascontiguousarray to have it read frame by frame",
+                self.path.display(),
+            )
+        })
+    }
+
+    /// Where element (frame, vertex, axis) is in the file.
+    fn element_offset(&self, frame: usize, vertex: usize, axis: usize) -> u64 {
+        let [frames, vertices] = [self.header.shape[0], self.header.shape[1]];
+        let element = if self.header.fortran_order {
+            frame + frames * (vertex + vertices * axis)
+        } else {
+            (frame * vertices + vertex) * 3 + axis
+        };
+        self.header.data_offset + (element * self.header.dtype.size) as u64
     }
 
     /// Whether the coordinates are float64.
@@ -274,15 +304,20 @@ impl<B: ByteSource> FrameSource for VertexArray<B> {
     fn frame(&self, index: usize) -> Result<Cow<'_, [[f64; 3]]>> {
         let dtype = self.header.dtype;
         let frame_bytes = self.header.shape[1] * 3 * dtype.size;
-        let offset = self.header.data_offset + (index * frame_bytes) as u64;
-        let block = read_bytes(&self.bytes, &self.path, offset, frame_bytes)?;
+        let block = match &self.reordered {
+            Some(data) => Cow::Borrowed(&data[index * frame_bytes..(index + 1) * frame_bytes]),
+            None => {
+                let offset = self.element_offset(index, 0, 0);
+                Cow::Owned(read_bytes(&self.bytes, &self.path, offset, frame_bytes)?)
+            }
+        };
         let values: Vec<f64> = decode_f64(&block, dtype).collect();
         let mut positions = Vec::with_capacity(values.len() / 3);
         for (vertex, xyz) in values.chunks_exact(3).enumerate() {
             if let Some(axis) = xyz.iter().position(|c| !c.is_finite()) {
                 return Err(Error::NonFiniteSample {
                     path: self.path.clone(),
-                    offset: offset + ((vertex * 3 + axis) * dtype.size) as u64,
+                    offset: self.element_offset(index, vertex, axis),
                     frame: index,
                     vertex,
                 });
@@ -291,6 +326,28 @@ impl<B: ByteSource> FrameSource for VertexArray<B> {
         }
         Ok(Cow::Owned(positions))
     }
+}
+
+/// The data of a Fortran-ordered M × V × 3 array, reordered to C order: element (m, v, a)
+/// is stored at m + M·(v + V·a), and is moved to (m·V + v)·3 + a. Dtype and bytes unchanged.
+fn to_c_order(bytes: &dyn ByteSource, path: &Path, header: &NpyHeader) -> Result<Vec<u8>> {
+    let [frames, vertices] = [header.shape[0], header.shape[1]];
+    let size = header.dtype.size;
+    let elements = frames * vertices * 3;
+    if elements == 0 {
+        return Ok(Vec::new());
+    }
+    let data = read_bytes(bytes, path, header.data_offset, elements * size)?;
+    let mut reordered = vec![0u8; data.len()];
+    // Column by column: each (vertex, axis) column of M values is contiguous in the file.
+    for (column, values) in data.chunks_exact(frames * size).enumerate() {
+        let (vertex, axis) = (column % vertices, column / vertices);
+        for (frame, value) in values.chunks_exact(size).enumerate() {
+            let at = ((frame * vertices + vertex) * 3 + axis) * size;
+            reordered[at..at + size].copy_from_slice(value);
+        }
+    }
+    Ok(reordered)
 }
 
 /// Reads a vertex array from any reader (collected into memory).
