@@ -245,19 +245,32 @@ fn bad_inputs_fail_with_the_file_and_place() {
     assert!(message.contains("notes.txt: unknown format"), "{message}");
 }
 
+/// Whether util-linux `script` can run; outside CI its absence skips the test with a notice,
+/// in CI it fails it (`.ci/run` installs it).
+fn script_is_installed() -> bool {
+    let found = Command::new("script").arg("--version").output().is_ok();
+    if !found {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "util-linux `script` is missing in CI"
+        );
+        println!("skipped: util-linux `script` is not installed");
+    }
+    found
+}
+
 /// Runs `args` on a pseudo-terminal (util-linux `script`) of type `term`, returning what the
 /// terminal saw. TERM is always set: CI runs with it unset, and an unset or `dumb` TERM
 /// rightly gets no bar.
-fn on_a_terminal(term: &str, args: &[&str]) -> Option<String> {
+fn on_a_terminal(term: &str, args: &[&str]) -> std::io::Result<String> {
     let mut command = vec![env!("CARGO_BIN_EXE_deformseg").to_owned()];
     command.extend(args.iter().map(|a| format!("'{a}'")));
     let output = Command::new("script")
         .args(["-qec", &command.join(" "), "/dev/null"])
         .env("DEFORMSEG_PROGRESS_DELAY_MS", "0")
         .env("TERM", term)
-        .output()
-        .ok()?;
-    Some(String::from_utf8_lossy(&output.stdout).into_owned())
+        .output()?;
+    Ok(String::from_utf8_lossy(&output.stdout).into_owned())
 }
 
 #[test]
@@ -266,14 +279,10 @@ fn a_terminal_shows_a_progress_bar_but_json_output_does_not() {
     let cache = dir.path().join("c/creature.pc2");
     let topology = dir.path().join("c/topology.obj");
     let args = ["info", text(&cache), "--topology", text(&topology)];
-    let Some(seen) = on_a_terminal("xterm-256color", &args) else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "util-linux `script` is missing in CI"
-        );
-        println!("skipped: util-linux `script` is not installed");
+    if !script_is_installed() {
         return;
-    };
+    }
+    let seen = on_a_terminal("xterm-256color", &args).unwrap();
     assert!(
         seen.contains("reading") && seen.contains("frames"),
         "{seen}"
@@ -292,17 +301,11 @@ fn a_terminal_shows_a_bar_for_every_long_stage_of_segment() {
     let cache = dir.path().join("c/creature.pc2");
     let topology = dir.path().join("c/topology.obj");
     let segment = ["segment", text(&cache), "--topology", text(&topology)];
-    let Some(seen) = on_a_terminal(
-        "xterm-256color",
-        &[&segment[..], &["--compute", "banded"]].concat(),
-    ) else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "util-linux `script` is missing in CI"
-        );
-        println!("skipped: util-linux `script` is not installed");
+    if !script_is_installed() {
         return;
-    };
+    }
+    let banded = [&segment[..], &["--compute", "banded"]].concat();
+    let seen = on_a_terminal("xterm-256color", &banded).unwrap();
     for stage in ["reading frames", "frame dissimilarities", "band below rho"] {
         assert!(seen.contains(stage), "no {stage:?} bar in {seen}");
     }
