@@ -10,6 +10,10 @@
 //! buffer); each GEMM reads them in fixed chunks of [`DEPTH`] triangles, widened to `f64` and
 //! centred there, accumulating in `f64`. So no `f64` copy of the whole matrix is ever made,
 //! and the Gram route agrees with the definition on the stored values to `f64` rounding.
+//! That buffer is rearranged in place, block of [`TILE`] frames by block, so that each
+//! chunk of a block (its frames × [`DEPTH`] triangles) is contiguous: widening a panel then
+//! reads one run of memory instead of 256 runs a frame apart, which was a sixth of the time of
+//! D_f (`perf`, 4000 × 20,000). The values and the order of every sum are unchanged.
 //!
 //! **One value per pair, whichever path asks.** The frames are cut into blocks of [`TILE`]
 //! on a fixed grid, and D_f(p, q) (p < q) is always the entry of the tile (p / TILE,
@@ -37,9 +41,10 @@ pub const DEPTH: usize = 256;
 /// Frames summed per task when taking the triangle means.
 const MEAN_GROUP: usize = 64;
 
-/// The frame vectors s̄^p (M frames × N triangles, frame-major, `f32`), each triangle's mean
-/// over the frames (N, `f64`), and the squared norms of the centred vectors y_p = s̄^p − mean
-/// (M, `f64`), from which every D_f is computed.
+/// The frame vectors s̄^p (M frames × N triangles, `f32`, in the chunked layout of
+/// [`FrameVectors::chunk_offset`]), each triangle's mean over the frames (N, `f64`), and the
+/// squared norms of the centred vectors y_p = s̄^p − mean (M, `f64`), from which every D_f
+/// is computed.
 #[derive(Debug, Clone)]
 pub struct FrameVectors {
     frames: usize,
@@ -82,7 +87,7 @@ impl FrameVectors {
     /// order, so the result does not depend on the number of threads.
     pub fn new(normalised: StrainMatrix) -> Self {
         let (frames, triangles) = (normalised.frames(), normalised.triangles());
-        let values = normalised.into_values();
+        let mut values = normalised.into_values();
         let width = triangles.max(1);
         // Triangle means: sums over fixed groups of frames in parallel, then the groups' sums
         // in order.
@@ -115,6 +120,7 @@ impl FrameVectors {
                     .sum()
             })
             .collect();
+        into_chunks(&mut values, triangles);
         Self {
             frames,
             triangles,
@@ -122,6 +128,17 @@ impl FrameVectors {
             mean,
             squared_norms,
         }
+    }
+
+    /// Where frame `frame`'s triangles `start..start + DEPTH` (fewer in the last chunk) are:
+    /// the block of frame `frame` is the same stretch of memory as in frame-major order, and
+    /// inside it chunk after chunk, each its frames × depth values, frame-major.
+    fn chunk_offset(&self, frame: usize, start: usize) -> usize {
+        let n = self.triangles;
+        let block_start = frame / TILE * TILE;
+        let block_frames = TILE.min(self.frames - block_start);
+        let depth = DEPTH.min(n - start);
+        block_start * n + block_frames * start + (frame - block_start) * depth
     }
 
     /// M, the number of frames.
@@ -216,9 +233,10 @@ impl FrameVectors {
     fn widen(&self, frames: &Range<usize>, start: usize, depth: usize, out: &mut Vec<f64>) {
         let n = self.triangles;
         let mean = &self.mean[start..start + depth];
+        debug_assert!(start + depth <= n);
         out.clear();
         for frame in frames.clone() {
-            let row = &self.values[frame * n + start..frame * n + start + depth];
+            let row = &self.values[self.chunk_offset(frame, start)..][..depth];
             out.extend(row.iter().zip(mean).map(|(&v, m)| f64::from(v) - m));
         }
     }
@@ -374,14 +392,16 @@ impl FrameVectors {
     /// ‖y_p − y_q‖ by its definition (for bounds, not for decisions).
     fn direct_distance(&self, p: usize, q: usize) -> f64 {
         let n = self.triangles;
-        let (a, b) = (
-            &self.values[p * n..(p + 1) * n],
-            &self.values[q * n..(q + 1) * n],
-        );
-        a.iter()
-            .zip(b)
-            .map(|(&x, &y)| (f64::from(x) - f64::from(y)).powi(2))
-            .sum::<f64>()
+        (0..n)
+            .step_by(DEPTH)
+            .fold(0.0, |sum, start| {
+                let depth = DEPTH.min(n - start);
+                let a = &self.values[self.chunk_offset(p, start)..][..depth];
+                let b = &self.values[self.chunk_offset(q, start)..][..depth];
+                a.iter().zip(b).fold(sum, |sum, (&x, &y)| {
+                    sum + (f64::from(x) - f64::from(y)).powi(2)
+                })
+            })
             .sqrt()
     }
 
@@ -448,6 +468,30 @@ impl FrameVectors {
     }
 }
 
+/// Rearranges frame-major values (frames × `triangles`) in place into the chunked layout of
+/// [`FrameVectors::chunk_offset`], one block of [`TILE`] frames at a time through one
+/// block-sized scratch buffer (TILE × N values; freed before the matrices are made).
+fn into_chunks(values: &mut [f32], triangles: usize) {
+    let n = triangles;
+    if n <= DEPTH {
+        return; // One chunk: the layouts coincide.
+    }
+    let mut scratch = Vec::with_capacity(TILE * n);
+    for block in values.chunks_mut(TILE * n) {
+        let block_frames = block.len() / n;
+        scratch.clear();
+        scratch.extend_from_slice(block);
+        let mut at = 0;
+        for start in (0..n).step_by(DEPTH) {
+            let depth = DEPTH.min(n - start);
+            for frame in 0..block_frames {
+                block[at..at + depth].copy_from_slice(&scratch[frame * n + start..][..depth]);
+                at += depth;
+            }
+        }
+    }
+}
+
 /// Eq. (2): the dense M × M frame dissimilarities of normalised strains (M frames × N
 /// triangles). Exactly symmetric, zero diagonal, squared distances that rounding makes
 /// negative clamped to 0.
@@ -509,6 +553,30 @@ mod tests {
                     let error = (fast.get(p, q) - slow.get(p, q)).abs();
                     assert!(error < 1e-10, "({p}, {q}): {error}");
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn chunked_layout_gives_every_block_and_chunk_its_own_values() {
+        // Several blocks (the last partial) and several chunks (the last partial).
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let (frames, triangles) = (2 * TILE + 37, 2 * DEPTH + 13);
+        let strains = random_strains(&mut rng, frames, triangles);
+        let vectors = FrameVectors::new(strains.clone());
+        let dense = vectors.dense();
+        for p in (0..frames).step_by(23) {
+            for q in (0..frames).step_by(5) {
+                let direct: f64 = strains
+                    .frame(p)
+                    .iter()
+                    .zip(strains.frame(q))
+                    .map(|(&a, &b)| (f64::from(a) - f64::from(b)).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                // Same values, same order of the sum: identical, not merely close.
+                assert_eq!(vectors.direct_distance(p, q), direct, "({p}, {q})");
+                assert!((dense.get(p, q) - direct).abs() < 1e-10, "({p}, {q})");
             }
         }
     }
