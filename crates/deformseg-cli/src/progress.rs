@@ -95,6 +95,15 @@ impl Bars {
     }
 }
 
+impl Drop for Shared {
+    /// A command that fails mid-stage leaves no bar above its error message.
+    fn drop(&mut self) {
+        if let Some(bar) = self.current.get_mut().ok().and_then(Option::take) {
+            bar.finish_and_clear();
+        }
+    }
+}
+
 impl Progress for Bars {
     fn start(&self, stage: Stage, total: u64) {
         self.begin(stage.label(), stage.unit(), total);
