@@ -31,8 +31,9 @@
 //! # Ok::<(), deformseg::Error>(())
 //! ```
 
-/// A stage of the method that reports progress.
+/// A stage of the method that reports progress (more may be added).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Stage {
     /// Reading every frame and computing its strains (§3.1); unit: frames.
     Strains,

@@ -217,7 +217,6 @@ impl Accessors<'_> {
     }
 }
 
-/// One component as f32: f32 as is, normalised integers as the glTF specification maps them.
 /// A component as a float: normalised integers by the specification's equations
 /// (`max(c / 127, -1)` and the like), other integers by value.
 fn decode_float(bytes: &[u8], data_type: DataType, normalized: bool) -> f32 {
