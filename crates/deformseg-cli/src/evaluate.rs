@@ -7,13 +7,16 @@ use deformseg::suite;
 
 use crate::args::EvaluateArgs;
 use crate::atomic_write::write_atomically;
+use crate::progress::Bars;
 use crate::segment::{open_input, parse_reference};
 
 pub fn run(args: &EvaluateArgs) -> Result<()> {
     let params = args.method.params().validate()?;
     if args.suite {
         let shared = std::path::Path::new("../shared/data");
-        let report = suite::run(&params, args.tolerance, shared)?;
+        let bars = Bars::new(!args.json);
+        let report = suite::run(&params, args.tolerance, shared, &bars)?;
+        bars.finish();
         let markdown = report.to_markdown();
         write_atomically(&args.results, markdown.as_bytes(), &[])?;
         print!("{markdown}");
@@ -35,7 +38,9 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         baselines: args.baselines.options(),
         tolerance: args.tolerance,
     };
-    let results = evaluate(&methods, sequence, &reference, &options, &truth)?;
+    let bars = Bars::new(!args.json);
+    let results = evaluate(&methods, sequence, &reference, &options, &truth, &bars)?;
+    bars.finish();
     if args.json {
         println!("{}", serde_json::to_string_pretty(&results)?);
     } else {

@@ -2,10 +2,11 @@
 
 use anyhow::{Result, bail};
 use deformseg::fit_theta::{fit, sweep};
-use deformseg::pipeline::{Reference, analyse};
+use deformseg::pipeline::{Reference, analyse_reporting};
 
 use crate::args::FitThetaArgs;
 use crate::atomic_write::write_atomically;
+use crate::progress::Bars;
 use crate::segment::open_input;
 use crate::theta_plot;
 
@@ -18,11 +19,12 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
         );
     }
     let params = args.method.params().validate()?.dense();
+    let bars = Bars::new(!args.json);
     let mut sequences = Vec::new();
     for (input, truth_path) in args.inputs.iter().zip(&args.truth) {
         let truth = deformseg::truth::open(truth_path)?;
         let input = open_input(std::slice::from_ref(input), &args.reading)?;
-        let analysis = analyse(input.source(), &Reference::Frame(0), &params)?;
+        let analysis = analyse_reporting(input.source(), &Reference::Frame(0), &params, &bars)?;
         let within = analysis
             .within_segment
             .as_ref()
@@ -30,6 +32,7 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
         let intervals = sweep(within, params.theta2() * analysis.frames() as f64);
         sequences.push((intervals, truth.boundaries, analysis.frames()));
     }
+    bars.finish();
     let result = fit(&sequences, args.tolerance);
     if let Some(path) = &args.plot {
         let title = format!(

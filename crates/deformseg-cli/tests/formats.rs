@@ -325,3 +325,35 @@ fn a_terminal_shows_a_bar_for_every_long_stage_of_segment() {
     );
     assert!(seen.contains("\"segments\""), "{seen}");
 }
+
+#[test]
+fn a_terminal_shows_bars_for_evaluate_and_fit_theta() {
+    let dir = creature_cache();
+    let cache = dir.path().join("c/creature.pc2");
+    let topology = dir.path().join("c/topology.obj");
+    let truth = dir.path().join("c/truth.json");
+    if !script_is_installed() {
+        return;
+    }
+    let input = [
+        text(&cache),
+        "--topology",
+        text(&topology),
+        "--truth",
+        text(&truth),
+    ];
+    let evaluate = [&["evaluate"], &input[..], &["--methods", "paper,pelt"]].concat();
+    let seen = on_a_terminal("xterm-256color", &evaluate).unwrap();
+    assert!(
+        seen.contains("evaluating") && seen.contains("/2 methods"),
+        "{seen}"
+    );
+    let seen = on_a_terminal("xterm-256color", &[&["fit-theta"], &input[..]].concat()).unwrap();
+    assert!(
+        seen.contains("reading frames") && seen.contains("frame dissimilarities"),
+        "{seen}"
+    );
+    let quiet = [&evaluate[..], &["--json"]].concat();
+    let seen = on_a_terminal("xterm-256color", &quiet).unwrap();
+    assert!(!seen.contains("evaluating"), "{seen}");
+}

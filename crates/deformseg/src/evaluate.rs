@@ -10,6 +10,7 @@ use crate::metrics::{Scores, score};
 use crate::normalise::population_std;
 use crate::params::ValidParams;
 use crate::pipeline::{Reference, analyse, measure_strains};
+use crate::progress::{Progress, Stage};
 use crate::sequence::FrameSource;
 
 /// What the baselines see of each frame.
@@ -100,21 +101,59 @@ pub struct Evaluation {
 }
 
 /// Runs every method in `methods` and scores it against `truth` (boundaries with 0), within
-/// ±`options.tolerance` frames.
+/// ±`options.tolerance` frames, telling `progress` of each method done ([`Stage::Methods`]).
 pub fn evaluate(
     methods: &[Method],
     source: &dyn FrameSource,
     reference: &Reference,
     options: &RunOptions<'_>,
     truth: &[usize],
+    progress: &dyn Progress,
 ) -> Result<Vec<Evaluation>> {
+    progress.start(Stage::Methods, methods.len() as u64);
     methods
         .iter()
         .map(|&method| {
             let run = run_method(method, source, reference, options)?;
             let frames = source.frame_count();
             let scores = score(&run.boundaries, truth, frames, options.tolerance);
+            progress.advance(1);
             Ok(Evaluation { run, scores })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+    use crate::progress::record::Recorded;
+    use crate::synth::{SynthConfig, creature};
+
+    #[test]
+    fn evaluation_reports_each_method_once() {
+        let animation = creature(&SynthConfig::default());
+        let params = Params::default().validate().unwrap();
+        let options = RunOptions {
+            params: &params,
+            features: FeatureKind::Strains,
+            baselines: BaselineOptions::default(),
+            tolerance: 3,
+        };
+        let recorded = Recorded::default();
+        let methods = [Method::Paper, Method::Pelt];
+        let source = &animation.sequence;
+        let results = evaluate(
+            &methods,
+            source,
+            &Reference::default(),
+            &options,
+            &animation.boundaries,
+            &recorded,
+        )
+        .unwrap();
+        assert_eq!(results.len(), 2);
+        let stages = recorded.stages.into_inner().unwrap();
+        assert_eq!(stages, vec![(Stage::Methods, 2, 2)]);
+    }
 }

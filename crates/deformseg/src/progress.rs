@@ -4,8 +4,9 @@
 //!
 //! A stage is announced once with [`Progress::start`] and its total, then advanced in units
 //! of that stage as work finishes, from any thread: frames read and measured, tiles of D_f
-//! computed, column blocks of the band scanned. Stages that take a small fraction of the
-//! time (eq. 1, eq. 3's recurrence, Algorithm 1, the merge) are not reported.
+//! computed, column blocks of the band scanned; and, for the evaluation, methods run and
+//! sequences scored. Stages that take a small fraction of the time (eq. 1, eq. 3's
+//! recurrence, Algorithm 1, the merge) are not reported.
 //!
 //! ```
 //! use std::sync::atomic::{AtomicU64, Ordering};
@@ -43,6 +44,11 @@ pub enum Stage {
     /// The banded path's scan for D_f ≥ ρ near the diagonal; unit: column blocks of `TILE`
     /// frames.
     Band,
+    /// [`crate::evaluate::evaluate`]: one method after another on one sequence; unit: methods.
+    Methods,
+    /// [`crate::suite::run`]: every sequence of the suite, synthetic then shared; unit:
+    /// sequences.
+    Sequences,
 }
 
 impl Stage {
@@ -52,6 +58,8 @@ impl Stage {
             Stage::Strains => "reading frames",
             Stage::FrameDissimilarity => "frame dissimilarities",
             Stage::Band => "band below rho",
+            Stage::Methods => "evaluating",
+            Stage::Sequences => "evaluating the suite",
         }
     }
 
@@ -61,6 +69,8 @@ impl Stage {
             Stage::Strains => "frames",
             Stage::FrameDissimilarity => "tiles",
             Stage::Band => "blocks",
+            Stage::Methods => "methods",
+            Stage::Sequences => "sequences",
         }
     }
 }

@@ -16,6 +16,7 @@ use crate::io::mesh_files::MeshFiles;
 use crate::metrics::{Scores, score};
 use crate::params::ValidParams;
 use crate::pipeline::{Reference, analyse};
+use crate::progress::{Progress, Stage};
 use crate::sequence::FrameSource;
 use crate::synth::{Animation, BodyPlan, SynthConfig};
 
@@ -115,10 +116,18 @@ pub struct Report {
     pub seconds: f64,
 }
 
-/// Runs the suite. `shared` is `../shared/data` (its sequences are skipped when absent).
-pub fn run(params: &ValidParams, tolerance: usize, shared: &Path) -> Result<Report> {
+/// Runs the suite. `shared` is `../shared/data` (its sequences are skipped when absent);
+/// `progress` hears of each sequence done ([`Stage::Sequences`]).
+pub fn run(
+    params: &ValidParams,
+    tolerance: usize,
+    shared: &Path,
+    progress: &dyn Progress,
+) -> Result<Report> {
     let clock = Instant::now();
     let cases = cases();
+    // The synthetic cases, then horse-gallop, fox-baked and RobotExpressive.
+    progress.start(Stage::Sequences, cases.len() as u64 + 3);
     let dense = params.dense();
     let per_case: Vec<Result<CaseResult>> = cases
         .par_iter()
@@ -130,6 +139,7 @@ pub fn run(params: &ValidParams, tolerance: usize, shared: &Path) -> Result<Repo
             let analysis = analyse(&animation, &Reference::Frame(0), &dense)?;
             let within = analysis.within_segment.expect("dense keeps D_s");
             let intervals = sweep(&within, dense.theta2() * frames as f64);
+            progress.advance(1);
             Ok(CaseResult {
                 name: case.name.clone(),
                 frames,
@@ -164,8 +174,11 @@ pub fn run(params: &ValidParams, tolerance: usize, shared: &Path) -> Result<Repo
         (format!("learned, {middle:.4}"), mean_f1_at(&|_, _| middle)),
     ];
     let consistency = horse_consistency(shared, params, tolerance)?;
+    progress.advance(1);
     let fox = fox_scores(shared, params, tolerance)?;
+    progress.advance(1);
     let robot = robot_scores(shared, params, tolerance)?;
+    progress.advance(1);
     Ok(Report {
         tolerance,
         synthetic: per_case
