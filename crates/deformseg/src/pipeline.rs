@@ -150,11 +150,10 @@ pub fn analyse_reporting(
         });
     }
     let clock = Instant::now();
-    let shape = reference_shape(source, reference)?;
-    let strains = sequence_strains(source, &shape, params, progress)?;
+    let (strains, degenerate) = strains_reporting(source, reference, params, progress)?;
     let strain_time = clock.elapsed();
     let mut analysis = analyse_strains_reporting(strains, params, progress);
-    analysis.degenerate_triangles = shape.degenerate_count();
+    analysis.degenerate_triangles = degenerate;
     analysis.timings.strain = strain_time;
     Ok(analysis)
 }
@@ -166,8 +165,18 @@ pub fn measure_strains(
     reference: &Reference,
     params: &ValidParams,
 ) -> Result<(StrainMatrix, usize)> {
+    strains_reporting(source, reference, params, &Silent)
+}
+
+/// [`measure_strains`], reporting [`Stage::Strains`] to `progress`.
+fn strains_reporting(
+    source: &dyn FrameSource,
+    reference: &Reference,
+    params: &ValidParams,
+    progress: &dyn Progress,
+) -> Result<(StrainMatrix, usize)> {
     let shape = reference_shape(source, reference)?;
-    let strains = sequence_strains(source, &shape, params, &Silent)?;
+    let strains = sequence_strains(source, &shape, params, progress)?;
     Ok((strains, shape.degenerate_count()))
 }
 

@@ -206,15 +206,16 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
     if let Some((_, topology_path)) = &topology {
         files.push(topology_path.clone());
     }
-    let input = |source: Box<dyn FrameSource + Send>, frame_rate, double_precision| Input {
-        source,
-        format,
-        files: files.clone(),
-        frame_rate,
-        clips: Vec::new(),
-        notices: Vec::new(),
-        double_precision,
-    };
+    let input =
+        |source: Box<dyn FrameSource + Send>, frame_rate, double_precision, notices| Input {
+            source,
+            format,
+            files: files.clone(),
+            frame_rate,
+            clips: Vec::new(),
+            notices,
+            double_precision,
+        };
     Ok(match format {
         Format::Obj | Format::Ply | Format::Off => {
             let mut opened = mesh_input(MeshFiles::from_files(vec![path.to_path_buf()])?)?;
@@ -231,31 +232,26 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
                 cache = cache.with_topology(topology, &topology_path)?;
             }
             let rate = cache.frame_rate();
-            input(Box::new(cache), rate, false)
+            input(Box::new(cache), rate, false, Vec::new())
         }
         Format::Npy => {
             let mut array = npy::open(path)?;
             if let Some((topology, topology_path)) = topology {
                 array = array.with_topology(topology, &topology_path)?;
             }
-            let (double, notice) = (array.is_double(), array.notice());
-            let mut opened = input(Box::new(array), None, double);
-            opened.notices.extend(notice);
-            opened
+            let (double, notices) = (array.is_double(), array.notice().into_iter().collect());
+            input(Box::new(array), None, double, notices)
         }
         Format::Npz => {
             let array = npz::open(path)?;
-            let (double, notice) = (array.is_double(), array.notice());
-            let mut opened = input(Box::new(array), None, double);
-            opened.notices.extend(notice);
-            opened
+            let (double, notices) = (array.is_double(), array.notice().into_iter().collect());
+            input(Box::new(array), None, double, notices)
         }
         Format::Gltf => {
             let sequence = gltf::open(path, &options.gltf)?;
             let (clips, notices) = (sequence.clips().to_vec(), sequence.notices().to_vec());
-            let mut opened = input(Box::new(sequence), Some(options.gltf.fps), false);
+            let mut opened = input(Box::new(sequence), Some(options.gltf.fps), false, notices);
             opened.clips = clips;
-            opened.notices = notices;
             opened
         }
     })

@@ -39,6 +39,24 @@ impl Accessors<'_> {
         }
     }
 
+    /// What a POSITION attribute may be stored as.
+    pub fn position_components(&self) -> Components {
+        if self.quantized {
+            Components::QuantisedPosition
+        } else {
+            Components::Float
+        }
+    }
+
+    /// What a morph target's POSITION displacements may be stored as.
+    pub fn displacement_components(&self) -> Components {
+        if self.quantized {
+            Components::QuantisedDisplacement
+        } else {
+            Components::Float
+        }
+    }
+
     /// Floats of an accessor used as `role`, whose type must be one of `dimensions` and whose
     /// component types `components` allows. Flattened, element-major; the dimension is
     /// returned with them.

@@ -413,11 +413,7 @@ fn read_part(
     let position_accessor = primitive
         .get(&Semantic::Positions)
         .ok_or_else(|| located(path, location.to_owned(), "has no POSITION attribute"))?;
-    let components = if accessors.quantized {
-        Components::QuantisedPosition
-    } else {
-        Components::Float
-    };
+    let components = accessors.position_components();
     let positions = vectors(accessors, &position_accessor, "POSITION", components)?;
     let vertices = positions.len();
     let corners: Vec<u32> = match primitive.indices() {
@@ -444,11 +440,7 @@ fn read_part(
         .enumerate()
         .map(|(k, target)| match target.positions() {
             Some(accessor) => {
-                let components = if accessors.quantized {
-                    Components::QuantisedDisplacement
-                } else {
-                    Components::Float
-                };
+                let components = accessors.displacement_components();
                 let deltas = vectors(accessors, &accessor, "morph target POSITION", components)?;
                 if deltas.len() != vertices {
                     return Err(located(
