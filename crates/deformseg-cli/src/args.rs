@@ -181,9 +181,11 @@ pub struct ComputeArgs {
     /// (memory ∝ M × longest segment); auto: dense when 16·M² bytes fit --memory-budget.
     #[arg(long, value_enum, default_value_t = ComputeArg::Auto)]
     pub compute: ComputeArg,
-    /// Memory the dense matrices may take before auto picks the band, in bytes or with a
-    /// K, M, G suffix (powers of 1024). [default: a quarter of this machine's memory]
-    #[arg(long, value_name = "SIZE", value_parser = parse_size)]
+    /// Memory the dense matrices may take before auto picks the band, and the limit every
+    /// large allocation is checked against: bytes, K/M/G/T or KiB/MiB/GiB/TiB (powers of
+    /// 1024), KB/MB/GB/TB (powers of 1000), e.g. 512M, 1GB, 6GiB. [default: a quarter of this
+    /// machine's memory]
+    #[arg(long, value_name = "SIZE", value_parser = deformseg::byte_size::parse)]
     pub memory_budget: Option<u64>,
 }
 
@@ -215,31 +217,6 @@ impl From<ComputeArg> for MatrixPath {
             ComputeArg::Banded => MatrixPath::Banded,
         }
     }
-}
-
-/// "4096", "512K", "300M", "6G" (powers of 1024).
-fn parse_size(text: &str) -> Result<u64, String> {
-    let text = text.trim();
-    let (digits, unit) = match text.char_indices().last() {
-        Some((i, c)) if c.is_ascii_alphabetic() => (&text[..i], c.to_ascii_uppercase()),
-        _ => (text, 'B'),
-    };
-    let shift = match unit {
-        'B' => 0,
-        'K' => 10,
-        'M' => 20,
-        'G' => 30,
-        'T' => 40,
-        other => return Err(format!("unknown unit '{other}' (use K, M, G or T)")),
-    };
-    let value: f64 = digits
-        .trim()
-        .parse()
-        .map_err(|_| format!("'{text}' is not a size such as 512M or 6G"))?;
-    if !(value.is_finite() && value > 0.0) {
-        return Err(format!("'{text}' must be a positive size"));
-    }
-    Ok((value * (1u64 << shift) as f64) as u64)
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]

@@ -48,7 +48,8 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
         return Ok(());
     }
     println!(
-        "best θ1: ({:.6}, {:.6}], mean F1 {:.4} over {} sequence(s), ±{} frames",
+        "best θ1: {} (use this value; the interval of best F1 is ({:.6}, {:.6}]), mean F1 {:.4} over {} sequence(s), ±{} frames",
+        result.theta1,
         result.best.0,
         result.best.1,
         result.f1,

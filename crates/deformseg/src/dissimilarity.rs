@@ -110,24 +110,34 @@ impl FrameVectors {
             }
         }
         mean.iter_mut().for_each(|m| *m /= frames.max(1) as f64);
-        let squared_norms = values
-            .par_chunks_exact(width)
-            .map(|frame| {
-                frame
-                    .iter()
-                    .zip(&mean)
-                    .map(|(&v, m)| (f64::from(v) - m).powi(2))
-                    .sum()
-            })
-            .collect();
         into_chunks(&mut values, triangles);
-        Self {
+        let mut vectors = Self {
             frames,
             triangles,
             values,
             mean,
-            squared_norms,
-        }
+            squared_norms: Vec::new(),
+        };
+        vectors.squared_norms = vectors.diagonal_dots();
+        vectors
+    }
+
+    /// ‖y_p‖² for every frame, taken from the diagonal of the diagonal tiles' dot products,
+    /// so that they come from the very arithmetic of every other dot product: for two
+    /// bit-identical frames p and q, y_p·y_q = ‖y_p‖² = ‖y_q‖² exactly, and D_f(p, q) is
+    /// exactly 0, as D_f(p, p) is. (A separate sum of squares rounds differently, and
+    /// identical frames then got D_f ≈ 1e-8 instead of 0.) Costs one diagonal tile per block,
+    /// about TILE / M of the work of all tiles.
+    fn diagonal_dots(&self) -> Vec<f64> {
+        (0..self.blocks())
+            .into_par_iter()
+            .flat_map_iter(|block| {
+                let frames = self.block(block);
+                let width = frames.len();
+                let dots = self.dot_tile(&frames, &frames);
+                (0..width).map(move |i| dots[i * width + i])
+            })
+            .collect()
     }
 
     /// Where frame `frame`'s triangles `start..start + DEPTH` (fewer in the last chunk) are:
@@ -174,9 +184,10 @@ impl FrameVectors {
         }
     }
 
-    /// D_f² on a tile: ‖y_p‖² + (‖y_q‖² − 2 y_p·y_q), clamped at 0, and 0 where p = q;
-    /// row-major. The grouping of the sum is part of the definition: it lets
-    /// [`Self::max_dissimilarity`] add ‖y_p‖² once per row and still find the same maximum.
+    /// D_f² on a tile: (‖y_p‖² + ‖y_q‖²) − 2 y_p·y_q, clamped at 0, and 0 where p = q;
+    /// row-major. Every term is symmetric in p and q (the sum of the norms commutes, and each
+    /// dot product is accumulated in the same order whichever frame is the row), so the value
+    /// depends on the two frames alone, not on where the pair sits in the tiling.
     fn squared_distance_tile(&self, rows: &Range<usize>, columns: &Range<usize>) -> Vec<f64> {
         let mut dots = self.dot_tile(rows, columns);
         let c = columns.len();
@@ -186,7 +197,7 @@ impl FrameVectors {
                 *value = if p == q {
                     0.0
                 } else {
-                    (self.squared_norms[p] + (self.squared_norms[q] - 2.0 * *value)).max(0.0)
+                    squared_distance(self.squared_norms[p], self.squared_norms[q], *value)
                 };
             }
         }
@@ -242,23 +253,19 @@ impl FrameVectors {
     }
 
     /// The largest D_f² of an off-diagonal tile, equal to the largest entry of
-    /// [`Self::squared_distance_tile`]: rounding is monotone, so
-    /// max_q fl(a + b_q) = fl(a + max_q b_q), and the clamp at 0 commutes with the maximum.
+    /// [`Self::squared_distance_tile`], without storing the squares.
     fn largest_square_off_diagonal(&self, rows: &Range<usize>, columns: &Range<usize>) -> f64 {
         let dots = self.dot_tile(rows, columns);
         let c = columns.len();
         let norms = &self.squared_norms[columns.clone()];
-        let mut best = f64::NEG_INFINITY;
+        let mut best = 0.0f64;
         for (i, p) in rows.clone().enumerate() {
-            let mut row_best = f64::NEG_INFINITY;
-            for (dot, norm) in dots[i * c..(i + 1) * c].iter().zip(norms) {
-                let value = norm - 2.0 * dot;
-                row_best = if value > row_best { value } else { row_best };
+            let own = self.squared_norms[p];
+            for (&dot, &norm) in dots[i * c..(i + 1) * c].iter().zip(norms) {
+                best = best.max(squared_distance(own, norm, dot));
             }
-            let value = self.squared_norms[p] + row_best;
-            best = if value > best { value } else { best };
         }
-        best.max(0.0)
+        best
     }
 
     /// The upper tiles (row_block ≤ column_block) of the grid.
@@ -468,6 +475,13 @@ impl FrameVectors {
     }
 }
 
+/// D_f² from the two squared norms and the dot product: (a + b) − 2·dot, clamped at 0.
+/// Symmetric in a and b bit for bit, because floating-point addition commutes.
+#[inline]
+fn squared_distance(a: f64, b: f64, dot: f64) -> f64 {
+    ((a + b) - 2.0 * dot).max(0.0)
+}
+
 /// Rearranges frame-major values (frames × `triangles`) in place into the chunked layout of
 /// [`FrameVectors::chunk_offset`], one block of [`TILE`] frames at a time through one
 /// block-sized scratch buffer (TILE × N values; freed before the matrices are made).
@@ -623,6 +637,38 @@ mod tests {
         assert_eq!(maximum, vectors.max_dissimilarity_all_tiles());
         let stages = recorded.stages.into_inner().unwrap();
         assert_eq!(stages, vec![(Stage::FrameDissimilarity, 21, 21)]);
+    }
+
+    /// Frames that repeat with a period that does not divide the tile, so copies of one pair
+    /// fall in diagonal and off-diagonal tiles, at every position inside a tile, in either
+    /// order (p < q and q < p).
+    #[test]
+    fn the_same_two_frames_give_bit_identical_dissimilarity_in_every_tile() {
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let (period, copies) = (37, 20);
+        for triangles in [7, DEPTH + 45] {
+            let pattern = random_strains(&mut rng, period, triangles);
+            let values: Vec<f32> = (0..copies)
+                .flat_map(|_| pattern.as_slice().to_vec())
+                .collect();
+            let frames = period * copies;
+            let vectors =
+                FrameVectors::new(StrainMatrix::from_frame_major(frames, triangles, values));
+            let dense = vectors.dense();
+            for p in 0..frames {
+                for q in 0..frames {
+                    let (a, b) = (p % period, q % period);
+                    assert_eq!(
+                        dense.get(p, q).to_bits(),
+                        dense.get(a, b).to_bits(),
+                        "N = {triangles}: ({p}, {q}) against ({a}, {b})"
+                    );
+                    assert_eq!(dense.get(p, q).to_bits(), dense.get(b, a).to_bits());
+                }
+            }
+            // The maximum over tiles sees the same values too.
+            assert_eq!(vectors.max_dissimilarity_all_tiles(), dense.max());
+        }
     }
 
     #[test]

@@ -19,6 +19,7 @@ use crate::pipeline::{Analysis, Reference, analyse_reporting};
 use crate::progress::Progress;
 use crate::segment::{boundaries, reaches, segment_by_reach};
 use crate::sequence::FrameSource;
+use crate::tie::ties;
 
 /// The θ1 interval (low, high] over which the segmentation is `boundaries`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -43,22 +44,37 @@ pub fn sweep(within: &SquareMatrix, min_frames: f64) -> Vec<ThetaInterval> {
             boundaries: if frames == 0 { Vec::new() } else { vec![0] },
         }];
     }
-    let values = distinct_values(within);
-    values
+    let clusters = value_clusters(&distinct_values(within));
+    clusters
         .par_windows(2)
         .map(|pair| {
-            // D_s ≤ v_k  ⟺  D_s < next_up(v_k).
-            let rho = pair[0].next_up();
+            // D_s ≤ (largest of cluster k)  ⟺  D_s < next_up(that value).
+            let rho = pair[0].1.next_up();
             let reach = reaches(within, rho);
             let segments = segment_by_reach(&reach, |p, q| within.get(p, q));
             let merged = merge_short_segments(segments, within, min_frames);
             ThetaInterval {
-                low: pair[0] / max,
-                high: pair[1] / max,
+                low: pair[0].1 / max,
+                high: pair[1].0 / max,
                 boundaries: boundaries(&merged),
             }
         })
         .collect()
+}
+
+/// Sorted distinct values grouped into clusters of ties ([`crate::tie`]): each value within
+/// a tie of the cluster's smallest joins it. Returns (smallest, largest) per cluster. A θ1
+/// whose ρ falls inside a cluster would be decided by rounding, so the sweep's intervals lie
+/// between clusters only.
+fn value_clusters(values: &[f64]) -> Vec<(f64, f64)> {
+    let mut clusters: Vec<(f64, f64)> = Vec::new();
+    for &value in values {
+        match clusters.last_mut() {
+            Some(last) if ties(last.0, value) => last.1 = value,
+            _ => clusters.push((value, value)),
+        }
+    }
+    clusters
 }
 
 /// The distinct values of D_s above the diagonal, with 0, sorted.
@@ -81,6 +97,10 @@ fn distinct_values(within: &SquareMatrix) -> Vec<f64> {
 /// The best θ1 interval for labelled sequences and the mean F1 over all intervals.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ThetaFit {
+    /// The one value to use: inside `best`, away from both ends, with the fewest decimal
+    /// digits that keep it there ([`theta_inside`]); `segment --theta1` at this value gives
+    /// the fitted segmentations.
+    pub theta1: f64,
     /// The widest of the intervals with the highest mean F1: (low, high].
     pub best: (f64, f64),
     /// The mean F1 there.
@@ -131,10 +151,40 @@ pub fn fit(sequences: &[(Vec<ThetaInterval>, Vec<usize>, usize)], tolerance: usi
         .copied()
         .unwrap_or((0.0, 1.0, 0.0));
     ThetaFit {
+        theta1: theta_inside(best.0, best.1),
         best: (best.0, best.1),
         f1: best.2,
         curve,
     }
+}
+
+/// A θ1 to print and use for the interval (low, high]: the value with the fewest significant
+/// digits in its middle half. The interval's ends are ratios D_s / max D_s; at an end itself,
+/// ρ = θ1 · max D_s can round across the D_s value that ends the interval and give another
+/// segmentation, but the middle half is at least a quarter of the interval from either end,
+/// and the sweep's intervals are wider than a tie (1e-9 relative), far wider than rounding.
+///
+/// ```
+/// use deformseg::fit_theta::theta_inside;
+/// assert_eq!(theta_inside(0.680642, 0.683322), 0.682);
+/// assert_eq!(theta_inside(0.5, 1.0), 0.8);
+/// ```
+pub fn theta_inside(low: f64, high: f64) -> f64 {
+    let quarter = 0.25 * (high - low);
+    let (from, to) = (low + quarter, high - quarter);
+    let middle = 0.5 * (low + high);
+    for digits in 1..=17 {
+        let scale = 10f64.powi(digits);
+        // Nearest to the middle first, then its neighbours at this precision.
+        let centre = (middle * scale).round();
+        for step in [0.0, -1.0, 1.0] {
+            let candidate = (centre + step) / scale;
+            if candidate >= from && candidate <= to && candidate > 0.0 && candidate <= 1.0 {
+                return candidate;
+            }
+        }
+    }
+    middle
 }
 
 /// F1 of a step function at θ (in (low, high] of one step).
@@ -147,7 +197,8 @@ fn f1_at(steps: &[(f64, f64, f64)], theta: f64) -> f64 {
 
 /// The unsupervised choice: the middle of the widest θ1 interval over which the number of
 /// segments stays the same, among those with at least 2 segments and at most M/2 (one
-/// segment, or nearly one per frame, says nothing about the motion). Falls back to 0.8.
+/// segment, or nearly one per frame, says nothing about the motion), as [`theta_inside`]
+/// gives it. Falls back to 0.8.
 pub fn auto_theta1(intervals: &[ThetaInterval], frames: usize) -> f64 {
     let mut runs: Vec<(f64, f64, usize)> = Vec::new();
     for i in intervals {
@@ -160,7 +211,7 @@ pub fn auto_theta1(intervals: &[ThetaInterval], frames: usize) -> f64 {
     runs.into_iter()
         .filter(|r| r.2 >= 2 && r.2 <= (frames / 2).max(2))
         .max_by(|a, b| (a.1 - a.0).total_cmp(&(b.1 - b.0)))
-        .map_or(crate::params::DEFAULT_THETA1, |r| 0.5 * (r.0 + r.1))
+        .map_or(crate::params::DEFAULT_THETA1, |r| theta_inside(r.0, r.1))
 }
 
 /// Runs the method with θ1 chosen by [`auto_theta1`] (on the dense matrices): the analysis

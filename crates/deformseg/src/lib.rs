@@ -21,6 +21,7 @@
 
 pub mod band;
 pub mod baseline;
+pub mod byte_size;
 pub mod dissimilarity;
 pub mod error;
 pub mod evaluate;
@@ -41,6 +42,7 @@ pub mod strain;
 pub mod suite;
 pub mod summary;
 pub mod synth;
+pub mod tie;
 pub mod truth;
 pub mod within_segment;
 

@@ -2,10 +2,11 @@
 
 use crate::matrix::SquareMatrix;
 use crate::segment::Segment;
+use crate::tie::clearly_less;
 
 /// While some segment has fewer than `min_frames` frames (θ2 · M), the shortest one (the
 /// earliest on ties) is merged into the neighbour that gives the merged segment the smaller
-/// D_s (the earlier neighbour on ties). Stops when one segment is left.
+/// D_s (the earlier neighbour on ties: values within a relative 1e-9, [`crate::tie`]). Stops when one segment is left.
 ///
 /// `segments` must cover the frames in time order; `within` is D_s (M × M).
 pub fn merge_short_segments(
@@ -35,7 +36,7 @@ pub fn merge_short_segments_by(
             .get(index + 1)
             .map(|&next| merged_within(short, next));
         let into_earlier = match (before, after) {
-            (Some(before), Some(after)) => before <= after,
+            (Some(before), Some(after)) => !clearly_less(after, before),
             (Some(_), None) => true,
             (None, _) => false,
         };

@@ -2,8 +2,8 @@
 //!
 //! The paper's listing mixes indices relative to the current interval with absolute ones;
 //! here every index is absolute. On an interval [h, t], for l from t − h + 1 down to 1, the
-//! window of length l inside [h, t] with the smallest D_s (the earliest on ties) is taken if
-//! D_s < ρ; its frames form a segment, and [h, p − 1] and [p + l, t] are segmented the same
+//! qualifying window (D_s < ρ) of length l inside [h, t] with the smallest D_s is taken, the
+//! earliest on ties (values within a relative 1e-9, [`crate::tie`]); its frames form a segment, and [h, p − 1] and [p + l, t] are segmented the same
 //! way. An explicit work list replaces the recursion, so that long sequences cannot overflow
 //! the stack.
 //!
@@ -19,6 +19,7 @@
 //! against each other.
 
 use crate::matrix::SquareMatrix;
+use crate::tie::earliest_smallest;
 
 /// A segment of frames `start..=end` (0-based, `end` inclusive).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -89,7 +90,8 @@ pub fn segment_by_reach(reach: &[usize], within: impl Fn(usize, usize) -> f64) -
 }
 
 /// Inside [head, tail]: the longest qualifying window, the one with the smallest D_s among
-/// those of that length (the earliest on ties), as (start, length).
+/// those of that length (the earliest on ties, by the rule of [`crate::tie`]), as
+/// (start, length).
 fn longest_window(
     reach: &[usize],
     table: &RangeMax,
@@ -113,14 +115,13 @@ fn longest_window(
     if suffix_length == length {
         candidates.push(suffix);
     }
-    let mut best = (f64::INFINITY, usize::MAX);
-    for p in candidates {
-        let value = within(p, p + length - 1);
-        if value < best.0 {
-            best = (value, p);
-        }
-    }
-    (best.1, length)
+    let start = earliest_smallest(
+        candidates
+            .into_iter()
+            .map(|p| (within(p, p + length - 1), p)),
+    )
+    .expect("the window at the reach of the first start qualifies");
+    (start, length)
 }
 
 /// A sparse table of range maxima over a fixed array.
@@ -198,15 +199,10 @@ pub fn temporal_segmentation_by_scan(within: &SquareMatrix, rho: f64) -> Vec<Seg
     let mut pending = vec![(0, frames - 1)];
     while let Some((head, tail)) = pending.pop() {
         for length in (1..=tail - head + 1).rev() {
-            let mut best = (f64::INFINITY, head);
-            for p in head..=tail + 1 - length {
-                let value = within.get(p, p + length - 1);
-                if value < best.0 {
-                    best = (value, p);
-                }
-            }
-            if best.0 < rho {
-                let start = best.1;
+            let qualifying = (head..=tail + 1 - length)
+                .map(|p| (within.get(p, p + length - 1), p))
+                .filter(|&(value, _)| value < rho);
+            if let Some(start) = earliest_smallest(qualifying) {
                 segments.push(Segment {
                     start,
                     end: start + length - 1,
@@ -313,7 +309,65 @@ mod tests {
         within_segment_dissimilarity(&df)
     }
 
+    /// D_f of blocks of frames: `inside` within a block, and between blocks a and b one of a
+    /// few levels, so that many windows have mathematically equal D_s; each value times
+    /// (1 + noise), noise drawn in ±`relative`.
+    fn noisy_blocks(lengths: &[usize], levels: &[u8], relative: f64, seed: u64) -> SquareMatrix {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let labels: Vec<usize> = lengths
+            .iter()
+            .enumerate()
+            .flat_map(|(block, &n)| std::iter::repeat_n(block, n))
+            .collect();
+        let frames = labels.len();
+        let mut df = SquareMatrix::zeros(frames);
+        for p in 0..frames {
+            for q in p + 1..frames {
+                let (a, b) = (labels[p], labels[q]);
+                let level = if a == b {
+                    0.25
+                } else {
+                    1.0 + f64::from(levels[(a * 7 + b * 3) % levels.len()] % 3)
+                };
+                let noise = if relative > 0.0 {
+                    1.0 + rng.random_range(-relative..relative)
+                } else {
+                    1.0
+                };
+                df.set(p, q, level * noise);
+            }
+        }
+        df.mirror_upper();
+        df
+    }
+
     proptest! {
+        #[test]
+        fn noise_of_1e_13_on_equal_values_changes_no_boundary(
+            lengths in proptest::collection::vec(1usize..12, 1..8),
+            levels in proptest::collection::vec(any::<u8>(), 1..6),
+            rho in prop_oneof![Just(0.5), Just(1.5), Just(2.5), Just(3.5)],
+            theta2 in prop_oneof![Just(0.0), Just(0.1), Just(0.3)],
+            seed in any::<u64>(),
+        ) {
+            let exact = within_segment_dissimilarity(&noisy_blocks(&lengths, &levels, 0.0, seed));
+            let noisy = within_segment_dissimilarity(&noisy_blocks(&lengths, &levels, 1e-13, seed));
+            let frames = exact.size() as f64;
+            let segment = |within: &SquareMatrix| {
+                let found = temporal_segmentation(within, rho);
+                let by_scan = temporal_segmentation_by_scan(within, rho);
+                let merged = crate::merge::merge_short_segments(found.clone(), within, theta2 * frames);
+                (found, by_scan, merged)
+            };
+            let (found, by_scan, merged) = segment(&exact);
+            prop_assert_eq!(&found, &by_scan);
+            let (noisy_found, noisy_by_scan, noisy_merged) = segment(&noisy);
+            prop_assert_eq!(&noisy_found, &found);
+            prop_assert_eq!(&noisy_by_scan, &found);
+            prop_assert_eq!(noisy_merged, merged);
+        }
+
         #[test]
         fn reach_route_equals_listing(
             frames in 1usize..40,

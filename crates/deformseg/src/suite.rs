@@ -104,7 +104,8 @@ pub struct Report {
     pub synthetic: Vec<(String, usize, Vec<Row>)>,
     /// θ1 learned over the synthetic cases: interval and mean F1.
     pub learned: ((f64, f64), f64),
-    /// Mean F1 of the paper's method with θ1 = auto, 0.6, 0.8, and at the learned θ1's middle.
+    /// Mean F1 of the paper's method with θ1 = auto, 0.6, 0.8, and at the learned θ1 (the
+    /// fit's one value to use, inside its best interval).
     pub theta_choices: Vec<(String, f64)>,
     /// horse-gallop: per method, how alike its two cycles segment.
     pub consistency: Option<Vec<Consistency>>,
@@ -155,7 +156,7 @@ pub fn run(
         .map(|c| (c.intervals.clone(), c.truth.clone(), c.frames))
         .collect();
     let learned = fit(&labelled, tolerance);
-    let middle = 0.5 * (learned.best.0 + learned.best.1);
+    let middle = learned.theta1;
     let mean_f1_at = |choose: &dyn Fn(&[ThetaInterval], usize) -> f64| {
         labelled
             .iter()
