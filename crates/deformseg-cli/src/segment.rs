@@ -32,6 +32,7 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         // The baselines read frames without reporting; the paper's pipeline reports itself.
         input = Observed::wrap_input(input, "reading frames", &bars);
     }
+    let params = params.for_precision(input.double_precision);
     let sequence = input.source();
     let reference = parse_reference(args.reference.as_deref(), &input)?;
     let (summary, timings, analysis) = if method == Method::Paper {
@@ -77,7 +78,7 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     if args.json {
         println!("{json}");
     } else {
-        for notice in &input.notices {
+        for notice in input.notices.iter().chain(&summary.notices) {
             eprintln!("deformseg: note: {notice}");
         }
         print!("{}", describe(&summary, &args.input.inputs));

@@ -30,7 +30,22 @@ pub struct Params {
     /// default. Without them, eq. (1) runs in place on the one strain buffer, so a long
     /// sequence needs half the memory.
     pub keep_strains: bool,
+    /// Strains whose absolute values all stay below this are rounding, not deformation
+    /// (a mesh that only moves rigidly): eq. (1) would divide that noise by its own tiny
+    /// δ and make segments of it, so the sequence is one segment instead, with a notice.
+    /// [`STRAIN_FLOOR`] for `f64` positions, [`STRAIN_FLOOR_F32`] for `f32` ones. Finite,
+    /// ≥ 0; 0 turns the check off.
+    pub strain_floor: f64,
 }
+
+/// The strain that rounding explains for `f64` positions: a rigid rotation computed in
+/// `f64` gives strains of ≈ 1e-16 (units in the last place of the edge vectors), so 1e-9
+/// leaves a margin of 10⁷ and is still far below any visible deformation (0.1 % is 1e-3).
+pub const STRAIN_FLOOR: f64 = 1e-9;
+
+/// The same for positions stored as `f32` (PC2, MDD, float32 arrays): each coordinate
+/// holds ≈ 6e-8 relative, so a rigid motion reads back with strains of ≈ 1e-7.
+pub const STRAIN_FLOOR_F32: f64 = 1e-5;
 
 /// How D_f and D_s are computed and kept. Both paths give identical segments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -66,6 +81,7 @@ impl Default for Params {
             matrices: MatrixPath::Auto,
             memory_budget: default_memory_budget(),
             keep_strains: false,
+            strain_floor: STRAIN_FLOOR,
         }
     }
 }
@@ -93,6 +109,13 @@ impl Params {
             if !(sigma.is_finite() && sigma > 0.0) {
                 return Err(invalid("sigma", sigma, "δ must be finite and > 0"));
             }
+        }
+        if !(self.strain_floor.is_finite() && self.strain_floor >= 0.0) {
+            return Err(invalid(
+                "strain-floor",
+                self.strain_floor,
+                "the strain floor must be finite and ≥ 0",
+            ));
         }
         if self.memory_budget == 0 {
             return Err(Error::InvalidParameter {
@@ -134,6 +157,11 @@ impl ValidParams {
         self.0.strain
     }
 
+    /// The strain below which every value is rounding ([`Params::strain_floor`]).
+    pub fn strain_floor(&self) -> f64 {
+        self.0.strain_floor
+    }
+
     /// δ fixed by hand, if any.
     pub fn sigma(&self) -> Option<f64> {
         self.0.sigma
@@ -142,6 +170,17 @@ impl ValidParams {
     /// These parameters with another θ1 (checked like any other).
     pub fn with_theta1(&self, theta1: f64) -> Result<ValidParams> {
         Params { theta1, ..self.0 }.validate()
+    }
+
+    /// These parameters with the rounding floor of strains set for the input's precision:
+    /// [`STRAIN_FLOOR`] for `f64` coordinates, [`STRAIN_FLOOR_F32`] for `f32` ones (a floor
+    /// set by hand, other than the default, is kept).
+    pub fn for_precision(&self, double_precision: bool) -> ValidParams {
+        let mut params = self.0;
+        if params.strain_floor == STRAIN_FLOOR && !double_precision {
+            params.strain_floor = STRAIN_FLOOR_F32;
+        }
+        ValidParams(params)
     }
 
     /// These parameters with the dense path forced.

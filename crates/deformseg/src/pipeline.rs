@@ -86,6 +86,8 @@ pub struct Analysis {
     pub segments: Vec<Segment>,
     /// Time per stage.
     pub timings: Timings,
+    /// What a user should know about the result (for example, that nothing deformed).
+    pub notices: Vec<String>,
 }
 
 impl Analysis {
@@ -201,6 +203,11 @@ fn analyse_strains_reporting(
         .unwrap_or_else(|| population_std(strains.as_slice()));
     let kept = params.keep_strains().then(|| strains.clone());
     let mut normalised = strains;
+    let mut notices = Vec::new();
+    if let Some(notice) = below_the_rounding_floor(&mut normalised, params) {
+        notices.push(notice);
+    }
+    let sigma = if notices.is_empty() { sigma } else { params.sigma().unwrap_or(0.0) };
     gaussian_normalise(normalised.as_mut_slice(), sigma);
     let vectors = FrameVectors::new(normalised);
     timings.normalise = clock.elapsed();
@@ -228,7 +235,26 @@ fn analyse_strains_reporting(
         unmerged: matrices.unmerged,
         segments: matrices.segments,
         timings,
+        notices,
     }
+}
+
+/// When every strain is below the floor that rounding explains ([`ValidParams::strain_floor`]),
+/// sets them all to 0 (so δ = 0, every s̄ is 1, D_f = 0 and the whole sequence is one
+/// segment) and says so; otherwise leaves them.
+fn below_the_rounding_floor(strains: &mut StrainMatrix, params: &ValidParams) -> Option<String> {
+    let floor = params.strain_floor();
+    let values = strains.as_mut_slice();
+    let largest = values.par_iter().map(|v| v.abs()).reduce(|| 0.0, f32::max);
+    if values.is_empty() || f64::from(largest) >= floor || largest == 0.0 {
+        return None;
+    }
+    values.par_iter_mut().for_each(|v| *v = 0.0);
+    Some(format!(
+        "no deformation: every strain is below {floor:e} (the largest is {largest:.1e}), which \
+         is rounding of a rigid motion, not deformation; the sequence is one segment. Rigid \
+         motion of parts needs a rotation descriptor, which deformseg does not have yet"
+    ))
 }
 
 /// Eq. (2) and (3) as M × M matrices, then Algorithm 1 and the merge.
@@ -439,6 +465,42 @@ mod tests {
         let silent = analyse(&animation.sequence, &reference, &params).unwrap();
         let stages = recorded.stages.into_inner().unwrap();
         (stages, seen.unwrap().boundaries(), silent.boundaries())
+    }
+
+    /// Regression: a mesh that only rotates rigidly has strains of ≈ 1e-16, δ of ≈ 1e-16,
+    /// and eq. (1) turned that rounding into 5 segments. Now: one segment, and a notice.
+    #[test]
+    fn a_rigidly_rotating_mesh_is_one_segment_with_a_notice() {
+        let rest = creature(&SynthConfig::default()).sequence;
+        let pose = rest.frames()[0].clone();
+        let frames: Vec<Positions> = (0..90)
+            .map(|t| {
+                // Three phases of rotation: about z, then x, then back, with a drift.
+                let angle = f64::from(t) * 0.05;
+                let (sin, cos) = angle.sin_cos();
+                pose.iter()
+                    .map(|&[x, y, z]| match t / 30 {
+                        0 => [cos * x - sin * y, sin * x + cos * y, z],
+                        1 => [x, cos * y - sin * z, sin * y + cos * z + 0.1],
+                        _ => [cos * x + sin * z, y - 2.0, -sin * x + cos * z],
+                    })
+                    .collect()
+            })
+            .collect();
+        let sequence = crate::sequence::Sequence::new(rest.topology().clone(), frames).unwrap();
+        let params = Params::default().validate().unwrap();
+        let analysis = analyse(&sequence, &Reference::default(), &params).unwrap();
+        assert_eq!(analysis.boundaries(), vec![0]);
+        assert_eq!(analysis.notices.len(), 1, "{:?}", analysis.notices);
+        assert!(analysis.notices[0].contains("no deformation"));
+        // With the check off, the rounding noise is what eq. (1) segments.
+        let unchecked = Params {
+            strain_floor: 0.0,
+            theta2: 0.0,
+            ..Params::default()
+        };
+        let noisy = analyse(&sequence, &Reference::default(), &unchecked.validate().unwrap());
+        assert!(noisy.unwrap().boundaries().len() > 1);
     }
 
     #[test]

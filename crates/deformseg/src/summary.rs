@@ -33,6 +33,10 @@ pub struct Summary {
     /// The input's known clips (a glTF document's animations), when it has them.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub clips: Vec<Clip>,
+    /// What the user should know about the result (for example, that nothing deformed);
+    /// absent when there is nothing to say.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notices: Vec<String>,
 }
 
 /// The parameters, given and derived.
@@ -104,6 +108,7 @@ impl Summary {
             rho: analysis.rho,
             max_dissimilarity: analysis.max_dissimilarity,
         });
+        summary.notices = analysis.notices.clone();
         summary
     }
 
@@ -138,6 +143,7 @@ impl Summary {
                 .collect(),
             boundaries: boundaries.to_vec(),
             clips: Vec::new(),
+            notices: Vec::new(),
         }
     }
 

@@ -131,3 +131,61 @@ fn strains_are_dropped_unless_asked_for() {
     assert_eq!(with.strains.as_ref().unwrap().frames(), with.frames());
     assert_eq!(with.boundaries(), analysis.boundaries());
 }
+
+/// Regression: fit-theta printed the ends of its best interval, rounded up, and
+/// `segment --theta1 <end>` then gave another segmentation (F1 0.77 instead of 0.857). The
+/// fit's `theta1` is one value inside the interval: segmenting every fitted sequence at it,
+/// as `segment --theta1` does, gives the fitted mean F1 exactly; `--theta1 auto` likewise
+/// reproduces at the value it reports.
+#[test]
+fn the_fitted_theta1_reproduces_the_fitted_f1_when_segmenting_again() {
+    use deformseg::fit_theta::{analyse_with_auto_theta1, fit, sweep};
+    use deformseg::metrics::score;
+    use deformseg::progress::Silent;
+    let params = Params::default().validate().unwrap().dense();
+    let mut fitted = Vec::new();
+    let mut sequences = Vec::new();
+    for seed in [5, 11, 17] {
+        let synthetic = creature(&SynthConfig {
+            seed,
+            ..SynthConfig::default()
+        });
+        let analysis = analyse(&synthetic.sequence, &Reference::Frame(0), &params).unwrap();
+        let within = analysis.within_segment.as_ref().unwrap();
+        let intervals = sweep(within, params.theta2() * analysis.frames() as f64);
+        fitted.push((intervals, synthetic.boundaries.clone(), analysis.frames()));
+        sequences.push(synthetic);
+    }
+    let result = fit(&fitted, TOLERANCE);
+    assert!(result.theta1 > result.best.0 && result.theta1 <= result.best.1);
+    let chosen = params.with_theta1(result.theta1).unwrap();
+    let mut total = 0.0;
+    for synthetic in &sequences {
+        let found = analyse(&synthetic.sequence, &Reference::Frame(0), &chosen)
+            .unwrap()
+            .boundaries();
+        total += score(
+            &found,
+            &synthetic.boundaries,
+            synthetic.sequence.frames().len(),
+            TOLERANCE,
+        )
+        .f1;
+        // The auto choice, too, reproduces at the θ1 it reports.
+        let (auto, theta1) =
+            analyse_with_auto_theta1(&synthetic.sequence, &Reference::Frame(0), &params, &Silent)
+                .unwrap();
+        let again = analyse(
+            &synthetic.sequence,
+            &Reference::Frame(0),
+            &params.with_theta1(theta1).unwrap(),
+        )
+        .unwrap();
+        assert_eq!(again.boundaries(), auto.boundaries(), "auto θ1 {theta1}");
+        // Printed with few digits: no 17-digit values.
+        assert!(theta1.to_string().len() <= 8, "{theta1}");
+    }
+    let mean = total / sequences.len() as f64;
+    assert_eq!(mean, result.f1, "θ1 {} in {:?}", result.theta1, result.best);
+    assert!(result.theta1.to_string().len() <= 10, "{}", result.theta1);
+}
