@@ -61,13 +61,17 @@ pub struct ReadingArgs {
     /// share; its vertex count must equal the point count.
     #[arg(long, value_name = "MESH")]
     pub topology: Option<PathBuf>,
-    /// For a glTF input: frames per second at which animations are sampled.
-    #[arg(long, default_value_t = 30.0)]
-    pub fps: f64,
+    /// For a glTF input: frames per second at which animations are sampled. [default: 30]
+    #[arg(long)]
+    pub fps: Option<f64>,
     /// For a glTF input: sample only this animation. [default: every animation, one after
     /// another, in file order]
     #[arg(long, value_name = "NAME")]
     pub animation: Option<String>,
+    /// For a .gltf input: read external buffers even from outside the document's folder
+    /// (an absolute path, or `..` out of it); only regular files are ever read.
+    #[arg(long)]
+    pub gltf_buffers_anywhere: bool,
 }
 
 impl ReadingArgs {
@@ -76,8 +80,9 @@ impl ReadingArgs {
         InputOptions {
             topology: self.topology.clone(),
             gltf: GltfOptions {
-                fps: self.fps,
+                fps: self.fps.unwrap_or(30.0),
                 animation: self.animation.clone(),
+                buffers_outside_folder: self.gltf_buffers_anywhere,
             },
         }
     }
@@ -142,9 +147,9 @@ impl std::fmt::Display for Theta1Arg {
 pub struct MethodArgs {
     /// θ1 in (0, 1]: a window is a segment when its D_s is below ρ = θ1 · max D_s; or
     /// `auto`: the middle of the widest θ1 interval over which the number of segments stays
-    /// the same (needs the dense matrices).
-    #[arg(long, default_value_t = Theta1Arg::Value(DEFAULT_THETA1))]
-    pub theta1: Theta1Arg,
+    /// the same (needs the dense matrices). [default: 0.8]
+    #[arg(long)]
+    pub theta1: Option<Theta1Arg>,
     /// θ2 in [0, 1]: segments shorter than θ2 · M frames are merged into a neighbour.
     #[arg(long, default_value_t = DEFAULT_THETA2)]
     pub theta2: f64,
@@ -163,8 +168,8 @@ impl MethodArgs {
     pub fn params(&self) -> Params {
         Params {
             theta1: match self.theta1 {
-                Theta1Arg::Value(v) => v,
-                Theta1Arg::Auto => DEFAULT_THETA1,
+                Some(Theta1Arg::Value(v)) => v,
+                Some(Theta1Arg::Auto) | None => DEFAULT_THETA1,
             },
             theta2: self.theta2,
             strain: self.strain.into(),
@@ -199,7 +204,7 @@ impl ComputeArgs {
     }
 }
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum ComputeArg {
     /// Dense when it fits the memory budget, banded otherwise.
     Auto,

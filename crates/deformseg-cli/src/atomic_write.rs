@@ -2,7 +2,7 @@
 
 use std::fs::File;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 
@@ -16,19 +16,113 @@ pub fn write_atomically(path: &Path, bytes: &[u8], inputs: &[&Path]) -> Result<(
 }
 
 /// Like [`write_atomically`], with the contents streamed by `fill` into the temporary file.
+///
+/// Atomic replacement is for regular files only: a symlink is followed and its target
+/// replaced (the link stays a link); a device, FIFO or other special file (`/dev/null`,
+/// `/dev/stdout`, a named pipe) is written directly, as a shell's `>` would; a folder is
+/// refused. A file is never swapped for a different kind of file.
 pub fn write_file_atomically(
     path: &Path,
     inputs: &[&Path],
     fill: impl FnOnce(&mut File) -> Result<()>,
 ) -> Result<()> {
     refuse_inputs(path, inputs)?;
-    let mut file = tempfile::NamedTempFile::new_in(parent(path))
-        .with_context(|| format!("{}: cannot create a temporary file", parent(path).display()))?;
+    let (target, mode) = match destination(path)? {
+        Destination::Special(target) => {
+            let mut file = std::fs::OpenOptions::new()
+                .write(true)
+                .open(&target)
+                .with_context(|| format!("{}: cannot open for writing", path.display()))?;
+            fill(&mut file)?;
+            return file
+                .flush()
+                .with_context(|| format!("{}: cannot write", path.display()));
+        }
+        Destination::Regular { target, mode } => (target, mode),
+    };
+    let mut file = tempfile::NamedTempFile::new_in(parent(&target)).with_context(|| {
+        format!(
+            "{}: cannot create a temporary file",
+            parent(&target).display()
+        )
+    })?;
     fill(file.as_file_mut())?;
-    make_ordinary(file.path(), 0o644)?;
-    file.persist(path)
+    make_ordinary(file.path(), mode)?;
+    file.persist(&target)
         .with_context(|| format!("{}: cannot write", path.display()))?;
     Ok(())
+}
+
+/// Where an output goes, by the kind of file that is there.
+enum Destination {
+    /// A regular file or nothing yet: replaced atomically, with these permissions.
+    Regular { target: PathBuf, mode: u32 },
+    /// A device, FIFO or socket: written in place.
+    Special(PathBuf),
+}
+
+/// Follows symlinks (up to 40, as the kernel does) to the file an output really names, and
+/// says how to write it.
+fn destination(path: &Path) -> Result<Destination> {
+    let mut target = path.to_path_buf();
+    for _ in 0..40 {
+        let metadata = match std::fs::symlink_metadata(&target) {
+            Ok(metadata) => metadata,
+            Err(error) if error.kind() == std::io::ErrorKind::NotFound => {
+                let folder = parent(&target);
+                if !folder.is_dir() {
+                    bail!(
+                        "{}: the folder {} does not exist; create it first",
+                        path.display(),
+                        folder.display()
+                    );
+                }
+                return Ok(Destination::Regular {
+                    target,
+                    mode: 0o644,
+                });
+            }
+            Err(error) => {
+                return Err(error).with_context(|| format!("{}: cannot inspect", path.display()));
+            }
+        };
+        let kind = metadata.file_type();
+        if kind.is_symlink() {
+            let link = std::fs::read_link(&target)
+                .with_context(|| format!("{}: cannot read the link", target.display()))?;
+            target = parent(&target).join(link);
+        } else if kind.is_dir() {
+            bail!("{}: is a folder; give a file name", path.display());
+        } else if kind.is_file() {
+            return Ok(Destination::Regular {
+                target,
+                mode: permissions_of(&metadata),
+            });
+        } else {
+            return Ok(Destination::Special(target));
+        }
+    }
+    bail!("{}: too many levels of symbolic links", path.display())
+}
+
+fn permissions_of(metadata: &std::fs::Metadata) -> u32 {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        metadata.permissions().mode() & 0o7777
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = metadata;
+        0o644
+    }
+}
+
+/// Checks, before any work is done, that an output file could be written: not an input, not
+/// a folder, in a folder that exists. The write itself checks again.
+pub fn check_output(path: &Path, inputs: &[&Path]) -> Result<()> {
+    refuse_inputs(path, inputs)?;
+    destination(path).map(|_| ())
 }
 
 /// Fills a new folder at `path` through a temporary folder beside it, renamed into place. An

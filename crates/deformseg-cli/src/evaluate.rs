@@ -6,13 +6,21 @@ use deformseg::evaluate::{Evaluation, RunOptions, evaluate};
 use deformseg::suite;
 
 use crate::args::EvaluateArgs;
-use crate::atomic_write::write_atomically;
+use crate::atomic_write::{check_output, write_atomically};
 use crate::progress::Bars;
 use crate::segment::{open_input, parse_reference};
+use crate::usage::usage;
 
 pub fn run(args: &EvaluateArgs) -> Result<()> {
     let params = args.method.params().validate()?;
+    if args.suite && !args.inputs.is_empty() {
+        return Err(usage(format!(
+            "--suite runs the built-in suite and reads no input: leave out {}",
+            args.inputs[0].display()
+        )));
+    }
     if args.suite {
+        check_output(&args.results, &[])?;
         let shared = std::path::Path::new("../shared/data");
         let bars = Bars::new(!args.json);
         let report = suite::run(&params, args.tolerance, shared, &bars)?;

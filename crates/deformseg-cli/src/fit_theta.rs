@@ -5,7 +5,7 @@ use deformseg::fit_theta::{fit, sweep};
 use deformseg::pipeline::{Reference, analyse_reporting};
 
 use crate::args::FitThetaArgs;
-use crate::atomic_write::write_atomically;
+use crate::atomic_write::{check_output, write_atomically};
 use crate::progress::Bars;
 use crate::segment::open_input;
 use crate::theta_plot;
@@ -19,6 +19,10 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
         );
     }
     let params = args.method.params().validate()?.dense();
+    if let Some(path) = &args.plot {
+        let truths: Vec<&std::path::Path> = args.truth.iter().map(|p| p.as_path()).collect();
+        check_output(path, &truths)?;
+    }
     let bars = Bars::new(!args.json);
     let mut sequences = Vec::new();
     for (input, truth_path) in args.inputs.iter().zip(&args.truth) {

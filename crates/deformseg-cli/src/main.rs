@@ -18,6 +18,7 @@ mod report;
 mod segment;
 mod table;
 mod theta_plot;
+mod usage;
 
 use clap::Parser;
 
@@ -36,7 +37,7 @@ fn main() -> std::process::ExitCode {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(error) => {
             eprintln!("deformseg: error: {error:#}");
-            std::process::ExitCode::FAILURE
+            std::process::ExitCode::from(usage::exit_status(&error))
         }
     }
 }

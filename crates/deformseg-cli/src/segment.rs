@@ -6,19 +6,22 @@ use anyhow::{Context, Result, bail};
 use deformseg::baseline::Method;
 use deformseg::evaluate::{RunOptions, run_method};
 use deformseg::fit_theta::analyse_with_auto_theta1;
-use deformseg::io::input::Input;
+use deformseg::io::input::{Format, Input};
 use deformseg::pipeline::{Analysis, Reference, analyse_reporting};
 use deformseg::summary::Summary;
 
 use deformseg::sequence::FrameSource;
 
-use crate::args::{ReadingArgs, SegmentArgs, Theta1Arg};
-use crate::atomic_write::write_atomically;
+use crate::args::{ComputeArg, ReadingArgs, SegmentArgs, Theta1Arg};
+use crate::atomic_write::{check_output, write_atomically};
 use crate::progress::{Bars, Observed};
 use crate::table::{describe_timings, format_table};
+use crate::usage::usage;
 use crate::{heatmap, npz, report};
 
 pub fn run(args: &SegmentArgs) -> Result<()> {
+    let method = Method::from(args.method_choice);
+    check_options(args, method)?;
     let params = deformseg::params::Params {
         // The raw strains are held only for the outputs that show them.
         keep_strains: args.strains || args.report.is_some(),
@@ -27,22 +30,42 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     .validate()?;
     let bars = Bars::new(!args.json);
     let mut input = open_input(&args.input.inputs, &args.input.reading)?;
-    let method = Method::from(args.method_choice);
+    let params = params.for_precision(input.double_precision);
+    let reference = parse_reference(args.reference.as_deref(), &input)?;
+    // Every output, and the memory the options need, are checked before any frame is read.
+    let inputs: Vec<PathBuf> = input_paths(&input, &reference)
+        .into_iter()
+        .map(Path::to_path_buf)
+        .collect();
+    let input_refs: Vec<&Path> = inputs.iter().map(PathBuf::as_path).collect();
+    for path in outputs(args) {
+        check_output(path, &input_refs)?;
+    }
+    let needs_dense = pictures_asked(args) || matches!(args.method.theta1, Some(Theta1Arg::Auto));
+    let params = if needs_dense && method == Method::Paper {
+        let frames = input.source().frame_count();
+        params.check_memory(
+            format!("the dense matrices of {frames} frames that --theta1 auto, --heatmap, --matrices and --report need"),
+            deformseg::params::ValidParams::dense_bytes(frames),
+            "leave out those options (the banded path needs memory ∝ M × longest segment), or give a larger --memory-budget",
+        )?;
+        params.dense()
+    } else {
+        params
+    };
     if method != Method::Paper {
         // The baselines read frames without reporting; the paper's pipeline reports itself.
         input = Observed::wrap_input(input, "reading frames", &bars);
     }
-    let params = params.for_precision(input.double_precision);
     let sequence = input.source();
-    let reference = parse_reference(args.reference.as_deref(), &input)?;
     let (summary, timings, analysis) = if method == Method::Paper {
         let (analysis, params) = match args.method.theta1 {
-            Theta1Arg::Auto => {
+            Some(Theta1Arg::Auto) => {
                 let (analysis, theta1) =
                     analyse_with_auto_theta1(sequence, &reference, &params, &bars)?;
                 (analysis, params.dense().with_theta1(theta1)?)
             }
-            Theta1Arg::Value(_) => (
+            _ => (
                 analyse_reporting(sequence, &reference, &params, &bars)?,
                 params,
             ),
@@ -62,13 +85,11 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         (summary, None, None)
     };
     let summary = summary.with_clips(input.clips.clone());
-    let inputs: Vec<&Path> = input_paths(&input, &reference);
-    if args.heatmap.is_some() || args.matrices.is_some() || args.report.is_some() {
-        let Some(analysis) = &analysis else {
-            bail!(
-                "--heatmap, --matrices and --report draw the paper's matrices: use --method paper"
-            );
-        };
+    let inputs = input_refs;
+    if pictures_asked(args) {
+        let analysis = analysis
+            .as_ref()
+            .context("the options were checked: pictures come with the paper's method")?;
         write_pictures(args, sequence, analysis, &summary, &inputs)?;
     }
     let json = summary.to_json();
@@ -87,6 +108,52 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Options that cannot work together, or values out of range, refused before anything is
+/// read (usage errors, exit status 2).
+fn check_options(args: &SegmentArgs, method: Method) -> Result<()> {
+    if pictures_asked(args) && method != Method::Paper {
+        return Err(usage(format!(
+            "--heatmap, --matrices and --report draw the paper's matrices; --method {} has none: use --method paper",
+            method.name()
+        )));
+    }
+    if pictures_asked(args) && args.method.compute.compute == ComputeArg::Banded {
+        return Err(usage(
+            "--heatmap, --matrices and --report draw the dense matrices: leave out --compute banded",
+        ));
+    }
+    if method != Method::Paper && args.method.theta1.is_some() {
+        return Err(usage(format!(
+            "--theta1 is the paper's threshold; --method {} does not use it",
+            method.name()
+        )));
+    }
+    if !(args.report_max_mb.is_finite() && args.report_max_mb > 0.0) {
+        return Err(usage(format!(
+            "--report-max-mb {} must be a positive number of megabytes",
+            args.report_max_mb
+        )));
+    }
+    if args.strains && args.matrices.is_none() {
+        return Err(usage(
+            "--strains adds the strains to --matrices OUT.npz: give --matrices too",
+        ));
+    }
+    Ok(())
+}
+
+/// Whether any option draws or saves the dense matrices.
+fn pictures_asked(args: &SegmentArgs) -> bool {
+    args.heatmap.is_some() || args.matrices.is_some() || args.report.is_some()
+}
+
+/// Every file the command writes.
+fn outputs(args: &SegmentArgs) -> impl Iterator<Item = &PathBuf> {
+    [&args.output, &args.heatmap, &args.matrices, &args.report]
+        .into_iter()
+        .flatten()
 }
 
 /// Every file the run reads, which no output may overwrite.
@@ -183,9 +250,29 @@ fn heatmap_title(name: &str, summary: &Summary, analysis: &Analysis) -> String {
     )
 }
 
-/// Opens any input the library reads.
+/// Opens any input the library reads, with a notice for each reading option that its
+/// format ignores.
 pub fn open_input(inputs: &[PathBuf], reading: &ReadingArgs) -> Result<Input> {
-    Ok(deformseg::io::input::open(inputs, &reading.options())?)
+    let mut input = deformseg::io::input::open(inputs, &reading.options())?;
+    let format = input.format;
+    let gltf = matches!(format, Format::Gltf);
+    let cache = matches!(format, Format::Pc2 | Format::Mdd | Format::Npy);
+    let ignored = [
+        (reading.fps.is_some() && !gltf, "--fps"),
+        (reading.animation.is_some() && !gltf, "--animation"),
+        (
+            reading.gltf_buffers_anywhere && !gltf,
+            "--gltf-buffers-anywhere",
+        ),
+        (reading.topology.is_some() && !cache, "--topology"),
+    ];
+    for (_, flag) in ignored.iter().filter(|(given, _)| *given) {
+        input.notices.push(format!(
+            "{flag} is ignored: a {} input does not use it",
+            format.name()
+        ));
+    }
+    Ok(input)
 }
 
 /// `N` is a frame index; anything else is the path of a rest mesh.
@@ -195,6 +282,11 @@ pub fn parse_reference(text: Option<&str>, sequence: &Input) -> Result<Reference
     };
     if let Ok(index) = text.parse::<usize>() {
         return Ok(Reference::Frame(index));
+    }
+    if text.parse::<i64>().is_ok() {
+        return Err(usage(format!(
+            "--reference {text}: a frame index is 0 or more (or give a rest mesh's file)"
+        )));
     }
     let positions = sequence
         .load_reference(Path::new(text))

@@ -290,7 +290,8 @@ fn memory_budget_accepts_units_and_rejects_nonsense() {
     let dir = demo_folder(7);
     let folder = dir.path().join("creature");
     let folder = folder.to_str().unwrap();
-    let output = deformseg(&["segment", folder, "--json", "--memory-budget", "1K"]);
+    // 3 MiB holds this creature's strains (2.3 MiB) but would not hold large matrices.
+    let output = deformseg(&["segment", folder, "--json", "--memory-budget", "3M"]);
     assert!(output.status.success(), "{}", stderr(&output));
     let output = deformseg(&["segment", folder, "--memory-budget", "lots"]);
     assert_fails_with(&output, "--memory-budget");
@@ -587,5 +588,6 @@ fn report_fits_its_size_limit_by_subsampling_frames() {
         "--compute",
         "banded",
     ]);
-    assert_fails_with(&output, "--compute dense");
+    assert_fails_with(&output, "leave out --compute banded");
+    assert_eq!(output.status.code(), Some(2), "a usage error");
 }

@@ -96,6 +96,22 @@ pub enum Error {
         /// The file or input concerned.
         name: String,
     },
+    /// Work that would need more memory than the budget allows, refused before allocating.
+    #[error(
+        "{what} would need {needed} ({needed_bytes} bytes), over the memory budget of {budget}: {hint}"
+    )]
+    OverMemoryBudget {
+        /// What would be allocated, e.g. "the dense matrices of 100000 frames".
+        what: String,
+        /// Its size, for people.
+        needed: String,
+        /// Its size in bytes.
+        needed_bytes: u128,
+        /// The budget, for people.
+        budget: String,
+        /// What would fit instead.
+        hint: String,
+    },
     /// A parameter is outside its valid range.
     #[error("invalid {name} = {value}: {reason}")]
     InvalidParameter {

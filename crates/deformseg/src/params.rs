@@ -191,12 +191,38 @@ impl ValidParams {
         })
     }
 
+    /// The memory budget in bytes.
+    pub fn memory_budget(&self) -> u64 {
+        self.0.memory_budget
+    }
+
+    /// Refuses, before anything is allocated, work of `bytes` bytes over the memory budget
+    /// (or over the machine's memory, if that is smaller): `what` names it, `hint` says what
+    /// would fit.
+    pub fn check_memory(&self, what: impl Into<String>, bytes: u128, hint: &str) -> Result<()> {
+        let budget = self.0.memory_budget;
+        if bytes <= u128::from(budget) {
+            return Ok(());
+        }
+        Err(Error::OverMemoryBudget {
+            what: what.into(),
+            needed: crate::byte_size::format(u64::try_from(bytes).unwrap_or(u64::MAX)),
+            needed_bytes: bytes,
+            budget: crate::byte_size::format(budget),
+            hint: hint.to_owned(),
+        })
+    }
+
+    /// Bytes of the dense D_f and D_s of M frames: 16 M².
+    pub fn dense_bytes(frames: usize) -> u128 {
+        16 * (frames as u128) * (frames as u128)
+    }
+
     /// The path actually taken for M frames: `Auto` resolved against the memory budget.
     pub fn matrix_path(&self, frames: usize) -> MatrixPath {
         match self.0.matrices {
             MatrixPath::Auto => {
-                let dense_bytes = 16u128 * (frames as u128) * (frames as u128);
-                if dense_bytes <= u128::from(self.0.memory_budget) {
+                if Self::dense_bytes(frames) <= u128::from(self.0.memory_budget) {
                     MatrixPath::Dense
                 } else {
                     MatrixPath::Banded

@@ -151,6 +151,7 @@ pub fn analyse_reporting(
             hint: "the sequence is empty",
         });
     }
+    check_memory(frames, source.topology().triangle_count(), params)?;
     let clock = Instant::now();
     let (strains, degenerate) = strains_reporting(source, reference, params, progress)?;
     let strain_time = clock.elapsed();
@@ -158,6 +159,29 @@ pub fn analyse_reporting(
     analysis.degenerate_triangles = degenerate;
     analysis.timings.strain = strain_time;
     Ok(analysis)
+}
+
+/// Refuses, before reading a frame, a run whose strains (4·M·N bytes, twice when they are
+/// kept) or, on the dense path, matrices (16·M² bytes) would exceed the memory budget (the
+/// budget is what the dense matrices may take, as `--compute auto` reads it).
+fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result<()> {
+    let copies = if params.keep_strains() { 2 } else { 1 };
+    let strains = 4 * copies * (frames as u128) * (triangles as u128);
+    params.check_memory(
+        format!("the strains of {frames} frames × {triangles} triangles"),
+        strains,
+        "fewer frames would fit (a lower --fps for a glTF, or a part of the sequence), or a \
+         larger --memory-budget",
+    )?;
+    if params.matrix_path(frames) == MatrixPath::Dense {
+        params.check_memory(
+            format!("the dense matrices D_f and D_s of {frames} frames (16·M² bytes)"),
+            ValidParams::dense_bytes(frames),
+            "use --compute banded (the same segments in memory ∝ M × longest segment); \
+             --theta1 auto, --heatmap, --matrices and --report need the dense matrices",
+        )?;
+    }
+    Ok(())
 }
 
 /// The strains of every frame of `source` against `reference` (M × N), and the number of
@@ -207,7 +231,11 @@ fn analyse_strains_reporting(
     if let Some(notice) = below_the_rounding_floor(&mut normalised, params) {
         notices.push(notice);
     }
-    let sigma = if notices.is_empty() { sigma } else { params.sigma().unwrap_or(0.0) };
+    let sigma = if notices.is_empty() {
+        sigma
+    } else {
+        params.sigma().unwrap_or(0.0)
+    };
     gaussian_normalise(normalised.as_mut_slice(), sigma);
     let vectors = FrameVectors::new(normalised);
     timings.normalise = clock.elapsed();
@@ -499,7 +527,11 @@ mod tests {
             theta2: 0.0,
             ..Params::default()
         };
-        let noisy = analyse(&sequence, &Reference::default(), &unchecked.validate().unwrap());
+        let noisy = analyse(
+            &sequence,
+            &Reference::default(),
+            &unchecked.validate().unwrap(),
+        );
         assert!(noisy.unwrap().boundaries().len() > 1);
     }
 

@@ -129,6 +129,7 @@ fn at_two_fps(bytes: &[u8]) -> GltfSequence {
     let options = GltfOptions {
         fps: 2.0,
         animation: None,
+        ..GltfOptions::default()
     };
     gltf::read(bytes, &options).unwrap()
 }
@@ -388,6 +389,7 @@ fn two_animations_are_sampled_one_after_another_as_clips() {
         &GltfOptions {
             fps: 2.0,
             animation: Some("animation 1".into()),
+            ..GltfOptions::default()
         },
     )
     .unwrap();
@@ -608,6 +610,64 @@ fn gltf_json_with_an_external_buffer_reads_it_from_beside_the_file() {
     let (location, message) = gltf_error(&bytes);
     assert_eq!(location, "buffer 0");
     assert!(message.contains("external file"), "{message}");
+}
+
+/// Regression: a buffer URI naming `/dev/zero`, a FIFO or `../../dev/zero` hung the reader
+/// forever. Only regular files inside the document's folder are read, and only the bytes the
+/// document declares; `buffers_outside_folder` lets a trusted file reach further.
+#[test]
+fn external_buffers_are_read_only_from_regular_files_in_the_documents_folder() {
+    let mut b = Builder::default();
+    let positions = b.floats(&TRIANGLE, "VEC3", 3);
+    let dir = tempfile::tempdir().unwrap();
+    let inner = dir.path().join("model");
+    std::fs::create_dir(&inner).unwrap();
+    // The file holds more than declared: only the declared bytes are read.
+    let mut padded = b.bin.clone();
+    padded.extend(std::iter::repeat_n(7u8, 1000));
+    std::fs::write(dir.path().join("outside.bin"), &padded).unwrap();
+    std::fs::write(inner.join("inside.bin"), &padded).unwrap();
+    let fifo = inner.join("pipe.bin");
+    let name = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+    // SAFETY: a valid NUL-terminated path and mode.
+    assert_eq!(unsafe { libc::mkfifo(name.as_ptr(), 0o600) }, 0);
+    let open = |uri: &str, outside: bool| {
+        let document = json!({
+            "asset": {"version": "2.0"},
+            "buffers": [{"byteLength": b.bin.len(), "uri": uri}],
+            "bufferViews": b.views,
+            "accessors": b.accessors,
+            "scenes": [{"nodes": [0]}],
+            "nodes": [{"mesh": 0}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": positions}}]}]
+        });
+        let path = inner.join("scene.gltf");
+        std::fs::write(&path, serde_json::to_vec(&document).unwrap()).unwrap();
+        let options = GltfOptions {
+            buffers_outside_folder: outside,
+            ..GltfOptions::default()
+        };
+        gltf::open(&path, &options)
+    };
+    assert!(open("inside.bin", false).is_ok());
+    for (uri, expected) in [
+        ("/dev/zero", "outside the document's folder"),
+        (
+            "../../../../../../dev/zero",
+            "outside the document's folder",
+        ),
+        ("../outside.bin", "outside the document's folder"),
+        ("pipe.bin", "not a regular file"),
+        ("http://example.invalid/a.bin", "only data: URIs"),
+    ] {
+        let error = open(uri, false).err().expect(uri).to_string();
+        assert!(error.contains(expected), "{uri}: {error}");
+        assert!(error.contains("buffer 0"), "{uri}: {error}");
+    }
+    // Allowed outside: a regular file is read, a device still is not.
+    assert!(open("../outside.bin", true).is_ok());
+    let error = open("/dev/zero", true).err().expect("a device").to_string();
+    assert!(error.contains("not a regular file"), "{error}");
 }
 
 /// Two quantised triangles: SHORT positions scaled by their node (0.001), and normalised

@@ -54,6 +54,7 @@ fn robot_expressive_yields_its_fourteen_named_clips_back_to_back() {
         &GltfOptions {
             fps: 30.0,
             animation: Some("Wave".into()),
+            ..GltfOptions::default()
         },
     )
     .unwrap();

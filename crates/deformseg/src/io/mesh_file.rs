@@ -70,12 +70,45 @@ impl MeshFormat {
     }
 }
 
-/// Reads a mesh file in the format its extension names, or, for an unknown extension, the
-/// one its first bytes show (`ply`, `OFF`), else OBJ.
+/// Reads a mesh file (a frame, a `--topology` or a `--reference`): PLY when its first
+/// bytes say `ply`; else the format its extension names; for an unknown extension, the one
+/// its first bytes show (`OFF`), else OBJ. A file whose first bytes are those of another
+/// kind (a PC2 or MDD cache's header, glTF, NumPy, a zip) is refused by that name, instead
+/// of being parsed as OBJ text.
 pub fn open(path: &Path) -> Result<MeshFile> {
     let bytes = crate::io::byte_source::read_file(path)?;
-    let format = MeshFormat::from_extension(path).unwrap_or_else(|| sniff(&bytes));
+    if let Some(kind) = not_a_mesh(&bytes, path) {
+        return Err(crate::error::Error::Unsupported {
+            path: path.to_path_buf(),
+            message: format!("is {kind}, not a mesh (OBJ, PLY or OFF)"),
+        });
+    }
+    let format = if bytes.starts_with(b"ply") {
+        MeshFormat::Ply
+    } else {
+        MeshFormat::from_extension(path).unwrap_or_else(|| sniff(&bytes))
+    };
     format.parse(&bytes, path)
+}
+
+/// The kind of a file that is not a mesh, from its first bytes (or an MDD's extension).
+fn not_a_mesh(bytes: &[u8], path: &Path) -> Option<&'static str> {
+    let mdd = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("mdd"));
+    if bytes.starts_with(crate::io::pc2::MAGIC) {
+        Some("a PC2 point cache")
+    } else if bytes.starts_with(b"glTF") {
+        Some("a binary glTF (GLB)")
+    } else if bytes.starts_with(crate::io::npy::MAGIC) {
+        Some("a NumPy array")
+    } else if bytes.starts_with(b"PK\x03\x04") || bytes.starts_with(b"PK\x05\x06") {
+        Some("a zip archive (an .npz?)")
+    } else if mdd {
+        Some("an MDD point cache")
+    } else {
+        None
+    }
 }
 
 /// The single-mesh format that `bytes` look like.

@@ -69,8 +69,10 @@ pub fn open(path: &Path) -> Result<MeshFile> {
     parse(&bytes, path)
 }
 
-/// Parses OBJ text held in memory; `path` names the file in errors.
+/// Parses OBJ text held in memory; `path` names the file in errors. A UTF-8 byte-order mark
+/// at the start (which some Windows tools write) is skipped.
 pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
     let mut mesh = MeshFile {
         positions: Vec::with_capacity(bytes.len() / 40),
         triangles: Vec::with_capacity(bytes.len() / 20),
@@ -116,8 +118,8 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
             other if IGNORED.contains(&other) => {}
             other => {
                 return Err(error(format!(
-                    "unknown statement '{}'",
-                    String::from_utf8_lossy(other)
+                    "unknown statement {}",
+                    crate::io::excerpt::quoted(other)
                 )));
             }
         }
@@ -223,8 +225,8 @@ fn parse_face(
         rest = tail;
         let index = parse_entry(entry).ok_or_else(|| {
             format!(
-                "'{}' is not a face entry (i, i/j, i//k or i/j/k)",
-                String::from_utf8_lossy(entry)
+                "{} is not a face entry (i, i/j, i//k or i/j/k)",
+                crate::io::excerpt::quoted(entry)
             )
         })?;
         let resolved = resolve_index(index, vertices_so_far)?;

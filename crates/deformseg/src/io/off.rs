@@ -109,7 +109,7 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
             .ok_or_else(|| {
                 error(
                     count_line,
-                    format!("{what} {:?} is not a count", String::from_utf8_lossy(word)),
+                    format!("{what} {} is not a count", crate::io::excerpt::quoted(word)),
                 )
             })
     };
@@ -148,7 +148,7 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
             *axis = fast_float2::parse::<f64, _>(word).map_err(|_| {
                 error(
                     line,
-                    format!("{:?} is not a number", String::from_utf8_lossy(word)),
+                    format!("{} is not a number", crate::io::excerpt::quoted(word)),
                 )
             })?;
         }
@@ -195,8 +195,8 @@ fn read_face(
         .and_then(|n| usize::try_from(n).ok())
         .ok_or_else(|| {
             error(format!(
-                "face {face}: {:?} is not a vertex count",
-                String::from_utf8_lossy(words[0])
+                "face {face}: {} is not a vertex count",
+                crate::io::excerpt::quoted(words[0])
             ))
         })?;
     if n < 3 {
@@ -214,8 +214,8 @@ fn read_face(
     for word in &words[1..=n] {
         let index = parse_integer(word).ok_or_else(|| {
             error(format!(
-                "face {face}: {:?} is not an index",
-                String::from_utf8_lossy(word)
+                "face {face}: {} is not an index",
+                crate::io::excerpt::quoted(word)
             ))
         })?;
         if index < 0 || index as u64 >= vertices as u64 {

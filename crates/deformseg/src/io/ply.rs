@@ -567,7 +567,7 @@ impl<'a> Body<'a> {
             return fast_float2::parse::<f64, _>(token).map_err(|_| {
                 self.error_at(
                     Location::Line(line),
-                    format!("{:?} is not a number", String::from_utf8_lossy(token)),
+                    format!("{} is not a number", crate::io::excerpt::quoted(token)),
                 )
             });
         }
@@ -589,7 +589,7 @@ impl<'a> Body<'a> {
                 .ok_or_else(|| {
                     self.error_at(
                         Location::Line(line),
-                        format!("{:?} is not an integer", String::from_utf8_lossy(token)),
+                        format!("{} is not an integer", crate::io::excerpt::quoted(token)),
                     )
                 });
         }

@@ -13,6 +13,7 @@ pub fn resolve(
     blob: Option<Vec<u8>>,
     base: Option<&Path>,
     path: &Path,
+    outside_folder: bool,
 ) -> Result<Vec<Vec<u8>>> {
     let mut blob = blob;
     document
@@ -28,7 +29,9 @@ pub fn resolve(
                 gltf::buffer::Source::Bin => blob.take().ok_or_else(|| {
                     error("refers to the GLB binary chunk, which is missing".into())
                 })?,
-                gltf::buffer::Source::Uri(uri) => load_uri(uri, base).map_err(error)?,
+                gltf::buffer::Source::Uri(uri) => {
+                    load_uri(uri, base, buffer.length(), outside_folder).map_err(error)?
+                }
             };
             if data.len() < buffer.length() {
                 return Err(error(format!(
@@ -42,7 +45,16 @@ pub fn resolve(
         .collect()
 }
 
-fn load_uri(uri: &str, base: Option<&Path>) -> std::result::Result<Vec<u8>, String> {
+/// A buffer's bytes from its URI: a base64 `data:` URI, or a relative file beside the
+/// document. Of a file, only the `length` bytes the document declares are read, and only
+/// from a regular file inside the document's folder (unless `outside_folder`): a URI naming
+/// `/dev/zero`, a FIFO or `../../dev/urandom` used to hang the reader.
+fn load_uri(
+    uri: &str,
+    base: Option<&Path>,
+    length: usize,
+    outside_folder: bool,
+) -> std::result::Result<Vec<u8>, String> {
     if let Some(rest) = uri.strip_prefix("data:") {
         let (_, payload) = rest
             .split_once(";base64,")
@@ -51,13 +63,46 @@ fn load_uri(uri: &str, base: Option<&Path>) -> std::result::Result<Vec<u8>, Stri
             .decode(payload)
             .map_err(|e| format!("its base64 data URI is malformed: {e}"));
     }
+    if uri.contains("://") {
+        return Err(format!(
+            "refers to {uri:?}: only data: URIs and files beside the document are read"
+        ));
+    }
     let base = base.ok_or_else(|| {
         format!(
             "refers to the external file {uri:?}, which cannot be found without the document's path"
         )
     })?;
     let file = base.join(percent_decode(uri));
-    std::fs::read(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))
+    let real = file
+        .canonicalize()
+        .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+    let folder = base
+        .canonicalize()
+        .map_err(|e| format!("cannot read the folder {}: {e}", base.display()))?;
+    if !outside_folder && !real.starts_with(&folder) {
+        return Err(format!(
+            "refers to {uri:?}, which is outside the document's folder ({}); pass \
+             --gltf-buffers-anywhere if you trust the file",
+            real.display()
+        ));
+    }
+    let metadata = std::fs::metadata(&real).map_err(|e| format!("cannot read {uri:?}: {e}"))?;
+    if !metadata.is_file() {
+        return Err(format!(
+            "refers to {uri:?} ({}), which is not a regular file",
+            real.display()
+        ));
+    }
+    let opened =
+        std::fs::File::open(&real).map_err(|e| format!("cannot read {}: {e}", real.display()))?;
+    let mut data = Vec::with_capacity(length.min(metadata.len() as usize));
+    use std::io::Read as _;
+    opened
+        .take(length as u64)
+        .read_to_end(&mut data)
+        .map_err(|e| format!("cannot read {}: {e}", real.display()))?;
+    Ok(data)
 }
 
 /// Decodes `%XX` escapes of a relative URI.

@@ -40,6 +40,10 @@ pub struct GltfOptions {
     pub fps: f64,
     /// The one animation to sample, by name; `None` samples all of them in file order.
     pub animation: Option<String>,
+    /// Whether an external buffer's URI may name a file outside the glTF's folder (an
+    /// absolute path, or `..` out of it). Off by default: a downloaded model should not make
+    /// deformseg read `/dev/zero` or `../../etc/…`.
+    pub buffers_outside_folder: bool,
 }
 
 impl Default for GltfOptions {
@@ -47,6 +51,7 @@ impl Default for GltfOptions {
         Self {
             fps: 30.0,
             animation: None,
+            buffers_outside_folder: false,
         }
     }
 }
@@ -106,7 +111,13 @@ fn load(
     let mut root = gltf.document.into_json();
     let geometry = extensions::take_required(&mut root, path)?;
     let document = gltf::Document::from_json(root).map_err(|e| document_error(path, e))?;
-    let buffers = buffers::resolve(&document, gltf.blob, base, path)?;
+    let buffers = buffers::resolve(
+        &document,
+        gltf.blob,
+        base,
+        path,
+        options.buffers_outside_folder,
+    )?;
     let scene = Scene::new(&document, &buffers, path, geometry)?;
     GltfSequence::plan(scene, options, path)
 }
@@ -226,6 +237,13 @@ impl GltfSequence {
                 first,
                 last: plan.len() - 1,
             });
+        }
+        let renormalised = scene.renormalised_vertices();
+        if renormalised > 0 {
+            notices.push(format!(
+                "{renormalised} skinned vertices have joint weights that do not sum to one; \
+                 they were normalised, as players do"
+            ));
         }
         if plan.is_empty() {
             notices.push("the file has no animation: it is read as one frame at rest".to_owned());

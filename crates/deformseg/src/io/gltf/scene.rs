@@ -40,6 +40,8 @@ struct Part {
     targets: Vec<Vec<DVec3>>,
     /// Per vertex, its joint influences (joint slot in the skin, weight); empty unless skinned.
     influences: Vec<Vec<(u32, f64)>>,
+    /// How many of its vertices had joint weights not summing to one, and were normalised.
+    renormalised: usize,
 }
 
 #[derive(Debug, Clone)]
@@ -75,6 +77,13 @@ pub struct Scene {
     topology: Topology,
     /// The file, for errors.
     path: PathBuf,
+}
+
+impl Scene {
+    /// How many skinned vertices had joint weights not summing to one, and were normalised.
+    pub fn renormalised_vertices(&self) -> usize {
+        self.parts.iter().map(|p| p.renormalised).sum()
+    }
 }
 
 fn located(path: &Path, location: String, message: impl Into<String>) -> Error {
@@ -458,9 +467,9 @@ fn read_part(
         })
         .collect::<Result<Vec<_>>>()?;
     let skin = node.skin().map(|s| s.index());
-    let influences = match skin {
+    let (influences, renormalised) = match skin {
         Some(_) => read_influences(primitive, accessors, location, vertices)?,
-        None => Vec::new(),
+        None => (Vec::new(), 0),
     };
     Ok(Some(Part {
         node: node.index(),
@@ -468,6 +477,7 @@ fn read_part(
         positions,
         targets,
         influences,
+        renormalised,
     }))
 }
 
@@ -515,8 +525,9 @@ fn read_influences(
     accessors: &Accessors,
     location: &str,
     vertices: usize,
-) -> Result<Vec<Vec<(u32, f64)>>> {
+) -> Result<(Vec<Vec<(u32, f64)>>, usize)> {
     let mut influences = vec![Vec::new(); vertices];
+    let mut first_weights = None;
     for set in 0.. {
         let (Some(joints), Some(weights)) = (
             primitive.get(&Semantic::Joints(set)),
@@ -530,6 +541,7 @@ fn read_influences(
             Dimensions::Vec4,
             &[DataType::U8, DataType::U16],
         )?;
+        first_weights.get_or_insert(weights.index());
         let (weights, _) = accessors.floats(
             &weights,
             "WEIGHTS",
@@ -560,7 +572,42 @@ fn read_influences(
             "is skinned but has no JOINTS_0/WEIGHTS_0",
         ));
     }
-    Ok(influences)
+    let accessor = first_weights.unwrap_or(0);
+    let renormalised = normalise_weights(&mut influences, accessors.path, location, accessor)?;
+    Ok((influences, renormalised))
+}
+
+/// Scales every vertex's joint weights to sum to one, as players do (three.js, Blender's
+/// importer): a file whose weights sum to 0.98 would otherwise place those vertices short of
+/// where every viewer draws them. Returns how many vertices needed it (off by more than
+/// 1e-6, above the rounding of normalised 8- and 16-bit weights); a vertex whose weights are
+/// all zero or sum to no more than zero cannot be placed, and is an error naming it and the
+/// WEIGHTS_0 accessor.
+fn normalise_weights(
+    influences: &mut [Vec<(u32, f64)>],
+    path: &Path,
+    location: &str,
+    accessor: usize,
+) -> Result<usize> {
+    let mut renormalised = 0;
+    for (vertex, list) in influences.iter_mut().enumerate() {
+        let sum: f64 = list.iter().map(|&(_, w)| w).sum();
+        if !(sum > 0.0) || list.iter().any(|&(_, w)| w < 0.0) {
+            return Err(located(
+                path,
+                location.to_owned(),
+                format!(
+                    "vertex {vertex} has joint weights summing to {sum} or a negative weight \
+                     (WEIGHTS accessor {accessor}): a skinned vertex needs positive weights"
+                ),
+            ));
+        }
+        if (sum - 1.0).abs() > 1e-6 {
+            renormalised += 1;
+            list.iter_mut().for_each(|(_, w)| *w /= sum);
+        }
+    }
+    Ok(renormalised)
 }
 
 fn check_influences(part: &Part, skin: &Skin, path: &Path, location: &str) -> Result<()> {

@@ -1,0 +1,325 @@
+//! What a new user tripped over: outputs that replaced devices, problems found only after
+//! the whole computation, allocations that crashed, usage errors with the wrong status.
+
+use std::ffi::CString;
+use std::os::unix::fs::FileTypeExt;
+use std::path::Path;
+use std::process::{Command, Output};
+use std::time::Instant;
+
+fn deformseg(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_deformseg"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// The command failed with `status`, and its message says `text`.
+fn assert_fails(output: &Output, status: i32, text: &str) {
+    assert_eq!(output.status.code(), Some(status), "{}", stderr(output));
+    assert!(stderr(output).contains(text), "{}", stderr(output));
+}
+
+/// A small demo creature's frames in a fresh folder.
+fn frames() -> (tempfile::TempDir, String) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("creature");
+    let output = deformseg(&[
+        "demo",
+        "--frames",
+        "120",
+        "--triangles",
+        "200",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = out.to_str().unwrap().to_owned();
+    (dir, text)
+}
+
+fn segment_to(folder: &str, output: &Path) -> Output {
+    deformseg(&[
+        "segment",
+        folder,
+        "--output",
+        output.to_str().unwrap(),
+        "--json",
+    ])
+}
+
+fn is_json(bytes: &[u8]) -> bool {
+    serde_json::from_slice::<serde_json::Value>(bytes).is_ok_and(|v| v["boundaries"][0] == 0)
+}
+
+/// Regression: `--output /dev/null` run as root replaced the device node with a JSON file
+/// (the temporary-file-and-rename write). Each kind of file stays its kind.
+#[test]
+fn an_output_keeps_the_kind_of_file_it_names() {
+    let (dir, folder) = frames();
+    // A regular file is replaced whole.
+    let file = dir.path().join("result.json");
+    std::fs::write(&file, "old").unwrap();
+    assert!(segment_to(&folder, &file).status.success());
+    assert!(is_json(&std::fs::read(&file).unwrap()));
+
+    // A symlink is followed: the link stays, its target gets the JSON; a dangling link
+    // creates its target.
+    let target = dir.path().join("target.json");
+    std::fs::write(&target, "old").unwrap();
+    let link = dir.path().join("link.json");
+    std::os::unix::fs::symlink("target.json", &link).unwrap();
+    assert!(segment_to(&folder, &link).status.success());
+    assert!(
+        std::fs::symlink_metadata(&link)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(is_json(&std::fs::read(&target).unwrap()));
+    let dangling = dir.path().join("dangling.json");
+    std::os::unix::fs::symlink("made.json", &dangling).unwrap();
+    assert!(segment_to(&folder, &dangling).status.success());
+    assert!(
+        std::fs::symlink_metadata(&dangling)
+            .unwrap()
+            .file_type()
+            .is_symlink()
+    );
+    assert!(is_json(
+        &std::fs::read(dir.path().join("made.json")).unwrap()
+    ));
+
+    // A FIFO is written into, and stays a FIFO.
+    let fifo = dir.path().join("pipe");
+    let name = CString::new(fifo.to_str().unwrap()).unwrap();
+    // SAFETY: a valid NUL-terminated path and mode.
+    assert_eq!(unsafe { libc::mkfifo(name.as_ptr(), 0o600) }, 0);
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read(fifo).unwrap())
+    };
+    assert!(segment_to(&folder, &fifo).status.success());
+    assert!(is_json(&reader.join().unwrap()));
+    assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo());
+
+    // A character device (a private copy of /dev/null where we may make one, else the real
+    // one, which the old code replaced) stays a device.
+    let device = dir.path().join("null");
+    let device_name = CString::new(device.to_str().unwrap()).unwrap();
+    // SAFETY: a valid path; makedev(1, 3) is /dev/null's number.
+    let made = unsafe {
+        libc::mknod(
+            device_name.as_ptr(),
+            libc::S_IFCHR | 0o666,
+            libc::makedev(1, 3),
+        )
+    } == 0;
+    let device = if made { device } else { "/dev/null".into() };
+    let output = segment_to(&folder, &device);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let kind = std::fs::metadata(&device).unwrap().file_type();
+    assert!(
+        kind.is_char_device(),
+        "{} is no longer a device",
+        device.display()
+    );
+
+    // A folder is refused, by name.
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let output = segment_to(&folder, &empty);
+    assert_fails(&output, 1, "is a folder");
+}
+
+/// Regression: an output in a folder that does not exist, or pictures that need the dense
+/// matrices, failed only after the whole computation. Now before any frame is read.
+#[test]
+fn outputs_and_option_combinations_are_checked_before_any_work() {
+    let (dir, folder) = frames();
+    let missing = dir.path().join("no/such/folder/result.json");
+    let clock = Instant::now();
+    let output = segment_to(&folder, &missing);
+    assert_fails(&output, 1, "does not exist");
+    assert!(!stderr(&output).contains("frames"), "{}", stderr(&output));
+    let _ = clock.elapsed(); // not asserted: timing is for benches, not tests
+    let heatmap = dir.path().join("no/heat.png");
+    let output = deformseg(&["segment", &folder, "--heatmap", heatmap.to_str().unwrap()]);
+    assert_fails(&output, 1, "does not exist");
+    let picture = dir.path().join("heat.png");
+    let picture = picture.to_str().unwrap();
+    let output = deformseg(&["segment", &folder, "--heatmap", picture, "--method", "pca"]);
+    assert_fails(&output, 2, "--method paper");
+    let output = deformseg(&[
+        "segment",
+        &folder,
+        "--heatmap",
+        picture,
+        "--compute",
+        "banded",
+    ]);
+    assert_fails(&output, 2, "--compute banded");
+    // With auto, pictures take the dense path by themselves.
+    let output = deformseg(&["segment", &folder, "--heatmap", picture]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let output = deformseg(&["evaluate", "--suite", &folder]);
+    assert_fails(&output, 2, "reads no input");
+    let results = dir.path().join("none/results.md");
+    let output = deformseg(&[
+        "evaluate",
+        "--suite",
+        "--results",
+        results.to_str().unwrap(),
+    ]);
+    assert_fails(&output, 1, "does not exist");
+}
+
+/// Values that parse but are out of range, or options a method ignores, are usage errors:
+/// status 2, as clap's own; a bad input stays status 1.
+#[test]
+fn nonsense_is_a_usage_error_with_status_2() {
+    let (_dir, folder) = frames();
+    for (args, text) in [
+        (vec!["--theta1", "1.5"], "theta1"),
+        (vec!["--theta2=-1"], "theta2"),
+        (vec!["--sigma=-3"], "sigma"),
+        (vec!["--reference=-1"], "frame index"),
+        (vec!["--report-max-mb", "0"], "--report-max-mb"),
+        (
+            vec!["--method", "pca", "--theta1", "0.5"],
+            "does not use it",
+        ),
+        (vec!["--strains"], "--matrices"),
+    ] {
+        let mut all = vec!["segment", folder.as_str()];
+        all.extend(args.iter().copied());
+        assert_fails(&deformseg(&all), 2, text);
+    }
+    let output = deformseg(&["segment", &format!("{folder}/missing")]);
+    assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
+}
+
+/// Regression: `--memory-budget 1MB` was refused; sizes take the units people write.
+#[test]
+fn memory_budget_takes_decimal_and_binary_units() {
+    let (_dir, folder) = frames();
+    for size in ["1MB", "1 GB", "512MiB", "6g", "6G", "300KB"] {
+        let output = deformseg(&["segment", &folder, "--json", "--memory-budget", size]);
+        assert!(output.status.success(), "{size}: {}", stderr(&output));
+    }
+    let output = deformseg(&["segment", &folder, "--memory-budget", "6 parsecs"]);
+    assert_fails(&output, 2, "unknown unit");
+}
+
+/// Regression: `--compute dense` past the memory, and `demo --frames 100000000`, aborted
+/// with "memory allocation of … bytes failed" and a backtrace. Now they are refused before
+/// allocating, with what would fit.
+#[test]
+fn work_over_the_memory_budget_is_refused_before_allocating() {
+    let (_dir, folder) = frames();
+    let output = deformseg(&[
+        "segment",
+        &folder,
+        "--compute",
+        "dense",
+        "--memory-budget",
+        "100KB",
+    ]);
+    assert_fails(&output, 1, "--compute banded");
+    assert!(stderr(&output).contains("over the memory budget"));
+    let output = deformseg(&[
+        "segment",
+        &folder,
+        "--theta1",
+        "auto",
+        "--memory-budget",
+        "100KB",
+    ]);
+    assert_fails(&output, 1, "--theta1 auto");
+    // Banded needs no M² matrices: the same input runs within that budget.
+    let output = deformseg(&["segment", &folder, "--json", "--memory-budget", "100KB"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let output = deformseg(&["demo", "--frames", "100000000", "--triangles", "300"]);
+    assert_fails(&output, 1, "over the memory budget");
+    assert!(
+        !stderr(&output).contains("memory allocation"),
+        "{}",
+        stderr(&output)
+    );
+}
+
+/// Regression: `--topology`, `--reference` and list entries parsed any file as OBJ, so a
+/// PC2 given as `--topology` dumped binary to the terminal. Now the first bytes decide, and
+/// an error quotes at most 40 escaped characters.
+#[test]
+fn a_cache_given_as_a_mesh_is_named_and_no_raw_bytes_are_echoed() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cache");
+    let output = deformseg(&[
+        "demo",
+        "--frames",
+        "60",
+        "--triangles",
+        "100",
+        "--out",
+        out.to_str().unwrap(),
+        "--out-format",
+        "pc2",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let cache = out.join("creature.pc2");
+    let cache = cache.to_str().unwrap();
+    let output = deformseg(&["segment", cache, "--topology", cache]);
+    assert_fails(&output, 1, "is a PC2 point cache, not a mesh");
+    let topology = out.join("topology.obj");
+    let topology = topology.to_str().unwrap();
+    let output = deformseg(&[
+        "segment",
+        cache,
+        "--topology",
+        topology,
+        "--reference",
+        cache,
+    ]);
+    assert_fails(&output, 1, "is a PC2 point cache, not a mesh");
+    // A binary file with a mesh's extension: the excerpt is short and escaped.
+    let fake = dir.path().join("fake.obj");
+    let mut bytes = b"\x1b[2J\x07garbage".to_vec();
+    bytes.extend(std::iter::repeat_n(b'\x01', 500));
+    std::fs::write(&fake, &bytes).unwrap();
+    let output = deformseg(&["segment", fake.to_str().unwrap(), fake.to_str().unwrap()]);
+    let message = stderr(&output);
+    assert!(!output.status.success());
+    assert!(
+        !message.contains('\x1b') && !message.contains('\x07'),
+        "{message:?}"
+    );
+    assert!(message.contains("\\u{1b}"), "{message}");
+    assert!(message.len() < 400, "{message}");
+    // A UTF-8 byte-order mark before an OBJ is accepted.
+    let with_mark = dir.path().join("frames");
+    std::fs::create_dir(&with_mark).unwrap();
+    let text = std::fs::read(topology).unwrap();
+    for name in ["a1.obj", "a2.obj"] {
+        let mut marked = b"\xEF\xBB\xBF".to_vec();
+        marked.extend_from_slice(&text);
+        std::fs::write(with_mark.join(name), marked).unwrap();
+    }
+    let output = deformseg(&["segment", with_mark.to_str().unwrap(), "--json"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+}
+
+/// Reading options that the input's format ignores are said, not silently dropped.
+#[test]
+fn reading_options_an_input_ignores_give_a_notice() {
+    let (_dir, folder) = frames();
+    let output = deformseg(&["segment", &folder, "--fps", "60", "--animation", "Run"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let message = stderr(&output);
+    assert!(message.contains("--fps is ignored"), "{message}");
+    assert!(message.contains("--animation is ignored"), "{message}");
+}
