@@ -98,19 +98,19 @@ pub enum Error {
     },
     /// Work that would need more memory than the budget allows, refused before allocating.
     #[error(
-        "{what} would need {needed} ({needed_bytes} bytes), over the memory budget of {budget}: {hint}"
+        "{what} would need {} ({needed} bytes), over the memory budget of {}: {hint}",
+        crate::byte_size::format(*needed),
+        crate::byte_size::format(*budget)
     )]
     OverMemoryBudget {
         /// What would be allocated, e.g. "the dense matrices of 100000 frames".
         what: String,
-        /// Its size, for people.
-        needed: String,
-        /// Its size in bytes.
-        needed_bytes: u128,
-        /// The budget, for people.
-        budget: String,
+        /// Its size in bytes (saturated at `u64::MAX`).
+        needed: u64,
+        /// The budget in bytes.
+        budget: u64,
         /// What would fit instead.
-        hint: String,
+        hint: &'static str,
     },
     /// A parameter is outside its valid range.
     #[error("invalid {name} = {value}: {reason}")]

@@ -61,14 +61,15 @@ pub enum MatrixPath {
 
 /// A quarter of the machine's memory (from /proc/meminfo), or 4 GiB where that is unknown.
 pub fn default_memory_budget() -> u64 {
-    let total = std::fs::read_to_string("/proc/meminfo")
-        .ok()
-        .and_then(|text| {
-            let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
-            let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
-            Some(kib * 1024)
-        });
-    total.map_or(4 << 30, |bytes| bytes / 4)
+    machine_memory().map_or(4 << 30, |bytes| bytes / 4)
+}
+
+/// The machine's memory in bytes (MemTotal of /proc/meminfo), where it is known.
+pub fn machine_memory() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = text.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }
 
 impl Default for Params {
@@ -199,17 +200,24 @@ impl ValidParams {
     /// Refuses, before anything is allocated, work of `bytes` bytes over the memory budget
     /// (or over the machine's memory, if that is smaller): `what` names it, `hint` says what
     /// would fit.
-    pub fn check_memory(&self, what: impl Into<String>, bytes: u128, hint: &str) -> Result<()> {
-        let budget = self.0.memory_budget;
+    pub fn check_memory(
+        &self,
+        what: impl Into<String>,
+        bytes: u128,
+        hint: &'static str,
+    ) -> Result<()> {
+        let budget = self
+            .0
+            .memory_budget
+            .min(machine_memory().unwrap_or(u64::MAX));
         if bytes <= u128::from(budget) {
             return Ok(());
         }
         Err(Error::OverMemoryBudget {
             what: what.into(),
-            needed: crate::byte_size::format(u64::try_from(bytes).unwrap_or(u64::MAX)),
-            needed_bytes: bytes,
-            budget: crate::byte_size::format(budget),
-            hint: hint.to_owned(),
+            needed: u64::try_from(bytes).unwrap_or(u64::MAX),
+            budget,
+            hint,
         })
     }
 

@@ -520,12 +520,15 @@ fn assemble(mode: Mode, corners: &[u32]) -> Box<dyn Iterator<Item = [u32; 3]> + 
     }
 }
 
+/// One vertex's joint influences: (joint slot in the skin, weight).
+type Influences = Vec<(u32, f64)>;
+
 fn read_influences(
     primitive: &gltf::Primitive,
     accessors: &Accessors,
     location: &str,
     vertices: usize,
-) -> Result<(Vec<Vec<(u32, f64)>>, usize)> {
+) -> Result<(Vec<Influences>, usize)> {
     let mut influences = vec![Vec::new(); vertices];
     let mut first_weights = None;
     for set in 0.. {
@@ -584,7 +587,7 @@ fn read_influences(
 /// all zero or sum to no more than zero cannot be placed, and is an error naming it and the
 /// WEIGHTS_0 accessor.
 fn normalise_weights(
-    influences: &mut [Vec<(u32, f64)>],
+    influences: &mut [Influences],
     path: &Path,
     location: &str,
     accessor: usize,
@@ -592,7 +595,7 @@ fn normalise_weights(
     let mut renormalised = 0;
     for (vertex, list) in influences.iter_mut().enumerate() {
         let sum: f64 = list.iter().map(|&(_, w)| w).sum();
-        if !(sum > 0.0) || list.iter().any(|&(_, w)| w < 0.0) {
+        if sum.is_nan() || sum <= 0.0 || list.iter().any(|&(_, w)| w < 0.0) {
             return Err(located(
                 path,
                 location.to_owned(),
