@@ -276,15 +276,52 @@ fn cubic_spline_translation_follows_the_hermite_curve() {
 
 #[test]
 fn skinning_blends_joint_transforms_by_weight() {
+    // Vertex 0 on joint 0, vertex 1 on joint 1, vertex 2 half and half.
+    let bytes = skinned_triangle(&[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0]);
+    let sequence = at_two_fps(&bytes);
+    assert!(sequence.notices().is_empty(), "{:?}", sequence.notices());
+    // At rest the skin reproduces the mesh (the mesh node's own translation is ignored).
+    assert_close(
+        &sequence.frame(0).unwrap(),
+        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+    );
+    // At 1 s joint 1 moved by (0, 4, 0): vertex 1 moves by all of it, vertex 2 by half.
+    assert_close(
+        &sequence.frame(2).unwrap(),
+        &[[0.0, 0.0, 0.0], [1.0, 4.0, 0.0], [0.0, 3.0, 0.0]],
+    );
+}
+
+/// Regression: weights summing to 0.98 (a Mixamo Soldier's) were used as they are, leaving
+/// vertices short of where players draw them. They are normalised, with a notice; a vertex
+/// with no positive weight is an error naming it and its accessor.
+#[test]
+fn skin_weights_not_summing_to_one_are_normalised_and_zero_weights_refused() {
+    // Vertex 1 at 0.5 on joint 1, vertex 2 at 0.25 + 0.25: the same pose as 1 and 0.5 + 0.5.
+    let bytes = skinned_triangle(&[1.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.25, 0.25, 0.0, 0.0]);
+    let sequence = at_two_fps(&bytes);
+    assert_close(
+        &sequence.frame(2).unwrap(),
+        &[[0.0, 0.0, 0.0], [1.0, 4.0, 0.0], [0.0, 3.0, 0.0]],
+    );
+    assert_eq!(sequence.notices().len(), 1, "{:?}", sequence.notices());
+    assert!(sequence.notices()[0].starts_with("2 skinned vertices"));
+    let bytes = skinned_triangle(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0]);
+    let (location, message) = gltf_error(&bytes);
+    assert_eq!(location, "mesh 0 primitive 0");
+    assert!(
+        message.contains("vertex 1") && message.contains("WEIGHTS accessor 2"),
+        "{message}"
+    );
+}
+
+/// A triangle on a two-joint skin with these WEIGHTS_0 (4 per vertex), joint 1 moving by
+/// (0, 4, 0) over 1 s.
+fn skinned_triangle(weight_values: &[f32]) -> Vec<u8> {
     let mut b = Builder::default();
     let positions = b.floats(&TRIANGLE, "VEC3", 3);
-    // Vertex 0 on joint 0, vertex 1 on joint 1, vertex 2 half and half.
     let joints = b.bytes(&[0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0], "VEC4", 4);
-    let weights = b.floats(
-        &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0],
-        "VEC4",
-        4,
-    );
+    let weights = b.floats(weight_values, "VEC4", 4);
     // Joint 1 rests at x = 1; its inverse bind matrix undoes that.
     let inverse_bind = b.floats(
         &[
@@ -296,7 +333,7 @@ fn skinning_blends_joint_transforms_by_weight() {
     );
     let times = b.floats(&[0.0, 1.0], "SCALAR", 1);
     let moves = b.floats(&[1.0, 0.0, 0.0, 1.0, 4.0, 0.0], "VEC3", 3);
-    let bytes = b.glb(json!({
+    b.glb(json!({
         "scenes": [{"nodes": [0, 1]}],
         "nodes": [
             {"mesh": 0, "skin": 0, "translation": [100.0, 0.0, 0.0]},
@@ -309,18 +346,7 @@ fn skinning_blends_joint_transforms_by_weight() {
             "samplers": [{"input": times, "output": moves}],
             "channels": [{"sampler": 0, "target": {"node": 2, "path": "translation"}}]
         }]
-    }));
-    let sequence = at_two_fps(&bytes);
-    // At rest the skin reproduces the mesh (the mesh node's own translation is ignored).
-    assert_close(
-        &sequence.frame(0).unwrap(),
-        &[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
-    );
-    // At 1 s joint 1 moved by (0, 4, 0): vertex 1 moves by all of it, vertex 2 by half.
-    assert_close(
-        &sequence.frame(2).unwrap(),
-        &[[0.0, 0.0, 0.0], [1.0, 4.0, 0.0], [0.0, 3.0, 0.0]],
-    );
+    }))
 }
 
 #[test]
