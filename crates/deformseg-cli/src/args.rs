@@ -473,6 +473,10 @@ pub struct DemoArgs {
     /// Gaussian noise added to every vertex coordinate, in metres.
     #[arg(long, default_value_t = 0.0)]
     pub noise: f64,
+    /// Hold the first action's last pose for this many frames (part of --frames): a long
+    /// segment, as in a capture with a long rest pose.
+    #[arg(long, value_name = "FRAMES", default_value_t = 0)]
+    pub hold: usize,
     #[command(flatten)]
     pub compute: ComputeArgs,
 }

@@ -36,6 +36,7 @@ pub fn run(args: &DemoArgs) -> Result<()> {
         triangles: args.triangles,
         body: args.body.into(),
         noise: args.noise,
+        hold_frames: args.hold,
         ..SynthConfig::default()
     };
     // Posed on demand, for writing as for segmenting: no frame is held longer than needed.

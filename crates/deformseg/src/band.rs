@@ -1,64 +1,83 @@
-//! The banded path: D_f and D_s only where Algorithm 1 can look, near the diagonal.
+//! The banded path: what Algorithm 1 needs of D_f and D_s, in memory that does not grow with
+//! the length of a segment.
 //!
 //! A window [p, q] qualifies only if every pair inside it has D_f < ρ. For each frame n let
 //! lo(n) be the last m < n with D_f(m, n) ≥ ρ (none if there is no such m). Then
 //! D_s(p, q) < ρ exactly when lo(n) < p for every n in (p, q], so the reach
-//! r(p) = (first n > p with lo(n) ≥ p) − 1, non-decreasing in p. Column n is scanned upwards
-//! from n − 1, tile by tile, only until lo(n) is found; D_s is then kept for q ≤ r(p) only.
-//! Memory grows with M × (longest reach), not M².
+//! r(p) = (first n > p with lo(n) ≥ p) − 1, non-decreasing in p: O(M) memory.
 //!
-//! Every D_f comes from [`FrameVectors::distance_tile`], the same tiles as the dense path,
-//! so both paths see the same values and make the same choices.
+//! Algorithm 1 compares D_s only between windows of the longest qualifying length; every
+//! such window but one per interval is a window at its reach, [p, r(p)] (see
+//! [`crate::segment`]). So the band keeps, per start p, only D_s(p, r(p)), found by the
+//! recurrence D_s(p, q) = max(D_s(p + 1, q), D_s(p, q − 1), D_f(p, q)) swept from the last
+//! row up with two rows in memory; any other D_s is computed from tiles on demand
+//! ([`FrameVectors::max_over_window`]).
+//!
+//! **Tiles the triangle inequality decides.** With c_I a block's first frame and r_I the
+//! largest distance of its frames from c_I, every D_f of tile (I, J) lies in
+//! D(c_I, c_J) ± (r_I + r_J). While looking for lo(n), a tile whose upper bound is below ρ
+//! holds no value ≥ ρ and is skipped; a tile whose lower bound is at least ρ holds only such
+//! values, so lo(n) is its last row, without computing it. A tile of bit-identical frames
+//! (r_I = r_J = 0 and D(c_I, c_J) = 0) is all zeros, exactly as its GEMM would give
+//! ([`crate::dissimilarity`]), and is filled without arithmetic. Bounds get a margin for the
+//! rounding of both routes, so decisions are those of the dense path.
+//!
+//! Memory: the reaches, lo and D_s(p, r(p)) (O(M)), two rows of D_s, and the tiles of one row
+//! block of the band at a time.
+
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
-use crate::dissimilarity::FrameVectors;
+use crate::dissimilarity::{FrameVectors, Tile, TileBounds};
 use crate::progress::{Progress, Silent, Stage};
 
-/// D_s(p, q) for every start p and q in p..=r(p), and the reaches r.
+/// Per start p: the reach r(p) and D_s(p, r(p)).
 #[derive(Debug, Clone)]
 pub struct Band {
     reach: Vec<usize>,
-    /// Row p of D_s (q from p to r(p)) is `within[offsets[p]..offsets[p + 1]]`.
-    offsets: Vec<usize>,
-    within: Vec<f64>,
+    at_reach: Vec<f64>,
+    /// How the band's tiles were decided.
+    pub tiles: TileCounts,
 }
 
-/// One column of the D_f band: lo(n), and D_f(m, n) for m from lo(n) + 1 to n − 1.
-struct Column {
-    low: Option<usize>,
-    values: Vec<f64>,
-}
-
-impl Column {
-    fn first_row(&self) -> usize {
-        self.low.map_or(0, |m| m + 1)
-    }
+/// How many tiles the band computed, and how many the bounds decided without a GEMM.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct TileCounts {
+    /// Tiles computed by GEMM.
+    pub computed: usize,
+    /// Tiles the bounds decided (no value ≥ ρ, or every value ≥ ρ) while finding lo(n).
+    pub decided: usize,
+    /// Tiles of bit-identical frames, filled with zeros.
+    pub zero: usize,
 }
 
 impl Band {
-    /// Computes the band of D_f below ρ (> 0), the reaches, and D_s inside the band.
+    /// Computes the reaches and D_s at each reach for ρ > 0.
     pub fn new(vectors: &FrameVectors, rho: f64) -> Self {
         Self::new_reporting(vectors, rho, &Silent)
     }
 
-    /// [`Self::new`], advancing `progress` by one per column block of [`Stage::Band`].
+    /// [`Self::new`], advancing `progress` by one per column block (finding lo) and per row
+    /// block (the D_s sweep) of [`Stage::Band`].
     pub fn new_reporting(vectors: &FrameVectors, rho: f64, progress: &dyn Progress) -> Self {
-        progress.start(Stage::Band, vectors.blocks() as u64);
-        let columns: Vec<Column> = (0..vectors.blocks())
+        progress.start(Stage::Band, 2 * vectors.blocks() as u64);
+        let bounds = TileBounds::new(vectors);
+        let counts = Counts::default();
+        let lows: Vec<Option<usize>> = (0..vectors.blocks())
             .into_par_iter()
             .flat_map_iter(|block| {
-                let scanned = scan_column_block(vectors, block, rho);
+                let scanned = scan_column_block(vectors, &bounds, block, rho, &counts);
                 progress.advance(1);
                 scanned
             })
             .collect();
-        let reach = reaches(&columns);
-        let (offsets, within) = within_rows(&columns, &reach);
+        let reach = reaches(&lows);
+        let at_reach = within_at_reach(vectors, &bounds, &reach, &counts, progress);
         Self {
             reach,
-            offsets,
-            within,
+            at_reach,
+            tiles: counts.finish(),
         }
     }
 
@@ -67,67 +86,93 @@ impl Band {
         &self.reach
     }
 
-    /// D_s(p, q), for q in p..=r(p).
-    pub fn within(&self, p: usize, q: usize) -> f64 {
-        debug_assert!(
-            q >= p && q <= self.reach[p],
-            "({p}, {q}) is outside the band"
-        );
-        self.within[self.offsets[p] + (q - p)]
+    /// D_s(p, r(p)): the window from p to its reach.
+    pub fn within_at_reach(&self, p: usize) -> f64 {
+        self.at_reach[p]
     }
 
-    /// Number of D_s values kept: Σ (r(p) − p + 1).
+    /// Number of D_s values kept: one per frame.
     pub fn stored_values(&self) -> usize {
-        self.within.len()
+        self.at_reach.len()
     }
 }
 
-/// lo(n) and the band values of every column n in one block, scanning tiles upwards.
-fn scan_column_block(vectors: &FrameVectors, block: usize, rho: f64) -> Vec<Column> {
+#[derive(Default)]
+struct Counts {
+    computed: AtomicUsize,
+    decided: AtomicUsize,
+    zero: AtomicUsize,
+}
+
+impl Counts {
+    fn add(counter: &AtomicUsize) {
+        counter.fetch_add(1, Ordering::Relaxed);
+    }
+
+    fn finish(&self) -> TileCounts {
+        TileCounts {
+            computed: self.computed.load(Ordering::Relaxed),
+            decided: self.decided.load(Ordering::Relaxed),
+            zero: self.zero.load(Ordering::Relaxed),
+        }
+    }
+}
+
+/// lo(n) of every column n in one block, scanning row blocks upwards until every column has
+/// found its lo or the first frame is passed.
+fn scan_column_block(
+    vectors: &FrameVectors,
+    bounds: &TileBounds,
+    block: usize,
+    rho: f64,
+    counts: &Counts,
+) -> Vec<Option<usize>> {
     let columns = vectors.block(block);
-    let mut out: Vec<Column> = columns
-        .clone()
-        .map(|_| Column {
-            low: None,
-            values: Vec::new(),
-        })
-        .collect();
-    let mut open = columns.len();
+    let mut low: Vec<Option<usize>> = vec![None; columns.len()];
+    // Frame 0 has no earlier frame: it never looks.
+    let mut open = columns.clone().filter(|&n| n > 0).count();
     for row_block in (0..=block).rev() {
         if open == 0 {
             break;
         }
+        let (lower, upper) = bounds.range(row_block, block);
+        let rows = vectors.block(row_block);
+        if upper < rho {
+            Counts::add(&counts.decided);
+            continue;
+        }
+        if row_block < block && lower >= rho {
+            // Every pair of this tile is ≥ ρ: the last row is each open column's lo.
+            Counts::add(&counts.decided);
+            for found in low.iter_mut().filter(|l| l.is_none()) {
+                *found = Some(rows.end - 1);
+            }
+            break;
+        }
+        Counts::add(&counts.computed);
         let tile = vectors.distance_tile(row_block, block);
-        for (column, n) in out.iter_mut().zip(columns.clone()) {
-            if column.low.is_some() || n == 0 || tile.rows.start >= n {
+        for (found, n) in low.iter_mut().zip(columns.clone()) {
+            if found.is_some() || n == 0 || rows.start >= n {
                 continue;
             }
-            let top = tile.rows.end.min(n);
-            for m in (tile.rows.start..top).rev() {
-                let value = tile.get(m, n);
-                if value >= rho {
-                    column.low = Some(m);
-                    open -= 1;
-                    break;
-                }
-                column.values.push(value);
+            let top = rows.end.min(n);
+            if let Some(m) = (rows.start..top).rev().find(|&m| tile.get(m, n) >= rho) {
+                *found = Some(m);
+                open -= 1;
             }
         }
     }
-    for column in &mut out {
-        column.values.reverse();
-    }
-    out
+    low
 }
 
 /// r(p) = (first n > p with lo(n) ≥ p) − 1, by two pointers (r is non-decreasing).
-fn reaches(columns: &[Column]) -> Vec<usize> {
-    let frames = columns.len();
+fn reaches(lows: &[Option<usize>]) -> Vec<usize> {
+    let frames = lows.len();
     let mut reach = Vec::with_capacity(frames);
     let mut q = 0;
     for p in 0..frames {
         q = q.max(p);
-        while q + 1 < frames && columns[q + 1].low.is_none_or(|m| m < p) {
+        while q + 1 < frames && lows[q + 1].is_none_or(|m| m < p) {
             q += 1;
         }
         reach.push(q);
@@ -135,52 +180,89 @@ fn reaches(columns: &[Column]) -> Vec<usize> {
     reach
 }
 
-/// D_s inside the band, rows from the last to the first:
-/// D_s(p, q) = max(D_s(p + 1, q), D_s(p, q − 1), D_f(p, q)).
-fn within_rows(columns: &[Column], reach: &[usize]) -> (Vec<usize>, Vec<f64>) {
+/// D_s(p, r(p)) for every p, by the recurrence swept from the last row to the first, one row
+/// block at a time with that block's tiles of the band (computed in parallel; zero tiles
+/// not at all), and two rows of D_s.
+fn within_at_reach(
+    vectors: &FrameVectors,
+    bounds: &TileBounds,
+    reach: &[usize],
+    counts: &Counts,
+    progress: &dyn Progress,
+) -> Vec<f64> {
     let frames = reach.len();
-    let mut offsets = Vec::with_capacity(frames + 1);
-    offsets.push(0);
-    for (p, &r) in reach.iter().enumerate() {
-        offsets.push(offsets[p] + (r - p + 1));
-    }
-    let mut within = vec![0.0; offsets[frames]];
-    for p in (0..frames).rev() {
-        let (row, below) = within[offsets[p]..].split_at_mut(offsets[p + 1] - offsets[p]);
-        for q in p + 1..=reach[p] {
-            let column = &columns[q];
-            let frame = column.values[p - column.first_row()];
-            // Row p + 1 starts at q = p + 1, directly after row p in memory.
-            let lower = below[q - (p + 1)];
-            row[q - p] = frame.max(lower).max(row[q - p - 1]);
+    let mut at_reach = vec![0.0; frames];
+    // Row p + 1 of D_s, for q from p + 1 to r(p + 1).
+    let mut below: Vec<f64> = Vec::new();
+    let mut row: Vec<f64> = Vec::new();
+    for block in (0..vectors.blocks()).rev() {
+        let rows = vectors.block(block);
+        let last_block = FrameVectors::block_of(reach[rows.end - 1]);
+        let tiles: Vec<Option<Tile>> = (block..=last_block)
+            .into_par_iter()
+            .map(|column_block| {
+                if bounds.is_zero(block, column_block) {
+                    Counts::add(&counts.zero);
+                    None
+                } else {
+                    Counts::add(&counts.computed);
+                    Some(vectors.distance_tile(block, column_block))
+                }
+            })
+            .collect();
+        let frame = |p: usize, q: usize| {
+            tiles[FrameVectors::block_of(q) - block]
+                .as_ref()
+                .map_or(0.0, |tile| tile.get(p, q))
+        };
+        for p in rows.rev() {
+            row.clear();
+            row.push(0.0);
+            for q in p + 1..=reach[p] {
+                // reach[p + 1] ≥ reach[p], so row p + 1 holds q.
+                let value = frame(p, q).max(below[q - (p + 1)]).max(row[q - p - 1]);
+                row.push(value);
+            }
+            at_reach[p] = row[reach[p] - p];
+            std::mem::swap(&mut row, &mut below);
         }
+        progress.advance(1);
     }
-    (offsets, within)
+    at_reach
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dissimilarity::TILE;
     use crate::segment::reaches as dense_reaches;
     use crate::strain::StrainMatrix;
     use crate::within_segment::within_segment_dissimilarity;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
-    #[test]
-    fn band_equals_the_dense_matrices_inside_it() {
+    /// A random walk (nearby frames alike, so the band is narrow), with a hold of
+    /// bit-identical frames across several tiles; long enough to span several tiles.
+    fn walk_with_hold(frames: usize, hold: std::ops::Range<usize>) -> FrameVectors {
         let mut rng = ChaCha8Rng::seed_from_u64(9);
-        // A random walk, so that nearby frames are alike and the band is narrow; long enough
-        // to span several tiles.
-        let (frames, triangles) = (700, 6);
-        let mut values = vec![0.0; frames * triangles];
+        let triangles = 6;
+        let mut values = vec![0.0f32; frames * triangles];
         for p in 1..frames {
             for t in 0..triangles {
-                values[p * triangles + t] =
-                    values[(p - 1) * triangles + t] + rng.random_range(-0.1..0.1);
+                let step = if hold.contains(&p) {
+                    0.0
+                } else {
+                    rng.random_range(-0.1..0.1)
+                };
+                values[p * triangles + t] = values[(p - 1) * triangles + t] + step;
             }
         }
-        let vectors = FrameVectors::new(StrainMatrix::from_frame_major(frames, triangles, values));
+        FrameVectors::new(StrainMatrix::from_frame_major(frames, triangles, values))
+    }
+
+    #[test]
+    fn band_equals_the_dense_matrices_at_every_reach() {
+        let vectors = walk_with_hold(1300, 300..1100);
         let within = within_segment_dissimilarity(&vectors.dense());
         for theta in [0.05, 0.2, 0.6, 1.0] {
             let rho = theta * within.max();
@@ -190,12 +272,35 @@ mod tests {
                 dense_reaches(&within, rho).as_slice(),
                 "θ = {theta}"
             );
-            for p in 0..frames {
-                for q in p..=band.reach()[p] {
-                    assert_eq!(band.within(p, q), within.get(p, q), "({p}, {q})");
-                }
+            for p in 0..vectors.frames() {
+                let q = band.reach()[p];
+                assert_eq!(band.within_at_reach(p), within.get(p, q), "({p}, {q})");
             }
-            assert!(band.stored_values() < frames * frames / 2 || theta == 1.0);
+            assert_eq!(band.stored_values(), vectors.frames());
+            // The hold's tiles are zero tiles, never multiplied.
+            assert!(band.tiles.zero > 0, "{:?}", band.tiles);
+        }
+    }
+
+    #[test]
+    fn bounds_decide_tiles_far_from_rho() {
+        // Holds of one block each, every one far from the last: a column's own tile is all
+        // zeros (below ρ, skipped), and the tile above it all ≥ ρ (lo is its last row), so
+        // no tile of the scan is multiplied.
+        let frames = 8 * TILE + 40;
+        let triangles = 3;
+        let values: Vec<f32> = (0..frames * triangles)
+            .map(|i| (i / triangles / TILE) as f32)
+            .collect();
+        let vectors = FrameVectors::new(StrainMatrix::from_frame_major(frames, triangles, values));
+        let within = within_segment_dissimilarity(&vectors.dense());
+        let rho = 0.1 * within.max();
+        let band = Band::new(&vectors, rho);
+        assert_eq!(band.reach(), dense_reaches(&within, rho).as_slice());
+        assert_eq!(band.tiles.decided, 2 * 9 - 1, "{:?}", band.tiles);
+        assert_eq!(band.tiles.computed, 0, "{:?}", band.tiles);
+        for p in 0..frames {
+            assert_eq!(band.within_at_reach(p), within.get(p, band.reach()[p]));
         }
     }
 }

@@ -156,6 +156,11 @@ impl FrameVectors {
         self.frames
     }
 
+    /// N, the number of triangles.
+    pub fn triangles(&self) -> usize {
+        self.triangles
+    }
+
     /// Number of tile blocks along each side: ⌈M / TILE⌉.
     pub fn blocks(&self) -> usize {
         self.frames.div_ceil(TILE)
@@ -350,14 +355,7 @@ impl FrameVectors {
     /// for rounding).
     fn tile_bounds(&self) -> Vec<TileBound> {
         let centre = |b: usize| b * TILE;
-        let radius: Vec<f64> = (0..self.blocks())
-            .into_par_iter()
-            .map(|b| {
-                self.block(b)
-                    .map(|p| self.direct_distance(p, centre(b)))
-                    .fold(0.0, f64::max)
-            })
-            .collect();
+        let radius = self.block_radii();
         self.upper_tiles()
             .into_par_iter()
             .map(|(i, j)| {
@@ -396,8 +394,23 @@ impl FrameVectors {
         best_square.sqrt()
     }
 
+    /// For every block, the largest distance of its frames from its first frame (its
+    /// centre), by [`Self::direct_distance`]: with it, every D_f of tile (I, J) lies within
+    /// D(c_I, c_J) ± (r_I + r_J) by the triangle inequality.
+    pub(crate) fn block_radii(&self) -> Vec<f64> {
+        (0..self.blocks())
+            .into_par_iter()
+            .map(|b| {
+                let centre = b * TILE;
+                self.block(b)
+                    .map(|p| self.direct_distance(p, centre))
+                    .fold(0.0, f64::max)
+            })
+            .collect()
+    }
+
     /// ‖y_p − y_q‖ by its definition (for bounds, not for decisions).
-    fn direct_distance(&self, p: usize, q: usize) -> f64 {
+    pub(crate) fn direct_distance(&self, p: usize, q: usize) -> f64 {
         let n = self.triangles;
         (0..n)
             .step_by(DEPTH)
@@ -414,26 +427,80 @@ impl FrameVectors {
 
     /// max D_f(m, n) over m in `rows`, n in `columns` (rows entirely before columns).
     pub fn max_over_rectangle(&self, rows: Range<usize>, columns: Range<usize>) -> f64 {
+        let bounds = TileBounds::new(self);
+        self.max_over_rectangle_bounded(rows, columns, &bounds)
+    }
+
+    /// [`Self::max_over_rectangle`] with precomputed bounds.
+    pub fn max_over_rectangle_bounded(
+        &self,
+        rows: Range<usize>,
+        columns: Range<usize>,
+        bounds: &TileBounds,
+    ) -> f64 {
         let row_blocks = Self::block_of(rows.start)..=Self::block_of(rows.end - 1);
         let column_blocks = Self::block_of(columns.start)..=Self::block_of(columns.end - 1);
-        let pairs: Vec<(usize, usize)> = row_blocks
+        let tiles: Vec<(usize, usize)> = row_blocks
             .flat_map(|i| column_blocks.clone().map(move |j| (i, j)))
             .collect();
-        pairs
-            .into_par_iter()
-            .map(|(i, j)| {
-                let tile = self.distance_tile(i, j);
-                let mut best = 0.0f64;
-                for p in rows.start.max(tile.rows.start)..rows.end.min(tile.rows.end) {
-                    for q in
-                        columns.start.max(tile.columns.start)..columns.end.min(tile.columns.end)
-                    {
-                        best = best.max(tile.get(p, q));
+        self.max_over_tiles(tiles, bounds, |p, q| {
+            rows.contains(&p) && columns.contains(&q)
+        })
+    }
+
+    /// D_s(p, q) from tiles on demand: max D_f over every pair of frames in [p, q] (eq. 3).
+    pub fn max_over_window(&self, p: usize, q: usize, bounds: &TileBounds) -> f64 {
+        if q <= p {
+            return 0.0;
+        }
+        let blocks = Self::block_of(p)..=Self::block_of(q);
+        let tiles: Vec<(usize, usize)> = blocks
+            .clone()
+            .flat_map(|i| blocks.clone().filter(move |&j| j >= i).map(move |j| (i, j)))
+            .collect();
+        self.max_over_tiles(tiles, bounds, |m, n| m >= p && n <= q && m < n)
+    }
+
+    /// The largest D_f(m, n) with `inside(m, n)` over these tiles (i ≤ j; m in block i, n in
+    /// block j): tiles in decreasing order of their upper bound, until the bound falls below
+    /// the best found; tiles of identical frames count 0 without arithmetic.
+    fn max_over_tiles(
+        &self,
+        mut tiles: Vec<(usize, usize)>,
+        bounds: &TileBounds,
+        inside: impl Fn(usize, usize) -> bool + Sync,
+    ) -> f64 {
+        let upper: Vec<f64> = tiles.iter().map(|&(i, j)| bounds.range(i, j).1).collect();
+        let mut order: Vec<usize> = (0..tiles.len()).collect();
+        order.sort_by(|&a, &b| upper[b].total_cmp(&upper[a]));
+        tiles = order.iter().map(|&k| tiles[k]).collect();
+        let sorted_upper: Vec<f64> = order.iter().map(|&k| upper[k]).collect();
+        let mut best = 0.0f64;
+        let batch = 2 * rayon::current_num_threads();
+        for (chunk, chunk_upper) in tiles.chunks(batch).zip(sorted_upper.chunks(batch)) {
+            if chunk_upper[0] < best {
+                break;
+            }
+            let found = chunk
+                .par_iter()
+                .zip(chunk_upper)
+                .filter(|&(&(i, j), &bound)| bound >= best && !bounds.is_zero(i, j))
+                .map(|(&(i, j), _)| {
+                    let tile = self.distance_tile(i, j);
+                    let mut largest = 0.0f64;
+                    for m in tile.rows.clone() {
+                        for n in tile.columns.clone() {
+                            if inside(m, n) {
+                                largest = largest.max(tile.get(m, n));
+                            }
+                        }
                     }
-                }
-                best
-            })
-            .reduce(|| 0.0, f64::max)
+                    largest
+                })
+                .reduce(|| 0.0, f64::max);
+            best = best.max(found);
+        }
+        best
     }
 
     /// The dense M × M matrix of D_f, from every upper tile (row blocks in parallel, each
@@ -480,6 +547,43 @@ impl FrameVectors {
 #[inline]
 fn squared_distance(a: f64, b: f64, dot: f64) -> f64 {
     ((a + b) - 2.0 * dot).max(0.0)
+}
+
+/// Bounds on the D_f of every tile from the block centres and radii: with c_I a block's first
+/// frame and r_I the largest distance of its frames from c_I, every D_f of tile (I, J) lies
+/// in D(c_I, c_J) ± (r_I + r_J), widened by a margin for the rounding of both routes.
+pub struct TileBounds<'a> {
+    vectors: &'a FrameVectors,
+    radius: Vec<f64>,
+    /// Absolute rounding margin: the Gram route's error near 0 grows with √N.
+    slack: f64,
+}
+
+impl<'a> TileBounds<'a> {
+    /// The radii of every block of `vectors`.
+    pub fn new(vectors: &'a FrameVectors) -> Self {
+        Self {
+            vectors,
+            radius: vectors.block_radii(),
+            slack: 1e-7 * (vectors.triangles().max(1) as f64).sqrt(),
+        }
+    }
+
+    /// (lower, upper) bounds, with margins, on every D_f of tile (i, j).
+    pub fn range(&self, i: usize, j: usize) -> (f64, f64) {
+        let centres = self.vectors.direct_distance(i * TILE, j * TILE);
+        let spread = self.radius[i] + self.radius[j];
+        let lower = (centres - spread) * (1.0 - 1e-6) - self.slack;
+        let upper = (centres + spread) * (1.0 + 1e-6) + self.slack;
+        (lower, upper)
+    }
+
+    /// Whether every frame of blocks i and j is bit-identical to one frame: the tile is 0.
+    pub fn is_zero(&self, i: usize, j: usize) -> bool {
+        self.radius[i] == 0.0
+            && self.radius[j] == 0.0
+            && self.vectors.direct_distance(i * TILE, j * TILE) == 0.0
+    }
 }
 
 /// Rearranges frame-major values (frames × `triangles`) in place into the chunked layout of

@@ -1,13 +1,14 @@
 //! The whole method, from frames to segments: strain (§3.1), eq. (1), eq. (2), eq. (3),
 //! the threshold ρ, Algorithm 1 and the merging of short segments (§3.2).
 
+use std::cell::RefCell;
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
 use crate::band::Band;
-use crate::dissimilarity::FrameVectors;
+use crate::dissimilarity::{FrameVectors, TileBounds};
 use crate::error::{Error, Result};
 use crate::matrix::SquareMatrix;
 use crate::merge::{merge_short_segments, merge_short_segments_by};
@@ -373,11 +374,23 @@ fn banded(
     timings.within_segment = clock.elapsed();
 
     let clock = Instant::now();
-    let unmerged = segment_by_reach(band.reach(), |p, q| band.within(p, q));
+    let bounds = TileBounds::new(vectors);
+    // D_s of windows that are not at their start's reach, from tiles on demand, each once.
+    let on_demand: RefCell<HashMap<(usize, usize), f64>> = RefCell::new(HashMap::new());
+    let within = |p: usize, q: usize| {
+        if q == band.reach()[p] {
+            return band.within_at_reach(p);
+        }
+        *on_demand
+            .borrow_mut()
+            .entry((p, q))
+            .or_insert_with(|| vectors.max_over_window(p, q, &bounds))
+    };
+    let unmerged = segment_by_reach(band.reach(), within);
     let mut merged_values: HashMap<(usize, usize), f64> = HashMap::new();
     let within_of = |s: Segment, merged: &HashMap<(usize, usize), f64>| {
         if s.end <= band.reach()[s.start] {
-            band.within(s.start, s.end)
+            within(s.start, s.end)
         } else {
             merged[&(s.start, s.end)]
         }
@@ -386,8 +399,11 @@ fn banded(
         unmerged.clone(),
         params.theta2() * frames as f64,
         |left, right| {
-            let cross =
-                vectors.max_over_rectangle(left.start..left.end + 1, right.start..right.end + 1);
+            let cross = vectors.max_over_rectangle_bounded(
+                left.start..left.end + 1,
+                right.start..right.end + 1,
+                &bounds,
+            );
             let value = within_of(left, &merged_values)
                 .max(within_of(right, &merged_values))
                 .max(cross);
@@ -556,7 +572,7 @@ mod tests {
             vec![
                 (Stage::Strains, 600, 600),
                 (Stage::FrameDissimilarity, 6, 6),
-                (Stage::Band, 3, 3)
+                (Stage::Band, 6, 6)
             ]
         );
         assert_eq!(seen, silent);

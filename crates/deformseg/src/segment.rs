@@ -67,7 +67,10 @@ pub fn without_windows(frames: usize, rho: f64) -> Option<Vec<Segment>> {
 
 /// Algorithm 1 from the reaches r(p) (non-decreasing, r(p) ≥ p) and D_s of the qualifying
 /// windows: `within(p, q)` is only asked for q ≤ r(p).
-pub fn segment_by_reach(reach: &[usize], within: impl Fn(usize, usize) -> f64) -> Vec<Segment> {
+pub fn segment_by_reach(
+    reach: &[usize],
+    mut within: impl FnMut(usize, usize) -> f64,
+) -> Vec<Segment> {
     let frames = reach.len();
     if frames == 0 {
         return Vec::new();
@@ -77,7 +80,7 @@ pub fn segment_by_reach(reach: &[usize], within: impl Fn(usize, usize) -> f64) -
     let mut segments = Vec::new();
     let mut pending = vec![(0, frames - 1)];
     while let Some((head, tail)) = pending.pop() {
-        let (start, length) = longest_window(reach, &table, head, tail, &within);
+        let (start, length) = longest_window(reach, &table, head, tail, &mut within);
         segments.push(Segment {
             start,
             end: start + length - 1,
@@ -97,7 +100,7 @@ fn longest_window(
     table: &RangeMax,
     head: usize,
     tail: usize,
-    within: &impl Fn(usize, usize) -> f64,
+    within: &mut impl FnMut(usize, usize) -> f64,
 ) -> (usize, usize) {
     // First start whose reach covers the tail; reach[tail] ≥ tail, so it exists.
     let suffix = head + reach[head..=tail].partition_point(|&r| r < tail);

@@ -54,6 +54,10 @@ pub struct SynthConfig {
     pub noise: f64,
     /// Frames per second: action and transition lengths are given at 30 fps and scaled.
     pub frame_rate: f64,
+    /// Frames for which the first action's last pose is held (bit for bit unless `noise` is
+    /// added) before the second action begins (0: none). Counted in `frames` when that is
+    /// set. Makes the long segment of a capture with a long rest pose.
+    pub hold_frames: usize,
 }
 
 impl Default for SynthConfig {
@@ -71,6 +75,7 @@ impl Default for SynthConfig {
             body: BodyPlan::Quadruped,
             noise: 0.0,
             frame_rate: 30.0,
+            hold_frames: 0,
         }
     }
 }
@@ -182,6 +187,8 @@ pub struct Animation {
     transition: usize,
     noise: f64,
     seed: u64,
+    /// The held frames: from the second action's start, this many.
+    hold: Option<(usize, usize)>,
 }
 
 impl Animation {
@@ -207,9 +214,18 @@ impl Animation {
             min_action_frames: scaled(config.min_action_frames),
             max_action_frames: scaled(config.max_action_frames),
             transition_frames: scaled(config.transition_frames),
+            frames: config
+                .frames
+                .map(|n| n.saturating_sub(config.hold_frames).max(2)),
             ..*config
         };
-        let (script, frames) = build_script(&mut rng, &body, &timing);
+        let (script, scripted_frames) = build_script(&mut rng, &body, &timing);
+        // The hold goes where the second action starts (or at the end of a one-action script).
+        let hold = (config.hold_frames > 0).then(|| {
+            let at = script.get(1).map_or(scripted_frames, |s| s.start);
+            (at, config.hold_frames)
+        });
+        let frames = scripted_frames + config.hold_frames;
         Self {
             body,
             skin,
@@ -219,6 +235,24 @@ impl Animation {
             transition: timing.transition_frames,
             noise: config.noise,
             seed: config.seed,
+            hold,
+        }
+    }
+
+    /// The scripted frame shown at `index`: the hold repeats the frame before it.
+    fn scripted(&self, index: usize) -> usize {
+        match self.hold {
+            Some((at, length)) if index >= at && index < at + length => at.saturating_sub(1),
+            Some((at, length)) if index >= at + length => index - length,
+            _ => index,
+        }
+    }
+
+    /// A scripted frame's index in the output, after the hold.
+    fn shown(&self, scripted: usize) -> usize {
+        match self.hold {
+            Some((at, length)) if scripted >= at => scripted + length,
+            _ => scripted,
         }
     }
 
@@ -228,7 +262,13 @@ impl Animation {
         self.script
             .iter()
             .enumerate()
-            .map(|(i, s)| if i == 0 { 0 } else { s.start + half })
+            .map(|(i, s)| {
+                if i == 0 {
+                    0
+                } else {
+                    self.shown(s.start + half)
+                }
+            })
             .collect()
     }
 
@@ -248,6 +288,7 @@ impl Animation {
 
     /// The pose at frame `index`.
     fn pose(&self, index: usize) -> Pose {
+        let index = self.scripted(index);
         let at = self.script.partition_point(|s| s.start <= index) - 1;
         let scripted = &self.script[at];
         let k = index - scripted.start;

@@ -189,3 +189,40 @@ fn the_fitted_theta1_reproduces_the_fitted_f1_when_segmenting_again() {
     assert_eq!(mean, result.f1, "θ1 {} in {:?}", result.theta1, result.best);
     assert!(result.theta1.to_string().len() <= 10, "{}", result.theta1);
 }
+
+#[test]
+fn a_hold_repeats_one_pose_bit_for_bit_and_shifts_the_truth() {
+    use deformseg::sequence::FrameSource;
+    use deformseg::synth::Animation;
+    let plain = Animation::new(&SynthConfig::default());
+    let held = Animation::new(&SynthConfig {
+        hold_frames: 50,
+        ..SynthConfig::default()
+    });
+    assert_eq!(held.frame_count(), plain.frame_count() + 50);
+    let first = plain.boundaries()[1];
+    let (a, b) = (held.boundaries(), plain.boundaries());
+    assert_eq!(a[0], 0);
+    for (h, p) in a.iter().zip(&b).skip(1) {
+        assert_eq!(*h, p + 50);
+    }
+    // The held frames are the frame before the second action's start, exactly.
+    let start = first - 4 / 2; // the second action's start: the boundary is mid-transition
+    let pose = held.frame(start - 1).unwrap().into_owned();
+    for index in start..start + 50 {
+        assert_eq!(
+            held.frame(index).unwrap().into_owned(),
+            pose,
+            "frame {index}"
+        );
+    }
+    assert_eq!(held.frame(start + 50).unwrap(), plain.frame(start).unwrap());
+    // With --frames, the hold is part of the total.
+    let sized = Animation::new(&SynthConfig {
+        frames: Some(600),
+        hold_frames: 300,
+        triangles: Some(100),
+        ..SynthConfig::default()
+    });
+    assert_eq!(sized.frame_count(), 600);
+}
