@@ -182,8 +182,9 @@ impl MethodArgs {
 /// How the matrices are computed; the segments are the same either way.
 #[derive(Debug, clap::Args)]
 pub struct ComputeArgs {
-    /// dense: full M × M D_f and D_s; banded: only the band below ρ around the diagonal
-    /// (memory ∝ M × longest segment); auto: dense when 16·M² bytes fit --memory-budget.
+    /// dense: full M × M D_f and D_s; banded: only what Algorithm 1 needs of the band below ρ
+    /// (memory ∝ M, whatever the segment lengths); auto: dense when 16·M² bytes fit
+    /// --memory-budget.
     #[arg(long, value_enum, default_value_t = ComputeArg::Auto)]
     pub compute: ComputeArg,
     /// Memory the dense matrices may take before auto picks the band, and the limit every

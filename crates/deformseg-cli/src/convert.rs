@@ -70,8 +70,7 @@ pub fn run(args: &ConvertArgs) -> Result<()> {
             write_streamed(file, |w| mdd::write(w, source, frame_rate), output)
         })?,
         Output::Npz => write_file_atomically(output, &read, |file| {
-            npz::write(BufWriter::new(file), source, double)
-                .with_context(|| format!("{}: cannot write", output.display()))
+            npz::write(BufWriter::new(file), source, double).map_err(|e| blame(e, output))
         })?,
     }
     for notice in notices {
@@ -92,8 +91,28 @@ fn write_streamed(
     output: &Path,
 ) -> Result<()> {
     let mut writer = BufWriter::with_capacity(1 << 20, file);
-    write(&mut writer).with_context(|| format!("{}: cannot write", output.display()))?;
+    write(&mut writer).map_err(|e| blame(e, output))?;
     writer
         .flush()
         .with_context(|| format!("{}: cannot write", output.display()))
+}
+
+/// A writer's error in the words of what failed: writing the output, or reading the input
+/// (a frame that cannot be read is no failure to write).
+fn blame(error: deformseg::Error, output: &Path) -> anyhow::Error {
+    let writing = matches!(
+        &error,
+        deformseg::Error::Io {
+            action: "cannot write",
+            ..
+        }
+    );
+    if writing {
+        anyhow::Error::new(error).context(format!("{}: cannot write", output.display()))
+    } else {
+        anyhow::Error::new(error).context(format!(
+            "converting to {}: the input could not be read",
+            output.display()
+        ))
+    }
 }

@@ -8,7 +8,7 @@ use deformseg::suite;
 use crate::args::EvaluateArgs;
 use crate::atomic_write::{check_output, write_atomically};
 use crate::progress::Bars;
-use crate::segment::{open_input, parse_reference};
+use crate::segment::{open_segmentable, parse_reference};
 use crate::usage::usage;
 
 pub fn run(args: &EvaluateArgs) -> Result<()> {
@@ -31,7 +31,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         eprintln!("wrote {}", args.results.display());
         return Ok(());
     }
-    let input = open_input(&args.inputs, &args.reading)?;
+    let input = open_segmentable(&args.inputs, &args.reading)?;
     let truth = match &args.truth {
         Some(path) => deformseg::truth::open(path)?.boundaries,
         None if input.clips.len() > 1 => input.clips.iter().map(|c| c.first).collect(),

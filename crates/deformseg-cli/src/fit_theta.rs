@@ -7,7 +7,7 @@ use deformseg::pipeline::{Reference, analyse_reporting};
 use crate::args::FitThetaArgs;
 use crate::atomic_write::{check_output, write_atomically};
 use crate::progress::Bars;
-use crate::segment::open_input;
+use crate::segment::open_segmentable;
 use crate::theta_plot;
 
 pub fn run(args: &FitThetaArgs) -> Result<()> {
@@ -27,7 +27,7 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
     let mut sequences = Vec::new();
     for (input, truth_path) in args.inputs.iter().zip(&args.truth) {
         let truth = deformseg::truth::open(truth_path)?;
-        let input = open_input(std::slice::from_ref(input), &args.reading)?;
+        let input = open_segmentable(std::slice::from_ref(input), &args.reading)?;
         let params = params.for_precision(input.double_precision);
         let analysis = analyse_reporting(input.source(), &Reference::Frame(0), &params, &bars)?;
         let within = analysis

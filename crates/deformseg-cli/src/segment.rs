@@ -29,7 +29,7 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     }
     .validate()?;
     let bars = Bars::new(!args.json);
-    let mut input = open_input(&args.input.inputs, &args.input.reading)?;
+    let mut input = open_segmentable(&args.input.inputs, &args.input.reading)?;
     let params = params.for_precision(input.double_precision);
     let reference = parse_reference(args.reference.as_deref(), &input)?;
     // Every output, and the memory the options need, are checked before any frame is read.
@@ -47,7 +47,7 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         params.check_memory(
             format!("the dense matrices of {frames} frames that --theta1 auto, --heatmap, --matrices and --report need"),
             deformseg::params::ValidParams::dense_bytes(frames),
-            "leave out those options (the banded path needs memory ∝ M × longest segment), or give a larger --memory-budget",
+            "leave out those options (the banded path needs memory ∝ M), or give a larger --memory-budget",
         )?;
         params.dense()
     } else {
@@ -248,6 +248,26 @@ fn heatmap_title(name: &str, summary: &Summary, analysis: &Analysis) -> String {
         analysis.rho,
         analysis.segments.len()
     )
+}
+
+/// Opens an input to segment: like [`open_input`], and a point cache or vertex array without
+/// `--topology` (which has no triangles to measure) is refused naming the file and the flag.
+pub fn open_segmentable(inputs: &[PathBuf], reading: &ReadingArgs) -> Result<Input> {
+    let input = open_input(inputs, reading)?;
+    let cache = matches!(input.format, Format::Pc2 | Format::Mdd | Format::Npy);
+    if cache && input.source().topology().triangles.is_empty() {
+        let file = input
+            .files
+            .first()
+            .map_or_else(String::new, |f| f.display().to_string());
+        bail!(
+            "{file}: a {} file holds positions only: give --topology MESH (an OBJ, PLY or OFF \
+             with its {} vertices) for the triangles",
+            input.format.name(),
+            input.source().topology().vertex_count
+        );
+    }
+    Ok(input)
 }
 
 /// Opens any input the library reads, with a notice for each reading option that its

@@ -323,3 +323,53 @@ fn reading_options_an_input_ignores_give_a_notice() {
     assert!(message.contains("--fps is ignored"), "{message}");
     assert!(message.contains("--animation is ignored"), "{message}");
 }
+
+/// Regression: a PC2 without --topology failed as "<input>: no triangles"; the error names
+/// the file and the flag it needs.
+#[test]
+fn a_point_cache_without_topology_names_its_file_and_the_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cache");
+    let output = deformseg(&[
+        "demo",
+        "--frames",
+        "30",
+        "--triangles",
+        "50",
+        "--out",
+        out.to_str().unwrap(),
+        "--out-format",
+        "pc2",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let cache = out.join("creature.pc2");
+    let output = deformseg(&["segment", cache.to_str().unwrap()]);
+    assert_fails(
+        &output,
+        1,
+        "creature.pc2: a pc2 file holds positions only: give --topology",
+    );
+    assert!(!stderr(&output).contains("<input>"), "{}", stderr(&output));
+}
+
+/// Regression: `convert` called a frame it could not read "cannot write".
+#[test]
+fn convert_blames_the_input_for_a_read_error() {
+    let (dir, folder) = frames();
+    let broken = std::path::Path::new(&folder).join("creature-0007.obj");
+    let text = std::fs::read_to_string(&broken).unwrap();
+    std::fs::write(&broken, text.replacen("v ", "v oops ", 1)).unwrap();
+    let output = dir.path().join("out.pc2");
+    let result = deformseg(&["convert", &folder, output.to_str().unwrap()]);
+    assert_fails(&result, 1, "the input could not be read");
+    assert!(
+        stderr(&result).contains("creature-0007.obj"),
+        "{}",
+        stderr(&result)
+    );
+    assert!(
+        !stderr(&result).contains("cannot write"),
+        "{}",
+        stderr(&result)
+    );
+}

@@ -21,10 +21,21 @@ fn median(mut values: Vec<Duration>) -> Duration {
 }
 
 fn point(frames: usize, triangles: usize, runs: usize) -> (Analysis, Duration, Duration) {
+    held_point(frames, triangles, 0, runs)
+}
+
+/// [`point`] with the first action's last pose held for `hold` frames: a long segment.
+fn held_point(
+    frames: usize,
+    triangles: usize,
+    hold: usize,
+    runs: usize,
+) -> (Analysis, Duration, Duration) {
     let animation = Animation::new(&SynthConfig {
         seed: 5,
         frames: Some(frames),
         triangles: Some(triangles),
+        hold_frames: hold,
         ..SynthConfig::default()
     });
     // θ2 · M below the shortest action, as a user of such long sequences would set it.
@@ -78,6 +89,29 @@ fn drift_vectors(frames: usize, triangles: usize) -> FrameVectors {
         }
     }
     FrameVectors::new(StrainMatrix::from_frame_major(frames, triangles, values))
+}
+
+/// 10⁵ frames whose longest segment is long: a hold of half the frames, and of all but 100.
+/// The banded path keeps one D_s per frame whatever the segment lengths.
+fn long_segments(runs: usize) {
+    println!(
+        "\n| 100000 × 300 with a hold of | segments | longest | end to end (median) | D_f stage | band stage | band values |"
+    );
+    println!("|---:|---:|---:|---:|---:|---:|---:|");
+    for hold in [0, 50_000, 99_900] {
+        let (analysis, total, frame_stage) = held_point(100_000, 300, hold, runs);
+        let longest = analysis.segments.iter().map(|s| s.len()).max().unwrap_or(0);
+        println!(
+            "| {hold} | {} | {longest} | {:.3} s | {:.3} s | {:.3} s | {} |",
+            analysis.segments.len(),
+            total.as_secs_f64(),
+            frame_stage.as_secs_f64(),
+            analysis.timings.within_segment.as_secs_f64(),
+            analysis
+                .band_values
+                .map_or("-".to_owned(), |v| v.to_string())
+        );
+    }
 }
 
 fn time_median(runs: usize, mut f: impl FnMut() -> f64) -> (f64, Duration) {
@@ -178,6 +212,7 @@ fn main() {
                 .map_or("-".to_owned(), |v| v.to_string())
         );
     }
+    long_segments(if quick { 1 } else { 3 });
     max_by_tiles_or_pruning(if quick { 1 } else { 3 });
     single_core_gemm(if quick { 1 } else { 5 });
 }

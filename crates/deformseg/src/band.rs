@@ -180,6 +180,25 @@ fn reaches(lows: &[Option<usize>]) -> Vec<usize> {
     reach
 }
 
+/// One row p of D_s over q in [p, r(p)]: 0 before `zeros_until`, then `values`. Rows of a
+/// hold are 0 for most of their length; keeping only where they are not makes a row of a
+/// 100,000-frame hold cost its few non-zero values instead of 100,000.
+#[derive(Default)]
+struct Row {
+    zeros_until: usize,
+    values: Vec<f64>,
+}
+
+impl Row {
+    fn get(&self, q: usize) -> f64 {
+        if q < self.zeros_until {
+            0.0
+        } else {
+            self.values[q - self.zeros_until]
+        }
+    }
+}
+
 /// D_s(p, r(p)) for every p, by the recurrence swept from the last row to the first, one row
 /// block at a time with that block's tiles of the band (computed in parallel; zero tiles
 /// not at all), and two rows of D_s.
@@ -192,9 +211,12 @@ fn within_at_reach(
 ) -> Vec<f64> {
     let frames = reach.len();
     let mut at_reach = vec![0.0; frames];
-    // Row p + 1 of D_s, for q from p + 1 to r(p + 1).
-    let mut below: Vec<f64> = Vec::new();
-    let mut row: Vec<f64> = Vec::new();
+    // Row p + 1 of D_s; for the last frame, nothing below (every q is past the reach).
+    let mut below = Row {
+        zeros_until: frames,
+        values: Vec::new(),
+    };
+    let mut row = Row::default();
     for block in (0..vectors.blocks()).rev() {
         let rows = vectors.block(block);
         let last_block = FrameVectors::block_of(reach[rows.end - 1]);
@@ -210,25 +232,40 @@ fn within_at_reach(
                 }
             })
             .collect();
-        let frame = |p: usize, q: usize| {
-            tiles[FrameVectors::block_of(q) - block]
-                .as_ref()
-                .map_or(0.0, |tile| tile.get(p, q))
-        };
         for p in rows.rev() {
-            row.clear();
-            row.push(0.0);
-            for q in p + 1..=reach[p] {
+            let end = reach[p];
+            row.zeros_until = zero_run(&tiles, block, p, below.zeros_until.min(end + 1));
+            row.values.clear();
+            let mut running = 0.0f64;
+            for q in row.zeros_until..=end {
+                let frame = tiles[FrameVectors::block_of(q) - block]
+                    .as_ref()
+                    .map_or(0.0, |tile| tile.get(p, q));
                 // reach[p + 1] ≥ reach[p], so row p + 1 holds q.
-                let value = frame(p, q).max(below[q - (p + 1)]).max(row[q - p - 1]);
-                row.push(value);
+                running = running.max(frame).max(below.get(q));
+                row.values.push(running);
             }
-            at_reach[p] = row[reach[p] - p];
+            at_reach[p] = row.get(end);
             std::mem::swap(&mut row, &mut below);
         }
         progress.advance(1);
     }
     at_reach
+}
+
+/// The first q > p (below `limit`, at most `limit`) with D_f(p, q) ≠ 0, jumping over zero
+/// tiles whole: up to there, row p of D_s is 0 where the row below is.
+fn zero_run(tiles: &[Option<Tile>], block: usize, p: usize, limit: usize) -> usize {
+    let mut q = p + 1;
+    while q < limit {
+        let column_block = FrameVectors::block_of(q);
+        match &tiles[column_block - block] {
+            None => q = ((column_block + 1) * crate::dissimilarity::TILE).min(limit),
+            Some(tile) if tile.get(p, q) == 0.0 => q += 1,
+            Some(_) => break,
+        }
+    }
+    q.min(limit)
 }
 
 #[cfg(test)]

@@ -54,6 +54,20 @@ pub struct FrameVectors {
     squared_norms: Vec<f64>,
 }
 
+/// What the search for the all-pairs maximum of D_f did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaximumSearch {
+    /// max D_f over all pairs.
+    pub value: f64,
+    /// Upper tiles of the grid: ⌈M/256⌉ (⌈M/256⌉ + 1) / 2.
+    pub tiles: usize,
+    /// Tiles computed; the others the bounds ruled out.
+    pub computed: usize,
+}
+
+/// Tiles kept for on-demand maxima: 64 tiles of 256 × 256 `f64`, 32 MB.
+const CACHED_TILES: usize = 64;
+
 /// A tile's upper bound on D_f from the triangle inequality.
 #[derive(Debug, Clone, Copy)]
 struct TileBound {
@@ -292,16 +306,45 @@ impl FrameVectors {
     /// [`Self::max_dissimilarity`], reporting [`Stage::FrameDissimilarity`] tile by tile to
     /// `progress` (tiles ruled out count as done).
     pub fn max_dissimilarity_reporting(&self, progress: &dyn Progress) -> f64 {
+        self.max_dissimilarity_search(progress).value
+    }
+
+    /// max D_f over all pairs, and how many tiles the bounds let it skip. Tiles whose bound
+    /// is below the largest distance between block centres (a real pair, so a lower bound of
+    /// the maximum) cannot hold it and are never computed; when they are at least half, the
+    /// rest are computed in decreasing order of their bound until the bound falls below the
+    /// best found, else all in parallel. Exact either way: the same value as the dense matrix.
+    pub fn max_dissimilarity_search(&self, progress: &dyn Progress) -> MaximumSearch {
         let bounds = self.tile_bounds();
-        progress.start(Stage::FrameDissimilarity, bounds.len() as u64);
+        let tiles = bounds.len();
+        progress.start(Stage::FrameDissimilarity, tiles as u64);
         // Pairs of block starts are real pairs: their largest distance is a lower bound.
         let floor = bounds.iter().map(|b| b.centres).fold(0.0, f64::max) * (1.0 - 1e-9);
-        let open = bounds.iter().filter(|b| b.bound >= floor).count();
-        if 2 * open <= bounds.len() {
-            self.max_over_bounded_tiles(bounds, progress)
+        let open: Vec<TileBound> = bounds.into_iter().filter(|b| b.bound >= floor).collect();
+        progress.advance((tiles - open.len()) as u64);
+        let (value, computed) = if 2 * open.len() <= tiles {
+            self.max_over_bounded_tiles(open, progress)
         } else {
-            self.max_over_all_tiles(progress)
+            self.max_over_listed_tiles(&open, progress)
+        };
+        MaximumSearch {
+            value,
+            tiles,
+            computed,
         }
+    }
+
+    /// The largest D_f over these tiles, all computed in parallel, and their number.
+    fn max_over_listed_tiles(&self, tiles: &[TileBound], progress: &dyn Progress) -> (f64, usize) {
+        let largest_square = tiles
+            .par_iter()
+            .map(|b| {
+                let square = self.tile_largest_square(b.tile.0, b.tile.1);
+                progress.advance(1);
+                square
+            })
+            .reduce(|| 0.0, f64::max);
+        (largest_square.sqrt(), tiles.len())
     }
 
     /// max D_f over all pairs, every tile in parallel, storing no tile.
@@ -348,7 +391,7 @@ impl FrameVectors {
     /// bounds get a margin for rounding), and faster only where blocks are tight compared
     /// with the spread of the whole sequence; see BENCHMARKS.md.
     pub fn max_dissimilarity_pruned(&self) -> f64 {
-        self.max_over_bounded_tiles(self.tile_bounds(), &Silent)
+        self.max_over_bounded_tiles(self.tile_bounds(), &Silent).0
     }
 
     /// For every upper tile, D(c_I, c_J) and the bound D(c_I, c_J) + r_I + r_J (with a margin
@@ -372,18 +415,26 @@ impl FrameVectors {
 
     /// Tiles in decreasing order of their bound, until the bound falls below the best found.
     /// Tiles ruled out are reported to `progress` as done.
-    fn max_over_bounded_tiles(&self, mut bounds: Vec<TileBound>, progress: &dyn Progress) -> f64 {
+    fn max_over_bounded_tiles(
+        &self,
+        mut bounds: Vec<TileBound>,
+        progress: &dyn Progress,
+    ) -> (f64, usize) {
         bounds.sort_by(|a, b| b.bound.total_cmp(&a.bound));
         let mut best_square = 0.0f64;
         let batch = 4 * rayon::current_num_threads();
-        let mut done = 0;
+        let (mut done, mut computed) = (0, 0);
         for chunk in bounds.chunks(batch) {
             if chunk[0].bound * chunk[0].bound < best_square {
                 break;
             }
-            let found = chunk
-                .par_iter()
+            let open: Vec<&TileBound> = chunk
+                .iter()
                 .filter(|b| b.bound * b.bound >= best_square)
+                .collect();
+            computed += open.len();
+            let found = open
+                .par_iter()
                 .map(|b| self.tile_largest_square(b.tile.0, b.tile.1))
                 .reduce(|| 0.0, f64::max);
             best_square = best_square.max(found);
@@ -391,7 +442,7 @@ impl FrameVectors {
             done += chunk.len();
         }
         progress.advance((bounds.len() - done) as u64);
-        best_square.sqrt()
+        (best_square.sqrt(), computed)
     }
 
     /// For every block, the largest distance of its frames from its first frame (its
@@ -486,7 +537,7 @@ impl FrameVectors {
                 .zip(chunk_upper)
                 .filter(|&(&(i, j), &bound)| bound >= best && !bounds.is_zero(i, j))
                 .map(|(&(i, j), _)| {
-                    let tile = self.distance_tile(i, j);
+                    let tile = bounds.tile(i, j);
                     let mut largest = 0.0f64;
                     for m in tile.rows.clone() {
                         for n in tile.columns.clone() {
@@ -555,6 +606,9 @@ fn squared_distance(a: f64, b: f64, dot: f64) -> f64 {
 pub struct TileBounds<'a> {
     vectors: &'a FrameVectors,
     radius: Vec<f64>,
+    /// Tiles computed for on-demand maxima, kept for the next query (the merge asks about
+    /// neighbouring segments, which share tiles); emptied when it holds [`CACHED_TILES`].
+    cache: std::sync::Mutex<std::collections::HashMap<(usize, usize), std::sync::Arc<Tile>>>,
     /// Absolute rounding margin: the Gram route's error near 0 grows with √N.
     slack: f64,
 }
@@ -566,7 +620,27 @@ impl<'a> TileBounds<'a> {
             vectors,
             radius: vectors.block_radii(),
             slack: 1e-7 * (vectors.triangles().max(1) as f64).sqrt(),
+            cache: Default::default(),
         }
+    }
+
+    /// Tile (i, j), from the cache or computed (and then kept).
+    pub fn tile(&self, i: usize, j: usize) -> std::sync::Arc<Tile> {
+        if let Some(tile) = self
+            .cache
+            .lock()
+            .expect("no panic holds the cache")
+            .get(&(i, j))
+        {
+            return tile.clone();
+        }
+        let tile = std::sync::Arc::new(self.vectors.distance_tile(i, j));
+        let mut cache = self.cache.lock().expect("no panic holds the cache");
+        if cache.len() >= CACHED_TILES {
+            cache.clear();
+        }
+        cache.insert((i, j), tile.clone());
+        tile
     }
 
     /// (lower, upper) bounds, with margins, on every D_f of tile (i, j).

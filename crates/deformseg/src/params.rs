@@ -55,7 +55,7 @@ pub enum MatrixPath {
     Auto,
     /// The full M × M matrices (needed to draw them).
     Dense,
-    /// Only the band below ρ around the diagonal: memory ∝ M × longest reach.
+    /// Only what Algorithm 1 needs of the band below ρ: memory ∝ M, whatever the reach.
     Banded,
 }
 

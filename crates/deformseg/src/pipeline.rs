@@ -178,8 +178,8 @@ fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result
         params.check_memory(
             format!("the dense matrices D_f and D_s of {frames} frames (16·M² bytes)"),
             ValidParams::dense_bytes(frames),
-            "use --compute banded (the same segments in memory ∝ M × longest segment); \
-             --theta1 auto, --heatmap, --matrices and --report need the dense matrices",
+            "use --compute banded (the same segments in memory ∝ M); --theta1 auto, \
+             --heatmap, --matrices and --report need the dense matrices",
         )?;
     }
     Ok(())
