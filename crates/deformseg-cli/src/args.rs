@@ -248,7 +248,7 @@ pub struct SegmentArgs {
     pub input: InputArgs,
     #[command(flatten)]
     pub method: MethodArgs,
-    /// The reference frame: a 0-based frame index, or an OBJ rest mesh with the sequence's
+    /// The reference frame: a 0-based frame index, or a rest mesh (OBJ, PLY or OFF) with the sequence's
     /// connectivity. [default: 0]
     #[arg(long, value_name = "N|FILE")]
     pub reference: Option<String>,

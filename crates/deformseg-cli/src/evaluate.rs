@@ -12,7 +12,14 @@ use crate::segment::{open_segmentable, parse_reference};
 use crate::usage::usage;
 
 pub fn run(args: &EvaluateArgs) -> Result<()> {
+    if matches!(args.method.theta1, Some(crate::args::Theta1Arg::Auto)) {
+        return Err(usage(
+            "evaluate runs the paper's method at one θ1: give a value (`segment --theta1 auto` \
+             chooses one per sequence)",
+        ));
+    }
     let params = args.method.params().validate()?;
+    args.baselines.options().validate()?;
     if args.suite && !args.inputs.is_empty() {
         return Err(usage(format!(
             "--suite runs the built-in suite and reads no input: leave out {}",
@@ -33,7 +40,11 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     }
     let input = open_segmentable(&args.inputs, &args.reading)?;
     let truth = match &args.truth {
-        Some(path) => deformseg::truth::open(path)?.boundaries,
+        Some(path) => {
+            let truth = deformseg::truth::open(path)?;
+            truth.check_frames(input.source().frame_count(), path)?;
+            truth.boundaries
+        }
         None if input.clips.len() > 1 => input.clips.iter().map(|c| c.first).collect(),
         None => bail!("--truth is needed (or --suite, or a glTF input with several animations)"),
     };
@@ -52,6 +63,13 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     if args.json {
         println!("{}", serde_json::to_string_pretty(&results)?);
     } else {
+        if methods.contains(&Method::Paper) {
+            println!(
+                "the paper's method at θ1 = {}, θ2 = {}",
+                params.theta1(),
+                params.theta2()
+            );
+        }
         print!("{}", markdown_table(&results, &truth, args.tolerance));
     }
     Ok(())

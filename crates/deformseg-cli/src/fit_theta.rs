@@ -28,6 +28,7 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
     for (input, truth_path) in args.inputs.iter().zip(&args.truth) {
         let truth = deformseg::truth::open(truth_path)?;
         let input = open_segmentable(std::slice::from_ref(input), &args.reading)?;
+        truth.check_frames(input.source().frame_count(), truth_path)?;
         let params = params.for_precision(input.double_precision);
         let analysis = analyse_reporting(input.source(), &Reference::Frame(0), &params, &bars)?;
         let within = analysis

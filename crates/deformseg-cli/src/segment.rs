@@ -113,6 +113,7 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
 /// Options that cannot work together, or values out of range, refused before anything is
 /// read (usage errors, exit status 2).
 fn check_options(args: &SegmentArgs, method: Method) -> Result<()> {
+    args.baselines.options().validate()?;
     if pictures_asked(args) && method != Method::Paper {
         return Err(usage(format!(
             "--heatmap, --matrices and --report draw the paper's matrices; --method {} has none: use --method paper",

@@ -373,3 +373,51 @@ fn convert_blames_the_input_for_a_read_error() {
         stderr(&result)
     );
 }
+
+/// Regression: NaN or negative baseline parameters, truth past the last frame, and
+/// `evaluate` not saying which θ1 it used.
+#[test]
+fn baseline_parameters_and_truth_are_checked_and_evaluate_names_its_theta1() {
+    let (dir, folder) = frames();
+    for (flag, value) in [
+        ("--pelt-penalty", "NaN"),
+        ("--pca-energy", "1.5"),
+        ("--pca-deviations", "-2"),
+    ] {
+        let output = deformseg(&[
+            "segment",
+            &folder,
+            "--method",
+            "pelt",
+            &format!("{flag}={value}"),
+        ]);
+        assert_fails(&output, 2, &flag[2..]);
+    }
+    let truth = dir.path().join("truth.json");
+    std::fs::write(&truth, r#"{"boundaries": [0, 50, 500]}"#).unwrap();
+    let output = deformseg(&["evaluate", &folder, "--truth", truth.to_str().unwrap()]);
+    assert_fails(&output, 1, "boundary 500 is past the last frame");
+    let good = std::path::Path::new(&folder).join("truth.json");
+    let output = deformseg(&[
+        "evaluate",
+        &folder,
+        "--truth",
+        good.to_str().unwrap(),
+        "--methods",
+        "paper",
+        "--theta1",
+        "0.7",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let text = String::from_utf8_lossy(&output.stdout).into_owned();
+    assert!(text.contains("θ1 = 0.7"), "{text}");
+    let output = deformseg(&[
+        "evaluate",
+        &folder,
+        "--truth",
+        good.to_str().unwrap(),
+        "--theta1",
+        "auto",
+    ]);
+    assert_fails(&output, 2, "give a value");
+}

@@ -96,6 +96,14 @@ pub enum Error {
         /// The file or input concerned.
         name: String,
     },
+    /// A truth file that does not describe a segmentation of the sequence.
+    #[error("{path}: {message}")]
+    InvalidTruth {
+        /// The truth file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
     /// Work that would need more memory than the budget allows, refused before allocating.
     #[error(
         "{what} would need {} ({needed} bytes), over the memory budget of {}: {hint}",

@@ -3,7 +3,9 @@
 //! Two JSON forms are read: `{"boundaries": [0, 30, ...]}` (0-based first frames) and
 //! `{"segments": [{"start": 0, "end": 29, "label": "walk"}, ...]}` (0-based, `end`
 //! inclusive, `label` optional), which is also what `deformseg demo --out` writes (it has
-//! both keys; `boundaries` wins). Boundaries are sorted, deduplicated, and always include 0.
+//! both keys; `boundaries` wins). A list of boundaries is sorted, deduplicated, and always
+//! includes 0; segments must be in time order, each starting where the last ended, or the
+//! file is refused. [`Truth::check_frames`] refuses boundaries past a sequence's last frame.
 
 use std::io::Read;
 use std::path::Path;
@@ -36,6 +38,21 @@ struct TruthSegment {
 }
 
 impl Truth {
+    /// Refuses truth that does not fit a sequence of `frames` frames: a boundary at or past
+    /// the end. `path` names the truth file in the error.
+    pub fn check_frames(&self, frames: usize, path: &Path) -> Result<()> {
+        match self.boundaries.iter().find(|&&b| b >= frames) {
+            Some(&past) => Err(Error::InvalidTruth {
+                path: path.to_path_buf(),
+                message: format!(
+                    "boundary {past} is past the last frame of the sequence ({} frames, 0-based)",
+                    frames
+                ),
+            }),
+            None => Ok(()),
+        }
+    }
+
     /// Truth from a list of boundaries (0 is added if missing).
     pub fn from_boundaries(mut boundaries: Vec<usize>) -> Self {
         boundaries.push(0);
@@ -80,8 +97,8 @@ fn parse(text: &str, path: &Path) -> Result<Truth> {
     match (file.boundaries, file.segments) {
         (Some(boundaries), _) => Ok(Truth::from_boundaries(boundaries)),
         (None, Some(segments)) => {
-            let mut sorted = segments;
-            sorted.sort_by_key(|s| s.start);
+            check_segments(&segments, path)?;
+            let sorted = segments;
             let labels = sorted
                 .iter()
                 .map(|s| s.label.clone().unwrap_or_default())
@@ -100,6 +117,38 @@ fn parse(text: &str, path: &Path) -> Result<Truth> {
     }
 }
 
+/// Segments in time order, each starting just after the last one's end (when it has one).
+fn check_segments(segments: &[TruthSegment], path: &Path) -> Result<()> {
+    let refuse = |message: String| {
+        Err(Error::InvalidTruth {
+            path: path.to_path_buf(),
+            message,
+        })
+    };
+    for (k, pair) in segments.windows(2).enumerate() {
+        let (first, next) = (&pair[0], &pair[1]);
+        if next.start <= first.start {
+            return refuse(format!(
+                "segments are not in time order: segment {} starts at frame {} after segment {k} at {}",
+                k + 1,
+                next.start,
+                first.start
+            ));
+        }
+        if let Some(end) = first.end {
+            if end + 1 != next.start || end < first.start {
+                return refuse(format!(
+                    "segment {k} ends at frame {end} but segment {} starts at {}: segments must \
+                     meet, with no gap or overlap",
+                    k + 1,
+                    next.start
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -108,10 +157,31 @@ mod tests {
     fn both_forms_are_read() {
         let truth = read(&b"{\"boundaries\": [30, 0, 12, 30]}"[..]).unwrap();
         assert_eq!(truth.boundaries, vec![0, 12, 30]);
-        let text = br#"{"segments": [{"start": 10, "end": 19, "label": "b"}, {"start": 0, "end": 9, "label": "a"}]}"#;
+        let text = br#"{"segments": [{"start": 0, "end": 9, "label": "a"}, {"start": 10, "end": 19, "label": "b"}]}"#;
         let truth = read(&text[..]).unwrap();
         assert_eq!(truth.boundaries, vec![0, 10]);
         assert_eq!(truth.labels, Some(vec!["a".to_owned(), "b".to_owned()]));
+    }
+
+    /// Regression: unsorted segments and boundaries past the last frame were accepted.
+    #[test]
+    fn unsorted_or_gapped_segments_and_boundaries_past_the_end_are_refused() {
+        let unsorted = br#"{"segments": [{"start": 10, "end": 19}, {"start": 0, "end": 9}]}"#;
+        let error = read(&unsorted[..]).unwrap_err().to_string();
+        assert!(error.contains("not in time order"), "{error}");
+        let gapped = br#"{"segments": [{"start": 0, "end": 8}, {"start": 10, "end": 19}]}"#;
+        let error = read(&gapped[..]).unwrap_err().to_string();
+        assert!(error.contains("no gap or overlap"), "{error}");
+        let truth = read(&b"{\"boundaries\": [0, 40]}"[..]).unwrap();
+        assert!(truth.check_frames(41, Path::new("t.json")).is_ok());
+        let error = truth
+            .check_frames(40, Path::new("t.json"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains("t.json") && error.contains("boundary 40"),
+            "{error}"
+        );
     }
 
     #[test]

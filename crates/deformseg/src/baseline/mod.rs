@@ -81,6 +81,14 @@ impl Method {
     }
 }
 
+fn invalid(name: &'static str, value: f64, reason: &'static str) -> crate::Error {
+    crate::Error::InvalidParameter {
+        name,
+        value: value.to_string(),
+        reason,
+    }
+}
+
 /// The baselines' parameters; each one left `None` takes its default scaled to the sequence
 /// ([`pca::PcaParams::scaled`], [`ppca::PpcaParams::scaled`], BIC for PELT).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -108,6 +116,45 @@ pub struct BaselineOptions {
 }
 
 impl BaselineOptions {
+    /// Checks every value given: energies τ in (0, 1], k_σ and β finite and > 0 (a NaN or a
+    /// negative one would silently give nonsense segments).
+    ///
+    /// ```
+    /// use deformseg::baseline::BaselineOptions;
+    /// let bad = BaselineOptions { pelt_penalty: Some(f64::NAN), ..Default::default() };
+    /// assert!(bad.validate().is_err());
+    /// assert!(BaselineOptions::default().validate().is_ok());
+    /// ```
+    pub fn validate(&self) -> crate::Result<()> {
+        let positive = [
+            (
+                "pca-deviations",
+                self.pca_deviations,
+                "k_σ must be finite and > 0",
+            ),
+            (
+                "pelt-penalty",
+                self.pelt_penalty,
+                "β must be finite and > 0",
+            ),
+        ];
+        for (name, value, reason) in positive {
+            if let Some(v) = value.filter(|v| !(v.is_finite() && *v > 0.0)) {
+                return Err(invalid(name, v, reason));
+            }
+        }
+        let energies = [
+            ("pca-energy", self.pca_energy),
+            ("ppca-energy", self.ppca_energy),
+        ];
+        for (name, value) in energies {
+            if let Some(v) = value.filter(|v| !(*v > 0.0 && *v <= 1.0)) {
+                return Err(invalid(name, v, "τ must be in (0, 1]"));
+            }
+        }
+        Ok(())
+    }
+
     /// PCA parameters for M frames: the defaults for the first window, overridden where set.
     pub fn pca(&self, frames: usize) -> pca::PcaParams {
         let initial = self.pca_initial.unwrap_or(scaled_initial(frames)).max(2);
