@@ -1,5 +1,7 @@
 //! The `deformseg` binary, run as a user would.
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -515,7 +517,7 @@ fn report_works_in_a_real_browser() {
             std::env::var("CI").is_err(),
             "{message}; .ci/run installs them"
         );
-        println!("{message}; skipped");
+        common::skipped("report_works_in_a_real_browser", &message);
         return;
     }
     let dir = demo_folder(12);

@@ -1,5 +1,7 @@
 //! `info`, `convert` and `segment` on every format, as a user would run them.
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -247,14 +249,17 @@ fn bad_inputs_fail_with_the_file_and_place() {
 
 /// Whether util-linux `script` can run; outside CI its absence skips the test with a notice,
 /// in CI it fails it (`.ci/run` installs it).
-fn script_is_installed() -> bool {
+fn script_is_installed(test: &str) -> bool {
     let found = Command::new("script").arg("--version").output().is_ok();
     if !found {
         assert!(
             std::env::var_os("CI").is_none(),
             "util-linux `script` is missing in CI"
         );
-        println!("skipped: util-linux `script` is not installed");
+        common::skipped(
+            test,
+            "util-linux `script` is not installed (apt-get install bsdutils)",
+        );
     }
     found
 }
@@ -279,7 +284,7 @@ fn a_terminal_shows_a_progress_bar_but_json_output_does_not() {
     let cache = dir.path().join("c/creature.pc2");
     let topology = dir.path().join("c/topology.obj");
     let args = ["info", text(&cache), "--topology", text(&topology)];
-    if !script_is_installed() {
+    if !script_is_installed("a_terminal_shows_a_progress_bar_but_json_output_does_not") {
         return;
     }
     let seen = on_a_terminal("xterm-256color", &args).unwrap();
@@ -301,7 +306,7 @@ fn a_terminal_shows_a_bar_for_every_long_stage_of_segment() {
     let cache = dir.path().join("c/creature.pc2");
     let topology = dir.path().join("c/topology.obj");
     let segment = ["segment", text(&cache), "--topology", text(&topology)];
-    if !script_is_installed() {
+    if !script_is_installed("a_terminal_shows_a_bar_for_every_long_stage_of_segment") {
         return;
     }
     let banded = [&segment[..], &["--compute", "banded"]].concat();
@@ -332,7 +337,7 @@ fn a_terminal_shows_bars_for_evaluate_and_fit_theta() {
     let cache = dir.path().join("c/creature.pc2");
     let topology = dir.path().join("c/topology.obj");
     let truth = dir.path().join("c/truth.json");
-    if !script_is_installed() {
+    if !script_is_installed("a_terminal_shows_bars_for_evaluate_and_fit_theta") {
         return;
     }
     let input = [

@@ -2,27 +2,14 @@
 //! named clips, and the Fox's skinned animation checked against an independent bake of it
 //! (`../shared/data/fox-baked`). Skips with a notice otherwise.
 
-use std::path::PathBuf;
+mod common;
+
+use common::shared;
 
 use deformseg::io::gltf::{self, GltfOptions};
 use deformseg::io::mesh_files::MeshFiles;
 use deformseg::sequence::FrameSource;
 use deformseg::strain::ReferenceShape;
-
-fn shared(relative: &str) -> Option<PathBuf> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data")
-        .join(relative);
-    if path.exists() {
-        Some(path)
-    } else {
-        println!(
-            "skipped: {} is absent (a fresh clone has no ../shared)",
-            path.display()
-        );
-        None
-    }
-}
 
 const ROBOT_CLIPS: [&str; 14] = [
     "Dance", "Death", "Idle", "Jump", "No", "Punch", "Running", "Sitting", "Standing", "ThumbsUp",
@@ -31,7 +18,10 @@ const ROBOT_CLIPS: [&str; 14] = [
 
 #[test]
 fn robot_expressive_yields_its_fourteen_named_clips_back_to_back() {
-    let Some(path) = shared("gltf/RobotExpressive.glb") else {
+    let Some(path) = shared(
+        "robot_expressive_yields_its_fourteen_named_clips_back_to_back",
+        "gltf/RobotExpressive.glb",
+    ) else {
         return;
     };
     let sequence = gltf::open(&path, &GltfOptions::default()).unwrap();
@@ -81,7 +71,10 @@ fn plausible_box(frames: &[Vec<[f64; 3]>]) -> ([f64; 3], [f64; 3]) {
 
 #[test]
 fn fox_is_one_skinned_animation_with_plausible_frames_and_sound_triangles() {
-    let Some(path) = shared("gltf/Fox.glb") else {
+    let Some(path) = shared(
+        "fox_is_one_skinned_animation_with_plausible_frames_and_sound_triangles",
+        "gltf/Fox.glb",
+    ) else {
         return;
     };
     let sequence = gltf::open(&path, &GltfOptions::default()).unwrap();
@@ -113,7 +106,10 @@ fn fox_is_one_skinned_animation_with_plausible_frames_and_sound_triangles() {
 /// Both sample the take from 0 s at 30 fps; its LINEAR keys start at 0.04 s.
 #[test]
 fn fox_matches_an_independent_bake() {
-    let (Some(path), Some(baked)) = (shared("gltf/Fox.glb"), shared("fox-baked")) else {
+    let (Some(path), Some(baked)) = (
+        shared("fox_matches_an_independent_bake", "gltf/Fox.glb"),
+        shared("fox_matches_an_independent_bake", "fox-baked"),
+    ) else {
         return;
     };
     let sequence = gltf::open(&path, &GltfOptions::default()).unwrap();

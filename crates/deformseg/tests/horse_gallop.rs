@@ -1,27 +1,13 @@
 //! Real data: the Sumner & Popović horse gallop (two identical 24-frame cycles), when
 //! `../shared/data/horse-gallop` is present (it is in CI). Skips with a notice otherwise.
 
-use std::path::PathBuf;
+mod common;
 
 use deformseg::io::mesh_files::MeshFiles;
 use deformseg::params::Params;
 use deformseg::pipeline::{Reference, analyse};
 
 const PERIOD: usize = 24;
-
-fn data_folder() -> Option<PathBuf> {
-    let folder =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/horse-gallop");
-    if folder.is_dir() {
-        Some(folder)
-    } else {
-        println!(
-            "skipped: {} is absent (a fresh clone has no ../shared)",
-            folder.display()
-        );
-        None
-    }
-}
 
 /// Every boundary b of one cycle has b ± 24 within one frame among the boundaries.
 fn assert_periodic(boundaries: &[usize], frames: usize, theta1: f64) {
@@ -37,7 +23,10 @@ fn assert_periodic(boundaries: &[usize], frames: usize, theta1: f64) {
 
 #[test]
 fn two_gallop_cycles_segment_identically() {
-    let Some(folder) = data_folder() else { return };
+    let Some(folder) = common::shared("two_gallop_cycles_segment_identically", "horse-gallop")
+    else {
+        return;
+    };
     let sequence = MeshFiles::open(&folder).unwrap();
     assert_eq!(sequence.files().len(), 48);
     for theta1 in [0.6, 0.7, 0.8, 0.9] {
