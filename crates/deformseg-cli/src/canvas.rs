@@ -1,11 +1,38 @@
 //! A small RGB raster with rectangles, lines and text, written as PNG.
 //!
-//! Text uses the 8 × 8 bitmap glyphs of `font8x8` (Latin and Greek), scaled by whole
-//! numbers: the font is compiled into the binary, so nothing depends on fontconfig or
-//! freetype, and pixels are crisp at any scale.
+//! Text is DejaVu Sans (Bitstream Vera licence, `assets/DejaVuSans-LICENSE.txt`), compiled
+//! into the binary with `include_bytes!` and drawn anti-aliased by `ab_glyph`: nothing
+//! depends on fontconfig or a system font, and the paper's symbols (θ₁, ρ, D_f, D_s) are
+//! real glyphs. (The 8 × 8 bitmap font before it read as a 1980s terminal.)
 
+use std::sync::OnceLock;
+
+use ab_glyph::{Font, FontRef, ScaleFont, point};
 use anyhow::{Context, Result};
-use font8x8::{BASIC_FONTS, GREEK_FONTS, LATIN_FONTS, UnicodeFonts};
+
+/// The embedded font, parsed once.
+fn font() -> &'static FontRef<'static> {
+    static FONT: OnceLock<FontRef<'static>> = OnceLock::new();
+    FONT.get_or_init(|| {
+        FontRef::try_from_slice(include_bytes!("../assets/DejaVuSans.ttf"))
+            .expect("the embedded font parses")
+    })
+}
+
+/// The font size for a text `scale` (the old bitmap font's multiple of 8 pixels): its
+/// capitals come out about as tall as the bitmap glyphs were.
+fn text_size(scale: usize) -> f32 {
+    9.5 * scale as f32 + 2.0
+}
+
+/// The characters of `text` with whether each is a subscript (`_` before it).
+fn runs(text: &str) -> impl Iterator<Item = (char, bool)> + '_ {
+    let mut chars = text.chars();
+    std::iter::from_fn(move || match chars.next()? {
+        '_' => chars.next().map(|c| (c, true)),
+        c => Some((c, false)),
+    })
+}
 
 /// An RGB colour.
 pub type Rgb = [u8; 3];
@@ -62,35 +89,63 @@ impl Canvas {
         self.fill_rect((x + w).saturating_sub(t), y, t, h, colour);
     }
 
-    /// Text with its top-left corner at (x, y), glyphs 8 × `scale` pixels square.
+    /// Text with its top-left corner at (x, y), `scale` × 8 pixels high (as the bitmap font
+    /// it replaced was), anti-aliased. `_` before a character sets that character as a
+    /// subscript (`D_f`, `D_s`), so the paper's symbols read as in the paper.
     pub fn text(&mut self, x: usize, y: usize, text: &str, scale: usize, colour: Rgb) {
-        for (i, c) in text.chars().enumerate() {
-            let glyph = BASIC_FONTS
-                .get(c)
-                .or_else(|| GREEK_FONTS.get(c))
-                .or_else(|| LATIN_FONTS.get(c))
-                .or_else(|| BASIC_FONTS.get('?'))
-                .unwrap_or([0; 8]);
-            let left = x + i * 8 * scale;
-            for (row, bits) in glyph.iter().enumerate() {
-                for column in 0..8 {
-                    if bits >> column & 1 == 1 {
-                        self.fill_rect(
-                            left + column * scale,
-                            y + row * scale,
-                            scale,
-                            scale,
-                            colour,
-                        );
+        let font = font();
+        let size = text_size(scale);
+        let scaled = font.as_scaled(size);
+        let mut caret = x as f32;
+        let baseline = y as f32 + scaled.ascent();
+        for (c, subscript) in runs(text) {
+            let (run_size, drop) = if subscript {
+                (size * 0.7, size * 0.22)
+            } else {
+                (size, 0.0)
+            };
+            let run = font.as_scaled(run_size);
+            let mut glyph = run.scaled_glyph(c);
+            let advance = run.h_advance(glyph.id);
+            glyph.position = point(caret, baseline + drop);
+            if let Some(outline) = font.outline_glyph(glyph) {
+                let bounds = outline.px_bounds();
+                outline.draw(|gx, gy, coverage| {
+                    let px = bounds.min.x as i64 + i64::from(gx);
+                    let py = bounds.min.y as i64 + i64::from(gy);
+                    if px >= 0 && py >= 0 {
+                        self.blend(px as usize, py as usize, colour, coverage);
                     }
-                }
+                });
             }
+            caret += advance;
+        }
+    }
+
+    /// Mixes `colour` into the pixel at (x, y) by `coverage` in [0, 1].
+    fn blend(&mut self, x: usize, y: usize, colour: Rgb, coverage: f32) {
+        if x >= self.width || y >= self.height {
+            return;
+        }
+        let i = (y * self.width + x) * 3;
+        let alpha = coverage.clamp(0.0, 1.0);
+        for (pixel, &ink) in self.pixels[i..i + 3].iter_mut().zip(&colour) {
+            let mixed = f32::from(*pixel) * (1.0 - alpha) + f32::from(ink) * alpha;
+            *pixel = mixed.round() as u8;
         }
     }
 
     /// Width in pixels of `text` at `scale`.
     pub fn text_width(text: &str, scale: usize) -> usize {
-        text.chars().count() * 8 * scale
+        let font = font();
+        let size = text_size(scale);
+        let width: f32 = runs(text)
+            .map(|(c, subscript)| {
+                let run = font.as_scaled(if subscript { size * 0.7 } else { size });
+                run.h_advance(run.glyph_id(c))
+            })
+            .sum();
+        width.ceil() as usize
     }
 
     /// The image as PNG bytes.

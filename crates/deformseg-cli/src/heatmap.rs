@@ -194,7 +194,7 @@ fn draw_colour_bar(canvas: &mut Canvas, x: usize, y: usize, height: usize, max: 
     canvas.text(
         x + BAR + 8,
         at.saturating_sub(8),
-        &format!("rho {rho:.3}"),
+        &format!("ρ = {rho:.3}"),
         TEXT,
         [200, 20, 20],
     );

@@ -245,7 +245,7 @@ fn input_name(inputs: &[PathBuf]) -> String {
 fn heatmap_title(name: &str, summary: &Summary, analysis: &Analysis) -> String {
     let theta1 = summary.parameters.as_ref().map_or(0.0, |p| p.theta1);
     format!(
-        "{name}: theta1 = {theta1}, rho = {:.3}, {} segments",
+        "{name}: θ₁ = {theta1}, ρ = {:.3}, {} segments",
         analysis.rho,
         analysis.segments.len()
     )

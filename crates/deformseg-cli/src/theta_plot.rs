@@ -48,7 +48,7 @@ pub fn render(curve: &[(f64, f64, f64)], best: (f64, f64), title: &str) -> Canva
         canvas.fill_rect(LEFT - 6, y(theta), 6, 1, INK);
         canvas.text(LEFT - 40, y(theta).saturating_sub(4), &label, 1, INK);
     }
-    canvas.text(LEFT + PLOT_W / 2 - 24, TOP + PLOT_H + 30, "theta1", 2, INK);
+    canvas.text(LEFT + PLOT_W / 2 - 24, TOP + PLOT_H + 30, "θ₁", 2, INK);
     canvas.text(8, TOP + PLOT_H / 2 - 8, "F1", 2, INK);
     canvas
 }

@@ -256,32 +256,46 @@ impl Animation {
         }
     }
 
-    /// True boundaries: the middle of each transition, 0 for the first action.
+    /// True boundaries: the middle of each transition, 0 for the first action. An action cut
+    /// so short by the end of the sequence that the middle of its transition falls past the
+    /// last frame has no boundary (it is part of the one before).
     pub fn boundaries(&self) -> Vec<usize> {
+        self.starting_actions()
+            .map(|(boundary, _)| boundary)
+            .collect()
+    }
+
+    /// Each action that starts a true segment: (its boundary, its index in the script).
+    fn starting_actions(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         let half = self.transition / 2;
         self.script
             .iter()
             .enumerate()
-            .map(|(i, s)| {
-                if i == 0 {
-                    0
-                } else {
-                    self.shown(s.start + half)
-                }
+            .map(move |(i, s)| {
+                (
+                    if i == 0 {
+                        0
+                    } else {
+                        self.shown(s.start + half)
+                    },
+                    i,
+                )
             })
-            .collect()
+            .filter(|&(boundary, _)| boundary < self.frames)
     }
 
     /// The actions with their true frame ranges.
     pub fn actions(&self) -> Vec<ActionSpan> {
-        let boundaries = self.boundaries();
-        self.script
+        let starts: Vec<(usize, usize)> = self.starting_actions().collect();
+        starts
             .iter()
             .enumerate()
-            .map(|(i, s)| ActionSpan {
-                start: boundaries[i],
-                end: boundaries.get(i + 1).map_or(self.frames - 1, |&b| b - 1),
-                label: self.body.actions[s.action].label.to_owned(),
+            .map(|(k, &(start, action))| ActionSpan {
+                start,
+                end: starts.get(k + 1).map_or(self.frames - 1, |&(b, _)| b - 1),
+                label: self.body.actions[self.script[action].action]
+                    .label
+                    .to_owned(),
             })
             .collect()
     }

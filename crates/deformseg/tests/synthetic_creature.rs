@@ -226,3 +226,26 @@ fn a_hold_repeats_one_pose_bit_for_bit_and_shifts_the_truth() {
     });
     assert_eq!(sized.frame_count(), 600);
 }
+
+/// Regression: with `frames` set, an action cut at the very end could put its boundary (the
+/// middle of its transition) past the last frame, and `demo --frames 120` wrote
+/// `truth.json` with a boundary at 120.
+#[test]
+fn no_true_boundary_falls_past_the_last_frame() {
+    use deformseg::synth::Animation;
+    for frames in 100..160 {
+        let animation = Animation::new(&SynthConfig {
+            frames: Some(frames),
+            triangles: Some(60),
+            ..SynthConfig::default()
+        });
+        let boundaries = animation.boundaries();
+        assert!(
+            boundaries.iter().all(|&b| b < frames),
+            "{frames}: {boundaries:?}"
+        );
+        let actions = animation.actions();
+        assert_eq!(actions.len(), boundaries.len());
+        assert_eq!(actions.last().unwrap().end, frames - 1);
+    }
+}
