@@ -59,14 +59,18 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     }
     let sequence = input.source();
     let (summary, timings, analysis) = if method == Method::Paper {
+        // Every error of the analysis names the input (a strain that overflows, say, names
+        // only its frame and triangle).
+        let segmenting = || format!("segmenting {}", input_name(&args.input.inputs));
         let (analysis, params) = match args.method.theta1 {
             Some(Theta1Arg::Auto) => {
                 let (analysis, theta1) =
-                    analyse_with_auto_theta1(sequence, &reference, &params, &bars)?;
+                    analyse_with_auto_theta1(sequence, &reference, &params, &bars)
+                        .with_context(segmenting)?;
                 (analysis, params.dense().with_theta1(theta1)?)
             }
             _ => (
-                analyse_reporting(sequence, &reference, &params, &bars)?,
+                analyse_reporting(sequence, &reference, &params, &bars).with_context(segmenting)?,
                 params,
             ),
         };

@@ -421,3 +421,72 @@ fn baseline_parameters_and_truth_are_checked_and_evaluate_names_its_theta1() {
     ]);
     assert_fails(&output, 2, "give a value");
 }
+
+/// Regression: a binary PLY frame's bad coordinate was reported as "frame 0" whatever the
+/// frame, and a strain that overflowed (coordinates of 1e300) named no file.
+#[test]
+fn binary_ply_errors_name_their_frame_and_an_overflowing_strain_names_the_input() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("ply");
+    let output = deformseg(&[
+        "demo",
+        "--frames",
+        "40",
+        "--triangles",
+        "60",
+        "--out",
+        out.to_str().unwrap(),
+        "--out-format",
+        "ply",
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let frame = out.join("creature-0007.ply");
+    let mut bytes = std::fs::read(&frame).unwrap();
+    let header_end = bytes
+        .windows(11)
+        .position(|w| w == b"end_header\n")
+        .unwrap()
+        + 11;
+    let header = String::from_utf8_lossy(&bytes[..header_end]).into_owned();
+    let nan: Vec<u8> = if header.contains("property double x") {
+        f64::NAN.to_le_bytes().to_vec()
+    } else {
+        f32::NAN.to_le_bytes().to_vec()
+    };
+    let big_endian = header.contains("binary_big_endian");
+    let nan: Vec<u8> = if big_endian {
+        nan.into_iter().rev().collect()
+    } else {
+        nan
+    };
+    bytes[header_end..header_end + nan.len()].copy_from_slice(&nan);
+    std::fs::write(&frame, bytes).unwrap();
+    let output = deformseg(&["segment", out.to_str().unwrap()]);
+    assert_fails(&output, 1, "frame 6, vertex 0");
+
+    let (_dir, folder) = frames();
+    let frame = std::path::Path::new(&folder).join("creature-0005.obj");
+    let text = std::fs::read_to_string(&frame).unwrap();
+    let huge: String = text
+        .lines()
+        .map(|line| match line.strip_prefix("v ") {
+            Some(rest) => {
+                let scaled: Vec<String> = rest
+                    .split_whitespace()
+                    .map(|c| format!("{:e}", c.parse::<f64>().unwrap() * 1e300))
+                    .collect();
+                format!("v {}\n", scaled.join(" "))
+            }
+            None => format!("{line}\n"),
+        })
+        .collect();
+    std::fs::write(&frame, huge).unwrap();
+    // Green's strain squares the stretches: 1e300 overflows there.
+    let output = deformseg(&["segment", &folder, "--strain", "green"]);
+    assert_fails(&output, 1, "segmenting creature");
+    assert!(
+        stderr(&output).contains("strain is not finite"),
+        "{}",
+        stderr(&output)
+    );
+}

@@ -231,11 +231,15 @@ fn describe_triangle(triangle: Option<[u32; 3]>) -> String {
 pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 impl Error {
-    /// Sets the frame index of a [`Error::NonFiniteCoordinate`], which a reader of one file
-    /// cannot know; other variants are returned unchanged.
+    /// Sets the frame index of a [`Error::NonFiniteCoordinate`] or [`Error::NonFiniteSample`]
+    /// (a reader of one file of a folder, a binary PLY say, cannot know it);
+    /// other variants are returned unchanged.
     pub fn in_frame(mut self, index: usize) -> Self {
-        if let Error::NonFiniteCoordinate { frame, .. } = &mut self {
-            *frame = index;
+        match &mut self {
+            Error::NonFiniteCoordinate { frame, .. } | Error::NonFiniteSample { frame, .. } => {
+                *frame = index;
+            }
+            _ => {}
         }
         self
     }

@@ -434,3 +434,19 @@ fn a_non_finite_value_in_a_fortran_array_names_its_own_byte() {
         other => panic!("expected a non-finite sample, got {other:?}"),
     }
 }
+
+/// Regression: a wrong dtype printed `Dtype { kind: 105, … }` at "byte 0"; now NumPy's name
+/// and descr, at the header's byte.
+#[test]
+fn a_wrong_dtype_is_named_as_numpy_names_it_at_the_header() {
+    let mut bytes = Vec::new();
+    npy::write_header(&mut bytes, "<i8", &[2, 3, 3]).unwrap();
+    bytes.extend(std::iter::repeat_n(0u8, 2 * 3 * 3 * 8));
+    let error = npy::read(bytes.as_slice())
+        .err()
+        .expect("an integer array")
+        .to_string();
+    assert!(error.contains("int64 ('<i8')"), "{error}");
+    assert!(!error.contains("Dtype {"), "{error}");
+    assert!(error.contains("byte 10"), "{error}");
+}

@@ -34,6 +34,37 @@ pub struct Dtype {
     pub big_endian: bool,
 }
 
+impl std::fmt::Display for Dtype {
+    /// NumPy's name and its descr: `float32 ('<f4')`, `int64 ('>i8')`, `bool ('|b1')`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let kind = match self.kind {
+            b'f' => "float",
+            b'i' => "int",
+            b'u' => "uint",
+            b'b' => "bool",
+            _ => "unknown",
+        };
+        let order = if self.size == 1 {
+            '|'
+        } else if self.big_endian {
+            '>'
+        } else {
+            '<'
+        };
+        let bits = if self.kind == b'b' {
+            String::new()
+        } else {
+            (8 * self.size).to_string()
+        };
+        write!(
+            f,
+            "{kind}{bits} ('{order}{}{}')",
+            char::from(self.kind),
+            self.size
+        )
+    }
+}
+
 /// A parsed `.npy` header.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NpyHeader {
@@ -45,6 +76,8 @@ pub struct NpyHeader {
     pub shape: Vec<usize>,
     /// Byte offset of the data.
     pub data_offset: u64,
+    /// Byte offset of the header's dict, where errors about the dtype or shape point.
+    pub header_offset: u64,
 }
 
 fn binary_error(path: &Path, offset: u64, message: impl Into<String>) -> Error {
@@ -111,6 +144,7 @@ pub fn parse_header(bytes: &dyn ByteSource, path: &Path) -> Result<NpyHeader> {
         fortran_order,
         shape,
         data_offset,
+        header_offset: start,
     })
 }
 
@@ -214,9 +248,9 @@ impl<B: ByteSource> VertexArray<B> {
         if !fits {
             return Err(binary_error(
                 path,
-                0,
+                header.header_offset,
                 format!(
-                    "vertices must be float32 or float64 of shape (frames, vertices, 3); this array is {:?} of shape {:?}",
+                    "vertices must be float32 or float64 of shape (frames, vertices, 3); this array is {} of shape {:?}",
                     header.dtype, header.shape
                 ),
             ));
@@ -224,7 +258,7 @@ impl<B: ByteSource> VertexArray<B> {
         if header.shape[1] == 0 {
             return Err(binary_error(
                 path,
-                0,
+                header.header_offset,
                 format!("the vertex array has shape {:?}: no vertices", header.shape),
             ));
         }
@@ -369,9 +403,9 @@ pub fn read_faces(bytes: &dyn ByteSource, path: &Path, vertices: usize) -> Resul
         _ => {
             return Err(binary_error(
                 path,
-                0,
+                header.header_offset,
                 format!(
-                    "faces must be integers of shape (faces, 3); this array is {:?} of shape {:?}",
+                    "faces must be integers of shape (faces, 3); this array is {} of shape {:?}",
                     header.dtype, header.shape
                 ),
             ));
