@@ -540,6 +540,20 @@ fn a_truncated_glb_is_an_error() {
             "length {length}"
         );
     }
+    // Regression: a truncated GLB said only "could not completely read the object"; now the
+    // byte where it falls short and what the header declared.
+    for length in [11, 20, bytes.len() / 2, bytes.len() - 1] {
+        match gltf::read(&bytes[..length], &GltfOptions::default()) {
+            Err(Error::Binary {
+                offset, message, ..
+            }) => {
+                assert!(message.contains("truncated"), "{length}: {message}");
+                assert!(offset <= length as u64, "{length}: byte {offset}");
+            }
+            Err(other) => panic!("length {length}: {other}"),
+            Ok(_) => panic!("length {length}: read"),
+        }
+    }
 }
 
 #[test]

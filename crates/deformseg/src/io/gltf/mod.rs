@@ -77,6 +77,63 @@ pub struct GltfSequence {
     notices: Vec<String>,
 }
 
+/// For a GLB, checks that the header's total length and each chunk's length fit the bytes
+/// there are, so that a truncated file is reported with the byte where it falls short
+/// rather than as the `gltf` crate's "could not completely read the object".
+fn check_glb_layout(bytes: &[u8], path: &Path) -> Result<()> {
+    if !bytes.starts_with(b"glTF") {
+        return Ok(());
+    }
+    let truncated = |offset: usize, message: String| Error::Binary {
+        path: path.to_path_buf(),
+        offset: offset as u64,
+        message,
+    };
+    let word = |at: usize| -> Option<usize> {
+        let four = bytes.get(at..at + 4)?;
+        Some(u32::from_le_bytes(four.try_into().ok()?) as usize)
+    };
+    let Some(declared) = word(8) else {
+        return Err(truncated(
+            bytes.len(),
+            format!(
+                "truncated: a GLB header takes 12 bytes, the file holds {}",
+                bytes.len()
+            ),
+        ));
+    };
+    if declared > bytes.len() {
+        return Err(truncated(
+            bytes.len(),
+            format!(
+                "truncated: the GLB header (byte 8) declares {declared} bytes, the file holds {}",
+                bytes.len()
+            ),
+        ));
+    }
+    let mut at = 12;
+    while at < declared {
+        let (Some(length), Some(_)) = (word(at), word(at + 4)) else {
+            return Err(truncated(
+                at,
+                format!("truncated: a chunk header at byte {at} needs 8 bytes"),
+            ));
+        };
+        let end = at + 8 + length;
+        if end > declared {
+            return Err(truncated(
+                at,
+                format!(
+                    "the chunk at byte {at} declares {length} bytes, past the end of the GLB \
+                     ({declared} bytes)"
+                ),
+            ));
+        }
+        at = end;
+    }
+    Ok(())
+}
+
 /// Reads a `.glb` or `.gltf` (with data-URI buffers only) from any reader.
 pub fn read(reader: impl std::io::Read, options: &GltfOptions) -> Result<GltfSequence> {
     let path = Path::new("<gltf>");
@@ -102,6 +159,7 @@ fn load(
             reason: "must be a positive number",
         });
     }
+    check_glb_layout(bytes, path)?;
     // Parsed without validation first: the crate's validation itself indexes a POSITION
     // accessor unchecked, and skips animation channel targets; those are checked here, then
     // the crate validates the rest.
