@@ -1,12 +1,18 @@
 //! Within-segment dissimilarities D_s, the paper's eq. (3).
 
+use rayon::prelude::*;
+
 use crate::matrix::SquareMatrix;
 
 /// Eq. (3): D_s(p, q) = max over p ≤ m, n ≤ q of D_f(m, n), symmetric, 0 on the diagonal.
 ///
-/// Computed in O(M²) by the recurrence D_s(p, q) = max(D_s(p + 1, q), D_s(p, q − 1), D_f(p, q)):
-/// row p needs only row p + 1 and its own left neighbour, so the rows are swept from the last
-/// to the first.
+/// The square [p, q]² is the square [p + 1, q]² and row p's pairs (p, n), n in (p, q], so
+/// D_s(p, q) = max(D_s(p + 1, q), P_p(q)) with P_p(q) = max over n in (p, q] of D_f(p, n),
+/// a running maximum along row p. Both steps are computed in O(M²) in the order that suits
+/// the machine: the running maxima of all rows in parallel (each row is independent), then,
+/// from the last row up, an element-wise maximum with the row below, which vectorises. The
+/// maximum is exact, so the values are those of any other order (a test checks them against
+/// the definition).
 ///
 /// ```
 /// use deformseg::matrix::SquareMatrix;
@@ -17,14 +23,29 @@ use crate::matrix::SquareMatrix;
 pub fn within_segment_dissimilarity(frame_dissimilarity: &SquareMatrix) -> SquareMatrix {
     let frames = frame_dissimilarity.size();
     let mut within = SquareMatrix::zeros(frames);
+    if frames == 0 {
+        return within;
+    }
     let values = within.as_mut_slice();
+    // Step 1: every row's running maximum of D_f to the right of the diagonal.
+    values
+        .par_chunks_mut(frames)
+        .enumerate()
+        .for_each(|(p, row)| {
+            let frame_row = frame_dissimilarity.row(p);
+            let mut running = 0.0f64;
+            for q in p + 1..frames {
+                running = running.max(frame_row[q]);
+                row[q] = running;
+            }
+        });
+    // Step 2: from the last row up, the maximum with the row below, column by column.
     for p in (0..frames.saturating_sub(1)).rev() {
         let (upper, lower) = values.split_at_mut((p + 1) * frames);
-        let row = &mut upper[p * frames..];
-        let below = &lower[..frames];
-        let frame_row = frame_dissimilarity.row(p);
-        for q in p + 1..frames {
-            row[q] = below[q].max(row[q - 1]).max(frame_row[q]);
+        let row = &mut upper[p * frames + p + 1..];
+        let below = &lower[p + 1..frames];
+        for (value, &under) in row.iter_mut().zip(below) {
+            *value = value.max(under);
         }
     }
     within.mirror_upper();
