@@ -42,6 +42,30 @@ fn frames() -> (tempfile::TempDir, String) {
     (dir, text)
 }
 
+/// `demo --out DIR --out-format FORMAT` of a small creature into `dir`/`name`.
+fn demo_out(
+    dir: &Path,
+    name: &str,
+    format: &str,
+    frames: usize,
+    triangles: usize,
+) -> std::path::PathBuf {
+    let out = dir.join(name);
+    let output = deformseg(&[
+        "demo",
+        "--frames",
+        &frames.to_string(),
+        "--triangles",
+        &triangles.to_string(),
+        "--out",
+        out.to_str().unwrap(),
+        "--out-format",
+        format,
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    out
+}
+
 fn segment_to(folder: &str, output: &Path) -> Output {
     deformseg(&[
         "segment",
@@ -258,19 +282,7 @@ fn work_over_the_memory_budget_is_refused_before_allocating() {
 #[test]
 fn a_cache_given_as_a_mesh_is_named_and_no_raw_bytes_are_echoed() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("cache");
-    let output = deformseg(&[
-        "demo",
-        "--frames",
-        "60",
-        "--triangles",
-        "100",
-        "--out",
-        out.to_str().unwrap(),
-        "--out-format",
-        "pc2",
-    ]);
-    assert!(output.status.success(), "{}", stderr(&output));
+    let out = demo_out(dir.path(), "cache", "pc2", 60, 100);
     let cache = out.join("creature.pc2");
     let cache = cache.to_str().unwrap();
     let output = deformseg(&["segment", cache, "--topology", cache]);
@@ -329,19 +341,7 @@ fn reading_options_an_input_ignores_give_a_notice() {
 #[test]
 fn a_point_cache_without_topology_names_its_file_and_the_flag() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("cache");
-    let output = deformseg(&[
-        "demo",
-        "--frames",
-        "30",
-        "--triangles",
-        "50",
-        "--out",
-        out.to_str().unwrap(),
-        "--out-format",
-        "pc2",
-    ]);
-    assert!(output.status.success(), "{}", stderr(&output));
+    let out = demo_out(dir.path(), "cache", "pc2", 30, 50);
     let cache = out.join("creature.pc2");
     let output = deformseg(&["segment", cache.to_str().unwrap()]);
     assert_fails(
@@ -427,19 +427,7 @@ fn baseline_parameters_and_truth_are_checked_and_evaluate_names_its_theta1() {
 #[test]
 fn binary_ply_errors_name_their_frame_and_an_overflowing_strain_names_the_input() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("ply");
-    let output = deformseg(&[
-        "demo",
-        "--frames",
-        "40",
-        "--triangles",
-        "60",
-        "--out",
-        out.to_str().unwrap(),
-        "--out-format",
-        "ply",
-    ]);
-    assert!(output.status.success(), "{}", stderr(&output));
+    let out = demo_out(dir.path(), "ply", "ply", 40, 60);
     let frame = out.join("creature-0007.ply");
     let mut bytes = std::fs::read(&frame).unwrap();
     let header_end = bytes

@@ -231,13 +231,18 @@ mod tests {
     use crate::within_segment::within_segment_dissimilarity;
     use proptest::prelude::*;
 
-    /// D_f of frames in blocks: 0.1 inside a block, `between` across blocks.
-    pub(crate) fn block_matrix(lengths: &[usize], between: f64) -> SquareMatrix {
-        let labels: Vec<usize> = lengths
+    /// The block of each frame, for blocks of these lengths.
+    fn block_labels(lengths: &[usize]) -> Vec<usize> {
+        lengths
             .iter()
             .enumerate()
             .flat_map(|(block, &n)| std::iter::repeat_n(block, n))
-            .collect();
+            .collect()
+    }
+
+    /// D_f of frames in blocks: 0.1 inside a block, `between` across blocks.
+    pub(crate) fn block_matrix(lengths: &[usize], between: f64) -> SquareMatrix {
+        let labels = block_labels(lengths);
         let frames = labels.len();
         let mut df = SquareMatrix::zeros(frames);
         for p in 0..frames {
@@ -318,11 +323,7 @@ mod tests {
     fn noisy_blocks(lengths: &[usize], levels: &[u8], relative: f64, seed: u64) -> SquareMatrix {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let labels: Vec<usize> = lengths
-            .iter()
-            .enumerate()
-            .flat_map(|(block, &n)| std::iter::repeat_n(block, n))
-            .collect();
+        let labels = block_labels(lengths);
         let frames = labels.len();
         let mut df = SquareMatrix::zeros(frames);
         for p in 0..frames {
