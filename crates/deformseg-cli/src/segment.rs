@@ -41,14 +41,10 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     for path in outputs(args) {
         check_output(path, &input_refs)?;
     }
+    // The pictures and the auto θ1 need the dense matrices; the library checks that they fit
+    // the budget before it reads a frame.
     let needs_dense = pictures_asked(args) || matches!(args.method.theta1, Some(Theta1Arg::Auto));
     let params = if needs_dense && method == Method::Paper {
-        let frames = input.source().frame_count();
-        params.check_memory(
-            format!("the dense matrices of {frames} frames that --theta1 auto, --heatmap, --matrices and --report need"),
-            deformseg::params::ValidParams::dense_bytes(frames),
-            "leave out those options (the banded path needs memory ∝ M), or give a larger --memory-budget",
-        )?;
         params.dense()
     } else {
         params

@@ -325,7 +325,8 @@ impl FrameVectors {
         let (value, computed) = if 2 * open.len() <= tiles {
             self.max_over_bounded_tiles(open, progress)
         } else {
-            self.max_over_listed_tiles(&open, progress)
+            let tiles: Vec<(usize, usize)> = open.iter().map(|b| b.tile).collect();
+            self.max_over_listed_tiles(&tiles, progress)
         };
         MaximumSearch {
             value,
@@ -334,16 +335,23 @@ impl FrameVectors {
         }
     }
 
-    /// The largest D_f over these tiles, all computed in parallel, and their number.
-    fn max_over_listed_tiles(&self, tiles: &[TileBound], progress: &dyn Progress) -> (f64, usize) {
+    /// The largest D_f over these tiles (i ≤ j), all computed in parallel storing none, and
+    /// their number; `progress` advances by one per tile.
+    fn max_over_listed_tiles(
+        &self,
+        tiles: &[(usize, usize)],
+        progress: &dyn Progress,
+    ) -> (f64, usize) {
         let largest_square = tiles
             .par_iter()
-            .map(|b| {
-                let square = self.tile_largest_square(b.tile.0, b.tile.1);
+            .map(|&(i, j)| {
+                let square = self.tile_largest_square(i, j);
                 progress.advance(1);
                 square
             })
             .reduce(|| 0.0, f64::max);
+        // sqrt is monotone and correctly rounded: the root of the largest square is the
+        // largest of the roots that the tiles would give.
         (largest_square.sqrt(), tiles.len())
     }
 
@@ -354,18 +362,7 @@ impl FrameVectors {
 
     /// [`Self::max_dissimilarity_all_tiles`], advancing `progress` by one per tile.
     fn max_over_all_tiles(&self, progress: &dyn Progress) -> f64 {
-        let largest_square = self
-            .upper_tiles()
-            .into_par_iter()
-            .map(|(i, j)| {
-                let square = self.tile_largest_square(i, j);
-                progress.advance(1);
-                square
-            })
-            .reduce(|| 0.0, f64::max);
-        // sqrt is monotone and correctly rounded: the root of the largest square is the
-        // largest of the roots that the tiles would give.
-        largest_square.sqrt()
+        self.max_over_listed_tiles(&self.upper_tiles(), progress).0
     }
 
     /// The largest canonical D_f² of tile (i, j), i ≤ j, over its pairs p < q.
@@ -397,15 +394,13 @@ impl FrameVectors {
     /// For every upper tile, D(c_I, c_J) and the bound D(c_I, c_J) + r_I + r_J (with a margin
     /// for rounding).
     fn tile_bounds(&self) -> Vec<TileBound> {
-        let centre = |b: usize| b * TILE;
-        let radius = self.block_radii();
+        let bounds = TileBounds::new(self);
         self.upper_tiles()
             .into_par_iter()
             .map(|(i, j)| {
-                let centres = self.direct_distance(centre(i), centre(j));
-                let bound = (centres + radius[i] + radius[j]) * (1.0 + 1e-9) + 1e-12;
+                let centres = bounds.centres(i, j);
                 TileBound {
-                    bound,
+                    bound: bounds.range_from(centres, i, j).1,
                     centres,
                     tile: (i, j),
                 }
@@ -413,36 +408,22 @@ impl FrameVectors {
             .collect()
     }
 
-    /// Tiles in decreasing order of their bound, until the bound falls below the best found.
-    /// Tiles ruled out are reported to `progress` as done.
+    /// The largest D_f of these tiles, in decreasing order of their bound until the bound
+    /// falls below the best found, and how many were computed. Tiles ruled out are
+    /// reported to `progress` as done.
     fn max_over_bounded_tiles(
         &self,
-        mut bounds: Vec<TileBound>,
+        bounds: Vec<TileBound>,
         progress: &dyn Progress,
     ) -> (f64, usize) {
-        bounds.sort_by(|a, b| b.bound.total_cmp(&a.bound));
-        let mut best_square = 0.0f64;
-        let batch = 4 * rayon::current_num_threads();
-        let (mut done, mut computed) = (0, 0);
-        for chunk in bounds.chunks(batch) {
-            if chunk[0].bound * chunk[0].bound < best_square {
-                break;
-            }
-            let open: Vec<&TileBound> = chunk
-                .iter()
-                .filter(|b| b.bound * b.bound >= best_square)
-                .collect();
-            computed += open.len();
-            let found = open
-                .par_iter()
-                .map(|b| self.tile_largest_square(b.tile.0, b.tile.1))
-                .reduce(|| 0.0, f64::max);
-            best_square = best_square.max(found);
-            progress.advance(chunk.len() as u64);
-            done += chunk.len();
-        }
-        progress.advance((bounds.len() - done) as u64);
-        (best_square.sqrt(), computed)
+        let tiles = bounds.into_iter().map(|b| (b.tile, b.bound)).collect();
+        // The root of each tile's largest square: sqrt is monotone and correctly rounded, so
+        // the largest root is the root of the largest square.
+        largest_in_bound_order(
+            tiles,
+            |i, j| self.tile_largest_square(i, j).sqrt(),
+            progress,
+        )
     }
 
     /// For every block, the largest distance of its frames from its first frame (its
@@ -513,45 +494,34 @@ impl FrameVectors {
     }
 
     /// The largest D_f(m, n) with `inside(m, n)` over these tiles (i ≤ j; m in block i, n in
-    /// block j): tiles in decreasing order of their upper bound, until the bound falls below
-    /// the best found; tiles of identical frames count 0 without arithmetic.
+    /// block j), in decreasing order of their upper bound until the bound falls below the
+    /// best found; tiles of identical frames count 0 without arithmetic.
     fn max_over_tiles(
         &self,
-        mut tiles: Vec<(usize, usize)>,
+        tiles: Vec<(usize, usize)>,
         bounds: &TileBounds,
         inside: impl Fn(usize, usize) -> bool + Sync,
     ) -> f64 {
-        let upper: Vec<f64> = tiles.iter().map(|&(i, j)| bounds.range(i, j).1).collect();
-        let mut order: Vec<usize> = (0..tiles.len()).collect();
-        order.sort_by(|&a, &b| upper[b].total_cmp(&upper[a]));
-        tiles = order.iter().map(|&k| tiles[k]).collect();
-        let sorted_upper: Vec<f64> = order.iter().map(|&k| upper[k]).collect();
-        let mut best = 0.0f64;
-        let batch = 2 * rayon::current_num_threads();
-        for (chunk, chunk_upper) in tiles.chunks(batch).zip(sorted_upper.chunks(batch)) {
-            if chunk_upper[0] < best {
-                break;
+        let bounded = tiles
+            .into_iter()
+            .map(|(i, j)| ((i, j), bounds.range(i, j).1))
+            .collect();
+        let largest_inside = |i: usize, j: usize| {
+            if bounds.is_zero(i, j) {
+                return 0.0;
             }
-            let found = chunk
-                .par_iter()
-                .zip(chunk_upper)
-                .filter(|&(&(i, j), &bound)| bound >= best && !bounds.is_zero(i, j))
-                .map(|(&(i, j), _)| {
-                    let tile = bounds.tile(i, j);
-                    let mut largest = 0.0f64;
-                    for m in tile.rows.clone() {
-                        for n in tile.columns.clone() {
-                            if inside(m, n) {
-                                largest = largest.max(tile.get(m, n));
-                            }
-                        }
+            let tile = bounds.tile(i, j);
+            let mut largest = 0.0f64;
+            for m in tile.rows.clone() {
+                for n in tile.columns.clone() {
+                    if inside(m, n) {
+                        largest = largest.max(tile.get(m, n));
                     }
-                    largest
-                })
-                .reduce(|| 0.0, f64::max);
-            best = best.max(found);
-        }
-        best
+                }
+            }
+            largest
+        };
+        largest_in_bound_order(bounded, largest_inside, &Silent).0
     }
 
     /// The dense M × M matrix of D_f, from every upper tile (row blocks in parallel, each
@@ -591,6 +561,40 @@ impl FrameVectors {
         matrix.mirror_upper();
         matrix
     }
+}
+
+/// The largest `evaluate(i, j)` over tiles given with an upper bound of their values: in
+/// decreasing order of the bound, a few tiles at a time in parallel, until the next bound is
+/// below the best found. Returns it and the number of tiles evaluated; `progress` advances
+/// by every tile, evaluated or ruled out.
+fn largest_in_bound_order(
+    mut tiles: Vec<((usize, usize), f64)>,
+    evaluate: impl Fn(usize, usize) -> f64 + Sync,
+    progress: &dyn Progress,
+) -> (f64, usize) {
+    tiles.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let batch = 4 * rayon::current_num_threads();
+    let (mut best, mut done, mut computed) = (0.0f64, 0, 0);
+    for chunk in tiles.chunks(batch) {
+        if chunk[0].1 < best {
+            break;
+        }
+        let open: Vec<(usize, usize)> = chunk
+            .iter()
+            .filter(|&&(_, bound)| bound >= best)
+            .map(|&(tile, _)| tile)
+            .collect();
+        computed += open.len();
+        let found = open
+            .par_iter()
+            .map(|&(i, j)| evaluate(i, j))
+            .reduce(|| 0.0, f64::max);
+        best = best.max(found);
+        progress.advance(chunk.len() as u64);
+        done += chunk.len();
+    }
+    progress.advance((tiles.len() - done) as u64);
+    (best, computed)
 }
 
 /// D_f² from the two squared norms and the dot product: (a + b) − 2·dot, clamped at 0.
@@ -645,7 +649,16 @@ impl<'a> TileBounds<'a> {
 
     /// (lower, upper) bounds, with margins, on every D_f of tile (i, j).
     pub fn range(&self, i: usize, j: usize) -> (f64, f64) {
-        let centres = self.vectors.direct_distance(i * TILE, j * TILE);
+        self.range_from(self.centres(i, j), i, j)
+    }
+
+    /// The distance of blocks i and j's first frames: a real pair of frames.
+    pub fn centres(&self, i: usize, j: usize) -> f64 {
+        self.vectors.direct_distance(i * TILE, j * TILE)
+    }
+
+    /// [`Self::range`] from the centres' distance, already known.
+    pub fn range_from(&self, centres: f64, i: usize, j: usize) -> (f64, f64) {
         let spread = self.radius[i] + self.radius[j];
         let lower = (centres - spread) * (1.0 - 1e-6) - self.slack;
         let upper = (centres + spread) * (1.0 + 1e-6) + self.slack;
@@ -654,9 +667,7 @@ impl<'a> TileBounds<'a> {
 
     /// Whether every frame of blocks i and j is bit-identical to one frame: the tile is 0.
     pub fn is_zero(&self, i: usize, j: usize) -> bool {
-        self.radius[i] == 0.0
-            && self.radius[j] == 0.0
-            && self.vectors.direct_distance(i * TILE, j * TILE) == 0.0
+        self.radius[i] == 0.0 && self.radius[j] == 0.0 && self.centres(i, j) == 0.0
     }
 }
 

@@ -223,20 +223,15 @@ fn analyse_strains_reporting(
     let (frames, triangles) = (strains.frames(), strains.triangles());
     let mut timings = Timings::default();
     let clock = Instant::now();
-    let sigma = params
-        .sigma()
-        .unwrap_or_else(|| population_std(strains.as_slice()));
     let kept = params.keep_strains().then(|| strains.clone());
     let mut normalised = strains;
-    let mut notices = Vec::new();
-    if let Some(notice) = below_the_rounding_floor(&mut normalised, params) {
-        notices.push(notice);
-    }
-    let sigma = if notices.is_empty() {
-        sigma
-    } else {
-        params.sigma().unwrap_or(0.0)
-    };
+    // Strains below the rounding floor are zeroed first, so that δ is then 0.
+    let notices: Vec<String> = below_the_rounding_floor(&mut normalised, params)
+        .into_iter()
+        .collect();
+    let sigma = params
+        .sigma()
+        .unwrap_or_else(|| population_std(normalised.as_slice()));
     gaussian_normalise(normalised.as_mut_slice(), sigma);
     let vectors = FrameVectors::new(normalised);
     timings.normalise = clock.elapsed();
