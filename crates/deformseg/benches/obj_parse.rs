@@ -1,12 +1,15 @@
 //! OBJ parsing against the speed of reading the same bytes: deformseg's reader, `tobj` on
 //! the same text, and `std::fs::read` of the same file (from the page cache) as the floor;
 //! then a whole folder of frames, read in parallel versus read and parsed in parallel.
-//! Uses horse-gallop when `../shared` is present, else frames of the synthetic creature.
+//! Uses horse-gallop when `../shared` is present, else frames of the synthetic creature; and
+//! a Face2-size folder (1,472 small files of 269 triangles, the synthetic creature written by
+//! `write_folder`), where per-file costs (open, close, allocation) weigh most.
 
 use std::path::{Path, PathBuf};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use deformseg::io::mesh_files::list_folder;
+use deformseg::io::mesh_file::MeshFormat;
+use deformseg::io::mesh_files::{MeshFiles, list_folder, write_folder};
 use deformseg::io::obj;
 use deformseg::sequence::FrameSource;
 use deformseg::synth::{SynthConfig, creature};
@@ -87,11 +90,39 @@ fn whole_folder(c: &mut Criterion, name: &str, files: &[PathBuf]) {
     group.finish();
 }
 
+/// Face2's size of the paper's Table 1 as a folder of OBJ files (kept alive by the guard).
+fn face2_folder() -> (PathBuf, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    let synthetic = creature(&SynthConfig {
+        seed: 11,
+        triangles: Some(269),
+        frames: Some(1_472),
+        ..SynthConfig::default()
+    });
+    write_folder(&synthetic.sequence, dir.path(), "f", MeshFormat::Obj, true).unwrap();
+    (dir.path().to_path_buf(), dir)
+}
+
 fn parsers(c: &mut Criterion) {
     let (name, folder, _guard) = frames_folder();
     let files = list_folder(&folder).unwrap();
     one_file(c, &name, &files[0]);
     whole_folder(c, &name, &files);
+    let (face2, _face2_guard) = face2_folder();
+    let files = list_folder(&face2).unwrap();
+    whole_folder(c, "Face2-size", &files);
+    let mut group = c.benchmark_group("obj folder Face2-size (1472 files)");
+    group.sample_size(20);
+    group.bench_function("MeshFiles::open + every frame, parallel", |b| {
+        b.iter(|| {
+            let frames = MeshFiles::open(&face2).unwrap();
+            (0..frames.frame_count())
+                .into_par_iter()
+                .map(|i| frames.frame(i).unwrap().len())
+                .sum::<usize>()
+        })
+    });
+    group.finish();
 }
 
 criterion_group!(benches, parsers);

@@ -24,6 +24,7 @@
 use std::ops::Range;
 
 use faer::linalg::matmul::matmul;
+use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
 
@@ -52,7 +53,15 @@ pub struct FrameVectors {
     values: Vec<f32>,
     mean: Vec<f64>,
     squared_norms: Vec<f64>,
+    /// The dot products of each diagonal tile, row-major, kept from [`Self::diagonal_dots`]
+    /// for up to [`KEPT_DIAGONAL_BLOCKS`] blocks (none beyond), so that a diagonal tile's
+    /// GEMM runs once, not again for D_f.
+    diagonal_tiles: Vec<Vec<f64>>,
 }
+
+/// Blocks whose diagonal tiles' dot products are kept: 128 blocks of 256 × 256 `f64`, at most
+/// 64 MB, for inputs of up to 32,768 frames; longer inputs compute them again when asked.
+const KEPT_DIAGONAL_BLOCKS: usize = 128;
 
 /// What the search for the all-pairs maximum of D_f did.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -131,8 +140,9 @@ impl FrameVectors {
             values,
             mean,
             squared_norms: Vec::new(),
+            diagonal_tiles: Vec::new(),
         };
-        vectors.squared_norms = vectors.diagonal_dots();
+        vectors.diagonal_dots();
         vectors
     }
 
@@ -141,17 +151,35 @@ impl FrameVectors {
     /// bit-identical frames p and q, y_p·y_q = ‖y_p‖² = ‖y_q‖² exactly, and D_f(p, q) is
     /// exactly 0, as D_f(p, p) is. (A separate sum of squares rounds differently, and
     /// identical frames then got D_f ≈ 1e-8 instead of 0.) Costs one diagonal tile per block,
-    /// about TILE / M of the work of all tiles.
-    fn diagonal_dots(&self) -> Vec<f64> {
-        (0..self.blocks())
+    /// about TILE / M of the work of all tiles; the tiles are kept for D_f when there are few.
+    fn diagonal_dots(&mut self) {
+        let keep = self.blocks() <= KEPT_DIAGONAL_BLOCKS;
+        let tiles: Vec<Vec<f64>> = (0..self.blocks())
             .into_par_iter()
-            .flat_map_iter(|block| {
+            .map(|block| {
                 let frames = self.block(block);
-                let width = frames.len();
-                let dots = self.dot_tile(&frames, &frames);
+                self.dot_tile(&frames, &frames)
+            })
+            .collect();
+        self.squared_norms = tiles
+            .iter()
+            .flat_map(|dots| {
+                let width = dots.len().isqrt();
                 (0..width).map(move |i| dots[i * width + i])
             })
-            .collect()
+            .collect();
+        if keep {
+            self.diagonal_tiles = tiles;
+        }
+    }
+
+    /// The dot products of tile (row_block, column_block): kept for a diagonal tile when
+    /// [`Self::diagonal_dots`] kept them, else from [`Self::dot_tile`].
+    fn tile_dots(&self, row_block: usize, column_block: usize) -> Vec<f64> {
+        match self.diagonal_tiles.get(row_block) {
+            Some(dots) if row_block == column_block => dots.clone(),
+            _ => self.dot_tile(&self.block(row_block), &self.block(column_block)),
+        }
     }
 
     /// Where frame `frame`'s triangles `start..start + DEPTH` (fewer in the last chunk) are:
@@ -194,7 +222,7 @@ impl FrameVectors {
     /// diagonal of a diagonal tile are not meaningful; the diagonal is exactly 0.
     pub fn distance_tile(&self, row_block: usize, column_block: usize) -> Tile {
         let (rows, columns) = (self.block(row_block), self.block(column_block));
-        let mut values = self.squared_distance_tile(&rows, &columns);
+        let mut values = self.squared_distance_tile(row_block, column_block);
         values.iter_mut().for_each(|v| *v = v.sqrt());
         Tile {
             rows,
@@ -203,12 +231,48 @@ impl FrameVectors {
         }
     }
 
+    /// D_f on tile (row_block, column_block), row_block ≤ column_block, written straight into
+    /// a row-major matrix whose rows are `stride` apart and whose first entry is the tile's
+    /// first: the values of [`Self::distance_tile`] for p < q, 0 on the diagonal, and
+    /// entries q < p untouched.
+    fn distances_into(
+        &self,
+        row_block: usize,
+        column_block: usize,
+        out: &mut [f64],
+        stride: usize,
+    ) {
+        let (rows, columns) = (self.block(row_block), self.block(column_block));
+        let c = columns.len();
+        match self.diagonal_tiles.get(row_block) {
+            Some(dots) if row_block == column_block => {
+                for (a, kept) in dots.chunks_exact(c).enumerate() {
+                    out[a * stride..a * stride + c].copy_from_slice(kept);
+                }
+            }
+            _ => self.dots_into(&rows, &columns, out, stride),
+        }
+        for (a, p) in rows.enumerate() {
+            let row = &mut out[a * stride..a * stride + c];
+            let first = (p + 1).saturating_sub(columns.start).min(c);
+            if first > 0 && p >= columns.start {
+                row[p - columns.start] = 0.0;
+            }
+            let own = self.squared_norms[p];
+            let norms = &self.squared_norms[columns.start + first..columns.end];
+            for (value, &norm) in row[first..].iter_mut().zip(norms) {
+                *value = squared_distance(own, norm, *value).sqrt();
+            }
+        }
+    }
+
     /// D_f² on a tile: (‖y_p‖² + ‖y_q‖²) − 2 y_p·y_q, clamped at 0, and 0 where p = q;
     /// row-major. Every term is symmetric in p and q (the sum of the norms commutes, and each
     /// dot product is accumulated in the same order whichever frame is the row), so the value
     /// depends on the two frames alone, not on where the pair sits in the tiling.
-    fn squared_distance_tile(&self, rows: &Range<usize>, columns: &Range<usize>) -> Vec<f64> {
-        let mut dots = self.dot_tile(rows, columns);
+    fn squared_distance_tile(&self, row_block: usize, column_block: usize) -> Vec<f64> {
+        let (rows, columns) = (self.block(row_block), self.block(column_block));
+        let mut dots = self.tile_dots(row_block, column_block);
         let c = columns.len();
         for (i, p) in rows.clone().enumerate() {
             let row = &mut dots[i * c..(i + 1) * c];
@@ -223,12 +287,28 @@ impl FrameVectors {
         dots
     }
 
-    /// The dot products y_p·y_q of a tile, row-major: single-threaded GEMMs over fixed chunks
-    /// of [`DEPTH`] triangles, widened and centred, accumulated in chunk order.
+    /// The dot products y_p·y_q of a tile, row-major: [`Self::dots_into`] a buffer of its own.
     fn dot_tile(&self, rows: &Range<usize>, columns: &Range<usize>) -> Vec<f64> {
+        let mut dots = vec![0.0; rows.len() * columns.len()];
+        self.dots_into(rows, columns, &mut dots, columns.len());
+        dots
+    }
+
+    /// The dot products y_p·y_q of a tile into `out`, at `(p − rows.start) * stride + (q −
+    /// columns.start)`: single-threaded GEMMs over fixed chunks of [`DEPTH`] triangles,
+    /// widened and centred, accumulated in chunk order. A diagonal tile gets only its
+    /// entries q ≥ p. The values do not depend on `stride` (the kernel sums in registers
+    /// and stores or adds each chunk's sum the same way), so a tile written straight into
+    /// the dense matrix equals the tile computed alone.
+    fn dots_into(
+        &self,
+        rows: &Range<usize>,
+        columns: &Range<usize>,
+        out: &mut [f64],
+        stride: usize,
+    ) {
         let n = self.triangles;
         let (r, c) = (rows.len(), columns.len());
-        let mut dots = vec![0.0; r * c];
         let (mut left, mut right) = (Vec::new(), Vec::new());
         // A diagonal tile multiplies a panel by itself: widened once, used as both operands.
         let diagonal = rows == columns;
@@ -240,22 +320,37 @@ impl FrameVectors {
             }
             let right = if diagonal { &left } else { &right };
             // Each frame's chunk is one column of a depth × frames column-major matrix; the
-            // product is stored column-major c × r, i.e. row-major r × c.
+            // product is stored column-major c × r (column stride `stride`), i.e. row-major
+            // r × c.
             let accumulate = if start == 0 {
                 Accum::Replace
             } else {
                 Accum::Add
             };
-            matmul(
-                MatMut::from_column_major_slice_mut(&mut dots, c, r),
-                accumulate,
+            let product = MatMut::from_column_major_slice_with_stride_mut(out, c, r, stride);
+            let (lhs, rhs) = (
                 MatRef::from_column_major_slice(right, depth, c).transpose(),
                 MatRef::from_column_major_slice(&left, depth, r),
-                1.0,
-                Par::Seq,
             );
+            if diagonal {
+                // A symmetric rank-k update: only the entries q ≥ p (the lower triangle of
+                // this column-major product), half the work.
+                triangular::matmul(
+                    product,
+                    BlockStructure::TriangularLower,
+                    accumulate,
+                    lhs,
+                    BlockStructure::Rectangular,
+                    rhs,
+                    BlockStructure::Rectangular,
+                    1.0,
+                    Par::Seq,
+                );
+            } else {
+                matmul(product, accumulate, lhs, rhs, 1.0, Par::Seq);
+            }
+            crate::avx_transition::clear_upper_state();
         }
-        dots
     }
 
     /// Triangles `start..start + depth` of each frame in `frames`, widened to `f64` and
@@ -373,7 +468,7 @@ impl FrameVectors {
         }
         // Only the pairs p < q: the entries below the diagonal swap the roles of p and q,
         // and so round differently from the canonical value.
-        let squares = self.squared_distance_tile(&rows, &columns);
+        let squares = self.squared_distance_tile(i, j);
         let width = columns.len();
         (0..rows.len())
             .flat_map(|a| (a + 1..width).map(move |b| (a, b)))
@@ -548,13 +643,7 @@ impl FrameVectors {
             .enumerate()
             .for_each(|(i, rows)| {
                 for j in i..blocks {
-                    let tile = self.distance_tile(i, j);
-                    for p in tile.rows.clone() {
-                        let row = &mut rows[(p - tile.rows.start) * frames..];
-                        for q in tile.columns.clone().filter(|&q| q > p) {
-                            row[q] = tile.get(p, q);
-                        }
-                    }
+                    self.distances_into(i, j, &mut rows[self.block(j).start..], frames);
                     progress.advance(1);
                 }
             });
@@ -740,6 +829,26 @@ mod tests {
             .map(|_| rng.random_range(0.0..1.0))
             .collect();
         StrainMatrix::from_frame_major(frames, triangles, values)
+    }
+
+    #[test]
+    fn tiles_written_into_the_dense_matrix_equal_tiles_computed_alone() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for (frames, triangles) in [(300, 7), (600, DEPTH + 13)] {
+            let vectors = FrameVectors::new(random_strains(&mut rng, frames, triangles));
+            let dense = vectors.dense();
+            for i in 0..vectors.blocks() {
+                for j in i..vectors.blocks() {
+                    let tile = vectors.distance_tile(i, j);
+                    for p in tile.rows.clone() {
+                        for q in tile.columns.clone().filter(|&q| q > p) {
+                            assert_eq!(dense.get(p, q).to_bits(), tile.get(p, q).to_bits());
+                        }
+                    }
+                }
+            }
+            assert!((0..frames).all(|p| dense.get(p, p) == 0.0));
+        }
     }
 
     #[test]

@@ -19,6 +19,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod avx_transition;
 pub mod band;
 pub mod baseline;
 pub mod byte_size;

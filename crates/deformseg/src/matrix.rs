@@ -10,15 +10,15 @@ pub struct SquareMatrix {
 }
 
 impl SquareMatrix {
-    /// An M × M matrix of zeros, its memory touched by all threads at once (the operating
-    /// system maps a large zeroed allocation page by page on first write, which is slow when
-    /// done from one thread).
+    /// An M × M matrix of zeros. The allocation is zeroed by the allocator (a fresh mapping of
+    /// zero pages for a large one), not written here: the callers then write every entry in
+    /// parallel, so the pages are first touched by all threads at once, and a second pass of
+    /// zeros (a sixth of D_f's time at Face2 size) is saved.
     pub fn zeros(size: usize) -> Self {
-        let mut values = vec![0.0; size * size];
-        values
-            .par_chunks_mut(1 << 18)
-            .for_each(|chunk| chunk.fill(0.0));
-        Self { size, values }
+        Self {
+            size,
+            values: vec![0.0; size * size],
+        }
     }
 
     /// Builds a matrix from M² row-major values.
@@ -68,18 +68,53 @@ impl SquareMatrix {
     }
 
     /// Copies the upper triangle onto the lower one, so that the matrix is exactly symmetric.
-    /// Done in square blocks, so that the strided reads stay in cache.
+    /// Row blocks of the lower triangle in parallel, each in square blocks so that the strided
+    /// reads stay in cache.
     pub fn mirror_upper(&mut self) {
         const BLOCK: usize = 64;
         let n = self.size;
-        for row_block in (0..n).step_by(BLOCK) {
+        let shared = LowerWrites(self.values.as_mut_ptr());
+        (0..n.div_ceil(BLOCK)).into_par_iter().for_each(|block| {
+            let row_block = block * BLOCK;
             for column_block in (0..=row_block).step_by(BLOCK) {
                 for row in row_block..(row_block + BLOCK).min(n) {
                     for column in column_block..(column_block + BLOCK).min(row) {
-                        self.values[row * n + column] = self.values[column * n + row];
+                        // SAFETY: `column < row < n`, so both offsets lie inside the n × n
+                        // values. Every task reads only entries above the diagonal
+                        // (column, row) and writes only entries below it (row, column) in
+                        // its own rows, so no entry is written by two tasks or read while
+                        // written; `self` is borrowed mutably for the whole call.
+                        unsafe {
+                            let value = shared.read(column * n + row);
+                            shared.write(row * n + column, value);
+                        }
                     }
                 }
             }
-        }
+        });
+    }
+}
+
+/// The values of a matrix being mirrored, shared by the tasks of
+/// [`SquareMatrix::mirror_upper`], which read above the diagonal and write below it.
+#[derive(Clone, Copy)]
+struct LowerWrites(*mut f64);
+
+// SAFETY: the pointer is only used by `mirror_upper`, whose tasks touch disjoint entries
+// (see there) while the matrix is mutably borrowed.
+unsafe impl Send for LowerWrites {}
+unsafe impl Sync for LowerWrites {}
+
+impl LowerWrites {
+    /// # Safety
+    /// `offset` is inside the matrix and no task writes it concurrently.
+    unsafe fn read(self, offset: usize) -> f64 {
+        unsafe { *self.0.add(offset) }
+    }
+
+    /// # Safety
+    /// `offset` is inside the matrix and no other task reads or writes it concurrently.
+    unsafe fn write(self, offset: usize, value: f64) {
+        unsafe { *self.0.add(offset) = value }
     }
 }

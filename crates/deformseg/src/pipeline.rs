@@ -298,7 +298,7 @@ fn dense(
     timings.within_segment = clock.elapsed();
 
     let clock = Instant::now();
-    let max_dissimilarity = within.max();
+    let max_dissimilarity = whole_sequence(&within);
     let (rho, unmerged, segments) = segment_dense(&within, params, frames);
     timings.segmentation = clock.elapsed();
     Matrices {
@@ -312,13 +312,22 @@ fn dense(
     }
 }
 
+/// max D_s = D_s(0, M − 1), the whole sequence's window, which eq. (3) makes the maximum of
+/// every D_f: one entry instead of a pass over M² (a test checks it equals that pass).
+fn whole_sequence(within: &SquareMatrix) -> f64 {
+    match within.size() {
+        0 => 0.0,
+        frames => within.get(0, frames - 1),
+    }
+}
+
 /// ρ, Algorithm 1 and the merge on a dense D_s.
 fn segment_dense(
     within: &SquareMatrix,
     params: &ValidParams,
     frames: usize,
 ) -> (f64, Vec<Segment>, Vec<Segment>) {
-    let rho = params.theta1() * within.max();
+    let rho = params.theta1() * whole_sequence(within);
     let unmerged = temporal_segmentation(within, rho);
     let segments = merge_short_segments(unmerged.clone(), within, params.theta2() * frames as f64);
     (rho, unmerged, segments)
@@ -504,6 +513,24 @@ mod tests {
         let silent = analyse(&animation.sequence, &reference, &params).unwrap();
         let stages = recorded.stages.into_inner().unwrap();
         (stages, seen.unwrap().boundaries(), silent.boundaries())
+    }
+
+    #[test]
+    fn the_whole_sequence_window_is_the_largest_of_every_dissimilarity() {
+        let animation = creature(&SynthConfig {
+            frames: Some(300),
+            ..SynthConfig::default()
+        });
+        let params = Params::default().validate().unwrap();
+        let analysis = analyse(&animation.sequence, &Reference::default(), &params).unwrap();
+        let (frame, within) = (
+            analysis.frame_dissimilarity.as_ref().unwrap(),
+            analysis.within_segment.as_ref().unwrap(),
+        );
+        assert_eq!(whole_sequence(within), within.max());
+        assert_eq!(whole_sequence(within), frame.max());
+        assert_eq!(analysis.max_dissimilarity, frame.max());
+        assert_eq!(whole_sequence(&SquareMatrix::zeros(0)), 0.0);
     }
 
     /// Regression: a mesh that only rotates rigidly has strains of ≈ 1e-16, δ of ≈ 1e-16,

@@ -4,13 +4,18 @@ use rayon::prelude::*;
 
 use crate::matrix::SquareMatrix;
 
+/// Columns per parallel task of the second step: 2 KB of a row, so that a strip of rows
+/// walked upwards stays in the cache.
+const STRIP: usize = 256;
+
 /// Eq. (3): D_s(p, q) = max over p ≤ m, n ≤ q of D_f(m, n), symmetric, 0 on the diagonal.
 ///
 /// The square [p, q]² is the square [p + 1, q]² and row p's pairs (p, n), n in (p, q], so
 /// D_s(p, q) = max(D_s(p + 1, q), P_p(q)) with P_p(q) = max over n in (p, q] of D_f(p, n),
 /// a running maximum along row p. Both steps are computed in O(M²) in the order that suits
 /// the machine: the running maxima of all rows in parallel (each row is independent), then,
-/// from the last row up, an element-wise maximum with the row below, which vectorises. The
+/// from the last row up, an element-wise maximum with the row below, which vectorises and
+/// runs in column strips in parallel. The
 /// maximum is exact, so the values are those of any other order (a test checks them against
 /// the definition).
 ///
@@ -39,15 +44,30 @@ pub fn within_segment_dissimilarity(frame_dissimilarity: &SquareMatrix) -> Squar
                 row[q] = running;
             }
         });
-    // Step 2: from the last row up, the maximum with the row below, column by column.
-    for p in (0..frames.saturating_sub(1)).rev() {
-        let (upper, lower) = values.split_at_mut((p + 1) * frames);
-        let row = &mut upper[p * frames + p + 1..];
-        let below = &lower[p + 1..frames];
-        for (value, &under) in row.iter_mut().zip(below) {
-            *value = value.max(under);
+    // Step 2: from the last row up, the maximum with the row below, in column strips in
+    // parallel (a column's values depend only on that column's values below them). Entries
+    // on and below the diagonal are still 0 here, so taking the maximum over a whole strip
+    // changes only entries above the diagonal, until the mirror overwrites the rest.
+    let mut strips: Vec<Vec<&mut [f64]>> =
+        (0..frames.div_ceil(STRIP)).map(|_| Vec::new()).collect();
+    for row in values.chunks_mut(frames) {
+        for (strip, part) in strips.iter_mut().zip(row.chunks_mut(STRIP)) {
+            strip.push(part);
         }
     }
+    strips
+        .into_par_iter()
+        .enumerate()
+        .for_each(|(index, mut rows)| {
+            // Rows at or below the strip's last column hold no entry above the diagonal in it.
+            let last_row = ((index + 1) * STRIP).min(frames) - 1;
+            for p in (0..last_row.min(frames - 1)).rev() {
+                let (upper, lower) = rows.split_at_mut(p + 1);
+                for (value, &under) in upper[p].iter_mut().zip(lower[0].iter()) {
+                    *value = value.max(under);
+                }
+            }
+        });
     within.mirror_upper();
     within
 }

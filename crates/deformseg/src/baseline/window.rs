@@ -123,6 +123,7 @@ fn gram_form(x: MatRef<'_, f64>, wanted: Directions) -> (Vec<f64>, Mat<f64>) {
         1.0,
         Par::Seq,
     );
+    crate::avx_transition::clear_upper_state();
     let (values, vectors) = descending_eigen(&gram, wanted.needed());
     let r = if wanted.needed() {
         wanted.count(&values).min(n)
@@ -154,6 +155,7 @@ fn scatter_form(x: MatRef<'_, f64>, wanted: Directions) -> (Vec<f64>, Mat<f64>) 
         1.0,
         Par::Seq,
     );
+    crate::avx_transition::clear_upper_state();
     let (values, vectors) = descending_eigen(&scatter, wanted.needed());
     let r = if wanted.needed() {
         wanted.count(&values).min(d)
@@ -167,6 +169,13 @@ fn scatter_form(x: MatRef<'_, f64>, wanted: Directions) -> (Vec<f64>, Mat<f64>) 
 /// Eigenvalues (clamped at 0) in descending order, with eigenvectors as columns in the same
 /// order when `vectors` is set (an empty matrix otherwise).
 fn descending_eigen(matrix: &Mat<f64>, vectors: bool) -> (Vec<f64>, Mat<f64>) {
+    let eigen = descending_eigen_of(matrix, vectors);
+    crate::avx_transition::clear_upper_state();
+    eigen
+}
+
+/// [`descending_eigen`] before leaving faer's kernels.
+fn descending_eigen_of(matrix: &Mat<f64>, vectors: bool) -> (Vec<f64>, Mat<f64>) {
     let n = matrix.nrows();
     if vectors {
         match matrix.self_adjoint_eigen(Side::Lower) {
