@@ -3,14 +3,14 @@
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
-use deformseg::baseline::{BaselineOptions, Method};
-use deformseg::evaluate::FeatureKind;
+use deformseg::descriptor::strain::StrainMeasure;
+use deformseg::evaluation::evaluate::FeatureKind;
 use deformseg::io::gltf::GltfOptions;
 use deformseg::io::input::InputOptions;
 use deformseg::params::{
     DEFAULT_THETA1, DEFAULT_THETA2, MatrixPath, Params, default_memory_budget,
 };
-use deformseg::strain::StrainMeasure;
+use deformseg::segmenter::baseline::{BaselineOptions, Method};
 use deformseg::synth::BodyPlan;
 
 /// Temporal segmentation of deforming meshes (Luo, Seo, Cordier).
@@ -191,7 +191,7 @@ pub struct ComputeArgs {
     /// large allocation is checked against: bytes, K/M/G/T or KiB/MiB/GiB/TiB (powers of
     /// 1024), KB/MB/GB/TB (powers of 1000), e.g. 512M, 1GB, 6GiB. [default: a quarter of this
     /// machine's memory]
-    #[arg(long, value_name = "SIZE", value_parser = deformseg::byte_size::parse)]
+    #[arg(long, value_name = "SIZE", value_parser = deformseg::params::byte_size::parse)]
     pub memory_budget: Option<u64>,
 }
 

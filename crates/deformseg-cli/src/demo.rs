@@ -4,10 +4,10 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, Result, bail};
+use deformseg::evaluation::metrics::{nearest_within, unmatched};
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::mesh_files::write_folder;
 use deformseg::io::{mdd, npz, obj, pc2};
-use deformseg::metrics::{nearest_within, unmatched};
 use deformseg::params::{MatrixPath, Params};
 use deformseg::pipeline::{Analysis, Reference, analyse_reporting};
 use deformseg::sequence::FrameSource;

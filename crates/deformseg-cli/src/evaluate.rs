@@ -1,9 +1,9 @@
 //! `deformseg evaluate`: every method on one labelled sequence, or the whole suite.
 
 use anyhow::{Result, bail};
-use deformseg::baseline::Method;
-use deformseg::evaluate::{Evaluation, RunOptions, evaluate};
-use deformseg::suite;
+use deformseg::evaluation::evaluate::{Evaluation, RunOptions, evaluate};
+use deformseg::evaluation::suite;
+use deformseg::segmenter::baseline::Method;
 
 use crate::args::EvaluateArgs;
 use crate::atomic_write::{check_output, write_atomically};
@@ -41,7 +41,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     let input = open_segmentable(&args.inputs, &args.reading)?;
     let truth = match &args.truth {
         Some(path) => {
-            let truth = deformseg::truth::open(path)?;
+            let truth = deformseg::evaluation::truth::open(path)?;
             truth.check_frames(input.source().frame_count(), path)?;
             truth.boundaries
         }

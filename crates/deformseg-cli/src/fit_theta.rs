@@ -1,7 +1,7 @@
 //! `deformseg fit-theta`: the θ1 that maximises the mean F1 over labelled sequences.
 
 use anyhow::{Result, bail};
-use deformseg::fit_theta::{fit, sweep};
+use deformseg::evaluation::fit_theta::{fit, sweep};
 use deformseg::pipeline::{Reference, analyse_reporting};
 
 use crate::args::FitThetaArgs;
@@ -26,7 +26,7 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
     let bars = Bars::new(!args.json);
     let mut sequences = Vec::new();
     for (input, truth_path) in args.inputs.iter().zip(&args.truth) {
-        let truth = deformseg::truth::open(truth_path)?;
+        let truth = deformseg::evaluation::truth::open(truth_path)?;
         let input = open_segmentable(std::slice::from_ref(input), &args.reading)?;
         truth.check_frames(input.source().frame_count(), truth_path)?;
         let params = params.for_precision(input.double_precision);

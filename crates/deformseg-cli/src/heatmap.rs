@@ -4,8 +4,8 @@
 //! A matrix larger than the panel is reduced by the maximum of each block of frames, so that
 //! no peak disappears; a small one gets square cells of several pixels per frame pair.
 
-use deformseg::matrix::SquareMatrix;
-use deformseg::segment::Segment;
+use deformseg::dissimilarity::matrix::SquareMatrix;
+use deformseg::segmenter::paper::algorithm1::Segment;
 
 use crate::canvas::{Canvas, Rgb, viridis};
 

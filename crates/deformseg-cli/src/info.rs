@@ -1,7 +1,7 @@
 //! `deformseg info`.
 
 use anyhow::Result;
-use deformseg::input_info::{InputInfo, describe};
+use deformseg::io::input_info::{InputInfo, describe};
 
 use crate::args::InfoArgs;
 use crate::progress::{Bars, Observed};

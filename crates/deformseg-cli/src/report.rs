@@ -13,9 +13,9 @@ use std::borrow::Cow;
 use anyhow::Result;
 use base64::Engine;
 use base64::engine::general_purpose::STANDARD;
+use deformseg::io::summary::Summary;
 use deformseg::pipeline::Analysis;
 use deformseg::sequence::FrameSource;
-use deformseg::summary::Summary;
 use rayon::prelude::*;
 use serde_json::json;
 
@@ -55,11 +55,11 @@ pub fn render(input: &ReportInput<'_>) -> Result<String> {
     let strains = quantised_strains(analysis, &kept);
     let reference = match &input.summary.parameters {
         Some(p) => p.reference.clone(),
-        None => deformseg::summary::ReferenceLabel::Frame(0),
+        None => deformseg::io::summary::ReferenceLabel::Frame(0),
     };
     let reference_frame = match reference {
-        deformseg::summary::ReferenceLabel::Frame(i) => Some(i),
-        deformseg::summary::ReferenceLabel::File(_) => None,
+        deformseg::io::summary::ReferenceLabel::Frame(i) => Some(i),
+        deformseg::io::summary::ReferenceLabel::File(_) => None,
     };
     let frames = analysis.frames();
     let previous: Vec<f64> = (0..frames)

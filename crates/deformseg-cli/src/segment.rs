@@ -3,12 +3,12 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use deformseg::baseline::Method;
-use deformseg::evaluate::{RunOptions, run_method};
-use deformseg::fit_theta::analyse_with_auto_theta1;
+use deformseg::evaluation::evaluate::{RunOptions, run_method};
+use deformseg::evaluation::fit_theta::analyse_with_auto_theta1;
 use deformseg::io::input::{Format, Input};
+use deformseg::io::summary::Summary;
 use deformseg::pipeline::{Analysis, Reference, analyse_reporting};
-use deformseg::summary::Summary;
+use deformseg::segmenter::baseline::Method;
 
 use deformseg::sequence::FrameSource;
 

@@ -8,11 +8,11 @@
 
 use std::time::{Duration, Instant};
 
-use deformseg::dissimilarity::FrameVectors;
-use deformseg::normalise::{gaussian_normalise, population_std};
+use deformseg::descriptor::normalise::{gaussian_normalise, population_std};
+use deformseg::descriptor::strain::StrainMatrix;
+use deformseg::dissimilarity::frame::FrameVectors;
 use deformseg::params::Params;
 use deformseg::pipeline::{Analysis, Reference, analyse, measure_strains};
-use deformseg::strain::StrainMatrix;
 use deformseg::synth::{Animation, SynthConfig};
 
 fn median(mut values: Vec<Duration>) -> Duration {

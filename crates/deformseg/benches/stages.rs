@@ -6,17 +6,17 @@
 use std::path::PathBuf;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use deformseg::dissimilarity::FrameVectors;
+use deformseg::descriptor::normalise::{gaussian_normalise, population_std};
+use deformseg::dissimilarity::frame::FrameVectors;
+use deformseg::dissimilarity::within_segment::within_segment_dissimilarity;
 use deformseg::io::mesh_files::MeshFiles;
 use deformseg::io::obj;
-use deformseg::merge::merge_short_segments;
-use deformseg::normalise::{gaussian_normalise, population_std};
 use deformseg::params::{MatrixPath, Params, ValidParams};
 use deformseg::pipeline::{Reference, analyse, measure_strains};
-use deformseg::segment::temporal_segmentation;
+use deformseg::segmenter::paper::algorithm1::temporal_segmentation;
+use deformseg::segmenter::paper::merge::merge_short_segments;
 use deformseg::sequence::{FrameSource, Sequence};
 use deformseg::synth::{SynthConfig, creature};
-use deformseg::within_segment::within_segment_dissimilarity;
 use rayon::prelude::*;
 
 /// (name, triangles, frames) of the paper's Table 1.

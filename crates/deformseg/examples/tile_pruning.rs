@@ -7,9 +7,9 @@
 
 use std::time::Instant;
 
-use deformseg::band::Band;
-use deformseg::dissimilarity::FrameVectors;
-use deformseg::normalise::{gaussian_normalise, population_std};
+use deformseg::descriptor::normalise::{gaussian_normalise, population_std};
+use deformseg::dissimilarity::band::Band;
+use deformseg::dissimilarity::frame::FrameVectors;
 use deformseg::params::Params;
 use deformseg::pipeline::{Reference, measure_strains};
 use deformseg::progress::Silent;

@@ -107,8 +107,8 @@ pub enum Error {
     /// Work that would need more memory than the budget allows, refused before allocating.
     #[error(
         "{what} would need {} ({needed} bytes), over the memory budget of {}: {hint}",
-        crate::byte_size::format(*needed),
-        crate::byte_size::format(*budget)
+        crate::params::byte_size::format(*needed),
+        crate::params::byte_size::format(*budget)
     )]
     OverMemoryBudget {
         /// What would be allocated, e.g. "the dense matrices of 100000 frames".

@@ -1,11 +1,19 @@
 //! # deformseg
 //!
 //! Temporal segmentation of deforming meshes, by the method of "Temporal Segmentation of
-//! Deforming Meshes" (Luo, Seo, Cordier): per-triangle strain against a reference frame
-//! ([`strain`]), Gaussian-normalised (eq. 1, [`normalise`]); frame dissimilarities D_f
-//! (eq. 2, [`dissimilarity`]); within-segment dissimilarities D_s (eq. 3,
-//! [`within_segment`]); the threshold ρ = θ1 · max D_s and Algorithm 1 ([`segment`]); and the
-//! merging of short segments ([`merge`]). [`pipeline::analyse`] runs them all on any
+//! Deforming Meshes" (Luo, Seo, Cordier). The folders follow the method's stages:
+//!
+//! 1. [`descriptor`]: per-triangle strain against a reference frame
+//!    ([`descriptor::strain`]), Gaussian-normalised (eq. 1, [`descriptor::normalise`]);
+//! 2. [`dissimilarity`]: frame dissimilarities D_f (eq. 2, [`dissimilarity::frame`]) and
+//!    within-segment dissimilarities D_s (eq. 3, [`dissimilarity::within_segment`], or
+//!    [`dissimilarity::band`] on long inputs);
+//! 3. [`segmenter`]: the threshold ρ = θ1 · max D_s and Algorithm 1
+//!    ([`segmenter::paper::algorithm1`]), the merging of short segments
+//!    ([`segmenter::paper::merge`]), and the baselines ([`segmenter::baseline`]);
+//! 4. [`evaluation`]: scores against truth, θ1 fitting and the evaluation suite.
+//!
+//! [`pipeline::analyse`] runs the paper's route through them on any
 //! [`sequence::FrameSource`]; [`io`] reads frames from files and [`synth`] makes sequences
 //! with known truth.
 //!
@@ -19,32 +27,17 @@
 //! ```
 #![deny(missing_docs)]
 
-pub mod avx_transition;
-pub mod band;
-pub mod baseline;
-pub mod byte_size;
+pub mod descriptor;
 pub mod dissimilarity;
 pub mod error;
-pub mod evaluate;
-pub mod fit_theta;
-pub mod input_info;
+pub mod evaluation;
 pub mod io;
-pub mod matrix;
-pub mod merge;
 pub mod mesh;
-pub mod metrics;
-pub mod normalise;
 pub mod params;
 pub mod pipeline;
 pub mod progress;
-pub mod segment;
+pub mod segmenter;
 pub mod sequence;
-pub mod strain;
-pub mod suite;
-pub mod summary;
 pub mod synth;
-pub mod tie;
-pub mod truth;
-pub mod within_segment;
 
 pub use error::{Error, Result};

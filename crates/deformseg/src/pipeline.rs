@@ -7,19 +7,21 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use crate::band::Band;
-use crate::dissimilarity::{FrameVectors, TileBounds};
+use crate::descriptor::normalise::{gaussian_normalise, population_std};
+use crate::descriptor::strain::{ReferenceShape, StrainMatrix, frame_strains};
+use crate::dissimilarity::band::Band;
+use crate::dissimilarity::frame::{FrameVectors, TileBounds};
+use crate::dissimilarity::matrix::SquareMatrix;
+use crate::dissimilarity::within_segment::within_segment_dissimilarity;
 use crate::error::{Error, Result};
-use crate::matrix::SquareMatrix;
-use crate::merge::{merge_short_segments, merge_short_segments_by};
 use crate::mesh::Positions;
-use crate::normalise::{gaussian_normalise, population_std};
 use crate::params::{MatrixPath, ValidParams};
 use crate::progress::{Progress, Silent, Stage};
-use crate::segment::{Segment, segment_by_reach, temporal_segmentation, without_windows};
+use crate::segmenter::paper::algorithm1::{
+    Segment, segment_by_reach, temporal_segmentation, without_windows,
+};
+use crate::segmenter::paper::merge::{merge_short_segments, merge_short_segments_by};
 use crate::sequence::FrameSource;
-use crate::strain::{ReferenceShape, StrainMatrix, frame_strains};
-use crate::within_segment::within_segment_dissimilarity;
 
 /// The frame that strains are measured against.
 #[derive(Debug, Clone, PartialEq)]
@@ -104,7 +106,7 @@ impl Analysis {
 
     /// The first frame of every segment, starting with 0.
     pub fn boundaries(&self) -> Vec<usize> {
-        crate::segment::boundaries(&self.segments)
+        crate::segmenter::paper::algorithm1::boundaries(&self.segments)
     }
 }
 

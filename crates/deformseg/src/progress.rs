@@ -26,7 +26,7 @@
 //! let counted = Frames(AtomicU64::new(0));
 //! let analysis = analyse_reporting(&creature.sequence, &Reference::default(), &params, &counted)?;
 //! // Every frame once, plus one per tile of D_f.
-//! let blocks = analysis.frames().div_ceil(deformseg::dissimilarity::TILE) as u64;
+//! let blocks = analysis.frames().div_ceil(deformseg::dissimilarity::frame::TILE) as u64;
 //! let frames = analysis.frames() as u64;
 //! assert_eq!(counted.0.into_inner(), frames + blocks * (blocks + 1) / 2);
 //! # Ok::<(), deformseg::Error>(())
@@ -39,14 +39,14 @@ pub enum Stage {
     /// Reading every frame and computing its strains (§3.1); unit: frames.
     Strains,
     /// Eq. (2): the dense D_f, or the all-pairs maximum on the banded path; unit: tiles of
-    /// [`crate::dissimilarity::TILE`] × `TILE` frame pairs (upper tiles only).
+    /// [`crate::dissimilarity::frame::TILE`] × `TILE` frame pairs (upper tiles only).
     FrameDissimilarity,
     /// The banded path's scan for D_f ≥ ρ near the diagonal; unit: column blocks of `TILE`
     /// frames.
     Band,
-    /// [`crate::evaluate::evaluate`]: one method after another on one sequence; unit: methods.
+    /// [`crate::evaluation::evaluate::evaluate`]: one method after another on one sequence; unit: methods.
     Methods,
-    /// [`crate::suite::run`]: every sequence of the suite, synthetic then shared; unit:
+    /// [`crate::evaluation::suite::run`]: every sequence of the suite, synthetic then shared; unit:
     /// sequences.
     Sequences,
 }

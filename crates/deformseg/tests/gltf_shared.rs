@@ -6,10 +6,10 @@ mod common;
 
 use common::shared;
 
+use deformseg::descriptor::strain::ReferenceShape;
 use deformseg::io::gltf::{self, GltfOptions};
 use deformseg::io::mesh_files::MeshFiles;
 use deformseg::sequence::FrameSource;
-use deformseg::strain::ReferenceShape;
 
 const ROBOT_CLIPS: [&str; 14] = [
     "Dance", "Death", "Idle", "Jump", "No", "Punch", "Running", "Sitting", "Standing", "ThumbsUp",

@@ -2,9 +2,9 @@
 //! on sequences that are one segment or all single frames, across several tiles, and on the
 //! synthetic creature with short segments merged.
 
+use deformseg::descriptor::strain::StrainMatrix;
 use deformseg::params::{MatrixPath, Params, ValidParams};
 use deformseg::pipeline::{Analysis, Reference, analyse, analyse_strains};
-use deformseg::strain::StrainMatrix;
 use deformseg::synth::{SynthConfig, creature};
 use proptest::prelude::*;
 

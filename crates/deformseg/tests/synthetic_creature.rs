@@ -1,6 +1,6 @@
 //! The synthetic creature's true action boundaries are found by the whole pipeline.
 
-use deformseg::metrics::{nearest_within, unmatched};
+use deformseg::evaluation::metrics::{nearest_within, unmatched};
 use deformseg::params::Params;
 use deformseg::pipeline::{Reference, analyse};
 use deformseg::synth::{SynthConfig, creature};
@@ -112,7 +112,7 @@ fn every_body_plan_has_consistent_truth_and_noise_is_deterministic() {
         });
         assert_ne!(animation.frame(5).unwrap(), quiet.frame(5).unwrap());
     }
-    assert!(deformseg::suite::cases().len() >= 20);
+    assert!(deformseg::evaluation::suite::cases().len() >= 20);
 }
 
 #[test]
@@ -139,8 +139,8 @@ fn strains_are_dropped_unless_asked_for() {
 /// reproduces at the value it reports.
 #[test]
 fn the_fitted_theta1_reproduces_the_fitted_f1_when_segmenting_again() {
-    use deformseg::fit_theta::{analyse_with_auto_theta1, fit, sweep};
-    use deformseg::metrics::score;
+    use deformseg::evaluation::fit_theta::{analyse_with_auto_theta1, fit, sweep};
+    use deformseg::evaluation::metrics::score;
     use deformseg::progress::Silent;
     let params = Params::default().validate().unwrap().dense();
     let mut fitted = Vec::new();

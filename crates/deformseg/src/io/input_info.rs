@@ -4,10 +4,10 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::descriptor::strain::ReferenceShape;
 use crate::error::Result;
 use crate::io::gltf::Clip;
 use crate::io::input::{Format, Input};
-use crate::strain::ReferenceShape;
 
 /// A description of an input.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -3,7 +3,7 @@
 //! The paper's listing mixes indices relative to the current interval with absolute ones;
 //! here every index is absolute. On an interval [h, t], for l from t − h + 1 down to 1, the
 //! qualifying window (D_s < ρ) of length l inside [h, t] with the smallest D_s is taken, the
-//! earliest on ties (values within a relative 1e-9, [`crate::tie`]); its frames form a segment, and [h, p − 1] and [p + l, t] are segmented the same
+//! earliest on ties (values within a relative 1e-9, [`crate::segmenter::paper::tie`]); its frames form a segment, and [h, p − 1] and [p + l, t] are segmented the same
 //! way. An explicit work list replaces the recursion, so that long sequences cannot overflow
 //! the stack.
 //!
@@ -18,8 +18,8 @@
 //! [`temporal_segmentation_by_scan`] is the listing itself, kept so that tests check the two
 //! against each other.
 
-use crate::matrix::SquareMatrix;
-use crate::tie::earliest_smallest;
+use crate::dissimilarity::matrix::SquareMatrix;
+use crate::segmenter::paper::tie::earliest_smallest;
 
 /// A segment of frames `start..=end` (0-based, `end` inclusive).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -93,7 +93,7 @@ pub fn segment_by_reach(
 }
 
 /// Inside [head, tail]: the longest qualifying window, the one with the smallest D_s among
-/// those of that length (the earliest on ties, by the rule of [`crate::tie`]), as
+/// those of that length (the earliest on ties, by the rule of [`crate::segmenter::paper::tie`]), as
 /// (start, length).
 fn longest_window(
     reach: &[usize],
@@ -228,7 +228,7 @@ pub fn boundaries(segments: &[Segment]) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::within_segment::within_segment_dissimilarity;
+    use crate::dissimilarity::within_segment::within_segment_dissimilarity;
     use proptest::prelude::*;
 
     /// The block of each frame, for blocks of these lengths.
@@ -361,7 +361,7 @@ mod tests {
             let segment = |within: &SquareMatrix| {
                 let found = temporal_segmentation(within, rho);
                 let by_scan = temporal_segmentation_by_scan(within, rho);
-                let merged = crate::merge::merge_short_segments(found.clone(), within, theta2 * frames);
+                let merged = crate::segmenter::paper::merge::merge_short_segments(found.clone(), within, theta2 * frames);
                 (found, by_scan, merged)
             };
             let (found, by_scan, merged) = segment(&exact);

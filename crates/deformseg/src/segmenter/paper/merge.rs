@@ -1,12 +1,12 @@
 //! Merging of short segments (the paper's θ2 rule, end of §3.2).
 
-use crate::matrix::SquareMatrix;
-use crate::segment::Segment;
-use crate::tie::clearly_less;
+use crate::dissimilarity::matrix::SquareMatrix;
+use crate::segmenter::paper::algorithm1::Segment;
+use crate::segmenter::paper::tie::clearly_less;
 
 /// While some segment has fewer than `min_frames` frames (θ2 · M), the shortest one (the
 /// earliest on ties) is merged into the neighbour that gives the merged segment the smaller
-/// D_s (the earlier neighbour on ties: values within a relative 1e-9, [`crate::tie`]). Stops when one segment is left.
+/// D_s (the earlier neighbour on ties: values within a relative 1e-9, [`crate::segmenter::paper::tie`]). Stops when one segment is left.
 ///
 /// `segments` must cover the frames in time order; `within` is D_s (M × M).
 pub fn merge_short_segments(
@@ -79,7 +79,7 @@ mod tests {
                 m.set(p, q, if p == q { 0.0 } else { df(p.min(q), p.max(q)) });
             }
         }
-        crate::within_segment::within_segment_dissimilarity(&m)
+        crate::dissimilarity::within_segment::within_segment_dissimilarity(&m)
     }
 
     #[test]

@@ -4,13 +4,13 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::baseline::{BaselineOptions, Features, Method};
+use crate::descriptor::normalise::population_std;
 use crate::error::Result;
-use crate::metrics::{Scores, score};
-use crate::normalise::population_std;
+use crate::evaluation::metrics::{Scores, score};
 use crate::params::ValidParams;
 use crate::pipeline::{Reference, analyse, measure_strains};
 use crate::progress::{Progress, Stage};
+use crate::segmenter::baseline::{BaselineOptions, Features, Method};
 use crate::sequence::FrameSource;
 
 /// What the baselines see of each frame.

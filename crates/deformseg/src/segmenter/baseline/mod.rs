@@ -120,7 +120,7 @@ impl BaselineOptions {
     /// negative one would silently give nonsense segments).
     ///
     /// ```
-    /// use deformseg::baseline::BaselineOptions;
+    /// use deformseg::segmenter::baseline::BaselineOptions;
     /// let bad = BaselineOptions { pelt_penalty: Some(f64::NAN), ..Default::default() };
     /// assert!(bad.validate().is_err());
     /// assert!(BaselineOptions::default().validate().is_ok());

@@ -32,7 +32,7 @@ pub fn population_std(values: &[f32]) -> f64 {
 /// deforms).
 ///
 /// ```
-/// use deformseg::normalise::normalised;
+/// use deformseg::descriptor::normalise::normalised;
 /// assert_eq!(normalised(0.0, 1.0), 1.0);
 /// assert!((normalised(1.0, 1.0) - (-0.5f64).exp()).abs() < 1e-15);
 /// assert_eq!(normalised(3.0, 0.0), 1.0);

@@ -37,7 +37,7 @@ pub struct Scores {
 /// ±`tolerance` frames.
 ///
 /// ```
-/// use deformseg::metrics::score;
+/// use deformseg::evaluation::metrics::score;
 /// let s = score(&[0, 10, 31], &[0, 10, 30], 40, 3);
 /// assert_eq!((s.precision, s.recall, s.hausdorff), (1.0, 1.0, 1));
 /// ```
@@ -149,7 +149,7 @@ pub fn rand_index(a: &[usize], b: &[usize], frames: usize) -> f64 {
 /// earlier one on ties), or `None` when none is that close.
 ///
 /// ```
-/// let matches = deformseg::metrics::nearest_within(&[0, 30, 60], &[0, 32, 70], 3);
+/// let matches = deformseg::evaluation::metrics::nearest_within(&[0, 30, 60], &[0, 32, 70], 3);
 /// assert_eq!(matches, vec![Some(0), Some(32), None]);
 /// ```
 pub fn nearest_within(truth: &[usize], found: &[usize], tolerance: usize) -> Vec<Option<usize>> {

@@ -9,7 +9,7 @@
 /// Parses a size in bytes; the error says what was wrong and what is accepted.
 ///
 /// ```
-/// use deformseg::byte_size::parse;
+/// use deformseg::params::byte_size::parse;
 /// assert_eq!(parse("1MB"), Ok(1_000_000));
 /// assert_eq!(parse("1 GB"), Ok(1_000_000_000));
 /// assert_eq!(parse("512MiB"), Ok(512 << 20));
@@ -63,7 +63,7 @@ fn multiplier(unit: &str) -> Option<f64> {
 /// A size for people: `1.50 GiB`, `512 MiB`, `900 B`.
 ///
 /// ```
-/// assert_eq!(deformseg::byte_size::format(3 << 30), "3.00 GiB");
+/// assert_eq!(deformseg::params::byte_size::format(3 << 30), "3.00 GiB");
 /// ```
 pub fn format(bytes: u64) -> String {
     const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];

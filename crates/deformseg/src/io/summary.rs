@@ -5,12 +5,12 @@
 
 use serde::Serialize;
 
-use crate::baseline::Method;
+use crate::descriptor::strain::StrainMeasure;
 use crate::io::gltf::Clip;
 use crate::params::ValidParams;
 use crate::pipeline::{Analysis, Reference};
+use crate::segmenter::baseline::Method;
 use crate::sequence::FrameSource;
-use crate::strain::StrainMeasure;
 
 /// The whole document.
 #[derive(Debug, Clone, Serialize, PartialEq)]

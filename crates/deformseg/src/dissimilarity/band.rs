@@ -8,7 +8,7 @@
 //!
 //! Algorithm 1 compares D_s only between windows of the longest qualifying length; every
 //! such window but one per interval is a window at its reach, [p, r(p)] (see
-//! [`crate::segment`]). So the band keeps, per start p, only D_s(p, r(p)), found by the
+//! [`crate::segmenter::paper::algorithm1`]). So the band keeps, per start p, only D_s(p, r(p)), found by the
 //! recurrence D_s(p, q) = max(D_s(p + 1, q), D_s(p, q − 1), D_f(p, q)) swept from the last
 //! row up with two rows in memory; any other D_s is computed from tiles on demand
 //! ([`FrameVectors::max_over_window`]).
@@ -19,7 +19,7 @@
 //! holds no value ≥ ρ and is skipped; a tile whose lower bound is at least ρ holds only such
 //! values, so lo(n) is its last row, without computing it. A tile of bit-identical frames
 //! (r_I = r_J = 0 and D(c_I, c_J) = 0) is all zeros, exactly as its GEMM would give
-//! ([`crate::dissimilarity`]), and is filled without arithmetic. Bounds get a margin for the
+//! ([`crate::dissimilarity::frame`]), and is filled without arithmetic. Bounds get a margin for the
 //! rounding of both routes, so decisions are those of the dense path.
 //!
 //! Memory: the reaches, lo and D_s(p, r(p)) (O(M)), two rows of D_s, and the tiles of one row
@@ -29,7 +29,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 
-use crate::dissimilarity::{FrameVectors, Tile, TileBounds};
+use crate::dissimilarity::frame::{FrameVectors, Tile, TileBounds};
 use crate::progress::{Progress, Silent, Stage};
 
 /// Per start p: the reach r(p) and D_s(p, r(p)).
@@ -260,7 +260,7 @@ fn zero_run(tiles: &[Option<Tile>], block: usize, p: usize, limit: usize) -> usi
     while q < limit {
         let column_block = FrameVectors::block_of(q);
         match &tiles[column_block - block] {
-            None => q = ((column_block + 1) * crate::dissimilarity::TILE).min(limit),
+            None => q = ((column_block + 1) * crate::dissimilarity::frame::TILE).min(limit),
             Some(tile) if tile.get(p, q) == 0.0 => q += 1,
             Some(_) => break,
         }
@@ -271,10 +271,10 @@ fn zero_run(tiles: &[Option<Tile>], block: usize, p: usize, limit: usize) -> usi
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dissimilarity::TILE;
-    use crate::segment::reaches as dense_reaches;
-    use crate::strain::StrainMatrix;
-    use crate::within_segment::within_segment_dissimilarity;
+    use crate::descriptor::strain::StrainMatrix;
+    use crate::dissimilarity::frame::TILE;
+    use crate::dissimilarity::within_segment::within_segment_dissimilarity;
+    use crate::segmenter::paper::algorithm1::reaches as dense_reaches;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 

@@ -10,16 +10,16 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::dissimilarity::matrix::SquareMatrix;
 use crate::error::Result;
-use crate::matrix::SquareMatrix;
-use crate::merge::merge_short_segments;
-use crate::metrics::score;
+use crate::evaluation::metrics::score;
 use crate::params::ValidParams;
 use crate::pipeline::{Analysis, Reference, analyse_reporting};
 use crate::progress::Progress;
-use crate::segment::{boundaries, reaches, segment_by_reach};
+use crate::segmenter::paper::algorithm1::{boundaries, reaches, segment_by_reach};
+use crate::segmenter::paper::merge::merge_short_segments;
+use crate::segmenter::paper::tie::ties;
 use crate::sequence::FrameSource;
-use crate::tie::ties;
 
 /// The θ1 interval (low, high] over which the segmentation is `boundaries`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -62,7 +62,7 @@ pub fn sweep(within: &SquareMatrix, min_frames: f64) -> Vec<ThetaInterval> {
         .collect()
 }
 
-/// Sorted distinct values grouped into clusters of ties ([`crate::tie`]): each value within
+/// Sorted distinct values grouped into clusters of ties ([`crate::segmenter::paper::tie`]): each value within
 /// a tie of the cluster's smallest joins it. Returns (smallest, largest) per cluster. A θ1
 /// whose ρ falls inside a cluster would be decided by rounding, so the sweep's intervals lie
 /// between clusters only.
@@ -165,7 +165,7 @@ pub fn fit(sequences: &[(Vec<ThetaInterval>, Vec<usize>, usize)], tolerance: usi
 /// and the sweep's intervals are wider than a tie (1e-9 relative), far wider than rounding.
 ///
 /// ```
-/// use deformseg::fit_theta::theta_inside;
+/// use deformseg::evaluation::fit_theta::theta_inside;
 /// assert_eq!(theta_inside(0.680642, 0.683322), 0.682);
 /// assert_eq!(theta_inside(0.5, 1.0), 0.8);
 /// ```
@@ -240,8 +240,8 @@ pub fn analyse_with_auto_theta1(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::segment::temporal_segmentation;
-    use crate::within_segment::within_segment_dissimilarity;
+    use crate::dissimilarity::within_segment::within_segment_dissimilarity;
+    use crate::segmenter::paper::algorithm1::temporal_segmentation;
 
     fn within_of_blocks() -> SquareMatrix {
         // Three blocks; the first two closer (0.5) than the third (1.0).

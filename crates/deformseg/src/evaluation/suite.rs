@@ -6,17 +6,17 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use crate::baseline::BaselineOptions;
-use crate::baseline::Method;
 use crate::error::Result;
-use crate::evaluate::{FeatureKind, RunOptions, run_method};
-use crate::fit_theta::{ThetaInterval, auto_theta1, fit, sweep};
+use crate::evaluation::evaluate::{FeatureKind, RunOptions, run_method};
+use crate::evaluation::fit_theta::{ThetaInterval, auto_theta1, fit, sweep};
+use crate::evaluation::metrics::{Scores, score};
 use crate::io::gltf::{self, GltfOptions};
 use crate::io::mesh_files::MeshFiles;
-use crate::metrics::{Scores, score};
 use crate::params::ValidParams;
 use crate::pipeline::{Reference, analyse};
 use crate::progress::{Progress, Stage};
+use crate::segmenter::baseline::BaselineOptions;
+use crate::segmenter::baseline::Method;
 use crate::sequence::FrameSource;
 use crate::synth::{Animation, BodyPlan, SynthConfig};
 
@@ -314,7 +314,7 @@ impl Report {
         );
         out += &format!(
             "{} frames (one-to-one, frame 0 never counted); metrics are defined in \
-             `crates/deformseg/src/metrics.rs`. The paper's method runs at the command's θ1 and θ2; \
+             `crates/deformseg/src/evaluation/metrics.rs`. The paper's method runs at the command's θ1 and θ2; \
              the baselines with their defaults scaled to each sequence, on the same normalised strains.\n\n",
             self.tolerance
         );

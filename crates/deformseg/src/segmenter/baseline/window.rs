@@ -123,7 +123,7 @@ fn gram_form(x: MatRef<'_, f64>, wanted: Directions) -> (Vec<f64>, Mat<f64>) {
         1.0,
         Par::Seq,
     );
-    crate::avx_transition::clear_upper_state();
+    crate::dissimilarity::avx_transition::clear_upper_state();
     let (values, vectors) = descending_eigen(&gram, wanted.needed());
     let r = if wanted.needed() {
         wanted.count(&values).min(n)
@@ -155,7 +155,7 @@ fn scatter_form(x: MatRef<'_, f64>, wanted: Directions) -> (Vec<f64>, Mat<f64>) 
         1.0,
         Par::Seq,
     );
-    crate::avx_transition::clear_upper_state();
+    crate::dissimilarity::avx_transition::clear_upper_state();
     let (values, vectors) = descending_eigen(&scatter, wanted.needed());
     let r = if wanted.needed() {
         wanted.count(&values).min(d)
@@ -170,7 +170,7 @@ fn scatter_form(x: MatRef<'_, f64>, wanted: Directions) -> (Vec<f64>, Mat<f64>) 
 /// order when `vectors` is set (an empty matrix otherwise).
 fn descending_eigen(matrix: &Mat<f64>, vectors: bool) -> (Vec<f64>, Mat<f64>) {
     let eigen = descending_eigen_of(matrix, vectors);
-    crate::avx_transition::clear_upper_state();
+    crate::dissimilarity::avx_transition::clear_upper_state();
     eigen
 }
 

@@ -1,8 +1,10 @@
 //! The method's parameters, checked once: [`Params`] is what a user asks for,
 //! [`ValidParams`] what the algorithm runs with and never rechecks.
 
+pub mod byte_size;
+
+use crate::descriptor::strain::StrainMeasure;
 use crate::error::{Error, Result};
-use crate::strain::StrainMeasure;
 
 /// θ1 of the paper's Table 1 for its mesh sequences, and this tool's default.
 pub const DEFAULT_THETA1: f64 = 0.8;

@@ -28,9 +28,9 @@ use faer::linalg::matmul::triangular::{self, BlockStructure};
 use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
 
-use crate::matrix::SquareMatrix;
+use crate::descriptor::strain::StrainMatrix;
+use crate::dissimilarity::matrix::SquareMatrix;
 use crate::progress::{Progress, Silent, Stage};
-use crate::strain::StrainMatrix;
 
 /// Frames per tile side: 256 × 256 dot products of N values per GEMM call.
 pub const TILE: usize = 256;
@@ -43,7 +43,7 @@ pub const DEPTH: usize = 256;
 const MEAN_GROUP: usize = 64;
 
 /// The frame vectors s̄^p (M frames × N triangles, `f32`, in the chunked layout of
-/// [`FrameVectors::chunk_offset`]), each triangle's mean over the frames (N, `f64`), and the
+/// `FrameVectors::chunk_offset`), each triangle's mean over the frames (N, `f64`), and the
 /// squared norms of the centred vectors y_p = s̄^p − mean (M, `f64`), from which every D_f
 /// is computed.
 #[derive(Debug, Clone)]
@@ -349,7 +349,7 @@ impl FrameVectors {
             } else {
                 matmul(product, accumulate, lhs, rhs, 1.0, Par::Seq);
             }
-            crate::avx_transition::clear_upper_state();
+            crate::dissimilarity::avx_transition::clear_upper_state();
         }
     }
 
@@ -761,7 +761,7 @@ impl<'a> TileBounds<'a> {
 }
 
 /// Rearranges frame-major values (frames × `triangles`) in place into the chunked layout of
-/// [`FrameVectors::chunk_offset`], one block of [`TILE`] frames at a time through one
+/// `FrameVectors::chunk_offset`, one block of [`TILE`] frames at a time through one
 /// block-sized scratch buffer (TILE × N values; freed before the matrices are made).
 fn into_chunks(values: &mut [f32], triangles: usize) {
     let n = triangles;
@@ -789,9 +789,9 @@ fn into_chunks(values: &mut [f32], triangles: usize) {
 /// negative clamped to 0.
 ///
 /// ```
-/// use deformseg::strain::StrainMatrix;
+/// use deformseg::descriptor::strain::StrainMatrix;
 /// let normalised = StrainMatrix::from_frame_major(2, 2, vec![1.0, 1.0, 1.0, 0.0]);
-/// let df = deformseg::dissimilarity::frame_dissimilarity(&normalised);
+/// let df = deformseg::dissimilarity::frame::frame_dissimilarity(&normalised);
 /// assert!((df.get(0, 1) - 1.0).abs() < 1e-12);
 /// assert_eq!(df.get(1, 1), 0.0);
 /// ```

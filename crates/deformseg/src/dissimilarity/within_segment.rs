@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use crate::matrix::SquareMatrix;
+use crate::dissimilarity::matrix::SquareMatrix;
 
 /// Columns per parallel task of the second step: 2 KB of a row, so that a strip of rows
 /// walked upwards stays in the cache.
@@ -20,9 +20,9 @@ const STRIP: usize = 256;
 /// the definition).
 ///
 /// ```
-/// use deformseg::matrix::SquareMatrix;
+/// use deformseg::dissimilarity::matrix::SquareMatrix;
 /// let df = SquareMatrix::from_row_major(3, vec![0., 1., 5., 1., 0., 2., 5., 2., 0.]);
-/// let ds = deformseg::within_segment::within_segment_dissimilarity(&df);
+/// let ds = deformseg::dissimilarity::within_segment::within_segment_dissimilarity(&df);
 /// assert_eq!((ds.get(0, 1), ds.get(1, 2), ds.get(0, 2)), (1.0, 2.0, 5.0));
 /// ```
 pub fn within_segment_dissimilarity(frame_dissimilarity: &SquareMatrix) -> SquareMatrix {

@@ -18,7 +18,7 @@ pub const RELATIVE_TIE: f64 = 1e-9;
 /// Whether `a` and `b` (finite, ≥ 0) are a tie: |a − b| ≤ [`RELATIVE_TIE`] · max(|a|, |b|).
 ///
 /// ```
-/// use deformseg::tie::ties;
+/// use deformseg::segmenter::paper::tie::ties;
 /// assert!(ties(14.745552183060346, 14.745552183060342));
 /// assert!(ties(0.0, 0.0));
 /// assert!(!ties(1.0, 1.0 + 1e-6));
@@ -38,7 +38,7 @@ pub fn clearly_less(a: f64, b: f64) -> bool {
 /// the order in which near-equal values are met.
 ///
 /// ```
-/// use deformseg::tie::earliest_smallest;
+/// use deformseg::segmenter::paper::tie::earliest_smallest;
 /// let windows = [(3.0, 'a'), (1.0 + 1e-12, 'b'), (1.0, 'c')];
 /// assert_eq!(earliest_smallest(windows), Some('b'));
 /// ```

@@ -4,10 +4,10 @@ use std::borrow::Cow;
 
 use faer::Mat;
 
+use crate::descriptor::normalise::normalised;
+use crate::descriptor::strain::StrainMatrix;
 use crate::error::Result;
-use crate::normalise::normalised;
 use crate::sequence::FrameSource;
-use crate::strain::StrainMatrix;
 
 /// M frame vectors of D values each, frame-major.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,0 +1,14 @@
+//! Dissimilarities between frames and within windows of frames.
+//!
+//! - [`frame`]: D_f, eq. (2), the distance between two frames' normalised descriptors,
+//!   computed tile by tile from Gram matrices ([`frame::FrameVectors`]);
+//! - [`within_segment`]: D_s, eq. (3), the largest D_f inside a window, as a dense matrix;
+//! - [`band`]: what Algorithm 1 needs of D_s on long inputs, in O(M) memory;
+//! - [`matrix`]: the dense M × M storage of D_f and D_s;
+//! - [`avx_transition`]: leaving faer's AVX-512 kernels cleanly.
+
+pub mod avx_transition;
+pub mod band;
+pub mod frame;
+pub mod matrix;
+pub mod within_segment;

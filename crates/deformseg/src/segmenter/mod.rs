@@ -1,0 +1,11 @@
+//! Segmenters: from dissimilarities or frame vectors to segments.
+//!
+//! - [`paper`]: the paper's Algorithm 1 on D_s with ρ = θ1 · max D_s, then the merging of
+//!   short segments, with the tie rule for decisions that rounding would otherwise make;
+//! - [`baseline`]: the methods the paper compares with (PCA, PPCA) and a PELT change-point
+//!   baseline, on the same per-frame vectors.
+//!
+//! A new segmenter is a folder or module here and a [`baseline::Method`] entry.
+
+pub mod baseline;
+pub mod paper;
