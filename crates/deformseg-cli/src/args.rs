@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Parser, Subcommand, ValueEnum};
+use deformseg::descriptor::Descriptor;
 use deformseg::descriptor::strain::StrainMeasure;
 use deformseg::evaluation::evaluate::FeatureKind;
 use deformseg::io::gltf::GltfOptions;
@@ -153,11 +154,18 @@ pub struct MethodArgs {
     /// θ2 in [0, 1]: segments shorter than θ2 · M frames are merged into a neighbour.
     #[arg(long, default_value_t = DEFAULT_THETA2)]
     pub theta2: f64,
+    /// What is measured per triangle: strain (the paper's); rotation, the angle of each
+    /// triangle's rotation relative to the whole mesh's best-fit rotation (sees parts that
+    /// turn rigidly); or strain+rotation, each normalised by eq. (1) with its own δ.
+    #[arg(long, value_enum, default_value_t = DescriptorArg::Strain)]
+    pub descriptor: DescriptorArg,
     /// Per-triangle strain: largest absolute principal strain, or Frobenius norm of Green's.
     #[arg(long, value_enum, default_value_t = StrainArg::Principal)]
     pub strain: StrainArg,
     /// Fix δ of eq. (1) instead of using the strains' standard deviation (lets several
-    /// sequences share one scale). [default: the standard deviation of all M × N strains]
+    /// sequences share one scale); with --descriptor rotation it is the angles' δ, in
+    /// radians, and with strain+rotation the strain's (the rotation's δ is then its standard
+    /// deviation). [default: the standard deviation of all M × N values]
     #[arg(long, value_name = "VALUE")]
     pub sigma: Option<f64>,
     #[command(flatten)]
@@ -172,6 +180,7 @@ impl MethodArgs {
                 Some(Theta1Arg::Auto) | None => DEFAULT_THETA1,
             },
             theta2: self.theta2,
+            descriptor: self.descriptor.into(),
             strain: self.strain.into(),
             sigma: self.sigma,
             ..self.compute.params()
@@ -221,6 +230,27 @@ impl From<ComputeArg> for MatrixPath {
             ComputeArg::Auto => MatrixPath::Auto,
             ComputeArg::Dense => MatrixPath::Dense,
             ComputeArg::Banded => MatrixPath::Banded,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum DescriptorArg {
+    /// The paper's per-triangle strain.
+    Strain,
+    /// Each triangle's rotation angle relative to the mesh's best-fit rotation.
+    Rotation,
+    /// Both, each normalised with its own δ.
+    #[value(name = "strain+rotation")]
+    StrainRotation,
+}
+
+impl From<DescriptorArg> for Descriptor {
+    fn from(value: DescriptorArg) -> Self {
+        match value {
+            DescriptorArg::Strain => Descriptor::Strain,
+            DescriptorArg::Rotation => Descriptor::Rotation,
+            DescriptorArg::StrainRotation => Descriptor::StrainAndRotation,
         }
     }
 }

@@ -7,14 +7,16 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
+use crate::descriptor::Kind;
 use crate::descriptor::normalise::{gaussian_normalise, population_std};
+use crate::descriptor::rotation::ReferenceRotations;
 use crate::descriptor::strain::{ReferenceShape, StrainMatrix, frame_strains};
 use crate::dissimilarity::band::Band;
 use crate::dissimilarity::frame::{FrameVectors, TileBounds};
 use crate::dissimilarity::matrix::SquareMatrix;
 use crate::dissimilarity::within_segment::within_segment_dissimilarity;
 use crate::error::{Error, Result};
-use crate::mesh::Positions;
+use crate::mesh::{Positions, Topology};
 use crate::params::{MatrixPath, ValidParams};
 use crate::progress::{Progress, Silent, Stage};
 use crate::segmenter::paper::algorithm1::{
@@ -67,10 +69,15 @@ pub struct Analysis {
     pub frame_count: usize,
     /// N, the number of triangles.
     pub triangle_count: usize,
-    /// Raw strains s: M frames × N triangles; `None` unless [`ValidParams::keep_strains`].
+    /// Raw descriptor values: M frames × N triangles per kind of the descriptor (strains,
+    /// then rotation angles in radians, side by side in each frame); `None` unless
+    /// [`ValidParams::keep_strains`].
     pub strains: Option<StrainMatrix>,
-    /// δ of eq. (1): given, or the population standard deviation of all M × N strains.
+    /// δ of eq. (1) of the descriptor's first kind: given, or the population standard
+    /// deviation of all its M × N values.
     pub sigma: f64,
+    /// δ of eq. (1) per kind of the descriptor, in its order (the first is [`Self::sigma`]).
+    pub sigmas: Vec<(Kind, f64)>,
     /// The path taken: [`MatrixPath::Dense`] or [`MatrixPath::Banded`].
     pub path: MatrixPath,
     /// D_f, eq. (2): M × M (dense path only).
@@ -169,7 +176,8 @@ pub fn analyse_reporting(
 /// budget is what the dense matrices may take, as `--compute auto` reads it).
 fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result<()> {
     let copies = if params.keep_strains() { 2 } else { 1 };
-    let strains = 4 * copies * (frames as u128) * (triangles as u128);
+    let kinds = params.descriptor().kinds().len() as u128;
+    let strains = 4 * copies * kinds * (frames as u128) * (triangles as u128);
     params.check_memory(
         format!("the strains of {frames} frames × {triangles} triangles"),
         strains,
@@ -204,9 +212,10 @@ fn strains_reporting(
     params: &ValidParams,
     progress: &dyn Progress,
 ) -> Result<(StrainMatrix, usize)> {
-    let shape = reference_shape(source, reference)?;
-    let strains = sequence_strains(source, &shape, params, progress)?;
-    Ok((strains, shape.degenerate_count()))
+    let positions = reference_positions(source, reference)?;
+    let shapes = ReferenceShapes::new(&positions, source.topology(), params);
+    let strains = sequence_strains(source, &shapes, params, progress)?;
+    Ok((strains, shapes.strain.degenerate_count()))
 }
 
 /// Runs the method from eq. (1) on, on strains already measured (M frames × N triangles,
@@ -222,19 +231,13 @@ fn analyse_strains_reporting(
     params: &ValidParams,
     progress: &dyn Progress,
 ) -> Analysis {
-    let (frames, triangles) = (strains.frames(), strains.triangles());
+    let kinds = params.descriptor().kinds();
+    let (frames, triangles) = (strains.frames(), strains.triangles() / kinds.len());
     let mut timings = Timings::default();
     let clock = Instant::now();
     let kept = params.keep_strains().then(|| strains.clone());
-    let mut normalised = strains;
-    // Strains below the rounding floor are zeroed first, so that δ is then 0.
-    let notices: Vec<String> = below_the_rounding_floor(&mut normalised, params)
-        .into_iter()
-        .collect();
-    let sigma = params
-        .sigma()
-        .unwrap_or_else(|| population_std(normalised.as_slice()));
-    gaussian_normalise(normalised.as_mut_slice(), sigma);
+    let (normalised, sigmas, notices) = normalise_kinds(strains, kinds, params);
+    let sigma = sigmas.first().map_or(0.0, |&(_, sigma)| sigma);
     let vectors = FrameVectors::new(normalised);
     timings.normalise = clock.elapsed();
 
@@ -252,6 +255,7 @@ fn analyse_strains_reporting(
         triangle_count: triangles,
         strains: kept,
         sigma,
+        sigmas,
         path,
         frame_dissimilarity: matrices.frame_dissimilarity,
         within_segment: matrices.within_segment,
@@ -265,10 +269,87 @@ fn analyse_strains_reporting(
     }
 }
 
-/// When every strain is below the floor that rounding explains ([`ValidParams::strain_floor`]),
-/// sets them all to 0 (so δ = 0, every s̄ is 1, D_f = 0 and the whole sequence is one
-/// segment) and says so; otherwise leaves them.
-fn below_the_rounding_floor(strains: &mut StrainMatrix, params: &ValidParams) -> Option<String> {
+/// Eq. (1) on each kind of the descriptor with its own δ (given for the first kind, else the
+/// population standard deviation of that kind's M × N values), after zeroing a kind that lies
+/// wholly below the rounding floor. One kind is normalised in place; several are taken apart
+/// into one M × N matrix each, normalised, and laid side by side again.
+fn normalise_kinds(
+    mut values: StrainMatrix,
+    kinds: &[Kind],
+    params: &ValidParams,
+) -> (StrainMatrix, Vec<(Kind, f64)>, Vec<String>) {
+    if let [kind] = kinds {
+        let (sigma, notice) = normalise_kind(&mut values, *kind, params.sigma(), params);
+        return (values, vec![(*kind, sigma)], notice.into_iter().collect());
+    }
+    let mut parts = split_kinds(&values, kinds.len());
+    let mut sigmas = Vec::new();
+    let mut notices = Vec::new();
+    for (index, (part, &kind)) in parts.iter_mut().zip(kinds).enumerate() {
+        let given = if index == 0 { params.sigma() } else { None };
+        let (sigma, notice) = normalise_kind(part, kind, given, params);
+        sigmas.push((kind, sigma));
+        notices.extend(notice);
+    }
+    join_kinds(&parts, &mut values);
+    (values, sigmas, notices)
+}
+
+/// The rounding floor, δ and eq. (1) in place on one kind's M × N values.
+fn normalise_kind(
+    values: &mut StrainMatrix,
+    kind: Kind,
+    given: Option<f64>,
+    params: &ValidParams,
+) -> (f64, Option<String>) {
+    // Values below the rounding floor are zeroed first, so that δ is then 0.
+    let notice = below_the_rounding_floor(values, kind, params);
+    let sigma = given.unwrap_or_else(|| population_std(values.as_slice()));
+    gaussian_normalise(values.as_mut_slice(), sigma);
+    (sigma, notice)
+}
+
+/// Each kind's values (M × N) out of frames that hold `kinds` runs of N side by side.
+fn split_kinds(values: &StrainMatrix, kinds: usize) -> Vec<StrainMatrix> {
+    let (frames, width) = (values.frames(), values.triangles());
+    let n = width / kinds;
+    (0..kinds)
+        .map(|kind| {
+            let part: Vec<f32> = (0..frames)
+                .flat_map(|frame| {
+                    values.frame(frame)[kind * n..(kind + 1) * n]
+                        .iter()
+                        .copied()
+                })
+                .collect();
+            StrainMatrix::from_frame_major(frames, n, part)
+        })
+        .collect()
+}
+
+/// The inverse of [`split_kinds`], into `values`.
+fn join_kinds(parts: &[StrainMatrix], values: &mut StrainMatrix) {
+    let width = values.triangles();
+    for (frame, row) in values.as_mut_slice().chunks_mut(width.max(1)).enumerate() {
+        for (slot, part) in row.chunks_mut(part_width(parts)).zip(parts) {
+            slot.copy_from_slice(part.frame(frame));
+        }
+    }
+}
+
+fn part_width(parts: &[StrainMatrix]) -> usize {
+    parts.first().map_or(1, |p| p.triangles().max(1))
+}
+
+/// When every value of a kind is below the floor that rounding explains
+/// ([`ValidParams::strain_floor`]), sets them all to 0 (so δ = 0, every s̄ is 1 and the kind
+/// contributes nothing to D_f; with no other kind the sequence is one segment) and says so;
+/// otherwise leaves them.
+fn below_the_rounding_floor(
+    strains: &mut StrainMatrix,
+    kind: Kind,
+    params: &ValidParams,
+) -> Option<String> {
     let floor = params.strain_floor();
     let values = strains.as_mut_slice();
     let largest = values.par_iter().map(|v| v.abs()).reduce(|| 0.0, f32::max);
@@ -276,11 +357,28 @@ fn below_the_rounding_floor(strains: &mut StrainMatrix, params: &ValidParams) ->
         return None;
     }
     values.par_iter_mut().for_each(|v| *v = 0.0);
-    Some(format!(
-        "no deformation: every strain is below {floor:e} (the largest is {largest:.1e}), which \
-         is rounding of a rigid motion, not deformation; the sequence is one segment. Rigid \
-         motion of parts needs a rotation descriptor, which deformseg does not have yet"
-    ))
+    let only = params.descriptor().kinds().len() == 1;
+    Some(match (kind, only) {
+        (Kind::Strain, true) => format!(
+            "no deformation: every strain is below {floor:e} (the largest is {largest:.1e}), \
+             which is rounding of a rigid motion, not deformation; the sequence is one \
+             segment. Parts that move rigidly are seen by --descriptor rotation or \
+             strain+rotation"
+        ),
+        (Kind::Strain, false) => format!(
+            "no deformation: every strain is below {floor:e} (the largest is {largest:.1e}), \
+             rounding of rigid motion; the segments come from the rotation alone"
+        ),
+        (Kind::Rotation, true) => format!(
+            "no turning parts: every rotation angle is below {floor:e} rad (the largest is \
+             {largest:.1e}), rounding of a rigid motion of the whole mesh; the sequence is \
+             one segment"
+        ),
+        (Kind::Rotation, false) => format!(
+            "no turning parts: every rotation angle is below {floor:e} rad (the largest is \
+             {largest:.1e}); the segments come from the strain alone"
+        ),
+    })
 }
 
 /// Eq. (2) and (3) as M × M matrices, then Algorithm 1 and the merge.
@@ -429,7 +527,10 @@ fn banded(
     }
 }
 
-fn reference_shape(source: &dyn FrameSource, reference: &Reference) -> Result<ReferenceShape> {
+fn reference_positions<'a>(
+    source: &'a dyn FrameSource,
+    reference: &'a Reference,
+) -> Result<std::borrow::Cow<'a, [[f64; 3]]>> {
     let topology = source.topology();
     if topology.triangles.is_empty() {
         return Err(Error::NoTriangles {
@@ -444,8 +545,7 @@ fn reference_shape(source: &dyn FrameSource, reference: &Reference) -> Result<Re
                     frames: source.frame_count(),
                 });
             }
-            let positions = source.frame(*index).map_err(|e| e.in_frame(*index))?;
-            Ok(ReferenceShape::new(&positions, topology))
+            source.frame(*index).map_err(|e| e.in_frame(*index))
         }
         Reference::Mesh { name, positions } => {
             if positions.len() != topology.vertex_count {
@@ -456,7 +556,7 @@ fn reference_shape(source: &dyn FrameSource, reference: &Reference) -> Result<Re
                     found: positions.len(),
                 });
             }
-            Ok(ReferenceShape::new(positions, topology))
+            Ok(std::borrow::Cow::Borrowed(positions))
         }
     }
 }
@@ -465,26 +565,71 @@ fn reference_shape(source: &dyn FrameSource, reference: &Reference) -> Result<Re
 /// one of the earliest failing frame, whatever the thread count.
 fn sequence_strains(
     source: &dyn FrameSource,
-    shape: &ReferenceShape,
+    shapes: &ReferenceShapes,
     params: &ValidParams,
     progress: &dyn Progress,
 ) -> Result<StrainMatrix> {
-    let (frames, triangles) = (source.frame_count(), shape.triangle_count());
+    let kinds = params.descriptor().kinds();
+    let (frames, triangles) = (source.frame_count(), shapes.strain.triangle_count());
     progress.start(Stage::Strains, frames as u64);
     let topology = source.topology();
-    let mut values = vec![0.0f32; frames * triangles];
+    let width = triangles * kinds.len();
+    let mut values = vec![0.0f32; frames * width];
     let outcomes: Vec<Result<()>> = values
-        .par_chunks_mut(triangles)
+        .par_chunks_mut(width)
         .enumerate()
         .map(|(index, row)| {
             let positions = source.frame(index).map_err(|e| e.in_frame(index))?;
-            let measured = frame_strains(shape, &positions, topology, params.strain(), index, row);
+            for (&kind, part) in kinds.iter().zip(row.chunks_mut(triangles)) {
+                shapes.measure(kind, &positions, topology, params, index, part)?;
+            }
             progress.advance(1);
-            measured
+            Ok(())
         })
         .collect();
     outcomes.into_iter().collect::<Result<()>>()?;
-    Ok(StrainMatrix::from_frame_major(frames, triangles, values))
+    Ok(StrainMatrix::from_frame_major(frames, width, values))
+}
+
+/// What the reference frame contributes to each kind of the descriptor.
+struct ReferenceShapes {
+    strain: ReferenceShape,
+    rotation: Option<ReferenceRotations>,
+}
+
+impl ReferenceShapes {
+    fn new(positions: &[[f64; 3]], topology: &Topology, params: &ValidParams) -> Self {
+        let rotation = params.descriptor().kinds().contains(&Kind::Rotation);
+        Self {
+            strain: ReferenceShape::new(positions, topology),
+            rotation: rotation.then(|| ReferenceRotations::new(positions, topology)),
+        }
+    }
+
+    /// One frame's N values of `kind` into `out`.
+    fn measure(
+        &self,
+        kind: Kind,
+        positions: &[[f64; 3]],
+        topology: &Topology,
+        params: &ValidParams,
+        frame: usize,
+        out: &mut [f32],
+    ) -> Result<()> {
+        match (kind, &self.rotation) {
+            (Kind::Rotation, Some(rotation)) => rotation
+                .frame_rotations(positions, topology, out)
+                .map_err(|triangle| Error::NonFiniteStrain { frame, triangle }),
+            _ => frame_strains(
+                &self.strain,
+                positions,
+                topology,
+                params.strain(),
+                frame,
+                out,
+            ),
+        }
+    }
 }
 
 #[cfg(test)]

@@ -2,11 +2,95 @@
 //!
 //! - [`strain`]: the paper's descriptor, each triangle's principal strain against the
 //!   reference frame (§3.1);
+//! - [`rotation`]: each triangle's rotation relative to the mesh's best-fit rotation, which
+//!   sees parts that turn rigidly (beyond the paper);
 //! - [`normalise`]: the Gaussian normalisation of eq. (1), which turns a descriptor into the
 //!   frame vectors s̄ that [`crate::dissimilarity`] compares.
 //!
-//! A new descriptor is a module here that yields an M frames × N values matrix
-//! ([`strain::StrainMatrix`]), normalised per kind by eq. (1).
+//! A new descriptor is a module here that yields N values per frame and a [`Kind`] entry;
+//! [`Descriptor`] lists the combinations a user can ask for. Every kind is normalised by
+//! eq. (1) with its own δ, and the kinds' values of a frame are laid side by side in its
+//! frame vector (M frames × N · kinds, in [`strain::StrainMatrix`]).
+
+use serde::Serialize;
 
 pub mod normalise;
+pub mod rotation;
 pub mod strain;
+mod vector3;
+
+/// One kind of per-triangle value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Kind {
+    /// The paper's strain ([`strain`]), dimensionless.
+    Strain,
+    /// The rotation angle relative to the mesh's best fit ([`rotation`]), in radians.
+    Rotation,
+}
+
+impl Kind {
+    /// The name used on the command line and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Strain => "strain",
+            Kind::Rotation => "rotation",
+        }
+    }
+}
+
+/// What is measured per triangle and frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Descriptor {
+    /// The paper's strain alone (default).
+    #[default]
+    Strain,
+    /// The rotation angle alone.
+    Rotation,
+    /// Strain and rotation, each normalised by eq. (1) with its own δ.
+    StrainAndRotation,
+}
+
+impl Descriptor {
+    /// The kinds, in the order their values sit in a frame vector.
+    pub fn kinds(self) -> &'static [Kind] {
+        match self {
+            Descriptor::Strain => &[Kind::Strain],
+            Descriptor::Rotation => &[Kind::Rotation],
+            Descriptor::StrainAndRotation => &[Kind::Strain, Kind::Rotation],
+        }
+    }
+
+    /// The name used on the command line and in JSON: `strain`, `rotation` or
+    /// `strain+rotation`.
+    ///
+    /// ```
+    /// use deformseg::descriptor::Descriptor;
+    /// assert_eq!(Descriptor::StrainAndRotation.name(), "strain+rotation");
+    /// assert_eq!(Descriptor::parse("rotation"), Some(Descriptor::Rotation));
+    /// ```
+    pub fn name(self) -> &'static str {
+        match self {
+            Descriptor::Strain => "strain",
+            Descriptor::Rotation => "rotation",
+            Descriptor::StrainAndRotation => "strain+rotation",
+        }
+    }
+
+    /// The descriptor named `name` ([`Self::name`]).
+    pub fn parse(name: &str) -> Option<Self> {
+        [
+            Descriptor::Strain,
+            Descriptor::Rotation,
+            Descriptor::StrainAndRotation,
+        ]
+        .into_iter()
+        .find(|d| d.name() == name)
+    }
+}
+
+impl Serialize for Descriptor {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.name())
+    }
+}

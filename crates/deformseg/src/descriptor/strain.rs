@@ -9,6 +9,7 @@
 
 use serde::Serialize;
 
+use crate::descriptor::vector3::{add, cross, dot, edges, norm, scale};
 use crate::error::{Error, Result};
 use crate::mesh::Topology;
 
@@ -263,41 +264,6 @@ pub fn frame_strains(
     reference
         .frame_strains(positions, topology, measure, out)
         .map_err(|triangle| Error::NonFiniteStrain { frame, triangle })
-}
-
-fn edges(positions: &[[f64; 3]], [a, b, c]: [u32; 3]) -> ([f64; 3], [f64; 3]) {
-    let a = positions[a as usize];
-    let b = positions[b as usize];
-    let c = positions[c as usize];
-    (sub(b, a), sub(c, a))
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
-}
-
-fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
-    [a[0] * s, a[1] * s, a[2] * s]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn norm(a: [f64; 3]) -> f64 {
-    dot(a, a).sqrt()
 }
 
 #[cfg(test)]

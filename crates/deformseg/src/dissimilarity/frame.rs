@@ -154,22 +154,26 @@ impl FrameVectors {
     /// about TILE / M of the work of all tiles; the tiles are kept for D_f when there are few.
     fn diagonal_dots(&mut self) {
         let keep = self.blocks() <= KEPT_DIAGONAL_BLOCKS;
-        let tiles: Vec<Vec<f64>> = (0..self.blocks())
-            .into_par_iter()
-            .map(|block| {
-                let frames = self.block(block);
-                self.dot_tile(&frames, &frames)
-            })
-            .collect();
-        self.squared_norms = tiles
-            .iter()
-            .flat_map(|dots| {
-                let width = dots.len().isqrt();
-                (0..width).map(move |i| dots[i * width + i])
-            })
-            .collect();
+        let diagonal_of = |dots: &[f64]| {
+            let width = dots.len().isqrt();
+            (0..width)
+                .map(|i| dots[i * width + i])
+                .collect::<Vec<f64>>()
+        };
+        let tile = |block: usize| {
+            let frames = self.block(block);
+            self.dot_tile(&frames, &frames)
+        };
         if keep {
+            let tiles: Vec<Vec<f64>> = (0..self.blocks()).into_par_iter().map(tile).collect();
+            self.squared_norms = tiles.iter().flat_map(|dots| diagonal_of(dots)).collect();
             self.diagonal_tiles = tiles;
+        } else {
+            // Only each tile's diagonal is kept: 8 bytes per frame, not TILE × 8.
+            self.squared_norms = (0..self.blocks())
+                .into_par_iter()
+                .flat_map_iter(|block| diagonal_of(&tile(block)))
+                .collect();
         }
     }
 

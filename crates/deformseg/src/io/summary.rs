@@ -3,8 +3,11 @@
 //! Frame indices are 0-based and `end` is inclusive; `boundaries` lists the first frame of
 //! every segment, so it starts with 0.
 
+use std::collections::BTreeMap;
+
 use serde::Serialize;
 
+use crate::descriptor::Descriptor;
 use crate::descriptor::strain::StrainMeasure;
 use crate::io::gltf::Clip;
 use crate::params::ValidParams;
@@ -48,10 +51,15 @@ pub struct SummaryParameters {
     pub theta2: f64,
     /// The reference: a frame index, or the rest mesh's file.
     pub reference: ReferenceLabel,
+    /// What was measured per triangle: `strain` (the paper's), `rotation` or
+    /// `strain+rotation`.
+    pub descriptor: Descriptor,
     /// The strain scalar.
     pub strain: StrainMeasure,
-    /// δ of eq. (1) as used.
+    /// δ of eq. (1) as used, for the descriptor's first kind.
     pub sigma: f64,
+    /// δ of eq. (1) of every kind of the descriptor, by kind (`strain`, `rotation`).
+    pub sigma_per_kind: BTreeMap<&'static str, f64>,
     /// ρ = θ1 · max D_s.
     pub rho: f64,
     /// max D_s.
@@ -103,8 +111,14 @@ impl Summary {
             theta1: params.theta1(),
             theta2: params.theta2(),
             reference,
+            descriptor: params.descriptor(),
             strain: params.strain(),
             sigma: analysis.sigma,
+            sigma_per_kind: analysis
+                .sigmas
+                .iter()
+                .map(|&(kind, sigma)| (kind.name(), sigma))
+                .collect(),
             rho: analysis.rho,
             max_dissimilarity: analysis.max_dissimilarity,
         });

@@ -3,6 +3,7 @@
 
 pub mod byte_size;
 
+use crate::descriptor::Descriptor;
 use crate::descriptor::strain::StrainMeasure;
 use crate::error::{Error, Result};
 
@@ -18,6 +19,8 @@ pub struct Params {
     pub theta1: f64,
     /// θ2: segments shorter than θ2 · M frames are merged. Valid in [0, 1].
     pub theta2: f64,
+    /// What is measured per triangle: the paper's strain (default), the rotation, or both.
+    pub descriptor: Descriptor,
     /// The per-triangle strain scalar.
     pub strain: StrainMeasure,
     /// δ of eq. (1) fixed by hand (finite, > 0); `None` to use the standard deviation of the
@@ -79,6 +82,7 @@ impl Default for Params {
         Self {
             theta1: DEFAULT_THETA1,
             theta2: DEFAULT_THETA2,
+            descriptor: Descriptor::Strain,
             strain: StrainMeasure::Principal,
             sigma: None,
             matrices: MatrixPath::Auto,
@@ -153,6 +157,11 @@ impl ValidParams {
     /// Whether the analysis keeps the raw strains.
     pub fn keep_strains(&self) -> bool {
         self.0.keep_strains
+    }
+
+    /// What is measured per triangle.
+    pub fn descriptor(&self) -> Descriptor {
+        self.0.descriptor
     }
 
     /// The strain scalar.

@@ -1,0 +1,386 @@
+//! Per-triangle rotation relative to the whole mesh's best-fit motion: a descriptor that
+//! sees parts turning rigidly about joints, which strain cannot (a rigid part has no strain).
+//!
+//! **A triangle's orientation.** With the reference edges written in the orthonormal basis
+//! (u, w) of the reference triangle's plane (u along e1, n̂ its unit normal, w = n̂ × u), the
+//! deformation gradient of the triangle is F = E' X⁻¹ (3 × 2, as in [`super::strain`]). Its
+//! polar decomposition F = Q U, with U = √(FᵀF) (2 × 2, closed form:
+//! √C = (C + √det C · I) / √(tr C + 2 √det C)), gives Q = [q1 q2] with orthonormal columns:
+//! where the triangle's plane went, with its stretch removed; q3 = q1 × q2 completes the frame.
+//!
+//! **What the whole mesh would do to it.** A is the linear map that best takes the
+//! reference vertices a onto the frame's b (both centred on their centroids, least squares
+//! over all vertices equally): A = (Σ b aᵀ)(Σ a aᵀ)⁻¹. The triangle carried by A alone has
+//! the deformation gradient A [u w], whose polar factor is Q_A = [p1 p2], p3 = p1 × p2.
+//!
+//! **The descriptor** of a triangle is the angle of the rotation R = Σ_i q_i p_iᵀ between the
+//! two frames, in radians in [0, π], from cos θ = (tr R − 1)/2 with tr R = Σ q_i · p_i and
+//! sin θ = ‖Σ p_i × q_i‖ / 2 (R's axial vector), as atan2, which stays accurate for small
+//! angles (acos of the trace alone turns rounding of 1e-16 into angles of 1e-8).
+//!
+//! So a rigid motion of the whole frame (A = that rotation) gives angles of rounding size,
+//! and so does any uniform linear motion of the mesh, a pure stretch however uneven among
+//! them (A = the stretch, and every triangle is carried exactly as A carries it); a part
+//! that turns about a joint is carried otherwise than the whole, by the angle of its turn
+//! relative to the rest. Where the whole mesh turns, A is its rotation, the "best-fit
+//! rotation of the whole mesh"; A also absorbs a global stretch, which a rotation fitted to
+//! the vertices alone (Kabsch's) would report as turning on an asymmetric mesh. For a flat
+//! reference (Σ a aᵀ singular) a multiple 1e-9 · tr of the identity is added before
+//! inverting; only A's action in the triangles' plane is used, which that leaves exact to
+//! about 1e-9.
+
+use crate::descriptor::vector3::{add, cross, dot, edges, norm, scale, sub};
+use crate::mesh::Topology;
+
+/// A deformed triangle whose √det(FᵀF) is at most this fraction of tr(FᵀF) has collapsed
+/// to a line: its plane, and so its rotation, is undefined, and its angle is 0.
+const COLLAPSED: f64 = 1e-12;
+
+/// One reference triangle: its orthonormal basis (u, w, n̂) and X⁻¹ = [[i00, i01], [0, i11]].
+#[derive(Debug, Clone, Copy)]
+struct TriangleBasis {
+    u: [f64; 3],
+    w: [f64; 3],
+    normal: [f64; 3],
+    inverse: [f64; 3],
+}
+
+/// What the reference frame contributes to every rotation: the centred reference vertices
+/// (V × 3, for R_g) and each triangle's basis (N; `None` for a triangle with no plane).
+#[derive(Debug, Clone)]
+pub struct ReferenceRotations {
+    centred: Vec<[f64; 3]>,
+    bases: Vec<Option<TriangleBasis>>,
+}
+
+impl ReferenceRotations {
+    /// Precomputes the reference's centred vertices and triangle bases (positions: V × 3).
+    pub fn new(positions: &[[f64; 3]], topology: &Topology) -> Self {
+        let centre = centroid(positions);
+        let bases = topology
+            .triangles
+            .iter()
+            .map(|&triangle| triangle_basis(positions, triangle))
+            .collect();
+        Self {
+            centred: positions.iter().map(|&p| sub(p, centre)).collect(),
+            bases,
+        }
+    }
+
+    /// Number of triangles N.
+    pub fn triangle_count(&self) -> usize {
+        self.bases.len()
+    }
+
+    /// Writes the N angles of one frame (positions: V × 3, same connectivity) into `out`, in
+    /// radians, each computed in `f64` and stored as `f32`. Returns the index of the first
+    /// triangle whose angle is not finite (coordinates whose squares overflow).
+    pub fn frame_rotations(
+        &self,
+        positions: &[[f64; 3]],
+        topology: &Topology,
+        out: &mut [f32],
+    ) -> std::result::Result<(), usize> {
+        let global = best_linear_map(&self.centred, positions);
+        for (index, ((&triangle, basis), slot)) in topology
+            .triangles
+            .iter()
+            .zip(&self.bases)
+            .zip(out.iter_mut())
+            .enumerate()
+        {
+            let angle = match basis {
+                None => 0.0,
+                Some(basis) => relative_angle(positions, triangle, basis, &global),
+            };
+            *slot = angle as f32;
+            if !slot.is_finite() {
+                return Err(index);
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The mean of the positions (the origin for none).
+fn centroid(positions: &[[f64; 3]]) -> [f64; 3] {
+    let sum = positions.iter().fold([0.0; 3], |sum, &p| add(sum, p));
+    scale(sum, 1.0 / positions.len().max(1) as f64)
+}
+
+fn triangle_basis(positions: &[[f64; 3]], triangle: [u32; 3]) -> Option<TriangleBasis> {
+    let (e1, e2) = edges(positions, triangle);
+    let length = norm(e1);
+    let area_vector = cross(e1, e2);
+    let height = norm(area_vector) / length;
+    let u = scale(e1, 1.0 / length);
+    let normal = scale(area_vector, 1.0 / norm(area_vector));
+    let basis = TriangleBasis {
+        u,
+        w: cross(normal, u),
+        normal,
+        inverse: [
+            1.0 / length,
+            -(dot(e2, e1) / length) / (length * height),
+            1.0 / height,
+        ],
+    };
+    let finite = [basis.u, basis.w, basis.normal]
+        .iter()
+        .flatten()
+        .chain(&basis.inverse)
+        .all(|v| v.is_finite());
+    finite.then_some(basis)
+}
+
+/// The angle between the triangle's frame and the frame A would carry it to; 0 when
+/// either has collapsed to a line.
+fn relative_angle(
+    positions: &[[f64; 3]],
+    triangle: [u32; 3],
+    basis: &TriangleBasis,
+    global: &[[f64; 3]; 3],
+) -> f64 {
+    let (d1, d2) = edges(positions, triangle);
+    let [i00, i01, i11] = basis.inverse;
+    let own = plane_frame(scale(d1, i00), add(scale(d1, i01), scale(d2, i11)));
+    let carried = plane_frame(apply(global, basis.u), apply(global, basis.w));
+    let (Some(q), Some(p)) = (own, carried) else {
+        return 0.0;
+    };
+    let trace: f64 = (0..3).map(|i| dot(q[i], p[i])).sum();
+    let axial = (0..3).fold([0.0; 3], |sum, i| add(sum, cross(p[i], q[i])));
+    (0.5 * norm(axial)).atan2(0.5 * (trace - 1.0))
+}
+
+/// The orthonormal frame [q1, q2, q1 × q2] of the polar factor of the 3 × 2 map with
+/// columns `f0`, `f1`; `None` when the map has collapsed to a line.
+fn plane_frame(f0: [f64; 3], f1: [f64; 3]) -> Option<[[f64; 3]; 3]> {
+    let (c00, c01, c11) = (dot(f0, f0), dot(f0, f1), dot(f1, f1));
+    let root_det = (c00 * c11 - c01 * c01).max(0.0).sqrt();
+    let limit = COLLAPSED * (c00 + c11);
+    if root_det.is_nan() || limit.is_nan() || root_det <= limit {
+        return None;
+    }
+    // U = √C = [[a, b], [b, d]], det U = √det C; Q = F U⁻¹, U⁻¹ = [[d, −b], [−b, a]] / det U.
+    let t = (c00 + c11 + 2.0 * root_det).sqrt();
+    let (a, b, d) = ((c00 + root_det) / t, c01 / t, (c11 + root_det) / t);
+    let q1 = scale(sub(scale(f0, d), scale(f1, b)), 1.0 / root_det);
+    let q2 = scale(sub(scale(f1, a), scale(f0, b)), 1.0 / root_det);
+    Some([q1, q2, cross(q1, q2)])
+}
+
+/// The 3 × 3 matrix (rows) applied to a vector.
+fn apply(matrix: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
+    std::array::from_fn(|i| dot(matrix[i], v))
+}
+
+/// A = (Σ b aᵀ)(Σ a aᵀ)⁻¹ (rows of a 3 × 3 matrix): the least-squares linear map taking the
+/// centred reference vertices onto `positions` centred on their own centroid.
+fn best_linear_map(reference: &[[f64; 3]], positions: &[[f64; 3]]) -> [[f64; 3]; 3] {
+    let centre = centroid(positions);
+    let (mut m, mut k) = ([[0.0; 3]; 3], [[0.0; 3]; 3]);
+    for (a, &p) in reference.iter().zip(positions) {
+        let b = sub(p, centre);
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i][j] += b[i] * a[j];
+                k[i][j] += a[i] * a[j];
+            }
+        }
+    }
+    let k_inverse = inverse(&k).or_else(|| {
+        let lift = 1e-9 * (k[0][0] + k[1][1] + k[2][2]);
+        let lifted: [[f64; 3]; 3] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| k[i][j] + if i == j { lift } else { 0.0 })
+        });
+        inverse(&lifted)
+    });
+    match k_inverse {
+        Some(k_inverse) => product(&m, &k_inverse),
+        None => [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+    }
+}
+
+/// The inverse of a symmetric positive semi-definite 3 × 3 matrix, `None` when it is
+/// singular to rounding (a flat or empty reference).
+fn inverse(k: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
+    let cofactor = |i: usize, j: usize| {
+        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+        k[r0][c0] * k[r1][c1] - k[r0][c1] * k[r1][c0]
+    };
+    let determinant: f64 = (0..3).map(|j| k[0][j] * cofactor(0, j)).sum();
+    let scale = k[0][0] + k[1][1] + k[2][2];
+    // Relative to tr³: about the smallest eigenvalue over 4 tr, so a reference flat to
+    // rounding (1e-16) counts as flat, and one of real thickness does not.
+    let limit = 1e-12 * scale * scale * scale;
+    if determinant.is_nan() || limit.is_nan() || determinant <= limit {
+        return None;
+    }
+    Some(std::array::from_fn(|i| {
+        std::array::from_fn(|j| cofactor(j, i) / determinant)
+    }))
+}
+
+/// The 3 × 3 matrix product a · b.
+fn product(a: &[[f64; 3]; 3], b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| (0..3).map(|l| a[i][l] * b[l][j]).sum()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn rotate(rotation: &[[f64; 3]; 3], p: [f64; 3]) -> [f64; 3] {
+        apply(rotation, p)
+    }
+
+    /// The rotation matrix of a unit quaternion (w, x, y, z).
+    fn rotation_of([w, x, y, z]: [f64; 4]) -> [[f64; 3]; 3] {
+        [
+            [
+                1.0 - 2.0 * (y * y + z * z),
+                2.0 * (x * y - w * z),
+                2.0 * (x * z + w * y),
+            ],
+            [
+                2.0 * (x * y + w * z),
+                1.0 - 2.0 * (x * x + z * z),
+                2.0 * (y * z - w * x),
+            ],
+            [
+                2.0 * (x * z - w * y),
+                2.0 * (y * z + w * x),
+                1.0 - 2.0 * (x * x + y * y),
+            ],
+        ]
+    }
+
+    /// Rotation by `angle` about the axis (1, 2, 2)/3.
+    fn some_rotation(angle: f64) -> [[f64; 3]; 3] {
+        let axis = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
+        let half = 0.5 * angle;
+        rotation_of([
+            half.cos(),
+            axis[0] * half.sin(),
+            axis[1] * half.sin(),
+            axis[2] * half.sin(),
+        ])
+    }
+
+    fn two_triangles() -> (Vec<[f64; 3]>, Topology) {
+        let positions = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 1.0, 0.3],
+        ];
+        let topology = Topology {
+            vertex_count: 4,
+            triangles: vec![[0, 1, 2], [1, 3, 2]],
+        };
+        (positions, topology)
+    }
+
+    fn angles(reference: &[[f64; 3]], frame: &[[f64; 3]], topology: &Topology) -> Vec<f32> {
+        let rotations = ReferenceRotations::new(reference, topology);
+        let mut out = vec![0.0; topology.triangles.len()];
+        rotations
+            .frame_rotations(frame, topology, &mut out)
+            .unwrap();
+        out
+    }
+
+    #[test]
+    fn the_best_linear_map_of_a_rigid_motion_is_its_rotation_flat_or_not() {
+        let (positions, _) = two_triangles();
+        let rotation = some_rotation(0.7);
+        let centred: Vec<_> = {
+            let c = centroid(&positions);
+            positions.iter().map(|&p| sub(p, c)).collect()
+        };
+        let moved: Vec<_> = positions
+            .iter()
+            .map(|&p| add(rotate(&rotation, p), [3.0, -1.0, 2.0]))
+            .collect();
+        let found = best_linear_map(&centred, &moved);
+        let flat: Vec<_> = centred.iter().map(|&[x, y, _]| [x, y, 0.0]).collect();
+        let flat_moved: Vec<_> = flat.iter().map(|&p| rotate(&rotation, p)).collect();
+        let flat_fit = best_linear_map(&flat, &flat_moved);
+        for i in 0..3 {
+            for j in 0..3 {
+                assert!((found[i][j] - rotation[i][j]).abs() < 1e-12, "{found:?}");
+                // Flat: only the action in the plane is determined (and used).
+                let in_plane = apply(&flat_fit, [1.0, 0.0, 0.0])[i] - rotation[i][0];
+                assert!(in_plane.abs() < 1e-6, "{flat_fit:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_rigid_motion_of_the_whole_mesh_gives_angles_of_rounding_size() {
+        let (positions, topology) = two_triangles();
+        let rotation = some_rotation(2.1);
+        let moved: Vec<_> = positions
+            .iter()
+            .map(|&p| add(rotate(&rotation, p), [0.5, 7.0, -3.0]))
+            .collect();
+        for angle in angles(&positions, &moved, &topology) {
+            assert!(angle.abs() < 1e-7, "{angle}");
+        }
+    }
+
+    #[test]
+    fn a_pure_stretch_gives_zero_rotation() {
+        let (positions, topology) = two_triangles();
+        let stretched: Vec<_> = positions
+            .iter()
+            .map(|&[x, y, z]| [1.7 * x, 0.6 * y, z])
+            .collect();
+        // A is the stretch itself, so R_g = I, and each triangle's polar factor is I too.
+        let found = angles(&positions, &stretched, &topology);
+        assert!(found.iter().all(|a| a.abs() < 1e-7), "{found:?}");
+    }
+
+    #[test]
+    fn a_turned_part_has_its_angle() {
+        // Two far-apart pieces: one stays, one turns by 0.5 rad about its first corner. The
+        // best fit moves part of the way, so both pieces turn relative to it, the turned one
+        // more.
+        let piece = |offset: f64| {
+            vec![
+                [offset, 0.0, 0.0],
+                [offset + 1.0, 0.0, 0.0],
+                [offset, 1.0, 0.0],
+            ]
+        };
+        let mut positions = piece(0.0);
+        positions.extend(piece(10.0));
+        let topology = Topology {
+            vertex_count: 6,
+            triangles: vec![[0, 1, 2], [3, 4, 5]],
+        };
+        let turn = some_rotation(0.5);
+        let mut moved = positions.clone();
+        for p in &mut moved[3..] {
+            *p = add(rotate(&turn, sub(*p, [10.0, 0.0, 0.0])), [10.0, 0.0, 0.0]);
+        }
+        let found = angles(&positions, &moved, &topology);
+        assert!(found.iter().all(|&a| a > 0.05 && a < 0.5), "{found:?}");
+        assert!(
+            found[1] > found[0],
+            "the turned piece turns more: {found:?}"
+        );
+    }
+
+    #[test]
+    fn a_collapsed_triangle_has_angle_zero() {
+        let (positions, topology) = two_triangles();
+        let mut flat = positions.clone();
+        flat[2] = [0.5, 0.0, 0.0];
+        let found = angles(&positions, &flat, &topology);
+        assert_eq!(found[0], 0.0);
+    }
+}

@@ -1,0 +1,44 @@
+//! Arithmetic on 3-vectors (`[f64; 3]`), shared by the descriptors. Hand-written: a few
+//! lines each, inlined, where a linear-algebra crate would add conversions per triangle.
+
+/// The edges b − a and c − a of triangle (a, b, c) in `positions`.
+pub(crate) fn edges(positions: &[[f64; 3]], [a, b, c]: [u32; 3]) -> ([f64; 3], [f64; 3]) {
+    let a = positions[a as usize];
+    let b = positions[b as usize];
+    let c = positions[c as usize];
+    (sub(b, a), sub(c, a))
+}
+
+/// a − b.
+pub(crate) fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+/// a + b.
+pub(crate) fn add(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2]]
+}
+
+/// s · a.
+pub(crate) fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
+    [a[0] * s, a[1] * s, a[2] * s]
+}
+
+/// a · b.
+pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// a × b.
+pub(crate) fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// ‖a‖.
+pub(crate) fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
