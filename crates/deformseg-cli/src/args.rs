@@ -41,6 +41,41 @@ pub enum Command {
     /// Learn θ1 from labelled sequences: the θ1 interval that maximises the mean F1, found
     /// exactly (the segmentation only changes where ρ crosses a value of D_s).
     FitTheta(FitThetaArgs),
+    /// Segment many sequences, in parallel, into one JSON line each (JSON Lines), written as
+    /// each finishes; --resume skips those already segmented in the output.
+    SegmentMany(SegmentManyArgs),
+}
+
+#[derive(Debug, clap::Args)]
+pub struct SegmentManyArgs {
+    /// Sequences: a folder of sequences (its subfolders of frames and its .pc2, .mdd, .npy,
+    /// .npz, .gltf and .glb files, in natural order; a folder that holds OBJ, PLY or OFF
+    /// frames itself is one sequence), one sequence file, or a list file (.txt or .list: one
+    /// path per line, relative to the list's folder; blank lines and lines starting with #
+    /// are skipped).
+    #[arg(required = true, value_name = "LIST_OR_DIR")]
+    pub inputs: Vec<PathBuf>,
+    /// The JSON Lines file: one line per sequence, `{"input": PATH, "result": {…}}` (the
+    /// document `segment --json` prints) or `{"input": PATH, "error": MESSAGE}`. Appended to
+    /// as sequences finish; an existing file is refused unless --resume.
+    #[arg(long, value_name = "FILE.jsonl")]
+    pub output: PathBuf,
+    /// Continue an earlier run: sequences with a result line in --output are skipped (those
+    /// that failed are tried again), and new lines are appended.
+    #[arg(long)]
+    pub resume: bool,
+    #[command(flatten)]
+    pub reading: ReadingArgs,
+    #[command(flatten)]
+    pub method: MethodArgs,
+    /// The segmentation method: the paper's, or a baseline.
+    #[arg(long = "method", value_enum, default_value_t = MethodArg::Paper)]
+    pub method_choice: MethodArg,
+    /// What the baselines see of each frame.
+    #[arg(long, value_enum, default_value_t = FeaturesArg::Strains)]
+    pub features: FeaturesArg,
+    #[command(flatten)]
+    pub baselines: BaselineArgs,
 }
 
 /// The input of a command, and how to read it.

@@ -16,6 +16,7 @@ mod npz;
 mod progress;
 mod report;
 mod segment;
+mod segment_many;
 mod table;
 mod theta_plot;
 mod usage;
@@ -32,6 +33,7 @@ fn main() -> std::process::ExitCode {
         args::Command::Demo(args) => demo::run(&args),
         args::Command::Evaluate(args) => evaluate::run(&args),
         args::Command::FitTheta(args) => fit_theta::run(&args),
+        args::Command::SegmentMany(args) => segment_many::run(&args),
     };
     match outcome {
         Ok(()) => std::process::ExitCode::SUCCESS,

@@ -3,12 +3,11 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use deformseg::evaluation::evaluate::{RunOptions, run_method};
-use deformseg::evaluation::fit_theta::analyse_with_auto_theta1;
 use deformseg::io::input::{Format, Input};
 use deformseg::io::summary::Summary;
-use deformseg::pipeline::{Analysis, Reference, analyse_reporting};
+use deformseg::pipeline::{Analysis, Reference};
 use deformseg::segmenter::baseline::Method;
+use deformseg::segmenter::run::{Request, segment};
 
 use deformseg::sequence::FrameSource;
 
@@ -54,36 +53,20 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         input = Observed::wrap_input(input, "reading frames", &bars);
     }
     let sequence = input.source();
-    let (summary, timings, analysis) = if method == Method::Paper {
-        // Every error of the analysis names the input (a strain that overflows, say, names
-        // only its frame and triangle).
-        let segmenting = || format!("segmenting {}", input_name(&args.input.inputs));
-        let (analysis, params) = match args.method.theta1 {
-            Some(Theta1Arg::Auto) => {
-                let (analysis, theta1) =
-                    analyse_with_auto_theta1(sequence, &reference, &params, &bars)
-                        .with_context(segmenting)?;
-                (analysis, params.dense().with_theta1(theta1)?)
-            }
-            _ => (
-                analyse_reporting(sequence, &reference, &params, &bars).with_context(segmenting)?,
-                params,
-            ),
-        };
-        bars.finish();
-        let summary = Summary::new(&analysis, sequence, &reference, &params);
-        (summary, Some(analysis.timings), Some(analysis))
-    } else {
-        let options = RunOptions {
-            params: &params,
-            features: args.features.into(),
-            baselines: args.baselines.options(),
-            tolerance: crate::demo::TOLERANCE,
-        };
-        let run = run_method(method, sequence, &reference, &options)?;
-        let summary = Summary::from_boundaries(method, &run.boundaries, sequence, 0);
-        (summary, None, None)
+    let request = Request {
+        method,
+        params: &params,
+        auto_theta1: matches!(args.method.theta1, Some(Theta1Arg::Auto)),
+        baselines: args.baselines.options(),
+        features: args.features.into(),
     };
+    // Every error of the analysis names the input (a strain that overflows, say, names only
+    // its frame and triangle).
+    let segmenting = || format!("segmenting {}", input_name(&args.input.inputs));
+    let segmentation = segment(sequence, &reference, &request, &bars).with_context(segmenting)?;
+    bars.finish();
+    let (summary, analysis) = (segmentation.summary, segmentation.analysis);
+    let timings = analysis.as_ref().map(|analysis| analysis.timings);
     let summary = summary.with_clips(input.clips.clone());
     let inputs = input_refs;
     if pictures_asked(args) {

@@ -13,7 +13,7 @@ impl SquareMatrix {
     /// An M × M matrix of zeros. The allocation is zeroed by the allocator (a fresh mapping of
     /// zero pages for a large one), not written here: the callers then write every entry in
     /// parallel, so the pages are first touched by all threads at once, and a second pass of
-    /// zeros (a sixth of D_f's time at Face2 size) is saved.
+    /// zeros (10 % of perf's samples of the Face2 D_f benchmark) is saved.
     pub fn zeros(size: usize) -> Self {
         Self {
             size,

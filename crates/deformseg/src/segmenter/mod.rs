@@ -5,7 +5,9 @@
 //! - [`baseline`]: the methods the paper compares with (PCA, PPCA) and a PELT change-point
 //!   baseline, on the same per-frame vectors.
 //!
-//! A new segmenter is a folder or module here and a [`baseline::Method`] entry.
+//! [`run::segment`] runs any of them on a sequence. A new segmenter is a folder or module
+//! here and a [`baseline::Method`] entry.
 
 pub mod baseline;
 pub mod paper;
+pub mod run;

@@ -61,6 +61,17 @@ impl Method {
         }
     }
 
+    /// The method named `name` ([`Self::name`]).
+    ///
+    /// ```
+    /// use deformseg::segmenter::baseline::Method;
+    /// assert_eq!(Method::parse("pca-both"), Some(Method::PcaBoth));
+    /// assert_eq!(Method::parse("kmeans"), None);
+    /// ```
+    pub fn parse(name: &str) -> Option<Method> {
+        Self::ALL.into_iter().find(|m| m.name() == name)
+    }
+
     /// Runs a baseline (not [`Method::Paper`], which needs the pipeline) with `options`
     /// (defaults scaled to the sequence where unset), `tolerance` frames merging the two-way
     /// cuts.

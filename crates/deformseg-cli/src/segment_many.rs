@@ -1,0 +1,242 @@
+//! `deformseg segment-many`: many sequences, one JSON line each, in parallel, resumable.
+//!
+//! Each sequence goes through the same library call as `deformseg segment`
+//! (`segmenter::run::segment`), so a line's `result` is the document `segment --json` prints
+//! for that input with the same options. The output is a log appended to as sequences
+//! finish, not a file replaced at the end: a long run that stops keeps every line written, and
+//! `--resume` carries on from them.
+
+use std::collections::HashSet;
+use std::fs::{File, OpenOptions};
+use std::io::{BufRead, BufReader, Read, Seek, SeekFrom, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use anyhow::{Context, Result, bail};
+use deformseg::io::mesh_file::MeshFormat;
+use deformseg::io::natural_order::natural_cmp;
+use deformseg::pipeline::Reference;
+use deformseg::progress::Silent;
+use deformseg::segmenter::baseline::Method;
+use deformseg::segmenter::run::{Request, segment};
+use rayon::prelude::*;
+use serde_json::json;
+
+use crate::args::{SegmentManyArgs, Theta1Arg};
+use crate::segment::open_segmentable;
+use crate::usage::usage;
+
+/// Extensions of files that hold a whole sequence.
+const SEQUENCE_FILES: [&str; 6] = ["pc2", "mdd", "npy", "npz", "gltf", "glb"];
+
+pub fn run(args: &SegmentManyArgs) -> Result<()> {
+    let method = Method::from(args.method_choice);
+    if method != Method::Paper && args.method.theta1.is_some() {
+        return Err(usage(format!(
+            "--theta1 is the paper's threshold; --method {} does not use it",
+            method.name()
+        )));
+    }
+    args.baselines.options().validate()?;
+    let params = args.method.params().validate()?;
+    let sequences = expand(&args.inputs)?;
+    if sequences.iter().any(|s| same_file(s, &args.output)) {
+        bail!("--output {} is one of the inputs", args.output.display());
+    }
+    let done = if args.resume {
+        finished(&args.output)?
+    } else if args.output.exists() {
+        return Err(usage(format!(
+            "--output {} exists: give --resume to continue it, or another file",
+            args.output.display()
+        )));
+    } else {
+        HashSet::new()
+    };
+    let to_do: Vec<&PathBuf> = sequences
+        .iter()
+        .filter(|s| !done.contains(&s.display().to_string()))
+        .collect();
+    let output = Mutex::new(open_for_appending(&args.output)?);
+    let request = Request {
+        method,
+        params: &params,
+        auto_theta1: matches!(args.method.theta1, Some(Theta1Arg::Auto)),
+        baselines: args.baselines.options(),
+        features: args.features.into(),
+    };
+    let outcomes: Vec<bool> = to_do
+        .par_iter()
+        .map(|path| {
+            let line = match segment_one(path, args, &request) {
+                Ok(result) => json!({ "input": path.display().to_string(), "result": result }),
+                Err(error) => {
+                    json!({ "input": path.display().to_string(), "error": format!("{error:#}") })
+                }
+            };
+            let ok = line.get("result").is_some();
+            let mut file = output.lock().expect("no writer panicked");
+            writeln!(file, "{line}")
+                .and_then(|()| file.flush())
+                .with_context(|| format!("cannot write {}", args.output.display()))
+                .map(|()| ok)
+        })
+        .collect::<Result<_>>()?;
+    let failed = outcomes.iter().filter(|ok| !**ok).count();
+    eprintln!(
+        "deformseg: {} segmented, {failed} failed, {} skipped (already in {})",
+        outcomes.len() - failed,
+        sequences.len() - to_do.len(),
+        args.output.display()
+    );
+    if failed > 0 {
+        bail!(
+            "{failed} of {} sequences failed; their lines in {} say why",
+            to_do.len(),
+            args.output.display()
+        );
+    }
+    Ok(())
+}
+
+/// One sequence's `segment --json` document.
+fn segment_one(
+    path: &Path,
+    args: &SegmentManyArgs,
+    request: &Request<'_>,
+) -> Result<serde_json::Value> {
+    let input = open_segmentable(&[path.to_path_buf()], &args.reading)?;
+    let params = request.params.for_precision(input.double_precision);
+    let request = Request {
+        params: &params,
+        ..*request
+    };
+    let segmentation = segment(input.source(), &Reference::Frame(0), &request, &Silent)
+        .with_context(|| format!("segmenting {}", path.display()))?;
+    let summary = segmentation.summary.with_clips(input.clips.clone());
+    Ok(serde_json::from_str(&summary.to_json())?)
+}
+
+/// The sequences that the arguments name, in order, each once.
+fn expand(inputs: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut sequences = Vec::new();
+    for input in inputs {
+        if input.is_dir() {
+            sequences.extend(sequences_in(input)?);
+        } else if is_list(input) {
+            sequences.extend(listed(input)?);
+        } else if input.exists() {
+            sequences.push(input.clone());
+        } else {
+            bail!("{}: no such file or folder", input.display());
+        }
+    }
+    let mut seen = HashSet::new();
+    sequences.retain(|s| seen.insert(s.clone()));
+    if sequences.is_empty() {
+        bail!("no sequences found in {}", describe(inputs));
+    }
+    Ok(sequences)
+}
+
+fn describe(inputs: &[PathBuf]) -> String {
+    let names: Vec<String> = inputs.iter().map(|p| p.display().to_string()).collect();
+    names.join(", ")
+}
+
+fn is_list(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("txt") || e.eq_ignore_ascii_case("list"))
+}
+
+/// A folder of frames is one sequence; any other folder holds sequences: its subfolders and
+/// its sequence files, in natural order.
+fn sequences_in(folder: &Path) -> Result<Vec<PathBuf>> {
+    let entries: Vec<PathBuf> = std::fs::read_dir(folder)
+        .with_context(|| format!("cannot list {}", folder.display()))?
+        .map(|entry| entry.map(|e| e.path()))
+        .collect::<std::io::Result<_>>()
+        .with_context(|| format!("cannot list {}", folder.display()))?;
+    if entries
+        .iter()
+        .any(|p| p.is_file() && MeshFormat::from_extension(p).is_some())
+    {
+        return Ok(vec![folder.to_path_buf()]);
+    }
+    let mut sequences: Vec<PathBuf> = entries
+        .into_iter()
+        .filter(|p| {
+            p.is_dir()
+                || p.extension().is_some_and(|e| {
+                    SEQUENCE_FILES
+                        .iter()
+                        .any(|known| e.eq_ignore_ascii_case(known))
+                })
+        })
+        .collect();
+    sequences.sort_by(|a, b| natural_cmp(&a.to_string_lossy(), &b.to_string_lossy()));
+    Ok(sequences)
+}
+
+/// The paths of a list file, relative to its folder.
+fn listed(list: &Path) -> Result<Vec<PathBuf>> {
+    let text = std::fs::read_to_string(list)
+        .with_context(|| format!("cannot read the list {}", list.display()))?;
+    let base = list.parent().unwrap_or(Path::new("."));
+    Ok(text
+        .lines()
+        .map(str::trim)
+        .filter(|line| !line.is_empty() && !line.starts_with('#'))
+        .map(|line| base.join(line))
+        .collect())
+}
+
+/// Inputs with a result line in an earlier output (lines that do not parse, as the last one
+/// of a run that was stopped mid-write, are ignored; failed inputs are tried again).
+fn finished(output: &Path) -> Result<HashSet<String>> {
+    let file = match File::open(output) {
+        Ok(file) => file,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(HashSet::new()),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", output.display())),
+    };
+    let mut done = HashSet::new();
+    for line in BufReader::new(file).lines() {
+        let line = line.with_context(|| format!("cannot read {}", output.display()))?;
+        let Ok(value) = serde_json::from_str::<serde_json::Value>(&line) else {
+            continue;
+        };
+        if value.get("result").is_some() {
+            if let Some(input) = value.get("input").and_then(|i| i.as_str()) {
+                done.insert(input.to_owned());
+            }
+        }
+    }
+    Ok(done)
+}
+
+/// The output opened for appending, after a line end if the last line was cut off.
+fn open_for_appending(output: &Path) -> Result<File> {
+    let mut file = OpenOptions::new()
+        .create(true)
+        .read(true)
+        .append(true)
+        .open(output)
+        .with_context(|| format!("cannot open {} for writing", output.display()))?;
+    let length = file.metadata()?.len();
+    if length > 0 {
+        let mut last = [0u8];
+        file.seek(SeekFrom::Start(length - 1))?;
+        file.read_exact(&mut last)?;
+        if last[0] != b'\n' {
+            file.write_all(b"\n")?;
+        }
+    }
+    Ok(file)
+}
+
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (a.canonicalize(), b.canonicalize()) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
+}

@@ -1,0 +1,163 @@
+//! `deformseg segment-many`: one JSON line per sequence, each equal to `segment --json`;
+//! failures in their own lines; `--resume` skips finished sequences and retries failed ones.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn deformseg(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_deformseg"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+/// A folder of sequences: two demo creatures (an OBJ folder and a PC2 with its topology
+/// beside it would need --topology for all, so two OBJ folders and one NPZ) and one broken
+/// folder of frames.
+fn sequences(dir: &Path) -> Vec<String> {
+    let root = dir.join("captures");
+    std::fs::create_dir(&root).unwrap();
+    for (seed, name, format) in [("1", "a", "obj"), ("2", "b", "obj"), ("3", "c", "npz")] {
+        let out = root.join(format!("{name}-out"));
+        let output = deformseg(&[
+            "demo",
+            "--seed",
+            seed,
+            "--frames",
+            "150",
+            "--triangles",
+            "150",
+            "--out",
+            out.to_str().unwrap(),
+            "--out-format",
+            format,
+        ]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        if format == "npz" {
+            std::fs::rename(out.join("creature.npz"), root.join("c.npz")).unwrap();
+            std::fs::remove_dir_all(&out).unwrap();
+        } else {
+            std::fs::remove_file(out.join("truth.json")).unwrap();
+            std::fs::rename(&out, root.join(name)).unwrap();
+        }
+    }
+    let broken = root.join("d");
+    std::fs::create_dir(&broken).unwrap();
+    std::fs::write(
+        broken.join("f1.obj"),
+        "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+    )
+    .unwrap();
+    std::fs::write(broken.join("f2.obj"), "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    ["a", "b", "c.npz", "d"]
+        .iter()
+        .map(|n| root.join(n).display().to_string())
+        .collect()
+}
+
+fn lines(path: &Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+#[test]
+fn each_sequence_gets_the_line_segment_would_print_and_resume_retries_only_failures() {
+    let dir = tempfile::tempdir().unwrap();
+    let expected = sequences(dir.path());
+    let captures = dir.path().join("captures");
+    let output_file = dir.path().join("results.jsonl");
+    let out = output_file.to_str().unwrap();
+    let run = deformseg(&[
+        "segment-many",
+        captures.to_str().unwrap(),
+        "--output",
+        out,
+        "--theta1",
+        "0.6",
+    ]);
+    assert_eq!(
+        run.status.code(),
+        Some(1),
+        "one input is broken: {}",
+        stderr(&run)
+    );
+    assert!(
+        stderr(&run).contains("3 segmented, 1 failed"),
+        "{}",
+        stderr(&run)
+    );
+    let written = lines(&output_file);
+    assert_eq!(written.len(), 4);
+    let mut inputs: Vec<String> = written
+        .iter()
+        .map(|l| l["input"].as_str().unwrap().to_owned())
+        .collect();
+    inputs.sort();
+    assert_eq!(inputs, expected);
+    for line in &written {
+        let input = line["input"].as_str().unwrap();
+        if input.ends_with("/d") {
+            let error = line["error"].as_str().unwrap();
+            assert!(error.contains("f2.obj:2"), "{error}");
+            continue;
+        }
+        let single = deformseg(&["segment", input, "--json", "--theta1", "0.6"]);
+        assert!(single.status.success(), "{}", stderr(&single));
+        let document: serde_json::Value = serde_json::from_slice(&single.stdout).unwrap();
+        assert_eq!(line["result"], document, "{input}");
+    }
+
+    // Without --resume an existing output is refused (a usage error), and left alone.
+    let again = deformseg(&["segment-many", captures.to_str().unwrap(), "--output", out]);
+    assert_eq!(again.status.code(), Some(2), "{}", stderr(&again));
+    assert_eq!(lines(&output_file).len(), 4);
+
+    // --resume: the three results are kept, the broken one is tried again.
+    std::fs::write(
+        captures.join("d/f2.obj"),
+        "v 0 0 0\nv 1 0 0.5\nv 0 1 0\nf 1 2 3\n",
+    )
+    .unwrap();
+    let resumed = deformseg(&[
+        "segment-many",
+        captures.to_str().unwrap(),
+        "--output",
+        out,
+        "--theta1",
+        "0.6",
+        "--resume",
+    ]);
+    assert!(resumed.status.success(), "{}", stderr(&resumed));
+    assert!(
+        stderr(&resumed).contains("1 segmented, 0 failed, 3 skipped"),
+        "{}",
+        stderr(&resumed)
+    );
+    let written = lines(&output_file);
+    assert_eq!(written.len(), 5);
+    assert!(written[4]["result"]["boundaries"].is_array());
+}
+
+#[test]
+fn a_list_file_names_sequences_relative_to_itself() {
+    let dir = tempfile::tempdir().unwrap();
+    sequences(dir.path());
+    let list = dir.path().join("inputs.txt");
+    std::fs::write(&list, "# two of them\ncaptures/a\n\ncaptures/c.npz\n").unwrap();
+    let output_file = dir.path().join("out.jsonl");
+    let run = deformseg(&[
+        "segment-many",
+        list.to_str().unwrap(),
+        "--output",
+        output_file.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    assert_eq!(lines(&output_file).len(), 2);
+}

@@ -1,0 +1,80 @@
+//! One call from a sequence to its segmentation, whatever the method: what `deformseg
+//! segment` prints, the Python package's `segment` and many sequences at once all go through
+//! [`segment`], so they agree by construction.
+
+use crate::error::Result;
+use crate::evaluation::evaluate::{FeatureKind, RunOptions, run_method};
+use crate::evaluation::fit_theta::analyse_with_auto_theta1;
+use crate::io::summary::Summary;
+use crate::params::ValidParams;
+use crate::pipeline::{Analysis, Reference, analyse_reporting};
+use crate::progress::Progress;
+use crate::segmenter::baseline::{BaselineOptions, Method};
+use crate::sequence::FrameSource;
+
+/// How a segmentation is asked for, beyond the method's parameters.
+#[derive(Debug, Clone, Copy)]
+pub struct Request<'a> {
+    /// The paper's method or a baseline.
+    pub method: Method,
+    /// θ1, θ2, the descriptor and the path.
+    pub params: &'a ValidParams,
+    /// For the paper's method: choose θ1 without truth ([`analyse_with_auto_theta1`])
+    /// instead of the params' θ1 (needs the dense matrices).
+    pub auto_theta1: bool,
+    /// The baselines' own options (ignored by the paper's method).
+    pub baselines: BaselineOptions,
+    /// What the baselines segment: normalised strains or aligned positions.
+    pub features: FeatureKind,
+}
+
+/// A segmentation: the JSON document, and for the paper's method everything it computed
+/// and the parameters it ran with (θ1 as chosen when it was `auto`).
+#[derive(Debug, Clone)]
+pub struct Segmentation {
+    /// What `deformseg segment --json` prints.
+    pub summary: Summary,
+    /// The paper's method's analysis (D_f, D_s, ρ, …); `None` for a baseline.
+    pub analysis: Option<Analysis>,
+    /// The parameters used.
+    pub params: ValidParams,
+}
+
+/// Segments `source` as `request` says. Baselines tolerate boundaries within ±3 frames of
+/// each other when they deduplicate, as everywhere else.
+pub fn segment(
+    source: &dyn FrameSource,
+    reference: &Reference,
+    request: &Request<'_>,
+    progress: &dyn Progress,
+) -> Result<Segmentation> {
+    let params = request.params;
+    if request.method != Method::Paper {
+        let options = RunOptions {
+            params,
+            features: request.features,
+            baselines: request.baselines,
+            tolerance: 3,
+        };
+        let run = run_method(request.method, source, reference, &options)?;
+        return Ok(Segmentation {
+            summary: Summary::from_boundaries(request.method, &run.boundaries, source, 0),
+            analysis: None,
+            params: *params,
+        });
+    }
+    let (analysis, params) = if request.auto_theta1 {
+        let (analysis, theta1) = analyse_with_auto_theta1(source, reference, params, progress)?;
+        (analysis, params.dense().with_theta1(theta1)?)
+    } else {
+        (
+            analyse_reporting(source, reference, params, progress)?,
+            *params,
+        )
+    };
+    Ok(Segmentation {
+        summary: Summary::new(&analysis, source, reference, &params),
+        analysis: Some(analysis),
+        params,
+    })
+}

@@ -1,0 +1,241 @@
+"""Temporal segmentation of deforming meshes (Luo, Seo, Cordier): numpy arrays in, segments out.
+
+A thin layer over the Rust library (``deformseg._deformseg``): every computation, check and
+message is the library's, the same as the ``deformseg`` command line's. See docs/python.md.
+
+>>> import numpy as np, deformseg
+>>> faces = np.array([[0, 1, 2]])
+>>> rest = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+>>> frames = np.stack([rest * (1.0 + 0.1 * (t >= 5)) for t in range(10)])
+>>> deformseg.segment(frames, faces, theta2=0.0).boundaries
+[0, 5]
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _deformseg
+from ._deformseg import FormatError
+
+__version__: str = _deformseg.__version__
+
+__all__ = [
+    "FormatError",
+    "Segment",
+    "Segmentation",
+    "SegmentationFailure",
+    "__version__",
+    "evaluate",
+    "read",
+    "segment",
+    "segment_many",
+]
+
+_DEFAULT_THETA1, _DEFAULT_THETA2 = _deformseg.defaults()
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One segment: first and last frame (0-based, inclusive) and its length in frames."""
+
+    start: int
+    end: int
+    frames: int
+
+
+@dataclass(frozen=True)
+class Segmentation:
+    """The result of :func:`segment`: the CLI's JSON (``to_dict()``) and, on request, arrays."""
+
+    boundaries: List[int]
+    segments: List[Segment]
+    rho: Optional[float]
+    max_dissimilarity: Optional[float]
+    sigma: Optional[float]
+    degenerate_triangles: int
+    frame_dissimilarity: Optional[np.ndarray] = None
+    within_segment: Optional[np.ndarray] = None
+    strains: Optional[np.ndarray] = None
+    _document: Dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def to_dict(self) -> Dict[str, Any]:
+        """The document ``deformseg segment --json`` prints, identical."""
+        document: Dict[str, Any] = json.loads(json.dumps(self._document))
+        return document
+
+    @classmethod
+    def _from(cls, text: str, arrays: Tuple[Any, Any, Any]) -> "Segmentation":
+        document = json.loads(text)
+        parameters = document.get("parameters") or {}
+        return cls(
+            boundaries=list(document["boundaries"]),
+            segments=[Segment(s["start"], s["end"], s["frames"]) for s in document["segments"]],
+            rho=parameters.get("rho"),
+            max_dissimilarity=parameters.get("max_dissimilarity"),
+            sigma=parameters.get("sigma"),
+            degenerate_triangles=document["degenerate_triangles"],
+            frame_dissimilarity=arrays[0],
+            within_segment=arrays[1],
+            strains=arrays[2],
+            _document=document,
+        )
+
+
+def _vertices(vertices: Any) -> np.ndarray:
+    array = np.asarray(vertices)
+    if array.ndim != 3 or array.shape[-1] != 3:
+        raise ValueError(f"vertices must have shape (M, V, 3), not {array.shape}")
+    if array.dtype not in (np.float32, np.float64):
+        if not np.issubdtype(array.dtype, np.number) or np.iscomplexobj(array):
+            raise ValueError(f"vertices must hold real numbers, not {array.dtype}")
+        array = array.astype(np.float64)
+    # C-contiguous, aligned arrays go through untouched (float64 ones are read in place);
+    # others (slices, Fortran order, unaligned buffers from pickle) are copied once.
+    return np.require(array, requirements=["C", "A"])
+
+
+def _faces(faces: Any) -> np.ndarray:
+    array = np.asarray(faces)
+    if array.ndim != 2 or array.shape[-1] != 3:
+        raise ValueError(f"faces must have shape (F, 3), not {array.shape}")
+    if not np.issubdtype(array.dtype, np.integer):
+        raise ValueError(f"faces must hold integer vertex indices, not {array.dtype}")
+    return np.require(array, dtype=np.int64, requirements=["C", "A"])
+
+
+def segment(
+    vertices: Any,
+    faces: Any,
+    *,
+    method: str = "paper",
+    theta1: Union[float, str] = _DEFAULT_THETA1,
+    theta2: float = _DEFAULT_THETA2,
+    reference: int = 0,
+    strain: str = "principal",
+    descriptor: str = "strain",
+    sigma: Optional[float] = None,
+    compute: str = "auto",
+    memory_budget: Optional[Union[str, int]] = None,
+    matrices: bool = False,
+    strains: bool = False,
+    threads: Optional[int] = None,
+) -> Segmentation:
+    """Segments a deforming mesh in time, as ``deformseg segment`` does.
+
+    vertices: (M, V, 3) float32 or float64 (other real dtypes are converted); faces: (F, 3)
+    integer vertex indices. Options have the CLI's names and meanings: ``method`` one of
+    paper, pca, ppca, pca-both, pelt; ``theta1`` a number in (0, 1] or ``"auto"``;
+    ``descriptor`` strain, rotation or strain+rotation; ``compute`` auto, dense or banded;
+    ``memory_budget`` a size such as ``"1GB"`` or a number of bytes; the baselines ignore
+    ``theta1``. ``matrices=True``
+    returns D_f and D_s as (M, M) arrays, ``strains=True`` the raw descriptor values (M, N).
+    The GIL is released while the library computes, on every core (the process's shared
+    thread pool) or, with ``threads=k``, on k threads of the call's own, so that calls from
+    several Python threads run side by side.
+    """
+    if isinstance(theta1, str):
+        if theta1 != "auto":
+            raise ValueError(f"theta1 must be a number in (0, 1] or 'auto', not {theta1!r}")
+        auto, value = True, _DEFAULT_THETA1
+    else:
+        auto, value = False, float(theta1)
+    budget = None if memory_budget is None else str(memory_budget)
+    text, *arrays = _deformseg.segment(
+        _vertices(vertices),
+        _faces(faces),
+        method=method,
+        theta1=value,
+        auto_theta1=auto,
+        theta2=float(theta2),
+        reference=int(reference),
+        strain=strain,
+        descriptor=descriptor,
+        sigma=None if sigma is None else float(sigma),
+        compute=compute,
+        memory_budget=budget,
+        matrices=matrices,
+        strains=strains,
+        threads=None if threads is None else int(threads),
+    )
+    return Segmentation._from(text, (arrays[0], arrays[1], arrays[2]))
+
+
+def read(
+    path: Union[str, os.PathLike[str]],
+    *,
+    topology: Optional[Union[str, os.PathLike[str]]] = None,
+    fps: float = 30.0,
+    animation: Optional[str] = None,
+) -> Tuple[np.ndarray, np.ndarray, Dict[str, Any]]:
+    """Reads any input the CLI reads: (vertices (M, V, 3) float64, faces (F, 3) int64, info).
+
+    ``topology`` gives the triangles of a point cache (PC2, MDD) or .npy; ``fps`` and
+    ``animation`` choose how a glTF is sampled. ``info`` says the format, frame rate, clips
+    (a glTF's animations, with their first and last frames) and notices.
+    """
+    vertices, faces, info = _deformseg.read(
+        os.fspath(path),
+        topology=None if topology is None else os.fspath(topology),
+        fps=float(fps),
+        animation=animation,
+    )
+    return vertices, faces, json.loads(info)
+
+
+def evaluate(
+    found: Sequence[int], truth: Sequence[int], tolerance: int = 3, frames: Optional[int] = None
+) -> Dict[str, float]:
+    """Precision, recall, F1, missed, extra and Hausdorff distance of boundaries ``found``
+    against ``truth`` (first frames of segments, both starting with 0), matched one to one
+    within ``tolerance`` frames, as ``deformseg evaluate`` scores them."""
+    scores: Dict[str, float] = json.loads(
+        _deformseg.evaluate(list(found), list(truth), tolerance=int(tolerance), frames=frames)
+    )
+    return scores
+
+
+@dataclass(frozen=True)
+class SegmentationFailure:
+    """An input of :func:`segment_many` that failed: its exception, in its place."""
+
+    input: Any
+    error: BaseException
+
+
+Input = Union[str, os.PathLike[str], Tuple[Any, Any]]
+
+
+def _segment_one(item: Input, options: Dict[str, Any]) -> Union[Segmentation, SegmentationFailure]:
+    reading = {k: options.pop(k) for k in ("topology", "fps", "animation") if k in options}
+    try:
+        if isinstance(item, tuple):
+            vertices, faces = item
+        else:
+            vertices, faces, _ = read(item, **reading)
+        return segment(vertices, faces, **options)
+    except Exception as error:  # one input's failure must not stop the others
+        return SegmentationFailure(item, error)
+
+
+def segment_many(
+    inputs: Sequence[Input], *, workers: Optional[int] = None, **options: Any
+) -> List[Union[Segmentation, SegmentationFailure]]:
+    """Segments many sequences in parallel on this machine, results in input order.
+
+    Each input is a path (read with :func:`read`; pass ``topology``, ``fps`` or
+    ``animation`` among the options for that) or a ``(vertices, faces)`` pair. A failing
+    input gives a :class:`SegmentationFailure` in its place. ``workers`` sequences (default:
+    the machine's cores) run at once, each on a thread of its own: the library releases the
+    GIL, so they run in parallel.
+    """
+    workers = workers or os.cpu_count() or 1
+    options.setdefault("threads", 1)
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(lambda item: _segment_one(item, dict(options)), inputs))

@@ -1,0 +1,43 @@
+"""Type stubs of the compiled extension; the documented API is in deformseg/__init__.py."""
+
+from typing import Optional, Tuple
+
+import numpy as np
+
+__version__: str
+
+class FormatError(OSError):
+    """A file that cannot be read as the format it claims (the message names file, line or frame)."""
+
+def segment(
+    vertices: np.ndarray,
+    faces: np.ndarray,
+    *,
+    method: str,
+    theta1: float,
+    auto_theta1: bool,
+    theta2: float,
+    reference: int,
+    strain: str,
+    descriptor: str,
+    sigma: Optional[float],
+    compute: str,
+    memory_budget: Optional[str],
+    matrices: bool,
+    strains: bool,
+    threads: Optional[int],
+) -> Tuple[str, Optional[np.ndarray], Optional[np.ndarray], Optional[np.ndarray]]:
+    """Segments (M, V, 3) vertices with (F, 3) int64 faces; returns the CLI's JSON and arrays."""
+
+def read(
+    path: str, *, topology: Optional[str] = None, fps: float = 30.0, animation: Optional[str] = None
+) -> Tuple[np.ndarray, np.ndarray, str]:
+    """Reads any input the CLI reads: vertices, faces and the input's description as JSON."""
+
+def evaluate(
+    found: list[int], truth: list[int], *, tolerance: int = 3, frames: Optional[int] = None
+) -> str:
+    """Scores found boundaries against true ones; JSON."""
+
+def defaults() -> Tuple[float, float]:
+    """The default θ1 and θ2."""

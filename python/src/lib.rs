@@ -1,0 +1,455 @@
+//! `deformseg._deformseg`: the Rust library behind the Python package, as thin as it can be.
+//!
+//! Each function converts its arguments (numpy arrays are borrowed, not copied, when they
+//! are C-contiguous `float64`), releases the GIL, calls the library, and converts the result
+//! back: the JSON the CLI prints, as a string the Python side parses, and numpy arrays for
+//! the matrices. Library errors become Python exceptions with the CLI's messages; a panic is
+//! caught and becomes a `RuntimeError`, so none crosses into Python.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::path::PathBuf;
+
+use deformseg::descriptor::Descriptor;
+use deformseg::descriptor::strain::StrainMeasure;
+use deformseg::evaluation::evaluate::FeatureKind;
+use deformseg::evaluation::metrics::score;
+use deformseg::io::gltf::GltfOptions;
+use deformseg::io::input::{InputOptions, open};
+use deformseg::mesh::Topology;
+use deformseg::params::{MatrixPath, Params, ValidParams, default_memory_budget};
+use deformseg::pipeline::Reference;
+use deformseg::progress::Silent;
+use deformseg::segmenter::baseline::{BaselineOptions, Method};
+use deformseg::segmenter::run::{Request, Segmentation, segment as segment_source};
+use deformseg::sequence::{ArrayFrames, FlatCoordinates, FrameSource};
+use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
+use pyo3::create_exception;
+use pyo3::exceptions::{
+    PyFileNotFoundError, PyMemoryError, PyOSError, PyPermissionError, PyRuntimeError, PyValueError,
+};
+use pyo3::prelude::*;
+
+create_exception!(
+    _deformseg,
+    FormatError,
+    PyOSError,
+    "A file that cannot be read as the format it claims (the message names file, line or frame)."
+);
+
+/// The library's error as the Python exception a user expects, with the CLI's message.
+fn to_python(error: deformseg::Error) -> PyErr {
+    use deformseg::Error as E;
+    let message = message_of(&error);
+    match &error {
+        E::Io { source, .. } => match source.kind() {
+            std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(message),
+            std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(message),
+            _ => PyOSError::new_err(message),
+        },
+        E::OverMemoryBudget { .. } => PyMemoryError::new_err(message),
+        E::InvalidParameter { .. }
+        | E::InvalidSequence { .. }
+        | E::ReferenceOutOfRange { .. }
+        | E::NonFiniteStrain { .. }
+        | E::InvalidTruth { .. }
+        | E::NoTriangles { .. } => PyValueError::new_err(message),
+        E::NonFiniteCoordinate { path, .. } if path.as_os_str() == "<array>" => {
+            PyValueError::new_err(message)
+        }
+        _ => FormatError::new_err(message),
+    }
+}
+
+/// The error and its causes, joined as the CLI prints them.
+fn message_of(error: &dyn std::error::Error) -> String {
+    let mut message = error.to_string();
+    let mut source = error.source();
+    while let Some(cause) = source {
+        let text = cause.to_string();
+        if !message.contains(&text) {
+            message = format!("{message}: {text}");
+        }
+        source = cause.source();
+    }
+    message
+}
+
+/// Runs `work` with the GIL released, on the process's thread pool (every core) or, with
+/// `threads`, on a pool of its own of that many threads (so that calls from several Python
+/// threads each get their own cores instead of queueing for the shared pool); a panic
+/// becomes a `RuntimeError`.
+fn without_gil<T: Send>(
+    py: Python<'_>,
+    threads: Option<usize>,
+    work: impl FnOnce() -> deformseg::Result<T> + Send,
+) -> PyResult<T> {
+    let pool = match threads {
+        Some(0) => return Err(PyValueError::new_err("threads must be at least 1")),
+        Some(count) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(count)
+                .build()
+                .map_err(|e| {
+                    PyRuntimeError::new_err(format!("cannot start {count} threads: {e}"))
+                })?,
+        ),
+        None => None,
+    };
+    let outcome = py.detach(|| {
+        catch_unwind(AssertUnwindSafe(|| match &pool {
+            Some(pool) => pool.install(work),
+            None => work(),
+        }))
+    });
+    match outcome {
+        Ok(result) => result.map_err(to_python),
+        Err(panic) => {
+            let text = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| (*s).to_owned()))
+                .unwrap_or_else(|| "unknown panic".to_owned());
+            Err(PyRuntimeError::new_err(format!(
+                "deformseg failed internally (please report): {text}"
+            )))
+        }
+    }
+}
+
+/// The topology of an (F, 3) array of vertex indices for `vertices` vertices.
+fn topology_of(faces: &PyReadonlyArray2<'_, i64>, vertices: usize) -> PyResult<Topology> {
+    let shape = faces.shape();
+    if shape[1] != 3 {
+        return Err(PyValueError::new_err(format!(
+            "faces must have shape (F, 3), not {shape:?}"
+        )));
+    }
+    let faces = faces.as_array();
+    let mut triangles = Vec::with_capacity(shape[0]);
+    for (face, row) in faces.outer_iter().enumerate() {
+        let mut triangle = [0u32; 3];
+        for (slot, &index) in triangle.iter_mut().zip(row.iter()) {
+            if index < 0 || index as usize >= vertices {
+                return Err(PyValueError::new_err(format!(
+                    "face {face} has vertex index {index}, outside 0..{vertices}"
+                )));
+            }
+            *slot = index as u32;
+        }
+        triangles.push(triangle);
+    }
+    if triangles.is_empty() {
+        return Err(PyValueError::new_err(
+            "faces is empty: no triangles to measure",
+        ));
+    }
+    Ok(Topology {
+        vertex_count: vertices,
+        triangles,
+    })
+}
+
+/// The method's parameters from the keyword arguments, as `deformseg segment` reads its flags.
+#[allow(clippy::too_many_arguments)]
+fn params_of(
+    theta1: f64,
+    theta2: f64,
+    strain: &str,
+    descriptor: &str,
+    sigma: Option<f64>,
+    compute: &str,
+    memory_budget: Option<&str>,
+    keep_strains: bool,
+) -> PyResult<Params> {
+    let strain = match strain {
+        "principal" => StrainMeasure::Principal,
+        "green" => StrainMeasure::Green,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "strain must be 'principal' or 'green', not {other:?}"
+            )));
+        }
+    };
+    let descriptor = Descriptor::parse(descriptor).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "descriptor must be 'strain', 'rotation' or 'strain+rotation', not {descriptor:?}"
+        ))
+    })?;
+    let matrices = match compute {
+        "auto" => MatrixPath::Auto,
+        "dense" => MatrixPath::Dense,
+        "banded" => MatrixPath::Banded,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "compute must be 'auto', 'dense' or 'banded', not {other:?}"
+            )));
+        }
+    };
+    let memory_budget = match memory_budget {
+        None => default_memory_budget(),
+        Some(text) => deformseg::params::byte_size::parse(text).map_err(PyValueError::new_err)?,
+    };
+    Ok(Params {
+        theta1,
+        theta2,
+        descriptor,
+        strain,
+        sigma,
+        matrices,
+        memory_budget,
+        keep_strains,
+        ..Params::default()
+    })
+}
+
+fn method_of(name: &str) -> PyResult<Method> {
+    Method::parse(name).ok_or_else(|| {
+        let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+        PyValueError::new_err(format!(
+            "method must be one of {}, not {name:?}",
+            names.join(", ")
+        ))
+    })
+}
+
+/// What `segment` returns to the Python side: the CLI's JSON, then D_f, D_s and the raw
+/// descriptor values when asked for (and computed).
+type Segmented<'py> = (
+    String,
+    Option<Bound<'py, PyAny>>,
+    Option<Bound<'py, PyAny>>,
+    Option<Bound<'py, PyAny>>,
+);
+
+/// Segments M frames of V vertices: `vertices` (M, V, 3) float32 or float64, C-contiguous,
+/// and `faces` (F, 3) int64. The Python wrapper `deformseg.segment` documents every option.
+#[pyfunction]
+#[pyo3(signature = (vertices, faces, *, method, theta1, auto_theta1, theta2, reference, strain, descriptor, sigma, compute, memory_budget, matrices, strains, threads))]
+#[allow(clippy::too_many_arguments)]
+fn segment<'py>(
+    py: Python<'py>,
+    vertices: &Bound<'py, PyAny>,
+    faces: PyReadonlyArray2<'py, i64>,
+    method: &str,
+    theta1: f64,
+    auto_theta1: bool,
+    theta2: f64,
+    reference: usize,
+    strain: &str,
+    descriptor: &str,
+    sigma: Option<f64>,
+    compute: &str,
+    memory_budget: Option<&str>,
+    matrices: bool,
+    strains: bool,
+    threads: Option<usize>,
+) -> PyResult<Segmented<'py>> {
+    let method = method_of(method)?;
+    let mut params = params_of(
+        theta1,
+        theta2,
+        strain,
+        descriptor,
+        sigma,
+        compute,
+        memory_budget,
+        strains,
+    )?;
+    if matrices {
+        if method != Method::Paper {
+            return Err(PyValueError::new_err(format!(
+                "matrices=True returns the paper's D_f and D_s; method {:?} has none",
+                method.name()
+            )));
+        }
+        if params.matrices == MatrixPath::Banded {
+            return Err(PyValueError::new_err(
+                "matrices=True needs the dense matrices: leave out compute='banded'",
+            ));
+        }
+        params.matrices = MatrixPath::Dense;
+    }
+    let params = params.validate().map_err(to_python)?;
+    let doubles = vertices.extract::<PyReadonlyArray3<'py, f64>>().ok();
+    let singles = vertices.extract::<PyReadonlyArray3<'py, f32>>().ok();
+    let (shape, coordinates, double) = match (&doubles, &singles) {
+        (Some(array), _) => (
+            array.shape().to_vec(),
+            array.as_slice().ok().map(FlatCoordinates::Double),
+            true,
+        ),
+        (None, Some(array)) => (
+            array.shape().to_vec(),
+            array.as_slice().ok().map(FlatCoordinates::Single),
+            false,
+        ),
+        (None, None) => {
+            return Err(PyValueError::new_err(
+                "vertices must be a float32 or float64 array of shape (M, V, 3)",
+            ));
+        }
+    };
+    if shape[2] != 3 {
+        return Err(PyValueError::new_err(format!(
+            "vertices must have shape (M, V, 3), not {shape:?}"
+        )));
+    }
+    if shape[0] < 2 {
+        return Err(PyValueError::new_err(format!(
+            "vertices holds {} frame(s): a deforming mesh needs at least 2",
+            shape[0]
+        )));
+    }
+    let coordinates = coordinates.ok_or_else(|| {
+        PyValueError::new_err(
+            "vertices must be C-contiguous and aligned (deformseg.segment copies it first)",
+        )
+    })?;
+    let topology = topology_of(&faces, shape[1])?;
+    let params = params.for_precision(double);
+    let baselines = BaselineOptions::default();
+    let segmentation: Segmentation = without_gil(py, threads, || {
+        let frames = ArrayFrames::new(topology, coordinates, shape[0])?;
+        if reference >= frames.frame_count() {
+            return Err(deformseg::Error::ReferenceOutOfRange {
+                index: reference,
+                frames: frames.frame_count(),
+            });
+        }
+        let request = Request {
+            method,
+            params: &params,
+            auto_theta1,
+            baselines,
+            features: FeatureKind::Strains,
+        };
+        segment_source(&frames, &Reference::Frame(reference), &request, &Silent)
+    })?;
+    let json = segmentation.summary.to_json();
+    let analysis = segmentation.analysis;
+    let square = |matrix: Option<&deformseg::dissimilarity::matrix::SquareMatrix>| {
+        matrix
+            .filter(|_| matrices)
+            .map(|m| {
+                PyArray1::from_slice(py, m.as_slice())
+                    .reshape([m.size(), m.size()])
+                    .map(Bound::into_any)
+            })
+            .transpose()
+    };
+    let frame = square(
+        analysis
+            .as_ref()
+            .and_then(|a| a.frame_dissimilarity.as_ref()),
+    )?;
+    let within = square(analysis.as_ref().and_then(|a| a.within_segment.as_ref()))?;
+    let raw = analysis
+        .as_ref()
+        .and_then(|a| a.strains.as_ref())
+        .filter(|_| strains)
+        .map(|s| {
+            PyArray1::from_slice(py, s.as_slice())
+                .reshape([s.frames(), s.triangles()])
+                .map(Bound::into_any)
+        })
+        .transpose()?;
+    Ok((json, frame, within, raw))
+}
+
+/// Reads any input the CLI reads: (vertices (M, V, 3) float64, faces (F, 3) int64, info JSON).
+#[pyfunction]
+#[pyo3(signature = (path, *, topology=None, fps=30.0, animation=None))]
+fn read<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    topology: Option<PathBuf>,
+    fps: f64,
+    animation: Option<String>,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, String)> {
+    if !(fps.is_finite() && fps > 0.0) {
+        return Err(PyValueError::new_err(format!(
+            "fps must be a positive number, not {fps}"
+        )));
+    }
+    let options = InputOptions {
+        topology,
+        gltf: GltfOptions {
+            fps,
+            animation,
+            ..GltfOptions::default()
+        },
+    };
+    let (values, faces, frames, vertices, info) = without_gil(py, None, || {
+        let input = open(&[path], &options)?;
+        let source = input.source();
+        let (frames, vertices) = (source.frame_count(), source.topology().vertex_count);
+        let mut values: Vec<f64> = Vec::with_capacity(frames * vertices * 3);
+        for index in 0..frames {
+            let frame = source.frame(index).map_err(|e| e.in_frame(index))?;
+            values.extend(frame.iter().flatten());
+        }
+        let faces: Vec<i64> = source
+            .topology()
+            .triangles
+            .iter()
+            .flatten()
+            .map(|&i| i64::from(i))
+            .collect();
+        let info = serde_json_info(&input, frames, vertices);
+        Ok((values, faces, frames, vertices, info))
+    })?;
+    let triangles = faces.len() / 3;
+    let vertices_array = PyArray1::from_vec(py, values).reshape([frames, vertices, 3])?;
+    let faces_array = PyArray1::from_vec(py, faces).reshape([triangles, 3])?;
+    Ok((vertices_array.into_any(), faces_array.into_any(), info))
+}
+
+/// What an input says about itself, as JSON: format, frame rate, clips, notices.
+fn serde_json_info(input: &deformseg::io::input::Input, frames: usize, vertices: usize) -> String {
+    serde_json::json!({
+        "format": input.format.name(),
+        "frames": frames,
+        "vertices": vertices,
+        "frame_rate": input.frame_rate,
+        "double_precision": input.double_precision,
+        "clips": input.clips,
+        "notices": input.notices,
+    })
+    .to_string()
+}
+
+/// Precision, recall, F1 and the rest of `found` against `truth` (first frames of segments),
+/// as JSON.
+#[pyfunction]
+#[pyo3(signature = (found, truth, *, tolerance=3, frames=None))]
+fn evaluate(
+    found: Vec<usize>,
+    truth: Vec<usize>,
+    tolerance: usize,
+    frames: Option<usize>,
+) -> PyResult<String> {
+    let frames = frames.unwrap_or_else(|| found.iter().chain(&truth).max().map_or(1, |m| m + 1));
+    let scores = score(&found, &truth, frames, tolerance);
+    serde_json::to_string(&scores).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// The validated form of the defaults, for the wrapper's docstrings and checks.
+#[pyfunction]
+fn defaults() -> (f64, f64) {
+    let params: ValidParams = Params::default()
+        .validate()
+        .expect("the defaults are valid");
+    (params.theta1(), params.theta2())
+}
+
+/// The extension module.
+#[pymodule]
+fn _deformseg(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("FormatError", m.py().get_type::<FormatError>())?;
+    m.add_function(wrap_pyfunction!(segment, m)?)?;
+    m.add_function(wrap_pyfunction!(read, m)?)?;
+    m.add_function(wrap_pyfunction!(evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(defaults, m)?)?;
+    Ok(())
+}

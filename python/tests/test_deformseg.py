@@ -1,0 +1,278 @@
+"""The Python package against the CLI and its own promises (issue 10).
+
+Run by `scripts/test`, which builds the package into a virtual environment of its own and
+points DEFORMSEG_CLI at the release binary; run alone with `pytest python/tests`.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import deformseg
+
+ROOT = Path(__file__).resolve().parents[2]
+SHARED = ROOT.parent / "shared" / "data"
+
+
+def cli() -> str:
+    binary = os.environ.get("DEFORMSEG_CLI", str(ROOT / "target" / "release" / "deformseg"))
+    if not Path(binary).exists():
+        pytest.skip(f"the deformseg binary is not built at {binary}")
+    return binary
+
+
+def bending_strip(frames: int = 120, seed: int = 0) -> tuple[np.ndarray, np.ndarray, list[int]]:
+    """A strip of 40 triangles whose far half bends to a new amount every 30 frames, with a
+    small wobble and per-seed amounts; returns vertices, faces and the true boundaries."""
+    rng = np.random.default_rng(seed)
+    columns = np.arange(21, dtype=np.float64)
+    rest = np.stack(
+        [np.concatenate([columns, columns]), np.repeat([0.0, 1.0], 21), np.zeros(42)], axis=1
+    )
+    faces = np.array(
+        [[i, i + 1, i + 22] for i in range(20)] + [[i, i + 22, i + 21] for i in range(20)]
+    )
+    amounts = rng.uniform(0.2, 1.2, size=frames // 30 + 1)
+    amounts[1::2] += 1.5  # neighbouring motions differ clearly
+    out = []
+    for t in range(frames):
+        bent = rest.copy()
+        far = bent[:, 0] > 10
+        bent[far, 2] = (amounts[t // 30] + 0.02 * np.sin(t)) * (bent[far, 0] - 10) ** 2 / 10
+        out.append(bent)
+    return np.stack(out), faces, list(range(0, frames, 30))
+
+
+def write_obj_folder(folder: Path, vertices: np.ndarray, faces: np.ndarray) -> None:
+    folder.mkdir()
+    for index, frame in enumerate(vertices):
+        lines = [f"v {x!r} {y!r} {z!r}" for x, y, z in frame.tolist()]
+        lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in faces.tolist()]
+        (folder / f"frame-{index:04d}.obj").write_text("\n".join(lines) + "\n")
+
+
+def test_version_and_read_shapes(tmp_path: Path) -> None:
+    assert deformseg.__version__ == "0.1.0"
+    vertices, faces, _ = bending_strip(60)
+    write_obj_folder(tmp_path / "frames", vertices, faces)
+    read_vertices, read_faces, info = deformseg.read(tmp_path / "frames")
+    assert read_vertices.shape == (60, 42, 3) and read_vertices.dtype == np.float64
+    assert read_faces.shape == (40, 3) and read_faces.dtype == np.int64
+    assert info["format"] == "obj" and info["frames"] == 60
+    np.testing.assert_array_equal(read_vertices, vertices)
+    np.testing.assert_array_equal(read_faces, faces)
+
+
+def test_segment_on_arrays_equals_the_cli_on_the_same_frames_as_obj(tmp_path: Path) -> None:
+    vertices, faces, truth = bending_strip()
+    write_obj_folder(tmp_path / "frames", vertices, faces)
+    for options, flags in [
+        ({}, []),
+        ({"theta1": 0.5, "theta2": 0.0}, ["--theta1", "0.5", "--theta2", "0"]),
+        ({"descriptor": "strain+rotation"}, ["--descriptor", "strain+rotation"]),
+        ({"method": "pelt"}, ["--method", "pelt"]),
+    ]:
+        found = deformseg.segment(vertices, faces, **options)
+        printed = subprocess.run(
+            [cli(), "segment", str(tmp_path / "frames"), "--json", *flags],
+            check=True,
+            capture_output=True,
+            text=True,
+        ).stdout
+        document = json.loads(printed)
+        assert found.boundaries == document["boundaries"], options
+        mine = found.to_dict()
+        # The CLI names each segment's first file; arrays have none.
+        for segment in document["segments"]:
+            segment["first_file"] = None
+        assert mine == document, options
+    assert deformseg.segment(vertices, faces, theta1=0.4).boundaries == truth
+
+
+def test_float32_and_float64_agree() -> None:
+    vertices, faces, truth = bending_strip()
+    double = deformseg.segment(vertices, faces, theta1=0.4)
+    single = deformseg.segment(vertices.astype(np.float32), faces, theta1=0.4)
+    assert double.boundaries == single.boundaries == truth
+    assert single.sigma == pytest.approx(double.sigma, rel=1e-5)
+
+
+def test_a_non_contiguous_array_works() -> None:
+    vertices, faces, _ = bending_strip(240)
+    every_other = vertices[::2]
+    assert deformseg._vertices(vertices) is vertices  # read in place, not copied
+    assert not every_other.flags["C_CONTIGUOUS"]
+    fortran = np.asfortranarray(vertices)
+    assert not fortran.flags["C_CONTIGUOUS"]
+    expected = deformseg.segment(np.ascontiguousarray(every_other), faces)
+    assert deformseg.segment(every_other, faces).to_dict() == expected.to_dict()
+    assert deformseg.segment(fortran, faces).to_dict() == deformseg.segment(vertices, faces).to_dict()
+
+
+def test_matrices_and_strains_on_request() -> None:
+    vertices, faces, _ = bending_strip(60)
+    result = deformseg.segment(vertices, faces, matrices=True, strains=True)
+    assert result.frame_dissimilarity is not None and result.within_segment is not None
+    assert result.frame_dissimilarity.shape == (60, 60)
+    assert result.within_segment.max() == pytest.approx(result.max_dissimilarity)
+    assert result.strains is not None and result.strains.shape == (60, 40)
+    plain = deformseg.segment(vertices, faces)
+    assert plain.frame_dissimilarity is None and plain.strains is None
+
+
+@pytest.mark.parametrize(
+    "change, exception, message",
+    [
+        (lambda v, f: (v[0], f), ValueError, "shape (M, V, 3)"),
+        (lambda v, f: (v[..., :2], f), ValueError, "shape (M, V, 3)"),
+        (lambda v, f: (v[:1], f), ValueError, "at least 2"),
+        (lambda v, f: (np.where(np.arange(v.size).reshape(v.shape) == 3 * 42 * 5 + 7, np.nan, v), f),
+         ValueError, "frame 5"),
+        (lambda v, f: (v, np.where(f == 5, 99, f)), ValueError, "outside 0..42"),
+        (lambda v, f: (v, f[:, :2]), ValueError, "shape (F, 3)"),
+        (lambda v, f: (v, f.astype(np.float64)), ValueError, "integer"),
+        (lambda v, f: (v.astype(np.complex128), f), ValueError, "real numbers"),
+    ],
+)
+def test_each_bad_array_raises_its_exception(change, exception, message) -> None:  # type: ignore[no-untyped-def]
+    vertices, faces, _ = bending_strip(30)
+    bad_vertices, bad_faces = change(vertices, faces)
+    with pytest.raises(exception, match=message.replace("(", r"\(").replace(")", r"\)")):
+        deformseg.segment(bad_vertices, bad_faces)
+
+
+def test_bad_options_and_files_raise_with_the_cli_s_messages(tmp_path: Path) -> None:
+    vertices, faces, _ = bending_strip(30)
+    with pytest.raises(ValueError, match="θ1"):
+        deformseg.segment(vertices, faces, theta1=1.5)
+    with pytest.raises(ValueError, match="descriptor"):
+        deformseg.segment(vertices, faces, descriptor="colour")
+    with pytest.raises(ValueError, match="reference frame 99"):
+        deformseg.segment(vertices, faces, reference=99)
+    with pytest.raises(FileNotFoundError):
+        deformseg.read(tmp_path / "missing.obj")
+    broken = tmp_path / "broken.obj"
+    broken.write_text("v 0 0 0\nv 1 0 0\nv 0 1\nf 1 2 3\n")
+    with pytest.raises(deformseg.FormatError, match=r"broken.obj:3: vertex needs 3 coordinates") as caught:
+        deformseg.read(broken)
+    assert isinstance(caught.value, OSError)
+
+
+def test_the_gil_is_released_while_rust_computes() -> None:
+    """A Python thread keeps counting while another thread is inside `segment`; and two
+    calls with one thread each, in two Python threads, take less than 1.6 times one call's
+    wall time (best of five), as two cores allow."""
+    vertices, faces, _ = bending_strip(1500)
+    counted = 0
+    stop = threading.Event()
+
+    def count() -> None:
+        nonlocal counted
+        while not stop.is_set():
+            counted += 1
+
+    counter = threading.Thread(target=count)
+    counter.start()
+    time.sleep(0.05)
+    before = counted
+    deformseg.segment(vertices, faces)
+    during = counted - before
+    stop.set()
+    counter.join()
+    assert during > 1000, during
+
+    # Compute-bound work (strains of 300 frames × 8,000 triangles) on one thread per call.
+    strip, strip_faces, _ = bending_strip(300)
+    copies = 200
+    wide = np.concatenate([strip + [0.0, 2.0 * k, 0.0] for k in range(copies)], axis=1)
+    wide_faces = np.concatenate([strip_faces + 42 * k for k in range(copies)])
+    deformseg.segment(wide[:20], wide_faces, threads=1)
+
+    def timed(threads: int) -> float:
+        start = time.perf_counter()
+        workers = [
+            threading.Thread(target=deformseg.segment, args=(wide, wide_faces), kwargs={"threads": 1})
+            for _ in range(threads)
+        ]
+        for worker in workers:
+            worker.start()
+        for worker in workers:
+            worker.join()
+        return time.perf_counter() - start
+
+    ratios = sorted(timed(2) / timed(1) for _ in range(5))
+    assert ratios[0] < 1.6, ratios
+
+
+def test_segment_many_keeps_order_and_failures_in_place(tmp_path: Path) -> None:
+    sequences = [bending_strip(90, seed)[:2] for seed in range(5)]
+    folder = tmp_path / "frames"
+    write_obj_folder(folder, *sequences[0])
+    inputs: list[deformseg.Input] = [*sequences[:3], str(tmp_path / "missing"), folder, sequences[4]]
+    results = deformseg.segment_many(inputs, workers=2, theta1=0.7)
+    assert len(results) == len(inputs)
+    failure = results[3]
+    assert isinstance(failure, deformseg.SegmentationFailure)
+    assert isinstance(failure.error, OSError)
+    for item, result in zip(inputs, results):
+        if isinstance(item, tuple):
+            assert isinstance(result, deformseg.Segmentation)
+            assert result.to_dict() == deformseg.segment(*item, theta1=0.7).to_dict()
+    from_folder = results[4]
+    assert isinstance(from_folder, deformseg.Segmentation)
+    assert from_folder.boundaries == deformseg.segment(*sequences[0], theta1=0.7).boundaries
+
+
+def test_dask_segment_many_equals_segment_many_on_a_local_cluster() -> None:
+    distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed")
+    import deformseg.dask
+
+    sequences = [bending_strip(90, seed)[:2] for seed in range(20)]
+    local = deformseg.segment_many(sequences, theta1=0.7)
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster, distributed.Client(cluster) as client:
+        remote = deformseg.dask.segment_many(client, sequences, theta1=0.7)
+    assert [r.to_dict() for r in remote] == [r.to_dict() for r in local]  # type: ignore[union-attr]
+
+
+def test_shared_robot_reads_and_segments_with_the_rotation_descriptor() -> None:
+    robot = SHARED / "gltf" / "RobotExpressive.glb"
+    if not robot.exists():
+        pytest.skip(f"{robot} is absent (../shared is not beside the project)")
+    vertices, faces, info = deformseg.read(robot)
+    assert vertices.shape[0] == 591 and len(info["clips"]) == 14
+    result = deformseg.segment(vertices, faces, descriptor="rotation")
+    assert result.to_dict()["parameters"]["descriptor"] == "rotation"
+    assert len(result.boundaries) >= 2
+
+
+def test_the_readme_s_python_and_dask_examples_run_as_written(tmp_path: Path) -> None:
+    import re
+
+    readme = (ROOT / "README.md").read_text()
+    section = readme[readme.index("## Python\n") : readme.index("## The library\n")]
+    blocks = re.findall(r"```python\n(.*?)```", section, re.S)
+    assert len(blocks) == 2
+    outputs = []
+    for index, block in enumerate(blocks):
+        if "distributed" in block:
+            pytest.importorskip("distributed", reason="dask.distributed is not installed")
+        script = tmp_path / f"readme_{index}.py"
+        script.write_text(block)
+        outputs.append(
+            subprocess.run(
+                [sys.executable, str(script)], cwd=tmp_path, check=True, capture_output=True, text=True
+            ).stdout
+        )
+    assert outputs[0].splitlines() == ["[0, 30, 60, 90]", "1.0"]
+    assert outputs[1].startswith("[[0")
