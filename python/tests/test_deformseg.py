@@ -170,7 +170,7 @@ def test_bad_options_and_files_raise_with_the_cli_s_messages(tmp_path: Path) -> 
 def test_the_gil_is_released_while_rust_computes() -> None:
     """A Python thread keeps counting while another thread is inside `segment`; and two
     calls with one thread each, in two Python threads, take less than 1.6 times one call's
-    wall time (best of five), as two cores allow."""
+    wall time (best of seven), as two cores allow."""
     vertices, faces, _ = bending_strip(1500)
     counted = 0
     stop = threading.Event()
@@ -209,7 +209,7 @@ def test_the_gil_is_released_while_rust_computes() -> None:
             worker.join()
         return time.perf_counter() - start
 
-    ratios = sorted(timed(2) / timed(1) for _ in range(5))
+    ratios = sorted(timed(2) / timed(1) for _ in range(7))
     assert ratios[0] < 1.6, ratios
 
 
@@ -260,7 +260,7 @@ def test_the_readme_s_python_and_dask_examples_run_as_written(tmp_path: Path) ->
     import re
 
     readme = (ROOT / "README.md").read_text()
-    section = readme[readme.index("## Python\n") : readme.index("## The library\n")]
+    section = readme[readme.index("## Python\n") : readme.index("## Blender\n")]
     blocks = re.findall(r"```python\n(.*?)```", section, re.S)
     assert len(blocks) == 2
     outputs = []

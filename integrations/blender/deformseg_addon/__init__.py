@@ -1,0 +1,208 @@
+"""deformseg for Blender: "Segment Deformation" marks where the active mesh's deformation
+changes, as timeline markers `seg N`, and can split its action into one NLA strip per segment.
+
+Thin: it evaluates the mesh (modifiers, armature, shape keys) frame by frame and hands the
+vertex positions to the deformseg Python package, which does all the work.
+"""
+
+from __future__ import annotations
+
+import time
+
+import bpy
+import numpy as np
+
+bl_info = {
+    "name": "deformseg: Segment Deformation",
+    "author": "deformseg",
+    "version": (0, 1, 0),
+    "blender": (4, 2, 0),
+    "location": "Timeline > View, Dope Sheet > Marker, 3D View > Object",
+    "description": "Temporal segmentation of the active mesh's deformation (Luo, Seo, Cordier)",
+    "category": "Animation",
+}
+
+# The markers this add-on made, by name, kept on the scene so that a rerun replaces only them.
+OWN_MARKERS = "deformseg_markers"
+NLA_TRACK = "deformseg segments"
+
+METHODS = [(m, m, "") for m in ("paper", "pca", "ppca", "pca-both", "pelt")]
+DESCRIPTORS = [
+    ("strain", "Strain", "The paper's per-triangle strain"),
+    ("rotation", "Rotation", "Each triangle's turn relative to the whole mesh (rigid parts)"),
+    ("strain+rotation", "Strain and rotation", "Both, each normalised with its own δ"),
+]
+
+
+def _deformseg():
+    try:
+        import deformseg
+    except ImportError as error:  # pragma: no cover - said to the user in the report
+        raise RuntimeError(
+            "the deformseg Python package is not importable from Blender's Python: install it "
+            "there with `<blender python> -m pip install ./python` from a deformseg clone"
+        ) from error
+    return deformseg
+
+
+def evaluated_frames(context, obj, report_progress=True):
+    """(vertices (M, V, 3) float64, faces (F, 3)) of `obj` evaluated at every frame of the
+    scene's range, modifiers, armature and shape keys included."""
+    scene = context.scene
+    frames = range(scene.frame_start, scene.frame_end + 1)
+    window_manager = context.window_manager
+    if report_progress:
+        window_manager.progress_begin(0, len(frames))
+    current = scene.frame_current
+    positions, faces = [], None
+    try:
+        for index, frame in enumerate(frames):
+            scene.frame_set(frame)
+            depsgraph = context.evaluated_depsgraph_get()
+            evaluated = obj.evaluated_get(depsgraph)
+            mesh = evaluated.to_mesh()
+            try:
+                coordinates = np.empty(len(mesh.vertices) * 3)
+                mesh.vertices.foreach_get("co", coordinates)
+                if faces is None:
+                    mesh.calc_loop_triangles()
+                    faces = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int64)
+                    mesh.loop_triangles.foreach_get("vertices", faces)
+                    faces = faces.reshape(-1, 3)
+                elif coordinates.size != positions[0].size:
+                    raise RuntimeError(
+                        f"frame {frame} has {coordinates.size // 3} vertices, frame "
+                        f"{scene.frame_start} {positions[0].size // 3}: the mesh's "
+                        "connectivity must not change over the range"
+                    )
+            finally:
+                evaluated.to_mesh_clear()
+            positions.append(coordinates.reshape(-1, 3))
+            if report_progress:
+                window_manager.progress_update(index)
+    finally:
+        scene.frame_set(current)
+        if report_progress:
+            window_manager.progress_end()
+    return np.stack(positions), faces
+
+
+def replace_markers(scene, starts):
+    """Removes the markers this add-on added before (never the user's) and adds `seg N` at
+    each segment's first frame."""
+    own = set(scene.get(OWN_MARKERS, []))
+    for marker in list(scene.timeline_markers):
+        if marker.name in own:
+            scene.timeline_markers.remove(marker)
+    names = []
+    for number, frame in enumerate(starts, start=1):
+        name = f"seg {number}"
+        scene.timeline_markers.new(name, frame=frame)
+        names.append(name)
+    scene[OWN_MARKERS] = names
+
+
+def animated_action(obj):
+    """The action that moves `obj`: its own, else its armature's."""
+    for candidate in [obj] + [m.object for m in obj.modifiers if m.type == "ARMATURE" and m.object]:
+        data = candidate.animation_data
+        if data and data.action:
+            return candidate, data.action
+    if obj.parent and obj.parent.animation_data and obj.parent.animation_data.action:
+        return obj.parent, obj.parent.animation_data.action
+    return None, None
+
+
+def split_into_strips(obj, segments):
+    """One NLA strip per segment, of the action that moves `obj`, on a track of its own (made
+    anew each run). Returns the number of strips, or None when nothing is animated."""
+    owner, action = animated_action(obj)
+    if action is None:
+        return None
+    data = owner.animation_data
+    for track in list(data.nla_tracks):
+        if track.name == NLA_TRACK:
+            data.nla_tracks.remove(track)
+    track = data.nla_tracks.new()
+    track.name = NLA_TRACK
+    slot = getattr(data, "action_slot", None)
+    for number, (start, end) in enumerate(segments, start=1):
+        strip = track.strips.new(f"seg {number}", int(start), action)
+        if slot is not None and hasattr(strip, "action_slot"):
+            strip.action_slot = slot
+        strip.action_frame_start = start
+        strip.action_frame_end = end + 1
+        strip.frame_start = start
+        strip.frame_end = end + 1
+    return len(track.strips)
+
+
+class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
+    """Split the active mesh's animation into segments of similar deformation"""
+
+    bl_idname = "deformseg.segment_deformation"
+    bl_label = "Segment Deformation"
+    bl_options = {"REGISTER", "UNDO"}
+
+    theta1: bpy.props.FloatProperty(
+        name="θ1", description="ρ = θ1 · max D_s (the paper's method)", default=0.8, min=0.001, max=1.0
+    )
+    theta2: bpy.props.FloatProperty(
+        name="θ2", description="Merge segments shorter than θ2 · frames", default=0.02, min=0.0, max=1.0
+    )
+    method: bpy.props.EnumProperty(name="Method", items=METHODS, default="paper")
+    descriptor: bpy.props.EnumProperty(name="Descriptor", items=DESCRIPTORS, default="strain")
+    split_nla: bpy.props.BoolProperty(
+        name="Split into NLA strips", description="One NLA strip per segment", default=False
+    )
+
+    @classmethod
+    def poll(cls, context):
+        obj = context.active_object
+        return obj is not None and obj.type == "MESH"
+
+    def execute(self, context):
+        start = time.perf_counter()
+        try:
+            deformseg = _deformseg()
+            vertices, faces = evaluated_frames(context, context.active_object)
+            options = dict(theta2=self.theta2, method=self.method, descriptor=self.descriptor)
+            if self.method == "paper":
+                options["theta1"] = self.theta1
+            result = deformseg.segment(vertices, faces, **options)
+        except Exception as error:  # every failure is reported, none crashes Blender
+            self.report({"ERROR"}, f"deformseg: {error}")
+            return {"CANCELLED"}
+        scene = context.scene
+        segments = [(scene.frame_start + s.start, scene.frame_start + s.end) for s in result.segments]
+        replace_markers(scene, [first for first, _ in segments])
+        note = ""
+        if self.split_nla:
+            strips = split_into_strips(context.active_object, segments)
+            note = "; nothing is animated to split" if strips is None else f"; {strips} NLA strips"
+        seconds = time.perf_counter() - start
+        self.report({"INFO"}, f"deformseg: {len(segments)} segments in {seconds:.2f} s{note}")
+        return {"FINISHED"}
+
+
+def menu_entry(self, context):
+    self.layout.operator(DEFORMSEG_OT_segment_deformation.bl_idname)
+
+
+MENUS = ("TIME_MT_view", "DOPESHEET_MT_marker", "VIEW3D_MT_object")
+
+
+def register():
+    bpy.utils.register_class(DEFORMSEG_OT_segment_deformation)
+    for name in MENUS:
+        menu = getattr(bpy.types, name, None)
+        if menu is not None:
+            menu.append(menu_entry)
+
+
+def unregister():
+    for name in MENUS:
+        menu = getattr(bpy.types, name, None)
+        if menu is not None:
+            menu.remove(menu_entry)
+    bpy.utils.unregister_class(DEFORMSEG_OT_segment_deformation)
