@@ -9,9 +9,10 @@ use deformseg::evaluation::evaluate::FeatureKind;
 use deformseg::io::gltf::GltfOptions;
 use deformseg::io::input::InputOptions;
 use deformseg::params::{
-    DEFAULT_THETA1, DEFAULT_THETA2, MatrixPath, Params, default_memory_budget,
+    DEFAULT_THETA1, DEFAULT_THETA2, MatrixPath, Params, ValidParams, default_memory_budget,
 };
 use deformseg::segmenter::baseline::{BaselineOptions, Method};
+use deformseg::segmenter::run::Request;
 use deformseg::synth::BodyPlan;
 
 /// Temporal segmentation of deforming meshes (Luo, Seo, Cordier).
@@ -208,6 +209,24 @@ pub struct MethodArgs {
 }
 
 impl MethodArgs {
+    /// The library's request: `method` with `params`, θ1 `auto` if asked, and the baselines'
+    /// options and features.
+    pub fn request<'a>(
+        &self,
+        method: Method,
+        params: &'a ValidParams,
+        baselines: &BaselineArgs,
+        features: FeaturesArg,
+    ) -> Request<'a> {
+        Request {
+            method,
+            params,
+            auto_theta1: matches!(self.theta1, Some(Theta1Arg::Auto)),
+            baselines: baselines.options(),
+            features: features.into(),
+        }
+    }
+
     pub fn params(&self) -> Params {
         Params {
             theta1: match self.theta1 {

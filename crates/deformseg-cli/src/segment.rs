@@ -7,7 +7,7 @@ use deformseg::io::input::{Format, Input};
 use deformseg::io::summary::Summary;
 use deformseg::pipeline::{Analysis, Reference};
 use deformseg::segmenter::baseline::Method;
-use deformseg::segmenter::run::{Request, segment};
+use deformseg::segmenter::run::segment;
 
 use deformseg::sequence::FrameSource;
 
@@ -53,13 +53,9 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         input = Observed::wrap_input(input, "reading frames", &bars);
     }
     let sequence = input.source();
-    let request = Request {
-        method,
-        params: &params,
-        auto_theta1: matches!(args.method.theta1, Some(Theta1Arg::Auto)),
-        baselines: args.baselines.options(),
-        features: args.features.into(),
-    };
+    let request = args
+        .method
+        .request(method, &params, &args.baselines, args.features);
     // Every error of the analysis names the input (a strain that overflows, say, names only
     // its frame and triangle).
     let segmenting = || format!("segmenting {}", input_name(&args.input.inputs));

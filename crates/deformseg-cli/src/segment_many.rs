@@ -22,7 +22,7 @@ use deformseg::segmenter::run::{Request, segment};
 use rayon::prelude::*;
 use serde_json::json;
 
-use crate::args::{SegmentManyArgs, Theta1Arg};
+use crate::args::SegmentManyArgs;
 use crate::segment::open_segmentable;
 use crate::usage::usage;
 
@@ -58,13 +58,9 @@ pub fn run(args: &SegmentManyArgs) -> Result<()> {
         .filter(|s| !done.contains(&s.display().to_string()))
         .collect();
     let output = Mutex::new(open_for_appending(&args.output)?);
-    let request = Request {
-        method,
-        params: &params,
-        auto_theta1: matches!(args.method.theta1, Some(Theta1Arg::Auto)),
-        baselines: args.baselines.options(),
-        features: args.features.into(),
-    };
+    let request = args
+        .method
+        .request(method, &params, &args.baselines, args.features);
     let outcomes: Vec<bool> = to_do
         .par_iter()
         .map(|path| {

@@ -237,26 +237,7 @@ mod tests {
         apply(rotation, p)
     }
 
-    /// The rotation matrix of a unit quaternion (w, x, y, z).
-    fn rotation_of([w, x, y, z]: [f64; 4]) -> [[f64; 3]; 3] {
-        [
-            [
-                1.0 - 2.0 * (y * y + z * z),
-                2.0 * (x * y - w * z),
-                2.0 * (x * z + w * y),
-            ],
-            [
-                2.0 * (x * y + w * z),
-                1.0 - 2.0 * (x * x + z * z),
-                2.0 * (y * z - w * x),
-            ],
-            [
-                2.0 * (x * z - w * y),
-                2.0 * (y * z + w * x),
-                1.0 - 2.0 * (x * x + y * y),
-            ],
-        ]
-    }
+    use crate::descriptor::vector3::quaternion_rotation as rotation_of;
 
     /// Rotation by `angle` about the axis (1, 2, 2)/3.
     fn some_rotation(angle: f64) -> [[f64; 3]; 3] {

@@ -297,24 +297,7 @@ mod tests {
 
     /// A random rotation (unit quaternion) applied to a point, plus a translation.
     fn rigid(point: [f64; 3], q: [f64; 4], t: [f64; 3]) -> [f64; 3] {
-        let [w, x, y, z] = q;
-        let r = [
-            [
-                1.0 - 2.0 * (y * y + z * z),
-                2.0 * (x * y - w * z),
-                2.0 * (x * z + w * y),
-            ],
-            [
-                2.0 * (x * y + w * z),
-                1.0 - 2.0 * (x * x + z * z),
-                2.0 * (y * z - w * x),
-            ],
-            [
-                2.0 * (x * z - w * y),
-                2.0 * (y * z + w * x),
-                1.0 - 2.0 * (x * x + y * y),
-            ],
-        ];
+        let r = crate::descriptor::vector3::quaternion_rotation(q);
         let mut out = t;
         for (row, value) in r.iter().zip(out.iter_mut()) {
             *value += dot(*row, point);
