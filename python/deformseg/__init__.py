@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
+from numpy.typing import NDArray
 
 from . import _deformseg
 from ._deformseg import FormatError
@@ -33,6 +34,7 @@ __all__ = [
     "SegmentationFailure",
     "__version__",
     "evaluate",
+    "fit_theta",
     "read",
     "segment",
     "segment_many",
@@ -60,9 +62,9 @@ class Segmentation:
     max_dissimilarity: Optional[float]
     sigma: Optional[float]
     degenerate_triangles: int
-    frame_dissimilarity: Optional[np.ndarray] = None
-    within_segment: Optional[np.ndarray] = None
-    strains: Optional[np.ndarray] = None
+    frame_dissimilarity: Optional[NDArray[Any]] = None
+    within_segment: Optional[NDArray[Any]] = None
+    strains: Optional[NDArray[Any]] = None
     _document: Dict[str, Any] = field(default_factory=dict, repr=False)
 
     def to_dict(self) -> Dict[str, Any]:
@@ -88,7 +90,7 @@ class Segmentation:
         )
 
 
-def _vertices(vertices: Any) -> np.ndarray:
+def _vertices(vertices: Any) -> NDArray[Any]:
     array = np.asarray(vertices)
     if array.ndim != 3 or array.shape[-1] != 3:
         raise ValueError(f"vertices must have shape (M, V, 3), not {array.shape}")
@@ -101,7 +103,7 @@ def _vertices(vertices: Any) -> np.ndarray:
     return np.require(array, requirements=["C", "A"])
 
 
-def _faces(faces: Any) -> np.ndarray:
+def _faces(faces: Any) -> NDArray[Any]:
     array = np.asarray(faces)
     if array.ndim != 2 or array.shape[-1] != 3:
         raise ValueError(f"faces must have shape (F, 3), not {array.shape}")
@@ -117,7 +119,7 @@ def segment(
     method: str = "paper",
     theta1: Union[float, str] = _DEFAULT_THETA1,
     theta2: float = _DEFAULT_THETA2,
-    reference: int = 0,
+    reference: Union[int, str, "os.PathLike[str]"] = 0,
     strain: str = "principal",
     descriptor: str = "strain",
     sigma: Optional[float] = None,
@@ -126,6 +128,17 @@ def segment(
     matrices: bool = False,
     strains: bool = False,
     threads: Optional[int] = None,
+    features: str = "strains",
+    pca_initial: Optional[int] = None,
+    pca_lag: Optional[int] = None,
+    pca_energy: Optional[float] = None,
+    pca_deviations: Optional[float] = None,
+    ppca_initial: Optional[int] = None,
+    ppca_ahead: Optional[int] = None,
+    ppca_step: Optional[int] = None,
+    ppca_energy: Optional[float] = None,
+    ppca_horizon: Optional[int] = None,
+    pelt_penalty: Optional[float] = None,
 ) -> Segmentation:
     """Segments a deforming mesh in time, as ``deformseg segment`` does.
 
@@ -133,8 +146,10 @@ def segment(
     integer vertex indices. Options have the CLI's names and meanings: ``method`` one of
     paper, pca, ppca, pca-both, pelt; ``theta1`` a number in (0, 1] or ``"auto"``;
     ``descriptor`` strain, rotation or strain+rotation; ``compute`` auto, dense or banded;
-    ``memory_budget`` a size such as ``"1GB"`` or a number of bytes; the baselines ignore
-    ``theta1``. ``matrices=True``
+    ``memory_budget`` a size such as ``"1GB"`` or a number of bytes; ``reference`` a frame
+    index or a rest mesh file (OBJ, PLY, OFF) with the sequence's vertices; ``features``
+    (``strains`` or ``positions``) and the ``pca_*``, ``ppca_*`` and ``pelt_penalty``
+    options are the baselines' (unset: scaled to the sequence), which ignore ``theta1``. ``matrices=True``
     returns D_f and D_s as (M, M) arrays, ``strains=True`` the raw descriptor values (M, N).
     The GIL is released while the library computes, on every core (the process's shared
     thread pool) or, with ``threads=k``, on k threads of the call's own, so that calls from
@@ -147,6 +162,26 @@ def segment(
     else:
         auto, value = False, float(theta1)
     budget = None if memory_budget is None else str(memory_budget)
+    baselines = {
+        name: float(value)
+        for name, value in dict(
+            pca_initial=pca_initial,
+            pca_lag=pca_lag,
+            pca_energy=pca_energy,
+            pca_deviations=pca_deviations,
+            ppca_initial=ppca_initial,
+            ppca_ahead=ppca_ahead,
+            ppca_step=ppca_step,
+            ppca_energy=ppca_energy,
+            ppca_horizon=ppca_horizon,
+            pelt_penalty=pelt_penalty,
+        ).items()
+        if value is not None
+    }
+    if isinstance(reference, (str, os.PathLike)):
+        frame, mesh = 0, os.fspath(reference)
+    else:
+        frame, mesh = int(reference), None
     text, *arrays = _deformseg.segment(
         _vertices(vertices),
         _faces(faces),
@@ -154,7 +189,8 @@ def segment(
         theta1=value,
         auto_theta1=auto,
         theta2=float(theta2),
-        reference=int(reference),
+        reference=frame,
+        reference_mesh=mesh,
         strain=strain,
         descriptor=descriptor,
         sigma=None if sigma is None else float(sigma),
@@ -163,6 +199,8 @@ def segment(
         matrices=matrices,
         strains=strains,
         threads=None if threads is None else int(threads),
+        features=features,
+        baselines=baselines,
     )
     return Segmentation._from(text, (arrays[0], arrays[1], arrays[2]))
 
@@ -173,7 +211,7 @@ def read(
     topology: Optional[Union[str, os.PathLike[str]]] = None,
     fps: float = 30.0,
     animation: Optional[str] = None,
-) -> Tuple[np.ndarray, np.ndarray, Dict[str, Any]]:
+) -> Tuple[NDArray[Any], NDArray[Any], Dict[str, Any]]:
     """Reads any input the CLI reads: (vertices (M, V, 3) float64, faces (F, 3) int64, info).
 
     ``topology`` gives the triangles of a point cache (PC2, MDD) or .npy; ``fps`` and
@@ -199,6 +237,36 @@ def evaluate(
         _deformseg.evaluate(list(found), list(truth), tolerance=int(tolerance), frames=frames)
     )
     return scores
+
+
+def fit_theta(
+    sequences: Sequence[Tuple[Any, Any]],
+    truths: Sequence[Sequence[int]],
+    *,
+    theta2: float = _DEFAULT_THETA2,
+    descriptor: str = "strain",
+    strain: str = "principal",
+    tolerance: int = 3,
+) -> Dict[str, Any]:
+    """Learns θ1 from labelled sequences, as ``deformseg fit-theta --json``: ``sequences``
+    are ``(vertices, faces)`` pairs, ``truths`` their true boundaries (first frames of
+    segments, from 0). Returns ``theta1`` (one value to use), ``best`` (the interval of best
+    mean F1), ``f1`` and ``curve`` (mean F1 per θ1 interval)."""
+    arrays = [
+        (np.require(_vertices(vertices), np.float64, ["C", "A"]), _faces(faces))
+        for vertices, faces in sequences
+    ]
+    fitted: Dict[str, Any] = json.loads(
+        _deformseg.fit_theta(
+            arrays,
+            [[int(b) for b in truth] for truth in truths],
+            theta2=float(theta2),
+            descriptor=descriptor,
+            strain=strain,
+            tolerance=int(tolerance),
+        )
+    )
+    return fitted
 
 
 @dataclass(frozen=True)

@@ -1,8 +1,9 @@
 """Type stubs of the compiled extension; the documented API is in deformseg/__init__.py."""
 
-from typing import Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
+from numpy.typing import NDArray
 
 __version__: str
 
@@ -10,14 +11,15 @@ class FormatError(OSError):
     """A file that cannot be read as the format it claims (the message names file, line or frame)."""
 
 def segment(
-    vertices: np.ndarray,
-    faces: np.ndarray,
+    vertices: NDArray[Any],
+    faces: NDArray[Any],
     *,
     method: str,
     theta1: float,
     auto_theta1: bool,
     theta2: float,
     reference: int,
+    reference_mesh: Optional[str],
     strain: str,
     descriptor: str,
     sigma: Optional[float],
@@ -26,18 +28,31 @@ def segment(
     matrices: bool,
     strains: bool,
     threads: Optional[int],
-) -> Tuple[str, Optional[np.ndarray], Optional[np.ndarray], Optional[np.ndarray]]:
+    features: str,
+    baselines: Dict[str, float],
+) -> Tuple[str, Optional[NDArray[Any]], Optional[NDArray[Any]], Optional[NDArray[Any]]]:
     """Segments (M, V, 3) vertices with (F, 3) int64 faces; returns the CLI's JSON and arrays."""
 
 def read(
     path: str, *, topology: Optional[str] = None, fps: float = 30.0, animation: Optional[str] = None
-) -> Tuple[np.ndarray, np.ndarray, str]:
+) -> Tuple[NDArray[Any], NDArray[Any], str]:
     """Reads any input the CLI reads: vertices, faces and the input's description as JSON."""
 
 def evaluate(
     found: list[int], truth: list[int], *, tolerance: int = 3, frames: Optional[int] = None
 ) -> str:
     """Scores found boundaries against true ones; JSON."""
+
+def fit_theta(
+    sequences: List[Tuple[NDArray[Any], NDArray[Any]]],
+    truths: List[List[int]],
+    *,
+    theta2: float,
+    descriptor: str,
+    strain: str,
+    tolerance: int,
+) -> str:
+    """Learns θ1 from (vertices, faces) pairs and their true boundaries; the fit as JSON."""
 
 def defaults() -> Tuple[float, float]:
     """The default θ1 and θ2."""

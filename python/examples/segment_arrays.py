@@ -1,11 +1,14 @@
 """Segments a synthetic bending strip given as numpy arrays; checked by `mypy --strict`."""
 
+from typing import Any
+
 import numpy as np
+from numpy.typing import NDArray
 
 import deformseg
 
 
-def bending_strip(frames: int = 90) -> tuple[np.ndarray, np.ndarray]:
+def bending_strip(frames: int = 90) -> tuple[NDArray[Any], NDArray[Any]]:
     """A strip of 20 quads whose far half bends in three motions of 30 frames each."""
     columns = np.arange(21, dtype=np.float64)
     rest = np.stack(

@@ -6,15 +6,18 @@
 //! the matrices. Library errors become Python exceptions with the CLI's messages; a panic is
 //! caught and becomes a `RuntimeError`, so none crosses into Python.
 
+use std::collections::HashMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
 
 use deformseg::descriptor::Descriptor;
 use deformseg::descriptor::strain::StrainMeasure;
 use deformseg::evaluation::evaluate::FeatureKind;
+use deformseg::evaluation::fit_theta::{Labelled, fit_sequences};
 use deformseg::evaluation::metrics::score;
 use deformseg::io::gltf::GltfOptions;
 use deformseg::io::input::{InputOptions, open};
+use deformseg::io::mesh_file;
 use deformseg::mesh::Topology;
 use deformseg::params::{MatrixPath, Params, ValidParams, default_memory_budget};
 use deformseg::pipeline::Reference;
@@ -212,6 +215,115 @@ fn method_of(name: &str) -> PyResult<Method> {
     })
 }
 
+/// The baselines' options from their CLI names with `_` (`pca_initial`, …, `pelt_penalty`).
+fn baseline_options(given: &HashMap<String, f64>) -> PyResult<BaselineOptions> {
+    let mut options = BaselineOptions::default();
+    for (name, &value) in given {
+        let count = || {
+            if value.fract() == 0.0 && (0.0..1e15).contains(&value) {
+                Ok(Some(value as usize))
+            } else {
+                Err(PyValueError::new_err(format!(
+                    "{name} must be a whole number of frames, not {value}"
+                )))
+            }
+        };
+        match name.as_str() {
+            "pca_initial" => options.pca_initial = count()?,
+            "pca_lag" => options.pca_lag = count()?,
+            "pca_energy" => options.pca_energy = Some(value),
+            "pca_deviations" => options.pca_deviations = Some(value),
+            "ppca_initial" => options.ppca_initial = count()?,
+            "ppca_ahead" => options.ppca_ahead = count()?,
+            "ppca_step" => options.ppca_step = count()?,
+            "ppca_energy" => options.ppca_energy = Some(value),
+            "ppca_horizon" => options.ppca_horizon = count()?,
+            "pelt_penalty" => options.pelt_penalty = Some(value),
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "unknown baseline option {other:?}"
+                )));
+            }
+        }
+    }
+    options.validate().map_err(to_python)?;
+    Ok(options)
+}
+
+/// Learns θ1 from labelled sequences (pairs of (M, V, 3) float64 C-contiguous vertices and
+/// (F, 3) int64 faces, with their true boundaries); the fit as JSON, as `deformseg
+/// fit-theta --json` prints it.
+#[pyfunction]
+#[pyo3(signature = (sequences, truths, *, theta2, descriptor, strain, tolerance))]
+fn fit_theta<'py>(
+    py: Python<'py>,
+    sequences: Vec<(PyReadonlyArray3<'py, f64>, PyReadonlyArray2<'py, i64>)>,
+    truths: Vec<Vec<usize>>,
+    theta2: f64,
+    descriptor: &str,
+    strain: &str,
+    tolerance: usize,
+) -> PyResult<String> {
+    if sequences.len() != truths.len() {
+        return Err(PyValueError::new_err(format!(
+            "{} sequences but {} truths: give one truth per sequence",
+            sequences.len(),
+            truths.len()
+        )));
+    }
+    let params = params_of(
+        deformseg::params::DEFAULT_THETA1,
+        theta2,
+        strain,
+        descriptor,
+        None,
+        "dense",
+        None,
+        false,
+    )?
+    .validate()
+    .map_err(to_python)?;
+    let mut borrowed = Vec::with_capacity(sequences.len());
+    for (vertices, faces) in &sequences {
+        let shape = vertices.shape().to_vec();
+        if shape[2] != 3 || shape[0] < 2 {
+            return Err(PyValueError::new_err(format!(
+                "each sequence's vertices must have shape (M ≥ 2, V, 3), not {shape:?}"
+            )));
+        }
+        let values = vertices.as_slice().map_err(|_| {
+            PyValueError::new_err("vertices must be C-contiguous (deformseg.fit_theta copies it)")
+        })?;
+        borrowed.push((values, topology_of(faces, shape[1])?, shape[0]));
+    }
+    let fitted = without_gil(py, None, || {
+        let frames: Vec<ArrayFrames<'_>> = borrowed
+            .into_iter()
+            .map(|(values, topology, count)| {
+                ArrayFrames::new(topology, FlatCoordinates::Double(values), count)
+            })
+            .collect::<deformseg::Result<_>>()?;
+        for (index, (source, truth)) in frames.iter().zip(&truths).enumerate() {
+            if truth.first() != Some(&0) || truth.iter().any(|&b| b >= source.frame_count()) {
+                return Err(deformseg::Error::InvalidTruth {
+                    path: format!("truths[{index}]").into(),
+                    message: format!(
+                        "boundaries must start with 0 and stay below the {} frames",
+                        source.frame_count()
+                    ),
+                });
+            }
+        }
+        let labelled: Vec<Labelled<'_>> = frames
+            .iter()
+            .zip(&truths)
+            .map(|(source, truth)| (source as &dyn FrameSource, truth.as_slice(), params))
+            .collect();
+        fit_sequences(&labelled, tolerance, &Silent)
+    })?;
+    serde_json::to_string(&fitted).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
 /// What `segment` returns to the Python side: the CLI's JSON, then D_f, D_s and the raw
 /// descriptor values when asked for (and computed).
 type Segmented<'py> = (
@@ -224,7 +336,7 @@ type Segmented<'py> = (
 /// Segments M frames of V vertices: `vertices` (M, V, 3) float32 or float64, C-contiguous,
 /// and `faces` (F, 3) int64. The Python wrapper `deformseg.segment` documents every option.
 #[pyfunction]
-#[pyo3(signature = (vertices, faces, *, method, theta1, auto_theta1, theta2, reference, strain, descriptor, sigma, compute, memory_budget, matrices, strains, threads))]
+#[pyo3(signature = (vertices, faces, *, method, theta1, auto_theta1, theta2, reference, reference_mesh, strain, descriptor, sigma, compute, memory_budget, matrices, strains, threads, features, baselines))]
 #[allow(clippy::too_many_arguments)]
 fn segment<'py>(
     py: Python<'py>,
@@ -235,6 +347,7 @@ fn segment<'py>(
     auto_theta1: bool,
     theta2: f64,
     reference: usize,
+    reference_mesh: Option<PathBuf>,
     strain: &str,
     descriptor: &str,
     sigma: Option<f64>,
@@ -243,8 +356,20 @@ fn segment<'py>(
     matrices: bool,
     strains: bool,
     threads: Option<usize>,
+    features: &str,
+    baselines: HashMap<String, f64>,
 ) -> PyResult<Segmented<'py>> {
     let method = method_of(method)?;
+    let features = match features {
+        "strains" => FeatureKind::Strains,
+        "positions" => FeatureKind::Positions,
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "features must be 'strains' or 'positions', not {other:?}"
+            )));
+        }
+    };
+    let baselines = baseline_options(&baselines)?;
     let mut params = params_of(
         theta1,
         theta2,
@@ -307,23 +432,29 @@ fn segment<'py>(
     })?;
     let topology = topology_of(&faces, shape[1])?;
     let params = params.for_precision(double);
-    let baselines = BaselineOptions::default();
     let segmentation: Segmentation = without_gil(py, threads, || {
         let frames = ArrayFrames::new(topology, coordinates, shape[0])?;
-        if reference >= frames.frame_count() {
-            return Err(deformseg::Error::ReferenceOutOfRange {
-                index: reference,
-                frames: frames.frame_count(),
-            });
-        }
+        let reference = match reference_mesh {
+            Some(path) => Reference::Mesh {
+                name: path.display().to_string(),
+                positions: mesh_file::open(&path)?.positions,
+            },
+            None if reference >= frames.frame_count() => {
+                return Err(deformseg::Error::ReferenceOutOfRange {
+                    index: reference,
+                    frames: frames.frame_count(),
+                });
+            }
+            None => Reference::Frame(reference),
+        };
         let request = Request {
             method,
             params: &params,
             auto_theta1,
             baselines,
-            features: FeatureKind::Strains,
+            features,
         };
-        segment_source(&frames, &Reference::Frame(reference), &request, &Silent)
+        segment_source(&frames, &reference, &request, &Silent)
     })?;
     let json = segmentation.summary.to_json();
     let analysis = segmentation.analysis;
@@ -450,6 +581,7 @@ fn _deformseg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(segment, m)?)?;
     m.add_function(wrap_pyfunction!(read, m)?)?;
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
+    m.add_function(wrap_pyfunction!(fit_theta, m)?)?;
     m.add_function(wrap_pyfunction!(defaults, m)?)?;
     Ok(())
 }

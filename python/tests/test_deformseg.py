@@ -276,3 +276,38 @@ def test_the_readme_s_python_and_dask_examples_run_as_written(tmp_path: Path) ->
         )
     assert outputs[0].splitlines() == ["[0, 30, 60, 90]", "1.0"]
     assert outputs[1].startswith("[[0")
+
+
+def test_fit_theta_equals_the_cli_on_the_same_frames(tmp_path: Path) -> None:
+    labelled = [bending_strip(120, seed) for seed in range(3)]
+    fitted = deformseg.fit_theta([(v, f) for v, f, _ in labelled], [t for _, _, t in labelled])
+    arguments = []
+    for index, (vertices, faces, truth) in enumerate(labelled):
+        folder = tmp_path / f"s{index}"
+        write_obj_folder(folder, vertices, faces)
+        (tmp_path / f"t{index}.json").write_text(json.dumps({"boundaries": truth}))
+        arguments.append(str(folder))
+    truths = [item for i in range(3) for item in ("--truth", str(tmp_path / f"t{i}.json"))]
+    printed = subprocess.run(
+        [cli(), "fit-theta", *arguments, *truths, "--json"], check=True, capture_output=True, text=True
+    ).stdout
+    assert fitted == json.loads(printed)
+    again = [deformseg.segment(v, f, theta1=fitted["theta1"]).boundaries for v, f, _ in labelled]
+    mean = sum(deformseg.evaluate(b, t)["f1"] for b, (_, _, t) in zip(again, labelled)) / 3
+    assert mean == pytest.approx(fitted["f1"])
+    with pytest.raises(ValueError, match="truths"):
+        deformseg.fit_theta([(labelled[0][0], labelled[0][1])], [])
+
+
+def test_baseline_options_and_a_rest_mesh_reference_reach_the_library(tmp_path: Path) -> None:
+    vertices, faces, _ = bending_strip(120)
+    default = deformseg.segment(vertices, faces, method="pelt")
+    harsh = deformseg.segment(vertices, faces, method="pelt", pelt_penalty=1e9)
+    assert harsh.boundaries == [0] and len(default.boundaries) > 1
+    with pytest.raises(ValueError, match="β"):
+        deformseg.segment(vertices, faces, method="pelt", pelt_penalty=-1.0)
+    write_obj_folder(tmp_path / "rest", vertices[:1], faces)
+    rest = tmp_path / "rest" / "frame-0000.obj"
+    by_file = deformseg.segment(vertices, faces, reference=rest)
+    assert by_file.to_dict()["parameters"]["reference"] == str(rest)
+    assert by_file.boundaries == deformseg.segment(vertices, faces).boundaries

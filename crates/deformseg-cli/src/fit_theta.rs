@@ -1,8 +1,7 @@
 //! `deformseg fit-theta`: the θ1 that maximises the mean F1 over labelled sequences.
 
 use anyhow::{Result, bail};
-use deformseg::evaluation::fit_theta::{fit, sweep};
-use deformseg::pipeline::{Reference, analyse_reporting};
+use deformseg::evaluation::fit_theta::{Labelled, fit_sequences};
 
 use crate::args::FitThetaArgs;
 use crate::atomic_write::{check_output, write_atomically};
@@ -24,22 +23,25 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
         check_output(path, &truths)?;
     }
     let bars = Bars::new(!args.json);
-    let mut sequences = Vec::new();
+    let mut inputs = Vec::new();
+    let mut truths = Vec::new();
     for (input, truth_path) in args.inputs.iter().zip(&args.truth) {
         let truth = deformseg::evaluation::truth::open(truth_path)?;
         let input = open_segmentable(std::slice::from_ref(input), &args.reading)?;
         truth.check_frames(input.source().frame_count(), truth_path)?;
-        let params = params.for_precision(input.double_precision);
-        let analysis = analyse_reporting(input.source(), &Reference::Frame(0), &params, &bars)?;
-        let within = analysis
-            .within_segment
-            .as_ref()
-            .expect("the dense path keeps D_s");
-        let intervals = sweep(within, params.theta2() * analysis.frames() as f64);
-        sequences.push((intervals, truth.boundaries, analysis.frames()));
+        inputs.push(input);
+        truths.push(truth.boundaries);
     }
+    let labelled: Vec<Labelled<'_>> = inputs
+        .iter()
+        .zip(&truths)
+        .map(|(input, truth)| {
+            let params = params.for_precision(input.double_precision);
+            (input.source(), truth.as_slice(), params)
+        })
+        .collect();
+    let result = fit_sequences(&labelled, args.tolerance, &bars)?;
     bars.finish();
-    let result = fit(&sequences, args.tolerance);
     if let Some(path) = &args.plot {
         let title = format!(
             "best F1 {:.3} on ({:.3}, {:.3}]",
@@ -59,7 +61,7 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
         result.best.0,
         result.best.1,
         result.f1,
-        sequences.len(),
+        labelled.len(),
         args.tolerance
     );
     println!(

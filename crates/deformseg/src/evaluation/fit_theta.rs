@@ -110,6 +110,33 @@ pub struct ThetaFit {
     pub curve: Vec<(f64, f64, f64)>,
 }
 
+/// One labelled sequence for [`fit_sequences`]: its frames, its true boundaries (first frames
+/// of segments, starting with 0) and the parameters to analyse it with (θ2, the descriptor,
+/// and the rounding floor of its precision).
+pub type Labelled<'a> = (&'a dyn FrameSource, &'a [usize], ValidParams);
+
+/// Learns θ1 from labelled sequences: each is analysed once on the dense path, its θ1
+/// intervals found by [`sweep`], and [`fit`] takes the θ1 of the best mean F1 at
+/// `tolerance` frames. What `deformseg fit-theta` and the Python package's `fit_theta` run.
+pub fn fit_sequences(
+    labelled: &[Labelled<'_>],
+    tolerance: usize,
+    progress: &dyn Progress,
+) -> Result<ThetaFit> {
+    let mut sequences = Vec::with_capacity(labelled.len());
+    for (source, truth, params) in labelled {
+        let params = params.dense();
+        let analysis = analyse_reporting(*source, &Reference::Frame(0), &params, progress)?;
+        let within = analysis
+            .within_segment
+            .as_ref()
+            .expect("the dense path keeps D_s");
+        let intervals = sweep(within, params.theta2() * analysis.frames() as f64);
+        sequences.push((intervals, truth.to_vec(), analysis.frames()));
+    }
+    Ok(fit(&sequences, tolerance))
+}
+
 /// The θ1 that maximises the mean F1 (±`tolerance` frames) over labelled sequences: for
 /// each, its sweep and its true boundaries.
 pub fn fit(sequences: &[(Vec<ThetaInterval>, Vec<usize>, usize)], tolerance: usize) -> ThetaFit {
