@@ -164,30 +164,21 @@ fn params_of(
     memory_budget: Option<&str>,
     keep_strains: bool,
 ) -> PyResult<Params> {
-    let strain = match strain {
-        "principal" => StrainMeasure::Principal,
-        "green" => StrainMeasure::Green,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "strain must be 'principal' or 'green', not {other:?}"
-            )));
-        }
-    };
+    let strain = StrainMeasure::parse(strain).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "strain must be 'principal' or 'green', not {strain:?}"
+        ))
+    })?;
     let descriptor = Descriptor::parse(descriptor).ok_or_else(|| {
         PyValueError::new_err(format!(
             "descriptor must be 'strain', 'rotation' or 'strain+rotation', not {descriptor:?}"
         ))
     })?;
-    let matrices = match compute {
-        "auto" => MatrixPath::Auto,
-        "dense" => MatrixPath::Dense,
-        "banded" => MatrixPath::Banded,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "compute must be 'auto', 'dense' or 'banded', not {other:?}"
-            )));
-        }
-    };
+    let matrices = MatrixPath::parse(compute).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "compute must be 'auto', 'dense' or 'banded', not {compute:?}"
+        ))
+    })?;
     let memory_budget = match memory_budget {
         None => default_memory_budget(),
         Some(text) => deformseg::params::byte_size::parse(text).map_err(PyValueError::new_err)?,
@@ -360,15 +351,11 @@ fn segment<'py>(
     baselines: HashMap<String, f64>,
 ) -> PyResult<Segmented<'py>> {
     let method = method_of(method)?;
-    let features = match features {
-        "strains" => FeatureKind::Strains,
-        "positions" => FeatureKind::Positions,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "features must be 'strains' or 'positions', not {other:?}"
-            )));
-        }
-    };
+    let features = FeatureKind::parse(features).ok_or_else(|| {
+        PyValueError::new_err(format!(
+            "features must be 'strains' or 'positions', not {features:?}"
+        ))
+    })?;
     let baselines = baseline_options(&baselines)?;
     let mut params = params_of(
         theta1,

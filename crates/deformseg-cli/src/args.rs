@@ -69,14 +69,8 @@ pub struct SegmentManyArgs {
     pub reading: ReadingArgs,
     #[command(flatten)]
     pub method: MethodArgs,
-    /// The segmentation method: the paper's, or a baseline.
-    #[arg(long = "method", value_enum, default_value_t = MethodArg::Paper)]
-    pub method_choice: MethodArg,
-    /// What the baselines see of each frame.
-    #[arg(long, value_enum, default_value_t = FeaturesArg::Strains)]
-    pub features: FeaturesArg,
     #[command(flatten)]
-    pub baselines: BaselineArgs,
+    pub segmenter: SegmenterArgs,
 }
 
 /// The input of a command, and how to read it.
@@ -209,24 +203,6 @@ pub struct MethodArgs {
 }
 
 impl MethodArgs {
-    /// The library's request: `method` with `params`, θ1 `auto` if asked, and the baselines'
-    /// options and features.
-    pub fn request<'a>(
-        &self,
-        method: Method,
-        params: &'a ValidParams,
-        baselines: &BaselineArgs,
-        features: FeaturesArg,
-    ) -> Request<'a> {
-        Request {
-            method,
-            params,
-            auto_theta1: matches!(self.theta1, Some(Theta1Arg::Auto)),
-            baselines: baselines.options(),
-            features: features.into(),
-        }
-    }
-
     pub fn params(&self) -> Params {
         Params {
             theta1: match self.theta1 {
@@ -358,6 +334,13 @@ pub struct SegmentArgs {
     /// Largest report, in megabytes: frames are subsampled and positions quantised to fit.
     #[arg(long, value_name = "MB", default_value_t = 25.0)]
     pub report_max_mb: f64,
+    #[command(flatten)]
+    pub segmenter: SegmenterArgs,
+}
+
+/// Which segmenter runs, and the baselines' options: shared by `segment` and `segment-many`.
+#[derive(Debug, clap::Args)]
+pub struct SegmenterArgs {
     /// The segmentation method: the paper's, or a baseline (Barbič et al.'s PCA or PPCA, PCA
     /// both ways as Lin et al., PELT), each with defaults scaled to the sequence.
     #[arg(long = "method", value_enum, default_value_t = MethodArg::Paper)]
@@ -367,6 +350,37 @@ pub struct SegmentArgs {
     pub features: FeaturesArg,
     #[command(flatten)]
     pub baselines: BaselineArgs,
+}
+
+impl SegmenterArgs {
+    /// The chosen method.
+    pub fn method(&self) -> Method {
+        self.method_choice.into()
+    }
+
+    /// Refuses --theta1 with a baseline, which does not use it (a usage error).
+    pub fn refuse_unused_theta1(&self, method: &MethodArgs) -> anyhow::Result<()> {
+        let chosen = self.method();
+        if chosen != Method::Paper && method.theta1.is_some() {
+            return Err(crate::usage::usage(format!(
+                "--theta1 is the paper's threshold; --method {} does not use it",
+                chosen.name()
+            )));
+        }
+        Ok(())
+    }
+
+    /// The library's request: this method with `params`, θ1 `auto` if `method` asks for it,
+    /// and the baselines' options and features.
+    pub fn request<'a>(&self, method: &MethodArgs, params: &'a ValidParams) -> Request<'a> {
+        Request {
+            method: self.method(),
+            params,
+            auto_theta1: matches!(method.theta1, Some(Theta1Arg::Auto)),
+            baselines: self.baselines.options(),
+            features: self.features.into(),
+        }
+    }
 }
 
 /// The baselines' parameters (unset: scaled to the sequence, see docs/evaluation.md).

@@ -19,7 +19,7 @@ use crate::usage::usage;
 use crate::{heatmap, npz, report};
 
 pub fn run(args: &SegmentArgs) -> Result<()> {
-    let method = Method::from(args.method_choice);
+    let method = args.segmenter.method();
     check_options(args, method)?;
     let params = deformseg::params::Params {
         // The raw strains are held only for the outputs that show them.
@@ -53,9 +53,7 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         input = Observed::wrap_input(input, "reading frames", &bars);
     }
     let sequence = input.source();
-    let request = args
-        .method
-        .request(method, &params, &args.baselines, args.features);
+    let request = args.segmenter.request(&args.method, &params);
     // Every error of the analysis names the input (a strain that overflows, say, names only
     // its frame and triangle).
     let segmenting = || format!("segmenting {}", input_name(&args.input.inputs));
@@ -92,7 +90,7 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
 /// Options that cannot work together, or values out of range, refused before anything is
 /// read (usage errors, exit status 2).
 fn check_options(args: &SegmentArgs, method: Method) -> Result<()> {
-    args.baselines.options().validate()?;
+    args.segmenter.baselines.options().validate()?;
     if pictures_asked(args) && method != Method::Paper {
         return Err(usage(format!(
             "--heatmap, --matrices and --report draw the paper's matrices; --method {} has none: use --method paper",
@@ -104,12 +102,7 @@ fn check_options(args: &SegmentArgs, method: Method) -> Result<()> {
             "--heatmap, --matrices and --report draw the dense matrices: leave out --compute banded",
         ));
     }
-    if method != Method::Paper && args.method.theta1.is_some() {
-        return Err(usage(format!(
-            "--theta1 is the paper's threshold; --method {} does not use it",
-            method.name()
-        )));
-    }
+    args.segmenter.refuse_unused_theta1(&args.method)?;
     if !(args.report_max_mb.is_finite() && args.report_max_mb > 0.0) {
         return Err(usage(format!(
             "--report-max-mb {} must be a positive number of megabytes",

@@ -17,7 +17,6 @@ use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::natural_order::natural_cmp;
 use deformseg::pipeline::Reference;
 use deformseg::progress::Silent;
-use deformseg::segmenter::baseline::Method;
 use deformseg::segmenter::run::{Request, segment};
 use rayon::prelude::*;
 use serde_json::json;
@@ -30,14 +29,8 @@ use crate::usage::usage;
 const SEQUENCE_FILES: [&str; 6] = ["pc2", "mdd", "npy", "npz", "gltf", "glb"];
 
 pub fn run(args: &SegmentManyArgs) -> Result<()> {
-    let method = Method::from(args.method_choice);
-    if method != Method::Paper && args.method.theta1.is_some() {
-        return Err(usage(format!(
-            "--theta1 is the paper's threshold; --method {} does not use it",
-            method.name()
-        )));
-    }
-    args.baselines.options().validate()?;
+    args.segmenter.refuse_unused_theta1(&args.method)?;
+    args.segmenter.baselines.options().validate()?;
     let params = args.method.params().validate()?;
     let sequences = expand(&args.inputs)?;
     if sequences.iter().any(|s| same_file(s, &args.output)) {
@@ -58,9 +51,7 @@ pub fn run(args: &SegmentManyArgs) -> Result<()> {
         .filter(|s| !done.contains(&s.display().to_string()))
         .collect();
     let output = Mutex::new(open_for_appending(&args.output)?);
-    let request = args
-        .method
-        .request(method, &params, &args.baselines, args.features);
+    let request = args.segmenter.request(&args.method, &params);
     let outcomes: Vec<bool> = to_do
         .par_iter()
         .map(|path| {

@@ -329,16 +329,13 @@ fn split_kinds(values: &StrainMatrix, kinds: usize) -> Vec<StrainMatrix> {
 
 /// The inverse of [`split_kinds`], into `values`.
 fn join_kinds(parts: &[StrainMatrix], values: &mut StrainMatrix) {
-    let width = values.triangles();
-    for (frame, row) in values.as_mut_slice().chunks_mut(width.max(1)).enumerate() {
-        for (slot, part) in row.chunks_mut(part_width(parts)).zip(parts) {
+    let width = values.triangles().max(1);
+    let n = (width / parts.len()).max(1);
+    for (frame, row) in values.as_mut_slice().chunks_mut(width).enumerate() {
+        for (slot, part) in row.chunks_mut(n).zip(parts) {
             slot.copy_from_slice(part.frame(frame));
         }
     }
-}
-
-fn part_width(parts: &[StrainMatrix]) -> usize {
-    parts.first().map_or(1, |p| p.triangles().max(1))
 }
 
 /// When every value of a kind is below the floor that rounding explains

@@ -27,6 +27,11 @@ fn params(descriptor: Descriptor, matrices: MatrixPath) -> ValidParams {
     .unwrap()
 }
 
+/// The largest absolute value.
+fn largest(values: &[f32]) -> f32 {
+    values.iter().fold(0.0, |m, &v| m.max(v.abs()))
+}
+
 /// Rotation by `angle` about the unit axis `axis` (Rodrigues), applied to `p`.
 fn rotate(axis: [f64; 3], angle: f64, p: [f64; 3]) -> [f64; 3] {
     let (s, c) = angle.sin_cos();
@@ -136,13 +141,7 @@ fn rigid_pieces_turning_about_joints_have_no_strain_but_a_rotation() {
         &params(Descriptor::Strain, MatrixPath::Dense),
     )
     .unwrap();
-    let largest_strain = strain
-        .strains
-        .as_ref()
-        .unwrap()
-        .as_slice()
-        .iter()
-        .fold(0.0f32, |m, &v| m.max(v.abs()));
+    let largest_strain = largest(strain.strains.as_ref().unwrap().as_slice());
     assert!(largest_strain < 1e-9, "{largest_strain}");
     assert_eq!(strain.boundaries(), vec![0], "strain sees nothing");
     assert!(!strain.notices.is_empty());
@@ -153,13 +152,7 @@ fn rigid_pieces_turning_about_joints_have_no_strain_but_a_rotation() {
         &params(Descriptor::Rotation, MatrixPath::Dense),
     )
     .unwrap();
-    let largest_angle = rotation
-        .strains
-        .as_ref()
-        .unwrap()
-        .as_slice()
-        .iter()
-        .fold(0.0f32, |m, &v| m.max(v));
+    let largest_angle = largest(rotation.strains.as_ref().unwrap().as_slice());
     assert!(largest_angle > 0.3, "{largest_angle}");
     let found = rotation.boundaries();
     assert_eq!(found.len(), truth.len(), "{found:?}");
@@ -196,8 +189,8 @@ fn a_pure_stretch_has_no_rotation() {
     let (mut strain, mut angle) = (0.0f32, 0.0f32);
     for frame in 0..values.frames() {
         let row = values.frame(frame);
-        strain = strain.max(row[..n].iter().fold(0.0, |m, &v| m.max(v)));
-        angle = angle.max(row[n..].iter().fold(0.0, |m, &v| m.max(v)));
+        strain = strain.max(largest(&row[..n]));
+        angle = angle.max(largest(&row[n..]));
     }
     assert!(strain > 0.1, "{strain}");
     assert!(angle < 1e-9, "{angle}");

@@ -68,11 +68,6 @@ impl ReferenceRotations {
         }
     }
 
-    /// Number of triangles N.
-    pub fn triangle_count(&self) -> usize {
-        self.bases.len()
-    }
-
     /// Writes the N angles of one frame (positions: V × 3, same connectivity) into `out`, in
     /// radians, each computed in `f64` and stored as `f32`. Returns the index of the first
     /// triangle whose angle is not finite (coordinates whose squares overflow).

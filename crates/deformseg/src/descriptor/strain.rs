@@ -32,6 +32,13 @@ impl StrainMeasure {
             StrainMeasure::Green => "green",
         }
     }
+
+    /// The measure named `name` ([`Self::name`]).
+    pub fn parse(name: &str) -> Option<Self> {
+        [StrainMeasure::Principal, StrainMeasure::Green]
+            .into_iter()
+            .find(|m| m.name() == name)
+    }
 }
 
 /// A triangle whose reference area is at most this fraction of the mean reference area is

@@ -24,6 +24,23 @@ pub enum FeatureKind {
     Positions,
 }
 
+impl FeatureKind {
+    /// The name on the command line (`--features`) and in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            FeatureKind::Strains => "strains",
+            FeatureKind::Positions => "positions",
+        }
+    }
+
+    /// The kind named `name` ([`Self::name`]).
+    pub fn parse(name: &str) -> Option<Self> {
+        [FeatureKind::Strains, FeatureKind::Positions]
+            .into_iter()
+            .find(|k| k.name() == name)
+    }
+}
+
 /// One method's result on one sequence.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MethodRun {

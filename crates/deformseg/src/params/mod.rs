@@ -64,6 +64,30 @@ pub enum MatrixPath {
     Banded,
 }
 
+impl MatrixPath {
+    /// The name on the command line (`--compute`): `auto`, `dense` or `banded`.
+    pub fn name(self) -> &'static str {
+        match self {
+            MatrixPath::Auto => "auto",
+            MatrixPath::Dense => "dense",
+            MatrixPath::Banded => "banded",
+        }
+    }
+
+    /// The path named `name` ([`Self::name`]).
+    ///
+    /// ```
+    /// use deformseg::params::MatrixPath;
+    /// assert_eq!(MatrixPath::parse("banded"), Some(MatrixPath::Banded));
+    /// assert_eq!(MatrixPath::parse("sparse"), None);
+    /// ```
+    pub fn parse(name: &str) -> Option<Self> {
+        [MatrixPath::Auto, MatrixPath::Dense, MatrixPath::Banded]
+            .into_iter()
+            .find(|p| p.name() == name)
+    }
+}
+
 /// A quarter of the machine's memory (from /proc/meminfo), or 4 GiB where that is unknown.
 pub fn default_memory_budget() -> u64 {
     machine_memory().map_or(4 << 30, |bytes| bytes / 4)
