@@ -2,7 +2,7 @@
 //! sequence: `cargo run --release -p deformseg --example tile_pruning [FRAMES]`.
 //!
 //! For each family it prints the tiles of the all-pairs maximum of D_f (for ρ) that were
-//! computed, and the band's tiles: computed, decided by their bounds, and zero (identical
+//! computed, the principal patterns of its low-rank bounds (0: not used), and the band's tiles: computed, decided by their bounds, and zero (identical
 //! frames). BENCHMARKS.md quotes its output.
 
 use std::time::Instant;
@@ -13,6 +13,8 @@ use deformseg::dissimilarity::frame::FrameVectors;
 use deformseg::params::Params;
 use deformseg::pipeline::{Reference, measure_strains};
 use deformseg::progress::Silent;
+use deformseg::sequence::FrameSource;
+use deformseg::synth::face::{Face, FaceConfig};
 use deformseg::synth::{Animation, SynthConfig};
 
 fn main() -> deformseg::Result<()> {
@@ -52,13 +54,37 @@ fn main() -> deformseg::Result<()> {
         ),
     ];
     println!(
-        "| family ({frames} × 300, θ1 0.6) | max D_f: tiles computed / all | band: computed, decided, zero | time |"
+        "| family ({frames} × 300, θ1 0.6) | max D_f: tiles computed / all | low-rank patterns | band: computed, decided, zero | time |"
     );
-    println!("|---|---:|---:|---:|");
+    println!("|---|---:|---:|---:|---:|");
     let params = Params::default().validate()?;
-    for (name, config) in families {
-        let animation = Animation::new(&config);
-        let (mut strains, _) = measure_strains(&animation, &Reference::Frame(0), &params)?;
+    let face = |noise: f64| FaceConfig {
+        frames,
+        resolution: 13,
+        noise,
+        ..FaceConfig::default()
+    };
+    let sources: Vec<(&str, Box<dyn FrameSource + Sync>)> = families
+        .into_iter()
+        .map(|(name, config)| {
+            (
+                name,
+                Box::new(Animation::new(&config)) as Box<dyn FrameSource + Sync>,
+            )
+        })
+        .chain([
+            (
+                "face-like ramps (288 triangles)",
+                Box::new(Face::new(&face(0.0))) as Box<dyn FrameSource + Sync>,
+            ),
+            (
+                "face-like ramps, 0.2 mm vertex noise (288 triangles)",
+                Box::new(Face::new(&face(0.0002))),
+            ),
+        ])
+        .collect();
+    for (name, source) in sources {
+        let (mut strains, _) = measure_strains(source.as_ref(), &Reference::Frame(0), &params)?;
         let sigma = population_std(strains.as_slice());
         gaussian_normalise(strains.as_mut_slice(), sigma);
         let vectors = FrameVectors::new(strains);
@@ -66,9 +92,10 @@ fn main() -> deformseg::Result<()> {
         let search = vectors.max_dissimilarity_search(&Silent);
         let band = Band::new(&vectors, 0.6 * search.value);
         println!(
-            "| {name} | {} / {} | {}, {}, {} | {:.2} s |",
+            "| {name} | {} / {} | {} | {}, {}, {} | {:.2} s |",
             search.computed,
             search.tiles,
+            search.patterns,
             band.tiles.computed,
             band.tiles.decided,
             band.tiles.zero,

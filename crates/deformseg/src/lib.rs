@@ -35,6 +35,7 @@ pub mod io;
 pub mod mesh;
 pub mod params;
 pub mod pipeline;
+pub mod principal_patterns;
 pub mod progress;
 pub mod segmenter;
 pub mod sequence;

@@ -29,6 +29,7 @@ use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
 
 use crate::descriptor::strain::StrainMatrix;
+use crate::dissimilarity::low_rank_bound::LowRankBounds;
 use crate::dissimilarity::matrix::SquareMatrix;
 use crate::progress::{Progress, Silent, Stage};
 
@@ -72,7 +73,13 @@ pub struct MaximumSearch {
     pub tiles: usize,
     /// Tiles computed; the others the bounds ruled out.
     pub computed: usize,
+    /// The principal patterns of the low-rank bounds (0: not used).
+    pub patterns: usize,
 }
+
+/// Blocks from which the all-pairs maximum also tries the low-rank bounds: below, the
+/// tiles are few enough to compute.
+const LOW_RANK_BLOCKS: usize = 8;
 
 /// Tiles kept for on-demand maxima: 64 tiles of 256 × 256 `f64`, 32 MB.
 const CACHED_TILES: usize = 64;
@@ -408,20 +415,38 @@ impl FrameVectors {
         self.max_dissimilarity_search(progress).value
     }
 
-    /// max D_f over all pairs, and how many tiles the bounds let it skip. Tiles whose bound
-    /// is below the largest distance between block centres (a real pair, so a lower bound of
-    /// the maximum) cannot hold it and are never computed; when they are at least half, the
-    /// rest are computed in decreasing order of their bound until the bound falls below the
-    /// best found, else all in parallel. Exact either way: the same value as the dense matrix.
+    /// max D_f over all pairs, and how many tiles the bounds let it skip. Each tile's bound
+    /// is the smaller of the triangle inequality's from the block centres and, where the
+    /// frames have more than 4k values, the low-rank bound of [`LowRankBounds`]. Tiles whose
+    /// bound is below a real pair's distance (the block centres', and the far pair that two
+    /// sweeps on the coordinates find) cannot hold the maximum and are never computed; when
+    /// they are at least half, or the low-rank bounds are in use, the rest are computed in
+    /// decreasing order of their bound until the bound falls below the best found, else all
+    /// in parallel. Exact either way: the same value as the dense matrix.
     pub fn max_dissimilarity_search(&self, progress: &dyn Progress) -> MaximumSearch {
-        let bounds = self.tile_bounds();
+        let mut bounds = self.tile_bounds();
         let tiles = bounds.len();
         progress.start(Stage::FrameDissimilarity, tiles as u64);
         // Pairs of block starts are real pairs: their largest distance is a lower bound.
-        let floor = bounds.iter().map(|b| b.centres).fold(0.0, f64::max) * (1.0 - 1e-9);
+        let mut floor = bounds.iter().map(|b| b.centres).fold(0.0, f64::max);
+        let low_rank = (self.blocks() >= LOW_RANK_BLOCKS)
+            .then(|| LowRankBounds::new(self))
+            .flatten();
+        if let Some(low_rank) = &low_rank {
+            let (p, q) = low_rank.far_pair();
+            floor = floor.max(self.direct_distance(p, q));
+            // Only the tiles that the triangle bounds leave open need the low-rank bound.
+            let floor = floor * (1.0 - 1e-9);
+            bounds.par_iter_mut().for_each(|b| {
+                if b.bound >= floor {
+                    b.bound = b.bound.min(low_rank.tile_bound(b.tile.0, b.tile.1));
+                }
+            });
+        }
+        let floor = floor * (1.0 - 1e-9);
         let open: Vec<TileBound> = bounds.into_iter().filter(|b| b.bound >= floor).collect();
         progress.advance((tiles - open.len()) as u64);
-        let (value, computed) = if 2 * open.len() <= tiles {
+        let (value, computed) = if 2 * open.len() <= tiles || low_rank.is_some() {
             self.max_over_bounded_tiles(open, progress)
         } else {
             let tiles: Vec<(usize, usize)> = open.iter().map(|b| b.tile).collect();
@@ -431,6 +456,7 @@ impl FrameVectors {
             value,
             tiles,
             computed,
+            patterns: low_rank.map_or(0, |l| l.patterns()),
         }
     }
 
@@ -538,6 +564,23 @@ impl FrameVectors {
                     .fold(0.0, f64::max)
             })
             .collect()
+    }
+
+    /// y_p = s̄^p − mean, N values (for bounds, not for decisions).
+    pub(crate) fn centred_frame(&self, p: usize) -> Vec<f64> {
+        let n = self.triangles;
+        let mut out = Vec::with_capacity(n);
+        for start in (0..n).step_by(DEPTH) {
+            let depth = DEPTH.min(n - start);
+            let values = &self.values[self.chunk_offset(p, start)..][..depth];
+            out.extend(
+                values
+                    .iter()
+                    .zip(&self.mean[start..start + depth])
+                    .map(|(&v, m)| f64::from(v) - m),
+            );
+        }
+        out
     }
 
     /// ‖y_p − y_q‖ by its definition (for bounds, not for decisions).

@@ -11,8 +11,8 @@
 //! noise spread over every triangle falls mostly outside them), as c / (‖c‖ + ε) with ε the
 //! size of the frames nearest rest, so that those stay together near the origin.
 //!
-//! The patterns come from an eigendecomposition (faer) of the smaller of z's N × N scatter
-//! and M × M Gram matrices, on at most 2,000 frames; every frame is then projected on them.
+//! The patterns are fitted on at most 2,000 frames ([`crate::principal_patterns`]); every
+//! frame is then projected on them.
 
 use std::borrow::Cow;
 
@@ -120,53 +120,14 @@ fn noise_floor(norms: &[f64]) -> f64 {
     sorted.get(sorted.len() / 10).copied().unwrap_or(0.0)
 }
 
-/// The leading right singular vectors of z (fitted on at most [`FITTED_FRAMES`] frames),
+/// The leading principal patterns of z (fitted on at most [`FITTED_FRAMES`] frames),
 /// pattern-major: `COMPONENTS` (or the rank, if less) runs of N values, unit length.
 fn principal_patterns(normalised: &StrainMatrix) -> Vec<f64> {
-    use faer::Mat;
     let (frames, width) = (normalised.frames(), normalised.triangles());
     let step = frames.div_ceil(FITTED_FRAMES).max(1);
     let rows: Vec<usize> = (0..frames).step_by(step).collect();
-    let z = Mat::<f64>::from_fn(rows.len(), width, |i, j| {
+    let z = faer::Mat::<f64>::from_fn(rows.len(), width, |i, j| {
         1.0 - f64::from(normalised.frame(rows[i])[j])
     });
-    let n = rows.len();
-    // The smaller of the two equal eigenproblems: the N × N scatter zᵀz, whose eigenvectors are
-    // the patterns, or the n × n Gram z zᵀ, whose eigenvectors u give them as zᵀu / √λ.
-    let scatter = width <= n;
-    let square = if scatter {
-        z.transpose() * &z
-    } else {
-        &z * z.transpose()
-    };
-    let eigen = square.self_adjoint_eigen(faer::Side::Lower);
-    crate::dissimilarity::avx_transition::clear_upper_state();
-    let Ok(eigen) = eigen else {
-        return Vec::new();
-    };
-    let (values, vectors) = (eigen.S(), eigen.U());
-    let size = square.nrows();
-    let largest = if size > 0 {
-        values[size - 1].max(0.0)
-    } else {
-        0.0
-    };
-    let mut basis = Vec::new();
-    for k in 0..COMPONENTS.min(size) {
-        let index = size - 1 - k;
-        let value = values[index];
-        if !(value > 1e-12 * largest && value > 0.0) {
-            break;
-        }
-        if scatter {
-            basis.extend((0..width).map(|j| vectors[(j, index)]));
-        } else {
-            let scale = 1.0 / value.sqrt();
-            basis.extend(
-                (0..width)
-                    .map(|j| (0..n).map(|i| z[(i, j)] * vectors[(i, index)]).sum::<f64>() * scale),
-            );
-        }
-    }
-    basis
+    crate::principal_patterns::principal_patterns(z.as_ref(), COMPONENTS)
 }
