@@ -17,6 +17,7 @@ use deformseg::segmenter::kernel::partition::{Partitions, segment_cost};
 use deformseg::segmenter::kernel::penalty::{Penalty, choose};
 use deformseg::segmenter::kernel::{KernelParams, KernelTable, segment};
 use deformseg::sequence::{FrameSource, Sequence};
+use deformseg::synth::deformation_transfer::transfer;
 use deformseg::synth::face::{Face, FaceConfig};
 use deformseg::synth::{Animation, BodyPlan, SynthConfig, creature};
 
@@ -294,5 +295,61 @@ fn two_gallop_cycles_segment_alike_with_the_automatic_method() {
             );
         }
         eprintln!("horse-gallop, {penalty:?}: {boundaries:?}");
+    }
+}
+
+/// `rest` (V × 3) warped into another body: 30% longer along x, 20% flatter along y and
+/// bent upwards towards the ends of x — neither rigid nor affine.
+fn another_body(rest: &[[f64; 3]]) -> Vec<[f64; 3]> {
+    let extent = rest
+        .iter()
+        .map(|p| p[0].abs())
+        .fold(0.0, f64::max)
+        .max(1e-9);
+    rest.iter()
+        .map(|p| {
+            let along = p[0] / extent;
+            [
+                1.3 * p[0],
+                0.8 * p[1] + 0.15 * extent * along * along,
+                0.9 * p[2],
+            ]
+        })
+        .collect()
+}
+
+#[test]
+fn the_same_motion_carried_onto_another_body_segments_alike() {
+    for body in [BodyPlan::Quadruped, BodyPlan::Biped] {
+        let source = creature(&SynthConfig {
+            seed: 5,
+            body,
+            ..SynthConfig::default()
+        });
+        let rest = source.sequence.frame(0).unwrap().into_owned();
+        let target = transfer(&source.sequence, &rest, &another_body(&rest)).unwrap();
+        // The target is another shape: its first frame is far from the source's.
+        let first = target.frame(0).unwrap();
+        let apart = first
+            .iter()
+            .zip(&rest)
+            .map(|(p, q)| (0..3).map(|i| (p[i] - q[i]).powi(2)).sum::<f64>().sqrt())
+            .fold(0.0, f64::max);
+        assert!(apart > 0.01, "{apart} m");
+        for descriptor in [Descriptor::Strain, Descriptor::Rotation] {
+            let original = run(&source.sequence, descriptor).found.boundaries;
+            let carried = run(&target, descriptor).found.boundaries;
+            assert_eq!(
+                original.len(),
+                carried.len(),
+                "{body:?} {descriptor:?}: {original:?} against {carried:?}"
+            );
+            for (a, b) in original.iter().zip(&carried) {
+                assert!(
+                    a.abs_diff(*b) <= 1,
+                    "{body:?} {descriptor:?}: {original:?} against {carried:?}"
+                );
+            }
+        }
     }
 }

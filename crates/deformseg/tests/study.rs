@@ -33,6 +33,14 @@ fn validation_sequences_never_change_what_is_learned() {
     let a = run_on(&with_first, none, 3, &Silent).unwrap();
     let b = run_on(&with_second, none, 3, &Silent).unwrap();
     assert_eq!(a.learned, b.learned);
+    assert_eq!(a.penalty_models, b.penalty_models);
+    // The labels carry what was learned (θ1, β, the consensus's persistence).
+    let labels = |s: &deformseg::evaluation::study::Study| -> Vec<String> {
+        s.candidates.iter().map(|c| c.label.clone()).collect()
+    };
+    assert_eq!(labels(&a), labels(&b));
+    assert!(labels(&a).iter().any(|l| l.contains("interval regression")));
+    assert!(labels(&a).iter().any(|l| l.contains("consensus")));
     // Every candidate is measured on both splits, and the shipped method is among them.
     let shipped = a
         .candidates

@@ -12,6 +12,11 @@
 //! - the kernel segmenter with a per-segment penalty β learned on the development split
 //!   (the grid [`PENALTY_GRID`], the best mean over families), with the shipped β
 //!   ([`LEARNED_PER_SEGMENT`]), and with the slope heuristic in both penalty shapes;
+//! - the kernel segmenter with a per-segment penalty that is a function of each sequence's
+//!   features, learned by max-margin interval regression on the development split
+//!   ([`super::penalty_learning`]);
+//! - the paper's method keeping the boundaries that persist across θ1 ∈ (0.2, 1]
+//!   ([`crate::segmenter::paper::consensus`]), the persistence learned on development;
 //! - the baselines with their defaults, on the same normalised descriptors.
 //!
 //! A family's figure is the mean F1 (± tolerance frames) of its sequences; a split's, the mean
@@ -28,14 +33,17 @@ use crate::error::Result;
 use crate::evaluation::corpus::{Entry, Family, Split, corpus};
 use crate::evaluation::fit_theta::{ThetaInterval, auto_theta1, fit, sweep};
 use crate::evaluation::metrics::score;
+use crate::evaluation::penalty_learning::{LearnedPenalty, at_beta, target_interval};
 use crate::params::Params;
 use crate::pipeline::{Reference, analyse_strains, measure_strains, normalise_descriptors};
 use crate::progress::{Progress, Stage};
 use crate::segmenter::baseline::{BaselineOptions, Features, Method};
 use crate::segmenter::kernel::embedding::Embedding;
-use crate::segmenter::kernel::penalty::Penalty;
+use crate::segmenter::kernel::penalty::{PathStep, PenalisedPath, Penalty};
+use crate::segmenter::kernel::penalty_features::PenaltyFeatures;
 use crate::segmenter::kernel::slope_heuristic::PenaltyShape;
 use crate::segmenter::kernel::{KernelParams, KernelTable, in_chunks, segment};
+use crate::segmenter::paper::consensus::persistent_boundaries;
 
 /// The descriptors studied.
 pub const DESCRIPTORS: [Descriptor; 3] = [
@@ -77,6 +85,15 @@ fn shipped_index() -> usize {
     EMBEDDINGS.len() * TRANSITION_RATIOS.len() * PER_TABLE
 }
 
+/// The range of θ1 over which boundaries must persist, (low, high].
+pub const CONSENSUS_RANGE: (f64, f64) = (0.2, 1.0);
+
+/// Frames by which a boundary at another θ1 still counts as the same boundary.
+pub const CONSENSUS_TOLERANCE: usize = 2;
+
+/// The persistences tried on the development split.
+pub const PERSISTENCE_GRID: [f64; 9] = [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9];
+
 /// The baselines studied, with their defaults. PCA, PCA-both and PPCA, whose windowed
 /// eigendecompositions take minutes on the corpus's longer sequences, are measured by the
 /// synthetic suite instead (docs/results.md, above).
@@ -92,6 +109,9 @@ struct Measured {
     /// Boundaries per (embedding, ratio, penalty) ([`kernel_index`]), then the shipped
     /// configuration's.
     kernel: Vec<Vec<usize>>,
+    /// Per embedding: the sequence's features and its penalised path at the shipped
+    /// transition ratio.
+    paths: Vec<(PenaltyFeatures, PenalisedPath)>,
     baselines: Vec<Vec<usize>>,
 }
 
@@ -158,6 +178,8 @@ pub struct Study {
     /// Per descriptor: the θ1 learned on the development split, and the kernel
     /// configuration with the best development mean.
     pub learned: Vec<(Descriptor, f64, String)>,
+    /// Per descriptor and embedding: the penalty learned as a function of the features.
+    pub penalty_models: Vec<(Descriptor, Embedding, LearnedPenalty)>,
     /// The shipped automatic method on each validation sequence, per descriptor.
     pub details: Vec<(Descriptor, Vec<Detail>)>,
     /// Seconds the study took.
@@ -207,6 +229,7 @@ pub fn run_on(
     let mut candidates = Vec::new();
     let mut learned = Vec::new();
     let mut details = Vec::new();
+    let mut penalty_models = Vec::new();
     for descriptor in DESCRIPTORS {
         let runs: Vec<&Measured> = measured
             .iter()
@@ -250,6 +273,28 @@ pub fn run_on(
                 ));
             }
         }
+        for (e, embedding) in EMBEDDINGS.iter().enumerate() {
+            let model = learn_penalty(entries, &runs, tolerance, e);
+            candidates.push(table(
+                format!(
+                    "kernel on {}, β from ln M, noise and spread (interval regression), \
+                     transition ratio {}",
+                    embedding.name(),
+                    shipped_kernel().transition_ratio
+                ),
+                &|m| at_beta(&m.paths[e].1, model.beta(&m.paths[e].0)),
+            ));
+            penalty_models.push((descriptor, *embedding, model));
+        }
+        let persistence = learn_persistence(entries, &runs, tolerance);
+        candidates.push(table(
+            format!(
+                "paper, boundaries persisting over θ1 ∈ ({}, {}] at ≥ {persistence} \
+                 (consensus, learned)",
+                CONSENSUS_RANGE.0, CONSENSUS_RANGE.1
+            ),
+            &|m| consensus(m, persistence),
+        ));
         learned.push((descriptor, theta1, best_kernel.1));
         let shipped = shipped_index();
         candidates.push(table("auto, as shipped".into(), &|m| {
@@ -284,6 +329,7 @@ pub fn run_on(
         skipped,
         candidates,
         learned,
+        penalty_models,
         details,
         seconds: clock.elapsed().as_secs_f64(),
     })
@@ -326,6 +372,7 @@ fn measure(
     let normalised = normalise_descriptors(strains, &params).values;
     let shipped_params = KernelParams::default();
     let mut kernel = Vec::new();
+    let mut paths = Vec::new();
     let mut shipped = None;
     for embedding in EMBEDDINGS {
         let kernel_params = KernelParams {
@@ -333,6 +380,10 @@ fn measure(
             ..shipped_params
         };
         let table = KernelTable::new(&normalised, &kernel_params);
+        paths.push((
+            table.features(),
+            table.penalised_path(&normalised, shipped_params.transition_ratio),
+        ));
         for ratio in TRANSITION_RATIOS {
             for penalty in penalties() {
                 kernel.push(
@@ -376,6 +427,7 @@ fn measure(
         truth: opened.truth,
         intervals,
         kernel,
+        paths,
         baselines,
     }))
 }
@@ -424,6 +476,67 @@ fn learn_kernel(
         }
     }
     best
+}
+
+/// The shipped kernel parameters.
+fn shipped_kernel() -> KernelParams {
+    KernelParams::default()
+}
+
+/// The penalty as a function of the features, fitted on the development split's target
+/// intervals for `embedding`.
+fn learn_penalty(
+    entries: &[Entry],
+    runs: &[&Measured],
+    tolerance: usize,
+    embedding: usize,
+) -> LearnedPenalty {
+    let samples: Vec<_> = development(entries, runs)
+        .iter()
+        .map(|m| {
+            let (features, path) = &m.paths[embedding];
+            let scored: Vec<(PathStep, f64)> = path
+                .iter()
+                .map(|(step, found)| (*step, score(found, &m.truth, m.frames, tolerance).f1))
+                .collect();
+            (*features, target_interval(&scored))
+        })
+        .collect();
+    LearnedPenalty::fit(&samples)
+}
+
+/// The paper's boundaries that persist over [`CONSENSUS_RANGE`] at `persistence`.
+fn consensus(measured: &Measured, persistence: f64) -> Vec<usize> {
+    let (low, high) = CONSENSUS_RANGE;
+    let scales: Vec<(f64, &[usize])> = measured
+        .intervals
+        .iter()
+        .map(|i| {
+            (
+                (i.high.min(high) - i.low.max(low)).max(0.0),
+                i.boundaries.as_slice(),
+            )
+        })
+        .filter(|s| s.0 > 0.0)
+        .collect();
+    persistent_boundaries(&scales, CONSENSUS_TOLERANCE, persistence)
+}
+
+/// The persistence of [`PERSISTENCE_GRID`] with the best development mean of family means;
+/// on a tie the smaller.
+fn learn_persistence(entries: &[Entry], runs: &[&Measured], tolerance: usize) -> f64 {
+    let development = development(entries, runs);
+    let mut best = (PERSISTENCE_GRID[0], f64::NEG_INFINITY);
+    for persistence in PERSISTENCE_GRID {
+        let means = family_means(entries, &development, tolerance, &|m| {
+            consensus(m, persistence)
+        });
+        let mean = means.iter().map(|m| m.2).sum::<f64>() / means.len().max(1) as f64;
+        if mean > best.1 {
+            best = (persistence, mean);
+        }
+    }
+    best.0
 }
 
 /// Mean F1 per (split, family) of the boundaries `pick` gives.
@@ -477,6 +590,25 @@ impl Study {
             .collect::<Vec<_>>()
             .join("; ");
         out += ".\n";
+        if !self.penalty_models.is_empty() {
+            out += "\nPenalties learned as functions of the features (ln β = b + Σ w_i (x_i − \
+                    mean_i) / sd_i over x = ln M, ln noise, ln spread; max-margin interval \
+                    regression on development):\n\n";
+            out += "| descriptor | embedding | b | w (ln M, ln noise, ln spread) | means | sds |\n";
+            out += "|---|---|---:|---|---|---|\n";
+            let triple = |v: [f64; 3]| format!("{:.3}, {:.3}, {:.3}", v[0], v[1], v[2]);
+            for (descriptor, embedding, model) in &self.penalty_models {
+                out += &format!(
+                    "| {} | {} | {:.3} | {} | {} | {} |\n",
+                    descriptor.name(),
+                    embedding.name(),
+                    model.intercept,
+                    triple(model.weights),
+                    triple(model.mean),
+                    triple(model.scale)
+                );
+            }
+        }
         for split in [Split::Validation, Split::Development] {
             out += &format!("\n### {}\n\n", split_name(split));
             let families: Vec<Family> = Family::ALL

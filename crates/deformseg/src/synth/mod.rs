@@ -7,10 +7,13 @@
 //!   holds;
 //! - [`crossfade`]: a glTF character's clips joined as game engines join them, each
 //!   crossfading into the next;
+//! - [`deformation_transfer`]: the motion of one mesh carried onto another shape of the
+//!   same connectivity (Sumner & Popović 2004);
 //! - [`noise`]: vertex noise independent of the order frames are posed in.
 
 pub mod creature;
 pub mod crossfade;
+pub mod deformation_transfer;
 pub mod face;
 pub mod noise;
 

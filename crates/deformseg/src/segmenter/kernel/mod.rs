@@ -25,6 +25,7 @@ pub mod embedding;
 pub mod gram;
 pub mod partition;
 pub mod penalty;
+pub mod penalty_features;
 pub mod refine;
 pub mod slope_heuristic;
 pub mod transition;
@@ -35,7 +36,8 @@ use crate::dissimilarity::matrix::SquareMatrix;
 use embedding::Embedding;
 use gram::{KernelKind, into_kernel, median_distance};
 use partition::{Partitions, segment_cost};
-use penalty::{Penalty, choose};
+use penalty::{PenalisedPath, Penalty, choose, penalty_path};
+use penalty_features::PenaltyFeatures;
 use slope_heuristic::Selection;
 
 /// The kernel segmenter's settings; the defaults are those `--method auto` ships, chosen on
@@ -145,6 +147,7 @@ pub struct KernelTable {
     bandwidth: f64,
     kernel: SquareMatrix,
     partitions: Partitions,
+    features: PenaltyFeatures,
 }
 
 impl KernelTable {
@@ -154,8 +157,10 @@ impl KernelTable {
         let decimation = frames.div_ceil(params.dp_frames.max(2)).max(1);
         let sampled = every_nth_frame(&params.embedding.view(normalised), decimation);
         let distances = frame_dissimilarity(&sampled);
+        let spread = median_distance(&distances);
+        let features = PenaltyFeatures::new(&sampled, spread);
         let bandwidth = match params.kernel {
-            KernelKind::Gaussian => median_distance(&distances),
+            KernelKind::Gaussian => spread,
             KernelKind::Linear => 0.0,
         };
         let kernel = into_kernel(distances, params.kernel, bandwidth);
@@ -169,7 +174,50 @@ impl KernelTable {
             bandwidth,
             kernel,
             partitions,
+            features,
         }
+    }
+
+    /// The sequence's features, for a penalty learned as a function of them.
+    pub fn features(&self) -> PenaltyFeatures {
+        self.features
+    }
+
+    /// Every segmentation a per-segment penalty can give, with the stretch of β that gives
+    /// it ([`penalty_path`]), short segments folded at `transition_ratio`: what a penalty is
+    /// learned from.
+    pub fn penalised_path(
+        &self,
+        normalised: &StrainMatrix,
+        transition_ratio: f64,
+    ) -> PenalisedPath {
+        let scale = self.decimation as f64;
+        let costs: Vec<f64> = self.partitions.costs().iter().map(|c| c * scale).collect();
+        penalty_path(&costs)
+            .into_iter()
+            .map(|step| {
+                let boundaries = if self.decimation == 1 {
+                    transition::collapse(
+                        &self.partitions.boundaries(step.segments),
+                        self.kernel.size(),
+                        transition_ratio,
+                    )
+                } else {
+                    let inside = if step.high.is_finite() {
+                        0.5 * (step.low + step.high)
+                    } else {
+                        2.0 * step.low + 1.0
+                    };
+                    self.segmentation_with(
+                        normalised,
+                        Penalty::PerSegment(inside),
+                        transition_ratio,
+                    )
+                    .boundaries
+                };
+                (step, boundaries)
+            })
+            .collect()
     }
 
     /// The segmentation `penalty` chooses; `normalised` (the same frames as
