@@ -7,7 +7,8 @@
 //! the dot products shrink, and with them the cancellation error for near-identical frames.
 //!
 //! The normalised strains stay in their `f32` storage (one copy of M × N, the strains' own
-//! buffer); each GEMM reads them in fixed chunks of [`DEPTH`] triangles, widened to `f64` and
+//! buffer); each GEMM reads them in fixed chunks of [`DEPTH`] triangles (all N in one chunk
+//! up to 384, so that Face2's 269 are not 256 and a pass of 13), widened to `f64` and
 //! centred there, accumulating in `f64`. So no `f64` copy of the whole matrix is ever made,
 //! and the Gram route agrees with the definition on the stored values to `f64` rounding.
 //! That buffer is rearranged in place, block of [`TILE`] frames by block, so that each
@@ -39,6 +40,19 @@ pub const TILE: usize = 256;
 /// Triangles per chunk of a tile's GEMM: two 256 × 256 `f64` panels (1 MB) per thread, which stay
 /// in cache (measured: 4096 was 25% slower at 10,000 × 20,000, one chunk of N over 2× slower).
 pub const DEPTH: usize = 256;
+
+/// Up to this many triangles, a tile's GEMM runs in one chunk of all N (no remainder chunk of
+/// a few triangles, whose pass over the tile costs nearly as much as a full one).
+const SINGLE_CHUNK: usize = 384;
+
+/// Triangles per chunk for N triangles: all of them up to [`SINGLE_CHUNK`], else [`DEPTH`].
+fn chunk_depth(triangles: usize) -> usize {
+    if triangles <= SINGLE_CHUNK {
+        triangles.max(1)
+    } else {
+        DEPTH
+    }
+}
 
 /// Frames summed per task when taking the triangle means.
 const MEAN_GROUP: usize = 64;
@@ -200,7 +214,7 @@ impl FrameVectors {
         let n = self.triangles;
         let block_start = frame / TILE * TILE;
         let block_frames = TILE.min(self.frames - block_start);
-        let depth = DEPTH.min(n - start);
+        let depth = chunk_depth(n).min(n - start);
         block_start * n + block_frames * start + (frame - block_start) * depth
     }
 
@@ -323,8 +337,8 @@ impl FrameVectors {
         let (mut left, mut right) = (Vec::new(), Vec::new());
         // A diagonal tile multiplies a panel by itself: widened once, used as both operands.
         let diagonal = rows == columns;
-        for start in (0..n).step_by(DEPTH) {
-            let depth = DEPTH.min(n - start);
+        for start in (0..n).step_by(chunk_depth(n)) {
+            let depth = chunk_depth(n).min(n - start);
             self.widen(rows, start, depth, &mut left);
             if !diagonal {
                 self.widen(columns, start, depth, &mut right);
@@ -570,8 +584,8 @@ impl FrameVectors {
     pub(crate) fn centred_frame(&self, p: usize) -> Vec<f64> {
         let n = self.triangles;
         let mut out = Vec::with_capacity(n);
-        for start in (0..n).step_by(DEPTH) {
-            let depth = DEPTH.min(n - start);
+        for start in (0..n).step_by(chunk_depth(n)) {
+            let depth = chunk_depth(n).min(n - start);
             let values = &self.values[self.chunk_offset(p, start)..][..depth];
             out.extend(
                 values
@@ -587,9 +601,9 @@ impl FrameVectors {
     pub(crate) fn direct_distance(&self, p: usize, q: usize) -> f64 {
         let n = self.triangles;
         (0..n)
-            .step_by(DEPTH)
+            .step_by(chunk_depth(n))
             .fold(0.0, |sum, start| {
-                let depth = DEPTH.min(n - start);
+                let depth = chunk_depth(n).min(n - start);
                 let a = &self.values[self.chunk_offset(p, start)..][..depth];
                 let b = &self.values[self.chunk_offset(q, start)..][..depth];
                 a.iter().zip(b).fold(sum, |sum, (&x, &y)| {
@@ -812,7 +826,7 @@ impl<'a> TileBounds<'a> {
 /// block-sized scratch buffer (TILE × N values; freed before the matrices are made).
 fn into_chunks(values: &mut [f32], triangles: usize) {
     let n = triangles;
-    if n <= DEPTH {
+    if n <= chunk_depth(n) {
         return; // One chunk: the layouts coincide.
     }
     let mut scratch = Vec::with_capacity(TILE * n);
@@ -821,8 +835,8 @@ fn into_chunks(values: &mut [f32], triangles: usize) {
         scratch.clear();
         scratch.extend_from_slice(block);
         let mut at = 0;
-        for start in (0..n).step_by(DEPTH) {
-            let depth = DEPTH.min(n - start);
+        for start in (0..n).step_by(chunk_depth(n)) {
+            let depth = chunk_depth(n).min(n - start);
             for frame in 0..block_frames {
                 block[at..at + depth].copy_from_slice(&scratch[frame * n + start..][..depth]);
                 at += depth;
