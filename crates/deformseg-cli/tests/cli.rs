@@ -55,12 +55,16 @@ fn demo_reports_every_true_boundary_found_for_five_seeds() {
     }
 }
 
+/// The `truth.json` that `demo` wrote into `folder`.
+fn truth_of(folder: &std::path::Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(folder.join("truth.json")).unwrap()).unwrap()
+}
+
 #[test]
 fn segment_json_of_demo_output_matches_its_truth() {
     let dir = demo_folder(2);
     let folder = dir.path().join("creature");
-    let truth: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(folder.join("truth.json")).unwrap()).unwrap();
+    let truth = truth_of(&folder);
     let output = deformseg(&[
         "segment",
         folder.to_str().unwrap(),
@@ -598,8 +602,7 @@ fn report_fits_its_size_limit_by_subsampling_frames() {
 fn automatic_method_json_carries_strengths_and_its_choices() {
     let dir = demo_folder(3);
     let folder = dir.path().join("creature");
-    let truth: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(folder.join("truth.json")).unwrap()).unwrap();
+    let truth = truth_of(&folder);
     let output = deformseg(&[
         "segment",
         folder.to_str().unwrap(),

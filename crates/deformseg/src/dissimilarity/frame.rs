@@ -438,27 +438,28 @@ impl FrameVectors {
     /// decreasing order of their bound until the bound falls below the best found, else all
     /// in parallel. Exact either way: the same value as the dense matrix.
     pub fn max_dissimilarity_search(&self, progress: &dyn Progress) -> MaximumSearch {
-        let mut bounds = self.tile_bounds();
+        let bounds = self.tile_bounds();
         let tiles = bounds.len();
         progress.start(Stage::FrameDissimilarity, tiles as u64);
-        // Pairs of block starts are real pairs: their largest distance is a lower bound.
-        let mut floor = bounds.iter().map(|b| b.centres).fold(0.0, f64::max);
         let low_rank = (self.blocks() >= LOW_RANK_BLOCKS)
             .then(|| LowRankBounds::new(self))
             .flatten();
-        if let Some(low_rank) = &low_rank {
+        // Pairs of block starts, and the far pair of the sweeps on the coordinates, are real
+        // pairs: the largest of their distances is a lower bound of the maximum.
+        let centres = bounds.iter().map(|b| b.centres).fold(0.0, f64::max);
+        let far = low_rank.as_ref().map_or(0.0, |low_rank| {
             let (p, q) = low_rank.far_pair();
-            floor = floor.max(self.direct_distance(p, q));
+            self.direct_distance(p, q)
+        });
+        let floor = centres.max(far) * (1.0 - 1e-9);
+        let mut open: Vec<TileBound> = bounds.into_iter().filter(|b| b.bound >= floor).collect();
+        if let Some(low_rank) = &low_rank {
             // Only the tiles that the triangle bounds leave open need the low-rank bound.
-            let floor = floor * (1.0 - 1e-9);
-            bounds.par_iter_mut().for_each(|b| {
-                if b.bound >= floor {
-                    b.bound = b.bound.min(low_rank.tile_bound(b.tile.0, b.tile.1));
-                }
+            open.par_iter_mut().for_each(|b| {
+                b.bound = b.bound.min(low_rank.tile_bound(b.tile.0, b.tile.1));
             });
+            open.retain(|b| b.bound >= floor);
         }
-        let floor = floor * (1.0 - 1e-9);
-        let open: Vec<TileBound> = bounds.into_iter().filter(|b| b.bound >= floor).collect();
         progress.advance((tiles - open.len()) as u64);
         let (value, computed) = if 2 * open.len() <= tiles || low_rank.is_some() {
             self.max_over_bounded_tiles(open, progress)

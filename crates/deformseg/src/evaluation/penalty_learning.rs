@@ -58,7 +58,6 @@ pub struct TargetInterval {
 /// ```
 pub fn target_interval(scored: &[(PathStep, f64)]) -> TargetInterval {
     let best = scored.iter().map(|s| s.1).fold(f64::NEG_INFINITY, f64::max);
-    let log = |beta: f64| beta.ln();
     let mut chosen = TargetInterval {
         low: f64::NEG_INFINITY,
         high: f64::INFINITY,
@@ -69,8 +68,8 @@ pub fn target_interval(scored: &[(PathStep, f64)]) -> TargetInterval {
         if *f1 >= best - 1e-12 {
             let first = *start.get_or_insert(i);
             let interval = TargetInterval {
-                low: log(step.low),
-                high: log(scored[first].0.high),
+                low: step.low.ln(),
+                high: scored[first].0.high.ln(),
             };
             let width = interval.high - interval.low;
             if width > widest {

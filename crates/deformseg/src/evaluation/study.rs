@@ -280,7 +280,7 @@ pub fn run_on(
                     "kernel on {}, β from ln M, noise and spread (interval regression), \
                      transition ratio {}",
                     embedding.name(),
-                    shipped_kernel().transition_ratio
+                    KernelParams::default().transition_ratio
                 ),
                 &|m| at_beta(&m.paths[e].1, model.beta(&m.paths[e].0)),
             ));
@@ -476,11 +476,6 @@ fn learn_kernel(
         }
     }
     best
-}
-
-/// The shipped kernel parameters.
-fn shipped_kernel() -> KernelParams {
-    KernelParams::default()
 }
 
 /// The penalty as a function of the features, fitted on the development split's target
