@@ -1,23 +1,40 @@
 //! Within-segment dissimilarities D_s, the paper's eq. (3).
+//!
+//! The recurrence is written here by hand: it is a running maximum and an element-wise
+//! maximum over the upper triangle, laid out for the cache and for two cores, which no
+//! matrix crate offers.
 
 use rayon::prelude::*;
 
 use crate::dissimilarity::matrix::SquareMatrix;
 
-/// Columns per parallel task of the second step: 2 KB of a row, so that a strip of rows
-/// walked upwards stays in the cache.
-const STRIP: usize = 256;
+/// Rows whose running maxima are computed together, so that their chains of maxima overlap
+/// (one row alone waits on each maximum's latency).
+const ROWS: usize = 8;
+
+/// The larger of two dissimilarities, which are never NaN (one instruction, where
+/// `f64::max` also handles NaN).
+#[inline(always)]
+fn larger(a: f64, b: f64) -> f64 {
+    if b > a { b } else { a }
+}
 
 /// Eq. (3): D_s(p, q) = max over p ≤ m, n ≤ q of D_f(m, n), symmetric, 0 on the diagonal.
+/// Reads D_f's upper triangle only.
 ///
 /// The square [p, q]² is the square [p + 1, q]² and row p's pairs (p, n), n in (p, q], so
 /// D_s(p, q) = max(D_s(p + 1, q), P_p(q)) with P_p(q) = max over n in (p, q] of D_f(p, n),
-/// a running maximum along row p. Both steps are computed in O(M²) in the order that suits
-/// the machine: the running maxima of all rows in parallel (each row is independent), then,
-/// from the last row up, an element-wise maximum with the row below, which vectorises and
-/// runs in column strips in parallel. The
-/// maximum is exact, so the values are those of any other order (a test checks them against
-/// the definition).
+/// a running maximum along row p. Rows are computed from the last up, [`ROWS`] at a time:
+/// their running maxima together, then each row's maximum with the row below, which
+/// vectorises, while the rows are still in the cache: one pass over the matrix.
+///
+/// The rows depend on each other, so the two cores split the columns instead, into strips
+/// of equal area of the upper triangle. Strip k, columns [c_k, c_(k+1)), first computes
+/// E_k(p, q), the same recurrence over the pairs whose later frame is in the strip; the
+/// pairs it leaves out all lie in the window [p, c_k − 1], so D_s(p, q) =
+/// max(E_k(p, q), D_s(p, c_k − 1)), whose last factor is taken strip by strip from the
+/// strips' last columns. The maximum is exact, so the values are those of any other order
+/// and any number of strips (a test checks them against the definition).
 ///
 /// ```
 /// use deformseg::dissimilarity::matrix::SquareMatrix;
@@ -26,50 +43,138 @@ const STRIP: usize = 256;
 /// assert_eq!((ds.get(0, 1), ds.get(1, 2), ds.get(0, 2)), (1.0, 2.0, 5.0));
 /// ```
 pub fn within_segment_dissimilarity(frame_dissimilarity: &SquareMatrix) -> SquareMatrix {
+    within_segment_in_strips(frame_dissimilarity, rayon::current_num_threads())
+}
+
+/// [`within_segment_dissimilarity`] with the columns split into `strips` strips.
+fn within_segment_in_strips(frame_dissimilarity: &SquareMatrix, strips: usize) -> SquareMatrix {
     let frames = frame_dissimilarity.size();
     let mut within = SquareMatrix::zeros(frames);
-    if frames == 0 {
+    if frames < 2 {
         return within;
     }
-    let values = within.as_mut_slice();
-    // Step 1: every row's running maximum of D_f to the right of the diagonal.
-    values
-        .par_chunks_mut(frames)
-        .enumerate()
-        .for_each(|(p, row)| {
-            let frame_row = frame_dissimilarity.row(p);
-            let mut running = 0.0f64;
-            for q in p + 1..frames {
-                running = running.max(frame_row[q]);
-                row[q] = running;
-            }
-        });
-    // Step 2: from the last row up, the maximum with the row below, in column strips in
-    // parallel (a column's values depend only on that column's values below them). Entries
-    // on and below the diagonal are still 0 here, so taking the maximum over a whole strip
-    // changes only entries above the diagonal, until the mirror overwrites the rest.
-    let mut strips: Vec<Vec<&mut [f64]>> =
-        (0..frames.div_ceil(STRIP)).map(|_| Vec::new()).collect();
-    for row in values.chunks_mut(frames) {
-        for (strip, part) in strips.iter_mut().zip(row.chunks_mut(STRIP)) {
-            strip.push(part);
+    let starts = strip_starts(frames, strips);
+    let mut pieces: Vec<Vec<&mut [f64]>> = (1..starts.len()).map(|_| Vec::new()).collect();
+    for row in within.as_mut_slice().chunks_mut(frames) {
+        let mut rest = row;
+        for (strip, bounds) in pieces.iter_mut().zip(starts.windows(2)) {
+            let (piece, after) = rest.split_at_mut(bounds[1] - bounds[0]);
+            strip.push(piece);
+            rest = after;
         }
     }
-    strips
-        .into_par_iter()
-        .enumerate()
-        .for_each(|(index, mut rows)| {
-            // Rows at or below the strip's last column hold no entry above the diagonal in it.
-            let last_row = ((index + 1) * STRIP).min(frames) - 1;
-            for p in (0..last_row.min(frames - 1)).rev() {
-                let (upper, lower) = rows.split_at_mut(p + 1);
-                for (value, &under) in upper[p].iter_mut().zip(lower[0].iter()) {
-                    *value = value.max(under);
-                }
+    pieces
+        .par_iter_mut()
+        .zip(starts.par_windows(2))
+        .for_each(|(rows, bounds)| strip_recurrence(frame_dissimilarity, bounds[0], rows));
+    let earlier = earlier_windows(&pieces, &starts);
+    pieces
+        .par_iter_mut()
+        .zip(starts.par_windows(2))
+        .zip(earlier.par_iter())
+        .for_each(|((rows, bounds), earlier)| {
+            for (row, &before) in rows.iter_mut().zip(earlier).take(bounds[0]) {
+                row.iter_mut()
+                    .for_each(|value| *value = larger(*value, before));
             }
         });
+    drop(pieces);
     within.mirror_upper();
     within
+}
+
+/// The first column of each strip, then M: strips of about equal area of the upper
+/// triangle (the columns before c hold c²/2 entries), none empty.
+fn strip_starts(frames: usize, strips: usize) -> Vec<usize> {
+    let strips = strips.clamp(1, frames);
+    let mut starts: Vec<usize> = (0..strips)
+        .map(|k| (frames as f64 * (k as f64 / strips as f64).sqrt()) as usize)
+        .collect();
+    starts.push(frames);
+    starts.dedup();
+    starts
+}
+
+/// E_k on one strip whose first column is `first`: `rows` holds every row's piece of the
+/// strip, each zero on entry; entry (p, q) with q > p becomes the largest D_f(m, n) over
+/// p ≤ m < n ≤ q with n ≥ `first`.
+fn strip_recurrence(frame_dissimilarity: &SquareMatrix, first: usize, rows: &mut [&mut [f64]]) {
+    let width = rows[0].len();
+    let end = first + width;
+    // Rows at or below the strip's last column hold no pair in it.
+    let mut next = end - 1;
+    while next > 0 {
+        let group = next.saturating_sub(ROWS)..next;
+        running_maxima(frame_dissimilarity, first, group.clone(), rows);
+        for p in group.rev() {
+            let (upper, lower) = rows.split_at_mut(p + 1);
+            let start = (p + 1).max(first) - first;
+            for (value, &under) in upper[p][start..].iter_mut().zip(&lower[0][start..]) {
+                *value = larger(*value, under);
+            }
+        }
+        next = next.saturating_sub(ROWS);
+    }
+}
+
+/// For the rows `group` (at most [`ROWS`]), entry (p, q) of the strip for q > p becomes
+/// the running maximum of D_f(p, n) over n in [max(p + 1, `first`), q].
+fn running_maxima(
+    frame_dissimilarity: &SquareMatrix,
+    first: usize,
+    group: std::ops::Range<usize>,
+    rows: &mut [&mut [f64]],
+) {
+    let end = first + rows[0].len();
+    let mut running = [0.0f64; ROWS];
+    // Columns where some rows of the group have not yet passed their diagonal.
+    let shared = group.end.max(first).min(end);
+    for q in (group.start + 1).max(first)..shared {
+        for (t, p) in group.clone().enumerate().filter(|&(_, p)| p < q) {
+            running[t] = larger(running[t], frame_dissimilarity.get(p, q));
+            rows[p][q - first] = running[t];
+        }
+    }
+    if group.len() < ROWS {
+        for q in shared..end {
+            for (t, p) in group.clone().enumerate() {
+                running[t] = larger(running[t], frame_dissimilarity.get(p, q));
+                rows[p][q - first] = running[t];
+            }
+        }
+        return;
+    }
+    let sources: [&[f64]; ROWS] =
+        std::array::from_fn(|t| &frame_dissimilarity.row(group.start + t)[shared..end]);
+    let (_, tail) = rows.split_at_mut(group.start);
+    let mut tail = tail.iter_mut();
+    let outputs: [&mut [f64]; ROWS] = std::array::from_fn(|_| {
+        let row = tail.next().expect("a full group");
+        &mut row[shared - first..]
+    });
+    for q in 0..end - shared {
+        for t in 0..ROWS {
+            running[t] = larger(running[t], sources[t][q]);
+            outputs[t][q] = running[t];
+        }
+    }
+}
+
+/// For each strip k, D_s(p, c_k − 1) for p < c_k (0 for the first strip, which leaves no
+/// pair out): strip k − 1's last column, raised by what strip k − 1 itself left out.
+fn earlier_windows(pieces: &[Vec<&mut [f64]>], starts: &[usize]) -> Vec<Vec<f64>> {
+    let mut earlier = vec![Vec::new()];
+    for k in 1..pieces.len() {
+        let previous = &earlier[k - 1];
+        let column: Vec<f64> = (0..starts[k])
+            .map(|p| {
+                let own = *pieces[k - 1][p].last().expect("strips are not empty");
+                larger(own, previous.get(p).copied().unwrap_or(0.0))
+            })
+            .collect();
+        earlier.push(column);
+    }
+    earlier
 }
 
 #[cfg(test)]
@@ -92,7 +197,7 @@ mod tests {
     #[test]
     fn recurrence_equals_brute_force_maximum() {
         let mut rng = ChaCha8Rng::seed_from_u64(11);
-        for frames in [1, 2, 3, 10, 41] {
+        for frames in [1, 2, 3, 9, 10, 17, 41, 100] {
             let mut df = SquareMatrix::zeros(frames);
             for p in 0..frames {
                 for q in p + 1..frames {
@@ -100,12 +205,28 @@ mod tests {
                 }
             }
             df.mirror_upper();
-            let ds = within_segment_dissimilarity(&df);
-            for p in 0..frames {
-                for q in 0..frames {
-                    assert_eq!(ds.get(p, q), brute_force(&df, p, q), "({p}, {q})");
+            for strips in [1, 2, 3, 5, 64] {
+                let ds = within_segment_in_strips(&df, strips);
+                for p in 0..frames {
+                    for q in 0..frames {
+                        let expected = brute_force(&df, p, q);
+                        assert_eq!(ds.get(p, q), expected, "({p}, {q}), {strips} strips");
+                    }
                 }
             }
+            assert_eq!(
+                within_segment_dissimilarity(&df),
+                within_segment_in_strips(&df, 1)
+            );
+        }
+    }
+
+    #[test]
+    fn strips_cover_the_columns_in_order() {
+        for (frames, strips) in [(2, 2), (3, 8), (1472, 2), (1472, 7)] {
+            let starts = strip_starts(frames, strips);
+            assert_eq!((starts[0], *starts.last().unwrap()), (0, frames));
+            assert!(starts.windows(2).all(|w| w[0] < w[1]), "{starts:?}");
         }
     }
 }
