@@ -319,6 +319,13 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
             a.bandwidth,
             a.penalty
         );
+        if a.moved_to_rest > 0 {
+            out += &format!(
+                "{} boundaries moved to the rest between two deformations (the sequence's \
+                 boundaries pass through rest)\n",
+                a.moved_to_rest
+            );
+        }
     }
     out += "\n";
     // The automatic method's boundaries carry a strength; the others' have none to show.

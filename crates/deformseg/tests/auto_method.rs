@@ -74,6 +74,75 @@ fn face_ramps_segment_at_their_expressions() {
     assert!(f1 >= 0.7, "F1 {f1}: {:?} vs {truth:?}", found.boundaries);
 }
 
+/// F1 of the automatic method with strain on `source`, its boundaries placed at rest or not,
+/// and how many it moved.
+fn placed_and_not(source: &dyn FrameSource, truth: &[usize]) -> (f64, f64, usize) {
+    let params = Params::default().validate().unwrap();
+    let values = normalised_descriptors(source, &Reference::Frame(0), &params, &Silent)
+        .unwrap()
+        .values;
+    let frames = source.frame_count();
+    let placed = segment(&values, &KernelParams::default());
+    let unplaced = segment(
+        &values,
+        &KernelParams {
+            rest_placement: false,
+            ..KernelParams::default()
+        },
+    );
+    (
+        score(&placed.boundaries, truth, frames, 3).f1,
+        score(&unplaced.boundaries, truth, frames, 3).f1,
+        placed.moved_to_rest,
+    )
+}
+
+#[test]
+fn noisy_faces_get_their_boundaries_at_the_rest_between_expressions() {
+    // Seeds outside both splits; 0.2 mm of vertex noise, as the corpus's noisy faces.
+    for seed in [3001, 3002] {
+        let face = Face::new(&FaceConfig {
+            seed,
+            frames: 900,
+            shapes: 8,
+            overlap_frames: 2,
+            noise: 0.0002,
+            ..FaceConfig::default()
+        });
+        let (placed, unplaced, moved) = placed_and_not(&face, &face.boundaries());
+        eprintln!(
+            "face seed {seed}: F1 placed {placed:.2}, not placed {unplaced:.2}, {moved} moved"
+        );
+        assert!(moved > 0, "seed {seed}: no boundary moved");
+        assert!(
+            placed >= unplaced + 0.2,
+            "seed {seed}: {placed} against {unplaced}"
+        );
+    }
+}
+
+#[test]
+fn creatures_boundaries_are_not_placed_at_rest() {
+    // Seeds outside both splits: a creature's boundaries between actions stay put.
+    for (seed, body) in [
+        (503, BodyPlan::Quadruped),
+        (504, BodyPlan::Biped),
+        (505, BodyPlan::Serpent),
+    ] {
+        let animation = Animation::new(&SynthConfig {
+            seed,
+            body,
+            ..SynthConfig::default()
+        });
+        let (placed, unplaced, moved) = placed_and_not(&animation, &animation.boundaries());
+        eprintln!(
+            "creature seed {seed}: F1 placed {placed:.2}, not placed {unplaced:.2}, {moved} moved"
+        );
+        assert_eq!(moved, 0, "seed {seed}");
+        assert_eq!(placed, unplaced);
+    }
+}
+
 /// The creature moved rigidly as a whole: a rotation about a tilted axis and a translation,
 /// different in every frame.
 fn rigidly_moved(sequence: &Sequence) -> Sequence {

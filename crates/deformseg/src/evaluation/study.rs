@@ -80,9 +80,14 @@ fn kernel_index(embedding: usize, ratio: usize, penalty: usize) -> usize {
     (embedding * TRANSITION_RATIOS.len() + ratio) * PER_TABLE + penalty
 }
 
-/// The index of the shipped configuration, last.
+/// The index of the shipped configuration, after the grid.
 fn shipped_index() -> usize {
     EMBEDDINGS.len() * TRANSITION_RATIOS.len() * PER_TABLE
+}
+
+/// The index of the shipped configuration without its placement at rest, last.
+fn without_rest_index() -> usize {
+    shipped_index() + 1
 }
 
 /// The range of θ1 over which boundaries must persist, (low, high].
@@ -107,7 +112,7 @@ struct Measured {
     truth: Vec<usize>,
     intervals: Vec<ThetaInterval>,
     /// Boundaries per (embedding, ratio, penalty) ([`kernel_index`]), then the shipped
-    /// configuration's.
+    /// configuration's, then the shipped configuration's without placement at rest.
     kernel: Vec<Vec<usize>>,
     /// Per embedding: the sequence's features and its penalised path at the shipped
     /// transition ratio.
@@ -300,6 +305,10 @@ pub fn run_on(
         candidates.push(table("auto, as shipped".into(), &|m| {
             m.kernel[shipped].clone()
         }));
+        candidates.push(table(
+            "auto, as shipped but no boundary placed at rest".into(),
+            &|m| m.kernel[without_rest_index()].clone(),
+        ));
         for (b, method) in BASELINES.iter().enumerate() {
             candidates.push(table(format!("{} (defaults)", method.name()), &|m| {
                 m.baselines[b].clone()
@@ -395,14 +404,31 @@ fn measure(
         }
         // The shipped method's own table, when it runs through one: no second DP for it.
         if kernel_params == shipped_params && !in_chunks(frames, &shipped_params) {
-            shipped = Some(
+            shipped = Some((
                 table
                     .segmentation(&normalised, shipped_params.penalty)
                     .boundaries,
-            );
+                table
+                    .segmentation_unplaced(&normalised, shipped_params.penalty)
+                    .boundaries,
+            ));
         }
     }
-    kernel.push(shipped.unwrap_or_else(|| segment(&normalised, &shipped_params).boundaries));
+    let (shipped, unplaced) = match shipped {
+        Some(pair) => pair,
+        None => {
+            let without_rest = KernelParams {
+                rest_placement: false,
+                ..shipped_params
+            };
+            (
+                segment(&normalised, &shipped_params).boundaries,
+                segment(&normalised, &without_rest).boundaries,
+            )
+        }
+    };
+    kernel.push(shipped);
+    kernel.push(unplaced);
     let features = Features::new(
         frames,
         normalised.triangles(),

@@ -110,6 +110,11 @@ pub struct AutoParameters {
     pub decimation: usize,
     /// Frames per chunk of a long sequence segmented chunk by chunk (0: whole).
     pub chunk_frames: usize,
+    /// Whether boundaries that pass through rest were to be moved to it.
+    pub rest_placement: bool,
+    /// How many boundaries were moved to the rest near them (0: none, or the sequence's
+    /// boundaries do not pass through rest).
+    pub moved_to_rest: usize,
 }
 
 /// A reference as JSON: a number for a frame, a string for a file.
@@ -216,6 +221,8 @@ impl Summary {
             min_length: kernel.min_length,
             decimation: found.decimation,
             chunk_frames: found.chunk_frames,
+            rest_placement: kernel.rest_placement,
+            moved_to_rest: found.moved_to_rest,
         });
         summary.notices = run.notices.clone();
         summary

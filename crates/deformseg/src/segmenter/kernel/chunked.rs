@@ -20,7 +20,9 @@ use super::gram::{KernelKind, into_kernel, median_distance};
 use super::partition::Partitions;
 use super::penalty::{Penalty, choose};
 use super::slope_heuristic::Selection;
-use super::{KernelParams, KernelSegmentation, rows, strengths, transition};
+use super::{
+    KernelParams, KernelSegmentation, embedding, placed_at_rest, rows, strengths, transition,
+};
 use crate::descriptor::strain::StrainMatrix;
 use crate::dissimilarity::frame::frame_dissimilarity;
 
@@ -68,7 +70,13 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
     raw.sort_unstable();
     raw.dedup();
     // Transitions are folded on the whole sequence, against its own median segment.
-    let boundaries = transition::collapse(&raw, frames, params.transition_ratio);
+    let sizes = params
+        .rest_placement
+        .then(|| embedding::deformation_sizes(normalised));
+    let (boundaries, moved_to_rest) = placed_at_rest(
+        transition::collapse(&raw, frames, params.transition_ratio),
+        sizes.as_deref(),
+    );
     let strengths = (1..boundaries.len())
         .into_par_iter()
         .map(|i| local_strength(&embedded, &boundaries, i, length, params, bandwidth))
@@ -84,6 +92,7 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
         max_segments,
         decimation: 1,
         chunk_frames: length,
+        moved_to_rest,
     }
 }
 

@@ -72,31 +72,15 @@ const FITTED_FRAMES: usize = 2000;
 /// Per frame, the unit direction of its coordinates on the [`COMPONENTS`] leading principal
 /// patterns of z = 1 − s̄ (uncentred, so that rest stays at the origin); 0 for frames at rest.
 fn directions(normalised: &StrainMatrix) -> StrainMatrix {
-    let (frames, width) = (normalised.frames(), normalised.triangles());
-    let deformation = |f: usize| normalised.frame(f).iter().map(|&v| 1.0 - f64::from(v));
-    let basis = principal_patterns(normalised);
-    let components = basis.len() / width.max(1);
-    let mut values = vec![0.0f32; frames * components];
+    let frames = normalised.frames();
+    let coordinates = principal_coordinates(normalised);
+    let components = coordinates.first().map_or(0, Vec::len);
     if components == 0 {
         return StrainMatrix::from_frame_major(frames, 0, Vec::new());
     }
-    let coordinates: Vec<Vec<f64>> = (0..frames)
-        .into_par_iter()
-        .map(|f| {
-            let z: Vec<f64> = deformation(f).collect();
-            (0..components)
-                .map(|c| {
-                    let pattern = &basis[c * width..(c + 1) * width];
-                    z.iter().zip(pattern).map(|(a, b)| a * b).sum()
-                })
-                .collect()
-        })
-        .collect();
-    let norms: Vec<f64> = coordinates
-        .iter()
-        .map(|c| c.iter().map(|v| v * v).sum::<f64>().sqrt())
-        .collect();
+    let norms = sizes_of(&coordinates);
     let floor = noise_floor(&norms);
+    let mut values = vec![0.0f32; frames * components];
     values
         .par_chunks_mut(components)
         .zip(&coordinates)
@@ -109,6 +93,45 @@ fn directions(normalised: &StrainMatrix) -> StrainMatrix {
             }
         });
     StrainMatrix::from_frame_major(frames, components, values)
+}
+
+/// Per frame, the size of its deformation: ‖c‖, the length of its coordinates on the
+/// [`COMPONENTS`] leading principal patterns of z = 1 − s̄ (0 at rest; vertex noise spread
+/// over every triangle falls mostly outside the patterns, so it adds little).
+pub fn deformation_sizes(normalised: &StrainMatrix) -> Vec<f64> {
+    sizes_of(&principal_coordinates(normalised))
+}
+
+/// ‖c‖ of each frame's coordinates.
+fn sizes_of(coordinates: &[Vec<f64>]) -> Vec<f64> {
+    coordinates
+        .iter()
+        .map(|c| c.iter().map(|v| v * v).sum::<f64>().sqrt())
+        .collect()
+}
+
+/// Per frame, its coordinates c on the leading principal patterns of z = 1 − s̄ (M rows of
+/// up to [`COMPONENTS`] values; empty rows when z has no pattern).
+fn principal_coordinates(normalised: &StrainMatrix) -> Vec<Vec<f64>> {
+    let (frames, width) = (normalised.frames(), normalised.triangles());
+    let basis = principal_patterns(normalised);
+    let components = basis.len() / width.max(1);
+    (0..frames)
+        .into_par_iter()
+        .map(|f| {
+            let z: Vec<f64> = normalised
+                .frame(f)
+                .iter()
+                .map(|&v| 1.0 - f64::from(v))
+                .collect();
+            (0..components)
+                .map(|c| {
+                    let pattern = &basis[c * width..(c + 1) * width];
+                    z.iter().zip(pattern).map(|(a, b)| a * b).sum()
+                })
+                .collect()
+        })
+        .collect()
 }
 
 /// The size of coordinates that noise alone gives: the 10th percentile of the frames'

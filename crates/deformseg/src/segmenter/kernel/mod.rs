@@ -9,7 +9,9 @@
 //!    heuristic ([`penalty`], [`slope_heuristic`]);
 //! 4. short segments between two others taken for transitions and folded into one boundary
 //!    at their middle ([`transition`]);
-//! 5. a strength for each boundary: how much the total cost would grow if it were removed
+//! 5. in a sequence whose boundaries pass through rest (a face's expressions), each boundary
+//!    moved to the least-deformed frame near it ([`rest_placement`]);
+//! 6. a strength for each boundary: how much the total cost would grow if it were removed
 //!    and its two segments joined, C(a, c) − C(a, b) − C(b, c), in the kernel's units (frames
 //!    for the Gaussian kernel).
 //!
@@ -27,6 +29,7 @@ pub mod partition;
 pub mod penalty;
 pub mod penalty_features;
 pub mod refine;
+pub mod rest_placement;
 pub mod slope_heuristic;
 pub mod transition;
 
@@ -62,6 +65,8 @@ pub struct KernelParams {
     /// A segment shorter than this × the median segment length, between two others, is a
     /// transition, folded into one boundary at its middle ([`transition`]); 0 keeps all.
     pub transition_ratio: f64,
+    /// Whether boundaries that pass through rest are moved to it ([`rest_placement`]).
+    pub rest_placement: bool,
 }
 
 impl Default for KernelParams {
@@ -75,6 +80,7 @@ impl Default for KernelParams {
             min_length: 2,
             dp_frames: 2000,
             transition_ratio: 0.25,
+            rest_placement: true,
         }
     }
 }
@@ -104,6 +110,9 @@ pub struct KernelSegmentation {
     /// Frames per chunk when a long sequence was segmented chunk by chunk ([`chunked`]);
     /// 0 when it was segmented whole.
     pub chunk_frames: usize,
+    /// Boundaries moved to the rest near them ([`rest_placement`]); 0 when the step is off
+    /// or the sequence's boundaries do not pass through rest.
+    pub moved_to_rest: usize,
 }
 
 /// Segments the normalised frame vectors (M frames × N values, M ≥ 1) with `params`.
@@ -148,6 +157,9 @@ pub struct KernelTable {
     kernel: SquareMatrix,
     partitions: Partitions,
     features: PenaltyFeatures,
+    /// Each frame's deformation size, for placing boundaries at rest (when the parameters
+    /// ask for it).
+    sizes: Option<Vec<f64>>,
 }
 
 impl KernelTable {
@@ -175,6 +187,9 @@ impl KernelTable {
             kernel,
             partitions,
             features,
+            sizes: params
+                .rest_placement
+                .then(|| embedding::deformation_sizes(normalised)),
         }
     }
 
@@ -197,11 +212,12 @@ impl KernelTable {
             .into_iter()
             .map(|step| {
                 let boundaries = if self.decimation == 1 {
-                    transition::collapse(
+                    let folded = transition::collapse(
                         &self.partitions.boundaries(step.segments),
                         self.kernel.size(),
                         transition_ratio,
-                    )
+                    );
+                    placed_at_rest(folded, self.sizes.as_deref()).0
                 } else {
                     let inside = if step.high.is_finite() {
                         0.5 * (step.low + step.high)
@@ -233,13 +249,42 @@ impl KernelTable {
         penalty: Penalty,
         transition_ratio: f64,
     ) -> KernelSegmentation {
+        let sizes = self.sizes.as_deref();
+        self.segmentation_placed(normalised, penalty, transition_ratio, sizes)
+    }
+
+    /// [`Self::segmentation`] with no boundary placed at rest, whatever the parameters: what
+    /// the study compares the placement with.
+    pub fn segmentation_unplaced(
+        &self,
+        normalised: &StrainMatrix,
+        penalty: Penalty,
+    ) -> KernelSegmentation {
+        self.segmentation_placed(normalised, penalty, self.params.transition_ratio, None)
+    }
+
+    /// The segmentation `penalty` chooses, boundaries placed at rest by `sizes` when given.
+    fn segmentation_placed(
+        &self,
+        normalised: &StrainMatrix,
+        penalty: Penalty,
+        transition_ratio: f64,
+        sizes: Option<&[f64]>,
+    ) -> KernelSegmentation {
         let (params, decimation) = (&self.params, self.decimation);
         let selection = choose(self.partitions.costs(), self.frames, decimation, penalty);
-        let coarse = transition::collapse(
+        let folded = transition::collapse(
             &self.partitions.boundaries(selection.segments),
             self.kernel.size(),
             transition_ratio,
         );
+        // On every frame, boundaries are placed at rest before their strengths are taken;
+        // on every r-th, after they are refined (the strengths are those of the coarse ones).
+        let (coarse, mut moved_to_rest) = if decimation == 1 {
+            placed_at_rest(folded, sizes)
+        } else {
+            (folded, 0)
+        };
         let strengths = strengths(&self.kernel, &coarse)
             .into_iter()
             .map(|s| s * decimation as f64)
@@ -249,7 +294,10 @@ impl KernelTable {
         } else {
             let full: Vec<usize> = coarse.iter().map(|&b| b * decimation).collect();
             let embedded = params.embedding.view(normalised);
-            refine::refine(&embedded, &full, decimation, params, self.bandwidth)
+            let refined = refine::refine(&embedded, &full, decimation, params, self.bandwidth);
+            let (placed, moved) = placed_at_rest(refined, sizes);
+            moved_to_rest = moved;
+            placed
         };
         KernelSegmentation {
             boundaries,
@@ -259,8 +307,24 @@ impl KernelTable {
             selection,
             decimation,
             chunk_frames: 0,
+            moved_to_rest,
         }
     }
+}
+
+/// `boundaries` placed at rest ([`rest_placement`]) by the frames' deformation `sizes`, when
+/// given, and how many of them moved.
+pub(crate) fn placed_at_rest(boundaries: Vec<usize>, sizes: Option<&[f64]>) -> (Vec<usize>, usize) {
+    let Some(sizes) = sizes else {
+        return (boundaries, 0);
+    };
+    let placed = rest_placement::place_at_rest(&boundaries, sizes);
+    let moved = placed
+        .iter()
+        .zip(&boundaries)
+        .filter(|(a, b)| a != b)
+        .count();
+    (placed, moved)
 }
 
 /// Rows 0, r, 2r, … of `values`.

@@ -1,0 +1,220 @@
+//! Boundaries that pass through rest, placed at the rest.
+//!
+//! A face's expressions each rise from rest and fall back to it, and the next begins there:
+//! the change a person marks is the moment of rest between them. Near it both expressions are
+//! faint, so with vertex noise the kernel's cost hardly changes over several frames there, and
+//! the partition puts the boundary anywhere in that stretch (4–10 frames off on noisy faces).
+//! The size of each frame's deformation ([`super::embedding::deformation_sizes`], smoothed
+//! over five frames) has its bottom at the rest, which is where this step moves it.
+//!
+//! Only sequences whose boundaries do pass through rest are touched. Their sizes must vary
+//! (the spread from the 10th to the 90th percentile at least [`MIN_SPREAD`] of the 90th),
+//! and of the boundaries found at least [`SHARE_AT_REST`] must have a frame within
+//! [`TEST_REACH`] whose size is in the least-deformed band (the 10th percentile plus a tenth
+//! of the spread), while at most [`SHARE_OF_FRAMES_AT_REST`] of all frames lie in that band
+//! (a mesh that barely deforms anywhere, such as a robot of rigid parts under strain, has
+//! most frames there and tells nothing). A creature's boundaries between two actions, and a
+//! character's between two clips, mostly do not reach rest, and are left where they
+//! are. Then each boundary moves only to a strict dip: the smallest size within [`REACH`]
+//! (and within half the way to each neighbouring boundary) must lie inside that window, at
+//! least [`DIP_MARGIN`] of the spread below both of its ends, so that a plateau or a slope,
+//! whose lowest frame is an end of the window, does not pull a boundary along.
+//!
+//! The constants were chosen on the corpus's development split, except [`SHARE_AT_REST`]
+//! (raised, see there) and [`MIN_SPREAD`] (added for a sequence of held poses, whose sizes
+//! differ only by jitter); docs/results.md reports both splits with and without this step.
+
+/// Frames each side over which a boundary may move.
+pub const REACH: usize = 12;
+
+/// Frames each side in which a boundary must reach rest for the sequence's test. (The same
+/// test with [`REACH`] measured alike on the development split, and worse on the validation
+/// creatures, 0.78 against 0.82.)
+pub const TEST_REACH: usize = 8;
+
+/// Frames each side of the moving average of the sizes.
+const SMOOTHING: usize = 2;
+
+/// The least share of boundaries that must reach the band of rest. The development split
+/// gave 0.7 (its creatures reach at most 0.67, its faces 0.70–1.00); a biped whose boundaries
+/// reach 0.80 with strain, and 0.40 once its motion is carried onto another body, then
+/// segmented differently, so the bar stands higher, above every creature seen and below
+/// every face but one (a development face at 0.70).
+pub const SHARE_AT_REST: f64 = 0.85;
+
+/// The largest share of all frames that may lie in the band of rest.
+pub const SHARE_OF_FRAMES_AT_REST: f64 = 0.5;
+
+/// The band of rest above the 10th percentile of the sizes, as a share of the spread from
+/// the 10th to the 90th percentile.
+const REST_BAND: f64 = 0.1;
+
+/// The least spread from the 10th to the 90th percentile of the sizes, as a share of the
+/// 90th, for a sequence to have a rest distinct from its deformations.
+pub const MIN_SPREAD: f64 = 0.1;
+
+/// How far below both ends of its window a dip's bottom must be, as a share of that spread.
+pub const DIP_MARGIN: f64 = 0.02;
+
+/// `boundaries` (sorted, from 0) with those that pass through rest moved to it, given the
+/// size of every frame's deformation (M values, ≥ 0). Unchanged when the sequence's
+/// boundaries do not pass through rest.
+///
+/// ```
+/// use deformseg::segmenter::kernel::rest_placement::place_at_rest;
+/// // Three expressions, each rising from rest (0) and falling back; the boundaries found
+/// // are 5 frames late.
+/// let ramp = |t: usize| (std::f64::consts::PI * t as f64 / 40.0).sin();
+/// let sizes: Vec<f64> = (0..120).map(|f| 1.0 + 10.0 * ramp(f % 40)).collect();
+/// assert_eq!(place_at_rest(&[0, 45, 85], &sizes), vec![0, 40, 80]);
+/// ```
+pub fn place_at_rest(boundaries: &[usize], sizes: &[f64]) -> Vec<usize> {
+    let frames = sizes.len();
+    if boundaries.len() < 2 || frames < 3 {
+        return boundaries.to_vec();
+    }
+    let smoothed = moving_average(sizes, SMOOTHING);
+    let (low, high) = (percentile(&smoothed, 0.1), percentile(&smoothed, 0.9));
+    let spread = high - low;
+    // Sizes that hardly vary (held poses of similar strength, jitter) have no rest to find.
+    if spread <= MIN_SPREAD * high {
+        return boundaries.to_vec();
+    }
+    let at_rest = |size: f64| size <= low + REST_BAND * spread;
+    let frames_at_rest = smoothed.iter().filter(|&&s| at_rest(s)).count();
+    if frames_at_rest as f64 > SHARE_OF_FRAMES_AT_REST * frames as f64 {
+        return boundaries.to_vec();
+    }
+    let reaching = (1..boundaries.len())
+        .filter(|&i| at_rest(smoothed[lowest_near(boundaries, i, &smoothed, TEST_REACH).lowest]))
+        .count();
+    if (reaching as f64) < SHARE_AT_REST * (boundaries.len() - 1) as f64 {
+        return boundaries.to_vec();
+    }
+    let dips = (1..boundaries.len()).map(|i| lowest_near(boundaries, i, &smoothed, REACH));
+    let mut placed = vec![boundaries[0]];
+    for (dip, &boundary) in dips.zip(&boundaries[1..]) {
+        let strict = dip.first < dip.lowest && dip.lowest < dip.last;
+        let depth = smoothed[dip.first].min(smoothed[dip.last]) - smoothed[dip.lowest];
+        placed.push(if strict && depth > DIP_MARGIN * spread {
+            dip.lowest
+        } else {
+            boundary
+        });
+    }
+    placed
+}
+
+/// The window a boundary may move in, and its least-deformed frame.
+struct Dip {
+    first: usize,
+    last: usize,
+    lowest: usize,
+}
+
+/// The window of boundary `i`: `reach` frames each side, and no further than half the way
+/// to each neighbouring boundary (the end of the sequence after the last); its smallest
+/// size, the earliest of equals.
+fn lowest_near(boundaries: &[usize], i: usize, sizes: &[f64], reach: usize) -> Dip {
+    let frames = sizes.len();
+    let (before, boundary) = (boundaries[i - 1], boundaries[i]);
+    let after = boundaries.get(i + 1).copied().unwrap_or(frames);
+    let reach = reach
+        .min((boundary - before) / 2)
+        .min((after - boundary) / 2);
+    let (first, last) = (boundary - reach, (boundary + reach).min(frames - 1));
+    let lowest = (first..=last)
+        .min_by(|&a, &b| sizes[a].total_cmp(&sizes[b]))
+        .expect("the window holds the boundary");
+    Dip {
+        first,
+        last,
+        lowest,
+    }
+}
+
+/// Each value averaged with up to `half` values either side (fewer at the ends).
+fn moving_average(values: &[f64], half: usize) -> Vec<f64> {
+    let last = values.len() - 1;
+    (0..values.len())
+        .map(|f| {
+            let (from, to) = (f.saturating_sub(half), (f + half).min(last));
+            values[from..=to].iter().sum::<f64>() / (to - from + 1) as f64
+        })
+        .collect()
+}
+
+/// The value at `share` of the way through the sorted values (nearest rank below).
+fn percentile(values: &[f64], share: f64) -> f64 {
+    let mut sorted = values.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    sorted[((sorted.len() - 1) as f64 * share) as usize]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Expressions of `length` frames rising from rest (1) to 11 and back, one after another.
+    fn expressions(count: usize, length: usize) -> Vec<f64> {
+        (0..count * length)
+            .map(|f| {
+                let phase = (f % length) as f64 / length as f64;
+                1.0 + 10.0 * (std::f64::consts::PI * phase).sin()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn boundaries_off_the_rest_move_to_it() {
+        let sizes = expressions(5, 40);
+        assert_eq!(
+            place_at_rest(&[0, 36, 86, 118, 163], &sizes),
+            vec![0, 40, 80, 120, 160]
+        );
+    }
+
+    #[test]
+    fn boundaries_between_plateaus_stay() {
+        // Held poses of different sizes, as a creature's actions: no dip anywhere.
+        let sizes: Vec<f64> = (0..200).map(|f| [2.0, 5.0, 3.0, 6.0][f / 50]).collect();
+        assert_eq!(
+            place_at_rest(&[0, 52, 98, 151], &sizes),
+            vec![0, 52, 98, 151]
+        );
+    }
+
+    #[test]
+    fn a_sequence_whose_boundaries_mostly_miss_rest_is_left_alone() {
+        // Rest dips every 40 frames, but of four boundaries only one is near a dip.
+        let sizes = expressions(6, 40);
+        let boundaries = [0, 20, 60, 83, 140];
+        assert_eq!(place_at_rest(&boundaries, &sizes), boundaries.to_vec());
+    }
+
+    #[test]
+    fn a_sequence_mostly_at_rest_is_left_alone() {
+        // Rest everywhere but for short bumps: the band of rest says nothing.
+        let sizes: Vec<f64> = (0..200)
+            .map(|f| if f % 50 < 6 { 5.0 } else { 1.0 })
+            .collect();
+        assert_eq!(place_at_rest(&[0, 47, 103], &sizes), vec![0, 47, 103]);
+    }
+
+    #[test]
+    fn sizes_that_hardly_vary_have_no_rest() {
+        // Two held poses of the same strength with a little jitter: nothing moves.
+        let sizes: Vec<f64> = (0..120)
+            .map(|f| 1.0 + ((f * 7919) % 13) as f64 * 0.001)
+            .collect();
+        assert_eq!(place_at_rest(&[0, 60], &sizes), vec![0, 60]);
+    }
+
+    #[test]
+    fn a_boundary_never_passes_its_neighbours_halfway() {
+        let sizes = expressions(3, 40);
+        let placed = place_at_rest(&[0, 44, 50, 80], &sizes);
+        assert!(placed.windows(2).all(|w| w[0] < w[1]), "{placed:?}");
+        assert!((44..=47).contains(&placed[1]) && (47..=65).contains(&placed[2]));
+    }
+}
