@@ -112,23 +112,84 @@ impl ReferenceShape {
         measure: StrainMeasure,
         out: &mut [T],
     ) -> std::result::Result<(), usize> {
-        for (index, ((&triangle, inverse), slot)) in topology
+        let mut tensors = CauchyGreen::default();
+        let chunks = topology
             .triangles
-            .iter()
-            .zip(&self.inverse_edges)
-            .zip(out.iter_mut())
-            .enumerate()
-        {
-            let strain = match inverse {
-                None => 0.0,
-                Some(inverse) => triangle_strain(positions, triangle, inverse, measure),
-            };
-            *slot = T::store(strain);
-            if !slot.finite() {
-                return Err(index);
+            .chunks(STRAIN_CHUNK)
+            .zip(self.inverse_edges.chunks(STRAIN_CHUNK))
+            .zip(out.chunks_mut(STRAIN_CHUNK));
+        for (chunk, ((triangles, inverses), slots)) in chunks.enumerate() {
+            tensors.measure(positions, triangles, inverses);
+            tensors.strains_into(measure, slots);
+            if let Some(first) = slots.iter().position(|slot| !slot.finite()) {
+                return Err(chunk * STRAIN_CHUNK + first);
             }
         }
         Ok(())
+    }
+}
+
+/// Triangles whose tensors are gathered before their strains are computed together.
+const STRAIN_CHUNK: usize = 256;
+
+/// The right Cauchy–Green tensors C = Fᵀ F of up to [`STRAIN_CHUNK`] triangles, in the plane
+/// of each reference triangle, one array per entry: gathered from the vertices first, so that
+/// the strains' square roots then run over contiguous arrays, which the compiler vectorises.
+/// Each value is computed exactly as one triangle alone computes it (the same operations in
+/// the same order; a test checks the bits), so the strains do not depend on the chunking.
+struct CauchyGreen {
+    count: usize,
+    c00: [f64; STRAIN_CHUNK],
+    c01: [f64; STRAIN_CHUNK],
+    c11: [f64; STRAIN_CHUNK],
+}
+
+impl Default for CauchyGreen {
+    fn default() -> Self {
+        Self {
+            count: 0,
+            c00: [0.0; STRAIN_CHUNK],
+            c01: [0.0; STRAIN_CHUNK],
+            c11: [0.0; STRAIN_CHUNK],
+        }
+    }
+}
+
+impl CauchyGreen {
+    /// C of each triangle of `triangles` (at most [`STRAIN_CHUNK`]); the identity, which has
+    /// strain 0 by either measure, for a degenerate one.
+    fn measure(
+        &mut self,
+        positions: &[[f64; 3]],
+        triangles: &[[u32; 3]],
+        inverses: &[Option<[f64; 3]>],
+    ) {
+        self.count = triangles.len();
+        for (i, (&triangle, inverse)) in triangles.iter().zip(inverses).enumerate() {
+            let (c00, c01, c11) = match inverse {
+                None => (1.0, 0.0, 1.0),
+                Some(inverse) => cauchy_green(positions, triangle, inverse),
+            };
+            (self.c00[i], self.c01[i], self.c11[i]) = (c00, c01, c11);
+        }
+    }
+
+    /// The strain of each measured triangle, stored as `T` in `out`.
+    fn strains_into<T: StoredStrain>(&self, measure: StrainMeasure, out: &mut [T]) {
+        let n = self.count;
+        let entries = self.c00[..n].iter().zip(&self.c01[..n]).zip(&self.c11[..n]);
+        match measure {
+            StrainMeasure::Principal => {
+                for (slot, ((&c00, &c01), &c11)) in out.iter_mut().zip(entries) {
+                    *slot = T::store(principal_strain(c00, c01, c11));
+                }
+            }
+            StrainMeasure::Green => {
+                for (slot, ((&c00, &c01), &c11)) in out.iter_mut().zip(entries) {
+                    *slot = T::store(green_strain(c00, c01, c11));
+                }
+            }
+        }
     }
 }
 
@@ -145,31 +206,48 @@ fn inverse_reference_edges(positions: &[[f64; 3]], triangle: [u32; 3]) -> Option
     inverse.iter().all(|v| v.is_finite()).then_some(inverse)
 }
 
-/// The strain of one triangle against its reference (X⁻¹ given).
+/// The strain of one triangle against its reference (X⁻¹ given), by itself: what the chunked
+/// route of [`ReferenceShape::frame_strains`] is checked against.
+#[cfg(test)]
 fn triangle_strain(
     positions: &[[f64; 3]],
     triangle: [u32; 3],
     inverse: &[f64; 3],
     measure: StrainMeasure,
 ) -> f64 {
+    let (c00, c01, c11) = cauchy_green(positions, triangle, inverse);
+    match measure {
+        StrainMeasure::Principal => principal_strain(c00, c01, c11),
+        StrainMeasure::Green => green_strain(c00, c01, c11),
+    }
+}
+
+/// C = Fᵀ F of one triangle against its reference (X⁻¹ given), as (c00, c01, c11).
+#[inline]
+fn cauchy_green(positions: &[[f64; 3]], triangle: [u32; 3], inverse: &[f64; 3]) -> (f64, f64, f64) {
     let (d1, d2) = edges(positions, triangle);
     let [i00, i01, i11] = *inverse;
     // F = E' X⁻¹: column 0 is i00·e1', column 1 is i01·e1' + i11·e2'.
     let f0 = scale(d1, i00);
     let f1 = add(scale(d1, i01), scale(d2, i11));
-    let (c00, c01, c11) = (dot(f0, f0), dot(f0, f1), dot(f1, f1));
-    match measure {
-        StrainMeasure::Principal => {
-            let mean = 0.5 * (c00 + c11);
-            let radius = (0.25 * (c00 - c11) * (c00 - c11) + c01 * c01).sqrt();
-            let stretch_major = (mean + radius).max(0.0).sqrt();
-            let stretch_minor = (mean - radius).max(0.0).sqrt();
-            (stretch_major - 1.0).abs().max((stretch_minor - 1.0).abs())
-        }
-        StrainMeasure::Green => {
-            0.5 * ((c00 - 1.0).powi(2) + 2.0 * c01 * c01 + (c11 - 1.0).powi(2)).sqrt()
-        }
-    }
+    (dot(f0, f0), dot(f0, f1), dot(f1, f1))
+}
+
+/// The principal strain from C: the larger of |λ_i − 1| over the principal stretches λ_i,
+/// the square roots of C's eigenvalues.
+#[inline]
+fn principal_strain(c00: f64, c01: f64, c11: f64) -> f64 {
+    let mean = 0.5 * (c00 + c11);
+    let radius = (0.25 * (c00 - c11) * (c00 - c11) + c01 * c01).sqrt();
+    let stretch_major = (mean + radius).max(0.0).sqrt();
+    let stretch_minor = (mean - radius).max(0.0).sqrt();
+    (stretch_major - 1.0).abs().max((stretch_minor - 1.0).abs())
+}
+
+/// The Green strain from C: the Frobenius norm of E = (C − I) / 2.
+#[inline]
+fn green_strain(c00: f64, c01: f64, c11: f64) -> f64 {
+    0.5 * ((c00 - 1.0).powi(2) + 2.0 * c01 * c01 + (c11 - 1.0).powi(2)).sqrt()
 }
 
 /// A floating-point type strains are stored in.
@@ -386,6 +464,63 @@ mod tests {
             .unwrap();
         assert!(out.iter().all(|s| s.is_finite()), "{out:?}");
         assert_eq!(&out[1..], &[0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn chunked_strains_equal_each_triangle_alone_bit_for_bit() {
+        // More triangles than one chunk, some degenerate (repeated vertices).
+        let mut rng = ChaCha8Rng::seed_from_u64(19);
+        let positions: Vec<[f64; 3]> = (0..400)
+            .map(|_| [rng.random(), rng.random(), rng.random()])
+            .collect();
+        let triangles: Vec<[u32; 3]> = (0..700)
+            .map(|i| {
+                let a = rng.random_range(0..400);
+                let b = if i % 50 == 0 {
+                    a
+                } else {
+                    rng.random_range(0..400)
+                };
+                [a, b, rng.random_range(0..400)]
+            })
+            .collect();
+        let topology = Topology {
+            vertex_count: 400,
+            triangles,
+        };
+        let deformed: Vec<[f64; 3]> = positions
+            .iter()
+            .map(|p| {
+                [
+                    p[0] * 1.2 + 0.1 * p[1],
+                    p[1] * 0.9,
+                    p[2] + 0.3 * p[0] * p[0],
+                ]
+            })
+            .collect();
+        let shape = ReferenceShape::new(&positions, &topology);
+        assert!(shape.degenerate_count() > 0);
+        for measure in [StrainMeasure::Principal, StrainMeasure::Green] {
+            let mut out = vec![f64::NAN; topology.triangle_count()];
+            shape
+                .frame_strains(&deformed, &topology, measure, &mut out)
+                .unwrap();
+            for (i, (&triangle, inverse)) in topology
+                .triangles
+                .iter()
+                .zip(&shape.inverse_edges)
+                .enumerate()
+            {
+                let alone = inverse.as_ref().map_or(0.0, |inv| {
+                    triangle_strain(&deformed, triangle, inv, measure)
+                });
+                assert_eq!(
+                    out[i].to_bits(),
+                    alone.to_bits(),
+                    "triangle {i}, {measure:?}"
+                );
+            }
+        }
     }
 
     #[test]
