@@ -20,15 +20,15 @@ use super::gram::{KernelKind, into_kernel, median_distance};
 use super::partition::Partitions;
 use super::penalty::{Penalty, choose};
 use super::slope_heuristic::Selection;
-use super::{
-    KernelParams, KernelSegmentation, embedding, placed_at_rest, rows, strengths, transition,
-};
+use super::{KernelParams, KernelSegmentation, placed_at_rest, rows, strengths, transition};
 use crate::descriptor::strain::StrainMatrix;
 use crate::dissimilarity::frame::frame_dissimilarity;
 
 /// Segments the normalised frames (M × N, M > `params.dp_frames`) chunk by chunk, with β.
 pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> KernelSegmentation {
-    let embedded = params.embedding.view(normalised);
+    let (embedded, sizes) = params
+        .embedding
+        .view_and_sizes(normalised, params.rest_placement);
     let frames = embedded.frames();
     let length = params.dp_frames.max(8);
     let overlap = length / 4;
@@ -70,9 +70,6 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
     raw.sort_unstable();
     raw.dedup();
     // Transitions are folded on the whole sequence, against its own median segment.
-    let sizes = params
-        .rest_placement
-        .then(|| embedding::deformation_sizes(normalised));
     let (boundaries, moved_to_rest) = placed_at_rest(
         transition::collapse(&raw, frames, params.transition_ratio),
         sizes.as_deref(),

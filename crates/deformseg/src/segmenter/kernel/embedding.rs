@@ -55,9 +55,27 @@ impl Embedding {
     /// assert!(distance(1, 2) < 0.2 && distance(1, 3) > 1.0);
     /// ```
     pub fn view(self, normalised: &StrainMatrix) -> Cow<'_, StrainMatrix> {
+        self.view_and_sizes(normalised, false).0
+    }
+
+    /// [`Self::view`] and, when `with_sizes`, each frame's [`deformation_sizes`]: from one
+    /// fit of the principal patterns when the embedding (directions) needs them anyway.
+    pub fn view_and_sizes(
+        self,
+        normalised: &StrainMatrix,
+        with_sizes: bool,
+    ) -> (Cow<'_, StrainMatrix>, Option<Vec<f64>>) {
         match self {
-            Embedding::Descriptors => Cow::Borrowed(normalised),
-            Embedding::Directions => Cow::Owned(directions(normalised)),
+            Embedding::Descriptors => (
+                Cow::Borrowed(normalised),
+                with_sizes.then(|| deformation_sizes(normalised)),
+            ),
+            Embedding::Directions => {
+                let coordinates = principal_coordinates(normalised);
+                let sizes = sizes_of(&coordinates);
+                let view = directions(&coordinates, &sizes);
+                (Cow::Owned(view), with_sizes.then_some(sizes))
+            }
         }
     }
 }
@@ -69,22 +87,21 @@ pub const COMPONENTS: usize = 16;
 /// Frames fitted for the principal patterns at most (every r-th frame of longer inputs).
 const FITTED_FRAMES: usize = 2000;
 
-/// Per frame, the unit direction of its coordinates on the [`COMPONENTS`] leading principal
-/// patterns of z = 1 − s̄ (uncentred, so that rest stays at the origin); 0 for frames at rest.
-fn directions(normalised: &StrainMatrix) -> StrainMatrix {
-    let frames = normalised.frames();
-    let coordinates = principal_coordinates(normalised);
+/// Per frame, the unit direction of its `coordinates` on the [`COMPONENTS`] leading
+/// principal patterns of z = 1 − s̄ (uncentred, so that rest stays at the origin), given
+/// their lengths `norms`; 0 for frames at rest.
+fn directions(coordinates: &[Vec<f64>], norms: &[f64]) -> StrainMatrix {
+    let frames = coordinates.len();
     let components = coordinates.first().map_or(0, Vec::len);
     if components == 0 {
         return StrainMatrix::from_frame_major(frames, 0, Vec::new());
     }
-    let norms = sizes_of(&coordinates);
-    let floor = noise_floor(&norms);
+    let floor = noise_floor(norms);
     let mut values = vec![0.0f32; frames * components];
     values
         .par_chunks_mut(components)
-        .zip(&coordinates)
-        .zip(&norms)
+        .zip(coordinates)
+        .zip(norms)
         .for_each(|((row, coordinates), &norm)| {
             if norm > 0.0 {
                 for (out, c) in row.iter_mut().zip(coordinates) {

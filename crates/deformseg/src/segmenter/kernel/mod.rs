@@ -167,7 +167,10 @@ impl KernelTable {
     pub fn new(normalised: &StrainMatrix, params: &KernelParams) -> Self {
         let frames = normalised.frames();
         let decimation = frames.div_ceil(params.dp_frames.max(2)).max(1);
-        let sampled = every_nth_frame(&params.embedding.view(normalised), decimation);
+        let (view, sizes) = params
+            .embedding
+            .view_and_sizes(normalised, params.rest_placement);
+        let sampled = every_nth_frame(&view, decimation);
         let distances = frame_dissimilarity(&sampled);
         let spread = median_distance(&distances);
         let features = PenaltyFeatures::new(&sampled, spread);
@@ -187,9 +190,7 @@ impl KernelTable {
             kernel,
             partitions,
             features,
-            sizes: params
-                .rest_placement
-                .then(|| embedding::deformation_sizes(normalised)),
+            sizes,
         }
     }
 
@@ -280,7 +281,7 @@ impl KernelTable {
         );
         // On every frame, boundaries are placed at rest before their strengths are taken;
         // on every r-th, after they are refined (the strengths are those of the coarse ones).
-        let (coarse, mut moved_to_rest) = if decimation == 1 {
+        let (coarse, moved_early) = if decimation == 1 {
             placed_at_rest(folded, sizes)
         } else {
             (folded, 0)
@@ -289,15 +290,13 @@ impl KernelTable {
             .into_iter()
             .map(|s| s * decimation as f64)
             .collect();
-        let boundaries = if decimation == 1 {
-            coarse
+        let (boundaries, moved_to_rest) = if decimation == 1 {
+            (coarse, moved_early)
         } else {
             let full: Vec<usize> = coarse.iter().map(|&b| b * decimation).collect();
             let embedded = params.embedding.view(normalised);
             let refined = refine::refine(&embedded, &full, decimation, params, self.bandwidth);
-            let (placed, moved) = placed_at_rest(refined, sizes);
-            moved_to_rest = moved;
-            placed
+            placed_at_rest(refined, sizes)
         };
         KernelSegmentation {
             boundaries,
