@@ -113,6 +113,22 @@ fn parsers(c: &mut Criterion) {
     whole_folder(c, "Face2-size", &files);
     let mut group = c.benchmark_group("obj folder Face2-size (1472 files)");
     group.sample_size(20);
+    // The floor of any correctly rounded reader: converting the coordinates' decimal text
+    // alone, already split into numbers and in memory.
+    let (text, numbers) = coordinate_texts(&files);
+    group.bench_function("fast-float2 on the coordinates alone, parallel", |b| {
+        b.iter(|| {
+            numbers
+                .par_chunks(4096)
+                .map(|chunk| {
+                    chunk
+                        .iter()
+                        .map(|range| fast_float2::parse::<f64, _>(&text[range.clone()]).unwrap())
+                        .sum::<f64>()
+                })
+                .sum::<f64>()
+        })
+    });
     group.bench_function("MeshFiles::open + every frame, parallel", |b| {
         b.iter(|| {
             let frames = MeshFiles::open(&face2).unwrap();
@@ -123,6 +139,25 @@ fn parsers(c: &mut Criterion) {
         })
     });
     group.finish();
+}
+
+/// Every coordinate's text in the `v` lines of `files`, end to end, and where each is.
+fn coordinate_texts(files: &[PathBuf]) -> (Vec<u8>, Vec<std::ops::Range<usize>>) {
+    let mut text = Vec::new();
+    let mut numbers = Vec::new();
+    for file in files {
+        let bytes = std::fs::read(file).unwrap();
+        for line in bytes.split(|&b| b == b'\n') {
+            if let Some(rest) = line.strip_prefix(b"v ") {
+                for number in rest.split(|&b| b == b' ') {
+                    let start = text.len();
+                    text.extend_from_slice(number);
+                    numbers.push(start..text.len());
+                }
+            }
+        }
+    }
+    (text, numbers)
 }
 
 criterion_group!(benches, parsers);

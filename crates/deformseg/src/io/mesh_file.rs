@@ -76,6 +76,45 @@ impl MeshFormat {
 /// kind (a PC2 or MDD cache's header, glTF, NumPy, a zip) is refused by that name, instead
 /// of being parsed as OBJ text.
 pub fn open(path: &Path) -> Result<MeshFile> {
+    let (bytes, format) = read_with_format(path)?;
+    format.parse(&bytes, path)
+}
+
+/// The first frame of a sequence, read as [`open`] reads it, with its face lines when it is
+/// OBJ (for [`open_frame`]).
+pub fn open_first(path: &Path) -> Result<(MeshFile, Option<obj::FaceLines>)> {
+    let (bytes, format) = read_with_format(path)?;
+    if format == MeshFormat::Obj {
+        let (mesh, face_lines) = obj::parse_first(&bytes, path)?;
+        return Ok((mesh, Some(face_lines)));
+    }
+    Ok((format.parse(&bytes, path)?, None))
+}
+
+/// A later frame of a sequence, read by [`open_frame`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum Frame {
+    /// An OBJ frame whose face lines repeat the first frame's: its triangles are the first
+    /// frame's, so only the positions were read.
+    Repeating(Positions),
+    /// Any other frame, read whole, for the caller to compare with the first.
+    Whole(MeshFile),
+}
+
+/// Reads a later frame of a sequence whose first frame, if OBJ, gave `first_faces`. Errors
+/// are those of [`open`].
+pub fn open_frame(path: &Path, first_faces: Option<&obj::FaceLines>) -> Result<Frame> {
+    let (bytes, format) = read_with_format(path)?;
+    if let (MeshFormat::Obj, Some(first_faces)) = (format, first_faces) {
+        if let Some(positions) = obj::parse_repeating(&bytes, path, first_faces)? {
+            return Ok(Frame::Repeating(positions));
+        }
+    }
+    format.parse(&bytes, path).map(Frame::Whole)
+}
+
+/// The bytes of a mesh file and the format [`open`] reads them in.
+fn read_with_format(path: &Path) -> Result<(Vec<u8>, MeshFormat)> {
     let bytes = crate::io::byte_source::read_file(path)?;
     if let Some(kind) = not_a_mesh(&bytes, path) {
         return Err(crate::error::Error::Unsupported {
@@ -88,7 +127,7 @@ pub fn open(path: &Path) -> Result<MeshFile> {
     } else {
         MeshFormat::from_extension(path).unwrap_or_else(|| sniff(&bytes))
     };
-    format.parse(&bytes, path)
+    Ok((bytes, format))
 }
 
 /// The kind of a file that is not a mesh, from its first bytes (or an MDD's extension).

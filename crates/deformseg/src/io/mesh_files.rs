@@ -7,8 +7,9 @@ use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::io::mesh_file::{self, MeshFile, MeshFormat};
+use crate::io::mesh_file::{self, Frame, MeshFile, MeshFormat};
 use crate::io::natural_order::natural_cmp;
+use crate::io::obj;
 use crate::mesh::{Positions, Topology};
 use crate::sequence::FrameSource;
 
@@ -18,6 +19,9 @@ pub struct MeshFiles {
     files: Vec<PathBuf>,
     topology: Topology,
     first_positions: Positions,
+    /// The first frame's face lines when it is OBJ: later frames that repeat them are read
+    /// without parsing their faces.
+    first_faces: Option<obj::FaceLines>,
 }
 
 impl MeshFiles {
@@ -37,7 +41,7 @@ impl MeshFiles {
             path: PathBuf::from("<empty list>"),
             hint: "no files given",
         })?;
-        let mesh = mesh_file::open(first)?;
+        let (mesh, first_faces) = mesh_file::open_first(first)?;
         if mesh.triangles.is_empty() {
             return Err(Error::NoTriangles {
                 name: first.display().to_string(),
@@ -46,6 +50,7 @@ impl MeshFiles {
         Ok(Self {
             topology: mesh.topology(),
             first_positions: mesh.positions,
+            first_faces,
             files,
         })
     }
@@ -179,9 +184,18 @@ impl FrameSource for MeshFiles {
             return Ok(Cow::Borrowed(&self.first_positions));
         }
         let path = &self.files[index];
-        let mesh = mesh_file::open(path).map_err(|e| e.in_frame(index))?;
-        self.check_connectivity(path, &mesh)?;
-        Ok(Cow::Owned(mesh.positions))
+        let frame = mesh_file::open_frame(path, self.first_faces.as_ref())
+            .map_err(|e| e.in_frame(index))?;
+        match frame {
+            Frame::Repeating(positions) => {
+                check_vertex_count(path, positions.len(), &self.topology, &self.files[0])?;
+                Ok(Cow::Owned(positions))
+            }
+            Frame::Whole(mesh) => {
+                self.check_connectivity(path, &mesh)?;
+                Ok(Cow::Owned(mesh.positions))
+            }
+        }
     }
 
     fn frame_name(&self, index: usize) -> Option<String> {
@@ -278,6 +292,19 @@ mod tests {
             }
             other => panic!("expected a connectivity mismatch, got {other}"),
         }
+    }
+
+    #[test]
+    fn faces_written_differently_with_the_same_triangles_are_accepted() {
+        let same_triangles = "v 0 0 1\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1/1 2/2 3/3\nf -3 -1 -2\n";
+        let dir = folder(&[
+            ("a1.obj", TRIANGLE),
+            ("a2.obj", TRIANGLE),
+            ("a3.obj", same_triangles),
+        ]);
+        let sequence = MeshFiles::open(dir.path()).unwrap();
+        assert_eq!(sequence.frame(1).unwrap()[0], [0.0, 0.0, 0.0]);
+        assert_eq!(sequence.frame(2).unwrap()[0], [0.0, 0.0, 1.0]);
     }
 
     #[test]

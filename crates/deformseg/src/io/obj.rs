@@ -10,13 +10,21 @@
 //! as (v0, v_k, v_k+1); comments after `#`; CRLF line ends. The statements that carry no
 //! geometry for this method (`vt`, `vn`, `vp`, `o`, `g`, `s`, `usemtl`, `mtllib`, `l`, `p`,
 //! and the free-form curve and surface statements) are ignored. Anything else is an error.
+//!
+//! Two fast lanes, for a folder of frames: a plain vertex line (`v x y z`, single spaces) is
+//! read without looking for comments or keywords; and a later frame's face lines, when they
+//! repeat the first frame's byte for byte ([`parse_repeating`]), are compared, not parsed.
+//! Whatever a lane does not accept goes through the general route, so the results and the
+//! errors are the same either way (tests compare the two). What is left is converting the
+//! coordinates' decimal text to correctly rounded `f64`s, most of the time (BENCHMARKS.md).
 
 use std::io::{Read, Write};
+use std::ops::ControlFlow;
 use std::path::Path;
 
 use crate::error::{Error, Result};
 pub use crate::io::mesh_file::MeshFile;
-use crate::mesh::Topology;
+use crate::mesh::{Positions, Topology};
 
 /// Statements ignored because they carry nothing the method uses.
 const IGNORED: &[&[u8]] = &[
@@ -72,27 +80,225 @@ pub fn open(path: &Path) -> Result<MeshFile> {
 /// Parses OBJ text held in memory; `path` names the file in errors. A UTF-8 byte-order mark
 /// at the start (which some Windows tools write) is skipped.
 pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
-    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
-    let mut mesh = MeshFile {
-        positions: Vec::with_capacity(bytes.len() / 40),
+    parse_recording(bytes, path, None)
+}
+
+/// The face lines of a sequence's first OBJ frame, byte for byte, each with the number of
+/// vertices read before it (which gives relative indices their meaning). A later frame whose
+/// face lines repeat these has the first frame's triangles, so they need not be parsed again:
+/// exporters write the same face text into every frame, and on small meshes those lines are a
+/// quarter of the bytes and more of the parsing time.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FaceLines {
+    /// Every face line's bytes, each followed by `\n`.
+    text: Vec<u8>,
+    /// Where each face line ends in `text`, its `\n` included.
+    ends: Vec<usize>,
+    /// The vertices read before each face line.
+    vertices_before: Vec<usize>,
+}
+
+impl FaceLines {
+    /// The face line of rank `index` followed by `\n`, and the vertices read before it.
+    fn get(&self, index: usize) -> Option<(&[u8], usize)> {
+        let end = *self.ends.get(index)?;
+        let start = index
+            .checked_sub(1)
+            .map_or(0, |previous| self.ends[previous]);
+        Some((&self.text[start..end], self.vertices_before[index]))
+    }
+
+    fn push(&mut self, raw: &[u8], vertices_before: usize) {
+        self.text.extend_from_slice(raw);
+        self.text.push(b'\n');
+        self.ends.push(self.text.len());
+        self.vertices_before.push(vertices_before);
+    }
+
+    fn len(&self) -> usize {
+        self.ends.len()
+    }
+}
+
+/// Parses a sequence's first frame like [`parse`], and also returns its face lines for
+/// [`parse_repeating`].
+pub fn parse_first(bytes: &[u8], path: &Path) -> Result<(MeshFile, FaceLines)> {
+    let mut face_lines = FaceLines::default();
+    let mesh = parse_recording(bytes, path, Some(&mut face_lines))?;
+    Ok((mesh, face_lines))
+}
+
+/// Parses a later frame of the sequence whose first frame gave `first`: its positions, when
+/// every face line repeats `first`'s line of the same rank (after as many vertices) and there
+/// are as many; `None` when some face line differs, for the caller to [`parse`] the file in
+/// full and name the differing triangle. Every other line is checked as [`parse`] checks it,
+/// with the same errors.
+pub fn parse_repeating(bytes: &[u8], path: &Path, first: &FaceLines) -> Result<Option<Positions>> {
+    let mut positions = Vec::with_capacity(bytes.len() / 40);
+    let mut repeating = Repeating { first, next: 0 };
+    let flow = scan(bytes, path, &mut positions, &mut repeating)?;
+    Ok((flow.is_continue() && repeating.next == first.len()).then_some(positions))
+}
+
+/// [`parse`], recording the face lines when asked.
+fn parse_recording(bytes: &[u8], path: &Path, record: Option<&mut FaceLines>) -> Result<MeshFile> {
+    let mut positions = Vec::with_capacity(bytes.len() / 40);
+    let mut parsing = Parsing {
+        path,
         triangles: Vec::with_capacity(bytes.len() / 20),
         triangle_lines: Vec::new(),
+        polygon: Vec::with_capacity(8),
+        highest: (0, 0),
+        record,
     };
-    let mut polygon = Vec::with_capacity(8);
-    let mut highest = (0u32, 0usize); // largest positive index seen, and its line
-    for (index, raw) in lines(bytes).enumerate() {
-        let line = index + 1;
+    // Parsing never stops the scan, so its flow says nothing.
+    let _ = scan(bytes, path, &mut positions, &mut parsing)?;
+    let (index, line) = parsing.highest;
+    if index as usize > positions.len() {
+        return Err(Error::Parse {
+            path: path.to_path_buf(),
+            line,
+            message: format!(
+                "vertex index {index} is out of range: the file has {} vertices",
+                positions.len()
+            ),
+        });
+    }
+    Ok(MeshFile {
+        positions,
+        triangles: parsing.triangles,
+        triangle_lines: parsing.triangle_lines,
+    })
+}
+
+/// A face statement met by [`scan`]'s general route.
+struct FaceLine<'a> {
+    /// The whole line, comment included, without its line end.
+    raw: &'a [u8],
+    /// The text after `f`, comment removed.
+    rest: &'a [u8],
+    /// Vertices read before this line.
+    vertices_before: usize,
+    /// 1-based line number.
+    line: usize,
+}
+
+/// What [`scan`] does with face lines.
+trait Faces {
+    /// How many bytes at the start of `remaining` (a line's start, its line end included)
+    /// are a face line taken without the general route, if any.
+    fn take_repeated(&mut self, _remaining: &[u8], _vertices_before: usize) -> Option<usize> {
+        None
+    }
+
+    /// A face line read by the general route; `Break` stops the scan.
+    fn face(&mut self, face: FaceLine<'_>) -> Result<ControlFlow<()>>;
+}
+
+/// Faces parsed into triangles, and recorded when asked.
+struct Parsing<'a> {
+    path: &'a Path,
+    /// Triangles so far (0-based vertex indices).
+    triangles: Vec<[u32; 3]>,
+    /// The 1-based line of each triangle's face.
+    triangle_lines: Vec<u32>,
+    /// The current face's resolved indices.
+    polygon: Vec<u32>,
+    /// The largest 1-based positive index seen, and its line.
+    highest: (u32, usize),
+    record: Option<&'a mut FaceLines>,
+}
+
+impl Faces for Parsing<'_> {
+    fn face(&mut self, face: FaceLine<'_>) -> Result<ControlFlow<()>> {
+        self.polygon.clear();
+        parse_face(
+            face.rest,
+            face.vertices_before,
+            &mut self.polygon,
+            &mut self.highest,
+            face.line,
+        )
+        .map_err(|message| Error::Parse {
+            path: self.path.to_path_buf(),
+            line: face.line,
+            message,
+        })?;
+        let line = u32::try_from(face.line).unwrap_or(u32::MAX);
+        let polygon = &self.polygon;
+        for k in 1..polygon.len() - 1 {
+            self.triangles
+                .push([polygon[0], polygon[k], polygon[k + 1]]);
+            self.triangle_lines.push(line);
+        }
+        if let Some(record) = self.record.as_deref_mut() {
+            record.push(face.raw, face.vertices_before);
+        }
+        Ok(ControlFlow::Continue(()))
+    }
+}
+
+/// Faces compared with a first frame's, byte for byte.
+struct Repeating<'a> {
+    first: &'a FaceLines,
+    /// The rank of the next face line.
+    next: usize,
+}
+
+impl Faces for Repeating<'_> {
+    fn take_repeated(&mut self, remaining: &[u8], vertices_before: usize) -> Option<usize> {
+        let (expected, before) = self.first.get(self.next)?;
+        let without_end = &expected[..expected.len() - 1];
+        let repeated = before == vertices_before
+            && (remaining.starts_with(expected) || remaining == without_end);
+        self.next += usize::from(repeated);
+        repeated.then_some(expected.len().min(remaining.len()))
+    }
+
+    fn face(&mut self, _: FaceLine<'_>) -> Result<ControlFlow<()>> {
+        // Every face line that repeats the first frame's was taken by `take_repeated`.
+        Ok(ControlFlow::Break(()))
+    }
+}
+
+/// Reads every statement of `bytes`: vertices into `positions`, faces handed to `faces`,
+/// which may take them before the general route or stop the scan. A plain vertex line (`v x y z` with single spaces) takes a fast
+/// lane that never looks for comments or keywords; any other line, including a vertex line
+/// that fast lane does not accept, goes through the general route, which gives the errors.
+fn scan(
+    bytes: &[u8],
+    path: &Path,
+    positions: &mut Positions,
+    faces: &mut impl Faces,
+) -> Result<ControlFlow<()>> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let mut at = 0;
+    let mut line = 0;
+    while at <= bytes.len() {
+        line += 1;
+        let remaining = &bytes[at..];
+        if let Some((position, used)) = plain_vertex(remaining) {
+            positions.push(position);
+            at += used;
+            continue;
+        }
+        if let Some(used) = faces.take_repeated(remaining, positions.len()) {
+            at += used;
+            continue;
+        }
+        let end = memchr::memchr(b'\n', remaining).unwrap_or(remaining.len());
+        let raw = &remaining[..end];
+        at += end + 1;
         let error = |message: String| Error::Parse {
             path: path.to_path_buf(),
             line,
             message,
         };
-        let text = strip_comment(raw);
-        let (keyword, rest) = split_keyword(text);
+        let (keyword, rest) = split_keyword(strip_comment(raw));
         match keyword {
             b"" => {}
             b"v" => {
-                let vertex = mesh.positions.len();
+                let vertex = positions.len();
                 let position = parse_vertex(rest).map_err(error)?;
                 if position.iter().any(|c| !c.is_finite()) {
                     return Err(Error::NonFiniteCoordinate {
@@ -102,17 +308,17 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
                         vertex,
                     });
                 }
-                mesh.positions.push(position);
+                positions.push(position);
             }
             b"f" => {
-                polygon.clear();
-                parse_face(rest, mesh.positions.len(), &mut polygon, &mut highest, line)
-                    .map_err(error)?;
-                let line = u32::try_from(line).unwrap_or(u32::MAX);
-                for k in 1..polygon.len() - 1 {
-                    mesh.triangles
-                        .push([polygon[0], polygon[k], polygon[k + 1]]);
-                    mesh.triangle_lines.push(line);
+                let face = FaceLine {
+                    raw,
+                    rest,
+                    vertices_before: positions.len(),
+                    line,
+                };
+                if faces.face(face)?.is_break() {
+                    return Ok(ControlFlow::Break(()));
                 }
             }
             other if IGNORED.contains(&other) => {}
@@ -124,33 +330,37 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
             }
         }
     }
-    let (index, line) = highest;
-    if index as usize > mesh.positions.len() {
-        return Err(Error::Parse {
-            path: path.to_path_buf(),
-            line,
-            message: format!(
-                "vertex index {index} is out of range: the file has {} vertices",
-                mesh.positions.len()
-            ),
-        });
-    }
-    Ok(mesh)
+    Ok(ControlFlow::Continue(()))
 }
 
-/// The lines of `bytes`, split at `\n` with SIMD search (memchr).
-fn lines(bytes: &[u8]) -> impl Iterator<Item = &[u8]> {
-    let mut start = 0;
-    let mut ends = memchr::memchr_iter(b'\n', bytes);
-    std::iter::from_fn(move || {
-        if start > bytes.len() {
-            return None;
+/// A vertex line of the plainest form, `v x y z` with single spaces and finite numbers,
+/// ended by `\n`, `\r\n` or the end of the text: the position and the bytes used, line end
+/// included. `None` for anything else, which the general route then reads (or rejects with
+/// the error that names what is wrong), so this lane accepts only what that route accepts
+/// alike.
+fn plain_vertex(text: &[u8]) -> Option<([f64; 3], usize)> {
+    if !text.starts_with(b"v ") {
+        return None;
+    }
+    let mut at = 2;
+    let mut position = [0.0; 3];
+    for (axis, slot) in position.iter_mut().enumerate() {
+        if axis > 0 {
+            (text.get(at) == Some(&b' ')).then_some(())?;
+            at += 1;
         }
-        let end = ends.next().unwrap_or(bytes.len());
-        let line = &bytes[start..end];
-        start = end + 1;
-        Some(line)
-    })
+        let (value, used) = fast_float2::parse_partial::<f64, _>(&text[at..]).ok()?;
+        (used > 0 && value.is_finite()).then_some(())?;
+        *slot = value;
+        at += used;
+    }
+    let end = match text.get(at..at + 2) {
+        None if at == text.len() => at,
+        _ if text.get(at) == Some(&b'\n') => at + 1,
+        Some(b"\r\n") => at + 2,
+        _ => return None,
+    };
+    Some((position, end))
 }
 
 /// The line without its comment and without a trailing carriage return.
@@ -391,6 +601,143 @@ mod tests {
                 }
                 other => panic!("{bad}: expected a non-finite error, got {other}"),
             }
+        }
+    }
+
+    /// The general route's reading of a vertex line.
+    fn general_vertex(line: &[u8]) -> std::result::Result<[f64; 3], String> {
+        let (keyword, rest) = split_keyword(strip_comment(line));
+        assert_eq!(keyword, b"v");
+        parse_vertex(rest)
+    }
+
+    #[test]
+    fn plain_vertex_lane_agrees_with_the_general_route() {
+        let lines: &[&[u8]] = &[
+            b"v 1 2 3",
+            b"v 1 2 3\n",
+            b"v 1 2 3\r\n",
+            b"v -0.25 1e5 -2.5E-3",
+            b"v .5 5. -0",
+            b"v +1 2 3",
+            b"v 0.000000000000000011758499862494746 1.553152170744897 -1\n",
+            b"v 1  2 3",
+            b"v\t1 2 3",
+            b"v 1 2 3 # a comment",
+            b"v 1 2 3#c",
+            b"v 1 2 3 4",
+            b"v 1 2 3 0.5 0.5 0.5",
+            b"v 1 2 3 \n",
+            b"v 1 2 3\r",
+            b"v 1.5-2 3 4",
+            b"v 1 2 3x",
+            b"v 1,5 2 3",
+            b"v 0x10 0 0",
+            b"v 1 2",
+            b"v nan 0 0",
+            b"v 1e999 0 0",
+            b"v inf 0 0",
+        ];
+        for &line in lines {
+            let shown = String::from_utf8_lossy(line);
+            let Some((position, used)) = plain_vertex(line) else {
+                continue;
+            };
+            let end = memchr::memchr(b'\n', line).map_or(line.len(), |n| n + 1);
+            assert_eq!(used, end, "{shown:?}");
+            let general =
+                general_vertex(&line[..memchr::memchr(b'\n', line).unwrap_or(line.len())]);
+            assert_eq!(Ok(position), general, "{shown:?}");
+        }
+        // Each of these is taken by the fast lane, which must not be left to the general route.
+        for line in [&b"v 1 2 3"[..], b"v 1 2 3\r\n", b"v -0.25 1e5 -2.5E-3\n"] {
+            assert!(
+                plain_vertex(line).is_some(),
+                "{:?}",
+                String::from_utf8_lossy(line)
+            );
+        }
+    }
+
+    #[test]
+    fn plain_vertex_lane_leaves_every_doubtful_line_to_the_general_route() {
+        for line in [
+            &b"v 1.5-2 3 4"[..],
+            b"v 1 2 3x",
+            b"v nan 0 0",
+            b"v 1e999 0 0",
+            b"v 1 2",
+            b"v 1 2 3 # comment",
+            b"v\t1 2 3",
+            b" v 1 2 3",
+        ] {
+            assert!(
+                plain_vertex(line).is_none(),
+                "{:?}",
+                String::from_utf8_lossy(line)
+            );
+        }
+    }
+
+    /// A frame of a small sequence: four vertices moved by `shift`, then `faces`.
+    fn frame_text(shift: f64, faces: &str) -> String {
+        format!("v 0 0 {shift}\nv 1 0 0\nv 0 1 0\r\nv 1 1 {shift}\n{faces}")
+    }
+
+    #[test]
+    fn repeating_frames_read_the_positions_parse_reads() {
+        let faces = "# faces\nf 1 2 3\nf 2/2 4/4 3/3\r\nf -4 -3 -1";
+        let (first, face_lines) =
+            parse_first(frame_text(0.0, faces).as_bytes(), Path::new("a")).unwrap();
+        assert_eq!(
+            first,
+            parse(frame_text(0.0, faces).as_bytes(), Path::new("a")).unwrap()
+        );
+        for shift in [0.5, -2.0e-7, 1.0 / 3.0] {
+            let text = frame_text(shift, faces);
+            let repeated = parse_repeating(text.as_bytes(), Path::new("b"), &face_lines).unwrap();
+            let parsed = parse(text.as_bytes(), Path::new("b")).unwrap();
+            assert_eq!(repeated, Some(parsed.positions));
+            assert_eq!(parsed.triangles, first.triangles);
+        }
+    }
+
+    #[test]
+    fn repeating_frames_with_other_faces_are_left_to_the_full_parse() {
+        let faces = "f 1 2 3\nf 2 4 3\n";
+        let (_, face_lines) =
+            parse_first(frame_text(0.0, faces).as_bytes(), Path::new("a")).unwrap();
+        let differing = [
+            frame_text(1.0, "f 1 2 3\nf 2 3 4\n"),
+            frame_text(1.0, "f 1 2 3\n"),
+            frame_text(1.0, "f 1 2 3\nf 2 4 3\nf 1 2 4\n"),
+            frame_text(1.0, "f 1 2 3\nf  2 4 3\n"),
+            // The same text after another vertex count: relative indices would change meaning.
+            format!("{}v 2 2 2\nf 2 4 3\n", frame_text(1.0, "f 1 2 3\n")),
+        ];
+        for text in &differing {
+            assert_eq!(
+                parse_repeating(text.as_bytes(), Path::new("b"), &face_lines).unwrap(),
+                None,
+                "{text:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn repeating_frames_report_the_errors_parse_reports() {
+        let faces = "f 1 2 3\nf 2 4 3\n";
+        let (_, face_lines) =
+            parse_first(frame_text(0.0, faces).as_bytes(), Path::new("a")).unwrap();
+        for bad in [
+            "v 0 0 0\nv 1 x 0\nv 0 1 0\nv 1 1 1\nf 1 2 3\nf 2 4 3\n",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 inf\nf 1 2 3\nf 2 4 3\n",
+            "v 0 0 0\nv 1 0 0\nbogus\nv 0 1 0\nv 1 1 1\nf 1 2 3\nf 2 4 3\n",
+        ] {
+            let repeated =
+                parse_repeating(bad.as_bytes(), Path::new("b"), &face_lines).unwrap_err();
+            let parsed = parse(bad.as_bytes(), Path::new("b")).unwrap_err();
+            assert_eq!(repeated.to_string(), parsed.to_string());
         }
     }
 

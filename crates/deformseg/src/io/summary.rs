@@ -89,8 +89,15 @@ pub struct AutoParameters {
     pub strain: StrainMeasure,
     /// δ of eq. (1) of every kind of the descriptor, by kind.
     pub sigma_per_kind: BTreeMap<&'static str, f64>,
-    /// What the kernel compared: `descriptors` (the frame vectors) or `directions`.
+    /// What the kernel compared for the boundaries given: `descriptors` (the frame vectors)
+    /// or `directions`.
     pub embedding: Embedding,
+    /// Whether the boundaries found first, with the parameters' own embedding (directions by
+    /// default), pass through rest, the moments between two deformations.
+    pub through_rest: bool,
+    /// The embedding a sequence whose first boundaries do not pass through rest is segmented
+    /// again with (`descriptors` by default; `null`: none).
+    pub embedding_off_rest: Option<Embedding>,
     /// The kernel: `gaussian` or `linear`.
     pub kernel: KernelKind,
     /// The Gaussian kernel's bandwidth h, the median D_f (0 for the linear kernel).
@@ -211,7 +218,9 @@ impl Summary {
             descriptor: params.descriptor(),
             strain: params.strain(),
             sigma_per_kind: by_kind(&run.sigmas),
-            embedding: kernel.embedding,
+            embedding: found.embedding,
+            through_rest: found.through_rest,
+            embedding_off_rest: kernel.embedding_off_rest,
             kernel: kernel.kernel,
             bandwidth: found.bandwidth,
             penalty: kernel.penalty.name(),
