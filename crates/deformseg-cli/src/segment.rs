@@ -319,6 +319,13 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
             a.bandwidth,
             a.penalty
         );
+        if !a.through_rest && a.embedding_off_rest == Some(a.embedding) {
+            out += &format!(
+                "segmented on {}: its boundaries on directions do not pass through rest (not a \
+                 face's expressions)\n",
+                a.embedding.name()
+            );
+        }
         if a.moved_to_rest > 0 {
             out += &format!(
                 "{} boundaries moved to the rest between two deformations (the sequence's \

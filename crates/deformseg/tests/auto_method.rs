@@ -12,11 +12,13 @@ use deformseg::params::Params;
 use deformseg::pipeline::{Reference, normalised_descriptors};
 use deformseg::progress::Silent;
 use deformseg::segmenter::auto;
+use deformseg::segmenter::kernel::embedding::Embedding;
 use deformseg::segmenter::kernel::gram::{KernelKind, into_kernel, median_distance};
 use deformseg::segmenter::kernel::partition::{Partitions, segment_cost};
 use deformseg::segmenter::kernel::penalty::{Penalty, choose};
 use deformseg::segmenter::kernel::{KernelParams, KernelTable, segment};
 use deformseg::sequence::{FrameSource, Sequence};
+use deformseg::synth::crossfade::{Crossfade, CrossfadeConfig};
 use deformseg::synth::deformation_transfer::transfer;
 use deformseg::synth::face::{Face, FaceConfig};
 use deformseg::synth::{Animation, BodyPlan, SynthConfig, creature};
@@ -143,6 +145,69 @@ fn creatures_boundaries_are_not_placed_at_rest() {
     }
 }
 
+#[test]
+fn faces_stay_on_directions_and_creatures_and_characters_switch_to_descriptors() {
+    // Seeds outside both splits.
+    let faces = [3003, 3004].map(|seed| {
+        Face::new(&FaceConfig {
+            seed,
+            frames: 700,
+            noise: 0.0002,
+            ..FaceConfig::default()
+        })
+    });
+    for face in &faces {
+        let found = run(face, Descriptor::Strain).found;
+        assert!(found.through_rest);
+        assert_eq!(found.embedding, Embedding::Directions);
+    }
+    let params = Params::default().validate().unwrap();
+    for (seed, body) in [(506, BodyPlan::Quadruped), (507, BodyPlan::Biped)] {
+        let animation = Animation::new(&SynthConfig {
+            seed,
+            body,
+            ..SynthConfig::default()
+        });
+        let values = normalised_descriptors(&animation, &Reference::Frame(0), &params, &Silent)
+            .unwrap()
+            .values;
+        let found = segment(&values, &KernelParams::default());
+        assert!(!found.through_rest, "seed {seed}");
+        assert_eq!(found.embedding, Embedding::Descriptors, "seed {seed}");
+        // Exactly the segmentation on descriptors, with nothing placed at rest.
+        let again = KernelParams::default()
+            .off_rest()
+            .expect("a second embedding");
+        assert_eq!(found, segment(&values, &again), "seed {seed}");
+        // And not what directions alone give, or the switch would be idle.
+        let directions = KernelParams {
+            embedding_off_rest: None,
+            ..KernelParams::default()
+        };
+        assert_eq!(
+            segment(&values, &directions).embedding,
+            Embedding::Directions
+        );
+    }
+}
+
+#[test]
+fn crossfaded_characters_switch_to_descriptors() {
+    let test = "crossfaded_characters_switch_to_descriptors";
+    let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
+        return;
+    };
+    // A seed outside both splits of the corpus.
+    let config = CrossfadeConfig {
+        seed: 2001,
+        ..CrossfadeConfig::default()
+    };
+    let robot = Crossfade::open(&path, &config, &[]).unwrap();
+    let found = run(&robot, Descriptor::Strain).found;
+    assert!(!found.through_rest);
+    assert_eq!(found.embedding, Embedding::Descriptors);
+}
+
 /// The creature moved rigidly as a whole: a rotation about a tilted axis and a translation,
 /// different in every frame.
 fn rigidly_moved(sequence: &Sequence) -> Sequence {
@@ -262,6 +327,11 @@ fn chunked_and_whole_routes_agree_within_a_frame() {
         },
     );
     assert_eq!((whole.chunk_frames, chunked.chunk_frames), (0, 300));
+    // A creature's boundaries do not pass through rest, on either route.
+    assert_eq!(
+        (whole.embedding, chunked.embedding),
+        (Embedding::Descriptors, Embedding::Descriptors)
+    );
     assert_eq!(
         whole.boundaries.len(),
         chunked.boundaries.len(),

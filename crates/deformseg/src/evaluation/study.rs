@@ -29,6 +29,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::descriptor::Descriptor;
+use crate::descriptor::strain::StrainMatrix;
 use crate::error::Result;
 use crate::evaluation::corpus::{Entry, Family, Split, corpus};
 use crate::evaluation::fit_theta::{ThetaInterval, auto_theta1, fit, sweep};
@@ -42,7 +43,7 @@ use crate::segmenter::kernel::embedding::Embedding;
 use crate::segmenter::kernel::penalty::{PathStep, PenalisedPath, Penalty};
 use crate::segmenter::kernel::penalty_features::PenaltyFeatures;
 use crate::segmenter::kernel::slope_heuristic::PenaltyShape;
-use crate::segmenter::kernel::{KernelParams, KernelTable, in_chunks, segment};
+use crate::segmenter::kernel::{KernelParams, KernelSegmentation, KernelTable, in_chunks, segment};
 use crate::segmenter::paper::consensus::persistent_boundaries;
 
 /// The descriptors studied.
@@ -85,9 +86,15 @@ fn shipped_index() -> usize {
     EMBEDDINGS.len() * TRANSITION_RATIOS.len() * PER_TABLE
 }
 
-/// The index of the shipped configuration without its placement at rest, last.
+/// The index of the shipped configuration without its placement at rest.
 fn without_rest_index() -> usize {
     shipped_index() + 1
+}
+
+/// The index of the shipped configuration on its first embedding (directions) for every
+/// sequence, never switching to [`KernelParams::embedding_off_rest`], last.
+fn one_embedding_index() -> usize {
+    shipped_index() + 2
 }
 
 /// The range of θ1 over which boundaries must persist, (low, high].
@@ -112,7 +119,8 @@ struct Measured {
     truth: Vec<usize>,
     intervals: Vec<ThetaInterval>,
     /// Boundaries per (embedding, ratio, penalty) ([`kernel_index`]), then the shipped
-    /// configuration's, then the shipped configuration's without placement at rest.
+    /// configuration's, then the shipped configuration's without placement at rest, then
+    /// its on one embedding for every sequence ([`shipped_runs`]).
     kernel: Vec<Vec<usize>>,
     /// Per embedding: the sequence's features and its penalised path at the shipped
     /// transition ratio.
@@ -309,6 +317,13 @@ pub fn run_on(
             "auto, as shipped but no boundary placed at rest".into(),
             &|m| m.kernel[without_rest_index()].clone(),
         ));
+        candidates.push(table(
+            format!(
+                "auto, as shipped but on {} for every sequence",
+                KernelParams::default().embedding.name()
+            ),
+            &|m| m.kernel[one_embedding_index()].clone(),
+        ));
         for (b, method) in BASELINES.iter().enumerate() {
             candidates.push(table(format!("{} (defaults)", method.name()), &|m| {
                 m.baselines[b].clone()
@@ -382,7 +397,9 @@ fn measure(
     let shipped_params = KernelParams::default();
     let mut kernel = Vec::new();
     let mut paths = Vec::new();
-    let mut shipped = None;
+    // Per embedding, the shipped penalty's segmentation with and without placement at rest,
+    // when the shipped method runs through one table: no second DP for it.
+    let mut whole = Vec::new();
     for embedding in EMBEDDINGS {
         let kernel_params = KernelParams {
             embedding,
@@ -402,33 +419,15 @@ fn measure(
                 );
             }
         }
-        // The shipped method's own table, when it runs through one: no second DP for it.
-        if kernel_params == shipped_params && !in_chunks(frames, &shipped_params) {
-            shipped = Some((
-                table
-                    .segmentation(&normalised, shipped_params.penalty)
-                    .boundaries,
-                table
-                    .segmentation_unplaced(&normalised, shipped_params.penalty)
-                    .boundaries,
+        if !in_chunks(frames, &shipped_params) {
+            whole.push((
+                embedding,
+                table.segmentation(&normalised, shipped_params.penalty),
+                table.segmentation_unplaced(&normalised, shipped_params.penalty),
             ));
         }
     }
-    let (shipped, unplaced) = match shipped {
-        Some(pair) => pair,
-        None => {
-            let without_rest = KernelParams {
-                rest_placement: false,
-                ..shipped_params
-            };
-            (
-                segment(&normalised, &shipped_params).boundaries,
-                segment(&normalised, &without_rest).boundaries,
-            )
-        }
-    };
-    kernel.push(shipped);
-    kernel.push(unplaced);
+    kernel.extend(shipped_runs(&normalised, &shipped_params, &whole));
     let features = Features::new(
         frames,
         normalised.triangles(),
@@ -456,6 +455,51 @@ fn measure(
         paths,
         baselines,
     }))
+}
+
+/// The shipped method's boundaries, without placement at rest, and on its first embedding
+/// for every sequence (the last three rows of [`Measured::kernel`]): composed from the
+/// tables' `whole` segmentations (embedding, placed, unplaced) as [`segment`] composes
+/// them, or by [`segment`] itself when it takes the sequence in chunks.
+fn shipped_runs(
+    normalised: &StrainMatrix,
+    shipped: &KernelParams,
+    whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
+) -> [Vec<usize>; 3] {
+    let one_embedding = KernelParams {
+        embedding_off_rest: None,
+        ..*shipped
+    };
+    if whole.is_empty() {
+        let without_rest = KernelParams {
+            rest_placement: false,
+            ..*shipped
+        };
+        return [shipped, &without_rest, &one_embedding]
+            .map(|params| segment(normalised, params).boundaries);
+    }
+    let of = |embedding: Embedding| {
+        whole
+            .iter()
+            .find(|w| w.0 == embedding)
+            .expect("every embedding has its table")
+    };
+    let (_, placed, unplaced) = of(shipped.embedding);
+    match shipped.off_rest() {
+        Some(other) if !placed.through_rest => {
+            let (_, _, again) = of(other.embedding);
+            [
+                again.boundaries.clone(),
+                again.boundaries.clone(),
+                placed.boundaries.clone(),
+            ]
+        }
+        _ => [
+            placed.boundaries.clone(),
+            unplaced.boundaries.clone(),
+            placed.boundaries.clone(),
+        ],
+    }
 }
 
 /// The development split of `runs`.
@@ -680,5 +724,68 @@ fn split_name(split: Split) -> &'static str {
     match split {
         Split::Development => "development",
         Split::Validation => "validation",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pipeline::normalised_descriptors;
+    use crate::progress::Silent;
+    use crate::sequence::FrameSource;
+    use crate::synth::face::{Face, FaceConfig};
+    use crate::synth::{Animation, SynthConfig};
+
+    /// The tables' segmentations at the shipped penalty, as [`measure`] keeps them.
+    fn whole(
+        normalised: &StrainMatrix,
+    ) -> Vec<(Embedding, KernelSegmentation, KernelSegmentation)> {
+        let shipped = KernelParams::default();
+        EMBEDDINGS
+            .iter()
+            .map(|&embedding| {
+                let table = KernelTable::new(
+                    normalised,
+                    &KernelParams {
+                        embedding,
+                        ..shipped
+                    },
+                );
+                (
+                    embedding,
+                    table.segmentation(normalised, shipped.penalty),
+                    table.segmentation_unplaced(normalised, shipped.penalty),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_shipped_rows_from_the_tables_are_those_segment_gives() {
+        // A face (its boundaries pass through rest) and a creature (they do not), seeds
+        // outside both splits.
+        let face = Face::new(&FaceConfig {
+            seed: 3005,
+            frames: 500,
+            ..FaceConfig::default()
+        });
+        let animation = Animation::new(&SynthConfig {
+            seed: 508,
+            ..SynthConfig::default()
+        });
+        let sources: [&dyn FrameSource; 2] = [&face, &animation];
+        let params = Params::default().validate().unwrap();
+        let shipped = KernelParams::default();
+        let mut switched = Vec::new();
+        for source in sources {
+            let values = normalised_descriptors(source, &Reference::Frame(0), &params, &Silent)
+                .unwrap()
+                .values;
+            let from_tables = shipped_runs(&values, &shipped, &whole(&values));
+            let from_segment = shipped_runs(&values, &shipped, &[]);
+            assert_eq!(from_tables, from_segment);
+            switched.push(segment(&values, &shipped).embedding != shipped.embedding);
+        }
+        assert_eq!(switched, [false, true]);
     }
 }

@@ -28,7 +28,7 @@ use crate::dissimilarity::frame::frame_dissimilarity;
 pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> KernelSegmentation {
     let (embedded, sizes) = params
         .embedding
-        .view_and_sizes(normalised, params.rest_placement);
+        .view_and_sizes(normalised, params.needs_sizes());
     let frames = embedded.frames();
     let length = params.dp_frames.max(8);
     let overlap = length / 4;
@@ -70,9 +70,10 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
     raw.sort_unstable();
     raw.dedup();
     // Transitions are folded on the whole sequence, against its own median segment.
-    let (boundaries, moved_to_rest) = placed_at_rest(
+    let (boundaries, moved_to_rest, through_rest) = placed_at_rest(
         transition::collapse(&raw, frames, params.transition_ratio),
         sizes.as_deref(),
+        params.rest_placement,
     );
     let strengths = (1..boundaries.len())
         .into_par_iter()
@@ -90,6 +91,8 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
         decimation: 1,
         chunk_frames: length,
         moved_to_rest,
+        embedding: params.embedding,
+        through_rest,
     }
 }
 

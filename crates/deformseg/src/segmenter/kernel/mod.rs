@@ -11,7 +11,9 @@
 //!    at their middle ([`transition`]);
 //! 5. in a sequence whose boundaries pass through rest (a face's expressions), each boundary
 //!    moved to the least-deformed frame near it ([`rest_placement`]);
-//! 6. a strength for each boundary: how much the total cost would grow if it were removed
+//! 6. any other sequence (a creature's actions, a character's clips) segmented again, steps
+//!    1–4, on [`KernelParams::embedding_off_rest`] (the descriptors themselves);
+//! 7. a strength for each boundary: how much the total cost would grow if it were removed
 //!    and its two segments joined, C(a, c) − C(a, b) − C(b, c), in the kernel's units (frames
 //!    for the Gaussian kernel).
 //!
@@ -67,6 +69,12 @@ pub struct KernelParams {
     pub transition_ratio: f64,
     /// Whether boundaries that pass through rest are moved to it ([`rest_placement`]).
     pub rest_placement: bool,
+    /// The embedding for a sequence whose boundaries, found with [`Self::embedding`], do
+    /// not pass through rest ([`rest_placement::pass_through_rest`]): it is segmented again
+    /// with this one, nothing placed at rest. `None` keeps [`Self::embedding`] for every
+    /// sequence. Directions are what make a face's ramps one segment each; a creature's or
+    /// a character's actions differ also in how much they deform, which directions discard.
+    pub embedding_off_rest: Option<Embedding>,
 }
 
 impl Default for KernelParams {
@@ -81,6 +89,7 @@ impl Default for KernelParams {
             dp_frames: 2000,
             transition_ratio: 0.25,
             rest_placement: true,
+            embedding_off_rest: Some(Embedding::Descriptors),
         }
     }
 }
@@ -89,6 +98,24 @@ impl KernelParams {
     /// K_max for M frames (before the DP caps it at M / min_length).
     pub fn max_segments(&self, frames: usize) -> usize {
         ((frames as f64 * self.max_segments_per_frame).ceil() as usize).max(self.min_max_segments)
+    }
+
+    /// The parameters a sequence whose boundaries do not pass through rest is segmented
+    /// again with, if any ([`Self::embedding_off_rest`]).
+    pub fn off_rest(&self) -> Option<KernelParams> {
+        let other = self.embedding_off_rest.filter(|&e| e != self.embedding)?;
+        Some(KernelParams {
+            embedding: other,
+            rest_placement: false,
+            embedding_off_rest: None,
+            ..*self
+        })
+    }
+
+    /// Whether every frame's deformation size is needed: to place boundaries at rest, or to
+    /// test whether they pass through it.
+    fn needs_sizes(&self) -> bool {
+        self.rest_placement || self.off_rest().is_some()
     }
 }
 
@@ -113,6 +140,11 @@ pub struct KernelSegmentation {
     /// Boundaries moved to the rest near them ([`rest_placement`]); 0 when the step is off
     /// or the sequence's boundaries do not pass through rest.
     pub moved_to_rest: usize,
+    /// The embedding these boundaries were found with.
+    pub embedding: Embedding,
+    /// Whether the boundaries found with [`KernelParams::embedding`] pass through rest
+    /// ([`rest_placement::pass_through_rest`]); false when no size was measured.
+    pub through_rest: bool,
 }
 
 /// Segments the normalised frame vectors (M frames × N values, M ≥ 1) with `params`.
@@ -131,6 +163,15 @@ pub struct KernelSegmentation {
 /// assert_eq!(found.boundaries, vec![0, 60]);
 /// ```
 pub fn segment(normalised: &StrainMatrix, params: &KernelParams) -> KernelSegmentation {
+    let found = segment_with_embedding(normalised, params);
+    match params.off_rest() {
+        Some(other) if !found.through_rest => segment_with_embedding(normalised, &other),
+        _ => found,
+    }
+}
+
+/// [`segment`] with [`KernelParams::embedding`], whatever the boundaries.
+fn segment_with_embedding(normalised: &StrainMatrix, params: &KernelParams) -> KernelSegmentation {
     match params.penalty {
         Penalty::PerSegment(beta) if in_chunks(normalised.frames(), params) => {
             chunked::segment(normalised, params, beta)
@@ -169,7 +210,7 @@ impl KernelTable {
         let decimation = frames.div_ceil(params.dp_frames.max(2)).max(1);
         let (view, sizes) = params
             .embedding
-            .view_and_sizes(normalised, params.rest_placement);
+            .view_and_sizes(normalised, params.needs_sizes());
         let sampled = every_nth_frame(&view, decimation);
         let distances = frame_dissimilarity(&sampled);
         let spread = median_distance(&distances);
@@ -218,7 +259,7 @@ impl KernelTable {
                         self.kernel.size(),
                         transition_ratio,
                     );
-                    placed_at_rest(folded, self.sizes.as_deref()).0
+                    placed_at_rest(folded, self.sizes.as_deref(), self.params.rest_placement).0
                 } else {
                     let inside = if step.high.is_finite() {
                         0.5 * (step.low + step.high)
@@ -250,8 +291,8 @@ impl KernelTable {
         penalty: Penalty,
         transition_ratio: f64,
     ) -> KernelSegmentation {
-        let sizes = self.sizes.as_deref();
-        self.segmentation_placed(normalised, penalty, transition_ratio, sizes)
+        let place = self.params.rest_placement;
+        self.segmentation_placed(normalised, penalty, transition_ratio, place)
     }
 
     /// [`Self::segmentation`] with no boundary placed at rest, whatever the parameters: what
@@ -261,17 +302,20 @@ impl KernelTable {
         normalised: &StrainMatrix,
         penalty: Penalty,
     ) -> KernelSegmentation {
-        self.segmentation_placed(normalised, penalty, self.params.transition_ratio, None)
+        self.segmentation_placed(normalised, penalty, self.params.transition_ratio, false)
     }
 
-    /// The segmentation `penalty` chooses, boundaries placed at rest by `sizes` when given.
+    /// The segmentation `penalty` chooses, boundaries placed at rest when `place`. (The
+    /// table is of one embedding: it does not switch to [`KernelParams::embedding_off_rest`],
+    /// which [`segment`] does.)
     fn segmentation_placed(
         &self,
         normalised: &StrainMatrix,
         penalty: Penalty,
         transition_ratio: f64,
-        sizes: Option<&[f64]>,
+        place: bool,
     ) -> KernelSegmentation {
+        let sizes = self.sizes.as_deref();
         let (params, decimation) = (&self.params, self.decimation);
         let selection = choose(self.partitions.costs(), self.frames, decimation, penalty);
         let folded = transition::collapse(
@@ -281,22 +325,22 @@ impl KernelTable {
         );
         // On every frame, boundaries are placed at rest before their strengths are taken;
         // on every r-th, after they are refined (the strengths are those of the coarse ones).
-        let (coarse, moved_early) = if decimation == 1 {
-            placed_at_rest(folded, sizes)
+        let (coarse, moved_early, through_early) = if decimation == 1 {
+            placed_at_rest(folded, sizes, place)
         } else {
-            (folded, 0)
+            (folded, 0, false)
         };
         let strengths = strengths(&self.kernel, &coarse)
             .into_iter()
             .map(|s| s * decimation as f64)
             .collect();
-        let (boundaries, moved_to_rest) = if decimation == 1 {
-            (coarse, moved_early)
+        let (boundaries, moved_to_rest, through_rest) = if decimation == 1 {
+            (coarse, moved_early, through_early)
         } else {
             let full: Vec<usize> = coarse.iter().map(|&b| b * decimation).collect();
             let embedded = params.embedding.view(normalised);
             let refined = refine::refine(&embedded, &full, decimation, params, self.bandwidth);
-            placed_at_rest(refined, sizes)
+            placed_at_rest(refined, sizes, place)
         };
         KernelSegmentation {
             boundaries,
@@ -307,23 +351,33 @@ impl KernelTable {
             decimation,
             chunk_frames: 0,
             moved_to_rest,
+            embedding: params.embedding,
+            through_rest,
         }
     }
 }
 
 /// `boundaries` placed at rest ([`rest_placement`]) by the frames' deformation `sizes`, when
-/// given, and how many of them moved.
-pub(crate) fn placed_at_rest(boundaries: Vec<usize>, sizes: Option<&[f64]>) -> (Vec<usize>, usize) {
+/// given and `place`; how many of them moved; and whether they pass through rest.
+pub(crate) fn placed_at_rest(
+    boundaries: Vec<usize>,
+    sizes: Option<&[f64]>,
+    place: bool,
+) -> (Vec<usize>, usize, bool) {
     let Some(sizes) = sizes else {
-        return (boundaries, 0);
+        return (boundaries, 0, false);
     };
+    let through_rest = rest_placement::pass_through_rest(&boundaries, sizes);
+    if !(place && through_rest) {
+        return (boundaries, 0, through_rest);
+    }
     let placed = rest_placement::place_at_rest(&boundaries, sizes);
     let moved = placed
         .iter()
         .zip(&boundaries)
         .filter(|(a, b)| a != b)
         .count();
-    (placed, moved)
+    (placed, moved, through_rest)
 }
 
 /// Rows 0, r, 2r, … of `values`.

@@ -69,40 +69,85 @@ pub const DIP_MARGIN: f64 = 0.02;
 /// assert_eq!(place_at_rest(&[0, 45, 85], &sizes), vec![0, 40, 80]);
 /// ```
 pub fn place_at_rest(boundaries: &[usize], sizes: &[f64]) -> Vec<usize> {
-    let frames = sizes.len();
-    if boundaries.len() < 2 || frames < 3 {
+    let Some(rest) = Rest::of(sizes) else {
+        return boundaries.to_vec();
+    };
+    if !rest.reached_by(boundaries) {
         return boundaries.to_vec();
     }
-    let smoothed = moving_average(sizes, SMOOTHING);
-    let (low, high) = (percentile(&smoothed, 0.1), percentile(&smoothed, 0.9));
-    let spread = high - low;
-    // Sizes that hardly vary (held poses of similar strength, jitter) have no rest to find.
-    if spread <= MIN_SPREAD * high {
-        return boundaries.to_vec();
-    }
-    let at_rest = |size: f64| size <= low + REST_BAND * spread;
-    let frames_at_rest = smoothed.iter().filter(|&&s| at_rest(s)).count();
-    if frames_at_rest as f64 > SHARE_OF_FRAMES_AT_REST * frames as f64 {
-        return boundaries.to_vec();
-    }
-    let reaching = (1..boundaries.len())
-        .filter(|&i| at_rest(smoothed[lowest_near(boundaries, i, &smoothed, TEST_REACH).lowest]))
-        .count();
-    if (reaching as f64) < SHARE_AT_REST * (boundaries.len() - 1) as f64 {
-        return boundaries.to_vec();
-    }
-    let dips = (1..boundaries.len()).map(|i| lowest_near(boundaries, i, &smoothed, REACH));
+    let dips = (1..boundaries.len()).map(|i| lowest_near(boundaries, i, &rest.smoothed, REACH));
     let mut placed = vec![boundaries[0]];
     for (dip, &boundary) in dips.zip(&boundaries[1..]) {
+        let smoothed = &rest.smoothed;
         let strict = dip.first < dip.lowest && dip.lowest < dip.last;
         let depth = smoothed[dip.first].min(smoothed[dip.last]) - smoothed[dip.lowest];
-        placed.push(if strict && depth > DIP_MARGIN * spread {
+        placed.push(if strict && depth > DIP_MARGIN * rest.spread {
             dip.lowest
         } else {
             boundary
         });
     }
     placed
+}
+
+/// Whether `boundaries` (sorted, from 0) pass through rest, by the test of the module's
+/// doc, given every frame's deformation size: what [`place_at_rest`] asks before it moves
+/// anything.
+pub fn pass_through_rest(boundaries: &[usize], sizes: &[f64]) -> bool {
+    Rest::of(sizes).is_some_and(|rest| rest.reached_by(boundaries))
+}
+
+/// A sequence's rest: its smoothed sizes and their band of rest.
+struct Rest {
+    /// The sizes, smoothed over 2 · [`SMOOTHING`] + 1 frames.
+    smoothed: Vec<f64>,
+    /// The 10th percentile of the smoothed sizes.
+    low: f64,
+    /// From their 10th to their 90th percentile.
+    spread: f64,
+}
+
+impl Rest {
+    /// `None` when the sizes have no rest distinct from the deformations: too few frames,
+    /// sizes that hardly vary (held poses of similar strength, jitter), or more than
+    /// [`SHARE_OF_FRAMES_AT_REST`] of the frames at rest.
+    fn of(sizes: &[f64]) -> Option<Self> {
+        let frames = sizes.len();
+        if frames < 3 {
+            return None;
+        }
+        let smoothed = moving_average(sizes, SMOOTHING);
+        let (low, high) = (percentile(&smoothed, 0.1), percentile(&smoothed, 0.9));
+        let rest = Self {
+            spread: high - low,
+            low,
+            smoothed,
+        };
+        let frames_at_rest = rest.smoothed.iter().filter(|&&s| rest.holds(s)).count();
+        let varied = rest.spread > MIN_SPREAD * high;
+        (varied && frames_at_rest as f64 <= SHARE_OF_FRAMES_AT_REST * frames as f64).then_some(rest)
+    }
+
+    /// Whether `size` lies in the band of rest.
+    fn holds(&self, size: f64) -> bool {
+        size <= self.low + REST_BAND * self.spread
+    }
+
+    /// Whether at least [`SHARE_AT_REST`] of `boundaries` (from 0, at least one besides it)
+    /// have a frame within [`TEST_REACH`] in the band of rest.
+    fn reached_by(&self, boundaries: &[usize]) -> bool {
+        if boundaries.len() < 2 {
+            return false;
+        }
+        let reaching = (1..boundaries.len())
+            .filter(|&i| {
+                self.holds(
+                    self.smoothed[lowest_near(boundaries, i, &self.smoothed, TEST_REACH).lowest],
+                )
+            })
+            .count();
+        reaching as f64 >= SHARE_AT_REST * (boundaries.len() - 1) as f64
+    }
 }
 
 /// The window a boundary may move in, and its least-deformed frame.
