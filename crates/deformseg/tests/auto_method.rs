@@ -12,6 +12,7 @@ use deformseg::params::Params;
 use deformseg::pipeline::{Reference, normalised_descriptors};
 use deformseg::progress::Silent;
 use deformseg::segmenter::auto;
+use deformseg::segmenter::kernel::chunked::sampled_through_rest;
 use deformseg::segmenter::kernel::embedding::Embedding;
 use deformseg::segmenter::kernel::gram::{KernelKind, into_kernel, median_distance};
 use deformseg::segmenter::kernel::partition::{Partitions, segment_cost};
@@ -350,6 +351,42 @@ fn chunked_and_whole_routes_agree_within_a_frame() {
         );
     }
     assert_eq!(chunked.strengths.len(), chunked.boundaries.len() - 1);
+}
+
+#[test]
+fn a_long_sequence_judged_on_sampled_chunks_is_judged_as_on_all_of_them() {
+    // In chunks of 300 frames: a creature of 2,400 frames (10 chunks, 4 sampled) and a face
+    // of 1,800 (8 chunks), seeds outside both splits.
+    let face = Face::new(&FaceConfig {
+        seed: 3006,
+        frames: 1800,
+        shapes: 10,
+        ..FaceConfig::default()
+    });
+    let params = Params::default().validate().unwrap();
+    let face = normalised_descriptors(&face, &Reference::Frame(0), &params, &Silent)
+        .unwrap()
+        .values;
+    let chunks = KernelParams {
+        dp_frames: 300,
+        ..KernelParams::default()
+    };
+    let directions_only = KernelParams {
+        embedding_off_rest: None,
+        ..chunks
+    };
+    for (values, is_face) in [(normalised(2400), false), (face, true)] {
+        let on_all = segment(&values, &directions_only);
+        assert_eq!(on_all.chunk_frames, 300);
+        assert_eq!(on_all.through_rest, is_face);
+        assert_eq!(sampled_through_rest(&values, &chunks, 3.0), is_face);
+        let expected = if is_face {
+            on_all
+        } else {
+            segment(&values, &chunks.off_rest().unwrap())
+        };
+        assert_eq!(segment(&values, &chunks), expected);
+    }
 }
 
 #[test]

@@ -30,19 +30,9 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
         .embedding
         .view_and_sizes(normalised, params.needs_sizes());
     let frames = embedded.frames();
-    let length = params.dp_frames.max(8);
-    let overlap = length / 4;
-    let bandwidth = match params.kernel {
-        KernelKind::Gaussian => median_distance(&frame_dissimilarity(&rows(
-            &embedded,
-            (0..frames).step_by(frames.div_ceil(length).max(1)),
-        ))),
-        KernelKind::Linear => 0.0,
-    };
-    let starts: Vec<usize> = (0..)
-        .map(|c| c * (length - overlap))
-        .take_while(|&start| start == 0 || start + overlap < frames)
-        .collect();
+    let (length, overlap) = chunk_length_and_overlap(params);
+    let bandwidth = bandwidth(&embedded, params);
+    let starts = chunk_starts(frames, params);
     let kept: Vec<(Vec<usize>, usize)> = starts
         .par_iter()
         .map(|&start| {
@@ -93,6 +83,75 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
         moved_to_rest,
         embedding: params.embedding,
         through_rest,
+    }
+}
+
+/// Chunks segmented by [`sampled_through_rest`] at most.
+pub const SAMPLED_CHUNKS: usize = 4;
+
+/// Whether a long sequence's boundaries with `params.embedding` pass through rest
+/// ([`super::rest_placement::pass_through_rest_in_parts`]), judged on at most
+/// [`SAMPLED_CHUNKS`] of its chunks, evenly spread, each segmented whole with β and its
+/// transitions folded, instead of on the whole sequence: so that a long sequence that is no
+/// face pays for its second embedding's pass and a few chunks, not for two whole passes.
+pub fn sampled_through_rest(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> bool {
+    let (embedded, sizes) = params.embedding.view_and_sizes(normalised, true);
+    let sizes = sizes.expect("sizes were asked for");
+    let frames = embedded.frames();
+    let (length, _) = chunk_length_and_overlap(params);
+    let bandwidth = bandwidth(&embedded, params);
+    let starts = chunk_starts(frames, params);
+    let sampled: Vec<usize> = if starts.len() <= SAMPLED_CHUNKS {
+        starts
+    } else {
+        (0..SAMPLED_CHUNKS)
+            .map(|k| starts[k * (starts.len() - 1) / (SAMPLED_CHUNKS - 1)])
+            .collect()
+    };
+    let parts: Vec<Vec<usize>> = sampled
+        .par_iter()
+        .map(|&start| {
+            let end = (start + length).min(frames);
+            let (found, _) = chunk(&embedded, start..end, start..end, params, bandwidth, beta);
+            let local: Vec<usize> = std::iter::once(0)
+                .chain(found.iter().map(|b| b - start))
+                .collect();
+            transition::collapse(&local, end - start, params.transition_ratio)
+                .into_iter()
+                .map(|b| b + start)
+                .collect()
+        })
+        .collect();
+    let parts: Vec<&[usize]> = parts.iter().map(Vec::as_slice).collect();
+    super::rest_placement::pass_through_rest_in_parts(&parts, &sizes)
+}
+
+/// Frames per chunk, and by how many consecutive chunks overlap.
+fn chunk_length_and_overlap(params: &KernelParams) -> (usize, usize) {
+    let length = params.dp_frames.max(8);
+    (length, length / 4)
+}
+
+/// The first frame of every chunk of a sequence of `frames`.
+fn chunk_starts(frames: usize, params: &KernelParams) -> Vec<usize> {
+    let (length, overlap) = chunk_length_and_overlap(params);
+    (0..)
+        .map(|c| c * (length - overlap))
+        .take_while(|&start| start == 0 || start + overlap < frames)
+        .collect()
+}
+
+/// The whole sequence's bandwidth: the median distance over at most a chunk's length of
+/// evenly spaced frames (0 for the linear kernel).
+fn bandwidth(embedded: &StrainMatrix, params: &KernelParams) -> f64 {
+    let frames = embedded.frames();
+    let (length, _) = chunk_length_and_overlap(params);
+    match params.kernel {
+        KernelKind::Gaussian => median_distance(&frame_dissimilarity(&rows(
+            embedded,
+            (0..frames).step_by(frames.div_ceil(length).max(1)),
+        ))),
+        KernelKind::Linear => 0.0,
     }
 }
 

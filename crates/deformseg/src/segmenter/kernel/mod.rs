@@ -74,6 +74,8 @@ pub struct KernelParams {
     /// with this one, nothing placed at rest. `None` keeps [`Self::embedding`] for every
     /// sequence. Directions are what make a face's ramps one segment each; a creature's or
     /// a character's actions differ also in how much they deform, which directions discard.
+    /// A sequence taken in chunks is judged first on a few of them
+    /// ([`chunked::sampled_through_rest`]).
     pub embedding_off_rest: Option<Embedding>,
 }
 
@@ -163,8 +165,17 @@ pub struct KernelSegmentation {
 /// assert_eq!(found.boundaries, vec![0, 60]);
 /// ```
 pub fn segment(normalised: &StrainMatrix, params: &KernelParams) -> KernelSegmentation {
+    let off_rest = params.off_rest();
+    // A long sequence is first judged on a few of its chunks: one that fails there is no
+    // face, and goes straight to the second embedding.
+    if let (Some(other), Penalty::PerSegment(beta)) = (off_rest, params.penalty) {
+        let long = in_chunks(normalised.frames(), params);
+        if long && !chunked::sampled_through_rest(normalised, params, beta) {
+            return segment_with_embedding(normalised, &other);
+        }
+    }
     let found = segment_with_embedding(normalised, params);
-    match params.off_rest() {
+    match off_rest {
         Some(other) if !found.through_rest => segment_with_embedding(normalised, &other),
         _ => found,
     }

@@ -94,7 +94,21 @@ pub fn place_at_rest(boundaries: &[usize], sizes: &[f64]) -> Vec<usize> {
 /// doc, given every frame's deformation size: what [`place_at_rest`] asks before it moves
 /// anything.
 pub fn pass_through_rest(boundaries: &[usize], sizes: &[f64]) -> bool {
-    Rest::of(sizes).is_some_and(|rest| rest.reached_by(boundaries))
+    pass_through_rest_in_parts(std::slice::from_ref(&boundaries), sizes)
+}
+
+/// [`pass_through_rest`] on parts of a sequence segmented apart (the sampled chunks of a long
+/// one): each part's boundaries, sorted, its first frame first (not itself a boundary); the
+/// share that reaches rest is taken over the boundaries of all the parts together.
+pub fn pass_through_rest_in_parts(parts: &[&[usize]], sizes: &[f64]) -> bool {
+    let Some(rest) = Rest::of(sizes) else {
+        return false;
+    };
+    let (reaching, total) = parts
+        .iter()
+        .map(|part| rest.reaching(part))
+        .fold((0, 0), |(r, t), (a, b)| (r + a, t + b));
+    total > 0 && reaching as f64 >= SHARE_AT_REST * total as f64
 }
 
 /// A sequence's rest: its smoothed sizes and their band of rest.
@@ -136,17 +150,20 @@ impl Rest {
     /// Whether at least [`SHARE_AT_REST`] of `boundaries` (from 0, at least one besides it)
     /// have a frame within [`TEST_REACH`] in the band of rest.
     fn reached_by(&self, boundaries: &[usize]) -> bool {
-        if boundaries.len() < 2 {
-            return false;
-        }
+        let (reaching, total) = self.reaching(boundaries);
+        total > 0 && reaching as f64 >= SHARE_AT_REST * total as f64
+    }
+
+    /// Of `boundaries` after the first, how many have a frame within [`TEST_REACH`] in the
+    /// band of rest, and how many there are.
+    fn reaching(&self, boundaries: &[usize]) -> (usize, usize) {
         let reaching = (1..boundaries.len())
             .filter(|&i| {
-                self.holds(
-                    self.smoothed[lowest_near(boundaries, i, &self.smoothed, TEST_REACH).lowest],
-                )
+                let near = lowest_near(boundaries, i, &self.smoothed, TEST_REACH);
+                self.holds(self.smoothed[near.lowest])
             })
             .count();
-        reaching as f64 >= SHARE_AT_REST * (boundaries.len() - 1) as f64
+        (reaching, boundaries.len().saturating_sub(1))
     }
 }
 
