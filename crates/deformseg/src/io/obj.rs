@@ -96,6 +96,12 @@ pub struct FaceLines {
     ends: Vec<usize>,
     /// The vertices read before each face line.
     vertices_before: Vec<usize>,
+    /// Each face line's 1-based line number in the first frame.
+    lines: Vec<usize>,
+    /// For each face line, the rank after the last of the run of face lines it starts or
+    /// continues: lines next to each other in the file, after as many vertices (filled by
+    /// [`Self::close_runs`]).
+    run_ends: Vec<usize>,
 }
 
 impl FaceLines {
@@ -108,11 +114,37 @@ impl FaceLines {
         Some((&self.text[start..end], self.vertices_before[index]))
     }
 
-    fn push(&mut self, raw: &[u8], vertices_before: usize) {
+    /// The rest of the run of face lines from rank `index`, each followed by `\n`, and how
+    /// many lines that is.
+    fn run_from(&self, index: usize) -> Option<(&[u8], usize)> {
+        let last = self.run_ends.get(index)?.checked_sub(1)?;
+        let start = index
+            .checked_sub(1)
+            .map_or(0, |previous| self.ends[previous]);
+        Some((&self.text[start..self.ends[last]], last + 1 - index))
+    }
+
+    fn push(&mut self, raw: &[u8], vertices_before: usize, line: usize) {
         self.text.extend_from_slice(raw);
         self.text.push(b'\n');
         self.ends.push(self.text.len());
         self.vertices_before.push(vertices_before);
+        self.lines.push(line);
+    }
+
+    /// Fills [`Self::run_ends`] once every face line is in.
+    fn close_runs(&mut self) {
+        let count = self.len();
+        self.run_ends = vec![count; count];
+        for index in (0..count.saturating_sub(1)).rev() {
+            let next_to_it = self.lines[index] + 1 == self.lines[index + 1]
+                && self.vertices_before[index] == self.vertices_before[index + 1];
+            self.run_ends[index] = if next_to_it {
+                self.run_ends[index + 1]
+            } else {
+                index + 1
+            };
+        }
     }
 
     fn len(&self) -> usize {
@@ -125,6 +157,7 @@ impl FaceLines {
 pub fn parse_first(bytes: &[u8], path: &Path) -> Result<(MeshFile, FaceLines)> {
     let mut face_lines = FaceLines::default();
     let mesh = parse_recording(bytes, path, Some(&mut face_lines))?;
+    face_lines.close_runs();
     Ok((mesh, face_lines))
 }
 
@@ -185,9 +218,13 @@ struct FaceLine<'a> {
 
 /// What [`scan`] does with face lines.
 trait Faces {
-    /// How many bytes at the start of `remaining` (a line's start, its line end included)
-    /// are a face line taken without the general route, if any.
-    fn take_repeated(&mut self, _remaining: &[u8], _vertices_before: usize) -> Option<usize> {
+    /// How many bytes at the start of `remaining` (a line's start, line ends included), and
+    /// how many lines, are face lines taken without the general route, if any.
+    fn take_repeated(
+        &mut self,
+        _remaining: &[u8],
+        _vertices_before: usize,
+    ) -> Option<(usize, usize)> {
         None
     }
 
@@ -232,7 +269,7 @@ impl Faces for Parsing<'_> {
             self.triangle_lines.push(line);
         }
         if let Some(record) = self.record.as_deref_mut() {
-            record.push(face.raw, face.vertices_before);
+            record.push(face.raw, face.vertices_before, face.line);
         }
         Ok(ControlFlow::Continue(()))
     }
@@ -246,13 +283,26 @@ struct Repeating<'a> {
 }
 
 impl Faces for Repeating<'_> {
-    fn take_repeated(&mut self, remaining: &[u8], vertices_before: usize) -> Option<usize> {
+    fn take_repeated(
+        &mut self,
+        remaining: &[u8],
+        vertices_before: usize,
+    ) -> Option<(usize, usize)> {
         let (expected, before) = self.first.get(self.next)?;
+        if before != vertices_before {
+            return None;
+        }
+        // The whole run of face lines at once (one comparison of a few kB, where line by
+        // line would pay a call per line), else this line alone.
+        let (run, lines) = self.first.run_from(self.next)?;
+        if lines > 1 && remaining.starts_with(run) {
+            self.next += lines;
+            return Some((run.len(), lines));
+        }
         let without_end = &expected[..expected.len() - 1];
-        let repeated = before == vertices_before
-            && (remaining.starts_with(expected) || remaining == without_end);
+        let repeated = remaining.starts_with(expected) || remaining == without_end;
         self.next += usize::from(repeated);
-        repeated.then_some(expected.len().min(remaining.len()))
+        repeated.then_some((expected.len().min(remaining.len()), 1))
     }
 
     fn face(&mut self, _: FaceLine<'_>) -> Result<ControlFlow<()>> {
@@ -262,9 +312,10 @@ impl Faces for Repeating<'_> {
 }
 
 /// Reads every statement of `bytes`: vertices into `positions`, faces handed to `faces`,
-/// which may take them before the general route or stop the scan. A plain vertex line (`v x y z` with single spaces) takes a fast
-/// lane that never looks for comments or keywords; any other line, including a vertex line
-/// that fast lane does not accept, goes through the general route, which gives the errors.
+/// which may take them before the general route or stop the scan. A plain vertex line
+/// (`v x y z` with single spaces) takes a fast lane that never looks for comments or
+/// keywords; any other line, including a vertex line that fast lane does not accept, goes
+/// through the general route, which gives the errors.
 fn scan(
     bytes: &[u8],
     path: &Path,
@@ -282,8 +333,9 @@ fn scan(
             at += used;
             continue;
         }
-        if let Some(used) = faces.take_repeated(remaining, positions.len()) {
+        if let Some((used, lines)) = faces.take_repeated(remaining, positions.len()) {
             at += used;
+            line += lines - 1;
             continue;
         }
         let end = memchr::memchr(b'\n', remaining).unwrap_or(remaining.len());
@@ -733,6 +785,8 @@ mod tests {
             "v 0 0 0\nv 1 x 0\nv 0 1 0\nv 1 1 1\nf 1 2 3\nf 2 4 3\n",
             "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 inf\nf 1 2 3\nf 2 4 3\n",
             "v 0 0 0\nv 1 0 0\nbogus\nv 0 1 0\nv 1 1 1\nf 1 2 3\nf 2 4 3\n",
+            // After a run of repeated face lines taken at once: the line number still counts them.
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 1\nf 1 2 3\nf 2 4 3\nv 1 x 2\n",
         ] {
             let repeated =
                 parse_repeating(bad.as_bytes(), Path::new("b"), &face_lines).unwrap_err();
