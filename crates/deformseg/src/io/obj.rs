@@ -108,20 +108,27 @@ impl FaceLines {
     /// The face line of rank `index` followed by `\n`, and the vertices read before it.
     fn get(&self, index: usize) -> Option<(&[u8], usize)> {
         let end = *self.ends.get(index)?;
-        let start = index
+        Some((
+            &self.text[self.start(index)..end],
+            self.vertices_before[index],
+        ))
+    }
+
+    /// Where the face line of rank `index` starts in `text`.
+    fn start(&self, index: usize) -> usize {
+        index
             .checked_sub(1)
-            .map_or(0, |previous| self.ends[previous]);
-        Some((&self.text[start..end], self.vertices_before[index]))
+            .map_or(0, |previous| self.ends[previous])
     }
 
     /// The rest of the run of face lines from rank `index`, each followed by `\n`, and how
     /// many lines that is.
     fn run_from(&self, index: usize) -> Option<(&[u8], usize)> {
         let last = self.run_ends.get(index)?.checked_sub(1)?;
-        let start = index
-            .checked_sub(1)
-            .map_or(0, |previous| self.ends[previous]);
-        Some((&self.text[start..self.ends[last]], last + 1 - index))
+        Some((
+            &self.text[self.start(index)..self.ends[last]],
+            last + 1 - index,
+        ))
     }
 
     fn push(&mut self, raw: &[u8], vertices_before: usize, line: usize) {

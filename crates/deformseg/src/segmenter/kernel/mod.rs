@@ -378,11 +378,7 @@ pub(crate) fn placed_at_rest(
     let Some(sizes) = sizes else {
         return (boundaries, 0, false);
     };
-    let through_rest = rest_placement::pass_through_rest(&boundaries, sizes);
-    if !(place && through_rest) {
-        return (boundaries, 0, through_rest);
-    }
-    let placed = rest_placement::place_at_rest(&boundaries, sizes);
+    let (placed, through_rest) = rest_placement::tested_and_placed(&boundaries, sizes, place);
     let moved = placed
         .iter()
         .zip(&boundaries)

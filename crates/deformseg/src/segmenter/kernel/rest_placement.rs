@@ -69,25 +69,17 @@ pub const DIP_MARGIN: f64 = 0.02;
 /// assert_eq!(place_at_rest(&[0, 45, 85], &sizes), vec![0, 40, 80]);
 /// ```
 pub fn place_at_rest(boundaries: &[usize], sizes: &[f64]) -> Vec<usize> {
-    let Some(rest) = Rest::of(sizes) else {
-        return boundaries.to_vec();
-    };
-    if !rest.reached_by(boundaries) {
-        return boundaries.to_vec();
+    tested_and_placed(boundaries, sizes, true).0
+}
+
+/// Whether `boundaries` (sorted, from 0) pass through rest ([`pass_through_rest`]) and, when
+/// they do and `place` asks for it, them placed at rest ([`place_at_rest`]); else them
+/// unchanged. The rest is measured once for the test and the placement.
+pub fn tested_and_placed(boundaries: &[usize], sizes: &[f64], place: bool) -> (Vec<usize>, bool) {
+    match Rest::of(sizes).filter(|rest| rest.reached_by(boundaries)) {
+        Some(rest) if place => (rest.place(boundaries), true),
+        reached => (boundaries.to_vec(), reached.is_some()),
     }
-    let dips = (1..boundaries.len()).map(|i| lowest_near(boundaries, i, &rest.smoothed, REACH));
-    let mut placed = vec![boundaries[0]];
-    for (dip, &boundary) in dips.zip(&boundaries[1..]) {
-        let smoothed = &rest.smoothed;
-        let strict = dip.first < dip.lowest && dip.lowest < dip.last;
-        let depth = smoothed[dip.first].min(smoothed[dip.last]) - smoothed[dip.lowest];
-        placed.push(if strict && depth > DIP_MARGIN * rest.spread {
-            dip.lowest
-        } else {
-            boundary
-        });
-    }
-    placed
 }
 
 /// Whether `boundaries` (sorted, from 0) pass through rest, by the test of the module's
@@ -140,6 +132,23 @@ impl Rest {
         let frames_at_rest = rest.smoothed.iter().filter(|&&s| rest.holds(s)).count();
         let varied = rest.spread > MIN_SPREAD * high;
         (varied && frames_at_rest as f64 <= SHARE_OF_FRAMES_AT_REST * frames as f64).then_some(rest)
+    }
+
+    /// Each of `boundaries` (from 0) moved to the strict dip of the sizes near it, if any.
+    fn place(&self, boundaries: &[usize]) -> Vec<usize> {
+        let smoothed = &self.smoothed;
+        let dips = (1..boundaries.len()).map(|i| lowest_near(boundaries, i, smoothed, REACH));
+        let mut placed = vec![boundaries[0]];
+        for (dip, &boundary) in dips.zip(&boundaries[1..]) {
+            let strict = dip.first < dip.lowest && dip.lowest < dip.last;
+            let depth = smoothed[dip.first].min(smoothed[dip.last]) - smoothed[dip.lowest];
+            placed.push(if strict && depth > DIP_MARGIN * self.spread {
+                dip.lowest
+            } else {
+                boundary
+            });
+        }
+        placed
     }
 
     /// Whether `size` lies in the band of rest.
