@@ -208,10 +208,16 @@ fn method_of(name: &str) -> PyResult<Method> {
     })
 }
 
-/// The automatic method's settings: `auto_penalty` (β or `"slope"`) only with it.
-fn kernel_of(method: Method, auto_penalty: Option<&str>) -> PyResult<KernelParams> {
+/// The automatic method's settings for `descriptor`: `auto_penalty` (β or `"slope"`, for
+/// both its passes) only with it.
+fn kernel_of(
+    method: Method,
+    auto_penalty: Option<&str>,
+    descriptor: Descriptor,
+) -> PyResult<KernelParams> {
+    let shipped = KernelParams::for_descriptor(descriptor);
     let Some(text) = auto_penalty else {
-        return Ok(KernelParams::default());
+        return Ok(shipped);
     };
     if method != Method::Auto {
         return Err(PyValueError::new_err(format!(
@@ -224,10 +230,7 @@ fn kernel_of(method: Method, auto_penalty: Option<&str>) -> PyResult<KernelParam
             "auto_penalty must be a positive number of frames or 'slope', not {text:?}"
         ))
     })?;
-    Ok(KernelParams {
-        penalty,
-        ..KernelParams::default()
-    })
+    Ok(shipped.with_penalty(penalty))
 }
 
 /// The baselines' options from their CLI names with `_` (`pca_initial`, …, `pelt_penalty`).
@@ -376,7 +379,6 @@ fn segment<'py>(
     auto_penalty: Option<String>,
 ) -> PyResult<Segmented<'py>> {
     let method = method_of(method)?;
-    let kernel = kernel_of(method, auto_penalty.as_deref())?;
     let features = FeatureKind::parse(features).ok_or_else(|| {
         PyValueError::new_err(format!(
             "features must be 'strains' or 'positions', not {features:?}"
@@ -393,6 +395,7 @@ fn segment<'py>(
         memory_budget,
         strains,
     )?;
+    let kernel = kernel_of(method, auto_penalty.as_deref(), params.descriptor)?;
     if matrices {
         if method != Method::Paper {
             return Err(PyValueError::new_err(format!(

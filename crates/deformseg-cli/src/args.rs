@@ -349,7 +349,8 @@ pub struct SegmenterArgs {
     #[arg(long = "method", value_enum, default_value_t = MethodArg::Paper)]
     pub method_choice: MethodArg,
     /// --method auto: the penalty per segment β (frames), or `slope` for the slope
-    /// heuristic (nothing learned). [default: the β learned on the development corpus]
+    /// heuristic (nothing learned), for both passes. [default: the β learned on the
+    /// development corpus: 3, and 4 for the second pass with the rotation descriptor]
     #[arg(long, value_name = "BETA|slope", value_parser = parse_auto_penalty)]
     pub auto_penalty: Option<Penalty>,
     /// What the baselines see of each frame.
@@ -389,6 +390,16 @@ impl SegmenterArgs {
         Ok(())
     }
 
+    /// The automatic method's settings for `params`'s descriptor, with `--auto-penalty`'s β
+    /// for both its passes when given.
+    fn kernel(&self, params: &ValidParams) -> KernelParams {
+        let shipped = KernelParams::for_descriptor(params.descriptor());
+        match self.auto_penalty {
+            Some(penalty) => shipped.with_penalty(penalty),
+            None => shipped,
+        }
+    }
+
     /// The library's request: this method with `params`, θ1 `auto` if `method` asks for it,
     /// and the baselines' options and features.
     pub fn request<'a>(&self, method: &MethodArgs, params: &'a ValidParams) -> Request<'a> {
@@ -398,10 +409,7 @@ impl SegmenterArgs {
             auto_theta1: matches!(method.theta1, Some(Theta1Arg::Auto)),
             baselines: self.baselines.options(),
             features: self.features.into(),
-            kernel: KernelParams {
-                penalty: self.auto_penalty.unwrap_or_default(),
-                ..KernelParams::default()
-            },
+            kernel: self.kernel(params),
         }
     }
 }

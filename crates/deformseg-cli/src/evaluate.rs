@@ -56,7 +56,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         params: &params,
         features: args.features.into(),
         baselines: args.baselines.options(),
-        kernel: deformseg::segmenter::kernel::KernelParams::default(),
+        kernel: deformseg::segmenter::kernel::KernelParams::for_descriptor(params.descriptor()),
         tolerance: args.tolerance,
     };
     let bars = Bars::new(!args.json);

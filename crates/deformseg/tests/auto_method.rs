@@ -179,7 +179,7 @@ fn faces_stay_on_directions_and_creatures_and_characters_switch_to_descriptors()
         assert_eq!(found.embedding, Embedding::Descriptors, "seed {seed}");
         // Exactly the segmentation on descriptors, with nothing placed at rest.
         let again = KernelParams::default()
-            .off_rest()
+            .second_pass()
             .expect("a second embedding");
         assert_eq!(found, segment(&values, &again), "seed {seed}");
     }
@@ -359,7 +359,7 @@ fn a_long_sequence_judged_on_sampled_chunks_is_judged_as_on_all_of_them() {
         ..KernelParams::default()
     };
     let directions_only = KernelParams {
-        embedding_off_rest: None,
+        off_rest: None,
         ..chunks
     };
     for (values, is_face) in [(normalised(2400), false), (face, true)] {
@@ -370,7 +370,7 @@ fn a_long_sequence_judged_on_sampled_chunks_is_judged_as_on_all_of_them() {
         let expected = if is_face {
             on_all
         } else {
-            segment(&values, &chunks.off_rest().unwrap())
+            segment(&values, &chunks.second_pass().unwrap())
         };
         assert_eq!(segment(&values, &chunks), expected);
     }

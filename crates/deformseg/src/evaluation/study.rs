@@ -92,7 +92,7 @@ fn without_rest_index() -> usize {
 }
 
 /// The index of the shipped configuration on its first embedding (directions) for every
-/// sequence, never switching to [`KernelParams::embedding_off_rest`], last.
+/// sequence, never switching to [`KernelParams::off_rest`], last.
 fn one_embedding_index() -> usize {
     shipped_index() + 2
 }
@@ -293,7 +293,7 @@ pub fn run_on(
                     "kernel on {}, β from ln M, noise and spread (interval regression), \
                      transition ratio {}",
                     embedding.name(),
-                    KernelParams::default().transition_ratio
+                    KernelParams::for_descriptor(descriptor).transition_ratio
                 ),
                 &|m| at_beta(&m.paths[e].1, model.beta(&m.paths[e].0)),
             ));
@@ -394,7 +394,7 @@ fn measure(
     let intervals = sweep(&within, params.theta2() * frames as f64);
     drop(within);
     let normalised = normalise_descriptors(strains, &params).values;
-    let shipped_params = KernelParams::default();
+    let shipped_params = KernelParams::for_descriptor(descriptor);
     let mut kernel = Vec::new();
     let mut paths = Vec::new();
     // Per embedding, the shipped penalty's segmentation with and without placement at rest,
@@ -420,10 +420,11 @@ fn measure(
             }
         }
         if !in_chunks(frames, &shipped_params) {
+            let penalty = shipped_params.penalty_on(embedding);
             whole.push((
                 embedding,
-                table.segmentation(&normalised, shipped_params.penalty),
-                table.segmentation_unplaced(&normalised, shipped_params.penalty),
+                table.segmentation(&normalised, penalty),
+                table.segmentation_unplaced(&normalised, penalty),
             ));
         }
     }
@@ -467,7 +468,7 @@ fn shipped_runs(
     whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
 ) -> [Vec<usize>; 3] {
     let one_embedding = KernelParams {
-        embedding_off_rest: None,
+        off_rest: None,
         ..*shipped
     };
     if whole.is_empty() {
@@ -485,7 +486,7 @@ fn shipped_runs(
             .expect("every embedding has its table")
     };
     let (_, placed, unplaced) = of(shipped.embedding);
-    match shipped.off_rest() {
+    match shipped.second_pass() {
         Some(other) if !placed.through_rest => {
             let (_, _, again) = of(other.embedding);
             [
@@ -500,6 +501,38 @@ fn shipped_runs(
             placed.boundaries.clone(),
         ],
     }
+}
+
+/// A sentence on what `--method auto` ships per descriptor ([`KernelParams::for_descriptor`]).
+fn shipped_settings() -> String {
+    let each: Vec<String> = DESCRIPTORS
+        .iter()
+        .map(|&descriptor| {
+            let shipped = KernelParams::for_descriptor(descriptor);
+            let beta = |penalty: Penalty| match penalty {
+                Penalty::PerSegment(beta) => format!("β = {beta}"),
+                other => other.name(),
+            };
+            let second = shipped.second_pass().map_or(String::new(), |second| {
+                format!(
+                    ", then off rest on {} with {}",
+                    second.embedding.name(),
+                    beta(second.penalty)
+                )
+            });
+            format!(
+                "{}: on {} with {}{second}, transition ratio {}",
+                descriptor.name(),
+                shipped.embedding.name(),
+                beta(shipped.penalty),
+                shipped.transition_ratio
+            )
+        })
+        .collect();
+    format!(
+        "\nShipped as `--method auto` (each chosen on development): {}.\n",
+        each.join("; ")
+    )
 }
 
 /// The development split of `runs`.
@@ -655,6 +688,7 @@ impl Study {
             .collect::<Vec<_>>()
             .join("; ");
         out += ".\n";
+        out += &shipped_settings();
         if !self.penalty_models.is_empty() {
             out += "\nPenalties learned as functions of the features (ln β = b + Σ w_i (x_i − \
                     mean_i) / sd_i over x = ln M, ln noise, ln spread; max-margin interval \
@@ -739,8 +773,8 @@ mod tests {
     /// The tables' segmentations at the shipped penalty, as [`measure`] keeps them.
     fn whole(
         normalised: &StrainMatrix,
+        shipped: &KernelParams,
     ) -> Vec<(Embedding, KernelSegmentation, KernelSegmentation)> {
-        let shipped = KernelParams::default();
         EMBEDDINGS
             .iter()
             .map(|&embedding| {
@@ -748,13 +782,14 @@ mod tests {
                     normalised,
                     &KernelParams {
                         embedding,
-                        ..shipped
+                        ..*shipped
                     },
                 );
+                let penalty = shipped.penalty_on(embedding);
                 (
                     embedding,
-                    table.segmentation(normalised, shipped.penalty),
-                    table.segmentation_unplaced(normalised, shipped.penalty),
+                    table.segmentation(normalised, penalty),
+                    table.segmentation_unplaced(normalised, penalty),
                 )
             })
             .collect()
@@ -774,18 +809,26 @@ mod tests {
             ..SynthConfig::default()
         });
         let sources: [&dyn FrameSource; 2] = [&face, &animation];
-        let params = Params::default().validate().unwrap();
-        let shipped = KernelParams::default();
-        let mut switched = Vec::new();
-        for source in sources {
-            let values = normalised_descriptors(source, &Reference::Frame(0), &params, &Silent)
-                .unwrap()
-                .values;
-            let from_tables = shipped_runs(&values, &shipped, &whole(&values));
-            let from_segment = shipped_runs(&values, &shipped, &[]);
-            assert_eq!(from_tables, from_segment);
-            switched.push(segment(&values, &shipped).embedding != shipped.embedding);
+        // Strain, whose two passes share β, and the rotation, whose second pass has its own.
+        for descriptor in [Descriptor::Strain, Descriptor::Rotation] {
+            let params = Params {
+                descriptor,
+                ..Params::default()
+            }
+            .validate()
+            .unwrap();
+            let shipped = KernelParams::for_descriptor(descriptor);
+            let mut switched = Vec::new();
+            for source in sources {
+                let values = normalised_descriptors(source, &Reference::Frame(0), &params, &Silent)
+                    .unwrap()
+                    .values;
+                let from_tables = shipped_runs(&values, &shipped, &whole(&values, &shipped));
+                let from_segment = shipped_runs(&values, &shipped, &[]);
+                assert_eq!(from_tables, from_segment, "{descriptor:?}");
+                switched.push(segment(&values, &shipped).embedding != shipped.embedding);
+            }
+            assert_eq!(switched, [false, true], "{descriptor:?}");
         }
-        assert_eq!(switched, [false, true]);
     }
 }

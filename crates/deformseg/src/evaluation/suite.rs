@@ -268,7 +268,7 @@ fn options(params: &ValidParams, tolerance: usize) -> RunOptions<'_> {
         params,
         features: FeatureKind::Strains,
         baselines: BaselineOptions::default(),
-        kernel: crate::segmenter::kernel::KernelParams::default(),
+        kernel: crate::segmenter::kernel::KernelParams::for_descriptor(params.descriptor()),
         tolerance,
     }
 }

@@ -220,7 +220,7 @@ impl Summary {
             sigma_per_kind: by_kind(&run.sigmas),
             embedding: found.embedding,
             through_rest: found.through_rest,
-            embedding_off_rest: kernel.embedding_off_rest,
+            embedding_off_rest: kernel.off_rest.map(|o| o.embedding),
             kernel: kernel.kernel,
             bandwidth: found.bandwidth,
             penalty: kernel.penalty.name(),

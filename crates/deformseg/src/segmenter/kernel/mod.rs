@@ -12,7 +12,8 @@
 //! 5. in a sequence whose boundaries pass through rest (a face's expressions), each boundary
 //!    moved to the least-deformed frame near it ([`rest_placement`]);
 //! 6. any other sequence (a creature's actions, a character's clips) segmented again, steps
-//!    1–4, on [`KernelParams::embedding_off_rest`] (the descriptors themselves);
+//!    1–4, on [`KernelParams::off_rest`] (the descriptors themselves, with a penalty of
+//!    their own);
 //! 7. a strength for each boundary: how much the total cost would grow if it were removed
 //!    and its two segments joined, C(a, c) − C(a, b) − C(b, c), in the kernel's units (frames
 //!    for the Gaussian kernel).
@@ -35,13 +36,17 @@ pub mod rest_placement;
 pub mod slope_heuristic;
 pub mod transition;
 
+use crate::descriptor::Descriptor;
 use crate::descriptor::strain::StrainMatrix;
 use crate::dissimilarity::frame::frame_dissimilarity;
 use crate::dissimilarity::matrix::SquareMatrix;
 use embedding::Embedding;
 use gram::{KernelKind, into_kernel, median_distance};
 use partition::{Partitions, segment_cost};
-use penalty::{PenalisedPath, Penalty, choose, penalty_path};
+use penalty::{
+    LEARNED_OFF_REST_WITH_ROTATION, LEARNED_PER_SEGMENT, PenalisedPath, Penalty, choose,
+    penalty_path,
+};
 use penalty_features::PenaltyFeatures;
 use slope_heuristic::Selection;
 
@@ -69,18 +74,55 @@ pub struct KernelParams {
     pub transition_ratio: f64,
     /// Whether boundaries that pass through rest are moved to it ([`rest_placement`]).
     pub rest_placement: bool,
-    /// The embedding for a sequence whose boundaries, found with [`Self::embedding`], do
-    /// not pass through rest ([`rest_placement::pass_through_rest`]): it is segmented again
-    /// with this one, nothing placed at rest. `None` keeps [`Self::embedding`] for every
-    /// sequence. Directions are what make a face's ramps one segment each; a creature's or
-    /// a character's actions differ also in how much they deform, which directions discard.
-    /// A sequence taken in chunks is judged first on a few of them
-    /// ([`chunked::sampled_through_rest`]).
-    pub embedding_off_rest: Option<Embedding>,
+    /// How a sequence whose boundaries, found with [`Self::embedding`], do not pass through
+    /// rest ([`rest_placement::pass_through_rest`]) is segmented again, nothing placed at
+    /// rest. `None` keeps [`Self::embedding`] for every sequence. Directions are what make a
+    /// face's ramps one segment each; a creature's or a character's actions differ also in
+    /// how much they deform, which directions discard. A sequence taken in chunks is judged
+    /// first on a few of them ([`chunked::sampled_through_rest`]).
+    pub off_rest: Option<OffRest>,
 }
 
+/// The second pass of [`segment`], for a sequence whose first boundaries do not pass
+/// through rest.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct OffRest {
+    /// What of each frame the kernel compares there.
+    pub embedding: Embedding,
+    /// How the number of segments is chosen there.
+    pub penalty: Penalty,
+}
+
+/// The shipped settings for the strain descriptor, the paper's ([`KernelParams::for_descriptor`]).
 impl Default for KernelParams {
     fn default() -> Self {
+        Self::for_descriptor(Descriptor::Strain)
+    }
+}
+
+impl KernelParams {
+    /// The settings `--method auto` ships for `descriptor`, each learned on the development
+    /// split of the corpus (docs/method.md, docs/results.md): β = 3 on directions for every
+    /// descriptor; on the descriptors, the second pass, β = 3 with strain and 4 with the
+    /// rotation or both, whose frame vectors vary more within one action; transition ratio
+    /// 0.25 with strain and 0.5 with the rotation or both.
+    ///
+    /// ```
+    /// use deformseg::descriptor::Descriptor;
+    /// use deformseg::segmenter::kernel::KernelParams;
+    /// use deformseg::segmenter::kernel::penalty::Penalty;
+    /// let rotation = KernelParams::for_descriptor(Descriptor::Rotation);
+    /// assert_eq!(rotation.penalty, Penalty::PerSegment(3.0));
+    /// assert_eq!(rotation.off_rest.unwrap().penalty, Penalty::PerSegment(4.0));
+    /// assert_eq!(KernelParams::default(), KernelParams::for_descriptor(Descriptor::Strain));
+    /// ```
+    pub fn for_descriptor(descriptor: Descriptor) -> Self {
+        let sees_rotation = descriptor != Descriptor::Strain;
+        let off_rest_beta = if sees_rotation {
+            LEARNED_OFF_REST_WITH_ROTATION
+        } else {
+            LEARNED_PER_SEGMENT
+        };
         Self {
             embedding: Embedding::Directions,
             kernel: KernelKind::Gaussian,
@@ -89,35 +131,55 @@ impl Default for KernelParams {
             min_max_segments: 10,
             min_length: 2,
             dp_frames: 2000,
-            transition_ratio: 0.25,
+            transition_ratio: if sees_rotation { 0.5 } else { 0.25 },
             rest_placement: true,
-            embedding_off_rest: Some(Embedding::Descriptors),
+            off_rest: Some(OffRest {
+                embedding: Embedding::Descriptors,
+                penalty: Penalty::PerSegment(off_rest_beta),
+            }),
         }
     }
-}
 
-impl KernelParams {
+    /// These settings with `penalty` for both passes (what `--auto-penalty` asks).
+    pub fn with_penalty(self, penalty: Penalty) -> Self {
+        Self {
+            penalty,
+            off_rest: self.off_rest.map(|o| OffRest { penalty, ..o }),
+            ..self
+        }
+    }
+
     /// K_max for M frames (before the DP caps it at M / min_length).
     pub fn max_segments(&self, frames: usize) -> usize {
         ((frames as f64 * self.max_segments_per_frame).ceil() as usize).max(self.min_max_segments)
     }
 
     /// The parameters a sequence whose boundaries do not pass through rest is segmented
-    /// again with, if any ([`Self::embedding_off_rest`]).
-    pub fn off_rest(&self) -> Option<KernelParams> {
-        let other = self.embedding_off_rest.filter(|&e| e != self.embedding)?;
+    /// again with, if any ([`Self::off_rest`]).
+    pub fn second_pass(&self) -> Option<KernelParams> {
+        let other = self.off_rest.filter(|o| o.embedding != self.embedding)?;
         Some(KernelParams {
-            embedding: other,
+            embedding: other.embedding,
+            penalty: other.penalty,
             rest_placement: false,
-            embedding_off_rest: None,
+            off_rest: None,
             ..*self
         })
+    }
+
+    /// The penalty of the pass on `embedding`: the second pass's when it is on it, else the
+    /// first's.
+    pub fn penalty_on(&self, embedding: Embedding) -> Penalty {
+        match self.second_pass() {
+            Some(second) if second.embedding == embedding => second.penalty,
+            _ => self.penalty,
+        }
     }
 
     /// Whether every frame's deformation size is needed: to place boundaries at rest, or to
     /// test whether they pass through it.
     fn needs_sizes(&self) -> bool {
-        self.rest_placement || self.off_rest().is_some()
+        self.rest_placement || self.second_pass().is_some()
     }
 }
 
@@ -165,7 +227,7 @@ pub struct KernelSegmentation {
 /// assert_eq!(found.boundaries, vec![0, 60]);
 /// ```
 pub fn segment(normalised: &StrainMatrix, params: &KernelParams) -> KernelSegmentation {
-    let off_rest = params.off_rest();
+    let off_rest = params.second_pass();
     // A long sequence is first judged on a few of its chunks: one that fails there is no
     // face, and goes straight to the second embedding.
     if let (Some(other), Penalty::PerSegment(beta)) = (off_rest, params.penalty) {
@@ -317,7 +379,7 @@ impl KernelTable {
     }
 
     /// The segmentation `penalty` chooses, boundaries placed at rest when `place`. (The
-    /// table is of one embedding: it does not switch to [`KernelParams::embedding_off_rest`],
+    /// table is of one embedding: it does not switch to [`KernelParams::off_rest`],
     /// which [`segment`] does.)
     fn segmentation_placed(
         &self,

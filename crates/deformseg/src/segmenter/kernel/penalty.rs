@@ -18,6 +18,10 @@ use super::slope_heuristic::{PenaltyShape, Selection, select};
 /// β learned on the development split (docs/results.md, `deformseg evaluate --suite`).
 pub const LEARNED_PER_SEGMENT: f64 = 3.0;
 
+/// β on the descriptors themselves (the automatic method's second pass) with the rotation
+/// descriptor or strain and rotation, learned on the development split.
+pub const LEARNED_OFF_REST_WITH_ROTATION: f64 = 4.0;
+
 /// How K is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[serde(rename_all = "kebab-case", tag = "kind", content = "value")]
