@@ -123,7 +123,7 @@ def segment(
     theta2: float = _DEFAULT_THETA2,
     reference: Union[int, str, "os.PathLike[str]"] = 0,
     strain: str = "principal",
-    descriptor: str = "strain",
+    descriptor: Optional[str] = None,
     sigma: Optional[float] = None,
     compute: str = "auto",
     memory_budget: Optional[Union[str, int]] = None,
@@ -149,7 +149,9 @@ def segment(
     integer vertex indices. Options have the CLI's names and meanings: ``method`` one of
     paper, auto (no per-sequence parameter), pca, ppca, pca-both, pelt; ``auto_penalty``
     (auto only) a penalty per segment in frames or ``"slope"``; ``theta1`` a number in (0, 1] or ``"auto"``;
-    ``descriptor`` strain, rotation or strain+rotation; ``compute`` auto, dense or banded;
+    ``descriptor`` strain, rotation or strain+rotation (unset: strain, and with method auto
+    rotation for a mesh of rigid parts, whose strain sees only seams); ``compute`` auto, dense
+    or banded;
     ``memory_budget`` a size such as ``"1GB"`` or a number of bytes; ``reference`` a frame
     index or a rest mesh file (OBJ, PLY, OFF) with the sequence's vertices; ``features``
     (``strains`` or ``positions``) and the ``pca_*``, ``ppca_*`` and ``pelt_penalty``

@@ -21,7 +21,7 @@ def segment(
     reference: int,
     reference_mesh: Optional[str],
     strain: str,
-    descriptor: str,
+    descriptor: Optional[str],
     sigma: Optional[float],
     compute: str,
     memory_budget: Optional[str],

@@ -367,7 +367,7 @@ fn segment<'py>(
     reference: usize,
     reference_mesh: Option<PathBuf>,
     strain: &str,
-    descriptor: &str,
+    descriptor: Option<String>,
     sigma: Option<f64>,
     compute: &str,
     memory_budget: Option<&str>,
@@ -385,17 +385,20 @@ fn segment<'py>(
         ))
     })?;
     let baselines = baseline_options(&baselines)?;
+    let named_descriptor = descriptor;
     let mut params = params_of(
         theta1,
         theta2,
         strain,
-        descriptor,
+        named_descriptor.as_deref().unwrap_or("strain"),
         sigma,
         compute,
         memory_budget,
         strains,
     )?;
-    let kernel = kernel_of(method, auto_penalty.as_deref(), params.descriptor)?;
+    let mut kernel = kernel_of(method, auto_penalty.as_deref(), params.descriptor)?;
+    // A descriptor named by the caller is kept whatever the mesh.
+    kernel.rotation_for_rigid_parts = named_descriptor.is_none();
     if matrices {
         if method != Method::Paper {
             return Err(PyValueError::new_err(format!(

@@ -189,8 +189,10 @@ pub struct MethodArgs {
     /// What is measured per triangle: strain (the paper's); rotation, the angle of each
     /// triangle's rotation relative to the whole mesh's best-fit rotation (sees parts that
     /// turn rigidly); or strain+rotation, each normalised by eq. (1) with its own δ.
-    #[arg(long, value_enum, default_value_t = DescriptorArg::Strain)]
-    pub descriptor: DescriptorArg,
+    /// [default: strain; with --method auto, rotation for a mesh of rigid parts, whose
+    /// strain sees only seams]
+    #[arg(long, value_enum)]
+    pub descriptor: Option<DescriptorArg>,
     /// Per-triangle strain: largest absolute principal strain, or Frobenius norm of Green's.
     #[arg(long, value_enum, default_value_t = StrainArg::Principal)]
     pub strain: StrainArg,
@@ -212,7 +214,7 @@ impl MethodArgs {
                 Some(Theta1Arg::Auto) | None => DEFAULT_THETA1,
             },
             theta2: self.theta2,
-            descriptor: self.descriptor.into(),
+            descriptor: self.descriptor.unwrap_or(DescriptorArg::Strain).into(),
             strain: self.strain.into(),
             sigma: self.sigma,
             ..self.compute.params()
@@ -391,9 +393,13 @@ impl SegmenterArgs {
     }
 
     /// The automatic method's settings for `params`'s descriptor, with `--auto-penalty`'s β
-    /// for both its passes when given.
-    fn kernel(&self, params: &ValidParams) -> KernelParams {
-        let shipped = KernelParams::for_descriptor(params.descriptor());
+    /// for both its passes when given; a descriptor named by `method` is kept whatever the
+    /// mesh.
+    fn kernel(&self, method: &MethodArgs, params: &ValidParams) -> KernelParams {
+        let shipped = KernelParams {
+            rotation_for_rigid_parts: method.descriptor.is_none(),
+            ..KernelParams::for_descriptor(params.descriptor())
+        };
         match self.auto_penalty {
             Some(penalty) => shipped.with_penalty(penalty),
             None => shipped,
@@ -409,7 +415,7 @@ impl SegmenterArgs {
             auto_theta1: matches!(method.theta1, Some(Theta1Arg::Auto)),
             baselines: self.baselines.options(),
             features: self.features.into(),
-            kernel: self.kernel(params),
+            kernel: self.kernel(method, params),
         }
     }
 }

@@ -333,6 +333,13 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
                 a.moved_to_rest
             );
         }
+        if a.moved_to_cuts > 0 {
+            out += &format!(
+                "{} boundaries moved to a cut, a frame where the animation jumps (clips back \
+                 to back)\n",
+                a.moved_to_cuts
+            );
+        }
     }
     out += "\n";
     // The automatic method's boundaries carry a strength; the others' have none to show.

@@ -599,6 +599,46 @@ fn report_fits_its_size_limit_by_subsampling_frames() {
 }
 
 #[test]
+fn a_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named() {
+    let test = "a_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named";
+    let robot = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/gltf/RobotExpressive.glb");
+    if !robot.is_file() {
+        let why = format!(
+            "{} is absent (a fresh clone has no ../shared)",
+            robot.display()
+        );
+        common::skipped(test, &why);
+        return;
+    }
+    let robot = robot.to_str().unwrap();
+    let descriptor_of = |extra: &[&str]| {
+        let mut args = vec!["segment", robot, "--method", "auto", "--json"];
+        args.extend_from_slice(extra);
+        let output = deformseg(&args);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+        // `notices` is left out when there is none.
+        let rigid = json
+            .get("notices")
+            .and_then(|n| n.as_array())
+            .is_some_and(|n| {
+                n.iter()
+                    .any(|n| n.as_str().unwrap().contains("rigid parts"))
+            });
+        (
+            json["auto"]["descriptor"].as_str().unwrap().to_owned(),
+            rigid,
+        )
+    };
+    assert_eq!(descriptor_of(&[]), ("rotation".to_owned(), true));
+    assert_eq!(
+        descriptor_of(&["--descriptor", "strain"]),
+        ("strain".to_owned(), false)
+    );
+}
+
+#[test]
 fn automatic_method_json_carries_strengths_and_its_choices() {
     let dir = demo_folder(3);
     let folder = dir.path().join("creature");

@@ -7,10 +7,11 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use crate::descriptor::Kind;
 use crate::descriptor::normalise::{gaussian_normalise, population_std};
+use crate::descriptor::rigid_parts::moves_as_rigid_parts;
 use crate::descriptor::rotation::ReferenceRotations;
 use crate::descriptor::strain::{ReferenceShape, StrainMatrix, frame_strains};
+use crate::descriptor::{Descriptor, Kind};
 use crate::dissimilarity::band::Band;
 use crate::dissimilarity::frame::{FrameVectors, TileBounds};
 use crate::dissimilarity::matrix::SquareMatrix;
@@ -188,6 +189,9 @@ pub struct NormalisedDescriptors {
     pub notices: Vec<String>,
     /// Triangles with (near) zero reference area.
     pub degenerate_triangles: usize,
+    /// With the strain descriptor, whether the mesh moves as rigid parts: its strain sees
+    /// only a few seams ([`crate::descriptor::rigid_parts`]); false for the other descriptors.
+    pub rigid_parts: bool,
 }
 
 /// The first two stages of [`analyse`] (the descriptors and eq. 1), for segmenters that
@@ -210,12 +214,14 @@ pub fn normalised_descriptors(
 /// Eq. (1) per kind on descriptors already measured ([`measure_strains`]), in place;
 /// `degenerate_triangles` is left at 0.
 pub fn normalise_descriptors(strains: StrainMatrix, params: &ValidParams) -> NormalisedDescriptors {
+    let rigid_parts = params.descriptor() == Descriptor::Strain && moves_as_rigid_parts(&strains);
     let (values, sigmas, notices) = normalise_kinds(strains, params.descriptor().kinds(), params);
     NormalisedDescriptors {
         values,
         sigmas,
         notices,
         degenerate_triangles: 0,
+        rigid_parts,
     }
 }
 

@@ -4,15 +4,17 @@
 mod common;
 
 use deformseg::descriptor::Descriptor;
+use deformseg::descriptor::rigid_parts::{RIGID_PARTS_SHARE, deforming_share};
 use deformseg::descriptor::strain::StrainMatrix;
 use deformseg::dissimilarity::frame::frame_dissimilarity;
 use deformseg::evaluation::metrics::score;
 use deformseg::io::mesh_files::MeshFiles;
 use deformseg::params::Params;
-use deformseg::pipeline::{Reference, normalised_descriptors};
+use deformseg::pipeline::{Reference, measure_strains, normalised_descriptors};
 use deformseg::progress::Silent;
 use deformseg::segmenter::auto;
 use deformseg::segmenter::kernel::chunked::sampled_through_rest;
+use deformseg::segmenter::kernel::cuts::cuts;
 use deformseg::segmenter::kernel::embedding::Embedding;
 use deformseg::segmenter::kernel::gram::{KernelKind, into_kernel, median_distance};
 use deformseg::segmenter::kernel::partition::{Partitions, segment_cost};
@@ -200,6 +202,185 @@ fn crossfaded_characters_switch_to_descriptors() {
     let found = run(&robot, Descriptor::Strain).found;
     assert!(!found.through_rest);
     assert_eq!(found.embedding, Embedding::Descriptors);
+}
+
+#[test]
+fn a_mesh_of_rigid_parts_asked_for_strain_is_segmented_on_the_rotation() {
+    let (arms, truth) = common::hinged_arms();
+    let switched = run(&arms, Descriptor::Strain);
+    assert_eq!(switched.descriptor, Descriptor::Rotation);
+    assert_eq!(
+        switched.kernel,
+        KernelParams::for_descriptor(Descriptor::Rotation)
+    );
+    assert!(
+        switched.notices.iter().any(|n| n.contains("rigid parts")),
+        "{:?}",
+        switched.notices
+    );
+    let found = &switched.found.boundaries;
+    assert_eq!(found.len(), truth.len(), "{found:?}");
+    for (f, t) in found.iter().zip(&truth) {
+        assert!(f.abs_diff(*t) <= 3, "{found:?} against {truth:?}");
+    }
+    // Asked for strain by name: strain, which sees nothing of these arms.
+    let kept = auto::segment(
+        &arms,
+        &Reference::Frame(0),
+        &Params::default().validate().unwrap(),
+        &KernelParams {
+            rotation_for_rigid_parts: false,
+            ..KernelParams::default()
+        },
+        &Silent,
+    )
+    .unwrap();
+    assert_eq!(kept.descriptor, Descriptor::Strain);
+    assert_eq!(kept.found.boundaries, vec![0]);
+}
+
+#[test]
+fn deforming_meshes_keep_strain() {
+    let face = Face::new(&FaceConfig {
+        seed: 3007,
+        frames: 400,
+        ..FaceConfig::default()
+    });
+    let animation = Animation::new(&SynthConfig {
+        seed: 509,
+        body: BodyPlan::Biped,
+        ..SynthConfig::default()
+    });
+    let sources: [&dyn FrameSource; 2] = [&face, &animation];
+    for source in sources {
+        let found = run(source, Descriptor::Strain);
+        assert_eq!(found.descriptor, Descriptor::Strain);
+        assert!(found.notices.is_empty(), "{:?}", found.notices);
+    }
+}
+
+#[test]
+fn the_robot_moves_as_rigid_parts_and_the_fox_does_not() {
+    let test = "the_robot_moves_as_rigid_parts_and_the_fox_does_not";
+    let (Some(robot), Some(fox)) = (
+        common::shared(test, "gltf/RobotExpressive.glb"),
+        common::shared(test, "gltf/Fox.glb"),
+    ) else {
+        return;
+    };
+    // Seeds outside both splits of the corpus.
+    let share = |path: &std::path::Path, seed: u64, cuts: &[f64]| {
+        let config = CrossfadeConfig {
+            seed,
+            ..CrossfadeConfig::default()
+        };
+        let character = Crossfade::open(path, &config, cuts).unwrap();
+        deforming_share(&strain_values_raw(&character))
+    };
+    let robot = share(&robot, 2002, &[]);
+    // Fox.glb's one take cut into its three gaits, as the corpus cuts it.
+    let fox = share(&fox, 2003, &[214.0 / 30.0, 324.0 / 30.0]);
+    assert!(robot < RIGID_PARTS_SHARE, "{robot}");
+    assert!(fox > RIGID_PARTS_SHARE, "{fox}");
+}
+
+/// The raw strains (before eq. 1) of every frame against the first.
+fn strain_values_raw(source: &dyn FrameSource) -> StrainMatrix {
+    let params = Params::default().validate().unwrap();
+    measure_strains(source, &Reference::Frame(0), &params)
+        .unwrap()
+        .0
+}
+
+#[test]
+fn a_creature_s_cuts_are_found_at_its_boundaries_and_a_face_has_none() {
+    // Actions joined with no transition: each true boundary is a jump.
+    let animation = Animation::new(&SynthConfig {
+        seed: 510,
+        transition_frames: 1,
+        ..SynthConfig::default()
+    });
+    let truth = animation.boundaries();
+    let found = cuts(&strain_values(&animation));
+    for t in &truth[1..] {
+        assert!(found.iter().any(|c| c.abs_diff(*t) <= 1), "{t}: {found:?}");
+    }
+    // Expressions ramp: nothing jumps, and step 8 changes nothing.
+    let face = Face::new(&FaceConfig {
+        seed: 3008,
+        frames: 400,
+        ..FaceConfig::default()
+    });
+    let values = strain_values(&face);
+    assert!(cuts(&values).is_empty());
+    let without = KernelParams {
+        snap_to_cuts: false,
+        ..KernelParams::default()
+    };
+    assert_eq!(
+        segment(&values, &KernelParams::default()),
+        segment(&values, &without)
+    );
+}
+
+#[test]
+fn boundaries_moved_to_cuts_land_on_clip_changes() {
+    let test = "boundaries_moved_to_cuts_land_on_clip_changes";
+    let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
+        return;
+    };
+    // Clips back to back in orders outside both splits of the corpus.
+    for seed in [2004, 2005] {
+        let config = CrossfadeConfig {
+            seed,
+            min_crossfade_seconds: 0.0,
+            max_crossfade_seconds: 0.0,
+            min_clip_seconds: 0.0,
+            ..CrossfadeConfig::default()
+        };
+        let clips = Crossfade::open(&path, &config, &[]).unwrap();
+        let truth = clips.boundaries();
+        let snapped = run(&clips, Descriptor::Strain);
+        let params = KernelParams {
+            snap_to_cuts: false,
+            ..snapped.kernel
+        };
+        let rotation = Params {
+            descriptor: snapped.descriptor,
+            ..Params::default()
+        }
+        .validate()
+        .unwrap();
+        let values = normalised_descriptors(&clips, &Reference::Frame(0), &rotation, &Silent)
+            .unwrap()
+            .values;
+        let unsnapped = segment(&values, &params);
+        let found = &snapped.found;
+        assert!(found.moved_to_cuts > 0, "seed {seed}");
+        assert_eq!(found.boundaries.len(), unsnapped.boundaries.len());
+        // A clip's own animation can jump too, so most moves, not every one, land on a clip
+        // start.
+        let moves: Vec<(usize, usize)> = unsnapped
+            .boundaries
+            .iter()
+            .zip(&found.boundaries)
+            .filter(|(before, moved)| before != moved)
+            .map(|(&before, &moved)| (before, moved))
+            .collect();
+        let landed = moves
+            .iter()
+            .filter(|(_, moved)| truth.iter().any(|t| t.abs_diff(*moved) <= 1))
+            .count();
+        assert!(
+            landed * 2 > moves.len(),
+            "seed {seed}: {moves:?} against {truth:?}"
+        );
+        let f1 = |b: &[usize]| score(b, &truth, clips.frame_count(), 3).f1;
+        assert!(
+            f1(&found.boundaries) > f1(&unsnapped.boundaries),
+            "seed {seed}"
+        );
+    }
 }
 
 /// The creature moved rigidly as a whole: a rotation about a tilted axis and a translation,

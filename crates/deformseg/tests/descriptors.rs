@@ -2,8 +2,11 @@
 //! any descriptor; rigid pieces turning about joints have no strain but a rotation that
 //! segments their motions; a pure stretch has no rotation.
 
+mod common;
+
+use common::{hinged_arms, rotate};
 use deformseg::descriptor::Descriptor;
-use deformseg::mesh::{Positions, Topology};
+use deformseg::mesh::Positions;
 use deformseg::params::{MatrixPath, Params, ValidParams};
 use deformseg::pipeline::{Reference, analyse};
 use deformseg::sequence::{FrameSource, Sequence};
@@ -30,18 +33,6 @@ fn params(descriptor: Descriptor, matrices: MatrixPath) -> ValidParams {
 /// The largest absolute value.
 fn largest(values: &[f32]) -> f32 {
     values.iter().fold(0.0, |m, &v| m.max(v.abs()))
-}
-
-/// Rotation by `angle` about the unit axis `axis` (Rodrigues), applied to `p`.
-fn rotate(axis: [f64; 3], angle: f64, p: [f64; 3]) -> [f64; 3] {
-    let (s, c) = angle.sin_cos();
-    let dot = axis[0] * p[0] + axis[1] * p[1] + axis[2] * p[2];
-    let cross = [
-        axis[1] * p[2] - axis[2] * p[1],
-        axis[2] * p[0] - axis[0] * p[2],
-        axis[0] * p[1] - axis[1] * p[0],
-    ];
-    std::array::from_fn(|i| p[i] * c + cross[i] * s + axis[i] * dot * (1.0 - c))
 }
 
 #[test]
@@ -83,53 +74,6 @@ fn a_rigid_motion_per_frame_leaves_every_descriptor_s_boundaries_unchanged() {
             assert!(still.boundaries().len() > 3, "{:?}", still.boundaries());
         }
     }
-}
-
-/// Three separate arms (two triangles each, a square) hinged at the origin; each turns
-/// about its own axis through the origin, in three motions of 40 frames: arm 1 is raised by
-/// 0.8 rad and swings ±0.1 rad about that (4 swings of 10 frames), then arm 2, then arm 3,
-/// while the others rest.
-fn hinged_arms() -> (Sequence, Vec<usize>) {
-    let mut rest: Positions = Vec::new();
-    let mut triangles = Vec::new();
-    for arm in 0..3u32 {
-        let offset = 1.0 + f64::from(arm);
-        let base = rest.len() as u32;
-        rest.extend([
-            [offset, 0.0, 0.0],
-            [offset + 1.0, 0.0, 0.0],
-            [offset + 1.0, 0.5, 0.0],
-            [offset, 0.5, 0.0],
-        ]);
-        triangles.extend([[base, base + 1, base + 2], [base, base + 2, base + 3]]);
-    }
-    let topology = Topology {
-        vertex_count: rest.len(),
-        triangles,
-    };
-    let axes = [[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]];
-    let frames = (0..120)
-        .map(|frame| {
-            let angles: Vec<f64> = (0..3)
-                .map(|arm| {
-                    if frame / 40 == arm {
-                        let phase = std::f64::consts::TAU * (frame % 10) as f64 / 10.0;
-                        0.8 + 0.1 * phase.sin()
-                    } else {
-                        0.0
-                    }
-                })
-                .collect();
-            rest.iter()
-                .enumerate()
-                .map(|(vertex, &p)| {
-                    let arm = vertex / 4;
-                    rotate(axes[arm], angles[arm], p)
-                })
-                .collect()
-        })
-        .collect();
-    (Sequence::new(topology, frames).unwrap(), vec![0, 40, 80])
 }
 
 #[test]

@@ -28,6 +28,11 @@ NLA_TRACK = "deformseg segments"
 
 METHODS = [(m, m, "") for m in ("paper", "auto", "pca", "ppca", "pca-both", "pelt")]
 DESCRIPTORS = [
+    (
+        "default",
+        "Default",
+        "Strain; with the automatic method, rotation for a mesh of rigid parts (a robot)",
+    ),
     ("strain", "Strain", "The paper's per-triangle strain"),
     ("rotation", "Rotation", "Each triangle's turn relative to the whole mesh (rigid parts)"),
     ("strain+rotation", "Strain and rotation", "Both, each normalised with its own δ"),
@@ -151,7 +156,7 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
         name="θ2", description="Merge segments shorter than θ2 · frames", default=0.02, min=0.0, max=1.0
     )
     method: bpy.props.EnumProperty(name="Method", items=METHODS, default="paper")
-    descriptor: bpy.props.EnumProperty(name="Descriptor", items=DESCRIPTORS, default="strain")
+    descriptor: bpy.props.EnumProperty(name="Descriptor", items=DESCRIPTORS, default="default")
     split_nla: bpy.props.BoolProperty(
         name="Split into NLA strips", description="One NLA strip per segment", default=False
     )
@@ -166,7 +171,9 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
         try:
             deformseg = _deformseg()
             vertices, faces = evaluated_frames(context, context.active_object)
-            options = dict(theta2=self.theta2, method=self.method, descriptor=self.descriptor)
+            options = dict(theta2=self.theta2, method=self.method)
+            if self.descriptor != "default":
+                options["descriptor"] = self.descriptor
             if self.method == "paper":
                 options["theta1"] = self.theta1
             result = deformseg.segment(vertices, faces, **options)

@@ -5,7 +5,9 @@
 //! - [`rotation`]: each triangle's rotation relative to the mesh's best-fit rotation, which
 //!   sees parts that turn rigidly (beyond the paper);
 //! - [`normalise`]: the Gaussian normalisation of eq. (1), which turns a descriptor into the
-//!   frame vectors s̄ that [`crate::dissimilarity`] compares.
+//!   frame vectors s̄ that [`crate::dissimilarity`] compares;
+//! - [`rigid_parts`]: whether a mesh's strain sees its motion at all, or it moves as rigid
+//!   parts.
 //!
 //! A new descriptor is a module here that yields N values per frame and a [`Kind`] entry;
 //! [`Descriptor`] lists the combinations a user can ask for. Every kind is normalised by
@@ -15,6 +17,7 @@
 use serde::Serialize;
 
 pub mod normalise;
+pub mod rigid_parts;
 pub mod rotation;
 pub mod strain;
 mod vector3;

@@ -9,12 +9,14 @@
 //! - **characters** ([`crate::synth::crossfade`]): the shared RobotExpressive and Fox glTF
 //!   characters, their clips crossfaded over 0.2–0.5 s in a shuffled order (Fox's one take
 //!   cut into survey, walk and run first);
-//! - **robot clips**: RobotExpressive's 14 clips back to back in file order, against their
-//!   first frames (rigid parts: what the rotation descriptor is for).
+//! - **robot clips**: RobotExpressive's 14 clips back to back, no crossfade, against their
+//!   first frames (rigid parts: what the rotation descriptor is for): in file order for
+//!   validation, in three shuffled orders for development (added in session 10, for the
+//!   cuts of [`crate::segmenter::kernel::cuts`]).
 //!
 //! The development split uses seeds 1–99 and one set of scripts; the validation split seeds
 //! 1001 and up, other scripts (other transition, frame-rate, noise and speed combinations,
-//! other expression counts) — and the robot clips, which no parameter is ever chosen on.
+//! other expression counts) and the robot's clips in their file's order.
 //! Parameters are chosen on development only; validation figures are the ones reported.
 
 use std::path::Path;
@@ -177,6 +179,7 @@ pub fn corpus() -> Vec<Entry> {
         entries.extend(faces(split));
         entries.extend(characters(split));
     }
+    entries.extend(shuffled_robot_clips());
     entries.push(Entry {
         name: "RobotExpressive, 14 clips back to back".to_owned(),
         family: Family::RobotClips,
@@ -184,6 +187,29 @@ pub fn corpus() -> Vec<Entry> {
         generator: Generator::Clips(ROBOT),
     });
     entries
+}
+
+/// Development's robot clips: RobotExpressive's clips back to back (no crossfade, each
+/// played once), in the order of seeds 1–3.
+fn shuffled_robot_clips() -> Vec<Entry> {
+    (1..=3)
+        .map(|seed| Entry {
+            name: format!("RobotExpressive clips back to back, shuffled, seed {seed}"),
+            family: Family::RobotClips,
+            split: Split::Development,
+            generator: Generator::Crossfade(
+                ROBOT,
+                CrossfadeConfig {
+                    seed,
+                    min_crossfade_seconds: 0.0,
+                    max_crossfade_seconds: 0.0,
+                    min_clip_seconds: 0.0,
+                    ..CrossfadeConfig::default()
+                },
+                &[],
+            ),
+        })
+        .collect()
 }
 
 const ROBOT: &str = "gltf/RobotExpressive.glb";

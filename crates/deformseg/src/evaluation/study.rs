@@ -29,6 +29,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::descriptor::Descriptor;
+use crate::descriptor::rigid_parts::{DEFORMING_STRAIN, RIGID_PARTS_SHARE};
 use crate::descriptor::strain::StrainMatrix;
 use crate::error::Result;
 use crate::evaluation::corpus::{Entry, Family, Split, corpus};
@@ -43,7 +44,9 @@ use crate::segmenter::kernel::embedding::Embedding;
 use crate::segmenter::kernel::penalty::{PathStep, PenalisedPath, Penalty};
 use crate::segmenter::kernel::penalty_features::PenaltyFeatures;
 use crate::segmenter::kernel::slope_heuristic::PenaltyShape;
-use crate::segmenter::kernel::{KernelParams, KernelSegmentation, KernelTable, in_chunks, segment};
+use crate::segmenter::kernel::{
+    KernelParams, KernelSegmentation, KernelTable, in_chunks, segment, snapped,
+};
 use crate::segmenter::paper::consensus::persistent_boundaries;
 
 /// The descriptors studied.
@@ -92,9 +95,14 @@ fn without_rest_index() -> usize {
 }
 
 /// The index of the shipped configuration on its first embedding (directions) for every
-/// sequence, never switching to [`KernelParams::off_rest`], last.
+/// sequence, never switching to [`KernelParams::off_rest`].
 fn one_embedding_index() -> usize {
     shipped_index() + 2
+}
+
+/// The index of the shipped configuration with no boundary moved to a cut, last.
+fn without_cuts_index() -> usize {
+    shipped_index() + 3
 }
 
 /// The range of θ1 over which boundaries must persist, (low, high].
@@ -115,12 +123,16 @@ const BASELINES: [Method; 1] = [Method::Pelt];
 struct Measured {
     entry: usize,
     descriptor: Descriptor,
+    /// With strain, whether the mesh moves as rigid parts (the shipped method then segments
+    /// it on the rotation descriptor).
+    rigid_parts: bool,
     frames: usize,
     truth: Vec<usize>,
     intervals: Vec<ThetaInterval>,
     /// Boundaries per (embedding, ratio, penalty) ([`kernel_index`]), then the shipped
     /// configuration's, then the shipped configuration's without placement at rest, then
-    /// its on one embedding for every sequence ([`shipped_runs`]).
+    /// its on one embedding for every sequence, then its with no boundary moved to a cut
+    /// ([`shipped_runs`]).
     kernel: Vec<Vec<usize>>,
     /// Per embedding: the sequence's features and its penalised path at the shipped
     /// transition ratio.
@@ -309,21 +321,42 @@ pub fn run_on(
             &|m| consensus(m, persistence),
         ));
         learned.push((descriptor, theta1, best_kernel.1));
-        let shipped = shipped_index();
+        // The shipped method segments a mesh of rigid parts asked for strain on the rotation.
+        let shipped_run = |m: &Measured, index: usize| {
+            let source = if m.rigid_parts {
+                measured
+                    .iter()
+                    .find(|r| r.entry == m.entry && r.descriptor == Descriptor::Rotation)
+                    .expect("every sequence is measured with the rotation")
+            } else {
+                m
+            };
+            source.kernel[index].clone()
+        };
         candidates.push(table("auto, as shipped".into(), &|m| {
-            m.kernel[shipped].clone()
+            shipped_run(m, shipped_index())
         }));
         candidates.push(table(
             "auto, as shipped but no boundary placed at rest".into(),
-            &|m| m.kernel[without_rest_index()].clone(),
+            &|m| shipped_run(m, without_rest_index()),
         ));
         candidates.push(table(
             format!(
                 "auto, as shipped but on {} for every sequence",
                 KernelParams::default().embedding.name()
             ),
-            &|m| m.kernel[one_embedding_index()].clone(),
+            &|m| shipped_run(m, one_embedding_index()),
         ));
+        candidates.push(table(
+            "auto, as shipped but no boundary moved to a cut".into(),
+            &|m| shipped_run(m, without_cuts_index()),
+        ));
+        if descriptor == Descriptor::Strain {
+            candidates.push(table(
+                "auto, as shipped but on strain for meshes of rigid parts too".into(),
+                &|m| m.kernel[shipped_index()].clone(),
+            ));
+        }
         for (b, method) in BASELINES.iter().enumerate() {
             candidates.push(table(format!("{} (defaults)", method.name()), &|m| {
                 m.baselines[b].clone()
@@ -334,7 +367,7 @@ pub fn run_on(
             runs.iter()
                 .filter(|m| entries[m.entry].split == Split::Validation)
                 .map(|m| {
-                    let found = &m.kernel[shipped_index()];
+                    let found = &shipped_run(m, shipped_index());
                     Detail {
                         name: entries[m.entry].name.clone(),
                         family: entries[m.entry].family,
@@ -393,7 +426,9 @@ fn measure(
     let within = analysis.within_segment.expect("the dense path keeps D_s");
     let intervals = sweep(&within, params.theta2() * frames as f64);
     drop(within);
-    let normalised = normalise_descriptors(strains, &params).values;
+    let normalised = normalise_descriptors(strains, &params);
+    let rigid_parts = normalised.rigid_parts;
+    let normalised = normalised.values;
     let shipped_params = KernelParams::for_descriptor(descriptor);
     let mut kernel = Vec::new();
     let mut paths = Vec::new();
@@ -449,6 +484,7 @@ fn measure(
     Ok(Some(Measured {
         entry,
         descriptor,
+        rigid_parts,
         frames,
         truth: opened.truth,
         intervals,
@@ -466,9 +502,13 @@ fn shipped_runs(
     normalised: &StrainMatrix,
     shipped: &KernelParams,
     whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
-) -> [Vec<usize>; 3] {
+) -> [Vec<usize>; 4] {
     let one_embedding = KernelParams {
         off_rest: None,
+        ..*shipped
+    };
+    let without_cuts = KernelParams {
+        snap_to_cuts: false,
         ..*shipped
     };
     if whole.is_empty() {
@@ -476,9 +516,20 @@ fn shipped_runs(
             rest_placement: false,
             ..*shipped
         };
-        return [shipped, &without_rest, &one_embedding]
+        return [shipped, &without_rest, &one_embedding, &without_cuts]
             .map(|params| segment(normalised, params).boundaries);
     }
+    let [placed, unplaced, one] = composed(shipped, whole);
+    let snap = |boundaries: &[usize]| snapped(normalised, shipped, boundaries).0;
+    [snap(&placed), snap(&unplaced), snap(&one), placed]
+}
+
+/// The shipped method's boundaries before step 8 (cuts), without placement at rest, and on
+/// its first embedding for every sequence, composed from the tables' `whole` segmentations.
+fn composed(
+    shipped: &KernelParams,
+    whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
+) -> [Vec<usize>; 3] {
     let of = |embedding: Embedding| {
         whole
             .iter()
@@ -530,8 +581,12 @@ fn shipped_settings() -> String {
         })
         .collect();
     format!(
-        "\nShipped as `--method auto` (each chosen on development): {}.\n",
-        each.join("; ")
+        "\nShipped as `--method auto` (each chosen on development): {}. A mesh of rigid parts \
+         (fewer than {:.0} % of its triangles ever strain by more than {}) asked for strain by default is \
+         segmented on the rotation, with the rotation's settings.\n",
+        each.join("; "),
+        100.0 * RIGID_PARTS_SHARE,
+        DEFORMING_STRAIN
     )
 }
 

@@ -14,7 +14,6 @@ use crate::params::ValidParams;
 use crate::pipeline::{Analysis, Reference};
 use crate::segmenter::auto::AutoRun;
 use crate::segmenter::baseline::Method;
-use crate::segmenter::kernel::KernelParams;
 use crate::segmenter::kernel::embedding::Embedding;
 use crate::segmenter::kernel::gram::KernelKind;
 use crate::sequence::FrameSource;
@@ -83,7 +82,8 @@ pub struct SummaryParameters {
 pub struct AutoParameters {
     /// The reference: a frame index, or the rest mesh's file.
     pub reference: ReferenceLabel,
-    /// What was measured per triangle.
+    /// What was measured per triangle for these boundaries: the descriptor asked for, or
+    /// `rotation` for a mesh of rigid parts asked for strain by default (a notice says so).
     pub descriptor: Descriptor,
     /// The strain scalar.
     pub strain: StrainMeasure,
@@ -122,6 +122,8 @@ pub struct AutoParameters {
     /// How many boundaries were moved to the rest near them (0: none, or the sequence's
     /// boundaries do not pass through rest).
     pub moved_to_rest: usize,
+    /// Boundaries moved to a cut, a frame where the animation jumps (clips back to back).
+    pub moved_to_cuts: usize,
 }
 
 /// A reference as JSON: a number for a frame, a string for a file.
@@ -201,9 +203,8 @@ impl Summary {
         source: &dyn FrameSource,
         reference: &Reference,
         params: &ValidParams,
-        kernel: &KernelParams,
     ) -> Self {
-        let found = &run.found;
+        let (found, kernel) = (&run.found, &run.kernel);
         let mut summary = Self::from_boundaries(
             Method::Auto,
             &found.boundaries,
@@ -215,7 +216,7 @@ impl Summary {
             .collect();
         summary.auto = Some(AutoParameters {
             reference: ReferenceLabel::of(reference),
-            descriptor: params.descriptor(),
+            descriptor: run.descriptor,
             strain: params.strain(),
             sigma_per_kind: by_kind(&run.sigmas),
             embedding: found.embedding,
@@ -232,6 +233,7 @@ impl Summary {
             chunk_frames: found.chunk_frames,
             rest_placement: kernel.rest_placement,
             moved_to_rest: found.moved_to_rest,
+            moved_to_cuts: found.moved_to_cuts,
         });
         summary.notices = run.notices.clone();
         summary

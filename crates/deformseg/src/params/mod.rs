@@ -203,6 +203,15 @@ impl ValidParams {
         self.0.sigma
     }
 
+    /// These parameters with another descriptor (nothing else depends on it, so they stay
+    /// valid).
+    pub fn with_descriptor(&self, descriptor: Descriptor) -> ValidParams {
+        ValidParams(Params {
+            descriptor,
+            ..self.0
+        })
+    }
+
     /// These parameters with another θ1 (checked like any other).
     pub fn with_theta1(&self, theta1: f64) -> Result<ValidParams> {
         Params { theta1, ..self.0 }.validate()

@@ -2,11 +2,19 @@
 //!
 //! The descriptors are measured and normalised exactly as for the paper's method (eq. 1 per
 //! kind), then segmented by kernel change-point detection with the number of segments chosen
-//! by the slope heuristic ([`super::kernel`]). Of the automatic methods studied (this one,
-//! the paper's Algorithm 1 with a θ1 learned on a labelled corpus, PELT with a BIC penalty,
-//! the unsupervised θ1), it measured best on the validation split (docs/results.md).
+//! by a penalty per segment learned once on the development split of a labelled corpus
+//! ([`super::kernel`]). Of the automatic methods studied (this one, the slope heuristic, the
+//! paper's Algorithm 1 with a θ1 learned on the corpus, PELT with a BIC penalty, the
+//! unsupervised θ1, boundaries persisting over θ1) it measured best on the development split
+//! (docs/results.md has both splits).
+//!
+//! A mesh that moves as rigid parts ([`crate::descriptor::rigid_parts`]: a robot, a machine)
+//! has strain only along a few seams, so asked for strain (the default) it is measured again
+//! and segmented on the rotation descriptor, with a notice saying so; asked for strain by name
+//! ([`KernelParams::rotation_for_rigid_parts`] off), it is not.
 
-use crate::descriptor::Kind;
+use crate::descriptor::rigid_parts::RIGID_PARTS_SHARE;
+use crate::descriptor::{Descriptor, Kind};
 use crate::error::Result;
 use crate::params::ValidParams;
 use crate::pipeline::{NormalisedDescriptors, Reference, normalised_descriptors};
@@ -19,9 +27,14 @@ use crate::sequence::FrameSource;
 pub struct AutoRun {
     /// Boundaries, strengths and the choices the method made.
     pub found: KernelSegmentation,
+    /// The descriptor the boundaries were found on: the one asked for, or the rotation for
+    /// a mesh of rigid parts.
+    pub descriptor: Descriptor,
+    /// The kernel segmenter's settings used (those of the rotation for a mesh of rigid parts).
+    pub kernel: KernelParams,
     /// δ of eq. (1) per kind.
     pub sigmas: Vec<(Kind, f64)>,
-    /// Notices of kinds below the rounding floor.
+    /// Notices of kinds below the rounding floor, and of a switch to the rotation.
     pub notices: Vec<String>,
     /// Triangles with (near) zero reference area.
     pub degenerate_triangles: usize,
@@ -32,6 +45,7 @@ pub struct AutoRun {
 ///
 /// ```
 /// use deformseg::{params::Params, pipeline::Reference, progress::Silent, synth};
+/// use deformseg::descriptor::Descriptor;
 /// use deformseg::segmenter::{auto, kernel::KernelParams};
 /// let creature = synth::creature(&synth::SynthConfig::default());
 /// let params = Params::default().validate()?;
@@ -39,6 +53,7 @@ pub struct AutoRun {
 ///     &KernelParams::default(), &Silent)?;
 /// assert_eq!(run.found.boundaries[0], 0);
 /// assert_eq!(run.found.strengths.len(), run.found.boundaries.len() - 1);
+/// assert_eq!(run.descriptor, Descriptor::Strain, "a creature deforms");
 /// # Ok::<(), deformseg::Error>(())
 /// ```
 pub fn segment(
@@ -48,16 +63,35 @@ pub fn segment(
     kernel: &KernelParams,
     progress: &dyn Progress,
 ) -> Result<AutoRun> {
+    let measured = normalised_descriptors(source, reference, params, progress)?;
+    if measured.rigid_parts && kernel.rotation_for_rigid_parts {
+        let rotation = params.with_descriptor(Descriptor::Rotation);
+        let mut again = normalised_descriptors(source, reference, &rotation, progress)?;
+        again.notices.push(format!(
+            "fewer than {:.0} % of the triangles ever strain: a mesh of rigid parts, segmented \
+             on the rotation descriptor (--descriptor strain keeps strain)",
+            100.0 * RIGID_PARTS_SHARE
+        ));
+        return Ok(run(again, Descriptor::Rotation, kernel.for_rigid_parts()));
+    }
+    Ok(run(measured, params.descriptor(), *kernel))
+}
+
+/// The kernel segmenter on `measured`.
+fn run(measured: NormalisedDescriptors, descriptor: Descriptor, kernel: KernelParams) -> AutoRun {
     let NormalisedDescriptors {
         values,
         sigmas,
         notices,
         degenerate_triangles,
-    } = normalised_descriptors(source, reference, params, progress)?;
-    Ok(AutoRun {
-        found: kernel::segment(&values, kernel),
+        ..
+    } = measured;
+    AutoRun {
+        found: kernel::segment(&values, &kernel),
+        descriptor,
+        kernel,
         sigmas,
         notices,
         degenerate_triangles,
-    })
+    }
 }

@@ -56,7 +56,7 @@ pub fn segment(
     if request.method == Method::Auto {
         let run = auto::segment(source, reference, params, &request.kernel, progress)?;
         return Ok(Segmentation {
-            summary: Summary::from_auto(&run, source, reference, params, &request.kernel),
+            summary: Summary::from_auto(&run, source, reference, params),
             analysis: None,
             params: *params,
         });

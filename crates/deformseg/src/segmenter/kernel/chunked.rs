@@ -81,6 +81,7 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
         decimation: 1,
         chunk_frames: length,
         moved_to_rest,
+        moved_to_cuts: 0,
         embedding: params.embedding,
         through_rest,
     }

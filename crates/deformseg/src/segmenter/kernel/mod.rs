@@ -16,7 +16,9 @@
 //!    their own);
 //! 7. a strength for each boundary: how much the total cost would grow if it were removed
 //!    and its two segments joined, C(a, c) − C(a, b) − C(b, c), in the kernel's units (frames
-//!    for the Gaussian kernel).
+//!    for the Gaussian kernel);
+//! 8. each boundary near a cut, a frame where the animation jumps (clips back to back), moved
+//!    to it ([`cuts`]; its strength is the one it had before).
 //!
 //! Sequences longer than [`KernelParams::dp_frames`] are segmented chunk by chunk on every
 //! frame when the penalty is per segment ([`chunked`]); with the slope heuristic, which
@@ -26,6 +28,7 @@
 //! of its two neighbouring segments on every frame of a window around it ([`refine`]).
 
 pub mod chunked;
+pub mod cuts;
 pub mod embedding;
 pub mod gram;
 pub mod partition;
@@ -81,6 +84,14 @@ pub struct KernelParams {
     /// how much they deform, which directions discard. A sequence taken in chunks is judged
     /// first on a few of them ([`chunked::sampled_through_rest`]).
     pub off_rest: Option<OffRest>,
+    /// Whether a mesh that moves as rigid parts, asked to be segmented on strain, is
+    /// segmented on the rotation descriptor instead, with that descriptor's settings
+    /// ([`crate::descriptor::rigid_parts`], [`crate::segmenter::auto`]). Off when the
+    /// user asked for strain by name.
+    pub rotation_for_rigid_parts: bool,
+    /// Whether a boundary near a cut, a frame where the animation jumps, is moved to it
+    /// ([`cuts`]).
+    pub snap_to_cuts: bool,
 }
 
 /// The second pass of [`segment`], for a sequence whose first boundaries do not pass
@@ -137,6 +148,23 @@ impl KernelParams {
                 embedding: Embedding::Descriptors,
                 penalty: Penalty::PerSegment(off_rest_beta),
             }),
+            rotation_for_rigid_parts: true,
+            snap_to_cuts: true,
+        }
+    }
+
+    /// The settings for a mesh of rigid parts moved from strain to the rotation descriptor:
+    /// the rotation's shipped ones, unless these were set by hand (another penalty), which
+    /// are kept.
+    pub fn for_rigid_parts(&self) -> Self {
+        let as_shipped = Self {
+            rotation_for_rigid_parts: true,
+            ..*self
+        } == Self::for_descriptor(Descriptor::Strain);
+        if as_shipped {
+            Self::for_descriptor(Descriptor::Rotation)
+        } else {
+            *self
         }
     }
 
@@ -206,6 +234,8 @@ pub struct KernelSegmentation {
     pub moved_to_rest: usize,
     /// The embedding these boundaries were found with.
     pub embedding: Embedding,
+    /// Boundaries moved to a cut ([`cuts`]); 0 when the step is off or none is near one.
+    pub moved_to_cuts: usize,
     /// Whether the boundaries found with [`KernelParams::embedding`] pass through rest
     /// ([`rest_placement::pass_through_rest`]); false when no size was measured.
     pub through_rest: bool,
@@ -227,6 +257,33 @@ pub struct KernelSegmentation {
 /// assert_eq!(found.boundaries, vec![0, 60]);
 /// ```
 pub fn segment(normalised: &StrainMatrix, params: &KernelParams) -> KernelSegmentation {
+    let mut found = segment_anywhere(normalised, params);
+    (found.boundaries, found.moved_to_cuts) = snapped(normalised, params, &found.boundaries);
+    found
+}
+
+/// `boundaries` (of `normalised`'s frames) with those near a cut moved to it, when `params`
+/// ask for it ([`cuts`]), and how many moved: step 8, for any boundaries found as
+/// [`segment`] finds them.
+pub fn snapped(
+    normalised: &StrainMatrix,
+    params: &KernelParams,
+    boundaries: &[usize],
+) -> (Vec<usize>, usize) {
+    if !params.snap_to_cuts {
+        return (boundaries.to_vec(), 0);
+    }
+    let frames = normalised.frames();
+    cuts::snap_to_cuts(
+        boundaries,
+        &cuts::cuts(normalised),
+        frames,
+        params.min_length,
+    )
+}
+
+/// [`segment`] before step 8.
+fn segment_anywhere(normalised: &StrainMatrix, params: &KernelParams) -> KernelSegmentation {
     let off_rest = params.second_pass();
     // A long sequence is first judged on a few of its chunks: one that fails there is no
     // face, and goes straight to the second embedding.
@@ -424,6 +481,7 @@ impl KernelTable {
             decimation,
             chunk_frames: 0,
             moved_to_rest,
+            moved_to_cuts: 0,
             embedding: params.embedding,
             through_rest,
         }
