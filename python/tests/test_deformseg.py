@@ -265,6 +265,18 @@ def test_shared_robot_reads_and_segments_with_the_rotation_descriptor() -> None:
     assert len(result.boundaries) >= 2
 
 
+def test_the_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named() -> None:
+    robot = SHARED / "gltf" / "RobotExpressive.glb"
+    if not robot.exists():
+        pytest.skip(f"{robot} is absent (../shared is not beside the project)")
+    vertices, faces, _ = deformseg.read(robot)
+    chosen = deformseg.segment(vertices, faces, method="auto").to_dict()
+    assert chosen["auto"]["descriptor"] == "rotation"
+    assert any("rigid parts" in notice for notice in chosen["notices"])
+    named = deformseg.segment(vertices, faces, method="auto", descriptor="strain").to_dict()
+    assert named["auto"]["descriptor"] == "strain"
+
+
 def test_the_readme_s_python_and_dask_examples_run_as_written(tmp_path: Path) -> None:
     import re
 
