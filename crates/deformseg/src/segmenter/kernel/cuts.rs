@@ -8,14 +8,16 @@
 //! normalised descriptors, is more than [`CUT_RATIO`] times every other step within
 //! [`CUT_WINDOW`] frames and the median step of the sequence: smooth motion, even fast,
 //! changes little from one frame to the next, and a crossfade spreads its change over many.
-//! Each cut then takes the found boundary nearest it, if that is within [`SNAP_REACH`]
-//! frames and not itself on a cut. Nothing is added or removed: the penalty's number of
-//! segments stands.
+//! A sequence with cuts at no fewer than [`CUT_SHARE`] of its boundaries is taken for clips
+//! joined back to back (a crossfaded one jumps only where a short clip loops without a seamless
+//! loop, now and then). Then each cut takes the found boundary nearest it, if that is within
+//! [`SNAP_REACH`] frames and not itself on a cut. Nothing is added or removed: the penalty's
+//! number of segments stands.
 //!
 //! The constants were chosen on the development split (docs/method.md, step 10): RobotExpressive
 //! and Fox clips back to back in shuffled orders, and every other family, where they move
-//! nothing or little. A looping clip whose loop is not seamless jumps too, and a boundary
-//! near such a loop moves to it.
+//! nothing: there the crossfaded characters have cuts at 12–25 % of their boundaries, the
+//! clips back to back at 40–100 %.
 
 use rayon::prelude::*;
 
@@ -28,7 +30,11 @@ pub const CUT_RATIO: f64 = 2.0;
 pub const CUT_WINDOW: usize = 3;
 
 /// Frames at most by which a boundary moves to a cut.
-pub const SNAP_REACH: usize = 25;
+pub const SNAP_REACH: usize = 40;
+
+/// The least number of cuts, as a share of the boundaries found after frame 0, for a
+/// sequence to be taken for clips back to back.
+pub const CUT_SHARE: f64 = 1.0 / 3.0;
 
 /// The frames t ≥ 1 of `values` (M × N) into which the step is a cut, in order.
 ///
@@ -75,6 +81,7 @@ fn steps(values: &StrainMatrix) -> Vec<f64> {
 /// `boundaries` (sorted, from 0) of `frames` frames with, for each of `cuts` in order, the
 /// boundary nearest it moved there when it is within [`SNAP_REACH`], is not frame 0 nor
 /// already on a cut, and no segment becomes shorter than `min_length`; and how many moved.
+/// Unchanged when the cuts are fewer than [`CUT_SHARE`] of the boundaries after frame 0.
 ///
 /// ```
 /// use deformseg::segmenter::kernel::cuts::snap_to_cuts;
@@ -88,6 +95,10 @@ pub fn snap_to_cuts(
 ) -> (Vec<usize>, usize) {
     let mut out = boundaries.to_vec();
     let mut moved = 0;
+    let inner = boundaries.len().saturating_sub(1);
+    if (cuts.len() as f64) < CUT_SHARE * inner as f64 {
+        return (out, 0);
+    }
     for &cut in cuts {
         let Some(i) = (1..out.len()).min_by_key(|&i| out[i].abs_diff(cut)) else {
             break;
@@ -118,6 +129,16 @@ mod tests {
             snap_to_cuts(&[0, 10, 12], &[11], 20, 2),
             (vec![0, 10, 12], 0)
         );
+    }
+
+    #[test]
+    fn a_few_cuts_among_many_boundaries_move_nothing() {
+        let boundaries = [0, 30, 60, 90, 120];
+        assert_eq!(
+            snap_to_cuts(&boundaries, &[33], 150, 2),
+            (boundaries.to_vec(), 0)
+        );
+        assert_eq!(snap_to_cuts(&boundaries, &[33, 62], 150, 2).1, 2);
     }
 
     #[test]

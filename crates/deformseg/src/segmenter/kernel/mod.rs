@@ -154,17 +154,33 @@ impl KernelParams {
     }
 
     /// The settings for a mesh of rigid parts moved from strain to the rotation descriptor:
-    /// the rotation's shipped ones, unless these were set by hand (another penalty), which
-    /// are kept.
+    /// the rotation's shipped penalties and transition ratio, unless these were set by hand
+    /// (they differ from strain's shipped ones), which are kept; every other setting is kept.
+    ///
+    /// ```
+    /// use deformseg::descriptor::Descriptor;
+    /// use deformseg::segmenter::kernel::KernelParams;
+    /// use deformseg::segmenter::kernel::penalty::Penalty;
+    /// let rotation = KernelParams::for_descriptor(Descriptor::Rotation);
+    /// let strain = KernelParams { snap_to_cuts: false, ..KernelParams::default() };
+    /// assert_eq!(strain.for_rigid_parts(), KernelParams { snap_to_cuts: false, ..rotation });
+    /// let by_hand = KernelParams::default().with_penalty(Penalty::PerSegment(5.0));
+    /// assert_eq!(by_hand.for_rigid_parts(), by_hand);
+    /// ```
     pub fn for_rigid_parts(&self) -> Self {
-        let as_shipped = Self {
-            rotation_for_rigid_parts: true,
+        let (strain, rotation) = (
+            Self::for_descriptor(Descriptor::Strain),
+            Self::for_descriptor(Descriptor::Rotation),
+        );
+        let learned = |p: &Self| (p.penalty, p.off_rest, p.transition_ratio);
+        if learned(self) != learned(&strain) {
+            return *self;
+        }
+        Self {
+            penalty: rotation.penalty,
+            off_rest: rotation.off_rest,
+            transition_ratio: rotation.transition_ratio,
             ..*self
-        } == Self::for_descriptor(Descriptor::Strain);
-        if as_shipped {
-            Self::for_descriptor(Descriptor::Rotation)
-        } else {
-            *self
         }
     }
 
