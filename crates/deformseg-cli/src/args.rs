@@ -207,6 +207,15 @@ pub struct MethodArgs {
 }
 
 impl MethodArgs {
+    /// The automatic method's shipped settings for `params`'s descriptor; a descriptor
+    /// named on the command line is kept whatever the mesh.
+    pub fn kernel(&self, params: &ValidParams) -> KernelParams {
+        KernelParams {
+            rotation_for_rigid_parts: self.descriptor.is_none(),
+            ..KernelParams::for_descriptor(params.descriptor())
+        }
+    }
+
     pub fn params(&self) -> Params {
         Params {
             theta1: match self.theta1 {
@@ -392,14 +401,10 @@ impl SegmenterArgs {
         Ok(())
     }
 
-    /// The automatic method's settings for `params`'s descriptor, with `--auto-penalty`'s β
-    /// for both its passes when given; a descriptor named by `method` is kept whatever the
-    /// mesh.
+    /// The automatic method's settings ([`MethodArgs::kernel`]), with `--auto-penalty`'s β
+    /// for both its passes when given.
     fn kernel(&self, method: &MethodArgs, params: &ValidParams) -> KernelParams {
-        let shipped = KernelParams {
-            rotation_for_rigid_parts: method.descriptor.is_none(),
-            ..KernelParams::for_descriptor(params.descriptor())
-        };
+        let shipped = method.kernel(params);
         match self.auto_penalty {
             Some(penalty) => shipped.with_penalty(penalty),
             None => shipped,

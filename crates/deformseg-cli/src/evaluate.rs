@@ -56,10 +56,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         params: &params,
         features: args.features.into(),
         baselines: args.baselines.options(),
-        kernel: deformseg::segmenter::kernel::KernelParams {
-            rotation_for_rigid_parts: args.method.descriptor.is_none(),
-            ..deformseg::segmenter::kernel::KernelParams::for_descriptor(params.descriptor())
-        },
+        kernel: args.method.kernel(&params),
         tolerance: args.tolerance,
     };
     let bars = Bars::new(!args.json);

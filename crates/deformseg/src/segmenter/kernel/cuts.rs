@@ -47,9 +47,7 @@ pub const CUT_SHARE: f64 = 1.0 / 3.0;
 /// ```
 pub fn cuts(values: &StrainMatrix) -> Vec<usize> {
     let steps = steps(values);
-    let mut sorted = steps.clone();
-    sorted.sort_by(f64::total_cmp);
-    let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+    let median = median(&steps);
     (0..steps.len())
         .filter(|&i| {
             let around = (i.saturating_sub(CUT_WINDOW)..(i + CUT_WINDOW + 1).min(steps.len()))
@@ -60,6 +58,16 @@ pub fn cuts(values: &StrainMatrix) -> Vec<usize> {
         })
         .map(|i| i + 1)
         .collect()
+}
+
+/// The upper median of `values` (0 for none).
+fn median(values: &[f64]) -> f64 {
+    let mut copy = values.to_vec();
+    if copy.is_empty() {
+        return 0.0;
+    }
+    let middle = copy.len() / 2;
+    *copy.select_nth_unstable_by(middle, f64::total_cmp).1
 }
 
 /// ‖values_t − values_{t−1}‖ for t = 1 … M − 1.
@@ -78,7 +86,7 @@ fn steps(values: &StrainMatrix) -> Vec<f64> {
         .collect()
 }
 
-/// `boundaries` (sorted, from 0) of `frames` frames with, for each of `cuts` in order, the
+/// `boundaries` (sorted, from 0) of `frames` frames with, for each of `cuts` (sorted) in order, the
 /// boundary nearest it moved there when it is within [`SNAP_REACH`], is not frame 0 nor
 /// already on a cut, and no segment becomes shorter than `min_length`; and how many moved.
 /// Unchanged when the cuts are fewer than [`CUT_SHARE`] of the boundaries after frame 0.
@@ -106,7 +114,8 @@ pub fn snap_to_cuts(
         let before = out[i - 1];
         let after = out.get(i + 1).copied().unwrap_or(frames);
         let fits = cut >= before + min_length && cut + min_length <= after;
-        if out[i] != cut && out[i].abs_diff(cut) <= SNAP_REACH && !cuts.contains(&out[i]) && fits {
+        let on_a_cut = cuts.binary_search(&out[i]).is_ok();
+        if out[i] != cut && out[i].abs_diff(cut) <= SNAP_REACH && !on_a_cut && fits {
             out[i] = cut;
             moved += 1;
         }
