@@ -281,7 +281,8 @@ impl From<ComputeArg> for MatrixPath {
 pub enum DescriptorArg {
     /// The paper's per-triangle strain.
     Strain,
-    /// Each triangle's rotation angle relative to the mesh's best-fit rotation.
+    /// Each triangle's rotation relative to the mesh's best fit, as its rotation vector
+    /// (axis × angle).
     Rotation,
     /// Both, each normalised with its own δ.
     #[value(name = "strain+rotation")]
@@ -337,7 +338,9 @@ pub struct SegmentArgs {
     /// Write D_f and D_s (and, with --strains, the raw strains) as a NumPy .npz archive.
     #[arg(long, value_name = "OUT.npz")]
     pub matrices: Option<PathBuf>,
-    /// With --matrices: also store the strains (M × N) as `strains`.
+    /// With --matrices: also store the raw descriptors as `strains`: M × N with strain,
+    /// M × 3N with rotation (each triangle's rotation vector), M × 4N with both (strains
+    /// first).
     #[arg(long)]
     pub strains: bool,
     /// Write a self-contained HTML report: input, parameters, timings, heatmaps, a timeline,

@@ -13,6 +13,7 @@ use std::borrow::Cow;
 use anyhow::Result;
 use base64::Engine;
 use base64::engine::general_purpose::STANDARD;
+use deformseg::descriptor::Kind;
 use deformseg::io::summary::Summary;
 use deformseg::pipeline::Analysis;
 use deformseg::sequence::FrameSource;
@@ -185,17 +186,24 @@ struct Strains {
     max: f64,
 }
 
-/// Strains of the kept frames scaled to 0–255 by the largest (99th percentile) strain.
+/// The descriptor's first kind on the kept frames, one size per triangle (the strain, or
+/// the rotation's angle: [`deformseg::descriptor::Kind::magnitudes`]), scaled to 0–255 by
+/// the largest (99th percentile).
 fn quantised_strains(analysis: &Analysis, kept: &[usize]) -> Strains {
     let strains = analysis
         .strains
         .as_ref()
         .expect("the report asks the analysis to keep its strains");
-    let mut sample: Vec<f64> = strains
-        .as_slice()
-        .iter()
+    let kind = analysis
+        .sigmas
+        .first()
+        .map_or(Kind::Strain, |&(kind, _)| kind);
+    let run = analysis.triangles() * kind.values_per_triangle();
+    let sizes = |f: usize| kind.magnitudes(&strains.frame(f)[..run]);
+    let mut sample: Vec<f64> = (0..strains.frames())
+        .flat_map(sizes)
         .step_by(7)
-        .map(|&s| f64::from(s))
+        .map(f64::from)
         .collect();
     sample.sort_by(f64::total_cmp);
     let max = sample
@@ -205,8 +213,8 @@ fn quantised_strains(analysis: &Analysis, kept: &[usize]) -> Strains {
         .max(1e-9);
     let values = kept
         .iter()
-        .flat_map(|&f| strains.frame(f).iter())
-        .map(|&s| ((f64::from(s) / max).clamp(0.0, 1.0) * 255.0).round() as u8)
+        .flat_map(|&f| sizes(f))
+        .map(|s| ((f64::from(s) / max).clamp(0.0, 1.0) * 255.0).round() as u8)
         .collect();
     Strains { values, max }
 }

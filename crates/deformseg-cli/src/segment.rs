@@ -177,16 +177,15 @@ fn write_pictures(
             },
         ];
         if args.strains {
+            let strains = analysis
+                .strains
+                .as_ref()
+                .context("the analysis keeps strains when --strains is given")?;
             arrays.push(npz::Array {
                 name: "strains",
-                shape: vec![m, analysis.triangles()],
-                values: npz::Values::F32(
-                    analysis
-                        .strains
-                        .as_ref()
-                        .context("the analysis keeps strains when --strains is given")?
-                        .as_slice(),
-                ),
+                // N values per triangle of each kind: strain, then the rotation vector's three.
+                shape: vec![m, strains.triangles()],
+                values: npz::Values::F32(strains.as_slice()),
             });
         }
         write_atomically(path, &npz::npz(&arrays)?, inputs)?;

@@ -718,3 +718,43 @@ fn auto_penalty_is_refused_with_other_methods_and_bad_values() {
     let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
     assert_eq!(json["auto"]["penalty"], "slope-ach");
 }
+
+/// Regression: `--strains` stored every kind's values under a shape of M × N, so with
+/// strain+rotation (N strains and 3N rotation components a frame) the array did not hold
+/// its data; and the report coloured by whole frame vectors indexed as if of N values.
+#[test]
+fn strains_of_every_kind_keep_their_width_and_the_report_one_size_per_triangle() {
+    let dir = demo_folder(14);
+    let folder = dir.path().join("creature");
+    let archive = dir.path().join("matrices.npz");
+    let report = dir.path().join("report.html");
+    let output = deformseg(&[
+        "segment",
+        folder.to_str().unwrap(),
+        "--theta1",
+        "0.6",
+        "--descriptor",
+        "strain+rotation",
+        "--json",
+        "--matrices",
+        archive.to_str().unwrap(),
+        "--strains",
+        "--report",
+        report.to_str().unwrap(),
+    ]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    let frames = json["frames"].as_u64().unwrap() as usize;
+    let triangles = json["triangles"].as_u64().unwrap() as usize;
+    let bytes = std::fs::read(&archive).unwrap();
+    let shape = format!("'shape': ({frames}, {}),", 4 * triangles);
+    assert!(
+        bytes.windows(shape.len()).any(|w| w == shape.as_bytes()),
+        "no {shape} in the archive"
+    );
+    // One byte per triangle and embedded frame, base64: 4 characters per 3 bytes.
+    let html = std::fs::read_to_string(&report).unwrap();
+    let start = html.find("\"strains\":\"").unwrap() + "\"strains\":\"".len();
+    let length = html[start..].find('"').unwrap();
+    assert_eq!(length, 4 * (frames * triangles).div_ceil(3));
+}

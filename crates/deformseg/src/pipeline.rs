@@ -70,8 +70,9 @@ pub struct Analysis {
     pub frame_count: usize,
     /// N, the number of triangles.
     pub triangle_count: usize,
-    /// Raw descriptor values: M frames × N triangles per kind of the descriptor (strains,
-    /// then rotation angles in radians, side by side in each frame); `None` unless
+    /// Raw descriptor values: M frames × N · [`Descriptor::values_per_triangle`] (each
+    /// frame's strains, then its rotation vectors, three components in radians per triangle,
+    /// side by side); `None` unless
     /// [`ValidParams::keep_strains`].
     pub strains: Option<StrainMatrix>,
     /// δ of eq. (1) of the descriptor's first kind: given, or the population standard
@@ -241,11 +242,12 @@ fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result
     Ok(())
 }
 
-/// Refuses strains (4·M·N bytes per kind, twice when they are kept) over the budget.
+/// Refuses strains (4·M·N bytes per value a triangle has, twice when they are kept) over
+/// the budget.
 fn check_strain_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result<()> {
     let copies = if params.keep_strains() { 2 } else { 1 };
-    let kinds = params.descriptor().kinds().len() as u128;
-    let strains = 4 * copies * kinds * (frames as u128) * (triangles as u128);
+    let values = params.descriptor().values_per_triangle() as u128;
+    let strains = 4 * copies * values * (frames as u128) * (triangles as u128);
     params.check_memory(
         format!("the strains of {frames} frames × {triangles} triangles"),
         strains,
@@ -291,7 +293,10 @@ fn analyse_strains_reporting(
     progress: &dyn Progress,
 ) -> Analysis {
     let kinds = params.descriptor().kinds();
-    let (frames, triangles) = (strains.frames(), strains.triangles() / kinds.len());
+    let (frames, triangles) = (
+        strains.frames(),
+        strains.triangles() / params.descriptor().values_per_triangle(),
+    );
     let mut timings = Timings::default();
     let clock = Instant::now();
     let kept = params.keep_strains().then(|| strains.clone());
@@ -341,7 +346,7 @@ fn normalise_kinds(
         let (sigma, notice) = normalise_kind(&mut values, *kind, params.sigma(), params);
         return (values, vec![(*kind, sigma)], notice.into_iter().collect());
     }
-    let mut parts = split_kinds(&values, kinds.len());
+    let mut parts = split_kinds(&values, kinds);
     let mut sigmas = Vec::new();
     let mut notices = Vec::new();
     for (index, (part, &kind)) in parts.iter_mut().zip(kinds).enumerate() {
@@ -368,20 +373,32 @@ fn normalise_kind(
     (sigma, notice)
 }
 
-/// Each kind's values (M × N) out of frames that hold `kinds` runs of N side by side.
-fn split_kinds(values: &StrainMatrix, kinds: usize) -> Vec<StrainMatrix> {
-    let (frames, width) = (values.frames(), values.triangles());
-    let n = width / kinds;
-    (0..kinds)
-        .map(|kind| {
+/// Each kind's values (M × N · its values per triangle) out of frames that hold the kinds'
+/// runs side by side.
+fn split_kinds(values: &StrainMatrix, kinds: &[Kind]) -> Vec<StrainMatrix> {
+    let frames = values.frames();
+    let runs = kind_runs(values.triangles(), kinds);
+    runs.iter()
+        .map(|run| {
             let part: Vec<f32> = (0..frames)
-                .flat_map(|frame| {
-                    values.frame(frame)[kind * n..(kind + 1) * n]
-                        .iter()
-                        .copied()
-                })
+                .flat_map(|frame| values.frame(frame)[run.clone()].iter().copied())
                 .collect();
-            StrainMatrix::from_frame_major(frames, n, part)
+            StrainMatrix::from_frame_major(frames, run.len(), part)
+        })
+        .collect()
+}
+
+/// Where each kind's values lie in a frame vector of `width` values.
+fn kind_runs(width: usize, kinds: &[Kind]) -> Vec<std::ops::Range<usize>> {
+    let per_triangle: usize = kinds.iter().map(|k| k.values_per_triangle()).sum();
+    let triangles = width / per_triangle.max(1);
+    let mut start = 0;
+    kinds
+        .iter()
+        .map(|kind| {
+            let run = start..start + triangles * kind.values_per_triangle();
+            start = run.end;
+            run
         })
         .collect()
 }
@@ -389,10 +406,12 @@ fn split_kinds(values: &StrainMatrix, kinds: usize) -> Vec<StrainMatrix> {
 /// The inverse of [`split_kinds`], into `values`.
 fn join_kinds(parts: &[StrainMatrix], values: &mut StrainMatrix) {
     let width = values.triangles().max(1);
-    let n = (width / parts.len()).max(1);
     for (frame, row) in values.as_mut_slice().chunks_mut(width).enumerate() {
-        for (slot, part) in row.chunks_mut(n).zip(parts) {
-            slot.copy_from_slice(part.frame(frame));
+        let mut start = 0;
+        for part in parts {
+            let run = part.frame(frame);
+            row[start..start + run.len()].copy_from_slice(run);
+            start += run.len();
         }
     }
 }
@@ -426,13 +445,13 @@ fn below_the_rounding_floor(
              rounding of rigid motion; the segments come from the rotation alone"
         ),
         (Kind::Rotation, true) => format!(
-            "no turning parts: every rotation angle is below {floor:e} rad (the largest is \
-             {largest:.1e}), rounding of a rigid motion of the whole mesh; the sequence is \
+            "no turning parts: every rotation is below {floor:e} rad (the largest component \
+             is {largest:.1e}), rounding of a rigid motion of the whole mesh; the sequence is \
              one segment"
         ),
         (Kind::Rotation, false) => format!(
-            "no turning parts: every rotation angle is below {floor:e} rad (the largest is \
-             {largest:.1e}); the segments come from the strain alone"
+            "no turning parts: every rotation is below {floor:e} rad (the largest component \
+             is {largest:.1e}); the segments come from the strain alone"
         ),
     })
 }
@@ -629,14 +648,16 @@ fn sequence_strains(
     let (frames, triangles) = (source.frame_count(), shapes.strain.triangle_count());
     progress.start(Stage::Strains, frames as u64);
     let topology = source.topology();
-    let width = triangles * kinds.len();
+    let width = triangles * params.descriptor().values_per_triangle();
+    let runs = kind_runs(width, kinds);
     let mut values = vec![0.0f32; frames * width];
     let outcomes: Vec<Result<()>> = values
-        .par_chunks_mut(width)
+        .par_chunks_mut(width.max(1))
         .enumerate()
         .map(|(index, row)| {
             let positions = source.frame(index).map_err(|e| e.in_frame(index))?;
-            for (&kind, part) in kinds.iter().zip(row.chunks_mut(triangles)) {
+            for (&kind, run) in kinds.iter().zip(&runs) {
+                let part = &mut row[run.clone()];
                 shapes.measure(kind, &positions, topology, params, index, part)?;
             }
             progress.advance(1);
@@ -662,7 +683,7 @@ impl ReferenceShapes {
         }
     }
 
-    /// One frame's N values of `kind` into `out`.
+    /// One frame's values of `kind` into `out` (N times its values per triangle).
     fn measure(
         &self,
         kind: Kind,

@@ -9,10 +9,12 @@
 //! - [`rigid_parts`]: whether a mesh's strain sees its motion at all, or it moves as rigid
 //!   parts.
 //!
-//! A new descriptor is a module here that yields N values per frame and a [`Kind`] entry;
-//! [`Descriptor`] lists the combinations a user can ask for. Every kind is normalised by
-//! eq. (1) with its own δ, and the kinds' values of a frame are laid side by side in its
-//! frame vector (M frames × N · kinds, in [`strain::StrainMatrix`]).
+//! A new descriptor is a module here that yields a fixed number of values per triangle and
+//! frame ([`Kind::values_per_triangle`]: 1 for strain, 3 for the rotation vector) and a
+//! [`Kind`] entry; [`Descriptor`] lists the combinations a user can ask for. Every kind is
+//! normalised by eq. (1) with its own δ, and the kinds' values of a frame are laid side by
+//! side in its frame vector (M frames × N · [`Descriptor::values_per_triangle`], in
+//! [`strain::StrainMatrix`]; a kind's values of one frame are triangle-major).
 
 use serde::Serialize;
 
@@ -28,7 +30,8 @@ mod vector3;
 pub enum Kind {
     /// The paper's strain ([`strain`]), dimensionless.
     Strain,
-    /// The rotation angle relative to the mesh's best fit ([`rotation`]), in radians.
+    /// The rotation relative to the mesh's best fit ([`rotation`]), as its rotation vector
+    /// (axis × angle, three components in radians).
     Rotation,
 }
 
@@ -40,6 +43,31 @@ impl Kind {
             Kind::Rotation => "rotation",
         }
     }
+
+    /// Each triangle's size of this kind, from one frame's values of it (N times
+    /// [`Self::values_per_triangle`]): the strain itself, or the rotation vector's norm (the
+    /// angle).
+    ///
+    /// ```
+    /// use deformseg::descriptor::Kind;
+    /// assert_eq!(Kind::Rotation.magnitudes(&[3.0, 0.0, 4.0, 0.0, 0.0, 0.0]), vec![5.0, 0.0]);
+    /// assert_eq!(Kind::Strain.magnitudes(&[0.5, 0.25]), vec![0.5, 0.25]);
+    /// ```
+    pub fn magnitudes(self, values: &[f32]) -> Vec<f32> {
+        values
+            .chunks_exact(self.values_per_triangle())
+            .map(|v| v.iter().map(|c| c * c).sum::<f32>().sqrt())
+            .collect()
+    }
+
+    /// How many values this kind has per triangle and frame: 1 for strain, 3 for the
+    /// rotation vector.
+    pub fn values_per_triangle(self) -> usize {
+        match self {
+            Kind::Strain => 1,
+            Kind::Rotation => rotation::VALUES_PER_TRIANGLE,
+        }
+    }
 }
 
 /// What is measured per triangle and frame.
@@ -48,7 +76,7 @@ pub enum Descriptor {
     /// The paper's strain alone (default).
     #[default]
     Strain,
-    /// The rotation angle alone.
+    /// The rotation vector alone.
     Rotation,
     /// Strain and rotation, each normalised by eq. (1) with its own δ.
     StrainAndRotation,
@@ -62,6 +90,17 @@ impl Descriptor {
             Descriptor::Rotation => &[Kind::Rotation],
             Descriptor::StrainAndRotation => &[Kind::Strain, Kind::Rotation],
         }
+    }
+
+    /// Values per triangle and frame over all kinds: a frame vector holds N times this.
+    ///
+    /// ```
+    /// use deformseg::descriptor::Descriptor;
+    /// assert_eq!(Descriptor::Strain.values_per_triangle(), 1);
+    /// assert_eq!(Descriptor::StrainAndRotation.values_per_triangle(), 4);
+    /// ```
+    pub fn values_per_triangle(self) -> usize {
+        self.kinds().iter().map(|k| k.values_per_triangle()).sum()
     }
 
     /// The name used on the command line and in JSON: `strain`, `rotation` or

@@ -13,12 +13,25 @@
 //! over all vertices equally): A = (Σ b aᵀ)(Σ a aᵀ)⁻¹. The triangle carried by A alone has
 //! the deformation gradient A [u w], whose polar factor is Q_A = [p1 p2], p3 = p1 × p2.
 //!
-//! **The descriptor** of a triangle is the angle of the rotation R = Σ_i q_i p_iᵀ between the
-//! two frames, in radians in [0, π], from cos θ = (tr R − 1)/2 with tr R = Σ q_i · p_i and
-//! sin θ = ‖Σ p_i × q_i‖ / 2 (R's axial vector), as atan2, which stays accurate for small
-//! angles (acos of the trace alone turns rounding of 1e-16 into angles of 1e-8).
+//! **The descriptor** of a triangle is the rotation R = Σ_i q_i p_iᵀ between the two frames
+//! as its rotation vector θ â (axis-angle), three values in radians. The angle θ ∈ [0, π]
+//! comes from cos θ = (tr R − 1)/2 with tr R = Σ q_i · p_i and sin θ = ‖v‖ / 2, v = Σ p_i × q_i
+//! (twice R's axial vector, sin θ · 2â), as atan2, which stays accurate for small angles (acos
+//! of the trace alone turns rounding of 1e-16 into angles of 1e-8); then θ â = θ v / ‖v‖
+//! (v / 2 as θ → 0). Its three components are taken in the carried frame's basis
+//! (p1, p2, p3), so that a rigid motion G of the whole frame, which turns both frames and the
+//! axis by G, leaves them unchanged.
 //!
-//! So a rigid motion of the whole frame (A = that rotation) gives angles of rounding size,
+//! **Why the vector, not the angle alone** (the issue allowed either, "if that measures
+//! better"). A head that nods and one that shakes turn the same triangles by the same angles
+//! about different axes; so do an arm raised forwards and sideways. On the development split
+//! of the corpus, the automatic method with the rotation descriptor measured, creatures /
+//! faces / characters / robot clips, 0.848 / 0.757 / 0.783 / 0.797 on the angle and
+//! 0.906 / 0.726 / 0.801 / 0.841 on the vector, with the same β and transition ratio (a
+//! one-off harness, session 11; docs/method.md). Eq. (1) turns each component c into
+//! exp(−c²/2δ²), so a turn and its opposite look alike; the axis is what is kept.
+//!
+//! So a rigid motion of the whole frame (A = that rotation) gives vectors of rounding size,
 //! and so does any uniform linear motion of the mesh, a pure stretch however uneven among
 //! them (A = the stretch, and every triangle is carried exactly as A carries it); a part
 //! that turns about a joint is carried otherwise than the whole, by the angle of its turn
@@ -31,6 +44,9 @@
 
 use crate::descriptor::vector3::{add, cross, dot, edges, norm, scale, sub};
 use crate::mesh::Topology;
+
+/// Values per triangle: the rotation vector's three components.
+pub const VALUES_PER_TRIANGLE: usize = 3;
 
 /// A deformed triangle whose √det(FᵀF) is at most this fraction of tr(FᵀF) has collapsed
 /// to a line: its plane, and so its rotation, is undefined, and its angle is 0.
@@ -68,9 +84,10 @@ impl ReferenceRotations {
         }
     }
 
-    /// Writes the N angles of one frame (positions: V × 3, same connectivity) into `out`, in
-    /// radians, each computed in `f64` and stored as `f32`. Returns the index of the first
-    /// triangle whose angle is not finite (coordinates whose squares overflow).
+    /// Writes the rotation vectors of one frame (positions: V × 3, same connectivity) into
+    /// `out` (3N values: triangle t's three components at 3t, 3t + 1, 3t + 2), in radians,
+    /// each computed in `f64` and stored as `f32`. Returns the index of the first triangle
+    /// whose vector is not finite (coordinates whose squares overflow).
     pub fn frame_rotations(
         &self,
         positions: &[[f64; 3]],
@@ -82,16 +99,18 @@ impl ReferenceRotations {
             .triangles
             .iter()
             .zip(&self.bases)
-            .zip(out.iter_mut())
+            .zip(out.chunks_exact_mut(VALUES_PER_TRIANGLE))
             .enumerate()
         {
-            let angle = match basis {
-                None => 0.0,
-                Some(basis) => relative_angle(positions, triangle, basis, &global),
+            let vector = match basis {
+                None => [0.0; 3],
+                Some(basis) => relative_rotation(positions, triangle, basis, &global),
             };
-            *slot = angle as f32;
-            if !slot.is_finite() {
-                return Err(index);
+            for (slot, value) in slot.iter_mut().zip(vector) {
+                *slot = value as f32;
+                if !slot.is_finite() {
+                    return Err(index);
+                }
             }
         }
         Ok(())
@@ -129,24 +148,33 @@ fn triangle_basis(positions: &[[f64; 3]], triangle: [u32; 3]) -> Option<Triangle
     finite.then_some(basis)
 }
 
-/// The angle between the triangle's frame and the frame A would carry it to; 0 when
-/// either has collapsed to a line.
-fn relative_angle(
+/// The rotation vector θ â from the frame A would carry the triangle to, to the triangle's
+/// own frame, in the carried frame's basis; 0 when either has collapsed to a line.
+fn relative_rotation(
     positions: &[[f64; 3]],
     triangle: [u32; 3],
     basis: &TriangleBasis,
     global: &[[f64; 3]; 3],
-) -> f64 {
+) -> [f64; 3] {
     let (d1, d2) = edges(positions, triangle);
     let [i00, i01, i11] = basis.inverse;
     let own = plane_frame(scale(d1, i00), add(scale(d1, i01), scale(d2, i11)));
     let carried = plane_frame(apply(global, basis.u), apply(global, basis.w));
     let (Some(q), Some(p)) = (own, carried) else {
-        return 0.0;
+        return [0.0; 3];
     };
     let trace: f64 = (0..3).map(|i| dot(q[i], p[i])).sum();
-    let axial = (0..3).fold([0.0; 3], |sum, i| add(sum, cross(p[i], q[i])));
-    (0.5 * norm(axial)).atan2(0.5 * (trace - 1.0))
+    let twice_axial = (0..3).fold([0.0; 3], |sum, i| add(sum, cross(p[i], q[i])));
+    let sine = 0.5 * norm(twice_axial);
+    let angle = sine.atan2(0.5 * (trace - 1.0));
+    // θ â = θ · v / (2 sin θ), and v / 2 in the limit θ → 0.
+    let factor = if sine > 0.0 {
+        angle / (2.0 * sine)
+    } else {
+        0.5
+    };
+    let vector = scale(twice_axial, factor);
+    std::array::from_fn(|i| dot(vector, p[i]))
 }
 
 /// The orthonormal frame [q1, q2, q1 × q2] of the polar factor of the 3 × 2 map with
@@ -236,7 +264,11 @@ mod tests {
 
     /// Rotation by `angle` about the axis (1, 2, 2)/3.
     fn some_rotation(angle: f64) -> [[f64; 3]; 3] {
-        let axis = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
+        about([1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0], angle)
+    }
+
+    /// Rotation by `angle` about the unit `axis`.
+    fn about(axis: [f64; 3], angle: f64) -> [[f64; 3]; 3] {
         let half = 0.5 * angle;
         rotation_of([
             half.cos(),
@@ -260,13 +292,23 @@ mod tests {
         (positions, topology)
     }
 
-    fn angles(reference: &[[f64; 3]], frame: &[[f64; 3]], topology: &Topology) -> Vec<f32> {
+    fn vectors(reference: &[[f64; 3]], frame: &[[f64; 3]], topology: &Topology) -> Vec<[f64; 3]> {
         let rotations = ReferenceRotations::new(reference, topology);
-        let mut out = vec![0.0; topology.triangles.len()];
+        let mut out = vec![0.0; VALUES_PER_TRIANGLE * topology.triangles.len()];
         rotations
             .frame_rotations(frame, topology, &mut out)
             .unwrap();
-        out
+        out.chunks(3)
+            .map(|v| std::array::from_fn(|i| f64::from(v[i])))
+            .collect()
+    }
+
+    /// Each triangle's rotation angle, the norm of its vector.
+    fn angles(reference: &[[f64; 3]], frame: &[[f64; 3]], topology: &Topology) -> Vec<f64> {
+        vectors(reference, frame, topology)
+            .iter()
+            .map(|&v| norm(v))
+            .collect()
     }
 
     #[test]
@@ -296,7 +338,7 @@ mod tests {
     }
 
     #[test]
-    fn a_rigid_motion_of_the_whole_mesh_gives_angles_of_rounding_size() {
+    fn a_rigid_motion_of_the_whole_mesh_gives_vectors_of_rounding_size() {
         let (positions, topology) = two_triangles();
         let rotation = some_rotation(2.1);
         let moved: Vec<_> = positions
@@ -349,6 +391,61 @@ mod tests {
             found[1] > found[0],
             "the turned piece turns more: {found:?}"
         );
+    }
+
+    /// Two far-apart unit pieces, the second turned by `turn` about its first corner.
+    fn two_pieces(turn: &[[f64; 3]; 3]) -> (Vec<[f64; 3]>, Vec<[f64; 3]>, Topology) {
+        let piece = |offset: f64| {
+            vec![
+                [offset, 0.0, 0.0],
+                [offset + 1.0, 0.0, 0.0],
+                [offset, 1.0, 0.0],
+            ]
+        };
+        let mut positions = piece(0.0);
+        positions.extend(piece(10.0));
+        let topology = Topology {
+            vertex_count: 6,
+            triangles: vec![[0, 1, 2], [3, 4, 5]],
+        };
+        let mut moved = positions.clone();
+        for p in &mut moved[3..] {
+            *p = add(rotate(turn, sub(*p, [10.0, 0.0, 0.0])), [10.0, 0.0, 0.0]);
+        }
+        (positions, moved, topology)
+    }
+
+    #[test]
+    fn a_nod_and_a_shake_turn_about_different_axes() {
+        // The same piece turned by 0.4 rad about x, then about y: the angle alone sees two
+        // turns of similar size, the vectors point along different axes.
+        let (reference, nod, topology) = two_pieces(&about([1.0, 0.0, 0.0], 0.4));
+        let (_, shake, _) = two_pieces(&about([0.0, 1.0, 0.0], 0.4));
+        let (nod, shake) = (
+            vectors(&reference, &nod, &topology)[1],
+            vectors(&reference, &shake, &topology)[1],
+        );
+        assert!(norm(nod) > 0.1 && norm(shake) > 0.1, "{nod:?} {shake:?}");
+        let cosine = dot(nod, shake) / (norm(nod) * norm(shake));
+        assert!(cosine.abs() < 0.5, "{nod:?} {shake:?}");
+    }
+
+    #[test]
+    fn the_vectors_are_unchanged_by_a_rigid_motion_of_the_frame() {
+        let (reference, moved, topology) = two_pieces(&some_rotation(0.6));
+        let motion = some_rotation(2.3);
+        let carried: Vec<_> = moved
+            .iter()
+            .map(|&p| add(rotate(&motion, p), [4.0, -2.0, 1.0]))
+            .collect();
+        let (before, after) = (
+            vectors(&reference, &moved, &topology),
+            vectors(&reference, &carried, &topology),
+        );
+        assert!(norm(before[1]) > 0.05, "{before:?}");
+        for (b, a) in before.iter().zip(&after) {
+            assert!(norm(sub(*b, *a)) < 1e-6, "{before:?} {after:?}");
+        }
     }
 
     #[test]
