@@ -44,24 +44,29 @@ pub fn principal_patterns(rows: MatRef<'_, f64>, count: usize) -> Vec<f64> {
     } else {
         0.0
     };
-    let mut basis = Vec::new();
-    for k in 0..count.min(size) {
-        let index = size - 1 - k;
-        let value = values[index];
-        if !(value > 1e-12 * largest && value > 0.0) {
-            break;
-        }
-        if scatter {
-            basis.extend((0..width).map(|j| vectors[(j, index)]));
-        } else {
-            let scale = 1.0 / value.sqrt();
-            basis.extend((0..width).map(|j| {
-                (0..n)
-                    .map(|i| rows[(i, j)] * vectors[(i, index)])
-                    .sum::<f64>()
-                    * scale
-            }));
-        }
+    let kept = (0..count.min(size))
+        .take_while(|&k| {
+            let value = values[size - 1 - k];
+            value > 1e-12 * largest && value > 0.0
+        })
+        .count();
+    // The eigenvectors of the largest eigenvalues, first first, as rows (kept × size).
+    let leading = Mat::<f64>::from_fn(kept, size, |k, i| vectors[(i, size - 1 - k)]);
+    if scatter {
+        let leading = &leading;
+        return (0..kept)
+            .flat_map(|k| (0..width).map(move |j| leading[(k, j)]))
+            .collect();
     }
-    basis
+    // Of the Gram's, the patterns are uᵀA / √λ: one product (kept × n by n × N) for all,
+    // which reads A in place, panel by panel.
+    let carried = &leading * rows;
+    crate::dissimilarity::avx_transition::clear_upper_state();
+    (0..kept)
+        .flat_map(|k| {
+            let scale = 1.0 / values[size - 1 - k].sqrt();
+            let carried = &carried;
+            (0..width).map(move |j| carried[(k, j)] * scale)
+        })
+        .collect()
 }
