@@ -14,11 +14,13 @@ impl SquareMatrix {
     /// zero pages for a large one), not written here: the callers then write every entry in
     /// parallel, so the pages are first touched by all threads at once, and a second pass of
     /// zeros (10 % of perf's samples of the Face2 D_f benchmark) is saved.
+    ///
+    /// A large one is backed by huge pages where the system allows it
+    /// ([`super::huge_pages`]), before anything touches it.
     pub fn zeros(size: usize) -> Self {
-        Self {
-            size,
-            values: vec![0.0; size * size],
-        }
+        let mut values = vec![0.0; size * size];
+        super::huge_pages::advise_huge_pages(&mut values);
+        Self { size, values }
     }
 
     /// Builds a matrix from M² row-major values.

@@ -7,11 +7,13 @@
 //! - [`within_segment`]: D_s, eq. (3), the largest D_f inside a window, as a dense matrix;
 //! - [`band`]: what Algorithm 1 needs of D_s on long inputs, in O(M) memory;
 //! - [`matrix`]: the dense M × M storage of D_f and D_s;
-//! - [`avx_transition`]: leaving faer's AVX-512 kernels cleanly.
+//! - [`avx_transition`]: leaving faer's AVX-512 kernels cleanly;
+//! - [`huge_pages`]: huge pages under the dense matrices' fresh allocations.
 
 pub mod avx_transition;
 pub mod band;
 pub mod frame;
+pub mod huge_pages;
 pub mod low_rank_bound;
 pub mod matrix;
 pub mod within_segment;
