@@ -150,7 +150,8 @@ def segment(
     paper, auto (no per-sequence parameter), pca, ppca, pca-both, pelt; ``auto_penalty``
     (auto only) a penalty per segment in frames or ``"slope"``; ``theta1`` a number in (0, 1] or ``"auto"``;
     ``descriptor`` strain, rotation or strain+rotation (unset: strain, and with method auto
-    rotation for a mesh of rigid parts, whose strain sees only seams); ``compute`` auto, dense
+    rotation for a mesh of rigid parts, whose strain sees only seams, and strain+rotation for
+    the second pass of a sequence that is no face's expressions); ``compute`` auto, dense
     or banded;
     ``memory_budget`` a size such as ``"1GB"`` or a number of bytes; ``reference`` a frame
     index or a rest mesh file (OBJ, PLY, OFF) with the sequence's vertices; ``features``

@@ -399,6 +399,7 @@ fn segment<'py>(
     let mut kernel = kernel_of(method, auto_penalty.as_deref(), params.descriptor)?;
     // A descriptor named by the caller is kept whatever the mesh.
     kernel.rotation_for_rigid_parts = named_descriptor.is_none();
+    kernel.rotation_off_rest = named_descriptor.is_none();
     if matrices {
         if method != Method::Paper {
             return Err(PyValueError::new_err(format!(

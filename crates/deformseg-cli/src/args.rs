@@ -210,8 +210,10 @@ impl MethodArgs {
     /// The automatic method's shipped settings for `params`'s descriptor; a descriptor
     /// named on the command line is kept whatever the mesh.
     pub fn kernel(&self, params: &ValidParams) -> KernelParams {
+        let by_default = self.descriptor.is_none();
         KernelParams {
-            rotation_for_rigid_parts: self.descriptor.is_none(),
+            rotation_for_rigid_parts: by_default,
+            rotation_off_rest: by_default,
             ..KernelParams::for_descriptor(params.descriptor())
         }
     }

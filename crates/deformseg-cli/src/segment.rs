@@ -320,9 +320,10 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
         );
         if !a.through_rest && a.embedding_off_rest == Some(a.embedding) {
             out += &format!(
-                "segmented on {}: its boundaries on directions do not pass through rest (not a \
-                 face's expressions)\n",
-                a.embedding.name()
+                "segmented on {} of {}: its boundaries on directions do not pass through rest \
+                 (not a face's expressions)\n",
+                a.embedding.name(),
+                a.descriptor.name()
             );
         }
         if a.moved_to_rest > 0 {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use deformseg::descriptor::Descriptor;
+use deformseg::descriptor::{Descriptor, Kind};
 use deformseg::descriptor::rigid_parts::{RIGID_PARTS_SHARE, deforming_share};
 use deformseg::descriptor::strain::StrainMatrix;
 use deformseg::dissimilarity::frame::frame_dissimilarity;
@@ -228,10 +228,7 @@ fn a_mesh_of_rigid_parts_asked_for_strain_is_segmented_on_the_rotation() {
         &arms,
         &Reference::Frame(0),
         &Params::default().validate().unwrap(),
-        &KernelParams {
-            rotation_for_rigid_parts: false,
-            ..KernelParams::default()
-        },
+        &named_strain(),
         &Silent,
     )
     .unwrap();
@@ -239,8 +236,17 @@ fn a_mesh_of_rigid_parts_asked_for_strain_is_segmented_on_the_rotation() {
     assert_eq!(kept.found.boundaries, vec![0]);
 }
 
+/// The settings of `--descriptor strain` named: strain throughout, whatever the mesh.
+fn named_strain() -> KernelParams {
+    KernelParams {
+        rotation_for_rigid_parts: false,
+        rotation_off_rest: false,
+        ..KernelParams::default()
+    }
+}
+
 #[test]
-fn deforming_meshes_keep_strain() {
+fn a_face_stays_on_strain_and_a_creature_turns_to_strain_and_rotation_off_rest() {
     let face = Face::new(&FaceConfig {
         seed: 3007,
         frames: 400,
@@ -251,12 +257,39 @@ fn deforming_meshes_keep_strain() {
         body: BodyPlan::Biped,
         ..SynthConfig::default()
     });
-    let sources: [&dyn FrameSource; 2] = [&face, &animation];
-    for source in sources {
+    let expected = [
+        (&face as &dyn FrameSource, Descriptor::Strain),
+        (&animation, Descriptor::StrainAndRotation),
+    ];
+    for (source, descriptor) in expected {
         let found = run(source, Descriptor::Strain);
-        assert_eq!(found.descriptor, Descriptor::Strain);
+        assert_eq!(found.descriptor, descriptor);
         assert!(found.notices.is_empty(), "{:?}", found.notices);
+        let kinds: Vec<Kind> = found.sigmas.iter().map(|&(kind, _)| kind).collect();
+        assert_eq!(kinds, descriptor.kinds());
     }
+    let creature = run(&animation, Descriptor::Strain);
+    assert_eq!(creature.found.embedding, Embedding::Descriptors);
+    assert_eq!(
+        creature.kernel,
+        KernelParams::for_descriptor(Descriptor::StrainAndRotation)
+    );
+    let truth = animation.boundaries();
+    assert!(
+        score(&creature.found.boundaries, &truth, animation.frame_count(), 3).f1 >= 0.9,
+        "{:?} against {truth:?}",
+        creature.found.boundaries
+    );
+    // Asked for strain by name: strain throughout.
+    let kept = auto::segment(
+        &animation,
+        &Reference::Frame(0),
+        &Params::default().validate().unwrap(),
+        &named_strain(),
+        &Silent,
+    )
+    .unwrap();
+    assert_eq!(kept.descriptor, Descriptor::Strain);
 }
 
 #[test]

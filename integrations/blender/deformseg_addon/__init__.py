@@ -31,7 +31,8 @@ DESCRIPTORS = [
     (
         "default",
         "Default",
-        "Strain; with the automatic method, rotation for a mesh of rigid parts (a robot)",
+        "Strain; with the automatic method, rotation for a mesh of rigid parts (a robot) "
+        "and strain with rotation where a sequence is no face's expressions",
     ),
     ("strain", "Strain", "The paper's per-triangle strain"),
     ("rotation", "Rotation", "Each triangle's turn relative to the whole mesh (rigid parts)"),

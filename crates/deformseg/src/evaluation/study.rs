@@ -45,7 +45,7 @@ use crate::segmenter::kernel::penalty::{PathStep, PenalisedPath, Penalty};
 use crate::segmenter::kernel::penalty_features::PenaltyFeatures;
 use crate::segmenter::kernel::slope_heuristic::PenaltyShape;
 use crate::segmenter::kernel::{
-    KernelParams, KernelSegmentation, KernelTable, in_chunks, segment, snapped,
+    KernelParams, KernelSegmentation, KernelTable, first_pass, in_chunks, segment, snapped,
 };
 use crate::segmenter::paper::consensus::persistent_boundaries;
 
@@ -134,6 +134,13 @@ struct Measured {
     /// its on one embedding for every sequence, then its with no boundary moved to a cut
     /// ([`shipped_runs`]).
     kernel: Vec<Vec<usize>>,
+    /// Whether the shipped first pass's boundaries stand (they pass through rest), so that
+    /// no second pass runs ([`first_pass`]).
+    first_pass_stands: bool,
+    /// The shipped second pass alone ([`KernelParams::second_pass`]): its boundaries with
+    /// and without step 8 (cuts). What strain's shipped method takes from strain+rotation
+    /// where its first pass does not stand ([`KernelParams::rotation_off_rest`]).
+    second_pass: [Vec<usize>; 2],
     /// Per embedding: the sequence's features and its penalised path at the shipped
     /// transition ratio.
     paths: Vec<(PenaltyFeatures, PenalisedPath)>,
@@ -321,17 +328,28 @@ pub fn run_on(
             &|m| consensus(m, persistence),
         ));
         learned.push((descriptor, theta1, best_kernel.1));
-        // The shipped method segments a mesh of rigid parts asked for strain on the rotation.
+        // The shipped method segments a mesh of rigid parts asked for strain on the rotation,
+        // and the second pass of any other sequence asked for strain on strain+rotation.
+        let run_of = |m: &Measured, other: Descriptor| {
+            measured
+                .iter()
+                .find(|r| r.entry == m.entry && r.descriptor == other)
+                .expect("every sequence is measured with every descriptor")
+        };
+        let turning = |m: &Measured, index: usize| {
+            let second = &run_of(m, Descriptor::StrainAndRotation).second_pass;
+            match index {
+                _ if descriptor != Descriptor::Strain || m.first_pass_stands => None,
+                _ if index == one_embedding_index() => None,
+                _ if index == without_cuts_index() => Some(second[1].clone()),
+                _ => Some(second[0].clone()),
+            }
+        };
         let shipped_run = |m: &Measured, index: usize| {
-            let source = if m.rigid_parts {
-                measured
-                    .iter()
-                    .find(|r| r.entry == m.entry && r.descriptor == Descriptor::Rotation)
-                    .expect("every sequence is measured with the rotation")
-            } else {
-                m
-            };
-            source.kernel[index].clone()
+            if m.rigid_parts {
+                return run_of(m, Descriptor::Rotation).kernel[index].clone();
+            }
+            turning(m, index).unwrap_or_else(|| m.kernel[index].clone())
         };
         candidates.push(table("auto, as shipped".into(), &|m| {
             shipped_run(m, shipped_index())
@@ -354,7 +372,17 @@ pub fn run_on(
         if descriptor == Descriptor::Strain {
             candidates.push(table(
                 "auto, as shipped but on strain for meshes of rigid parts too".into(),
-                &|m| m.kernel[shipped_index()].clone(),
+                &|m| turning(m, shipped_index()).unwrap_or_else(|| m.kernel[shipped_index()].clone()),
+            ));
+            candidates.push(table(
+                "auto, as shipped but the second pass on strain alone".into(),
+                &|m| {
+                    if m.rigid_parts {
+                        run_of(m, Descriptor::Rotation).kernel[shipped_index()].clone()
+                    } else {
+                        m.kernel[shipped_index()].clone()
+                    }
+                },
             ));
         }
         for (b, method) in BASELINES.iter().enumerate() {
@@ -464,6 +492,7 @@ fn measure(
         }
     }
     kernel.extend(shipped_runs(&normalised, &shipped_params, &whole));
+    let (first_pass_stands, second_pass) = second_pass_alone(&normalised, &shipped_params, &whole);
     let features = Features::new(
         frames,
         normalised.triangles(),
@@ -489,9 +518,40 @@ fn measure(
         truth: opened.truth,
         intervals,
         kernel,
+        first_pass_stands,
+        second_pass,
         paths,
         baselines,
     }))
+}
+
+/// Whether the shipped first pass stands, and the shipped second pass's boundaries alone
+/// with and without step 8: from the tables' `whole` segmentations, or by
+/// [`first_pass`] and [`segment`] when the sequence is taken in chunks.
+fn second_pass_alone(
+    normalised: &StrainMatrix,
+    shipped: &KernelParams,
+    whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
+) -> (bool, [Vec<usize>; 2]) {
+    let Some(second) = shipped.second_pass() else {
+        return (true, [Vec::new(), Vec::new()]);
+    };
+    let of = |embedding: Embedding| whole.iter().find(|w| w.0 == embedding);
+    let (stands, found): (bool, Vec<usize>) = match (of(shipped.embedding), of(second.embedding)) {
+        (Some((_, placed, _)), Some((_, _, again))) => {
+            (placed.through_rest, again.boundaries.clone())
+        }
+        _ => {
+            let unsnapped = KernelParams {
+                snap_to_cuts: false,
+                ..second
+            };
+            let stands = first_pass(normalised, shipped).is_ok();
+            (stands, segment(normalised, &unsnapped).boundaries)
+        }
+    };
+    let snapped_found = snapped(normalised, &second, &found).0;
+    (stands, [snapped_found, found])
 }
 
 /// The shipped method's boundaries, without placement at rest, and on its first embedding
@@ -583,7 +643,9 @@ fn shipped_settings() -> String {
     format!(
         "\nShipped as `--method auto` (each chosen on development): {}. A mesh of rigid parts \
          (fewer than {:.0} % of its triangles ever strain by more than {}) asked for strain by default is \
-         segmented on the rotation, with the rotation's settings.\n",
+         segmented on the rotation, with the rotation's settings; any other sequence asked for \
+         strain by default whose boundaries on directions do not pass through rest has its second \
+         pass on strain+rotation, with strain+rotation's settings.\n",
         each.join("; "),
         100.0 * RIGID_PARTS_SHARE,
         DEFORMING_STRAIN

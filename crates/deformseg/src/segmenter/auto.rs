@@ -12,6 +12,12 @@
 //! has strain only along a few seams, so asked for strain (the default) it is measured again
 //! and segmented on the rotation descriptor, with a notice saying so; asked for strain by name
 //! ([`KernelParams::rotation_for_rigid_parts`] off), it is not.
+//!
+//! A sequence asked for strain (the default) whose boundaries on strain's directions do not
+//! pass through rest (not a face's expressions: a creature, a character) is measured again
+//! with strain and the rotation vector together, and its second pass runs on those, with
+//! strain+rotation's settings ([`KernelParams::rotation_off_rest`]); asked for strain by
+//! name, it stays on strain.
 
 use crate::descriptor::rigid_parts::RIGID_PARTS_SHARE;
 use crate::descriptor::{Descriptor, Kind};
@@ -53,7 +59,9 @@ pub struct AutoRun {
 ///     &KernelParams::default(), &Silent)?;
 /// assert_eq!(run.found.boundaries[0], 0);
 /// assert_eq!(run.found.strengths.len(), run.found.boundaries.len() - 1);
-/// assert_eq!(run.descriptor, Descriptor::Strain, "a creature deforms");
+/// // A creature deforms (no rigid parts), and its boundaries do not pass through rest:
+/// // found on strain and the rotation together.
+/// assert_eq!(run.descriptor, Descriptor::StrainAndRotation);
 /// # Ok::<(), deformseg::Error>(())
 /// ```
 pub fn segment(
@@ -74,20 +82,45 @@ pub fn segment(
         ));
         return Ok(run(again, Descriptor::Rotation, kernel.for_rigid_parts()));
     }
-    Ok(run(measured, params.descriptor(), *kernel))
+    let turning = params.descriptor() == Descriptor::Strain && kernel.rotation_off_rest;
+    if !turning {
+        return Ok(run(measured, params.descriptor(), *kernel));
+    }
+    match kernel::first_pass(&measured.values, kernel) {
+        Ok(found) => Ok(with_found(measured, Descriptor::Strain, *kernel, found)),
+        Err(_) => {
+            drop(measured);
+            let both = Descriptor::StrainAndRotation;
+            let again = normalised_descriptors(source, reference, &params.with_descriptor(both), progress)?;
+            let settings = kernel.for_rotation_off_rest();
+            let second = settings.second_pass().unwrap_or(settings);
+            let found = kernel::segment(&again.values, &second);
+            Ok(with_found(again, both, settings, found))
+        }
+    }
 }
 
 /// The kernel segmenter on `measured`.
 fn run(measured: NormalisedDescriptors, descriptor: Descriptor, kernel: KernelParams) -> AutoRun {
+    let found = kernel::segment(&measured.values, &kernel);
+    with_found(measured, descriptor, kernel, found)
+}
+
+/// The run that found `found` on `measured`, `descriptor`, with `kernel`'s settings.
+fn with_found(
+    measured: NormalisedDescriptors,
+    descriptor: Descriptor,
+    kernel: KernelParams,
+    found: KernelSegmentation,
+) -> AutoRun {
     let NormalisedDescriptors {
-        values,
         sigmas,
         notices,
         degenerate_triangles,
         ..
     } = measured;
     AutoRun {
-        found: kernel::segment(&values, &kernel),
+        found,
         descriptor,
         kernel,
         sigmas,

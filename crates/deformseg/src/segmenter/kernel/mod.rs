@@ -89,6 +89,13 @@ pub struct KernelParams {
     /// ([`crate::descriptor::rigid_parts`], [`crate::segmenter::auto`]). Off when the
     /// user asked for strain by name.
     pub rotation_for_rigid_parts: bool,
+    /// Whether a sequence asked to be segmented on strain whose boundaries do not pass
+    /// through rest (not a face's expressions) has its second pass ([`Self::off_rest`]) on
+    /// strain and the rotation vector together, with the settings of strain+rotation
+    /// ([`crate::segmenter::auto`]): a creature's or a character's parts turn about their
+    /// joints, and about which axis the strain does not say. Off when the user asked for
+    /// strain by name.
+    pub rotation_off_rest: bool,
     /// Whether a boundary near a cut, a frame where the animation jumps, is moved to it
     /// ([`cuts`]).
     pub snap_to_cuts: bool,
@@ -149,6 +156,7 @@ impl KernelParams {
                 penalty: Penalty::PerSegment(off_rest_beta),
             }),
             rotation_for_rigid_parts: true,
+            rotation_off_rest: true,
             snap_to_cuts: true,
         }
     }
@@ -168,19 +176,40 @@ impl KernelParams {
     /// assert_eq!(by_hand.for_rigid_parts(), by_hand);
     /// ```
     pub fn for_rigid_parts(&self) -> Self {
-        let (strain, rotation) = (
-            Self::for_descriptor(Descriptor::Strain),
-            Self::for_descriptor(Descriptor::Rotation),
-        );
+        Self::for_descriptor(Descriptor::Rotation).learned_unless_set_by_hand(self)
+    }
+
+    /// The settings of the second pass on strain+rotation of a sequence asked for strain
+    /// ([`Self::rotation_off_rest`]): strain+rotation's shipped penalties and transition
+    /// ratio, unless these were set by hand (they differ from strain's shipped ones), which
+    /// are kept; every other setting is kept.
+    ///
+    /// ```
+    /// use deformseg::descriptor::Descriptor;
+    /// use deformseg::segmenter::kernel::KernelParams;
+    /// use deformseg::segmenter::kernel::penalty::Penalty;
+    /// let both = KernelParams::for_descriptor(Descriptor::StrainAndRotation);
+    /// assert_eq!(KernelParams::default().for_rotation_off_rest(), both);
+    /// let by_hand = KernelParams::default().with_penalty(Penalty::PerSegment(5.0));
+    /// assert_eq!(by_hand.for_rotation_off_rest(), by_hand);
+    /// ```
+    pub fn for_rotation_off_rest(&self) -> Self {
+        Self::for_descriptor(Descriptor::StrainAndRotation).learned_unless_set_by_hand(self)
+    }
+
+    /// `self` with this shipped descriptor's learned penalties and ratio in place of the
+    /// defaults' (strain's), unless `by_hand` set its own; `by_hand`'s other settings.
+    fn learned_unless_set_by_hand(&self, by_hand: &Self) -> Self {
+        let strain = Self::for_descriptor(Descriptor::Strain);
         let learned = |p: &Self| (p.penalty, p.off_rest, p.transition_ratio);
-        if learned(self) != learned(&strain) {
-            return *self;
+        if learned(by_hand) != learned(&strain) {
+            return *by_hand;
         }
         Self {
-            penalty: rotation.penalty,
-            off_rest: rotation.off_rest,
-            transition_ratio: rotation.transition_ratio,
-            ..*self
+            penalty: self.penalty,
+            off_rest: self.off_rest,
+            transition_ratio: self.transition_ratio,
+            ..*by_hand
         }
     }
 
@@ -300,20 +329,41 @@ pub fn snapped(
 
 /// [`segment`] before step 8.
 fn segment_anywhere(normalised: &StrainMatrix, params: &KernelParams) -> KernelSegmentation {
-    let off_rest = params.second_pass();
+    first_pass_anywhere(normalised, params)
+        .unwrap_or_else(|second| segment_with_embedding(normalised, &second))
+}
+
+/// Step 7's first pass alone, as [`segment`] gives it (step 8 included): `Ok` with its
+/// boundaries when they stand (they pass through rest, or `params` have no second pass),
+/// else `Err` with the settings of the second pass ([`KernelParams::second_pass`]), which
+/// is to find them instead, on these frame vectors or on others.
+pub fn first_pass(
+    normalised: &StrainMatrix,
+    params: &KernelParams,
+) -> Result<KernelSegmentation, KernelParams> {
+    let mut found = first_pass_anywhere(normalised, params)?;
+    (found.boundaries, found.moved_to_cuts) = snapped(normalised, params, &found.boundaries);
+    Ok(found)
+}
+
+/// [`first_pass`] before step 8.
+fn first_pass_anywhere(
+    normalised: &StrainMatrix,
+    params: &KernelParams,
+) -> Result<KernelSegmentation, KernelParams> {
+    let Some(second) = params.second_pass() else {
+        return Ok(segment_with_embedding(normalised, params));
+    };
     // A long sequence is first judged on a few of its chunks: one that fails there is no
     // face, and goes straight to the second embedding.
-    if let (Some(other), Penalty::PerSegment(beta)) = (off_rest, params.penalty) {
+    if let Penalty::PerSegment(beta) = params.penalty {
         let long = in_chunks(normalised.frames(), params);
         if long && !chunked::sampled_through_rest(normalised, params, beta) {
-            return segment_with_embedding(normalised, &other);
+            return Err(second);
         }
     }
     let found = segment_with_embedding(normalised, params);
-    match off_rest {
-        Some(other) if !found.through_rest => segment_with_embedding(normalised, &other),
-        _ => found,
-    }
+    if found.through_rest { Ok(found) } else { Err(second) }
 }
 
 /// [`segment`] with [`KernelParams::embedding`], whatever the boundaries.
