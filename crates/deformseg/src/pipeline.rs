@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-use crate::descriptor::normalise::{gaussian_normalise, population_std};
+use crate::descriptor::normalise::{Run, gaussian_normalise_run, population_std_of_run};
 use crate::descriptor::rigid_parts::moves_as_rigid_parts;
 use crate::descriptor::rotation::ReferenceRotations;
 use crate::descriptor::strain::{ReferenceShape, StrainMatrix, frame_strains};
@@ -334,58 +334,40 @@ fn analyse_strains_reporting(
 }
 
 /// Eq. (1) on each kind of the descriptor with its own δ (given for the first kind, else the
-/// population standard deviation of that kind's M × N values), after zeroing a kind that lies
-/// wholly below the rounding floor. One kind is normalised in place; several are taken apart
-/// into one M × N matrix each, normalised, and laid side by side again.
+/// population standard deviation of that kind's values), after zeroing a kind that lies
+/// wholly below the rounding floor; in place, each kind read where it lies in the frame
+/// vectors ([`Run`]), never copied out.
 fn normalise_kinds(
     mut values: StrainMatrix,
     kinds: &[Kind],
     params: &ValidParams,
 ) -> (StrainMatrix, Vec<(Kind, f64)>, Vec<String>) {
-    if let [kind] = kinds {
-        let (sigma, notice) = normalise_kind(&mut values, *kind, params.sigma(), params);
-        return (values, vec![(*kind, sigma)], notice.into_iter().collect());
-    }
-    let mut parts = split_kinds(&values, kinds);
+    let width = values.triangles();
     let mut sigmas = Vec::new();
     let mut notices = Vec::new();
-    for (index, (part, &kind)) in parts.iter_mut().zip(kinds).enumerate() {
+    for (index, (range, &kind)) in kind_runs(width, kinds).into_iter().zip(kinds).enumerate() {
+        let run = Run { width, run: range };
         let given = if index == 0 { params.sigma() } else { None };
-        let (sigma, notice) = normalise_kind(part, kind, given, params);
+        let (sigma, notice) = normalise_kind(values.as_mut_slice(), &run, kind, given, params);
         sigmas.push((kind, sigma));
         notices.extend(notice);
     }
-    join_kinds(&parts, &mut values);
     (values, sigmas, notices)
 }
 
-/// The rounding floor, δ and eq. (1) in place on one kind's M × N values.
+/// The rounding floor, δ and eq. (1) in place on one kind's values.
 fn normalise_kind(
-    values: &mut StrainMatrix,
+    values: &mut [f32],
+    run: &Run,
     kind: Kind,
     given: Option<f64>,
     params: &ValidParams,
 ) -> (f64, Option<String>) {
     // Values below the rounding floor are zeroed first, so that δ is then 0.
-    let notice = below_the_rounding_floor(values, kind, params);
-    let sigma = given.unwrap_or_else(|| population_std(values.as_slice()));
-    gaussian_normalise(values.as_mut_slice(), sigma);
+    let notice = below_the_rounding_floor(values, run, kind, params);
+    let sigma = given.unwrap_or_else(|| population_std_of_run(values, run));
+    gaussian_normalise_run(values, run, sigma);
     (sigma, notice)
-}
-
-/// Each kind's values (M × N · its values per triangle) out of frames that hold the kinds'
-/// runs side by side.
-fn split_kinds(values: &StrainMatrix, kinds: &[Kind]) -> Vec<StrainMatrix> {
-    let frames = values.frames();
-    let runs = kind_runs(values.triangles(), kinds);
-    runs.iter()
-        .map(|run| {
-            let part: Vec<f32> = (0..frames)
-                .flat_map(|frame| values.frame(frame)[run.clone()].iter().copied())
-                .collect();
-            StrainMatrix::from_frame_major(frames, run.len(), part)
-        })
-        .collect()
 }
 
 /// Where each kind's values lie in a frame vector of `width` values.
@@ -403,35 +385,31 @@ fn kind_runs(width: usize, kinds: &[Kind]) -> Vec<std::ops::Range<usize>> {
         .collect()
 }
 
-/// The inverse of [`split_kinds`], into `values`.
-fn join_kinds(parts: &[StrainMatrix], values: &mut StrainMatrix) {
-    let width = values.triangles().max(1);
-    for (frame, row) in values.as_mut_slice().chunks_mut(width).enumerate() {
-        let mut start = 0;
-        for part in parts {
-            let run = part.frame(frame);
-            row[start..start + run.len()].copy_from_slice(run);
-            start += run.len();
-        }
-    }
-}
-
 /// When every value of a kind is below the floor that rounding explains
 /// ([`ValidParams::strain_floor`]), sets them all to 0 (so δ = 0, every s̄ is 1 and the kind
 /// contributes nothing to D_f; with no other kind the sequence is one segment) and says so;
 /// otherwise leaves them.
 fn below_the_rounding_floor(
-    strains: &mut StrainMatrix,
+    values: &mut [f32],
+    run: &Run,
     kind: Kind,
     params: &ValidParams,
 ) -> Option<String> {
     let floor = params.strain_floor();
-    let values = strains.as_mut_slice();
-    let largest = values.par_iter().map(|v| v.abs()).reduce(|| 0.0, f32::max);
-    if values.is_empty() || f64::from(largest) >= floor || largest == 0.0 {
+    let largest = values
+        .par_chunks(run.width.max(1))
+        .map(|row| {
+            row[run.run.clone()]
+                .iter()
+                .fold(0.0f32, |l, v| l.max(v.abs()))
+        })
+        .reduce(|| 0.0, f32::max);
+    if run.run.is_empty() || values.is_empty() || f64::from(largest) >= floor || largest == 0.0 {
         return None;
     }
-    values.par_iter_mut().for_each(|v| *v = 0.0);
+    values
+        .par_chunks_mut(run.width.max(1))
+        .for_each(|row| row[run.run.clone()].fill(0.0));
     let only = params.descriptor().kinds().len() == 1;
     Some(match (kind, only) {
         (Kind::Strain, true) => format!(

@@ -3,9 +3,9 @@
 
 mod common;
 
-use deformseg::descriptor::{Descriptor, Kind};
 use deformseg::descriptor::rigid_parts::{RIGID_PARTS_SHARE, deforming_share};
 use deformseg::descriptor::strain::StrainMatrix;
+use deformseg::descriptor::{Descriptor, Kind};
 use deformseg::dissimilarity::frame::frame_dissimilarity;
 use deformseg::evaluation::metrics::score;
 use deformseg::io::mesh_files::MeshFiles;
@@ -276,7 +276,13 @@ fn a_face_stays_on_strain_and_a_creature_turns_to_strain_and_rotation_off_rest()
     );
     let truth = animation.boundaries();
     assert!(
-        score(&creature.found.boundaries, &truth, animation.frame_count(), 3).f1 >= 0.9,
+        score(
+            &creature.found.boundaries,
+            &truth,
+            animation.frame_count(),
+            3
+        )
+        .f1 >= 0.9,
         "{:?} against {truth:?}",
         creature.found.boundaries
     );

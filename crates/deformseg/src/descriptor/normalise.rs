@@ -27,6 +27,63 @@ pub fn population_std(values: &[f32]) -> f64 {
     variance.sqrt()
 }
 
+/// One kind's values inside frame vectors of several kinds: `run` of every row of `width`
+/// values (M rows), read in place; laid end to end, they are that kind's M × run values.
+#[derive(Debug, Clone)]
+pub struct Run {
+    /// Values per row (every kind's).
+    pub width: usize,
+    /// Where this kind's values lie in each row.
+    pub run: std::ops::Range<usize>,
+}
+
+impl Run {
+    /// The index in the rows of the `k`-th value of the kind's values laid end to end.
+    #[inline]
+    fn index(&self, k: usize) -> usize {
+        let length = self.run.len();
+        (k / length) * self.width + self.run.start + k % length
+    }
+
+    /// How many values the kind has in `values`.
+    fn count(&self, values: &[f32]) -> usize {
+        values.len() / self.width.max(1) * self.run.len()
+    }
+}
+
+/// [`chunked_sum`] of the kind's values laid end to end, in the same chunks and order.
+fn chunked_sum_of_run(values: &[f32], run: &Run, f: impl Fn(f64) -> f64 + Sync) -> f64 {
+    let count = run.count(values);
+    let partial: Vec<f64> = (0..count.div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|chunk| {
+            (chunk * CHUNK..((chunk + 1) * CHUNK).min(count))
+                .map(|k| f(f64::from(values[run.index(k)])))
+                .sum()
+        })
+        .collect();
+    partial.iter().sum()
+}
+
+/// [`population_std`] of one kind's values read in place ([`Run`]): bit for bit the δ of
+/// those values copied out end to end, without the copy.
+pub fn population_std_of_run(values: &[f32], run: &Run) -> f64 {
+    let count = run.count(values);
+    if count == 0 {
+        return 0.0;
+    }
+    let mean = chunked_sum_of_run(values, run, |v| v) / count as f64;
+    let variance = chunked_sum_of_run(values, run, |v| (v - mean) * (v - mean)) / count as f64;
+    variance.sqrt()
+}
+
+/// [`gaussian_normalise`] of one kind's values in place ([`Run`]).
+pub fn gaussian_normalise_run(values: &mut [f32], run: &Run, sigma: f64) {
+    values
+        .par_chunks_mut(run.width.max(1))
+        .for_each(|row| gaussian_normalise_serial(&mut row[run.run.clone()], sigma));
+}
+
 /// Eq. (1) for one strain: s̄ = exp(−0.5 · s² / δ²), a value in [0, 1], 1 for an undeformed
 /// triangle and towards 0 for a heavily strained (or abnormal) one; 1 when δ = 0 (nothing
 /// deforms).
@@ -48,11 +105,16 @@ pub fn normalised(strain: f64, sigma: f64) -> f64 {
 /// Eq. (1) in place on stored strains: each s becomes [`normalised`]`(s, δ)`, computed in
 /// `f64` and rounded to `f32` for storage.
 pub fn gaussian_normalise(strains: &mut [f32], sigma: f64) {
-    strains.par_chunks_mut(CHUNK).for_each(|chunk| {
-        for s in chunk {
-            *s = normalised(f64::from(*s), sigma) as f32;
-        }
-    });
+    strains
+        .par_chunks_mut(CHUNK)
+        .for_each(|chunk| gaussian_normalise_serial(chunk, sigma));
+}
+
+/// Eq. (1) on `strains` in place, on this thread.
+fn gaussian_normalise_serial(strains: &mut [f32], sigma: f64) {
+    for s in strains {
+        *s = normalised(f64::from(*s), sigma) as f32;
+    }
 }
 
 #[cfg(test)]
@@ -63,6 +125,38 @@ mod tests {
     fn population_std_uses_divisor_n() {
         assert_eq!(population_std(&[1.0, 3.0]), 1.0);
         assert_eq!(population_std(&[]), 0.0);
+    }
+
+    #[test]
+    fn a_run_read_in_place_is_normalised_as_its_copy() {
+        // Three kinds of 1, 3 and 2 values a row, over enough rows for several chunks.
+        let (rows, width) = (40_000, 6);
+        let values: Vec<f32> = (0..rows * width)
+            .map(|i| ((i * 7919 % 1013) as f32 * 1e-3).sin())
+            .collect();
+        for range in [0..1, 1..4, 4..6] {
+            let run = Run {
+                width,
+                run: range.clone(),
+            };
+            let copy: Vec<f32> = values
+                .chunks(width)
+                .flat_map(|row| row[range.clone()].iter().copied())
+                .collect();
+            let sigma = population_std(&copy);
+            assert_eq!(
+                population_std_of_run(&values, &run).to_bits(),
+                sigma.to_bits()
+            );
+            let (mut in_place, mut copied) = (values.clone(), copy.clone());
+            gaussian_normalise_run(&mut in_place, &run, sigma);
+            gaussian_normalise(&mut copied, sigma);
+            let read: Vec<f32> = in_place
+                .chunks(width)
+                .flat_map(|row| row[range.clone()].iter().copied())
+                .collect();
+            assert_eq!(read, copied);
+        }
     }
 
     #[test]

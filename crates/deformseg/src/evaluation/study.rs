@@ -372,7 +372,9 @@ pub fn run_on(
         if descriptor == Descriptor::Strain {
             candidates.push(table(
                 "auto, as shipped but on strain for meshes of rigid parts too".into(),
-                &|m| turning(m, shipped_index()).unwrap_or_else(|| m.kernel[shipped_index()].clone()),
+                &|m| {
+                    turning(m, shipped_index()).unwrap_or_else(|| m.kernel[shipped_index()].clone())
+                },
             ));
             candidates.push(table(
                 "auto, as shipped but the second pass on strain alone".into(),

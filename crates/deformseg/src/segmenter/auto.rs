@@ -91,7 +91,8 @@ pub fn segment(
         Err(_) => {
             drop(measured);
             let both = Descriptor::StrainAndRotation;
-            let again = normalised_descriptors(source, reference, &params.with_descriptor(both), progress)?;
+            let again =
+                normalised_descriptors(source, reference, &params.with_descriptor(both), progress)?;
             let settings = kernel.for_rotation_off_rest();
             let second = settings.second_pass().unwrap_or(settings);
             let found = kernel::segment(&again.values, &second);

@@ -363,7 +363,11 @@ fn first_pass_anywhere(
         }
     }
     let found = segment_with_embedding(normalised, params);
-    if found.through_rest { Ok(found) } else { Err(second) }
+    if found.through_rest {
+        Ok(found)
+    } else {
+        Err(second)
+    }
 }
 
 /// [`segment`] with [`KernelParams::embedding`], whatever the boundaries.
