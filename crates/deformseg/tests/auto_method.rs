@@ -224,25 +224,21 @@ fn a_mesh_of_rigid_parts_asked_for_strain_is_segmented_on_the_rotation() {
         assert!(f.abs_diff(*t) <= 3, "{found:?} against {truth:?}");
     }
     // Asked for strain by name: strain, which sees nothing of these arms.
-    let kept = auto::segment(
-        &arms,
-        &Reference::Frame(0),
-        &Params::default().validate().unwrap(),
-        &named_strain(),
-        &Silent,
-    )
-    .unwrap();
+    let kept = named_strain(&arms);
     assert_eq!(kept.descriptor, Descriptor::Strain);
     assert_eq!(kept.found.boundaries, vec![0]);
 }
 
-/// The settings of `--descriptor strain` named: strain throughout, whatever the mesh.
-fn named_strain() -> KernelParams {
-    KernelParams {
+/// The automatic method with `--descriptor strain` named: strain throughout, whatever the
+/// mesh.
+fn named_strain(source: &dyn FrameSource) -> auto::AutoRun {
+    let kernel = KernelParams {
         rotation_for_rigid_parts: false,
         rotation_off_rest: false,
         ..KernelParams::default()
-    }
+    };
+    let params = Params::default().validate().unwrap();
+    auto::segment(source, &Reference::Frame(0), &params, &kernel, &Silent).unwrap()
 }
 
 #[test]
@@ -287,15 +283,7 @@ fn a_face_stays_on_strain_and_a_creature_turns_to_strain_and_rotation_off_rest()
         creature.found.boundaries
     );
     // Asked for strain by name: strain throughout.
-    let kept = auto::segment(
-        &animation,
-        &Reference::Frame(0),
-        &Params::default().validate().unwrap(),
-        &named_strain(),
-        &Silent,
-    )
-    .unwrap();
-    assert_eq!(kept.descriptor, Descriptor::Strain);
+    assert_eq!(named_strain(&animation).descriptor, Descriptor::Strain);
 }
 
 #[test]

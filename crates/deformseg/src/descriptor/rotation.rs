@@ -367,24 +367,7 @@ mod tests {
         // Two far-apart pieces: one stays, one turns by 0.5 rad about its first corner. The
         // best fit moves part of the way, so both pieces turn relative to it, the turned one
         // more.
-        let piece = |offset: f64| {
-            vec![
-                [offset, 0.0, 0.0],
-                [offset + 1.0, 0.0, 0.0],
-                [offset, 1.0, 0.0],
-            ]
-        };
-        let mut positions = piece(0.0);
-        positions.extend(piece(10.0));
-        let topology = Topology {
-            vertex_count: 6,
-            triangles: vec![[0, 1, 2], [3, 4, 5]],
-        };
-        let turn = some_rotation(0.5);
-        let mut moved = positions.clone();
-        for p in &mut moved[3..] {
-            *p = add(rotate(&turn, sub(*p, [10.0, 0.0, 0.0])), [10.0, 0.0, 0.0]);
-        }
+        let (positions, moved, topology) = two_pieces(&some_rotation(0.5));
         let found = angles(&positions, &moved, &topology);
         assert!(found.iter().all(|&a| a > 0.05 && a < 0.5), "{found:?}");
         assert!(
