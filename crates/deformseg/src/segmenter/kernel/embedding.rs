@@ -8,8 +8,9 @@
 //! and changes direction where the next expression takes over, while its distance to rest
 //! rises and falls. The direction is taken of the frame's coordinates c on the
 //! [`COMPONENTS`] leading principal patterns of z (uncentred, so rest stays at the origin;
-//! noise spread over every triangle falls mostly outside them), as c / (‖c‖ + ε) with ε the
-//! size of the frames nearest rest, so that those stay together near the origin.
+//! noise spread over every triangle falls mostly outside them), as c / (‖c‖ + ε) with ε a
+//! tenth of the size of the frames nearest rest ([`NOISE_FLOOR_SHARE`]), so that frames of
+//! rounding size stay near the origin.
 //!
 //! The patterns are fitted on at most 2,000 frames ([`crate::principal_patterns`]); every
 //! frame is then projected on them.
@@ -151,13 +152,21 @@ fn principal_coordinates(normalised: &StrainMatrix) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The size of coordinates that noise alone gives: the 10th percentile of the frames'
-/// sizes (the frames nearest rest). Dividing by size + floor instead of size keeps those
-/// frames near the origin, together, instead of scattering them in random directions.
+/// The floor ε added to each frame's size before dividing by it, as a share of the 10th
+/// percentile of the frames' sizes (the frames nearest rest). A tenth, chosen on the
+/// development split (session 11; shares 0 to 4 tried, docs/method.md step 1): the whole
+/// percentile (sessions 6–10) drew the frames near rest together near the origin, and the
+/// faces' boundaries away from the rest between expressions (development faces 0.747
+/// against 0.830 with a tenth, the same as with no floor at all).
+const NOISE_FLOOR_SHARE: f64 = 0.1;
+
+/// ε: [`NOISE_FLOOR_SHARE`] of the 10th percentile of the frames' sizes. Dividing by
+/// size + ε instead of size keeps frames of rounding size near the origin rather than
+/// scattering them in random directions.
 fn noise_floor(norms: &[f64]) -> f64 {
     let mut sorted = norms.to_vec();
     sorted.sort_by(f64::total_cmp);
-    sorted.get(sorted.len() / 10).copied().unwrap_or(0.0)
+    NOISE_FLOOR_SHARE * sorted.get(sorted.len() / 10).copied().unwrap_or(0.0)
 }
 
 /// The leading principal patterns of z (fitted on at most [`FITTED_FRAMES`] frames),
