@@ -345,10 +345,9 @@ fn normalise_kinds(
     let width = values.triangles();
     let mut sigmas = Vec::new();
     let mut notices = Vec::new();
-    for (index, (range, &kind)) in kind_runs(width, kinds).into_iter().zip(kinds).enumerate() {
-        let run = Run { width, run: range };
+    for (index, (run, &kind)) in kind_runs(width, kinds).iter().zip(kinds).enumerate() {
         let given = if index == 0 { params.sigma() } else { None };
-        let (sigma, notice) = normalise_kind(values.as_mut_slice(), &run, kind, given, params);
+        let (sigma, notice) = normalise_kind(values.as_mut_slice(), run, kind, given, params);
         sigmas.push((kind, sigma));
         notices.extend(notice);
     }
@@ -370,8 +369,8 @@ fn normalise_kind(
     (sigma, notice)
 }
 
-/// Where each kind's values lie in a frame vector of `width` values.
-fn kind_runs(width: usize, kinds: &[Kind]) -> Vec<std::ops::Range<usize>> {
+/// Where each kind's values lie in frame vectors of `width` values.
+fn kind_runs(width: usize, kinds: &[Kind]) -> Vec<Run> {
     let per_triangle: usize = kinds.iter().map(|k| k.values_per_triangle()).sum();
     let triangles = width / per_triangle.max(1);
     let mut start = 0;
@@ -380,7 +379,7 @@ fn kind_runs(width: usize, kinds: &[Kind]) -> Vec<std::ops::Range<usize>> {
         .map(|kind| {
             let run = start..start + triangles * kind.values_per_triangle();
             start = run.end;
-            run
+            Run { width, run }
         })
         .collect()
 }
@@ -635,7 +634,7 @@ fn sequence_strains(
         .map(|(index, row)| {
             let positions = source.frame(index).map_err(|e| e.in_frame(index))?;
             for (&kind, run) in kinds.iter().zip(&runs) {
-                let part = &mut row[run.clone()];
+                let part = &mut row[run.run.clone()];
                 shapes.measure(kind, &positions, topology, params, index, part)?;
             }
             progress.advance(1);

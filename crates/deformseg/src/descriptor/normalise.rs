@@ -38,11 +38,16 @@ pub struct Run {
 }
 
 impl Run {
-    /// The index in the rows of the `k`-th value of the kind's values laid end to end.
-    #[inline]
-    fn index(&self, k: usize) -> usize {
-        let length = self.run.len();
-        (k / length) * self.width + self.run.start + k % length
+    /// The kind's values laid end to end, from the `skip`-th on: row by row, no division
+    /// per value.
+    fn values_from<'a>(&self, values: &'a [f32], skip: usize) -> impl Iterator<Item = f32> + 'a {
+        let length = self.run.len().max(1);
+        let run = self.run.clone();
+        values
+            .chunks(self.width.max(1))
+            .skip(skip / length)
+            .flat_map(move |row| row[run.clone()].iter().copied())
+            .skip(skip % length)
     }
 
     /// How many values the kind has in `values`.
@@ -57,8 +62,10 @@ fn chunked_sum_of_run(values: &[f32], run: &Run, f: impl Fn(f64) -> f64 + Sync) 
     let partial: Vec<f64> = (0..count.div_ceil(CHUNK))
         .into_par_iter()
         .map(|chunk| {
-            (chunk * CHUNK..((chunk + 1) * CHUNK).min(count))
-                .map(|k| f(f64::from(values[run.index(k)])))
+            let start = chunk * CHUNK;
+            run.values_from(values, start)
+                .take(CHUNK.min(count - start))
+                .map(|v| f(f64::from(v)))
                 .sum()
         })
         .collect();

@@ -49,7 +49,7 @@ use crate::mesh::Topology;
 pub const VALUES_PER_TRIANGLE: usize = 3;
 
 /// A deformed triangle whose √det(FᵀF) is at most this fraction of tr(FᵀF) has collapsed
-/// to a line: its plane, and so its rotation, is undefined, and its angle is 0.
+/// to a line: its plane, and so its rotation, is undefined, and its rotation vector is 0.
 const COLLAPSED: f64 = 1e-12;
 
 /// One reference triangle: its orthonormal basis (u, w, n̂) and X⁻¹ = [[i00, i01], [0, i11]].
@@ -167,7 +167,8 @@ fn relative_rotation(
     let twice_axial = (0..3).fold([0.0; 3], |sum, i| add(sum, cross(p[i], q[i])));
     let sine = 0.5 * norm(twice_axial);
     let angle = sine.atan2(0.5 * (trace - 1.0));
-    // θ â = θ · v / (2 sin θ), and v / 2 in the limit θ → 0.
+    // θ â = θ · v / (2 sin θ), and v / 2 in the limit θ → 0 (also at θ = π exactly, where
+    // v vanishes and names no axis: 0 then).
     let factor = if sine > 0.0 {
         angle / (2.0 * sine)
     } else {

@@ -336,20 +336,30 @@ pub fn run_on(
                 .find(|r| r.entry == m.entry && r.descriptor == other)
                 .expect("every sequence is measured with every descriptor")
         };
+        // A row's boundaries where strain's second pass is taken from strain+rotation: the
+        // second pass alone, with or without cuts as the row asks; none on one embedding.
         let turning = |m: &Measured, index: usize| {
-            let second = &run_of(m, Descriptor::StrainAndRotation).second_pass;
-            match index {
-                _ if descriptor != Descriptor::Strain || m.first_pass_stands => None,
-                _ if index == one_embedding_index() => None,
-                _ if index == without_cuts_index() => Some(second[1].clone()),
-                _ => Some(second[0].clone()),
+            if descriptor != Descriptor::Strain
+                || m.first_pass_stands
+                || index == one_embedding_index()
+            {
+                return None;
             }
+            let second = &run_of(m, Descriptor::StrainAndRotation).second_pass;
+            Some(second[usize::from(index == without_cuts_index())].clone())
+        };
+        // The row on the descriptor asked for, the rotation for a mesh of rigid parts.
+        let strain_alone = |m: &Measured, index: usize| {
+            let source = if m.rigid_parts {
+                run_of(m, Descriptor::Rotation)
+            } else {
+                m
+            };
+            source.kernel[index].clone()
         };
         let shipped_run = |m: &Measured, index: usize| {
-            if m.rigid_parts {
-                return run_of(m, Descriptor::Rotation).kernel[index].clone();
-            }
-            turning(m, index).unwrap_or_else(|| m.kernel[index].clone())
+            let turned = (!m.rigid_parts).then(|| turning(m, index)).flatten();
+            turned.unwrap_or_else(|| strain_alone(m, index))
         };
         candidates.push(table("auto, as shipped".into(), &|m| {
             shipped_run(m, shipped_index())
@@ -378,13 +388,7 @@ pub fn run_on(
             ));
             candidates.push(table(
                 "auto, as shipped but the second pass on strain alone".into(),
-                &|m| {
-                    if m.rigid_parts {
-                        run_of(m, Descriptor::Rotation).kernel[shipped_index()].clone()
-                    } else {
-                        m.kernel[shipped_index()].clone()
-                    }
-                },
+                &|m| strain_alone(m, shipped_index()),
             ));
         }
         for (b, method) in BASELINES.iter().enumerate() {

@@ -302,7 +302,15 @@ pub struct KernelSegmentation {
 /// assert_eq!(found.boundaries, vec![0, 60]);
 /// ```
 pub fn segment(normalised: &StrainMatrix, params: &KernelParams) -> KernelSegmentation {
-    let mut found = segment_anywhere(normalised, params);
+    with_cuts(normalised, params, segment_anywhere(normalised, params))
+}
+
+/// `found` after step 8: its boundaries near a cut moved to it ([`snapped`]).
+fn with_cuts(
+    normalised: &StrainMatrix,
+    params: &KernelParams,
+    mut found: KernelSegmentation,
+) -> KernelSegmentation {
     (found.boundaries, found.moved_to_cuts) = snapped(normalised, params, &found.boundaries);
     found
 }
@@ -341,9 +349,7 @@ pub fn first_pass(
     normalised: &StrainMatrix,
     params: &KernelParams,
 ) -> Result<KernelSegmentation, KernelParams> {
-    let mut found = first_pass_anywhere(normalised, params)?;
-    (found.boundaries, found.moved_to_cuts) = snapped(normalised, params, &found.boundaries);
-    Ok(found)
+    first_pass_anywhere(normalised, params).map(|found| with_cuts(normalised, params, found))
 }
 
 /// [`first_pass`] before step 8.
