@@ -334,10 +334,13 @@ pub struct SegmentArgs {
     /// Also write the JSON document to FILE (atomically; never over an input).
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
-    /// Draw D_f and D_s side by side (the paper's Figure 2) with the segments, as PNG.
+    /// Draw D_f and D_s side by side (the paper's Figure 2) with the segments, as PNG. With
+    /// --method auto: the same matrices of the descriptors it segmented on, with its
+    /// segments and no ρ (the frames are read a second time for them).
     #[arg(long, value_name = "OUT.png")]
     pub heatmap: Option<PathBuf>,
-    /// Write D_f and D_s (and, with --strains, the raw strains) as a NumPy .npz archive.
+    /// Write D_f and D_s (and, with --strains, the raw strains) as a NumPy .npz archive
+    /// (with --method auto, those of the descriptors it segmented on).
     #[arg(long, value_name = "OUT.npz")]
     pub matrices: Option<PathBuf>,
     /// With --matrices: also store the raw descriptors as `strains`: M × N with strain,
@@ -346,7 +349,8 @@ pub struct SegmentArgs {
     #[arg(long)]
     pub strains: bool,
     /// Write a self-contained HTML report: input, parameters, timings, heatmaps, a timeline,
-    /// the segments, and a 3D viewer that plays the animation coloured by segment.
+    /// the segments (with --method auto, their strengths), and a 3D viewer that plays the
+    /// animation coloured by segment.
     #[arg(long, value_name = "OUT.html")]
     pub report: Option<PathBuf>,
     /// Largest report, in megabytes: frames are subsampled and positions quantised to fit.

@@ -1,5 +1,6 @@
 //! The paper's Figure 2: D_f and D_s side by side as colour pictures, segments outlined on
-//! the diagonal, one colour bar with ρ marked.
+//! the diagonal, one colour bar with ρ marked (for the paper's method; the automatic
+//! method's segments are drawn on the same matrices, without ρ, which it does not use).
 //!
 //! A matrix larger than the panel is reduced by the maximum of each block of frames, so that
 //! no peak disappears; a small one gets square cells of several pixels per frame pair.
@@ -25,7 +26,8 @@ pub struct Heatmap<'a> {
     pub frame_dissimilarity: &'a SquareMatrix,
     pub within_segment: &'a SquareMatrix,
     pub segments: &'a [Segment],
-    pub rho: f64,
+    /// ρ of the paper's method, marked on the colour bar; `None` for the automatic method.
+    pub rho: Option<f64>,
 }
 
 /// How frames map to pixels: `block` frames per cell, `cell` pixels per cell side.
@@ -181,14 +183,24 @@ fn draw_ticks(canvas: &mut Canvas, frames: usize, scale: Scale, x: usize, y: usi
     }
 }
 
-/// The colour bar from 0 (bottom) to max D_s (top), with ρ marked.
-fn draw_colour_bar(canvas: &mut Canvas, x: usize, y: usize, height: usize, max: f64, rho: f64) {
+/// The colour bar from 0 (bottom) to max D_s (top), with ρ marked when there is one.
+fn draw_colour_bar(
+    canvas: &mut Canvas,
+    x: usize,
+    y: usize,
+    height: usize,
+    max: f64,
+    rho: Option<f64>,
+) {
     for row in 0..height {
         let t = 1.0 - row as f64 / (height.max(2) - 1) as f64;
         canvas.fill_rect(x, y + row, BAR, 1, viridis(t));
     }
     canvas.text(x + BAR + 8, y, &format!("{max:.3}"), TEXT, INK);
     canvas.text(x + BAR + 8, y + height - 16, "0", TEXT, INK);
+    let Some(rho) = rho else {
+        return;
+    };
     let at = y + ((1.0 - (rho / max).clamp(0.0, 1.0)) * (height - 1) as f64) as usize;
     canvas.fill_rect(x - 6, at, BAR + 12, 2, [220, 30, 30]);
     canvas.text(

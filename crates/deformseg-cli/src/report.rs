@@ -15,7 +15,7 @@ use base64::Engine;
 use base64::engine::general_purpose::STANDARD;
 use deformseg::descriptor::Kind;
 use deformseg::io::summary::Summary;
-use deformseg::pipeline::Analysis;
+use deformseg::pipeline::{Analysis, Timings};
 use deformseg::sequence::FrameSource;
 use rayon::prelude::*;
 use serde_json::json;
@@ -46,7 +46,7 @@ pub fn render(input: &ReportInput<'_>) -> Result<String> {
         frame_dissimilarity: frame,
         within_segment: within,
         segments: &analysis.segments,
-        rho: analysis.rho,
+        rho: input.summary.parameters.as_ref().map(|p| p.rho),
     });
     let layout = heatmap::layout(analysis.frames());
     let png = STANDARD.encode(picture.png()?);
@@ -77,13 +77,9 @@ pub fn render(input: &ReportInput<'_>) -> Result<String> {
         "triangles": analysis.triangles(),
         "degenerate": analysis.degenerate_triangles,
         "parameters": input.summary.parameters,
-        "timings": [
-            ["reading and strain", t.strain.as_secs_f64()],
-            ["normalisation (eq. 1)", t.normalise.as_secs_f64()],
-            ["D_f (eq. 2)", t.frame_dissimilarity.as_secs_f64()],
-            ["D_s (eq. 3)", t.within_segment.as_secs_f64()],
-            ["Algorithm 1 and merge", t.segmentation.as_secs_f64()],
-        ],
+        "auto": input.summary.auto,
+        "strengths": input.summary.strengths,
+        "timings": timings(t, input.summary.auto.is_some()),
         "segments": input.summary.segments,
         "kept": kept,
         "notice": notice,
@@ -108,6 +104,26 @@ pub fn render(input: &ReportInput<'_>) -> Result<String> {
         .replace("/*DATA*/", &data)
         .replace("HEATMAP_PNG", &png)
         .replace("REPORT_TITLE", &html_escape(input.name)))
+}
+
+/// The stages' times in seconds, by name. For the automatic method they are those of the
+/// matrices computed for its pictures (it has no Algorithm 1).
+fn timings(t: &Timings, auto: bool) -> Vec<(&'static str, f64)> {
+    if auto {
+        return vec![
+            ("pictures: reading and strain", t.strain.as_secs_f64()),
+            ("pictures: normalisation (eq. 1)", t.normalise.as_secs_f64()),
+            ("pictures: D_f (eq. 2)", t.frame_dissimilarity.as_secs_f64()),
+            ("pictures: D_s (eq. 3)", t.within_segment.as_secs_f64()),
+        ];
+    }
+    vec![
+        ("reading and strain", t.strain.as_secs_f64()),
+        ("normalisation (eq. 1)", t.normalise.as_secs_f64()),
+        ("D_f (eq. 2)", t.frame_dissimilarity.as_secs_f64()),
+        ("D_s (eq. 3)", t.within_segment.as_secs_f64()),
+        ("Algorithm 1 and merge", t.segmentation.as_secs_f64()),
+    ]
 }
 
 /// The frames to embed: all if they fit `max_bytes`, else every k-th (always the first).

@@ -5,9 +5,9 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use deformseg::io::input::{Format, Input};
 use deformseg::io::summary::Summary;
-use deformseg::pipeline::{Analysis, Reference};
+use deformseg::pipeline::{Analysis, Reference, check_memory};
 use deformseg::segmenter::baseline::Method;
-use deformseg::segmenter::run::segment;
+use deformseg::segmenter::run::{matrices_for_auto, segment};
 
 use deformseg::sequence::FrameSource;
 
@@ -53,6 +53,12 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
         input = Observed::wrap_input(input, "reading frames", &bars);
     }
     let sequence = input.source();
+    if pictures_asked(args) && method == Method::Auto {
+        // The automatic method's pictures are the paper's matrices of its descriptors,
+        // computed after it: refused now, not after it has run, when they would not fit.
+        let (frames, triangles) = (sequence.frame_count(), sequence.topology().triangle_count());
+        check_memory(frames, triangles, &params.dense())?;
+    }
     let request = args.segmenter.request(&args.method, &params);
     // Every error of the analysis names the input (a strain that overflows, say, names only
     // its frame and triangle).
@@ -64,10 +70,12 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     let summary = summary.with_clips(input.clips.clone());
     let inputs = input_refs;
     if pictures_asked(args) {
-        let analysis = analysis
-            .as_ref()
-            .context("the options were checked: pictures come with the paper's method")?;
-        write_pictures(args, sequence, analysis, &summary, &inputs)?;
+        let analysis = match analysis {
+            Some(analysis) => analysis,
+            None => matrices_for_auto(sequence, &reference, &params, &summary, &bars)
+                .with_context(segmenting)?,
+        };
+        write_pictures(args, sequence, &analysis, &summary, &inputs)?;
     }
     let json = summary.to_json();
     if let Some(path) = &args.output {
@@ -91,9 +99,9 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
 /// read (usage errors, exit status 2).
 fn check_options(args: &SegmentArgs, method: Method) -> Result<()> {
     args.segmenter.baselines.options().validate()?;
-    if pictures_asked(args) && method != Method::Paper {
+    if pictures_asked(args) && !matches!(method, Method::Paper | Method::Auto) {
         return Err(usage(format!(
-            "--heatmap, --matrices and --report draw the paper's matrices; --method {} has none: use --method paper",
+            "--heatmap, --matrices and --report draw the paper's matrices; --method {} has none: use --method paper or auto",
             method.name()
         )));
     }
@@ -158,7 +166,7 @@ fn write_pictures(
             frame_dissimilarity: frame,
             within_segment: within,
             segments: &analysis.segments,
-            rho: analysis.rho,
+            rho: summary.parameters.as_ref().map(|p| p.rho),
         });
         write_atomically(path, &picture.png()?, inputs)?;
     }
@@ -215,12 +223,18 @@ fn input_name(inputs: &[PathBuf]) -> String {
 }
 
 fn heatmap_title(name: &str, summary: &Summary, analysis: &Analysis) -> String {
-    let theta1 = summary.parameters.as_ref().map_or(0.0, |p| p.theta1);
-    format!(
-        "{name}: θ₁ = {theta1}, ρ = {:.3}, {} segments",
-        analysis.rho,
-        analysis.segments.len()
-    )
+    let segments = analysis.segments.len();
+    match (&summary.parameters, &summary.auto) {
+        (Some(p), _) => format!(
+            "{name}: θ₁ = {}, ρ = {:.3}, {segments} segments",
+            p.theta1, p.rho
+        ),
+        (None, Some(auto)) => format!(
+            "{name}: automatic method on {}, {segments} segments",
+            auto.descriptor.name()
+        ),
+        (None, None) => format!("{name}: {segments} segments"),
+    }
 }
 
 /// Opens an input to segment: like [`open_input`], and a point cache or vertex array without

@@ -526,42 +526,139 @@ fn report_works_in_a_real_browser() {
     }
     let dir = demo_folder(12);
     let folder = dir.path().join("creature");
-    let report = dir.path().join("report.html");
+    // The paper's method and the automatic one write the same report.
+    for (name, method) in [
+        ("paper", ["--theta1", "0.6"]),
+        ("auto", ["--method", "auto"]),
+    ] {
+        let report = dir.path().join(format!("report-{name}.html"));
+        let mut args = vec!["segment", folder.to_str().unwrap()];
+        args.extend(method);
+        args.extend(["--report", report.to_str().unwrap()]);
+        let output = deformseg(&args);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let html = std::fs::read_to_string(&report).unwrap();
+        assert!(
+            !html.contains("http://") && !html.contains("https://"),
+            "the report must not reach the network"
+        );
+        let artefacts =
+            Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("report-screenshots-{name}"));
+        std::fs::create_dir_all(&artefacts).unwrap();
+        let run = Command::new("node")
+            .arg(&script)
+            .arg(&report)
+            .arg(&artefacts)
+            .env("CHROMIUM", &browser)
+            .output()
+            .unwrap();
+        let result = stdout(&run);
+        assert!(
+            run.status.success(),
+            "{name}: browser checks failed: {result}\n{}",
+            stderr(&run)
+        );
+        let checks: serde_json::Value =
+            serde_json::from_str(result.lines().last().unwrap()).unwrap();
+        for (check, passed) in checks["checks"].as_object().unwrap() {
+            assert_eq!(passed, true, "{name}: {check} failed: {result}");
+        }
+        assert!(artefacts.join("report-start.png").exists());
+        println!("screenshots in {}", artefacts.display());
+    }
+}
+
+#[test]
+fn automatic_method_draws_its_segments_on_the_paper_matrices() {
+    let dir = demo_folder(14);
+    let folder = dir.path().join("creature");
+    let path = |name: &str| dir.path().join(name).to_str().unwrap().to_owned();
+    let (report, heatmap, matrices) = (path("auto.html"), path("auto.png"), path("auto.npz"));
     let output = deformseg(&[
         "segment",
         folder.to_str().unwrap(),
-        "--theta1",
-        "0.6",
+        "--method",
+        "auto",
+        "--json",
         "--report",
-        report.to_str().unwrap(),
+        &report,
+        "--heatmap",
+        &heatmap,
+        "--matrices",
+        &matrices,
     ]);
     assert!(output.status.success(), "{}", stderr(&output));
+    let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+    let frames = json["frames"].as_u64().unwrap() as usize;
+    // The report embeds the automatic method's segments, strengths and choices.
     let html = std::fs::read_to_string(&report).unwrap();
+    let data = embedded_data(&html);
+    assert_eq!(data["segments"], json["segments"]);
+    assert_eq!(data["strengths"], json["strengths"]);
+    assert_eq!(data["auto"], json["auto"]);
     assert!(
-        !html.contains("http://") && !html.contains("https://"),
-        "the report must not reach the network"
+        data["parameters"].is_null(),
+        "no θ1 or ρ for the automatic method"
     );
-    let artefacts = Path::new(env!("CARGO_TARGET_TMPDIR")).join("report-screenshots");
-    std::fs::create_dir_all(&artefacts).unwrap();
-    let run = Command::new("node")
-        .arg(&script)
-        .arg(&report)
-        .arg(&artefacts)
-        .env("CHROMIUM", &browser)
-        .output()
-        .unwrap();
-    let result = stdout(&run);
+    // The heatmap is the paper's picture of that size.
+    let png = std::fs::read(&heatmap).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    // The matrices are D_f and D_s of M frames.
+    let archive = std::fs::read(&matrices).unwrap();
+    let shape = format!("'shape': ({frames}, {frames})");
     assert!(
-        run.status.success(),
-        "browser checks failed: {result}\n{}",
-        stderr(&run)
+        archive.windows(shape.len()).any(|w| w == shape.as_bytes()),
+        "no {shape} in the archive"
     );
-    let checks: serde_json::Value = serde_json::from_str(result.lines().last().unwrap()).unwrap();
-    for (name, passed) in checks["checks"].as_object().unwrap() {
-        assert_eq!(passed, true, "{name} failed: {result}");
-    }
-    assert!(artefacts.join("report-start.png").exists());
-    println!("screenshots in {}", artefacts.display());
+    // Baselines have no matrices to draw.
+    let output = deformseg(&[
+        "segment",
+        folder.to_str().unwrap(),
+        "--method",
+        "pelt",
+        "--heatmap",
+        &heatmap,
+    ]);
+    assert_fails_with(&output, "use --method paper or auto");
+    assert_eq!(output.status.code(), Some(2), "a usage error");
+    // Matrices over the budget are refused before the automatic method runs.
+    let long = dir.path().join("long");
+    let made = deformseg(&[
+        "demo",
+        "--frames",
+        "2000",
+        "--triangles",
+        "20",
+        "--out",
+        long.to_str().unwrap(),
+    ]);
+    assert!(made.status.success(), "{}", stderr(&made));
+    let output = deformseg(&[
+        "segment",
+        long.to_str().unwrap(),
+        "--method",
+        "auto",
+        "--heatmap",
+        &heatmap,
+        "--memory-budget",
+        "10MB",
+    ]);
+    assert_fails_with(&output, "the dense matrices D_f and D_s of 2000 frames");
+    assert!(
+        !stderr(&output).contains("segmenting"),
+        "refused before segmenting"
+    );
+}
+
+/// The JSON data a report embeds (its `<script id="data">`).
+fn embedded_data(html: &str) -> serde_json::Value {
+    let opening = r#"<script id="data" type="application/json">"#;
+    let start = html.find(opening).expect("the report embeds its data") + opening.len();
+    let end = start
+        + html[start..]
+            .find("</script>")
+            .expect("the data's script ends");
+    serde_json::from_str(&html[start..end].replace("<\\/", "</")).unwrap()
 }
 
 #[test]

@@ -228,8 +228,9 @@ pub fn normalise_descriptors(strains: StrainMatrix, params: &ValidParams) -> Nor
 
 /// Refuses, before reading a frame, a run whose strains (4·M·N bytes, twice when they are
 /// kept) or, on the dense path, matrices (16·M² bytes) would exceed the memory budget (the
-/// budget is what the dense matrices may take, as `--compute auto` reads it).
-fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result<()> {
+/// budget is what the dense matrices may take, as `--compute auto` reads it). [`analyse`]
+/// checks this itself; a caller that runs something else first checks it up front.
+pub fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result<()> {
     check_strain_memory(frames, triangles, params)?;
     if params.matrix_path(frames) == MatrixPath::Dense {
         params.check_memory(

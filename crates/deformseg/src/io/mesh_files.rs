@@ -132,11 +132,12 @@ pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
     };
     let mut by_format: Vec<(MeshFormat, Vec<PathBuf>)> = Vec::new();
     for entry in std::fs::read_dir(folder).map_err(io_error)? {
-        let path = entry.map_err(io_error)?.path();
+        let entry = entry.map_err(io_error)?;
+        let path = entry.path();
         let Some(format) = MeshFormat::from_extension(&path) else {
             continue;
         };
-        if !path.is_file() {
+        if !is_file(&entry, &path) {
             continue;
         }
         match by_format.iter_mut().find(|(f, _)| *f == format) {
@@ -168,6 +169,17 @@ pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
     };
     files.sort_by(|a, b| natural_cmp(&a.to_string_lossy(), &b.to_string_lossy()));
     Ok(files)
+}
+
+/// Whether a folder's entry is a file, or a link to one. The entry's own type comes with
+/// the listing on most file systems, so only links (and entries of unknown type) cost a
+/// `stat`: one per file was a millisecond of a 1,472-file folder's listing.
+fn is_file(entry: &std::fs::DirEntry, path: &Path) -> bool {
+    match entry.file_type() {
+        Ok(kind) if kind.is_file() => true,
+        Ok(kind) if kind.is_dir() => false,
+        _ => path.is_file(),
+    }
 }
 
 impl FrameSource for MeshFiles {
@@ -270,6 +282,24 @@ mod tests {
             .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
             .collect();
         assert_eq!(names, vec!["f1.OBJ", "f2.obj", "f10.obj"]);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn links_to_frames_are_frames_and_links_to_folders_are_not() {
+        let elsewhere = folder(&[("kept.obj", TRIANGLE)]);
+        let dir = folder(&[("f1.obj", TRIANGLE)]);
+        std::os::unix::fs::symlink(elsewhere.path().join("kept.obj"), dir.path().join("f2.obj"))
+            .unwrap();
+        std::os::unix::fs::symlink(elsewhere.path(), dir.path().join("f3.obj")).unwrap();
+        std::os::unix::fs::symlink(dir.path().join("gone.obj"), dir.path().join("f4.obj")).unwrap();
+        let sequence = MeshFiles::open(dir.path()).unwrap();
+        let names: Vec<_> = sequence
+            .files()
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(names, vec!["f1.obj", "f2.obj"]);
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! segment` prints, the Python package's `segment` and many sequences at once all go through
 //! [`segment`], so they agree by construction.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::evaluation::evaluate::{FeatureKind, RunOptions, run_method};
 use crate::evaluation::fit_theta::analyse_with_auto_theta1;
 use crate::io::summary::Summary;
@@ -12,6 +12,7 @@ use crate::progress::Progress;
 use crate::segmenter::auto;
 use crate::segmenter::baseline::{BaselineOptions, Method};
 use crate::segmenter::kernel::KernelParams;
+use crate::segmenter::paper::algorithm1::Segment;
 use crate::sequence::FrameSource;
 
 /// How a segmentation is asked for, beyond the method's parameters.
@@ -90,4 +91,65 @@ pub fn segment(
         analysis: Some(analysis),
         params,
     })
+}
+
+/// The paper's matrices (D_f of eq. 2, D_s of eq. 3, on the dense path) of the descriptors an
+/// automatic segmentation `summary` was found on, with its segments in place of Algorithm
+/// 1's: what its pictures (heatmap, report, matrices) show. ρ and max D_s are the paper's
+/// at `params`' θ1, which the automatic method does not use; the pictures leave ρ out. The
+/// frames are read again, and the dense matrices are checked against the memory budget
+/// before they are.
+///
+/// ```
+/// use deformseg::params::Params;
+/// use deformseg::pipeline::Reference;
+/// use deformseg::progress::Silent;
+/// use deformseg::segmenter::baseline::{BaselineOptions, Method};
+/// use deformseg::segmenter::kernel::KernelParams;
+/// use deformseg::segmenter::run::{Request, matrices_for_auto, segment};
+/// use deformseg::synth::{SynthConfig, creature};
+/// use deformseg::evaluation::evaluate::FeatureKind;
+/// let sequence = creature(&SynthConfig { frames: Some(120), triangles: Some(200), ..SynthConfig::default() }).sequence;
+/// let params = Params::default().validate().unwrap();
+/// let request = Request {
+///     method: Method::Auto,
+///     params: &params,
+///     auto_theta1: false,
+///     baselines: BaselineOptions::default(),
+///     features: FeatureKind::Strains,
+///     kernel: KernelParams::default(),
+/// };
+/// let found = segment(&sequence, &Reference::Frame(0), &request, &Silent).unwrap();
+/// let analysis = matrices_for_auto(&sequence, &Reference::Frame(0), &params, &found.summary, &Silent).unwrap();
+/// assert_eq!(analysis.segments.len(), found.summary.segments.len());
+/// assert_eq!(analysis.frame_dissimilarity.unwrap().size(), 120);
+/// ```
+pub fn matrices_for_auto(
+    source: &dyn FrameSource,
+    reference: &Reference,
+    params: &ValidParams,
+    summary: &Summary,
+    progress: &dyn Progress,
+) -> Result<Analysis> {
+    let auto = summary
+        .auto
+        .as_ref()
+        .ok_or_else(|| Error::InvalidParameter {
+            name: "method",
+            value: summary.method.name().to_owned(),
+            reason: "the matrices of an automatic segmentation need one",
+        })?;
+    let params = params.with_descriptor(auto.descriptor).dense();
+    let mut analysis = analyse_reporting(source, reference, &params, progress)?;
+    let segments: Vec<Segment> = summary
+        .segments
+        .iter()
+        .map(|s| Segment {
+            start: s.start,
+            end: s.end,
+        })
+        .collect();
+    analysis.unmerged.clone_from(&segments);
+    analysis.segments = segments;
+    Ok(analysis)
 }
