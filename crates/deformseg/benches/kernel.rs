@@ -1,6 +1,7 @@
-//! The automatic method's stages: the kernel of the embedded frames, the DP over every K,
-//! and the whole method on a sequence segmented whole (2,000 frames) and chunk by chunk
-//! (20,000 frames), with the paper's method on the same 2,000 frames beside it.
+//! The automatic method's stages: the kernel of the embedded frames, the DP over every K and
+//! the penalised optimum directly, and the whole method on a sequence segmented whole (2,000
+//! frames) and chunk by chunk (20,000 frames), with the paper's method on the same 2,000
+//! frames beside it.
 //!
 //! `cargo bench -p deformseg --bench kernel`.
 
@@ -13,6 +14,7 @@ use deformseg::progress::Silent;
 use deformseg::segmenter::kernel::embedding::Embedding;
 use deformseg::segmenter::kernel::gram::{KernelKind, into_kernel, median_distance};
 use deformseg::segmenter::kernel::partition::Partitions;
+use deformseg::segmenter::kernel::penalised_partition::penalised_partition;
 use deformseg::segmenter::kernel::{KernelParams, segment};
 use deformseg::synth::{Animation, SynthConfig};
 
@@ -53,6 +55,10 @@ fn stages(c: &mut Criterion) {
     let kernel = into_kernel(distances, KernelKind::Gaussian, h);
     group.bench_function("partitions, K_max 200", |b| {
         b.iter(|| Partitions::compute(&kernel, 200, 2).max_segments())
+    });
+    // The same optimum for the shipped β, directly (what `segment` runs).
+    group.bench_function("penalised partition, β 3", |b| {
+        b.iter(|| penalised_partition(&kernel, 3.0, 2).len())
     });
     group.bench_function("auto method (from normalised)", |b| {
         b.iter(|| segment(&values, &KernelParams::default()).boundaries.len())

@@ -498,6 +498,69 @@ fn penalised_directly(
 }
 
 #[test]
+fn the_penalised_route_and_the_table_of_every_k_give_one_segmentation() {
+    // `segment` takes the penalised optimum directly on a short sequence; the table of every
+    // K (which the study and the slope heuristic use) must give the same boundaries and
+    // strengths, on directions with rest placement (a face) and on the descriptors (a
+    // creature), with each descriptor's own β and ratio.
+    let face = Face::new(&FaceConfig {
+        seed: 502,
+        frames: 500,
+        ..FaceConfig::default()
+    });
+    let creature = normalised(400);
+    for (values, embedding) in [
+        (strain_values(&face), Embedding::Directions),
+        (creature.clone(), Embedding::Descriptors),
+        (creature, Embedding::Directions),
+    ] {
+        for descriptor in [Descriptor::Strain, Descriptor::StrainAndRotation] {
+            let params = KernelParams {
+                embedding,
+                off_rest: None,
+                snap_to_cuts: false,
+                ..KernelParams::for_descriptor(descriptor)
+            };
+            let direct = segment(&values, &params);
+            let table = KernelTable::new(&values, &params).segmentation(&values, params.penalty);
+            assert_eq!(
+                direct.boundaries, table.boundaries,
+                "{embedding:?}, {descriptor:?}"
+            );
+            assert_eq!(
+                direct.strengths, table.strengths,
+                "{embedding:?}, {descriptor:?}"
+            );
+            assert_eq!(
+                direct.selection, table.selection,
+                "{embedding:?}, {descriptor:?}"
+            );
+            assert_eq!(direct.max_segments, table.max_segments);
+            assert!(direct.boundaries.len() > 2, "{:?}", direct.boundaries);
+        }
+    }
+}
+
+#[test]
+fn a_penalised_optimum_over_k_max_is_capped_as_the_table_caps_it() {
+    // A tiny β would cut the creature every few frames; K_max caps it, on both routes.
+    let values = normalised(400);
+    let params = KernelParams {
+        penalty: Penalty::PerSegment(1e-4),
+        max_segments_per_frame: 0.01,
+        off_rest: None,
+        snap_to_cuts: false,
+        transition_ratio: 0.0,
+        ..KernelParams::default()
+    };
+    let direct = segment(&values, &params);
+    let table = KernelTable::new(&values, &params).segmentation(&values, params.penalty);
+    assert_eq!(direct.max_segments, 10);
+    assert_eq!(direct.boundaries.len(), 10, "{:?}", direct.boundaries);
+    assert_eq!(direct.boundaries, table.boundaries);
+}
+
+#[test]
 fn the_penalised_choice_from_every_k_agrees_with_penalised_partitioning() {
     let values = normalised(90);
     let distances = frame_dissimilarity(&values);

@@ -10,7 +10,8 @@
 //! first chunk from frame 0, the last to frame M). A segment longer than a chunk is never cut
 //! at a chunk's edge: each chunk sees one segment there and has no boundary to keep.
 //!
-//! Time O(M / L · K_max · L²) for chunks of L frames, memory O(L²) per thread, whatever M:
+//! Time O(M / L · L²) for chunks of L frames (each chunk's penalised optimum directly,
+//! [`super::penalised_partition`]), memory O(L²) per thread, whatever M:
 //! 10⁵ frames of short segments are segmented at full resolution, where every r-th frame
 //! would lose every segment shorter than r.
 
@@ -18,6 +19,7 @@ use rayon::prelude::*;
 
 use super::gram::{KernelKind, into_kernel, median_distance};
 use super::partition::Partitions;
+use super::penalised_partition::penalised_partition;
 use super::penalty::{Penalty, choose};
 use super::slope_heuristic::Selection;
 use super::{KernelParams, KernelSegmentation, placed_at_rest, rows, strengths, transition};
@@ -190,23 +192,25 @@ fn chunk(
 ) -> (Vec<usize>, usize) {
     let local = rows(embedded, frames.clone());
     let kernel = into_kernel(frame_dissimilarity(&local), params.kernel, bandwidth);
-    let partitions = Partitions::compute(
-        &kernel,
-        params.max_segments(local.frames()),
-        params.min_length,
-    );
-    let selection = choose(
-        partitions.costs(),
-        local.frames(),
-        1,
-        Penalty::PerSegment(beta),
-    );
-    let kept = partitions
-        .boundaries(selection.segments)
+    let max_segments = params.capped_max_segments(local.frames());
+    // The penalised optimum directly, O(L²); the table of every K (O(K_max · L²)) only when
+    // that optimum has more segments than K_max allows, which the table then caps.
+    let mut starts = penalised_partition(&kernel, beta, params.min_length);
+    if starts.len() > max_segments {
+        let partitions = Partitions::compute(&kernel, max_segments, params.min_length);
+        let selection = choose(
+            partitions.costs(),
+            local.frames(),
+            1,
+            Penalty::PerSegment(beta),
+        );
+        starts = partitions.boundaries(selection.segments);
+    }
+    let kept = starts
         .into_iter()
         .skip(1)
         .map(|b| b + frames.start)
         .filter(|b| keep.contains(b))
         .collect();
-    (kept, partitions.max_segments())
+    (kept, max_segments)
 }

@@ -32,6 +32,7 @@ pub mod cuts;
 pub mod embedding;
 pub mod gram;
 pub mod partition;
+pub mod penalised_partition;
 pub mod penalty;
 pub mod penalty_features;
 pub mod refine;
@@ -46,6 +47,7 @@ use crate::dissimilarity::matrix::SquareMatrix;
 use embedding::Embedding;
 use gram::{KernelKind, into_kernel, median_distance};
 use partition::{Partitions, segment_cost};
+use penalised_partition::penalised_partition;
 use penalty::{
     LEARNED_OFF_REST_WITH_ROTATION, LEARNED_PER_SEGMENT, PenalisedPath, Penalty, choose,
     penalty_path,
@@ -227,6 +229,14 @@ impl KernelParams {
         ((frames as f64 * self.max_segments_per_frame).ceil() as usize).max(self.min_max_segments)
     }
 
+    /// K_max as the DP of M `frames` has it: [`Self::max_segments`], at most M / the
+    /// shortest segment, at least 1 (what [`Partitions::compute`] caps it to).
+    pub fn capped_max_segments(&self, frames: usize) -> usize {
+        self.max_segments(frames)
+            .min(frames / self.min_length.max(1))
+            .max(1)
+    }
+
     /// The parameters a sequence whose boundaries do not pass through rest is segmented
     /// again with, if any ([`Self::off_rest`]).
     pub fn second_pass(&self) -> Option<KernelParams> {
@@ -382,6 +392,7 @@ fn segment_with_embedding(normalised: &StrainMatrix, params: &KernelParams) -> K
         Penalty::PerSegment(beta) if in_chunks(normalised.frames(), params) => {
             chunked::segment(normalised, params, beta)
         }
+        Penalty::PerSegment(beta) => penalised_whole(normalised, params, beta),
         _ => KernelTable::new(normalised, params).segmentation(normalised, params.penalty),
     }
 }
@@ -524,44 +535,128 @@ impl KernelTable {
         let sizes = self.sizes.as_deref();
         let (params, decimation) = (&self.params, self.decimation);
         let selection = choose(self.partitions.costs(), self.frames, decimation, penalty);
-        let folded = transition::collapse(
-            &self.partitions.boundaries(selection.segments),
-            self.kernel.size(),
-            transition_ratio,
-        );
-        // On every frame, boundaries are placed at rest before their strengths are taken;
-        // on every r-th, after they are refined (the strengths are those of the coarse ones).
-        let (coarse, moved_early, through_early) = if decimation == 1 {
-            placed_at_rest(folded, sizes, place)
-        } else {
-            (folded, 0, false)
+        let starts = self.partitions.boundaries(selection.segments);
+        let optimum = Optimum {
+            kernel: &self.kernel,
+            bandwidth: self.bandwidth,
+            max_segments: self.partitions.max_segments(),
+            selection,
         };
+        if decimation == 1 {
+            return optimum.finished(starts, params, sizes, transition_ratio, place);
+        }
+        let coarse = transition::collapse(&starts, self.kernel.size(), transition_ratio);
+        // On every r-th frame, boundaries are placed at rest after they are refined (the
+        // strengths are those of the coarse ones).
         let strengths = strengths(&self.kernel, &coarse)
             .into_iter()
             .map(|s| s * decimation as f64)
             .collect();
-        let (boundaries, moved_to_rest, through_rest) = if decimation == 1 {
-            (coarse, moved_early, through_early)
-        } else {
-            let full: Vec<usize> = coarse.iter().map(|&b| b * decimation).collect();
-            let embedded = params.embedding.view(normalised);
-            let refined = refine::refine(&embedded, &full, decimation, params, self.bandwidth);
-            placed_at_rest(refined, sizes, place)
-        };
+        let full: Vec<usize> = coarse.iter().map(|&b| b * decimation).collect();
+        let embedded = params.embedding.view(normalised);
+        let refined = refine::refine(&embedded, &full, decimation, params, self.bandwidth);
+        let (boundaries, moved_to_rest, through_rest) = placed_at_rest(refined, sizes, place);
         KernelSegmentation {
             boundaries,
             strengths,
-            bandwidth: self.bandwidth,
-            max_segments: self.partitions.max_segments(),
-            selection,
             decimation,
-            chunk_frames: 0,
             moved_to_rest,
-            moved_to_cuts: 0,
-            embedding: params.embedding,
             through_rest,
+            ..optimum.segmentation(params.embedding)
         }
     }
+}
+
+/// An optimal partition of every frame, and what it was found with.
+struct Optimum<'a> {
+    kernel: &'a SquareMatrix,
+    bandwidth: f64,
+    /// K_max the partition was allowed.
+    max_segments: usize,
+    selection: Selection,
+}
+
+impl Optimum<'_> {
+    /// The optimal partition's first frames `starts` after steps 5 and 6: transitions
+    /// folded at `transition_ratio`, boundaries placed at rest by `sizes` when `place`, and
+    /// the strengths of the boundaries so placed.
+    fn finished(
+        &self,
+        starts: Vec<usize>,
+        params: &KernelParams,
+        sizes: Option<&[f64]>,
+        transition_ratio: f64,
+        place: bool,
+    ) -> KernelSegmentation {
+        let folded = transition::collapse(&starts, self.kernel.size(), transition_ratio);
+        let (boundaries, moved_to_rest, through_rest) = placed_at_rest(folded, sizes, place);
+        KernelSegmentation {
+            strengths: strengths(self.kernel, &boundaries),
+            boundaries,
+            moved_to_rest,
+            through_rest,
+            ..self.segmentation(params.embedding)
+        }
+    }
+
+    /// Everything but the boundaries, strengths and placement at rest.
+    fn segmentation(&self, embedding: Embedding) -> KernelSegmentation {
+        KernelSegmentation {
+            boundaries: Vec::new(),
+            strengths: Vec::new(),
+            bandwidth: self.bandwidth,
+            max_segments: self.max_segments,
+            selection: self.selection,
+            decimation: 1,
+            chunk_frames: 0,
+            moved_to_rest: 0,
+            moved_to_cuts: 0,
+            embedding,
+            through_rest: false,
+        }
+    }
+}
+
+/// [`segment_with_embedding`] for a sequence of at most `dp_frames` frames with β: the
+/// penalised optimum directly ([`penalised_partition`], O(M²)), not the table of every K
+/// (O(K_max · M²)), which gives the same partition whenever the optimum has at most K_max
+/// segments, and is taken when it has more.
+fn penalised_whole(
+    normalised: &StrainMatrix,
+    params: &KernelParams,
+    beta: f64,
+) -> KernelSegmentation {
+    let (view, sizes) = params
+        .embedding
+        .view_and_sizes(normalised, params.needs_sizes());
+    let distances = frame_dissimilarity(&view);
+    let bandwidth = match params.kernel {
+        KernelKind::Gaussian => median_distance(&distances),
+        KernelKind::Linear => 0.0,
+    };
+    let kernel = into_kernel(distances, params.kernel, bandwidth);
+    let max_segments = params.capped_max_segments(kernel.size());
+    let starts = penalised_partition(&kernel, beta, params.min_length);
+    if starts.len() > max_segments {
+        return KernelTable::new(normalised, params).segmentation(normalised, params.penalty);
+    }
+    let optimum = Optimum {
+        kernel: &kernel,
+        bandwidth,
+        max_segments,
+        selection: Selection {
+            segments: starts.len(),
+            constants: (beta, 0.0),
+        },
+    };
+    let place = params.rest_placement;
+    optimum.finished(
+        starts,
+        params,
+        sizes.as_deref(),
+        params.transition_ratio,
+        place,
+    )
 }
 
 /// `boundaries` placed at rest ([`rest_placement`]) by the frames' deformation `sizes`, when

@@ -8,7 +8,9 @@
 //! V_1(t) = C(0, t), V_K(t) = min_s V_{K−1}(s) + C(s, t).
 //! At each end t the block sums S(s, t) = Σ_{i,j∈[s,t)} k(i, j) of every start s are
 //! updated from S(s, t − 1) with one column of the kernel, in O(t); the K_max recurrences
-//! then cost O(K_max · t). In all O(K_max · M²) time and O(K_max · M) memory.
+//! then cost O(K_max · t). In all O(K_max · M²) time and O(K_max · M) memory. (With one
+//! per-segment penalty only the partition it chooses is needed, and
+//! [`super::penalised_partition`] finds it in O(M²).)
 //!
 //! Written here because no crate offers kernel change-point detection with every K: ruptures
 //! (Python) has the same DP but neither the pruning-free every-K table reused by model
@@ -121,7 +123,7 @@ impl Partitions {
 
 /// Extends every block sum S(s, ·) of `blocks` by the frame `frame`:
 /// S(s, f + 1) = S(s, f) + 2 Σ_{i∈[s,f)} k(i, f) + k(f, f).
-fn add_frame(kernel: &SquareMatrix, frame: usize, blocks: &mut [f64]) {
+pub(super) fn add_frame(kernel: &SquareMatrix, frame: usize, blocks: &mut [f64]) {
     let row = kernel.row(frame);
     let own = row[frame];
     blocks[frame] = own;
