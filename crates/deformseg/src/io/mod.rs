@@ -4,6 +4,7 @@
 //! wrapping it; [`input::open`] picks the reader for any input by extension or content.
 
 pub mod byte_source;
+pub mod decimal;
 pub mod excerpt;
 pub mod gltf;
 pub mod input;

@@ -18,6 +18,7 @@
 //! errors are the same either way (tests compare the two). What is left is converting the
 //! coordinates' decimal text to correctly rounded `f64`s, most of the time (BENCHMARKS.md).
 
+use super::decimal::Decimal;
 use std::io::{Read, Write};
 use std::ops::ControlFlow;
 use std::path::Path;
@@ -561,8 +562,8 @@ fn resolve_index(index: i64, vertices_so_far: usize) -> std::result::Result<u32,
     u32::try_from(resolved).map_err(|_| format!("vertex index {index} is too large"))
 }
 
-/// Writes one frame as OBJ: `v` lines (shortest round-trip decimal form, so reading back gives
-/// the same `f64`s), then 1-based `f` lines.
+/// Writes one frame as OBJ: `v` lines (shortest round-trip decimals, [`Decimal`], so reading
+/// back gives the same `f64`s), then 1-based `f` lines.
 pub fn write(
     mut writer: impl Write,
     positions: &[[f64; 3]],
@@ -570,8 +571,8 @@ pub fn write(
 ) -> std::io::Result<()> {
     let mut text = String::with_capacity(positions.len() * 40 + topology.triangles.len() * 20);
     use std::fmt::Write as _;
-    for [x, y, z] in positions {
-        let _ = writeln!(text, "v {x} {y} {z}");
+    for &[x, y, z] in positions {
+        let _ = writeln!(text, "v {} {} {}", Decimal(x), Decimal(y), Decimal(z));
     }
     for [a, b, c] in &topology.triangles {
         let _ = writeln!(text, "f {} {} {}", a + 1, b + 1, c + 1);

@@ -6,6 +6,7 @@
 //! them are ignored); then F face lines `n i1 … in` (0-based indices, a colour after them
 //! ignored), fan-triangulated. `#` starts a comment. Errors name the line.
 
+use super::decimal::Decimal;
 use std::io::Write;
 use std::path::Path;
 
@@ -237,7 +238,7 @@ fn read_face(
     Ok(())
 }
 
-/// Writes one mesh as OFF text, with shortest round-trip decimal coordinates.
+/// Writes one mesh as OFF text, with shortest round-trip decimal coordinates ([`Decimal`]).
 pub fn write(
     mut writer: impl Write,
     positions: &[[f64; 3]],
@@ -251,8 +252,8 @@ pub fn write(
         positions.len(),
         topology.triangles.len()
     );
-    for [x, y, z] in positions {
-        let _ = writeln!(text, "{x} {y} {z}");
+    for &[x, y, z] in positions {
+        let _ = writeln!(text, "{} {} {}", Decimal(x), Decimal(y), Decimal(z));
     }
     for [a, b, c] in &topology.triangles {
         let _ = writeln!(text, "3 {a} {b} {c}");
