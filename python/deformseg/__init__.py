@@ -157,7 +157,8 @@ def segment(
     index or a rest mesh file (OBJ, PLY, OFF) with the sequence's vertices; ``features``
     (``strains`` or ``positions``) and the ``pca_*``, ``ppca_*`` and ``pelt_penalty``
     options are the baselines' (unset: scaled to the sequence), which ignore ``theta1``. ``matrices=True``
-    returns D_f and D_s as (M, M) arrays, ``strains=True`` the raw descriptor values: (M, N)
+    returns D_f and D_s as (M, M) arrays (with method auto, the paper's matrices of the
+    descriptors it segmented on, computed after it), ``strains=True`` the raw descriptor values: (M, N)
     with strain, (M, 3N) with the rotation vectors, (M, 4N) with both (strains first).
     The GIL is released while the library computes, on every core (the process's shared
     thread pool) or, with ``threads=k``, on k threads of the call's own, so that calls from

@@ -22,10 +22,12 @@ use deformseg::io::input::{InputOptions, open};
 use deformseg::io::mesh_file;
 use deformseg::mesh::Topology;
 use deformseg::params::{MatrixPath, Params, ValidParams, default_memory_budget};
-use deformseg::pipeline::Reference;
+use deformseg::pipeline::{Reference, check_memory};
 use deformseg::progress::Silent;
 use deformseg::segmenter::baseline::{BaselineOptions, Method};
-use deformseg::segmenter::run::{Request, Segmentation, segment as segment_source};
+use deformseg::segmenter::run::{
+    Request, Segmentation, matrices_for_auto, segment as segment_source,
+};
 use deformseg::sequence::{ArrayFrames, FlatCoordinates, FrameSource};
 use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::create_exception;
@@ -401,9 +403,10 @@ fn segment<'py>(
     kernel.rotation_for_rigid_parts = named_descriptor.is_none();
     kernel.rotation_off_rest = named_descriptor.is_none();
     if matrices {
-        if method != Method::Paper {
+        if !matches!(method, Method::Paper | Method::Auto) {
             return Err(PyValueError::new_err(format!(
-                "matrices=True returns the paper's D_f and D_s; method {:?} has none",
+                "matrices=True returns the paper's D_f and D_s (of its descriptors, for method \
+                 'auto'); method {:?} has none",
                 method.name()
             )));
         }
@@ -475,7 +478,20 @@ fn segment<'py>(
             features,
             kernel,
         };
-        segment_source(&frames, &reference, &request, &Silent)
+        // The automatic method's matrices are the paper's of the descriptors it segmented
+        // on, computed after it; refused before it runs when they would not fit.
+        let auto_matrices = matrices && method == Method::Auto;
+        if auto_matrices {
+            let triangles = frames.topology().triangle_count();
+            check_memory(frames.frame_count(), triangles, &params.dense())?;
+        }
+        let mut segmentation = segment_source(&frames, &reference, &request, &Silent)?;
+        if auto_matrices {
+            let summary = &segmentation.summary;
+            let analysis = matrices_for_auto(&frames, &reference, &params, summary, &Silent)?;
+            segmentation.analysis = Some(analysis);
+        }
+        Ok(segmentation)
     })?;
     let json = segmentation.summary.to_json();
     let analysis = segmentation.analysis;

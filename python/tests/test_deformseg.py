@@ -134,6 +134,18 @@ def test_matrices_and_strains_on_request() -> None:
     assert plain.frame_dissimilarity is None and plain.strains is None
 
 
+def test_the_automatic_method_returns_the_paper_matrices_of_its_descriptors() -> None:
+    vertices, faces, _ = bending_strip(60)
+    result = deformseg.segment(vertices, faces, method="auto", descriptor="strain", matrices=True)
+    paper = deformseg.segment(vertices, faces, matrices=True)
+    assert result.frame_dissimilarity is not None and result.within_segment is not None
+    # The same descriptors (strain, frame 0), so the same D_f as the paper's method's.
+    assert np.array_equal(result.frame_dissimilarity, paper.frame_dissimilarity)
+    assert np.array_equal(result.within_segment, paper.within_segment)
+    with pytest.raises(ValueError, match="has none"):
+        deformseg.segment(vertices, faces, method="pelt", matrices=True)
+
+
 @pytest.mark.parametrize(
     "change, exception, message",
     [
