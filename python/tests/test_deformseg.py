@@ -191,7 +191,7 @@ def test_bad_options_and_files_raise_with_the_cli_s_messages(tmp_path: Path) -> 
 def test_the_gil_is_released_while_rust_computes() -> None:
     """A Python thread keeps counting while another thread is inside `segment`; and two
     calls with one thread each, in two Python threads, take less than 1.6 times one call's
-    wall time (best of seven), as two cores allow."""
+    wall time (the fastest of seven runs of each), as two cores allow."""
     vertices, faces, _ = bending_strip(1500)
     counted = 0
     stop = threading.Event()
@@ -230,8 +230,11 @@ def test_the_gil_is_released_while_rust_computes() -> None:
             worker.join()
         return time.perf_counter() - start
 
-    ratios = sorted(timed(2) / timed(1) for _ in range(7))
-    assert ratios[0] < 1.6, ratios
+    # The fastest of seven runs of each, interleaved, so that a burst of load on this shared
+    # machine during some runs does not decide.
+    runs = [(timed(1), timed(2)) for _ in range(7)]
+    one, two = min(r[0] for r in runs), min(r[1] for r in runs)
+    assert two < 1.6 * one, runs
 
 
 def test_segment_many_keeps_order_and_failures_in_place(tmp_path: Path) -> None:

@@ -660,7 +660,8 @@ fn penalised_whole(
 }
 
 /// `boundaries` placed at rest ([`rest_placement`]) by the frames' deformation `sizes`, when
-/// given and `place`; how many of them moved; and whether they pass through rest.
+/// given and `place`; how many of them moved (or were merged with a neighbour at the rest
+/// between them); and whether they pass through rest.
 pub(crate) fn placed_at_rest(
     boundaries: Vec<usize>,
     sizes: Option<&[f64]>,
@@ -670,10 +671,9 @@ pub(crate) fn placed_at_rest(
         return (boundaries, 0, false);
     };
     let (placed, through_rest) = rest_placement::tested_and_placed(&boundaries, sizes, place);
-    let moved = placed
+    let moved = boundaries
         .iter()
-        .zip(&boundaries)
-        .filter(|(a, b)| a != b)
+        .filter(|b| placed.binary_search(b).is_err())
         .count();
     (placed, moved, through_rest)
 }

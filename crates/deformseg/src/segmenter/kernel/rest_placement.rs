@@ -18,7 +18,10 @@
 //! are. Then each boundary moves only to a strict dip: the smallest size within [`REACH`]
 //! (and within half the way to each neighbouring boundary) must lie inside that window, at
 //! least [`DIP_MARGIN`] of the spread below both of its ends, so that a plateau or a slope,
-//! whose lowest frame is an end of the window, does not pull a boundary along.
+//! whose lowest frame is an end of the window, does not pull a boundary along. Last, a short
+//! segment that lies mostly at rest between two others, the rest itself cut out as a
+//! segment (as vertex noise makes the kernel do), becomes one boundary at its
+//! least-deformed frame ([`REST_SEGMENT_LENGTH`]).
 //!
 //! The constants were chosen on the corpus's development split, except [`SHARE_AT_REST`]
 //! (raised, see there) and [`MIN_SPREAD`] (added for a sequence of held poses, whose sizes
@@ -55,6 +58,20 @@ pub const MIN_SPREAD: f64 = 0.1;
 
 /// How far below both ends of its window a dip's bottom must be, as a share of that spread.
 pub const DIP_MARGIN: f64 = 0.02;
+
+/// A segment at rest is merged into one boundary when shorter than this share of the median
+/// segment (session 12, on the development split, with the two constants below: shares 0.3,
+/// 0.5, 0.75 and 1 gave faces 0.835, 0.853, 0.844 and 0.839, the longer two merging a short
+/// expression of a noise-free face and a clip of Fox, characters 0.801 → 0.601).
+pub const REST_SEGMENT_LENGTH: f64 = 0.5;
+
+/// The band a segment at rest lies in: the 10th percentile of the sizes plus this share of
+/// the spread (0.1, 0.2, 0.3 gave development faces 0.840, 0.853, 0.853).
+pub const REST_SEGMENT_BAND: f64 = 0.25;
+
+/// The least share of a segment's frames in [`REST_SEGMENT_BAND`] for it to be at rest (0.5
+/// and 0.8 gave development faces 0.853 and 0.835 with the band 0.2).
+pub const REST_SEGMENT_SHARE: f64 = 0.5;
 
 /// `boundaries` (sorted, from 0) with those that pass through rest moved to it, given the
 /// size of every frame's deformation (M values, ≥ 0). Unchanged when the sequence's
@@ -148,7 +165,43 @@ impl Rest {
                 boundary
             });
         }
-        placed
+        self.rests_merged(&placed)
+    }
+
+    /// `boundaries` (placed, from 0) with each short segment at rest between two others
+    /// turned into one boundary at its least-deformed frame: the rest between two
+    /// expressions, which vertex noise cuts out as a segment of its own (its frames' small
+    /// deformations point every way, and the kernel groups them), is where a person marks
+    /// one change. Short: under [`REST_SEGMENT_LENGTH`] of the median segment; at rest: at
+    /// least [`REST_SEGMENT_SHARE`] of its frames within the wider band [`REST_SEGMENT_BAND`].
+    fn rests_merged(&self, boundaries: &[usize]) -> Vec<usize> {
+        let smoothed = &self.smoothed;
+        let mut lengths: Vec<usize> = boundaries.windows(2).map(|w| w[1] - w[0]).collect();
+        lengths.sort_unstable();
+        let median = lengths.get(lengths.len() / 2).copied().unwrap_or(0) as f64;
+        let band = self.low + REST_SEGMENT_BAND * self.spread;
+        let mut merged = vec![boundaries[0]];
+        let mut i = 1;
+        while i < boundaries.len() {
+            let start = boundaries[i];
+            let Some(&end) = boundaries.get(i + 1) else {
+                merged.push(start);
+                break;
+            };
+            let at_rest = (start..end).filter(|&f| smoothed[f] <= band).count();
+            let short = ((end - start) as f64) < REST_SEGMENT_LENGTH * median;
+            if short && at_rest as f64 >= REST_SEGMENT_SHARE * (end - start) as f64 {
+                let lowest = (start..end)
+                    .min_by(|&a, &b| smoothed[a].total_cmp(&smoothed[b]))
+                    .expect("a segment holds a frame");
+                merged.push(lowest);
+                i += 2;
+            } else {
+                merged.push(start);
+                i += 1;
+            }
+        }
+        merged
     }
 
     /// Whether `size` lies in the band of rest.
@@ -243,6 +296,28 @@ mod tests {
             place_at_rest(&[0, 36, 86, 118, 163], &sizes),
             vec![0, 40, 80, 120, 160]
         );
+    }
+
+    #[test]
+    fn a_rest_cut_out_as_its_own_segment_becomes_one_boundary_at_its_bottom() {
+        // Five expressions of 40 frames, each followed by 12 frames of rest whose bottom is
+        // their middle; the boundaries found cut each rest out as a segment.
+        let sizes: Vec<f64> = (0..5)
+            .flat_map(|k| {
+                let rest = (0..12).map(|j: i32| 1.0 + 0.01 * f64::from((j - 6).abs()));
+                let expression = expressions(1, 40);
+                expression
+                    .into_iter()
+                    .chain(rest.take(if k < 4 { 12 } else { 0 }))
+            })
+            .collect();
+        let found = [0, 40, 52, 92, 104, 144, 156, 196, 208];
+        assert_eq!(place_at_rest(&found, &sizes), vec![0, 46, 98, 150, 202]);
+        // A short segment that is an expression, not rest, stays a segment (its ends move to
+        // the dips of the smoothed sizes beside it, a frame out).
+        let mut sizes = expressions(2, 40);
+        sizes.splice(40..40, expressions(1, 14));
+        assert_eq!(place_at_rest(&[0, 40, 54], &sizes), vec![0, 39, 55]);
     }
 
     #[test]
