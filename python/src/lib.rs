@@ -22,7 +22,7 @@ use deformseg::io::input::{InputOptions, open};
 use deformseg::io::mesh_file;
 use deformseg::mesh::Topology;
 use deformseg::params::{MatrixPath, Params, ValidParams, default_memory_budget};
-use deformseg::pipeline::{Reference, check_memory};
+use deformseg::pipeline::{Reference, check_dense_memory};
 use deformseg::progress::Silent;
 use deformseg::segmenter::baseline::{BaselineOptions, Method};
 use deformseg::segmenter::run::{
@@ -482,8 +482,9 @@ fn segment<'py>(
         // on, computed after it; refused before it runs when they would not fit.
         let auto_matrices = matrices && method == Method::Auto;
         if auto_matrices {
-            let triangles = frames.topology().triangle_count();
-            check_memory(frames.frame_count(), triangles, &params.dense())?;
+            let hint = "matrices=True with method='auto' computes them: leave it out, or give \
+                        a larger memory_budget";
+            check_dense_memory(frames.frame_count(), &params, hint)?;
         }
         let mut segmentation = segment_source(&frames, &reference, &request, &Silent)?;
         if auto_matrices {

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use deformseg::io::input::{Format, Input};
 use deformseg::io::summary::Summary;
-use deformseg::pipeline::{Analysis, Reference, check_memory};
+use deformseg::pipeline::{Analysis, Reference, check_dense_memory};
 use deformseg::segmenter::baseline::Method;
 use deformseg::segmenter::run::{matrices_for_auto, segment};
 
@@ -56,8 +56,12 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     if pictures_asked(args) && method == Method::Auto {
         // The automatic method's pictures are the paper's matrices of its descriptors,
         // computed after it: refused now, not after it has run, when they would not fit.
-        let (frames, triangles) = (sequence.frame_count(), sequence.topology().triangle_count());
-        check_memory(frames, triangles, &params.dense())?;
+        check_dense_memory(
+            sequence.frame_count(),
+            &params,
+            "--heatmap, --matrices and --report with --method auto draw them: leave those \
+             out, or give a larger --memory-budget",
+        )?;
     }
     let request = args.segmenter.request(&args.method, &params);
     // Every error of the analysis names the input (a strain that overflows, say, names only

@@ -644,6 +644,7 @@ fn automatic_method_draws_its_segments_on_the_paper_matrices() {
         "10MB",
     ]);
     assert_fails_with(&output, "the dense matrices D_f and D_s of 2000 frames");
+    assert_fails_with(&output, "with --method auto draw them");
     assert!(
         !stderr(&output).contains("segmenting"),
         "refused before segmenting"

@@ -228,19 +228,29 @@ pub fn normalise_descriptors(strains: StrainMatrix, params: &ValidParams) -> Nor
 
 /// Refuses, before reading a frame, a run whose strains (4·M·N bytes, twice when they are
 /// kept) or, on the dense path, matrices (16·M² bytes) would exceed the memory budget (the
-/// budget is what the dense matrices may take, as `--compute auto` reads it). [`analyse`]
-/// checks this itself; a caller that runs something else first checks it up front.
-pub fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result<()> {
+/// budget is what the dense matrices may take, as `--compute auto` reads it).
+fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result<()> {
     check_strain_memory(frames, triangles, params)?;
     if params.matrix_path(frames) == MatrixPath::Dense {
-        params.check_memory(
-            format!("the dense matrices D_f and D_s of {frames} frames (16·M² bytes)"),
-            ValidParams::dense_bytes(frames),
+        check_dense_memory(
+            frames,
+            params,
             "use --compute banded (the same segments in memory ∝ M); --theta1 auto, \
              --heatmap, --matrices and --report need the dense matrices",
         )?;
     }
     Ok(())
+}
+
+/// Refuses the dense D_f and D_s of M `frames` (16·M² bytes) over the memory budget, with
+/// `hint` saying what would fit. [`analyse`] checks them itself on the dense path; a caller
+/// that computes them after other work (the automatic method's pictures) checks first.
+pub fn check_dense_memory(frames: usize, params: &ValidParams, hint: &'static str) -> Result<()> {
+    params.check_memory(
+        format!("the dense matrices D_f and D_s of {frames} frames (16·M² bytes)"),
+        ValidParams::dense_bytes(frames),
+        hint,
+    )
 }
 
 /// Refuses strains (4·M·N bytes per value a triangle has, twice when they are kept) over
