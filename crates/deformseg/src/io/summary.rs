@@ -119,8 +119,9 @@ pub struct AutoParameters {
     pub chunk_frames: usize,
     /// Whether boundaries that pass through rest were to be moved to it.
     pub rest_placement: bool,
-    /// How many boundaries were moved to the rest near them (0: none, or the sequence's
-    /// boundaries do not pass through rest).
+    /// How many boundaries were moved to the rest near them, or merged with a neighbour at
+    /// the rest between them (0: none, or the sequence's boundaries do not pass through
+    /// rest).
     pub moved_to_rest: usize,
     /// Boundaries moved to a cut, a frame where the animation jumps (clips back to back).
     pub moved_to_cuts: usize,

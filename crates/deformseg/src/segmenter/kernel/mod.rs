@@ -284,8 +284,9 @@ pub struct KernelSegmentation {
     /// Frames per chunk when a long sequence was segmented chunk by chunk ([`chunked`]);
     /// 0 when it was segmented whole.
     pub chunk_frames: usize,
-    /// Boundaries moved to the rest near them ([`rest_placement`]); 0 when the step is off
-    /// or the sequence's boundaries do not pass through rest.
+    /// Boundaries moved to the rest near them, or merged at the rest between them
+    /// ([`rest_placement`]); 0 when the step is off or the sequence's boundaries do not pass
+    /// through rest.
     pub moved_to_rest: usize,
     /// The embedding these boundaries were found with.
     pub embedding: Embedding,
