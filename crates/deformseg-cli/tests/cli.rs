@@ -727,15 +727,13 @@ fn a_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named() 
         (
             json["auto"]["descriptor"].as_str().unwrap().to_owned(),
             rigid,
-            json["auto"]["penalty_constants"][0].as_f64().unwrap(),
         )
     };
-    // Its boundaries come from the second pass, on the rotation, with the β learned for
-    // meshes of rigid parts (3), not `--descriptor rotation`'s (4).
-    assert_eq!(descriptor_of(&[]), ("rotation".to_owned(), true, 3.0));
-    assert_eq!(descriptor_of(&["--descriptor", "rotation"]).2, 4.0);
-    let named = descriptor_of(&["--descriptor", "strain"]);
-    assert_eq!((named.0.as_str(), named.1), ("strain", false));
+    assert_eq!(descriptor_of(&[]), ("rotation".to_owned(), true));
+    assert_eq!(
+        descriptor_of(&["--descriptor", "strain"]),
+        ("strain".to_owned(), false)
+    );
 }
 
 #[test]

@@ -41,9 +41,7 @@ use crate::pipeline::{Reference, analyse_strains, measure_strains, normalise_des
 use crate::progress::{Progress, Stage};
 use crate::segmenter::baseline::{BaselineOptions, Features, Method};
 use crate::segmenter::kernel::embedding::Embedding;
-use crate::segmenter::kernel::penalty::{
-    LEARNED_OFF_REST_FOR_RIGID_PARTS, PathStep, PenalisedPath, Penalty,
-};
+use crate::segmenter::kernel::penalty::{PathStep, PenalisedPath, Penalty};
 use crate::segmenter::kernel::penalty_features::PenaltyFeatures;
 use crate::segmenter::kernel::slope_heuristic::PenaltyShape;
 use crate::segmenter::kernel::{
@@ -136,11 +134,6 @@ struct Measured {
     /// its on one embedding for every sequence, then its with no boundary moved to a cut
     /// ([`shipped_runs`]).
     kernel: Vec<Vec<usize>>,
-    /// Measured on the rotation: the shipped runs of [`shipped_runs`] (the four after the
-    /// grid in [`Self::kernel`]) with the settings of a mesh of rigid parts
-    /// ([`KernelParams::for_rigid_parts`]), which strain's shipped method takes for such a
-    /// mesh; `None` for the other descriptors.
-    rigid_parts_runs: Option<[Vec<usize>; 4]>,
     /// Whether the shipped first pass's boundaries stand (they pass through rest), so that
     /// no second pass runs ([`first_pass`]).
     first_pass_stands: bool,
@@ -355,14 +348,14 @@ pub fn run_on(
             let second = &run_of(m, Descriptor::StrainAndRotation).second_pass;
             Some(second[usize::from(index == without_cuts_index())].clone())
         };
-        // The row on the descriptor asked for, the rotation with its settings for a mesh of
-        // rigid parts.
+        // The row on the descriptor asked for, the rotation for a mesh of rigid parts.
         let strain_alone = |m: &Measured, index: usize| {
-            if m.rigid_parts {
-                let runs = run_of(m, Descriptor::Rotation).rigid_parts_runs.as_ref();
-                return runs.expect("measured on the rotation")[index - shipped_index()].clone();
-            }
-            m.kernel[index].clone()
+            let source = if m.rigid_parts {
+                run_of(m, Descriptor::Rotation)
+            } else {
+                m
+            };
+            source.kernel[index].clone()
         };
         let shipped_run = |m: &Measured, index: usize| {
             let turned = (!m.rigid_parts).then(|| turning(m, index)).flatten();
@@ -471,16 +464,11 @@ fn measure(
     let rigid_parts = normalised.rigid_parts;
     let normalised = normalised.values;
     let shipped_params = KernelParams::for_descriptor(descriptor);
-    // Measured on the rotation, a sequence is also segmented with the settings strain's
-    // shipped method gives a mesh of rigid parts (which it moves to the rotation).
-    let rigid_params =
-        (descriptor == Descriptor::Rotation).then(|| KernelParams::default().for_rigid_parts());
     let mut kernel = Vec::new();
     let mut paths = Vec::new();
     // Per embedding, the shipped penalty's segmentation with and without placement at rest,
     // when the shipped method runs through one table: no second DP for it.
     let mut whole = Vec::new();
-    let mut whole_rigid = Vec::new();
     for embedding in EMBEDDINGS {
         let kernel_params = KernelParams {
             embedding,
@@ -501,20 +489,15 @@ fn measure(
             }
         }
         if !in_chunks(frames, &shipped_params) {
-            for (params, runs) in std::iter::once((&shipped_params, &mut whole))
-                .chain(rigid_params.as_ref().map(|r| (r, &mut whole_rigid)))
-            {
-                let penalty = params.penalty_on(embedding);
-                runs.push((
-                    embedding,
-                    table.segmentation(&normalised, penalty),
-                    table.segmentation_unplaced(&normalised, penalty),
-                ));
-            }
+            let penalty = shipped_params.penalty_on(embedding);
+            whole.push((
+                embedding,
+                table.segmentation(&normalised, penalty),
+                table.segmentation_unplaced(&normalised, penalty),
+            ));
         }
     }
     kernel.extend(shipped_runs(&normalised, &shipped_params, &whole));
-    let rigid_parts_runs = rigid_params.map(|r| shipped_runs(&normalised, &r, &whole_rigid));
     let (first_pass_stands, second_pass) = second_pass_alone(&normalised, &shipped_params, &whole);
     let features = Features::new(
         frames,
@@ -541,7 +524,6 @@ fn measure(
         truth: opened.truth,
         intervals,
         kernel,
-        rigid_parts_runs,
         first_pass_stands,
         second_pass,
         paths,
@@ -667,14 +649,12 @@ fn shipped_settings() -> String {
     format!(
         "\nShipped as `--method auto` (each chosen on development): {}. A mesh of rigid parts \
          (fewer than {:.0} % of its triangles ever strain by more than {}) asked for strain by default is \
-         segmented on the rotation, with the rotation's settings but β = {} for its second pass; \
-         any other sequence asked for strain by default whose boundaries on directions do not \
-         pass through rest has its second pass on strain+rotation, with strain+rotation's \
-         settings.\n",
+         segmented on the rotation, with the rotation's settings; any other sequence asked for \
+         strain by default whose boundaries on directions do not pass through rest has its second \
+         pass on strain+rotation, with strain+rotation's settings.\n",
         each.join("; "),
         100.0 * RIGID_PARTS_SHARE,
-        DEFORMING_STRAIN,
-        LEARNED_OFF_REST_FOR_RIGID_PARTS
+        DEFORMING_STRAIN
     )
 }
 

@@ -10,8 +10,7 @@
 //!
 //! A mesh that moves as rigid parts ([`crate::descriptor::rigid_parts`]: a robot, a machine)
 //! has strain only along a few seams, so asked for strain (the default) it is measured again
-//! and segmented on the rotation descriptor, with the settings learned for such meshes
-//! ([`KernelParams::for_rigid_parts`]) and a notice saying so; asked for strain by name
+//! and segmented on the rotation descriptor, with a notice saying so; asked for strain by name
 //! ([`KernelParams::rotation_for_rigid_parts`] off), it is not.
 //!
 //! A sequence asked for strain (the default) whose boundaries on strain's directions do not

@@ -49,8 +49,8 @@ use gram::{KernelKind, into_kernel, median_distance};
 use partition::{Partitions, segment_cost};
 use penalised_partition::penalised_partition;
 use penalty::{
-    LEARNED_OFF_REST_FOR_RIGID_PARTS, LEARNED_OFF_REST_WITH_ROTATION, LEARNED_PER_SEGMENT,
-    PenalisedPath, Penalty, choose, penalty_path,
+    LEARNED_OFF_REST_WITH_ROTATION, LEARNED_PER_SEGMENT, PenalisedPath, Penalty, choose,
+    penalty_path,
 };
 use penalty_features::PenaltyFeatures;
 use slope_heuristic::Selection;
@@ -164,10 +164,8 @@ impl KernelParams {
     }
 
     /// The settings for a mesh of rigid parts moved from strain to the rotation descriptor:
-    /// the rotation's shipped first pass and transition ratio with the second pass's β
-    /// learned for such meshes ([`LEARNED_OFF_REST_FOR_RIGID_PARTS`]), unless these were set
-    /// by hand (they differ from strain's shipped ones), which are kept; every other setting
-    /// is kept.
+    /// the rotation's shipped penalties and transition ratio, unless these were set by hand
+    /// (they differ from strain's shipped ones), which are kept; every other setting is kept.
     ///
     /// ```
     /// use deformseg::descriptor::Descriptor;
@@ -175,24 +173,12 @@ impl KernelParams {
     /// use deformseg::segmenter::kernel::penalty::Penalty;
     /// let rotation = KernelParams::for_descriptor(Descriptor::Rotation);
     /// let strain = KernelParams { snap_to_cuts: false, ..KernelParams::default() };
-    /// let rigid = strain.for_rigid_parts();
-    /// assert_eq!(rigid.penalty, rotation.penalty);
-    /// assert_eq!(rigid.transition_ratio, rotation.transition_ratio);
-    /// assert_eq!(rigid.off_rest.unwrap().penalty, Penalty::PerSegment(3.0));
-    /// assert!(!rigid.snap_to_cuts);
+    /// assert_eq!(strain.for_rigid_parts(), KernelParams { snap_to_cuts: false, ..rotation });
     /// let by_hand = KernelParams::default().with_penalty(Penalty::PerSegment(5.0));
     /// assert_eq!(by_hand.for_rigid_parts(), by_hand);
     /// ```
     pub fn for_rigid_parts(&self) -> Self {
-        let rotation = Self::for_descriptor(Descriptor::Rotation);
-        let learned = Self {
-            off_rest: rotation.off_rest.map(|o| OffRest {
-                penalty: Penalty::PerSegment(LEARNED_OFF_REST_FOR_RIGID_PARTS),
-                ..o
-            }),
-            ..rotation
-        };
-        learned.learned_unless_set_by_hand(self)
+        Self::for_descriptor(Descriptor::Rotation).learned_unless_set_by_hand(self)
     }
 
     /// The settings of the second pass on strain+rotation of a sequence asked for strain

@@ -22,14 +22,6 @@ pub const LEARNED_PER_SEGMENT: f64 = 3.0;
 /// descriptor or strain and rotation, learned on the development split.
 pub const LEARNED_OFF_REST_WITH_ROTATION: f64 = 4.0;
 
-/// β of that second pass for a mesh of rigid parts asked for strain, which is segmented on
-/// the rotation instead ([`super::KernelParams::for_rigid_parts`]): learned on the
-/// development split's robots (session 12; β 2, 3, 4 and 6 gave characters 0.810, 0.831,
-/// 0.801, 0.703 and robot clips 0.733, 0.875, 0.841, 0.804, the other families unmoved).
-/// Named `--descriptor rotation` keeps [`LEARNED_OFF_REST_WITH_ROTATION`], which measured
-/// better over every family (mean 0.829 against 0.824 with 3).
-pub const LEARNED_OFF_REST_FOR_RIGID_PARTS: f64 = 3.0;
-
 /// How K is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 #[serde(rename_all = "kebab-case", tag = "kind", content = "value")]
