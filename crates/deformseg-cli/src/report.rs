@@ -108,22 +108,23 @@ pub fn render(input: &ReportInput<'_>) -> Result<String> {
 
 /// The stages' times in seconds, by name. For the automatic method they are those of the
 /// matrices computed for its pictures (it has no Algorithm 1).
-fn timings(t: &Timings, auto: bool) -> Vec<(&'static str, f64)> {
-    if auto {
-        return vec![
-            ("pictures: reading and strain", t.strain.as_secs_f64()),
-            ("pictures: normalisation (eq. 1)", t.normalise.as_secs_f64()),
-            ("pictures: D_f (eq. 2)", t.frame_dissimilarity.as_secs_f64()),
-            ("pictures: D_s (eq. 3)", t.within_segment.as_secs_f64()),
-        ];
-    }
-    vec![
-        ("reading and strain", t.strain.as_secs_f64()),
-        ("normalisation (eq. 1)", t.normalise.as_secs_f64()),
-        ("D_f (eq. 2)", t.frame_dissimilarity.as_secs_f64()),
-        ("D_s (eq. 3)", t.within_segment.as_secs_f64()),
-        ("Algorithm 1 and merge", t.segmentation.as_secs_f64()),
-    ]
+fn timings(t: &Timings, auto: bool) -> Vec<(String, f64)> {
+    let stages = [
+        ("reading and strain", t.strain),
+        ("normalisation (eq. 1)", t.normalise),
+        ("D_f (eq. 2)", t.frame_dissimilarity),
+        ("D_s (eq. 3)", t.within_segment),
+        ("Algorithm 1 and merge", t.segmentation),
+    ];
+    let (shown, prefix) = if auto {
+        (&stages[..4], "pictures: ")
+    } else {
+        (&stages[..], "")
+    };
+    shown
+        .iter()
+        .map(|(name, time)| (format!("{prefix}{name}"), time.as_secs_f64()))
+        .collect()
 }
 
 /// The frames to embed: all if they fit `max_bytes`, else every k-th (always the first).

@@ -266,6 +266,16 @@ mod tests {
         dir
     }
 
+    /// The file names of the frames `MeshFiles` finds in `folder`, in their order.
+    fn frame_names(folder: &Path) -> Vec<String> {
+        MeshFiles::open(folder)
+            .unwrap()
+            .files()
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect()
+    }
+
     #[test]
     fn folder_frames_come_in_natural_order_without_subfolders() {
         let dir = folder(&[
@@ -275,13 +285,7 @@ mod tests {
         ]);
         std::fs::create_dir(dir.path().join("sub.obj")).unwrap();
         std::fs::write(dir.path().join("notes.txt"), "x").unwrap();
-        let sequence = MeshFiles::open(dir.path()).unwrap();
-        let names: Vec<_> = sequence
-            .files()
-            .iter()
-            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
-            .collect();
-        assert_eq!(names, vec!["f1.OBJ", "f2.obj", "f10.obj"]);
+        assert_eq!(frame_names(dir.path()), vec!["f1.OBJ", "f2.obj", "f10.obj"]);
     }
 
     #[cfg(unix)]
@@ -293,13 +297,7 @@ mod tests {
             .unwrap();
         std::os::unix::fs::symlink(elsewhere.path(), dir.path().join("f3.obj")).unwrap();
         std::os::unix::fs::symlink(dir.path().join("gone.obj"), dir.path().join("f4.obj")).unwrap();
-        let sequence = MeshFiles::open(dir.path()).unwrap();
-        let names: Vec<_> = sequence
-            .files()
-            .iter()
-            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
-            .collect();
-        assert_eq!(names, vec!["f1.obj", "f2.obj"]);
+        assert_eq!(frame_names(dir.path()), vec!["f1.obj", "f2.obj"]);
     }
 
     #[test]

@@ -11,18 +11,17 @@
 //! at a chunk's edge: each chunk sees one segment there and has no boundary to keep.
 //!
 //! Time O(M / L · L²) for chunks of L frames (each chunk's penalised optimum directly,
-//! [`super::penalised_partition`]), memory O(L²) per thread, whatever M:
+//! [`super::penalised_starts`]), memory O(L²) per thread, whatever M:
 //! 10⁵ frames of short segments are segmented at full resolution, where every r-th frame
 //! would lose every segment shorter than r.
 
 use rayon::prelude::*;
 
 use super::gram::{KernelKind, into_kernel, median_distance};
-use super::partition::Partitions;
-use super::penalised_partition::penalised_partition;
-use super::penalty::{Penalty, choose};
 use super::slope_heuristic::Selection;
-use super::{KernelParams, KernelSegmentation, placed_at_rest, rows, strengths, transition};
+use super::{
+    KernelParams, KernelSegmentation, penalised_starts, placed_at_rest, rows, strengths, transition,
+};
 use crate::descriptor::strain::StrainMatrix;
 use crate::dissimilarity::frame::frame_dissimilarity;
 
@@ -192,25 +191,12 @@ fn chunk(
 ) -> (Vec<usize>, usize) {
     let local = rows(embedded, frames.clone());
     let kernel = into_kernel(frame_dissimilarity(&local), params.kernel, bandwidth);
-    let max_segments = params.capped_max_segments(local.frames());
-    // The penalised optimum directly, O(L²); the table of every K (O(K_max · L²)) only when
-    // that optimum has more segments than K_max allows, which the table then caps.
-    let mut starts = penalised_partition(&kernel, beta, params.min_length);
-    if starts.len() > max_segments {
-        let partitions = Partitions::compute(&kernel, max_segments, params.min_length);
-        let selection = choose(
-            partitions.costs(),
-            local.frames(),
-            1,
-            Penalty::PerSegment(beta),
-        );
-        starts = partitions.boundaries(selection.segments);
-    }
+    let starts = penalised_starts(&kernel, params, beta);
     let kept = starts
         .into_iter()
         .skip(1)
         .map(|b| b + frames.start)
         .filter(|b| keep.contains(b))
         .collect();
-    (kept, max_segments)
+    (kept, params.capped_max_segments(local.frames()))
 }

@@ -619,9 +619,8 @@ impl Optimum<'_> {
 }
 
 /// [`segment_with_embedding`] for a sequence of at most `dp_frames` frames with β: the
-/// penalised optimum directly ([`penalised_partition`], O(M²)), not the table of every K
-/// (O(K_max · M²)), which gives the same partition whenever the optimum has at most K_max
-/// segments, and is taken when it has more.
+/// penalised optimum directly ([`penalised_starts`]), not from a [`KernelTable`] of every K,
+/// which gives the same partition whenever the optimum has at most K_max segments.
 fn penalised_whole(
     normalised: &StrainMatrix,
     params: &KernelParams,
@@ -636,15 +635,11 @@ fn penalised_whole(
         KernelKind::Linear => 0.0,
     };
     let kernel = into_kernel(distances, params.kernel, bandwidth);
-    let max_segments = params.capped_max_segments(kernel.size());
-    let starts = penalised_partition(&kernel, beta, params.min_length);
-    if starts.len() > max_segments {
-        return KernelTable::new(normalised, params).segmentation(normalised, params.penalty);
-    }
+    let starts = penalised_starts(&kernel, params, beta);
     let optimum = Optimum {
         kernel: &kernel,
         bandwidth,
-        max_segments,
+        max_segments: params.capped_max_segments(kernel.size()),
         selection: Selection {
             segments: starts.len(),
             constants: (beta, 0.0),
@@ -658,6 +653,26 @@ fn penalised_whole(
         params.transition_ratio,
         place,
     )
+}
+
+/// The first frames of the partition of `kernel`'s frames that β chooses among those of at
+/// most K_max segments ([`KernelParams::capped_max_segments`]): the penalised optimum
+/// directly ([`penalised_partition`], O(M²)), or, when that has more segments than K_max
+/// allows, the choice from the table of every K ≤ K_max (O(K_max · M²)), which caps it.
+pub(crate) fn penalised_starts(
+    kernel: &SquareMatrix,
+    params: &KernelParams,
+    beta: f64,
+) -> Vec<usize> {
+    let frames = kernel.size();
+    let max_segments = params.capped_max_segments(frames);
+    let starts = penalised_partition(kernel, beta, params.min_length);
+    if starts.len() <= max_segments {
+        return starts;
+    }
+    let partitions = Partitions::compute(kernel, max_segments, params.min_length);
+    let selection = choose(partitions.costs(), frames, 1, Penalty::PerSegment(beta));
+    partitions.boundaries(selection.segments)
 }
 
 /// `boundaries` placed at rest ([`rest_placement`]) by the frames' deformation `sizes`, when
