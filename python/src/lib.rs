@@ -416,6 +416,7 @@ fn segment<'py>(
             ));
         }
         params.matrices = MatrixPath::Dense;
+        params.keep_frame_dissimilarity = true;
     }
     let params = params.validate().map_err(to_python)?;
     let doubles = vertices.extract::<PyReadonlyArray3<'py, f64>>().ok();
@@ -496,11 +497,12 @@ fn segment<'py>(
     })?;
     let json = segmentation.summary.to_json();
     let analysis = segmentation.analysis;
-    let square = |matrix: Option<&deformseg::dissimilarity::matrix::SquareMatrix>| {
+    // The analysis keeps upper triangles; the arrays are the full symmetric matrices.
+    let square = |matrix: Option<&deformseg::dissimilarity::symmetric::SymmetricMatrix>| {
         matrix
             .filter(|_| matrices)
             .map(|m| {
-                PyArray1::from_slice(py, m.as_slice())
+                PyArray1::from_slice(py, m.to_square().as_slice())
                     .reshape([m.size(), m.size()])
                     .map(Bound::into_any)
             })

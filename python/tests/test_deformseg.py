@@ -130,6 +130,10 @@ def test_matrices_and_strains_on_request() -> None:
     result = deformseg.segment(vertices, faces, matrices=True, strains=True)
     assert result.frame_dissimilarity is not None and result.within_segment is not None
     assert result.frame_dissimilarity.shape == (60, 60)
+    # The library keeps upper triangles; the arrays handed out are the full symmetric ones.
+    for matrix in (result.frame_dissimilarity, result.within_segment):
+        assert np.array_equal(matrix, matrix.T)
+        assert matrix[-1, 0] == matrix[0, -1] > 0
     assert result.within_segment.max() == pytest.approx(result.max_dissimilarity)
     assert result.strains is not None and result.strains.shape == (60, 40)
     plain = deformseg.segment(vertices, faces)

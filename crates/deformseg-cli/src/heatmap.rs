@@ -5,7 +5,7 @@
 //! A matrix larger than the panel is reduced by the maximum of each block of frames, so that
 //! no peak disappears; a small one gets square cells of several pixels per frame pair.
 
-use deformseg::dissimilarity::matrix::SquareMatrix;
+use deformseg::dissimilarity::symmetric::SymmetricMatrix;
 use deformseg::segmenter::paper::algorithm1::Segment;
 
 use crate::canvas::{Canvas, Rgb, viridis};
@@ -23,8 +23,8 @@ const BAR: usize = 24;
 /// What the picture shows.
 pub struct Heatmap<'a> {
     pub title: String,
-    pub frame_dissimilarity: &'a SquareMatrix,
-    pub within_segment: &'a SquareMatrix,
+    pub frame_dissimilarity: &'a SymmetricMatrix,
+    pub within_segment: &'a SymmetricMatrix,
     pub segments: &'a [Segment],
     /// ρ of the paper's method, marked on the colour bar; `None` for the automatic method.
     pub rho: Option<f64>,
@@ -119,7 +119,7 @@ pub fn render(heatmap: &Heatmap<'_>) -> Canvas {
 /// Each cell coloured by the maximum of its block of frame pairs.
 fn draw_matrix(
     canvas: &mut Canvas,
-    matrix: &SquareMatrix,
+    matrix: &SymmetricMatrix,
     scale: Scale,
     x: usize,
     y: usize,

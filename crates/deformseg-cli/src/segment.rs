@@ -43,7 +43,9 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     // The pictures and the auto θ1 need the dense matrices; the library checks that they fit
     // the budget before it reads a frame.
     let needs_dense = pictures_asked(args) || matches!(args.method.theta1, Some(Theta1Arg::Auto));
-    let params = if needs_dense && method == Method::Paper {
+    let params = if pictures_asked(args) && method == Method::Paper {
+        params.dense_with_frame_dissimilarity()
+    } else if needs_dense && method == Method::Paper {
         params.dense()
     } else {
         params
@@ -176,6 +178,8 @@ fn write_pictures(
     }
     if let Some(path) = &args.matrices {
         let m = analysis.frames();
+        // The analysis keeps upper triangles; the file holds the full symmetric matrices.
+        let (frame, within) = (frame.to_square(), within.to_square());
         let mut arrays = vec![
             npz::Array {
                 name: "frame_dissimilarity",

@@ -497,6 +497,37 @@ fn heatmap_outlines_segments_and_matrices_load_as_npz() {
     // Uncompressed arrays: 2 M² f64 matrices and M N f32 strains at least.
     let triangles = json["triangles"].as_u64().unwrap() as usize;
     assert!(bytes.len() > 2 * frames * frames * 8 + frames * triangles * 4);
+    // The library keeps upper triangles; the file holds the full symmetric matrices.
+    for name in ["frame_dissimilarity.npy", "within_segment.npy"] {
+        let matrix = stored_matrix(&bytes, name, frames);
+        assert!(matrix[(frames - 1) * frames] > 0.0, "{name}: lower corner");
+        for p in 0..frames {
+            for q in 0..frames {
+                assert_eq!(
+                    matrix[p * frames + q],
+                    matrix[q * frames + p],
+                    "{name} ({p}, {q})"
+                );
+            }
+        }
+    }
+}
+
+/// The M × M float64 values of the array `name` in an uncompressed .npz archive: the data
+/// after the first `.npy` header that follows the entry's name.
+fn stored_matrix(archive: &[u8], name: &str, frames: usize) -> Vec<f64> {
+    let find = |needle: &[u8], from: usize| {
+        from + archive[from..]
+            .windows(needle.len())
+            .position(|w| w == needle)
+            .unwrap_or_else(|| panic!("{name}: {needle:?} not found"))
+    };
+    let magic = find(b"\x93NUMPY", find(name.as_bytes(), 0));
+    let header = u16::from_le_bytes([archive[magic + 8], archive[magic + 9]]) as usize;
+    let data = &archive[magic + 10 + header..][..frames * frames * 8];
+    data.chunks_exact(8)
+        .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
+        .collect()
 }
 
 #[test]

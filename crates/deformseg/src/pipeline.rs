@@ -14,8 +14,8 @@ use crate::descriptor::strain::{ReferenceShape, StrainMatrix, frame_strains};
 use crate::descriptor::{Descriptor, Kind};
 use crate::dissimilarity::band::Band;
 use crate::dissimilarity::frame::{FrameVectors, TileBounds};
-use crate::dissimilarity::matrix::SquareMatrix;
-use crate::dissimilarity::within_segment::within_segment_dissimilarity;
+use crate::dissimilarity::symmetric::SymmetricMatrix;
+use crate::dissimilarity::within_segment::{within_segment_dissimilarity, within_segment_in_place};
 use crate::error::{Error, Result};
 use crate::mesh::{Positions, Topology};
 use crate::params::{MatrixPath, ValidParams};
@@ -82,10 +82,12 @@ pub struct Analysis {
     pub sigmas: Vec<(Kind, f64)>,
     /// The path taken: [`MatrixPath::Dense`] or [`MatrixPath::Banded`].
     pub path: MatrixPath,
-    /// D_f, eq. (2): M × M (dense path only).
-    pub frame_dissimilarity: Option<SquareMatrix>,
-    /// D_s, eq. (3): M × M (dense path only).
-    pub within_segment: Option<SquareMatrix>,
+    /// D_f, eq. (2): M × M, kept as its upper triangle ([`SymmetricMatrix::into_square`]
+    /// gives the full matrix); `None` unless [`ValidParams::keep_frame_dissimilarity`] and on
+    /// the dense path.
+    pub frame_dissimilarity: Option<SymmetricMatrix>,
+    /// D_s, eq. (3): M × M (dense path only), kept as its upper triangle.
+    pub within_segment: Option<SymmetricMatrix>,
     /// Number of D_s values the banded path kept (banded path only).
     pub band_values: Option<usize>,
     /// max D_s (= max D_f).
@@ -121,8 +123,8 @@ impl Analysis {
 
 /// What the matrix stages hand back, on either path.
 struct Matrices {
-    frame_dissimilarity: Option<SquareMatrix>,
-    within_segment: Option<SquareMatrix>,
+    frame_dissimilarity: Option<SymmetricMatrix>,
+    within_segment: Option<SymmetricMatrix>,
     band_values: Option<usize>,
     max_dissimilarity: f64,
     rho: f64,
@@ -227,14 +229,20 @@ pub fn normalise_descriptors(strains: StrainMatrix, params: &ValidParams) -> Nor
 }
 
 /// Refuses, before reading a frame, a run whose strains (4·M·N bytes, twice when they are
-/// kept) or, on the dense path, matrices (16·M² bytes) would exceed the memory budget (the
-/// budget is what the dense matrices may take, as `--compute auto` reads it).
+/// kept) or, on the dense path, matrices ([`ValidParams::dense_bytes`]: 8·M², 16·M² with
+/// D_f kept) would exceed the memory budget (the budget is what the dense matrices may
+/// take, as `--compute auto` reads it).
 fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result<()> {
     check_strain_memory(frames, triangles, params)?;
     if params.matrix_path(frames) == MatrixPath::Dense {
-        check_dense_memory(
-            frames,
-            params,
+        let what = if params.keep_frame_dissimilarity() {
+            format!("the dense matrices D_f and D_s of {frames} frames (16·M² bytes)")
+        } else {
+            format!("the dense matrix D_s of {frames} frames (8·M² bytes)")
+        };
+        params.check_memory(
+            what,
+            params.dense_bytes(frames),
             "use --compute banded (the same segments in memory ∝ M); --theta1 auto, \
              --heatmap, --matrices and --report need the dense matrices",
         )?;
@@ -242,13 +250,15 @@ fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result
     Ok(())
 }
 
-/// Refuses the dense D_f and D_s of M `frames` (16·M² bytes) over the memory budget, with
-/// `hint` saying what would fit. [`analyse`] checks them itself on the dense path; a caller
-/// that computes them after other work (the automatic method's pictures) checks first.
+/// Refuses the dense D_f and D_s of M `frames` (16·M² bytes), the pictures' matrices, over
+/// the memory budget, with `hint` saying what would fit. [`analyse`] checks what it computes
+/// itself; a caller that computes the pictures' matrices after other work (the automatic
+/// method's pictures) checks first.
 pub fn check_dense_memory(frames: usize, params: &ValidParams, hint: &'static str) -> Result<()> {
+    let pictures = params.dense_with_frame_dissimilarity();
     params.check_memory(
         format!("the dense matrices D_f and D_s of {frames} frames (16·M² bytes)"),
-        ValidParams::dense_bytes(frames),
+        pictures.dense_bytes(frames),
         hint,
     )
 }
@@ -457,7 +467,12 @@ fn dense(
     timings.frame_dissimilarity = clock.elapsed();
 
     let clock = Instant::now();
-    let within = within_segment_dissimilarity(&frame);
+    let (frame, within) = if params.keep_frame_dissimilarity() {
+        let within = within_segment_dissimilarity(&frame);
+        (Some(frame), within)
+    } else {
+        (None, within_segment_in_place(frame))
+    };
     timings.within_segment = clock.elapsed();
 
     let clock = Instant::now();
@@ -465,7 +480,7 @@ fn dense(
     let (rho, unmerged, segments) = segment_dense(&within, params, frames);
     timings.segmentation = clock.elapsed();
     Matrices {
-        frame_dissimilarity: Some(frame),
+        frame_dissimilarity: frame,
         within_segment: Some(within),
         band_values: None,
         max_dissimilarity,
@@ -477,7 +492,7 @@ fn dense(
 
 /// max D_s = D_s(0, M − 1), the whole sequence's window, which eq. (3) makes the maximum of
 /// every D_f: one entry instead of a pass over M² (a test checks it equals that pass).
-fn whole_sequence(within: &SquareMatrix) -> f64 {
+fn whole_sequence(within: &SymmetricMatrix) -> f64 {
     match within.size() {
         0 => 0.0,
         frames => within.get(0, frames - 1),
@@ -486,7 +501,7 @@ fn whole_sequence(within: &SquareMatrix) -> f64 {
 
 /// ρ, Algorithm 1 and the merge on a dense D_s.
 fn segment_dense(
-    within: &SquareMatrix,
+    within: &SymmetricMatrix,
     params: &ValidParams,
     frames: usize,
 ) -> (f64, Vec<Segment>, Vec<Segment>) {
@@ -733,7 +748,12 @@ mod tests {
             frames: Some(300),
             ..SynthConfig::default()
         });
-        let params = Params::default().validate().unwrap();
+        let params = Params {
+            keep_frame_dissimilarity: true,
+            ..Params::default()
+        }
+        .validate()
+        .unwrap();
         let analysis = analyse(&animation.sequence, &Reference::default(), &params).unwrap();
         let (frame, within) = (
             analysis.frame_dissimilarity.as_ref().unwrap(),
@@ -742,7 +762,30 @@ mod tests {
         assert_eq!(whole_sequence(within), within.max());
         assert_eq!(whole_sequence(within), frame.max());
         assert_eq!(analysis.max_dissimilarity, frame.max());
-        assert_eq!(whole_sequence(&SquareMatrix::zeros(0)), 0.0);
+        assert_eq!(whole_sequence(&SymmetricMatrix::zeros(0)), 0.0);
+    }
+
+    #[test]
+    fn d_s_written_over_d_f_equals_d_s_beside_a_kept_d_f() {
+        let animation = creature(&SynthConfig {
+            frames: Some(400),
+            ..SynthConfig::default()
+        });
+        let run = |keep: bool| {
+            let params = Params {
+                matrices: MatrixPath::Dense,
+                keep_frame_dissimilarity: keep,
+                ..Params::default()
+            }
+            .validate()
+            .unwrap();
+            analyse(&animation.sequence, &Reference::default(), &params).unwrap()
+        };
+        let (kept, over) = (run(true), run(false));
+        assert!(kept.frame_dissimilarity.is_some() && over.frame_dissimilarity.is_none());
+        assert_eq!(kept.within_segment, over.within_segment);
+        assert_eq!(kept.segments, over.segments);
+        assert_eq!(kept.rho, over.rho);
     }
 
     /// Regression: a mesh that only rotates rigidly has strains of ≈ 1e-16, δ of ≈ 1e-16,

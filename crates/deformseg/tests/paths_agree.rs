@@ -127,12 +127,23 @@ fn paths_agree_on_the_synthetic_creature() {
 
 #[test]
 fn auto_takes_the_band_when_the_dense_matrices_exceed_the_budget() {
+    // D_s alone (written over D_f): 8·M² bytes.
     let small = Params {
-        memory_budget: 16 * 100 * 100,
+        memory_budget: 8 * 100 * 100,
         ..Params::default()
     }
     .validate()
     .unwrap();
     assert_eq!(small.matrix_path(100), MatrixPath::Dense);
     assert_eq!(small.matrix_path(101), MatrixPath::Banded);
+    // D_f kept beside D_s, for the pictures: 16·M² bytes.
+    let pictures = Params {
+        memory_budget: 16 * 100 * 100,
+        keep_frame_dissimilarity: true,
+        ..Params::default()
+    }
+    .validate()
+    .unwrap();
+    assert_eq!(pictures.matrix_path(100), MatrixPath::Dense);
+    assert_eq!(pictures.matrix_path(101), MatrixPath::Banded);
 }

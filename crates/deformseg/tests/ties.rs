@@ -133,9 +133,8 @@ fn thetas_away_from_every_value(sequence: &Sequence) -> Vec<f64> {
         .map(|i| f64::from(i) * 0.05)
         .filter(|theta| {
             let rho = theta * analysis.max_dissimilarity;
-            within
-                .as_slice()
-                .iter()
+            (0..within.size())
+                .flat_map(|p| within.upper_row(p))
                 .all(|&v| (v - rho).abs() > 1e-5 * rho)
         })
         .collect()
@@ -183,6 +182,7 @@ fn copies_of_a_pose_are_exact_ties_in_the_frame_dissimilarities() {
     let (sequence, _) = repeated_wag_then_hold();
     let params = Params {
         matrices: MatrixPath::Dense,
+        keep_frame_dissimilarity: true,
         ..Params::default()
     }
     .validate()

@@ -32,6 +32,7 @@ use rayon::prelude::*;
 use crate::descriptor::strain::StrainMatrix;
 use crate::dissimilarity::low_rank_bound::LowRankBounds;
 use crate::dissimilarity::matrix::SquareMatrix;
+use crate::dissimilarity::symmetric::SymmetricMatrix;
 use crate::progress::{Progress, Silent, Stage};
 
 /// Frames per tile side: 256 × 256 dot products of N values per GEMM call.
@@ -682,25 +683,26 @@ impl FrameVectors {
     }
 
     /// The dense M × M matrix of D_f, from every upper tile (row blocks in parallel, each
-    /// writing its own rows), mirrored.
-    pub fn dense(&self) -> SquareMatrix {
+    /// writing its own rows); its lower triangle is not written
+    /// ([`SymmetricMatrix::into_square`] writes it).
+    pub fn dense(&self) -> SymmetricMatrix {
         self.dense_reporting(&Silent)
     }
 
     /// [`Self::dense`], advancing `progress` by one per tile of [`Stage::FrameDissimilarity`].
-    pub fn dense_reporting(&self, progress: &dyn Progress) -> SquareMatrix {
+    pub fn dense_reporting(&self, progress: &dyn Progress) -> SymmetricMatrix {
         let frames = self.frames;
         let blocks = self.blocks();
         progress.start(
             Stage::FrameDissimilarity,
             (blocks * (blocks + 1) / 2) as u64,
         );
-        let mut matrix = SquareMatrix::zeros(frames);
+        let mut matrix = SymmetricMatrix::zeros(frames);
         if frames == 0 {
             return matrix;
         }
         matrix
-            .as_mut_slice()
+            .storage_mut()
             .par_chunks_mut(TILE * frames)
             .enumerate()
             .for_each(|(i, rows)| {
@@ -709,7 +711,6 @@ impl FrameVectors {
                     progress.advance(1);
                 }
             });
-        matrix.mirror_upper();
         matrix
     }
 }
@@ -858,7 +859,7 @@ fn into_chunks(values: &mut [f32], triangles: usize) {
 /// assert_eq!(df.get(1, 1), 0.0);
 /// ```
 pub fn frame_dissimilarity(normalised: &StrainMatrix) -> SquareMatrix {
-    FrameVectors::new(normalised.clone()).dense()
+    FrameVectors::new(normalised.clone()).dense().into_square()
 }
 
 /// D_f by the definition: one loop over the N triangles per pair. O(M² N); for tests.

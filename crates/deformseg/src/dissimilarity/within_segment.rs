@@ -6,7 +6,7 @@
 
 use rayon::prelude::*;
 
-use crate::dissimilarity::matrix::SquareMatrix;
+use crate::dissimilarity::symmetric::SymmetricMatrix;
 
 /// Rows whose running maxima are computed together, so that their chains of maxima overlap
 /// (one row alone waits on each maximum's latency).
@@ -20,7 +20,8 @@ fn larger(a: f64, b: f64) -> f64 {
 }
 
 /// Eq. (3): D_s(p, q) = max over p ≤ m, n ≤ q of D_f(m, n), symmetric, 0 on the diagonal.
-/// Reads D_f's upper triangle only.
+/// Reads D_f's upper triangle and writes D_s's into a copy of it
+/// ([`within_segment_in_place`] without the copy).
 ///
 /// The square [p, q]² is the square [p + 1, q]² and row p's pairs (p, n), n in (p, q], so
 /// D_s(p, q) = max(D_s(p + 1, q), P_p(q)) with P_p(q) = max over n in (p, q] of D_f(p, n),
@@ -37,25 +38,33 @@ fn larger(a: f64, b: f64) -> f64 {
 /// and any number of strips (a test checks them against the definition).
 ///
 /// ```
-/// use deformseg::dissimilarity::matrix::SquareMatrix;
+/// use deformseg::dissimilarity::{matrix::SquareMatrix, symmetric::SymmetricMatrix};
 /// let df = SquareMatrix::from_row_major(3, vec![0., 1., 5., 1., 0., 2., 5., 2., 0.]);
+/// let df = SymmetricMatrix::from_upper(df);
 /// let ds = deformseg::dissimilarity::within_segment::within_segment_dissimilarity(&df);
 /// assert_eq!((ds.get(0, 1), ds.get(1, 2), ds.get(0, 2)), (1.0, 2.0, 5.0));
 /// ```
-pub fn within_segment_dissimilarity(frame_dissimilarity: &SquareMatrix) -> SquareMatrix {
+pub fn within_segment_dissimilarity(frame_dissimilarity: &SymmetricMatrix) -> SymmetricMatrix {
+    within_segment_in_place(frame_dissimilarity.clone())
+}
+
+/// [`within_segment_dissimilarity`] written over D_f's own storage, which it consumes: every
+/// entry (p, q), q > p, is read as D_f once, then overwritten by D_s (the diagonal is 0 in
+/// both). The paper's path uses it when D_f is not kept, so that the dense path holds one
+/// M × M matrix instead of two.
+pub fn within_segment_in_place(frame_dissimilarity: SymmetricMatrix) -> SymmetricMatrix {
     within_segment_in_strips(frame_dissimilarity, rayon::current_num_threads())
 }
 
-/// [`within_segment_dissimilarity`] with the columns split into `strips` strips.
-fn within_segment_in_strips(frame_dissimilarity: &SquareMatrix, strips: usize) -> SquareMatrix {
-    let frames = frame_dissimilarity.size();
-    let mut within = SquareMatrix::zeros(frames);
+/// [`within_segment_in_place`] with the columns split into `strips` strips.
+fn within_segment_in_strips(mut within: SymmetricMatrix, strips: usize) -> SymmetricMatrix {
+    let frames = within.size();
     if frames < 2 {
         return within;
     }
     let starts = strip_starts(frames, strips);
     let mut pieces: Vec<Vec<&mut [f64]>> = (1..starts.len()).map(|_| Vec::new()).collect();
-    for row in within.as_mut_slice().chunks_mut(frames) {
+    for row in within.storage_mut().chunks_mut(frames) {
         let mut rest = row;
         for (strip, bounds) in pieces.iter_mut().zip(starts.windows(2)) {
             let (piece, after) = rest.split_at_mut(bounds[1] - bounds[0]);
@@ -66,7 +75,7 @@ fn within_segment_in_strips(frame_dissimilarity: &SquareMatrix, strips: usize) -
     pieces
         .par_iter_mut()
         .zip(starts.par_windows(2))
-        .for_each(|(rows, bounds)| strip_recurrence(frame_dissimilarity, bounds[0], rows));
+        .for_each(|(rows, bounds)| strip_recurrence(bounds[0], rows));
     let earlier = earlier_windows(&pieces, &starts);
     pieces
         .par_iter_mut()
@@ -79,7 +88,6 @@ fn within_segment_in_strips(frame_dissimilarity: &SquareMatrix, strips: usize) -
             }
         });
     drop(pieces);
-    within.mirror_upper();
     within
 }
 
@@ -95,17 +103,17 @@ fn strip_starts(frames: usize, strips: usize) -> Vec<usize> {
     starts
 }
 
-/// E_k on one strip whose first column is `first`: `rows` holds every row's piece of the
-/// strip, each zero on entry; entry (p, q) with q > p becomes the largest D_f(m, n) over
-/// p ≤ m < n ≤ q with n ≥ `first`.
-fn strip_recurrence(frame_dissimilarity: &SquareMatrix, first: usize, rows: &mut [&mut [f64]]) {
+/// E_k on one strip whose first column is `first`, in place: `rows` holds every row's piece
+/// of the strip, entry (p, q) with q > p holding D_f(p, q) on entry; it becomes the largest
+/// D_f(m, n) over p ≤ m < n ≤ q with n ≥ `first`.
+fn strip_recurrence(first: usize, rows: &mut [&mut [f64]]) {
     let width = rows[0].len();
     let end = first + width;
     // Rows at or below the strip's last column hold no pair in it.
     let mut next = end - 1;
     while next > 0 {
         let group = next.saturating_sub(ROWS)..next;
-        running_maxima(frame_dissimilarity, first, group.clone(), rows);
+        running_maxima(first, group.clone(), rows);
         for p in group.rev() {
             let (upper, lower) = rows.split_at_mut(p + 1);
             let start = (p + 1).max(first) - first;
@@ -117,45 +125,42 @@ fn strip_recurrence(frame_dissimilarity: &SquareMatrix, first: usize, rows: &mut
     }
 }
 
-/// For the rows `group` (at most [`ROWS`]), entry (p, q) of the strip for q > p becomes
-/// the running maximum of D_f(p, n) over n in [max(p + 1, `first`), q].
-fn running_maxima(
-    frame_dissimilarity: &SquareMatrix,
-    first: usize,
-    group: std::ops::Range<usize>,
-    rows: &mut [&mut [f64]],
-) {
+/// For the rows `group` (at most [`ROWS`]), entry (p, q) of the strip for q > p, which holds
+/// D_f(p, q), becomes the running maximum of D_f(p, n) over n in [max(p + 1, `first`), q]:
+/// each entry is read before it is written, in increasing q.
+fn running_maxima(first: usize, group: std::ops::Range<usize>, rows: &mut [&mut [f64]]) {
     let end = first + rows[0].len();
     let mut running = [0.0f64; ROWS];
     // Columns where some rows of the group have not yet passed their diagonal.
     let shared = group.end.max(first).min(end);
     for q in (group.start + 1).max(first)..shared {
         for (t, p) in group.clone().enumerate().filter(|&(_, p)| p < q) {
-            running[t] = larger(running[t], frame_dissimilarity.get(p, q));
+            running[t] = larger(running[t], rows[p][q - first]);
             rows[p][q - first] = running[t];
         }
     }
     if group.len() < ROWS {
         for q in shared..end {
             for (t, p) in group.clone().enumerate() {
-                running[t] = larger(running[t], frame_dissimilarity.get(p, q));
+                running[t] = larger(running[t], rows[p][q - first]);
                 rows[p][q - first] = running[t];
             }
         }
         return;
     }
-    let sources: [&[f64]; ROWS] =
-        std::array::from_fn(|t| &frame_dissimilarity.row(group.start + t)[shared..end]);
     let (_, tail) = rows.split_at_mut(group.start);
     let mut tail = tail.iter_mut();
-    let outputs: [&mut [f64]; ROWS] = std::array::from_fn(|_| {
+    let values: [&mut [f64]; ROWS] = std::array::from_fn(|_| {
         let row = tail.next().expect("a full group");
         &mut row[shared - first..]
     });
+    // Column by column across the group's rows, so that their chains of maxima overlap;
+    // an iterator over one row at a time would serialise them.
+    #[allow(clippy::needless_range_loop)]
     for q in 0..end - shared {
         for t in 0..ROWS {
-            running[t] = larger(running[t], sources[t][q]);
-            outputs[t][q] = running[t];
+            running[t] = larger(running[t], values[t][q]);
+            values[t][q] = running[t];
         }
     }
 }
@@ -180,6 +185,7 @@ fn earlier_windows(pieces: &[Vec<&mut [f64]>], starts: &[usize]) -> Vec<Vec<f64>
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dissimilarity::matrix::SquareMatrix;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
 
@@ -205,8 +211,16 @@ mod tests {
                 }
             }
             df.mirror_upper();
+            // Below the diagonal, values that would change every answer if they were read.
+            let mut stored = df.clone();
+            for p in 0..frames {
+                for q in 0..p {
+                    stored.set(p, q, 1e9);
+                }
+            }
+            let upper = SymmetricMatrix::from_upper(stored);
             for strips in [1, 2, 3, 5, 64] {
-                let ds = within_segment_in_strips(&df, strips);
+                let ds = within_segment_in_strips(upper.clone(), strips);
                 for p in 0..frames {
                     for q in 0..frames {
                         let expected = brute_force(&df, p, q);
@@ -215,8 +229,12 @@ mod tests {
                 }
             }
             assert_eq!(
-                within_segment_dissimilarity(&df),
-                within_segment_in_strips(&df, 1)
+                within_segment_dissimilarity(&upper),
+                within_segment_in_strips(upper.clone(), 1)
+            );
+            assert_eq!(
+                within_segment_in_place(upper.clone()),
+                within_segment_dissimilarity(&upper)
             );
         }
     }

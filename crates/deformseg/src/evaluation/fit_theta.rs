@@ -10,7 +10,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::dissimilarity::matrix::SquareMatrix;
+use crate::dissimilarity::symmetric::SymmetricMatrix;
 use crate::error::Result;
 use crate::evaluation::metrics::score;
 use crate::params::ValidParams;
@@ -34,7 +34,7 @@ pub struct ThetaInterval {
 
 /// Every distinct segmentation over θ1 in (0, 1], with its interval, in increasing θ1.
 /// `min_frames` is θ2 · M.
-pub fn sweep(within: &SquareMatrix, min_frames: f64) -> Vec<ThetaInterval> {
+pub fn sweep(within: &SymmetricMatrix, min_frames: f64) -> Vec<ThetaInterval> {
     let max = within.max();
     let frames = within.size();
     if frames == 0 || max <= 0.0 {
@@ -78,12 +78,12 @@ fn value_clusters(values: &[f64]) -> Vec<(f64, f64)> {
 }
 
 /// The distinct values of D_s above the diagonal, with 0, sorted.
-fn distinct_values(within: &SquareMatrix) -> Vec<f64> {
+fn distinct_values(within: &SymmetricMatrix) -> Vec<f64> {
     let frames = within.size();
     let mut values: Vec<f64> = (0..frames)
         .into_par_iter()
         .flat_map_iter(|p| {
-            let row = &within.row(p)[p..];
+            let row = within.upper_row(p);
             let mut distinct: Vec<f64> = row.to_vec();
             distinct.dedup();
             distinct
@@ -267,10 +267,11 @@ pub fn analyse_with_auto_theta1(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dissimilarity::matrix::SquareMatrix;
     use crate::dissimilarity::within_segment::within_segment_dissimilarity;
     use crate::segmenter::paper::algorithm1::temporal_segmentation;
 
-    fn within_of_blocks() -> SquareMatrix {
+    fn within_of_blocks() -> SymmetricMatrix {
         // Three blocks; the first two closer (0.5) than the third (1.0).
         let labels = [0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 2, 2];
         let mut df = SquareMatrix::zeros(12);
@@ -286,7 +287,7 @@ mod tests {
                 }
             }
         }
-        within_segment_dissimilarity(&df)
+        within_segment_dissimilarity(&SymmetricMatrix::from_upper(df))
     }
 
     #[test]

@@ -28,13 +28,18 @@ pub struct Params {
     pub sigma: Option<f64>,
     /// Dense M × M matrices, the band around the diagonal, or whichever fits the budget.
     pub matrices: MatrixPath,
-    /// Bytes the dense matrices (D_f and D_s, 16 M² bytes) may take before `Auto` picks the
-    /// band. Must be > 0.
+    /// Bytes the dense matrices ([`ValidParams::dense_bytes`]: 8 M², 16 M² with D_f kept) may
+    /// take before `Auto` picks the band. Must be > 0.
     pub memory_budget: u64,
     /// Whether [`crate::pipeline::Analysis`] keeps the raw strains (M × N `f32`); off by
     /// default. Without them, eq. (1) runs in place on the one strain buffer, so a long
     /// sequence needs half the memory.
     pub keep_strains: bool,
+    /// Whether [`crate::pipeline::Analysis`] keeps D_f (eq. 2, M × M) on the dense path; off
+    /// by default. Without it, D_s (eq. 3) is written over D_f's storage
+    /// ([`crate::dissimilarity::within_segment::within_segment_in_place`]), so the dense path
+    /// holds one M × M matrix (8·M² bytes) instead of two. The pictures need it.
+    pub keep_frame_dissimilarity: bool,
     /// Strains whose absolute values all stay below this are rounding, not deformation
     /// (a mesh that only moves rigidly): eq. (1) would divide that noise by its own tiny
     /// δ and make segments of it, so the sequence is one segment instead, with a notice.
@@ -55,7 +60,8 @@ pub const STRAIN_FLOOR_F32: f64 = 1e-5;
 /// How D_f and D_s are computed and kept. Both paths give identical segments.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum MatrixPath {
-    /// Dense when 16 M² bytes fit the memory budget, banded otherwise.
+    /// Dense when the dense matrices ([`ValidParams::dense_bytes`]) fit the memory budget,
+    /// banded otherwise.
     #[default]
     Auto,
     /// The full M × M matrices (needed to draw them).
@@ -112,6 +118,7 @@ impl Default for Params {
             matrices: MatrixPath::Auto,
             memory_budget: default_memory_budget(),
             keep_strains: false,
+            keep_frame_dissimilarity: false,
             strain_floor: STRAIN_FLOOR,
         }
     }
@@ -183,6 +190,11 @@ impl ValidParams {
         self.0.keep_strains
     }
 
+    /// Whether the analysis keeps D_f on the dense path.
+    pub fn keep_frame_dissimilarity(&self) -> bool {
+        self.0.keep_frame_dissimilarity
+    }
+
     /// What is measured per triangle.
     pub fn descriptor(&self) -> Descriptor {
         self.0.descriptor
@@ -236,6 +248,15 @@ impl ValidParams {
         })
     }
 
+    /// These parameters with the dense path forced and D_f kept, for the pictures.
+    pub fn dense_with_frame_dissimilarity(&self) -> ValidParams {
+        ValidParams(Params {
+            matrices: MatrixPath::Dense,
+            keep_frame_dissimilarity: true,
+            ..self.0
+        })
+    }
+
     /// The memory budget in bytes.
     pub fn memory_budget(&self) -> u64 {
         self.0.memory_budget
@@ -265,16 +286,23 @@ impl ValidParams {
         })
     }
 
-    /// Bytes of the dense D_f and D_s of M frames: 16 M².
-    pub fn dense_bytes(frames: usize) -> u128 {
-        16 * (frames as u128) * (frames as u128)
+    /// Bytes of the dense matrices of M frames on the paper's path: 8 M² for D_s, written
+    /// over D_f, and 16 M² when D_f is kept beside it
+    /// ([`Params::keep_frame_dissimilarity`]).
+    pub fn dense_bytes(&self, frames: usize) -> u128 {
+        let matrices = if self.0.keep_frame_dissimilarity {
+            2
+        } else {
+            1
+        };
+        8 * matrices * (frames as u128) * (frames as u128)
     }
 
     /// The path actually taken for M frames: `Auto` resolved against the memory budget.
     pub fn matrix_path(&self, frames: usize) -> MatrixPath {
         match self.0.matrices {
             MatrixPath::Auto => {
-                if Self::dense_bytes(frames) <= u128::from(self.0.memory_budget) {
+                if self.dense_bytes(frames) <= u128::from(self.0.memory_budget) {
                     MatrixPath::Dense
                 } else {
                     MatrixPath::Banded

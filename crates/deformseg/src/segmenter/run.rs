@@ -139,7 +139,9 @@ pub fn matrices_for_auto(
             value: summary.method.name().to_owned(),
             reason: "the matrices of an automatic segmentation need one",
         })?;
-    let params = params.with_descriptor(auto.descriptor).dense();
+    let params = params
+        .with_descriptor(auto.descriptor)
+        .dense_with_frame_dissimilarity();
     let mut analysis = analyse_reporting(source, reference, &params, progress)?;
     let segments: Vec<Segment> = summary
         .segments

@@ -18,7 +18,7 @@
 //! [`temporal_segmentation_by_scan`] is the listing itself, kept so that tests check the two
 //! against each other.
 
-use crate::dissimilarity::matrix::SquareMatrix;
+use crate::dissimilarity::symmetric::SymmetricMatrix;
 use crate::segmenter::paper::tie::earliest_smallest;
 
 /// A segment of frames `start..=end` (0-based, `end` inclusive).
@@ -45,7 +45,7 @@ impl Segment {
 /// Algorithm 1 on a dense D_s (M × M): the segments in time order, covering every frame
 /// exactly once. With `rho` ≤ 0 no window can qualify (the test is strict), and the whole
 /// sequence is one segment.
-pub fn temporal_segmentation(within: &SquareMatrix, rho: f64) -> Vec<Segment> {
+pub fn temporal_segmentation(within: &SymmetricMatrix, rho: f64) -> Vec<Segment> {
     if let Some(segments) = without_windows(within.size(), rho) {
         return segments;
     }
@@ -170,7 +170,7 @@ impl RangeMax {
 }
 
 /// For every start p, the last q ≥ p with D_s(p, q) < ρ (ρ > 0, so q = p always qualifies).
-pub fn reaches(within: &SquareMatrix, rho: f64) -> Vec<usize> {
+pub fn reaches(within: &SymmetricMatrix, rho: f64) -> Vec<usize> {
     let frames = within.size();
     let mut reach = Vec::with_capacity(frames);
     let mut q = 0;
@@ -193,7 +193,7 @@ fn push_interval(pending: &mut Vec<(usize, usize)>, from: usize, to: usize) {
 
 /// Algorithm 1 exactly as listed (with absolute indices): every length from the longest down,
 /// every window of that length. O(M³) in the worst case; the reference for tests.
-pub fn temporal_segmentation_by_scan(within: &SquareMatrix, rho: f64) -> Vec<Segment> {
+pub fn temporal_segmentation_by_scan(within: &SymmetricMatrix, rho: f64) -> Vec<Segment> {
     if let Some(segments) = without_windows(within.size(), rho) {
         return segments;
     }
@@ -228,6 +228,7 @@ pub fn boundaries(segments: &[Segment]) -> Vec<usize> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::dissimilarity::matrix::SquareMatrix;
     use crate::dissimilarity::within_segment::within_segment_dissimilarity;
     use proptest::prelude::*;
 
@@ -255,13 +256,18 @@ mod tests {
         df
     }
 
+    /// D_s (eq. 3) of a D_f given in full.
+    fn within_of(frame: SquareMatrix) -> SymmetricMatrix {
+        within_segment_dissimilarity(&SymmetricMatrix::from_upper(frame))
+    }
+
     fn starts(segments: &[Segment]) -> Vec<usize> {
         boundaries(segments)
     }
 
     #[test]
     fn block_matrix_gives_its_blocks() {
-        let ds = within_segment_dissimilarity(&block_matrix(&[5, 12, 3, 9], 1.0));
+        let ds = within_of(block_matrix(&[5, 12, 3, 9], 1.0));
         let segments = temporal_segmentation(&ds, 0.8);
         assert_eq!(starts(&segments), vec![0, 5, 17, 20]);
         assert_eq!(segments.last().unwrap().end, 28);
@@ -275,7 +281,7 @@ mod tests {
         let mut df = block_matrix(&[4, 6], 0.5);
         df.set(0, 9, 1.0);
         df.set(9, 0, 1.0);
-        let ds = within_segment_dissimilarity(&df);
+        let ds = within_of(df);
         // ρ = 0.8: every window except those holding both 0 and 9 qualifies; the longest is
         // length 9, at 0..=8 (earliest of the two with D_s = 0.5), leaving frame 9 alone.
         let segments = temporal_segmentation(&ds, 0.8);
@@ -285,26 +291,26 @@ mod tests {
     #[test]
     fn ties_take_the_earliest_window() {
         // Only single frames qualify; all have D_s = 0, so each interval takes its first.
-        let ds = within_segment_dissimilarity(&block_matrix(&[1, 1, 1], 1.0));
+        let ds = within_of(block_matrix(&[1, 1, 1], 1.0));
         assert_eq!(starts(&temporal_segmentation(&ds, 0.5)), vec![0, 1, 2]);
         // Two windows of length 2 with equal D_s: [0, 1] and [1, 2]; the earliest is kept,
         // so frame 2 forms the second segment.
         let df = SquareMatrix::from_row_major(3, vec![0., 0.2, 0.9, 0.2, 0., 0.2, 0.9, 0.2, 0.]);
-        let ds = within_segment_dissimilarity(&df);
+        let ds = within_of(df);
         assert_eq!(starts(&temporal_segmentation(&ds, 0.5)), vec![0, 2]);
         assert_eq!(starts(&temporal_segmentation_by_scan(&ds, 0.5)), vec![0, 2]);
     }
 
     #[test]
     fn zero_rho_gives_one_segment() {
-        let ds = SquareMatrix::zeros(7);
+        let ds = SymmetricMatrix::zeros(7);
         assert_eq!(
             temporal_segmentation(&ds, 0.0),
             vec![Segment { start: 0, end: 6 }]
         );
     }
 
-    fn random_within(values: Vec<u8>, frames: usize) -> SquareMatrix {
+    fn random_within(values: Vec<u8>, frames: usize) -> SymmetricMatrix {
         let mut df = SquareMatrix::zeros(frames);
         let mut next = values.into_iter().cycle();
         for p in 0..frames {
@@ -314,7 +320,7 @@ mod tests {
             }
         }
         df.mirror_upper();
-        within_segment_dissimilarity(&df)
+        within_of(df)
     }
 
     /// D_f of blocks of frames: `inside` within a block, and between blocks a and b one of a
@@ -355,10 +361,10 @@ mod tests {
             theta2 in prop_oneof![Just(0.0), Just(0.1), Just(0.3)],
             seed in any::<u64>(),
         ) {
-            let exact = within_segment_dissimilarity(&noisy_blocks(&lengths, &levels, 0.0, seed));
-            let noisy = within_segment_dissimilarity(&noisy_blocks(&lengths, &levels, 1e-13, seed));
+            let exact = within_of(noisy_blocks(&lengths, &levels, 0.0, seed));
+            let noisy = within_of(noisy_blocks(&lengths, &levels, 1e-13, seed));
             let frames = exact.size() as f64;
-            let segment = |within: &SquareMatrix| {
+            let segment = |within: &SymmetricMatrix| {
                 let found = temporal_segmentation(within, rho);
                 let by_scan = temporal_segmentation_by_scan(within, rho);
                 let merged = crate::segmenter::paper::merge::merge_short_segments(found.clone(), within, theta2 * frames);

@@ -1,6 +1,6 @@
 //! Merging of short segments (the paper's θ2 rule, end of §3.2).
 
-use crate::dissimilarity::matrix::SquareMatrix;
+use crate::dissimilarity::symmetric::SymmetricMatrix;
 use crate::segmenter::paper::algorithm1::Segment;
 use crate::segmenter::paper::tie::clearly_less;
 
@@ -11,7 +11,7 @@ use crate::segmenter::paper::tie::clearly_less;
 /// `segments` must cover the frames in time order; `within` is D_s (M × M).
 pub fn merge_short_segments(
     segments: Vec<Segment>,
-    within: &SquareMatrix,
+    within: &SymmetricMatrix,
     min_frames: f64,
 ) -> Vec<Segment> {
     merge_short_segments_by(segments, min_frames, |left, right| {
@@ -72,14 +72,16 @@ mod tests {
     }
 
     /// D_s from explicit D_f: frames 0..=9.
-    fn within_from(df: impl Fn(usize, usize) -> f64) -> SquareMatrix {
-        let mut m = SquareMatrix::zeros(10);
+    fn within_from(df: impl Fn(usize, usize) -> f64) -> SymmetricMatrix {
+        let mut m = crate::dissimilarity::matrix::SquareMatrix::zeros(10);
         for p in 0..10 {
             for q in 0..10 {
                 m.set(p, q, if p == q { 0.0 } else { df(p.min(q), p.max(q)) });
             }
         }
-        crate::dissimilarity::within_segment::within_segment_dissimilarity(&m)
+        crate::dissimilarity::within_segment::within_segment_dissimilarity(
+            &SymmetricMatrix::from_upper(m),
+        )
     }
 
     #[test]
