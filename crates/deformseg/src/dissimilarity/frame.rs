@@ -848,8 +848,8 @@ fn into_chunks(values: &mut [f32], triangles: usize) {
 }
 
 /// Eq. (2): the dense M × M frame dissimilarities of normalised strains (M frames × N
-/// triangles). Exactly symmetric, zero diagonal, squared distances that rounding makes
-/// negative clamped to 0.
+/// triangles), kept as their upper triangle ([`SymmetricMatrix::into_square`] gives the
+/// full matrix). Zero diagonal, squared distances that rounding makes negative clamped to 0.
 ///
 /// ```
 /// use deformseg::descriptor::strain::StrainMatrix;
@@ -858,8 +858,8 @@ fn into_chunks(values: &mut [f32], triangles: usize) {
 /// assert!((df.get(0, 1) - 1.0).abs() < 1e-12);
 /// assert_eq!(df.get(1, 1), 0.0);
 /// ```
-pub fn frame_dissimilarity(normalised: &StrainMatrix) -> SquareMatrix {
-    FrameVectors::new(normalised.clone()).dense().into_square()
+pub fn frame_dissimilarity(normalised: &StrainMatrix) -> SymmetricMatrix {
+    FrameVectors::new(normalised.clone()).dense()
 }
 
 /// D_f by the definition: one loop over the N triangles per pair. O(M² N); for tests.

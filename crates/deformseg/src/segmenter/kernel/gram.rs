@@ -11,6 +11,7 @@
 use rayon::prelude::*;
 
 use crate::dissimilarity::matrix::SquareMatrix;
+use crate::dissimilarity::symmetric::SymmetricMatrix;
 
 /// Which kernel turns D_f into similarities.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -52,10 +53,10 @@ impl KernelKind {
 /// The median of the entries above the diagonal of `distances` (M × M, M ≥ 2); a positive
 /// floor keeps a sequence of identical frames from dividing by zero (its kernel is then 1
 /// everywhere, and every segmentation costs the same).
-pub fn median_distance(distances: &SquareMatrix) -> f64 {
+pub fn median_distance(distances: &SymmetricMatrix) -> f64 {
     let size = distances.size();
     let mut upper: Vec<f64> = (0..size)
-        .flat_map(|p| distances.row(p)[p + 1..].iter().copied())
+        .flat_map(|p| distances.upper_row(p)[1..].iter().copied())
         .collect();
     if upper.is_empty() {
         return 1.0;
@@ -65,18 +66,25 @@ pub fn median_distance(distances: &SquareMatrix) -> f64 {
     if *median > 0.0 { *median } else { 1.0 }
 }
 
-/// Turns D_f (M × M) into the kernel matrix in place.
-pub fn into_kernel(mut distances: SquareMatrix, kind: KernelKind, bandwidth: f64) -> SquareMatrix {
+/// Turns D_f (M × M) into the full kernel matrix: the kernel of each entry on and above the
+/// diagonal, in place, then mirrored (half the kernel evaluations of a full matrix; the
+/// segment costs read whole rows).
+pub fn into_kernel(
+    mut distances: SymmetricMatrix,
+    kind: KernelKind,
+    bandwidth: f64,
+) -> SquareMatrix {
     let size = distances.size().max(1);
     distances
-        .as_mut_slice()
+        .storage_mut()
         .par_chunks_mut(size)
-        .for_each(|row| {
-            for value in row {
+        .enumerate()
+        .for_each(|(p, row)| {
+            for value in &mut row[p..] {
                 *value = kind.of_distance(*value, bandwidth);
             }
         });
-    distances
+    distances.into_square()
 }
 
 #[cfg(test)]
@@ -85,20 +93,22 @@ mod tests {
 
     #[test]
     fn median_of_the_upper_triangle() {
-        let d = SquareMatrix::from_row_major(3, vec![0.0, 1.0, 5.0, 1.0, 0.0, 2.0, 5.0, 2.0, 0.0]);
-        assert_eq!(median_distance(&d), 2.0);
+        let d = SquareMatrix::from_row_major(3, vec![0.0, 1.0, 5.0, 9.0, 0.0, 2.0, 9.0, 9.0, 0.0]);
+        assert_eq!(median_distance(&SymmetricMatrix::from_upper(d)), 2.0);
     }
 
     #[test]
     fn identical_frames_have_a_unit_bandwidth() {
-        assert_eq!(median_distance(&SquareMatrix::zeros(4)), 1.0);
+        assert_eq!(median_distance(&SymmetricMatrix::zeros(4)), 1.0);
     }
 
     #[test]
     fn gaussian_kernel_is_one_on_the_diagonal() {
-        let d = SquareMatrix::from_row_major(2, vec![0.0, 2.0, 2.0, 0.0]);
-        let k = into_kernel(d, KernelKind::Gaussian, 2.0);
+        // Below the diagonal, a value that would show if it were read.
+        let d = SquareMatrix::from_row_major(2, vec![0.0, 2.0, 7.0, 0.0]);
+        let k = into_kernel(SymmetricMatrix::from_upper(d), KernelKind::Gaussian, 2.0);
         assert_eq!(k.get(0, 0), 1.0);
         assert!((k.get(0, 1) - (-0.5f64).exp()).abs() < 1e-15);
+        assert_eq!(k.get(1, 0), k.get(0, 1));
     }
 }
