@@ -276,6 +276,27 @@ fn work_over_the_memory_budget_is_refused_before_allocating() {
     );
 }
 
+/// D_s is written over D_f unless the pictures need D_f: the dense path of M frames then
+/// takes 8·M² bytes, not 16·M², and the budget is checked against what is kept.
+#[test]
+fn the_dense_path_without_pictures_needs_one_matrix_of_the_budget() {
+    let (dir, folder) = frames();
+    // 120 frames: 8·M² = 115,200 bytes fit 150 kB; 16·M² = 230,400 do not.
+    let budget = ["--compute", "dense", "--memory-budget", "150kB"];
+    let output = deformseg(&[&["segment", folder.as_str(), "--json"][..], &budget].concat());
+    assert!(output.status.success(), "{}", stderr(&output));
+    let picture = dir.path().join("heat.png");
+    let picture = picture.to_str().unwrap();
+    let with_picture = [
+        &["segment", folder.as_str(), "--heatmap", picture][..],
+        &budget,
+    ]
+    .concat();
+    let output = deformseg(&with_picture);
+    assert_fails(&output, 1, "the dense matrices D_f and D_s of 120 frames");
+    assert!(!dir.path().join("heat.png").exists());
+}
+
 /// Regression: `--topology`, `--reference` and list entries parsed any file as OBJ, so a
 /// PC2 given as `--topology` dumped binary to the terminal. Now the first bytes decide, and
 /// an error quotes at most 40 escaped characters.

@@ -8,8 +8,10 @@
 //! [`Self::to_square`]): the npz file, the Python arrays, the kernel's Gram matrix.
 //!
 //! The storage is still M × M, row-major, so that tiles of D_f are written by the GEMM
-//! straight into their rows; the entries below the diagonal are left as the allocator gave
-//! them (zeros, and for a large matrix pages never touched).
+//! straight into their rows, and so that D_s can be written over D_f in place
+//! ([`crate::dissimilarity::within_segment::within_segment_in_place`]). What lies below
+//! the diagonal is not part of the matrix: zeros as allocated, or what a diagonal tile left
+//! there; nothing reads it.
 
 use crate::dissimilarity::matrix::SquareMatrix;
 
