@@ -267,6 +267,7 @@ impl FrameVectors {
         column_block: usize,
         out: &mut [f64],
         stride: usize,
+        widened: Option<&[f64]>,
     ) {
         let (rows, columns) = (self.block(row_block), self.block(column_block));
         let c = columns.len();
@@ -276,7 +277,10 @@ impl FrameVectors {
                     out[a * stride..a * stride + c].copy_from_slice(kept);
                 }
             }
-            _ => self.dots_into(&rows, &columns, out, stride),
+            _ => match widened {
+                Some(widened) => self.dots_of_widened(widened, &rows, &columns, out, stride),
+                None => self.dots_into(&rows, &columns, out, stride),
+            },
         }
         for (a, p) in rows.enumerate() {
             let row = &mut out[a * stride..a * stride + c];
@@ -345,40 +349,62 @@ impl FrameVectors {
                 self.widen(columns, start, depth, &mut right);
             }
             let right = if diagonal { &left } else { &right };
-            // Each frame's chunk is one column of a depth × frames column-major matrix; the
-            // product is stored column-major c × r (column stride `stride`), i.e. row-major
-            // r × c.
             let accumulate = if start == 0 {
                 Accum::Replace
             } else {
                 Accum::Add
             };
-            let product = MatMut::from_column_major_slice_with_stride_mut(out, c, r, stride);
-            let (lhs, rhs) = (
-                MatRef::from_column_major_slice(right, depth, c).transpose(),
-                MatRef::from_column_major_slice(&left, depth, r),
+            panel_product(
+                &left,
+                right,
+                depth,
+                (r, c),
+                (out, stride),
+                accumulate,
+                diagonal,
             );
-            if diagonal {
-                // A symmetric rank-k update: only the entries q ≥ p (the lower triangle of
-                // this column-major product), half the work.
-                triangular::matmul(
-                    product,
-                    BlockStructure::TriangularLower,
-                    accumulate,
-                    lhs,
-                    BlockStructure::Rectangular,
-                    rhs,
-                    BlockStructure::Rectangular,
-                    1.0,
-                    Par::Seq,
-                );
-            } else {
-                matmul(product, accumulate, lhs, rhs, 1.0, Par::Seq);
-            }
-            crate::dissimilarity::avx_transition::clear_upper_state();
         }
     }
 
+    /// [`Self::dots_into`] of an off-diagonal tile when N fits one chunk, from every frame's
+    /// widened and centred values (`widened`, frame after frame, [`Self::widened_frames`])
+    /// instead of panels widened for this tile: the same operands, so the same values.
+    fn dots_of_widened(
+        &self,
+        widened: &[f64],
+        rows: &Range<usize>,
+        columns: &Range<usize>,
+        out: &mut [f64],
+        stride: usize,
+    ) {
+        let n = self.triangles;
+        let left = &widened[rows.start * n..rows.end * n];
+        let right = &widened[columns.start * n..columns.end * n];
+        let shape = (rows.len(), columns.len());
+        panel_product(left, right, n, shape, (out, stride), Accum::Replace, false);
+    }
+
+    /// Every frame's values widened to `f64` and centred, frame after frame (M × N), when N
+    /// fits one chunk of a tile's GEMM ([`chunk_depth`]): each block's panel is then widened
+    /// once for the dense matrix instead of once per tile it takes part in (21 widenings of
+    /// Face2's six blocks before). `None` for more triangles, whose M × N `f64` values would
+    /// take twice the strains' memory.
+    fn widened_frames(&self) -> Option<Vec<f64>> {
+        let n = self.triangles;
+        if n > SINGLE_CHUNK {
+            return None;
+        }
+        let mut widened = vec![0.0; self.frames * n];
+        widened
+            .par_chunks_mut(TILE * n.max(1))
+            .enumerate()
+            .for_each(|(block, out)| {
+                let mut panel = Vec::with_capacity(out.len());
+                self.widen(&self.block(block), 0, n, &mut panel);
+                out.copy_from_slice(&panel);
+            });
+        Some(widened)
+    }
     /// Triangles `start..start + depth` of each frame in `frames`, widened to `f64` and
     /// centred (y = s̄ − mean), frame after frame.
     fn widen(&self, frames: &Range<usize>, start: usize, depth: usize, out: &mut Vec<f64>) {
@@ -701,18 +727,61 @@ impl FrameVectors {
         if frames == 0 {
             return matrix;
         }
+        let widened = self.widened_frames();
         matrix
             .storage_mut()
             .par_chunks_mut(TILE * frames)
             .enumerate()
             .for_each(|(i, rows)| {
                 for j in i..blocks {
-                    self.distances_into(i, j, &mut rows[self.block(j).start..], frames);
+                    let out = &mut rows[self.block(j).start..];
+                    self.distances_into(i, j, out, frames, widened.as_deref());
                     progress.advance(1);
                 }
             });
         matrix
     }
+}
+
+/// The dot products of two widened panels (`depth` values a frame, frame after frame: r
+/// frames on the left, c on the right) into `out`, row-major r × c with rows `stride` apart,
+/// replacing or adding to what is there; only the entries q ≥ p when `diagonal` (the two
+/// panels are one).
+fn panel_product(
+    left: &[f64],
+    right: &[f64],
+    depth: usize,
+    (r, c): (usize, usize),
+    (out, stride): (&mut [f64], usize),
+    accumulate: Accum,
+    diagonal: bool,
+) {
+    // Each frame's chunk is one column of a depth × frames column-major matrix; the
+    // product is stored column-major c × r (column stride `stride`), i.e. row-major
+    // r × c.
+    let product = MatMut::from_column_major_slice_with_stride_mut(out, c, r, stride);
+    let (lhs, rhs) = (
+        MatRef::from_column_major_slice(right, depth, c).transpose(),
+        MatRef::from_column_major_slice(left, depth, r),
+    );
+    if diagonal {
+        // A symmetric rank-k update: only the entries q ≥ p (the lower triangle of
+        // this column-major product), half the work.
+        triangular::matmul(
+            product,
+            BlockStructure::TriangularLower,
+            accumulate,
+            lhs,
+            BlockStructure::Rectangular,
+            rhs,
+            BlockStructure::Rectangular,
+            1.0,
+            Par::Seq,
+        );
+    } else {
+        matmul(product, accumulate, lhs, rhs, 1.0, Par::Seq);
+    }
+    crate::dissimilarity::avx_transition::clear_upper_state();
 }
 
 /// The largest `evaluate(i, j)` over tiles given with an upper bound of their values: in
@@ -897,8 +966,14 @@ mod tests {
     #[test]
     fn tiles_written_into_the_dense_matrix_equal_tiles_computed_alone() {
         let mut rng = ChaCha8Rng::seed_from_u64(5);
-        for (frames, triangles) in [(300, 7), (600, DEPTH + 13)] {
+        // One chunk of triangles (the dense matrix from panels widened once) and several
+        // (panels widened per tile).
+        for (frames, triangles) in [(300, 7), (600, DEPTH + 13), (520, SINGLE_CHUNK + 40)] {
             let vectors = FrameVectors::new(random_strains(&mut rng, frames, triangles));
+            assert_eq!(
+                vectors.widened_frames().is_some(),
+                triangles <= SINGLE_CHUNK
+            );
             let dense = vectors.dense();
             for i in 0..vectors.blocks() {
                 for j in i..vectors.blocks() {
