@@ -387,8 +387,8 @@ impl FrameVectors {
     /// Every frame's values widened to `f64` and centred, frame after frame (M × N), when N
     /// fits one chunk of a tile's GEMM ([`chunk_depth`]): each block's panel is then widened
     /// once for the dense matrix instead of once per tile it takes part in (30 panels for
-    /// Face2's 15 off-diagonal tiles before). `None` for more triangles, whose M × N `f64` values would
-    /// take twice the strains' memory.
+    /// Face2's 15 off-diagonal tiles before). `None` for more triangles, whose M × N `f64`
+    /// values would take twice the strains' memory.
     fn widened_frames(&self) -> Option<Vec<f64>> {
         let n = self.triangles;
         if n > SINGLE_CHUNK {
