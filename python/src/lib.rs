@@ -496,24 +496,22 @@ fn segment<'py>(
         Ok(segmentation)
     })?;
     let json = segmentation.summary.to_json();
-    let analysis = segmentation.analysis;
-    // The analysis keeps upper triangles; the arrays are the full symmetric matrices.
-    let square = |matrix: Option<&deformseg::dissimilarity::symmetric::SymmetricMatrix>| {
+    // The analysis keeps upper triangles; the arrays are the full symmetric matrices,
+    // mirrored in place and handed to numpy without a copy.
+    let mut analysis = segmentation.analysis;
+    let square = |matrix: Option<deformseg::dissimilarity::symmetric::SymmetricMatrix>| {
         matrix
             .filter(|_| matrices)
             .map(|m| {
-                PyArray1::from_slice(py, m.to_square().as_slice())
-                    .reshape([m.size(), m.size()])
+                let size = m.size();
+                PyArray1::from_vec(py, m.into_square().into_row_major())
+                    .reshape([size, size])
                     .map(Bound::into_any)
             })
             .transpose()
     };
-    let frame = square(
-        analysis
-            .as_ref()
-            .and_then(|a| a.frame_dissimilarity.as_ref()),
-    )?;
-    let within = square(analysis.as_ref().and_then(|a| a.within_segment.as_ref()))?;
+    let frame = square(analysis.as_mut().and_then(|a| a.frame_dissimilarity.take()))?;
+    let within = square(analysis.as_mut().and_then(|a| a.within_segment.take()))?;
     let raw = analysis
         .as_ref()
         .and_then(|a| a.strains.as_ref())

@@ -64,6 +64,11 @@ impl SquareMatrix {
         self.values.iter().copied().fold(0.0, f64::max)
     }
 
+    /// All M² values, row-major, taken out of the matrix.
+    pub fn into_row_major(self) -> Vec<f64> {
+        self.values
+    }
+
     /// All M² values, row-major, mutable.
     pub fn as_mut_slice(&mut self) -> &mut [f64] {
         &mut self.values
