@@ -5,10 +5,12 @@
 
 use std::path::PathBuf;
 
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use deformseg::descriptor::normalise::{gaussian_normalise, population_std};
 use deformseg::dissimilarity::frame::FrameVectors;
-use deformseg::dissimilarity::within_segment::within_segment_dissimilarity;
+use deformseg::dissimilarity::within_segment::{
+    within_segment_dissimilarity, within_segment_in_place,
+};
 use deformseg::io::mesh_files::MeshFiles;
 use deformseg::io::obj;
 use deformseg::params::{MatrixPath, Params, ValidParams};
@@ -114,6 +116,15 @@ fn stages_of(c: &mut Criterion, name: &str, sequence: &dyn FrameSource) {
     let frame = vectors.dense();
     group.bench_function(BenchmarkId::new("5 D_s (eq. 3)", &label), |b| {
         b.iter(|| within_segment_dissimilarity(&frame))
+    });
+    // What the pipeline runs when D_f is not kept: D_s over D_f's storage (a fresh copy of
+    // D_f each run, made outside the timing).
+    group.bench_function(BenchmarkId::new("5 D_s (eq. 3) in place", &label), |b| {
+        b.iter_batched(
+            || frame.clone(),
+            within_segment_in_place,
+            BatchSize::LargeInput,
+        )
     });
     let within = within_segment_dissimilarity(&frame);
     let rho = params.theta1() * within.max();
