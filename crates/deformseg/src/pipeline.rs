@@ -235,14 +235,9 @@ pub fn normalise_descriptors(strains: StrainMatrix, params: &ValidParams) -> Nor
 fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result<()> {
     check_strain_memory(frames, triangles, params)?;
     if params.matrix_path(frames) == MatrixPath::Dense {
-        let what = if params.keep_frame_dissimilarity() {
-            format!("the dense matrices D_f and D_s of {frames} frames (16·M² bytes)")
-        } else {
-            format!("the dense matrix D_s of {frames} frames (8·M² bytes)")
-        };
-        params.check_memory(
-            what,
-            params.dense_bytes(frames),
+        check_dense_matrices(
+            frames,
+            params,
             "use --compute banded (the same segments in memory ∝ M); --theta1 auto, \
              --heatmap, --matrices and --report need the dense matrices",
         )?;
@@ -250,17 +245,23 @@ fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result
     Ok(())
 }
 
+/// Refuses the dense matrices `params` keep for M `frames` ([`ValidParams::dense_bytes`])
+/// over the memory budget, naming them.
+fn check_dense_matrices(frames: usize, params: &ValidParams, hint: &'static str) -> Result<()> {
+    let what = if params.keep_frame_dissimilarity() {
+        format!("the dense matrices D_f and D_s of {frames} frames (16·M² bytes)")
+    } else {
+        format!("the dense matrix D_s of {frames} frames (8·M² bytes)")
+    };
+    params.check_memory(what, params.dense_bytes(frames), hint)
+}
+
 /// Refuses the dense D_f and D_s of M `frames` (16·M² bytes), the pictures' matrices, over
 /// the memory budget, with `hint` saying what would fit. [`analyse`] checks what it computes
 /// itself; a caller that computes the pictures' matrices after other work (the automatic
 /// method's pictures) checks first.
 pub fn check_dense_memory(frames: usize, params: &ValidParams, hint: &'static str) -> Result<()> {
-    let pictures = params.dense_with_frame_dissimilarity();
-    params.check_memory(
-        format!("the dense matrices D_f and D_s of {frames} frames (16·M² bytes)"),
-        pictures.dense_bytes(frames),
-        hint,
-    )
+    check_dense_matrices(frames, &params.dense_with_frame_dissimilarity(), hint)
 }
 
 /// Refuses strains (4·M·N bytes per value a triangle has, twice when they are kept) over

@@ -399,23 +399,31 @@ impl FrameVectors {
             .par_chunks_mut(TILE * n.max(1))
             .enumerate()
             .for_each(|(block, out)| {
-                let mut panel = Vec::with_capacity(out.len());
-                self.widen(&self.block(block), 0, n, &mut panel);
-                out.copy_from_slice(&panel);
+                for (frame, values) in self.block(block).zip(out.chunks_exact_mut(n.max(1))) {
+                    values
+                        .iter_mut()
+                        .zip(self.centred(frame, 0, n))
+                        .for_each(|(value, centred)| *value = centred);
+                }
             });
         Some(widened)
     }
+
     /// Triangles `start..start + depth` of each frame in `frames`, widened to `f64` and
     /// centred (y = s̄ − mean), frame after frame.
     fn widen(&self, frames: &Range<usize>, start: usize, depth: usize, out: &mut Vec<f64>) {
-        let n = self.triangles;
-        let mean = &self.mean[start..start + depth];
-        debug_assert!(start + depth <= n);
         out.clear();
         for frame in frames.clone() {
-            let row = &self.values[self.chunk_offset(frame, start)..][..depth];
-            out.extend(row.iter().zip(mean).map(|(&v, m)| f64::from(v) - m));
+            out.extend(self.centred(frame, start, depth));
         }
+    }
+
+    /// Triangles `start..start + depth` of `frame`, widened to `f64` and centred.
+    fn centred(&self, frame: usize, start: usize, depth: usize) -> impl Iterator<Item = f64> + '_ {
+        debug_assert!(start + depth <= self.triangles);
+        let mean = &self.mean[start..start + depth];
+        let row = &self.values[self.chunk_offset(frame, start)..][..depth];
+        row.iter().zip(mean).map(|(&v, m)| f64::from(v) - m)
     }
 
     /// The largest D_f² of an off-diagonal tile, equal to the largest entry of
