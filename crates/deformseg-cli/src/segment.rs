@@ -355,11 +355,11 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
                 a.moved_to_rest
             );
         }
-        if a.moved_to_cuts > 0 {
+        if a.clips_back_to_back {
             out += &format!(
-                "{} boundaries moved to a cut, a frame where the animation jumps (clips back \
-                 to back)\n",
-                a.moved_to_cuts
+                "clips back to back: the boundaries are the frames where the animation jumps \
+                 ({} of them not found by the kernel's optimum)\n",
+                a.placed_at_cuts
             );
         }
     }

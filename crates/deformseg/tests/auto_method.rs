@@ -341,7 +341,7 @@ fn a_creature_s_cuts_are_found_at_its_boundaries_and_a_face_has_none() {
     let values = strain_values(&face);
     assert!(cuts(&values).is_empty());
     let without = KernelParams {
-        snap_to_cuts: false,
+        clips_at_cuts: false,
         ..KernelParams::default()
     };
     assert_eq!(
@@ -351,8 +351,8 @@ fn a_creature_s_cuts_are_found_at_its_boundaries_and_a_face_has_none() {
 }
 
 #[test]
-fn boundaries_moved_to_cuts_land_on_clip_changes() {
-    let test = "boundaries_moved_to_cuts_land_on_clip_changes";
+fn clips_back_to_back_are_cut_where_their_clips_change() {
+    let test = "clips_back_to_back_are_cut_where_their_clips_change";
     let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
         return;
     };
@@ -367,13 +367,38 @@ fn boundaries_moved_to_cuts_land_on_clip_changes() {
         };
         let clips = Crossfade::open(&path, &config, &[]).unwrap();
         let truth = clips.boundaries();
-        let snapped = run(&clips, Descriptor::Strain);
+        let run = run(&clips, Descriptor::Strain);
+        let found = &run.found;
+        assert!(found.clips_back_to_back, "seed {seed}");
+        // A clip's own animation can jump too, and a clip can end in the pose the next one
+        // begins in: nearly every boundary, not every one, is a clip change.
+        let on_truth = |from: &[usize], to: &[usize]| {
+            from.iter()
+                .filter(|b| to.iter().any(|t| t.abs_diff(**b) <= 1))
+                .count()
+        };
+        let (boundaries, count) = (&found.boundaries, found.boundaries.len());
+        assert!(
+            on_truth(boundaries, &truth) + 1 >= count,
+            "seed {seed}: {boundaries:?} against {truth:?}"
+        );
+        assert!(
+            on_truth(&truth, boundaries) + 1 >= truth.len(),
+            "seed {seed}: {boundaries:?} against {truth:?}"
+        );
+        assert_eq!(found.strengths.len(), count - 1);
+        assert!(
+            found.strengths.iter().all(|&s| s > 0.0),
+            "{:?}",
+            found.strengths
+        );
+        // Without the step, the kernel's optimum alone measures worse.
         let params = KernelParams {
-            snap_to_cuts: false,
-            ..snapped.kernel
+            clips_at_cuts: false,
+            ..run.kernel
         };
         let rotation = Params {
-            descriptor: snapped.descriptor,
+            descriptor: run.descriptor,
             ..Params::default()
         }
         .validate()
@@ -381,32 +406,9 @@ fn boundaries_moved_to_cuts_land_on_clip_changes() {
         let values = normalised_descriptors(&clips, &Reference::Frame(0), &rotation, &Silent)
             .unwrap()
             .values;
-        let unsnapped = segment(&values, &params);
-        let found = &snapped.found;
-        assert!(found.moved_to_cuts > 0, "seed {seed}");
-        assert_eq!(found.boundaries.len(), unsnapped.boundaries.len());
-        // A clip's own animation can jump too, so most moves, not every one, land on a clip
-        // start.
-        let moves: Vec<(usize, usize)> = unsnapped
-            .boundaries
-            .iter()
-            .zip(&found.boundaries)
-            .filter(|(before, moved)| before != moved)
-            .map(|(&before, &moved)| (before, moved))
-            .collect();
-        let landed = moves
-            .iter()
-            .filter(|(_, moved)| truth.iter().any(|t| t.abs_diff(*moved) <= 1))
-            .count();
-        assert!(
-            landed * 2 > moves.len(),
-            "seed {seed}: {moves:?} against {truth:?}"
-        );
+        let optimum = segment(&values, &params);
         let f1 = |b: &[usize]| score(b, &truth, clips.frame_count(), 3).f1;
-        assert!(
-            f1(&found.boundaries) > f1(&unsnapped.boundaries),
-            "seed {seed}"
-        );
+        assert!(f1(boundaries) > f1(&optimum.boundaries), "seed {seed}");
     }
 }
 
@@ -518,7 +520,7 @@ fn the_penalised_route_and_the_table_of_every_k_give_one_segmentation() {
             let params = KernelParams {
                 embedding,
                 off_rest: None,
-                snap_to_cuts: false,
+                clips_at_cuts: false,
                 ..KernelParams::for_descriptor(descriptor)
             };
             let direct = segment(&values, &params);
@@ -549,7 +551,7 @@ fn a_penalised_optimum_over_k_max_is_capped_as_the_table_caps_it() {
         penalty: Penalty::PerSegment(1e-4),
         max_segments_per_frame: 0.01,
         off_rest: None,
-        snap_to_cuts: false,
+        clips_at_cuts: false,
         transition_ratio: 0.0,
         ..KernelParams::default()
     };

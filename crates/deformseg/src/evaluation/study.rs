@@ -45,7 +45,7 @@ use crate::segmenter::kernel::penalty::{PathStep, PenalisedPath, Penalty};
 use crate::segmenter::kernel::penalty_features::PenaltyFeatures;
 use crate::segmenter::kernel::slope_heuristic::PenaltyShape;
 use crate::segmenter::kernel::{
-    KernelParams, KernelSegmentation, KernelTable, first_pass, in_chunks, segment, snapped,
+    KernelParams, KernelSegmentation, KernelTable, at_cuts, first_pass, in_chunks, segment,
 };
 use crate::segmenter::paper::consensus::persistent_boundaries;
 
@@ -100,7 +100,8 @@ fn one_embedding_index() -> usize {
     shipped_index() + 2
 }
 
-/// The index of the shipped configuration with no boundary moved to a cut, last.
+/// The index of the shipped configuration without step 8 (clips back to back not cut at
+/// their cuts), last.
 fn without_cuts_index() -> usize {
     shipped_index() + 3
 }
@@ -131,7 +132,7 @@ struct Measured {
     intervals: Vec<ThetaInterval>,
     /// Boundaries per (embedding, ratio, penalty) ([`kernel_index`]), then the shipped
     /// configuration's, then the shipped configuration's without placement at rest, then
-    /// its on one embedding for every sequence, then its with no boundary moved to a cut
+    /// its on one embedding for every sequence, then its without step 8 (cuts)
     /// ([`shipped_runs`]).
     kernel: Vec<Vec<usize>>,
     /// Whether the shipped first pass's boundaries stand (they pass through rest), so that
@@ -376,7 +377,7 @@ pub fn run_on(
             &|m| shipped_run(m, one_embedding_index()),
         ));
         candidates.push(table(
-            "auto, as shipped but no boundary moved to a cut".into(),
+            "auto, as shipped but clips back to back not cut at their cuts".into(),
             &|m| shipped_run(m, without_cuts_index()),
         ));
         if descriptor == Descriptor::Strain {
@@ -549,15 +550,15 @@ fn second_pass_alone(
         }
         _ => {
             let unsnapped = KernelParams {
-                snap_to_cuts: false,
+                clips_at_cuts: false,
                 ..second
             };
             let stands = first_pass(normalised, shipped).is_ok();
             (stands, segment(normalised, &unsnapped).boundaries)
         }
     };
-    let snapped_found = snapped(normalised, &second, &found).0;
-    (stands, [snapped_found, found])
+    let at_clip_cuts = at_cuts(normalised, &second, &found).unwrap_or_else(|| found.clone());
+    (stands, [at_clip_cuts, found])
 }
 
 /// The shipped method's boundaries, without placement at rest, and on its first embedding
@@ -574,7 +575,7 @@ fn shipped_runs(
         ..*shipped
     };
     let without_cuts = KernelParams {
-        snap_to_cuts: false,
+        clips_at_cuts: false,
         ..*shipped
     };
     if whole.is_empty() {
@@ -586,7 +587,9 @@ fn shipped_runs(
             .map(|params| segment(normalised, params).boundaries);
     }
     let [placed, unplaced, one] = composed(shipped, whole);
-    let snap = |boundaries: &[usize]| snapped(normalised, shipped, boundaries).0;
+    let snap = |boundaries: &[usize]| {
+        at_cuts(normalised, shipped, boundaries).unwrap_or_else(|| boundaries.to_vec())
+    };
     [snap(&placed), snap(&unplaced), snap(&one), placed]
 }
 

@@ -123,8 +123,13 @@ pub struct AutoParameters {
     /// the rest between them (0: none, or the sequence's boundaries do not pass through
     /// rest).
     pub moved_to_rest: usize,
-    /// Boundaries moved to a cut, a frame where the animation jumps (clips back to back).
-    pub moved_to_cuts: usize,
+    /// Whether the sequence was taken for clips joined back to back (most of the optimum's
+    /// boundaries at cuts, frames where the animation jumps) and given its cuts for
+    /// boundaries.
+    pub clips_back_to_back: bool,
+    /// Of those boundaries, how many the optimum had not put within 3 frames of them (0 for
+    /// any other sequence).
+    pub placed_at_cuts: usize,
 }
 
 /// A reference as JSON: a number for a frame, a string for a file.
@@ -234,7 +239,8 @@ impl Summary {
             chunk_frames: found.chunk_frames,
             rest_placement: kernel.rest_placement,
             moved_to_rest: found.moved_to_rest,
-            moved_to_cuts: found.moved_to_cuts,
+            clips_back_to_back: found.clips_back_to_back,
+            placed_at_cuts: found.placed_at_cuts,
         });
         summary.notices = run.notices.clone();
         summary

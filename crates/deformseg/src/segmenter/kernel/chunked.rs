@@ -82,7 +82,8 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
         decimation: 1,
         chunk_frames: length,
         moved_to_rest,
-        moved_to_cuts: 0,
+        clips_back_to_back: false,
+        placed_at_cuts: 0,
         embedding: params.embedding,
         through_rest,
     }
@@ -159,8 +160,8 @@ fn bandwidth(embedded: &StrainMatrix, params: &KernelParams) -> f64 {
 
 /// The strength of boundary `i` ([`super::strengths`]) on its neighbouring segments, each cut
 /// to at most `length / 2` frames from it, so that a segment of 50,000 frames costs no
-/// 50,000² kernel.
-fn local_strength(
+/// 50,000² kernel: exact when both are shorter.
+pub(crate) fn local_strength(
     embedded: &StrainMatrix,
     boundaries: &[usize],
     i: usize,

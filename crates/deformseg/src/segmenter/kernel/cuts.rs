@@ -1,23 +1,30 @@
-//! Cuts: frames where the animation jumps, and boundaries moved to them.
+//! Cuts: frames where the animation jumps, and clips back to back segmented at them.
 //!
 //! Clips joined back to back with no crossfade (a glTF's animations one after another, takes
 //! concatenated) jump from the last pose of one to the first of the next in one frame. The
-//! kernel's optimal partition sees the two clips' frames, not that frame, so its boundary
-//! can land several frames inside either clip (where a clip's own motion changes, it is
-//! drawn there). A cut is a frame t whose step from t − 1, ‖s̄_t − s̄_{t−1}‖ on the
+//! kernel's optimal partition sees the two clips' frames, not that frame: its boundary can
+//! land several frames inside either clip (where a clip's own motion changes), a clip whose
+//! motion varies (a dance) is cut in pieces, and two clips that differ little (an idle and a
+//! head shake) are joined. A cut is a frame t whose step from t − 1, ‖s̄_t − s̄_{t−1}‖ on the
 //! normalised descriptors, is more than [`CUT_RATIO`] times every other step within
 //! [`CUT_WINDOW`] frames and the median step of the sequence: smooth motion, even fast,
 //! changes little from one frame to the next, and a crossfade spreads its change over many.
-//! A sequence with cuts at no fewer than [`CUT_SHARE`] of its boundaries is taken for clips
-//! joined back to back (a crossfaded one jumps only where a short clip loops without a seamless
-//! loop, now and then). Then each cut takes the found boundary nearest it, if that is within
-//! [`SNAP_REACH`] frames and not itself on a cut. Nothing is added or removed: the penalty's
-//! number of segments stands.
 //!
-//! The constants were chosen on the development split (docs/method.md, step 10): RobotExpressive
-//! and Fox clips back to back in shuffled orders, and every other family, where they move
-//! nothing: there the crossfaded characters have cuts at 12–25 % of their boundaries, the
-//! clips back to back at 40–100 %.
+//! A sequence is taken for clips back to back when the kernel and the jumps agree on where
+//! clips change: at least [`CLIP_SHARE`] of the optimum's boundaries after frame 0 lie within
+//! [`CUT_NEAR`] frames of a cut, and at least [`CUT_AGREEMENT`] of the cuts within as many
+//! frames of one of those boundaries. (A crossfaded sequence jumps only now and then, where a
+//! short clip loops without a seamless loop, and few of its boundaries are there; noise can
+//! jump anywhere, and few of its jumps are at boundaries.) Its
+//! boundaries are then its cuts, each at least the least segment length from the one before
+//! and from the end: the clips themselves ([`boundaries_at_cuts`]).
+//!
+//! The constants were chosen on the development split (docs/method.md, step 10):
+//! RobotExpressive's clips back to back in shuffled orders, where 53–71 % of the optimum's
+//! boundaries are within 3 frames of a cut and 46–77 % of the cuts within 3 frames of a
+//! boundary, against 0–8 % of the boundaries for the crossfaded characters and none for
+//! faces; a creature whose actions change within one frame has its boundaries at cuts too
+//! (6 of 6, and 6 of its 7 cuts), and keeps them.
 
 use rayon::prelude::*;
 
@@ -29,12 +36,17 @@ pub const CUT_RATIO: f64 = 2.0;
 /// Frames each side whose steps a cut's must exceed.
 pub const CUT_WINDOW: usize = 3;
 
-/// Frames at most by which a boundary moves to a cut.
-pub const SNAP_REACH: usize = 40;
+/// Frames within which a boundary of the optimum and a cut count as at one place.
+pub const CUT_NEAR: usize = 3;
 
-/// The least number of cuts, as a share of the boundaries found after frame 0, for a
-/// sequence to be taken for clips back to back.
-pub const CUT_SHARE: f64 = 1.0 / 3.0;
+/// The least share of the optimum's boundaries after frame 0 within [`CUT_NEAR`] frames of a
+/// cut for a sequence to be taken for clips back to back.
+pub const CLIP_SHARE: f64 = 0.5;
+
+/// The least share of the cuts within [`CUT_NEAR`] frames of a boundary of the optimum for a
+/// sequence to be taken for clips back to back: noise whose steps jump here and there is
+/// not, whatever the optimum's few boundaries.
+pub const CUT_AGREEMENT: f64 = 1.0 / 3.0;
 
 /// The frames t ≥ 1 of `values` (M × N) into which the step is a cut, in order.
 ///
@@ -86,41 +98,51 @@ fn steps(values: &StrainMatrix) -> Vec<f64> {
         .collect()
 }
 
-/// `boundaries` (sorted, from 0) of `frames` frames with, for each of `cuts` (sorted) in order, the
-/// boundary nearest it moved there when it is within [`SNAP_REACH`], is not frame 0 nor
-/// already on a cut, and no segment becomes shorter than `min_length`; and how many moved.
-/// Unchanged when the cuts are fewer than [`CUT_SHARE`] of the boundaries after frame 0.
+/// Whether a sequence whose optimal partition starts at `boundaries` (sorted, from 0) and
+/// whose cuts are `cuts` (sorted) is taken for clips back to back: the two agree, at least
+/// [`CLIP_SHARE`] of the boundaries after frame 0 within [`CUT_NEAR`] frames of a cut, and at
+/// least [`CUT_AGREEMENT`] of the cuts within [`CUT_NEAR`] frames of such a boundary.
 ///
 /// ```
-/// use deformseg::segmenter::kernel::cuts::snap_to_cuts;
-/// assert_eq!(snap_to_cuts(&[0, 40, 90], &[45, 200], 300, 2), (vec![0, 45, 90], 1));
+/// use deformseg::segmenter::kernel::cuts::clips_back_to_back;
+/// assert!(clips_back_to_back(&[0, 41, 90, 150], &[40, 120, 152]));
+/// assert!(!clips_back_to_back(&[0, 41, 90, 150], &[40]));
+/// // Noise whose steps jump here and there, and one real change among them.
+/// assert!(!clips_back_to_back(&[0, 60], &[7, 13, 20, 26, 33, 60, 65, 72]));
 /// ```
-pub fn snap_to_cuts(
-    boundaries: &[usize],
-    cuts: &[usize],
-    frames: usize,
-    min_length: usize,
-) -> (Vec<usize>, usize) {
-    let mut out = boundaries.to_vec();
-    let mut moved = 0;
-    let inner = boundaries.len().saturating_sub(1);
-    if (cuts.len() as f64) < CUT_SHARE * inner as f64 {
-        return (out, 0);
-    }
+pub fn clips_back_to_back(boundaries: &[usize], cuts: &[usize]) -> bool {
+    let inner = boundaries.get(1..).unwrap_or_default();
+    let share = |of: &[usize], near: &[usize]| {
+        let close = of.iter().filter(|&&frame| near_one_of(frame, near)).count();
+        close as f64 / of.len().max(1) as f64
+    };
+    !inner.is_empty() && share(inner, cuts) >= CLIP_SHARE && share(cuts, inner) >= CUT_AGREEMENT
+}
+
+/// Whether one of `frames` (sorted) lies within [`CUT_NEAR`] frames of `frame`.
+fn near_one_of(frame: usize, frames: &[usize]) -> bool {
+    let first = frames.partition_point(|&other| other + CUT_NEAR < frame);
+    frames
+        .get(first)
+        .is_some_and(|&other| other.abs_diff(frame) <= CUT_NEAR)
+}
+
+/// The boundaries of clips back to back of `frames` frames: 0, then each of `cuts` (sorted)
+/// at least `min_length` frames after the boundary before it and before the end.
+///
+/// ```
+/// use deformseg::segmenter::kernel::cuts::boundaries_at_cuts;
+/// assert_eq!(boundaries_at_cuts(&[1, 40, 41, 90, 99], 100, 2), vec![0, 40, 90]);
+/// ```
+pub fn boundaries_at_cuts(cuts: &[usize], frames: usize, min_length: usize) -> Vec<usize> {
+    let mut boundaries = vec![0];
     for &cut in cuts {
-        let Some(i) = (1..out.len()).min_by_key(|&i| out[i].abs_diff(cut)) else {
-            break;
-        };
-        let before = out[i - 1];
-        let after = out.get(i + 1).copied().unwrap_or(frames);
-        let fits = cut >= before + min_length && cut + min_length <= after;
-        let on_a_cut = cuts.binary_search(&out[i]).is_ok();
-        if out[i] != cut && out[i].abs_diff(cut) <= SNAP_REACH && !on_a_cut && fits {
-            out[i] = cut;
-            moved += 1;
+        let previous = boundaries[boundaries.len() - 1];
+        if cut >= previous + min_length && cut + min_length <= frames {
+            boundaries.push(cut);
         }
     }
-    (out, moved)
+    boundaries
 }
 
 #[cfg(test)]
@@ -128,26 +150,25 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_boundary_already_on_a_cut_stays() {
-        assert_eq!(snap_to_cuts(&[0, 40], &[40, 45], 100, 2), (vec![0, 40], 0));
+    fn a_boundary_counts_as_on_a_cut_within_three_frames_either_side() {
+        assert!(near_one_of(43, &[10, 40]));
+        assert!(near_one_of(37, &[40, 90]));
+        assert!(!near_one_of(44, &[40, 48]));
+        assert!(!near_one_of(5, &[]));
     }
 
     #[test]
-    fn no_segment_becomes_shorter_than_the_least_length() {
-        assert_eq!(
-            snap_to_cuts(&[0, 10, 12], &[11], 20, 2),
-            (vec![0, 10, 12], 0)
-        );
-    }
-
-    #[test]
-    fn a_few_cuts_among_many_boundaries_move_nothing() {
+    fn a_few_boundaries_at_cuts_among_many_are_no_clips_back_to_back() {
         let boundaries = [0, 30, 60, 90, 120];
-        assert_eq!(
-            snap_to_cuts(&boundaries, &[33], 150, 2),
-            (boundaries.to_vec(), 0)
-        );
-        assert_eq!(snap_to_cuts(&boundaries, &[33, 62], 150, 2).1, 2);
+        assert!(!clips_back_to_back(&boundaries, &[33]));
+        assert!(clips_back_to_back(&boundaries, &[33, 62]));
+        assert!(!clips_back_to_back(&[0], &[33, 62]));
+    }
+
+    #[test]
+    fn no_clip_is_shorter_than_the_least_length() {
+        assert_eq!(boundaries_at_cuts(&[1, 2, 5, 6, 9], 10, 2), vec![0, 2, 5]);
+        assert_eq!(boundaries_at_cuts(&[], 10, 2), vec![0]);
     }
 
     #[test]

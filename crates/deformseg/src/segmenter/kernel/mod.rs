@@ -17,8 +17,9 @@
 //! 7. a strength for each boundary: how much the total cost would grow if it were removed
 //!    and its two segments joined, C(a, c) − C(a, b) − C(b, c), in the kernel's units (frames
 //!    for the Gaussian kernel);
-//! 8. each boundary near a cut, a frame where the animation jumps (clips back to back), moved
-//!    to it ([`cuts`]; its strength is the one it had before).
+//! 8. a sequence whose boundaries mostly lie at cuts, frames where the animation jumps, taken
+//!    for clips back to back and given its cuts for boundaries, with their strengths
+//!    ([`cuts`]).
 //!
 //! Sequences longer than [`KernelParams::dp_frames`] are segmented chunk by chunk on every
 //! frame when the penalty is per segment ([`chunked`]); with the slope heuristic, which
@@ -44,6 +45,8 @@ use crate::descriptor::Descriptor;
 use crate::descriptor::strain::StrainMatrix;
 use crate::dissimilarity::frame::frame_dissimilarity;
 use crate::dissimilarity::matrix::SquareMatrix;
+use chunked::local_strength;
+use cuts::CUT_NEAR;
 use embedding::Embedding;
 use gram::{KernelKind, into_kernel, median_distance};
 use partition::{Partitions, segment_cost};
@@ -53,6 +56,7 @@ use penalty::{
     penalty_path,
 };
 use penalty_features::PenaltyFeatures;
+use rayon::prelude::*;
 use slope_heuristic::Selection;
 
 /// The kernel segmenter's settings; the defaults are those `--method auto` ships, chosen on
@@ -98,9 +102,9 @@ pub struct KernelParams {
     /// joints, and about which axis the strain does not say. Off when the user asked for
     /// strain by name.
     pub rotation_off_rest: bool,
-    /// Whether a boundary near a cut, a frame where the animation jumps, is moved to it
-    /// ([`cuts`]).
-    pub snap_to_cuts: bool,
+    /// Whether a sequence taken for clips back to back (most boundaries at cuts, frames where
+    /// the animation jumps) is given its cuts for boundaries ([`cuts`]).
+    pub clips_at_cuts: bool,
 }
 
 /// The second pass of [`segment`], for a sequence whose first boundaries do not pass
@@ -159,7 +163,7 @@ impl KernelParams {
             }),
             rotation_for_rigid_parts: true,
             rotation_off_rest: true,
-            snap_to_cuts: true,
+            clips_at_cuts: true,
         }
     }
 
@@ -172,8 +176,8 @@ impl KernelParams {
     /// use deformseg::segmenter::kernel::KernelParams;
     /// use deformseg::segmenter::kernel::penalty::Penalty;
     /// let rotation = KernelParams::for_descriptor(Descriptor::Rotation);
-    /// let strain = KernelParams { snap_to_cuts: false, ..KernelParams::default() };
-    /// assert_eq!(strain.for_rigid_parts(), KernelParams { snap_to_cuts: false, ..rotation });
+    /// let strain = KernelParams { clips_at_cuts: false, ..KernelParams::default() };
+    /// assert_eq!(strain.for_rigid_parts(), KernelParams { clips_at_cuts: false, ..rotation });
     /// let by_hand = KernelParams::default().with_penalty(Penalty::PerSegment(5.0));
     /// assert_eq!(by_hand.for_rigid_parts(), by_hand);
     /// ```
@@ -290,8 +294,12 @@ pub struct KernelSegmentation {
     pub moved_to_rest: usize,
     /// The embedding these boundaries were found with.
     pub embedding: Embedding,
-    /// Boundaries moved to a cut ([`cuts`]); 0 when the step is off or none is near one.
-    pub moved_to_cuts: usize,
+    /// Whether the sequence was taken for clips back to back, its boundaries its cuts
+    /// ([`cuts`]); false when the step is off.
+    pub clips_back_to_back: bool,
+    /// Of the boundaries of clips back to back, those the optimal partition had not put
+    /// within [`cuts::CUT_NEAR`] frames of them; 0 for any other sequence.
+    pub placed_at_cuts: usize,
     /// Whether the boundaries found with [`KernelParams::embedding`] pass through rest
     /// ([`rest_placement::pass_through_rest`]); false when no size was measured.
     pub through_rest: bool,
@@ -316,34 +324,58 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams) -> KernelSegmen
     with_cuts(normalised, params, segment_anywhere(normalised, params))
 }
 
-/// `found` after step 8: its boundaries near a cut moved to it ([`snapped`]).
+/// `found` after step 8: the cuts for boundaries when the sequence is taken for clips back
+/// to back ([`at_cuts`]), each with its strength on the kernel `found` was found with.
 fn with_cuts(
     normalised: &StrainMatrix,
     params: &KernelParams,
     mut found: KernelSegmentation,
 ) -> KernelSegmentation {
-    (found.boundaries, found.moved_to_cuts) = snapped(normalised, params, &found.boundaries);
+    let Some(boundaries) = at_cuts(normalised, params, &found.boundaries) else {
+        return found;
+    };
+    let frames = normalised.frames();
+    // A whole sequence's strengths on its whole segments, as step 7 has them; a long one's
+    // on at most half a chunk either side, as its chunks have them.
+    let window = if in_chunks(frames, params) {
+        params.dp_frames.max(8)
+    } else {
+        2 * frames
+    };
+    let embedded = found.embedding.view(normalised);
+    found.strengths = (1..boundaries.len())
+        .into_par_iter()
+        .map(|i| local_strength(&embedded, &boundaries, i, window, params, found.bandwidth))
+        .collect();
+    found.placed_at_cuts = boundaries[1..]
+        .iter()
+        .filter(|&&boundary| {
+            !found
+                .boundaries
+                .iter()
+                .any(|b| b.abs_diff(boundary) <= CUT_NEAR)
+        })
+        .count();
+    found.boundaries = boundaries;
+    found.clips_back_to_back = true;
     found
 }
 
-/// `boundaries` (of `normalised`'s frames) with those near a cut moved to it, when `params`
-/// ask for it ([`cuts`]), and how many moved: step 8, for any boundaries found as
-/// [`segment`] finds them.
-pub fn snapped(
+/// Step 8 on `boundaries` (of `normalised`'s frames, as [`segment`] finds them before it):
+/// the boundaries of clips back to back, the sequence's cuts, when `params` ask for the step
+/// and the sequence is taken for clips back to back ([`cuts::clips_back_to_back`]); `None`
+/// when the boundaries stand.
+pub fn at_cuts(
     normalised: &StrainMatrix,
     params: &KernelParams,
     boundaries: &[usize],
-) -> (Vec<usize>, usize) {
-    if !params.snap_to_cuts {
-        return (boundaries.to_vec(), 0);
+) -> Option<Vec<usize>> {
+    if !params.clips_at_cuts {
+        return None;
     }
-    let frames = normalised.frames();
-    cuts::snap_to_cuts(
-        boundaries,
-        &cuts::cuts(normalised),
-        frames,
-        params.min_length,
-    )
+    let cuts = cuts::cuts(normalised);
+    cuts::clips_back_to_back(boundaries, &cuts)
+        .then(|| cuts::boundaries_at_cuts(&cuts, normalised.frames(), params.min_length))
 }
 
 /// [`segment`] before step 8.
@@ -611,7 +643,8 @@ impl Optimum<'_> {
             decimation: 1,
             chunk_frames: 0,
             moved_to_rest: 0,
-            moved_to_cuts: 0,
+            clips_back_to_back: false,
+            placed_at_cuts: 0,
             embedding,
             through_rest: false,
         }
@@ -724,4 +757,60 @@ pub(crate) fn strengths(kernel: &SquareMatrix, boundaries: &[usize]) -> Vec<f64>
             (joined - segment_cost(kernel, a, b) - segment_cost(kernel, b, c)).max(0.0)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Four clips of 40 frames back to back, 3 values per frame: each sways smoothly about a
+    /// pose of its own and jumps to the next; the third's pose is the second's moved a
+    /// little, so that the kernel alone may join them.
+    fn clips_back_to_back() -> StrainMatrix {
+        let poses = [
+            [0.9, 0.2, 0.5],
+            [0.3, 0.8, 0.4],
+            [0.33, 0.8, 0.43],
+            [0.6, 0.5, 0.9],
+        ];
+        let values = (0..160)
+            .flat_map(|frame: usize| {
+                let sway = 0.01 * (frame as f32 * 0.3).sin();
+                poses[frame / 40].map(|value| value + sway)
+            })
+            .collect();
+        StrainMatrix::from_frame_major(160, 3, values)
+    }
+
+    #[test]
+    fn clips_back_to_back_get_their_cuts_with_the_strengths_of_the_whole_kernel() {
+        let values = clips_back_to_back();
+        let params = KernelParams::default();
+        let found = segment(&values, &params);
+        assert!(found.clips_back_to_back);
+        assert_eq!(found.boundaries, vec![0, 40, 80, 120]);
+        // Two routes to the strengths: each boundary's two segments alone, and the kernel
+        // of every frame.
+        let view = found.embedding.view(&values);
+        let distances = frame_dissimilarity(&view);
+        let kernel = into_kernel(distances, params.kernel, found.bandwidth);
+        let whole = strengths(&kernel, &found.boundaries);
+        assert_eq!(found.strengths.len(), whole.len());
+        for (alone, all) in found.strengths.iter().zip(&whole) {
+            assert!(
+                (alone - all).abs() <= 1e-9 * all.max(1.0),
+                "{alone} against {all}"
+            );
+        }
+        let off = KernelParams {
+            clips_at_cuts: false,
+            ..params
+        };
+        // The kernel alone joins the two clips that differ little; the cut between them
+        // is placed.
+        let optimum = segment(&values, &off);
+        assert!(!optimum.clips_back_to_back);
+        assert_eq!(optimum.boundaries, vec![0, 40, 120]);
+        assert_eq!(found.placed_at_cuts, 1);
+    }
 }
