@@ -332,7 +332,8 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
     }
     if let Some(a) = &summary.auto {
         out += &format!(
-            "{} segments chosen of at most {} ({} kernel on {}, bandwidth {:.4}, penalty {})\n",
+            "{} segments in the kernel's optimum, of at most {} ({} kernel on {}, bandwidth \
+             {:.4}, penalty {})\n",
             a.chosen_segments,
             a.max_segments,
             a.kernel.name(),
