@@ -549,12 +549,12 @@ fn second_pass_alone(
             (placed.through_rest, again.boundaries.clone())
         }
         _ => {
-            let unsnapped = KernelParams {
+            let without_cuts = KernelParams {
                 clips_at_cuts: false,
                 ..second
             };
             let stands = first_pass(normalised, shipped).is_ok();
-            (stands, segment(normalised, &unsnapped).boundaries)
+            (stands, segment(normalised, &without_cuts).boundaries)
         }
     };
     let at_clip_cuts = at_cuts(normalised, &second, &found).unwrap_or_else(|| found.clone());
@@ -587,10 +587,15 @@ fn shipped_runs(
             .map(|params| segment(normalised, params).boundaries);
     }
     let [placed, unplaced, one] = composed(shipped, whole);
-    let snap = |boundaries: &[usize]| {
+    let with_cuts = |boundaries: &[usize]| {
         at_cuts(normalised, shipped, boundaries).unwrap_or_else(|| boundaries.to_vec())
     };
-    [snap(&placed), snap(&unplaced), snap(&one), placed]
+    [
+        with_cuts(&placed),
+        with_cuts(&unplaced),
+        with_cuts(&one),
+        placed,
+    ]
 }
 
 /// The shipped method's boundaries before step 8 (cuts), without placement at rest, and on
