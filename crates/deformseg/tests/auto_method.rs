@@ -25,6 +25,7 @@ use deformseg::synth::crossfade::{Crossfade, CrossfadeConfig};
 use deformseg::synth::deformation_transfer::transfer;
 use deformseg::synth::face::{Face, FaceConfig};
 use deformseg::synth::{Animation, BodyPlan, SynthConfig, creature};
+use std::path::Path;
 
 fn run(source: &dyn FrameSource, descriptor: Descriptor) -> auto::AutoRun {
     let params = Params {
@@ -358,14 +359,7 @@ fn clips_back_to_back_are_cut_where_their_clips_change() {
     };
     // Clips back to back in orders outside both splits of the corpus.
     for seed in [2004, 2005] {
-        let config = CrossfadeConfig {
-            seed,
-            min_crossfade_seconds: 0.0,
-            max_crossfade_seconds: 0.0,
-            min_clip_seconds: 0.0,
-            ..CrossfadeConfig::default()
-        };
-        let clips = Crossfade::open(&path, &config, &[]).unwrap();
+        let clips = back_to_back(&path, seed, 30.0);
         let truth = clips.boundaries();
         let run = run(&clips, Descriptor::Strain);
         let found = &run.found;
@@ -410,6 +404,39 @@ fn clips_back_to_back_are_cut_where_their_clips_change() {
         let f1 = |b: &[usize]| score(b, &truth, clips.frame_count(), 3).f1;
         assert!(f1(boundaries) > f1(&optimum.boundaries), "seed {seed}");
     }
+}
+
+/// RobotExpressive's clips back to back in the order of `seed`, sampled at `fps`.
+fn back_to_back(path: &Path, seed: u64, fps: f64) -> Crossfade {
+    let config = CrossfadeConfig {
+        seed,
+        fps,
+        min_crossfade_seconds: 0.0,
+        max_crossfade_seconds: 0.0,
+        min_clip_seconds: 0.0,
+    };
+    Crossfade::open(path, &config, &[]).unwrap()
+}
+
+#[test]
+fn clips_back_to_back_at_60_fps_are_still_taken_for_clips() {
+    // At 60 fps the optimum cut this order into 22 segments, only 10 of its 21 boundaries
+    // at a cut, and a bar of half its boundaries missed the clips (F1 0.59).
+    let test = "clips_back_to_back_at_60_fps_are_still_taken_for_clips";
+    let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
+        return;
+    };
+    let clips = back_to_back(&path, 2004, 60.0);
+    let found = run(&clips, Descriptor::Strain).found;
+    assert!(found.clips_back_to_back);
+    let f1 = score(
+        &found.boundaries,
+        &clips.boundaries(),
+        clips.frame_count(),
+        3,
+    )
+    .f1;
+    assert!(f1 > 0.9, "{f1}: {:?}", found.boundaries);
 }
 
 /// The creature moved rigidly as a whole: a rotation about a tilted axis and a translation,

@@ -25,7 +25,7 @@ fn larger(a: f64, b: f64) -> f64 {
 ///
 /// The square [p, q]² is the square [p + 1, q]² and row p's pairs (p, n), n in (p, q], so
 /// D_s(p, q) = max(D_s(p + 1, q), P_p(q)) with P_p(q) = max over n in (p, q] of D_f(p, n),
-/// a running maximum along row p. Rows are computed from the last up, [`ROWS`] at a time:
+/// a running maximum along row p. Rows are computed from the last up, eight at a time:
 /// their running maxima together, then each row's maximum with the row below, which
 /// vectorises, while the rows are still in the cache: one pass over the matrix.
 ///

@@ -2,7 +2,7 @@
 //!
 //! Four families, each sequence generated with its truth:
 //!
-//! - **creatures** ([`crate::synth::creature`]): three body plans; transitions from cuts (1
+//! - **creatures** ([`crate::synth::creature()`]): three body plans; transitions from cuts (1
 //!   frame) to 1 s, speed changes within actions, vertex noise of 0–1 mm, 24–120 fps;
 //! - **faces** ([`crate::synth::face`]): expressions ramping up and down without holds, up to
 //!   1,500 frames and 40 segments, with and without overlap;

@@ -123,8 +123,8 @@ pub struct AutoParameters {
     /// the rest between them (0: none, or the sequence's boundaries do not pass through
     /// rest).
     pub moved_to_rest: usize,
-    /// Whether the sequence was taken for clips joined back to back (most of the optimum's
-    /// boundaries at cuts, frames where the animation jumps) and given its cuts for
+    /// Whether the sequence was taken for clips joined back to back (the optimum's boundaries
+    /// and its cuts, frames where the animation jumps, agree) and given its cuts for
     /// boundaries.
     pub clips_back_to_back: bool,
     /// Of those boundaries, how many the optimum had not put within 3 frames of them (0 for

@@ -11,7 +11,7 @@
 //! at a chunk's edge: each chunk sees one segment there and has no boundary to keep.
 //!
 //! Time O(M / L · L²) for chunks of L frames (each chunk's penalised optimum directly,
-//! [`super::penalised_starts`]), memory O(L²) per thread, whatever M:
+//! as [`super::penalised_partition::penalised_partition()`] finds it), memory O(L²) per thread, whatever M:
 //! 10⁵ frames of short segments are segmented at full resolution, where every r-th frame
 //! would lose every segment shorter than r.
 

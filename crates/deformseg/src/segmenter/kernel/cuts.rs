@@ -40,8 +40,10 @@ pub const CUT_WINDOW: usize = 3;
 pub const CUT_NEAR: usize = 3;
 
 /// The least share of the optimum's boundaries after frame 0 within [`CUT_NEAR`] frames of a
-/// cut for a sequence to be taken for clips back to back.
-pub const CLIP_SHARE: f64 = 0.5;
+/// cut for a sequence to be taken for clips back to back. A third, not a half: at 60 or 120
+/// fps the per-segment penalty (in frames) lets the optimum cut more pieces, and fewer of
+/// its boundaries lie at cuts (a half missed 4 of 7 clip orders at 60 fps and all 7 at 120).
+pub const CLIP_SHARE: f64 = 1.0 / 3.0;
 
 /// The least share of the cuts within [`CUT_NEAR`] frames of a boundary of the optimum for a
 /// sequence to be taken for clips back to back: noise whose steps jump here and there is
@@ -106,7 +108,7 @@ fn steps(values: &StrainMatrix) -> Vec<f64> {
 /// ```
 /// use deformseg::segmenter::kernel::cuts::clips_back_to_back;
 /// assert!(clips_back_to_back(&[0, 41, 90, 150], &[40, 120, 152]));
-/// assert!(!clips_back_to_back(&[0, 41, 90, 150], &[40]));
+/// assert!(!clips_back_to_back(&[0, 41, 90, 150, 200], &[40]));
 /// // Noise whose steps jump here and there, and one real change among them.
 /// assert!(!clips_back_to_back(&[0, 60], &[7, 13, 20, 26, 33, 60, 65, 72]));
 /// ```
@@ -162,6 +164,10 @@ mod tests {
         let boundaries = [0, 30, 60, 90, 120];
         assert!(!clips_back_to_back(&boundaries, &[33]));
         assert!(clips_back_to_back(&boundaries, &[33, 62]));
+        assert!(!clips_back_to_back(
+            &[0, 30, 60, 90, 120, 150, 180, 210],
+            &[33, 62]
+        ));
         assert!(!clips_back_to_back(&[0], &[33, 62]));
     }
 

@@ -9,7 +9,7 @@
 //! rises and falls. The direction is taken of the frame's coordinates c on the
 //! [`COMPONENTS`] leading principal patterns of z (uncentred, so rest stays at the origin;
 //! noise spread over every triangle falls mostly outside them), as c / (‖c‖ + ε) with ε a
-//! tenth of the size of the frames nearest rest ([`NOISE_FLOOR_SHARE`]), so that frames of
+//! tenth of the size of the frames nearest rest, so that frames of
 //! rounding size stay near the origin.
 //!
 //! The patterns are fitted on at most 2,000 frames ([`crate::principal_patterns`]); every

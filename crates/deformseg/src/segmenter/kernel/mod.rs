@@ -17,7 +17,7 @@
 //! 7. a strength for each boundary: how much the total cost would grow if it were removed
 //!    and its two segments joined, C(a, c) − C(a, b) − C(b, c), in the kernel's units (frames
 //!    for the Gaussian kernel);
-//! 8. a sequence whose boundaries mostly lie at cuts, frames where the animation jumps, taken
+//! 8. a sequence whose boundaries and cuts (frames where the animation jumps) agree, taken
 //!    for clips back to back and given its cuts for boundaries, with their strengths
 //!    ([`cuts`]).
 //!
@@ -102,8 +102,8 @@ pub struct KernelParams {
     /// joints, and about which axis the strain does not say. Off when the user asked for
     /// strain by name.
     pub rotation_off_rest: bool,
-    /// Whether a sequence taken for clips back to back (most boundaries at cuts, frames where
-    /// the animation jumps) is given its cuts for boundaries ([`cuts`]).
+    /// Whether a sequence taken for clips back to back (its boundaries and its cuts, frames
+    /// where the animation jumps, agree) is given its cuts for boundaries ([`cuts`]).
     pub clips_at_cuts: bool,
 }
 

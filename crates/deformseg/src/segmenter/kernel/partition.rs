@@ -10,7 +10,7 @@
 //! updated from S(s, t − 1) with one column of the kernel, in O(t); the K_max recurrences
 //! then cost O(K_max · t). In all O(K_max · M²) time and O(K_max · M) memory. (With one
 //! per-segment penalty only the partition it chooses is needed, and
-//! [`super::penalised_partition`] finds it in O(M²).)
+//! [`super::penalised_partition::penalised_partition()`] finds it in O(M²).)
 //!
 //! Written here because no crate offers kernel change-point detection with every K: ruptures
 //! (Python) has the same DP but neither the pruning-free every-K table reused by model
