@@ -4,8 +4,9 @@
 //! Everything the method asks of D_f and D_s is a pair p ≤ q: Algorithm 1's windows, the
 //! merge's unions, ρ from D_s(0, M − 1), eq. (3)'s recurrence. Writing the lower triangle
 //! too (a strided copy of every entry) took 45 % of D_s's time and 30 % of D_f's at Face2's
-//! size, so it is written only when someone asks for the full matrix ([`SymmetricMatrix::into_square`],
-//! [`SymmetricMatrix::to_square`]): the npz file, the Python arrays, the kernel's Gram matrix.
+//! size, so it is written only when someone asks for the full matrix
+//! ([`SymmetricMatrix::into_square`], [`SymmetricMatrix::to_square`]): the npz file, the
+//! Python arrays, the kernel's Gram matrix.
 //!
 //! The storage is still M × M, row-major, so that tiles of D_f are written by the GEMM
 //! straight into their rows, and so that D_s can be written over D_f in place

@@ -11,7 +11,8 @@
 //!   and at the θ1 learned on the development split ([`super::fit_theta::fit`]);
 //! - the kernel segmenter with a per-segment penalty β learned on the development split
 //!   (the grid [`PENALTY_GRID`], the best mean over families), with the shipped β
-//!   ([`crate::segmenter::kernel::penalty::LEARNED_PER_SEGMENT`]), and with the slope heuristic in both penalty shapes;
+//!   ([`crate::segmenter::kernel::penalty::LEARNED_PER_SEGMENT`]), and with the slope
+//!   heuristic in both penalty shapes;
 //! - the kernel segmenter with a per-segment penalty that is a function of each sequence's
 //!   features, learned by max-margin interval regression on the development split
 //!   ([`super::penalty_learning`]);

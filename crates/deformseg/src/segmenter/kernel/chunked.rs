@@ -10,10 +10,10 @@
 //! first chunk from frame 0, the last to frame M). A segment longer than a chunk is never cut
 //! at a chunk's edge: each chunk sees one segment there and has no boundary to keep.
 //!
-//! Time O(M / L · L²) for chunks of L frames (each chunk's penalised optimum directly,
-//! as [`super::penalised_partition::penalised_partition()`] finds it), memory O(L²) per thread, whatever M:
-//! 10⁵ frames of short segments are segmented at full resolution, where every r-th frame
-//! would lose every segment shorter than r.
+//! Time O(M / L · L²) for chunks of L frames (each chunk's penalised optimum directly, as
+//! [`super::penalised_partition::penalised_partition()`] finds it), memory O(L²) per
+//! thread, whatever M: 10⁵ frames of short segments are segmented at full resolution, where
+//! every r-th frame would lose every segment shorter than r.
 
 use rayon::prelude::*;
 
@@ -130,7 +130,7 @@ pub fn sampled_through_rest(normalised: &StrainMatrix, params: &KernelParams, be
 }
 
 /// Frames per chunk, and by how many consecutive chunks overlap.
-fn chunk_length_and_overlap(params: &KernelParams) -> (usize, usize) {
+pub(crate) fn chunk_length_and_overlap(params: &KernelParams) -> (usize, usize) {
     let length = params.dp_frames.max(8);
     (length, length / 4)
 }

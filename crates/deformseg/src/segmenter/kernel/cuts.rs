@@ -122,7 +122,7 @@ pub fn clips_back_to_back(boundaries: &[usize], cuts: &[usize]) -> bool {
 }
 
 /// Whether one of `frames` (sorted) lies within [`CUT_NEAR`] frames of `frame`.
-fn near_one_of(frame: usize, frames: &[usize]) -> bool {
+pub(crate) fn near_one_of(frame: usize, frames: &[usize]) -> bool {
     let first = frames.partition_point(|&other| other + CUT_NEAR < frame);
     frames
         .get(first)

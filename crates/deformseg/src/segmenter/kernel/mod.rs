@@ -45,8 +45,7 @@ use crate::descriptor::Descriptor;
 use crate::descriptor::strain::StrainMatrix;
 use crate::dissimilarity::frame::frame_dissimilarity;
 use crate::dissimilarity::matrix::SquareMatrix;
-use chunked::local_strength;
-use cuts::CUT_NEAR;
+use chunked::{chunk_length_and_overlap, local_strength};
 use embedding::Embedding;
 use gram::{KernelKind, into_kernel, median_distance};
 use partition::{Partitions, segment_cost};
@@ -338,7 +337,7 @@ fn with_cuts(
     // A whole sequence's strengths on its whole segments, as step 7 has them; a long one's
     // on at most half a chunk either side, as its chunks have them.
     let window = if in_chunks(frames, params) {
-        params.dp_frames.max(8)
+        chunk_length_and_overlap(params).0
     } else {
         2 * frames
     };
@@ -349,12 +348,7 @@ fn with_cuts(
         .collect();
     found.placed_at_cuts = boundaries[1..]
         .iter()
-        .filter(|&&boundary| {
-            !found
-                .boundaries
-                .iter()
-                .any(|b| b.abs_diff(boundary) <= CUT_NEAR)
-        })
+        .filter(|&&boundary| !cuts::near_one_of(boundary, &found.boundaries))
         .count();
     found.boundaries = boundaries;
     found.clips_back_to_back = true;
