@@ -417,15 +417,22 @@ fn below_the_rounding_floor(
     params: &ValidParams,
 ) -> Option<String> {
     let floor = params.strain_floor();
-    let largest = values
-        .par_chunks(run.width.max(1))
-        .map(|row| {
-            row[run.run.clone()]
-                .iter()
-                .fold(0.0f32, |l, v| l.max(v.abs()))
-        })
+    let rows = || {
+        values
+            .par_chunks(run.width.max(1))
+            .map(|row| &row[run.run.clone()])
+    };
+    // A deforming sequence has a value above the floor among its first rows: the search
+    // stops there, instead of a maximum over every value (a quarter of a millisecond of
+    // Face2's eq. 1). The largest is needed only when nothing reaches the floor.
+    let reaches_floor = rows().any(|row| row.iter().any(|v| f64::from(v.abs()) >= floor));
+    if run.run.is_empty() || values.is_empty() || reaches_floor {
+        return None;
+    }
+    let largest = rows()
+        .map(|row| row.iter().fold(0.0f32, |l, v| l.max(v.abs())))
         .reduce(|| 0.0, f32::max);
-    if run.run.is_empty() || values.is_empty() || f64::from(largest) >= floor || largest == 0.0 {
+    if largest == 0.0 {
         return None;
     }
     values

@@ -6,13 +6,54 @@ use rayon::prelude::*;
 /// the same whatever the number of threads.
 const CHUNK: usize = 1 << 16;
 
-/// Σ f(v) over `values`, in fixed chunks summed in parallel, then the chunk sums in order.
+/// Chunks summed side by side, at most, by one task.
+const LANES: usize = 4;
+
+/// Σ f(v) over `values`, in fixed chunks of [`CHUNK`] values each summed left to right,
+/// then the chunk sums in order. How the chunks are shared among tasks changes no value.
 fn chunked_sum(values: &[f32], f: impl Fn(f64) -> f64 + Sync) -> f64 {
-    let partial: Vec<f64> = values
-        .par_chunks(CHUNK)
-        .map(|chunk| chunk.iter().map(|&v| f(f64::from(v))).sum())
+    // The whole chunks side by side, shared evenly among the threads; the short last one
+    // alone.
+    let whole = values.len() / CHUNK * CHUNK;
+    let chunks: Vec<&[f32]> = values[..whole].chunks(CHUNK).collect();
+    let per_task = chunks
+        .len()
+        .div_ceil(rayon::current_num_threads())
+        .clamp(1, LANES);
+    let sums: Vec<Vec<f64>> = chunks
+        .par_chunks(per_task)
+        .map(|group| match *group {
+            [a, b, c, d] => sums_in_lockstep([a, b, c, d], &f).to_vec(),
+            [a, b, c] => sums_in_lockstep([a, b, c], &f).to_vec(),
+            [a, b] => sums_in_lockstep([a, b], &f).to_vec(),
+            _ => group.iter().map(|chunk| sum_of(chunk, 0, &f)).collect(),
+        })
         .collect();
-    partial.iter().sum()
+    let last = (whole < values.len()).then(|| sum_of(&values[whole..], 0, &f));
+    sums.iter().flatten().chain(&last).sum()
+}
+
+/// Σ f(v) of `chunk[from..]` added to −0.0 left to right, as `Iterator::sum` adds.
+fn sum_of(chunk: &[f32], from: usize, f: &impl Fn(f64) -> f64) -> f64 {
+    chunk[from..].iter().map(|&v| f(f64::from(v))).sum()
+}
+
+/// [`sum_of`] each chunk, the chunks stepped through side by side. One chunk's additions
+/// wait on each other (four cycles each); the chunks' do not, so the processor overlaps
+/// them, where one chunk at a time left δ bound by the latency of one addition per value.
+/// Each sum is still its own chunk's, left to right: the same bits.
+fn sums_in_lockstep<const L: usize>(chunks: [&[f32]; L], f: &impl Fn(f64) -> f64) -> [f64; L] {
+    let common = chunks.iter().map(|chunk| chunk.len()).min().unwrap_or(0);
+    let mut sums = [-0.0f64; L];
+    for i in 0..common {
+        for (sum, chunk) in sums.iter_mut().zip(&chunks) {
+            *sum += f(f64::from(chunk[i]));
+        }
+    }
+    for (sum, chunk) in sums.iter_mut().zip(&chunks) {
+        *sum += sum_of(chunk, common, f);
+    }
+    sums
 }
 
 /// The population standard deviation δ of `values` (divisor N, not N − 1), by two passes in
@@ -58,6 +99,10 @@ impl Run {
 
 /// [`chunked_sum`] of the kind's values laid end to end, in the same chunks and order.
 fn chunked_sum_of_run(values: &[f32], run: &Run, f: impl Fn(f64) -> f64 + Sync) -> f64 {
+    if run.run == (0..run.width) {
+        // One kind: its values are the whole slice, laid end to end already.
+        return chunked_sum(values, f);
+    }
     let count = run.count(values);
     let partial: Vec<f64> = (0..count.div_ceil(CHUNK))
         .into_par_iter()
@@ -127,6 +172,37 @@ fn gaussian_normalise_serial(strains: &mut [f32], sigma: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The sums before chunks were summed side by side: each chunk alone, left to right.
+    fn chunk_by_chunk(values: &[f32], f: impl Fn(f64) -> f64) -> f64 {
+        let partial: Vec<f64> = values
+            .chunks(CHUNK)
+            .map(|chunk| chunk.iter().map(|&v| f(f64::from(v))).sum())
+            .collect();
+        partial.iter().sum()
+    }
+
+    #[test]
+    fn chunks_summed_side_by_side_give_the_bits_of_one_at_a_time() {
+        // From a part of one chunk to eleven chunks and a part, on 1, 2 and 3 threads.
+        for chunks in [0.3, 1.0, 2.5, 3.0, 4.0, 5.2, 7.0, 11.7] {
+            let length = (chunks * CHUNK as f64) as usize;
+            let values: Vec<f32> = (0..length)
+                .map(|i| ((i * 7919 % 10007) as f32 * 1e-4).sin().abs() * 1e3)
+                .collect();
+            let square = |v: f64| (v - 3.7) * (v - 3.7);
+            for threads in 1..=3 {
+                let pool = rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap();
+                let (plain, squares) =
+                    pool.install(|| (chunked_sum(&values, |v| v), chunked_sum(&values, square)));
+                assert_eq!(plain.to_bits(), chunk_by_chunk(&values, |v| v).to_bits());
+                assert_eq!(squares.to_bits(), chunk_by_chunk(&values, square).to_bits());
+            }
+        }
+    }
 
     #[test]
     fn population_std_uses_divisor_n() {
