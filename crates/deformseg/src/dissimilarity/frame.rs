@@ -32,7 +32,6 @@ use rayon::prelude::*;
 use crate::descriptor::strain::StrainMatrix;
 use crate::dissimilarity::low_rank_bound::LowRankBounds;
 use crate::dissimilarity::matrix::SquareMatrix;
-use crate::dissimilarity::parallel_fill::filled_in_parallel;
 use crate::dissimilarity::symmetric::SymmetricMatrix;
 use crate::progress::{Progress, Silent, Stage};
 
@@ -395,18 +394,19 @@ impl FrameVectors {
         if n > SINGLE_CHUNK {
             return None;
         }
-        Some(filled_in_parallel(
-            self.frames * n,
-            TILE * n.max(1),
-            |block, out| {
+        let mut widened = vec![0.0; self.frames * n];
+        widened
+            .par_chunks_mut(TILE * n.max(1))
+            .enumerate()
+            .for_each(|(block, out)| {
                 for (frame, values) in self.block(block).zip(out.chunks_exact_mut(n.max(1))) {
                     values
                         .iter_mut()
                         .zip(self.centred(frame, 0, n))
                         .for_each(|(value, centred)| *value = centred);
                 }
-            },
-        ))
+            });
+        Some(widened)
     }
 
     /// Triangles `start..start + depth` of each frame in `frames`, widened to `f64` and
@@ -731,18 +731,23 @@ impl FrameVectors {
             Stage::FrameDissimilarity,
             (blocks * (blocks + 1) / 2) as u64,
         );
+        let mut matrix = SymmetricMatrix::zeros(frames);
         if frames == 0 {
-            return SymmetricMatrix::zeros(0);
+            return matrix;
         }
         let widened = self.widened_frames();
-        let square = SquareMatrix::filled_by_row_blocks(frames, TILE, |i, rows| {
-            for j in i..blocks {
-                let out = &mut rows[self.block(j).start..];
-                self.distances_into(i, j, out, frames, widened.as_deref());
-                progress.advance(1);
-            }
-        });
-        SymmetricMatrix::from_upper(square)
+        matrix
+            .storage_mut()
+            .par_chunks_mut(TILE * frames)
+            .enumerate()
+            .for_each(|(i, rows)| {
+                for j in i..blocks {
+                    let out = &mut rows[self.block(j).start..];
+                    self.distances_into(i, j, out, frames, widened.as_deref());
+                    progress.advance(1);
+                }
+            });
+        matrix
     }
 }
 

@@ -23,17 +23,6 @@ pub fn advise_huge_pages(values: &mut [f64]) {
     advise(values.as_mut_ptr().cast(), bytes);
 }
 
-/// [`advise_huge_pages`] on memory not yet written (a `Vec`'s spare capacity), which is
-/// where the hint helps most: before the first touch.
-pub fn advise_huge_pages_uninit(values: &mut [std::mem::MaybeUninit<f64>]) {
-    let bytes = std::mem::size_of_val(values);
-    if bytes < WORTH_ADVISING {
-        return;
-    }
-    #[cfg(target_os = "linux")]
-    advise(values.as_mut_ptr().cast(), bytes);
-}
-
 /// `madvise(MADV_HUGEPAGE)` on the whole pages inside `[start, start + bytes)`.
 #[cfg(target_os = "linux")]
 fn advise(start: *mut u8, bytes: usize) {

@@ -9,8 +9,7 @@
 //! - [`matrix`]: a dense M × M matrix;
 //! - [`symmetric`]: D_f and D_s as their upper triangles, the full matrix on request;
 //! - [`avx_transition`]: leaving faer's AVX-512 kernels cleanly;
-//! - [`huge_pages`]: huge pages under the dense matrices' fresh allocations;
-//! - [`parallel_fill`]: large vectors zeroed block by block by the tasks that fill them.
+//! - [`huge_pages`]: huge pages under the dense matrices' fresh allocations.
 
 pub mod avx_transition;
 pub mod band;
@@ -18,6 +17,5 @@ pub mod frame;
 pub mod huge_pages;
 pub mod low_rank_bound;
 pub mod matrix;
-pub mod parallel_fill;
 pub mod symmetric;
 pub mod within_segment;
