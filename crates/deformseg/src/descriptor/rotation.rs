@@ -95,25 +95,149 @@ impl ReferenceRotations {
         out: &mut [f32],
     ) -> std::result::Result<(), usize> {
         let global = best_linear_map(&self.centred, positions);
-        for (index, ((&triangle, basis), slot)) in topology
+        let mut batch = Batch::default();
+        let chunks = topology
             .triangles
-            .iter()
-            .zip(&self.bases)
-            .zip(out.chunks_exact_mut(VALUES_PER_TRIANGLE))
-            .enumerate()
-        {
-            let vector = match basis {
-                None => [0.0; 3],
-                Some(basis) => relative_rotation(positions, triangle, basis, &global),
-            };
-            for (slot, value) in slot.iter_mut().zip(vector) {
-                *slot = value as f32;
-                if !slot.is_finite() {
-                    return Err(index);
-                }
+            .chunks(BATCH)
+            .zip(self.bases.chunks(BATCH))
+            .zip(out.chunks_mut(BATCH * VALUES_PER_TRIANGLE));
+        for (chunk, ((triangles, bases), slots)) in chunks.enumerate() {
+            batch.rotations(positions, triangles, bases, &global);
+            for (value, slot) in batch.vectors[..triangles.len()]
+                .iter()
+                .flatten()
+                .zip(&mut *slots)
+            {
+                *slot = *value as f32;
+            }
+            if let Some(first) = slots.iter().position(|slot| !slot.is_finite()) {
+                return Err(chunk * BATCH + first / VALUES_PER_TRIANGLE);
             }
         }
         Ok(())
+    }
+
+    /// [`Self::frame_rotations`] one triangle at a time, by [`relative_rotation`]: the
+    /// definition the batches are checked against.
+    #[cfg(test)]
+    fn frame_rotations_one_by_one(
+        &self,
+        positions: &[[f64; 3]],
+        topology: &Topology,
+    ) -> Vec<[f64; 3]> {
+        let global = best_linear_map(&self.centred, positions);
+        topology
+            .triangles
+            .iter()
+            .zip(&self.bases)
+            .map(|(&triangle, basis)| match basis {
+                None => [0.0; 3],
+                Some(basis) => relative_rotation(positions, triangle, basis, &global),
+            })
+            .collect()
+    }
+}
+
+/// Triangles whose rotations are computed together.
+const BATCH: usize = 64;
+
+/// The rotation vectors of up to [`BATCH`] triangles, computed in steps that each run over
+/// the whole batch: gathering the vertices, the two frames and their relative rotation up to
+/// its angle (no branch, so the compiler vectorises the square roots and divisions), the
+/// angles (`atan2`, a library call), then the vectors. Each value is computed with exactly the
+/// operations, in the order, of [`relative_rotation`], one triangle alone; a test compares the
+/// bits. One triangle at a time, a third of the time went to waiting on the divider (perf, the
+/// 20,000-frame demo creature).
+struct Batch {
+    own: [[[f64; 3]; 2]; BATCH],
+    carried: [[[f64; 3]; 2]; BATCH],
+    /// The carried frame p (rows p1, p2, p3).
+    frames: [[[f64; 3]; 3]; BATCH],
+    twice_axial: [[f64; 3]; BATCH],
+    sines: [f64; BATCH],
+    cosines: [f64; BATCH],
+    angles: [f64; BATCH],
+    /// Whether the triangle has a plane in the reference, and neither frame has collapsed.
+    defined: [bool; BATCH],
+    vectors: [[f64; 3]; BATCH],
+}
+
+impl Default for Batch {
+    fn default() -> Self {
+        Self {
+            own: [[[0.0; 3]; 2]; BATCH],
+            carried: [[[0.0; 3]; 2]; BATCH],
+            frames: [[[0.0; 3]; 3]; BATCH],
+            twice_axial: [[0.0; 3]; BATCH],
+            sines: [0.0; BATCH],
+            cosines: [0.0; BATCH],
+            angles: [0.0; BATCH],
+            defined: [false; BATCH],
+            vectors: [[0.0; 3]; BATCH],
+        }
+    }
+}
+
+impl Batch {
+    /// The rotation vectors of `triangles` (at most [`BATCH`]) into `self.vectors`.
+    fn rotations(
+        &mut self,
+        positions: &[[f64; 3]],
+        triangles: &[[u32; 3]],
+        bases: &[Option<TriangleBasis>],
+        global: &[[f64; 3]; 3],
+    ) {
+        let n = triangles.len();
+        self.gather(positions, triangles, bases, global);
+        for i in 0..n {
+            let (own, own_defined) = plane_frame_anyway(self.own[i][0], self.own[i][1]);
+            let (p, carried_defined) = plane_frame_anyway(self.carried[i][0], self.carried[i][1]);
+            let q = own;
+            let trace: f64 = (0..3).map(|k| dot(q[k], p[k])).sum();
+            let twice_axial = (0..3).fold([0.0; 3], |sum, k| add(sum, cross(p[k], q[k])));
+            self.sines[i] = 0.5 * norm(twice_axial);
+            self.cosines[i] = 0.5 * (trace - 1.0);
+            self.twice_axial[i] = twice_axial;
+            self.frames[i] = p;
+            self.defined[i] &= own_defined && carried_defined;
+        }
+        for i in 0..n {
+            self.angles[i] = self.sines[i].atan2(self.cosines[i]);
+        }
+        for i in 0..n {
+            let (sine, angle, p) = (self.sines[i], self.angles[i], self.frames[i]);
+            let factor = if sine > 0.0 {
+                angle / (2.0 * sine)
+            } else {
+                0.5
+            };
+            let vector = scale(self.twice_axial[i], factor);
+            let rotation: [f64; 3] = std::array::from_fn(|k| dot(vector, p[k]));
+            self.vectors[i] = if self.defined[i] { rotation } else { [0.0; 3] };
+        }
+    }
+
+    /// The 3 × 2 maps of the two frames of each triangle, as [`relative_rotation`] forms
+    /// them; a triangle with no plane in the reference gets zero maps and is not defined.
+    fn gather(
+        &mut self,
+        positions: &[[f64; 3]],
+        triangles: &[[u32; 3]],
+        bases: &[Option<TriangleBasis>],
+        global: &[[f64; 3]; 3],
+    ) {
+        for (i, (&triangle, basis)) in triangles.iter().zip(bases).enumerate() {
+            let Some(basis) = basis else {
+                (self.own[i], self.carried[i]) = ([[0.0; 3]; 2], [[0.0; 3]; 2]);
+                self.defined[i] = false;
+                continue;
+            };
+            let (d1, d2) = edges(positions, triangle);
+            let [i00, i01, i11] = basis.inverse;
+            self.own[i] = [scale(d1, i00), add(scale(d1, i01), scale(d2, i11))];
+            self.carried[i] = [apply(global, basis.u), apply(global, basis.w)];
+            self.defined[i] = true;
+        }
     }
 }
 
@@ -149,7 +273,9 @@ fn triangle_basis(positions: &[[f64; 3]], triangle: [u32; 3]) -> Option<Triangle
 }
 
 /// The rotation vector θ â from the frame A would carry the triangle to, to the triangle's
-/// own frame, in the carried frame's basis; 0 when either has collapsed to a line.
+/// own frame, in the carried frame's basis; 0 when either has collapsed to a line. One
+/// triangle alone: the definition of what [`Batch`] computes for many.
+#[cfg(test)]
 fn relative_rotation(
     positions: &[[f64; 3]],
     triangle: [u32; 3],
@@ -178,8 +304,24 @@ fn relative_rotation(
     std::array::from_fn(|i| dot(vector, p[i]))
 }
 
+/// [`plane_frame`] without its early return, so that a batch of them vectorises: the frame
+/// (of rounding noise, or not finite, when collapsed) and whether it is defined.
+#[inline(always)]
+fn plane_frame_anyway(f0: [f64; 3], f1: [f64; 3]) -> ([[f64; 3]; 3], bool) {
+    let (c00, c01, c11) = (dot(f0, f0), dot(f0, f1), dot(f1, f1));
+    let root_det = (c00 * c11 - c01 * c01).max(0.0).sqrt();
+    let limit = COLLAPSED * (c00 + c11);
+    let defined = !(root_det.is_nan() || limit.is_nan() || root_det <= limit);
+    let t = (c00 + c11 + 2.0 * root_det).sqrt();
+    let (a, b, d) = ((c00 + root_det) / t, c01 / t, (c11 + root_det) / t);
+    let q1 = scale(sub(scale(f0, d), scale(f1, b)), 1.0 / root_det);
+    let q2 = scale(sub(scale(f1, a), scale(f0, b)), 1.0 / root_det);
+    ([q1, q2, cross(q1, q2)], defined)
+}
+
 /// The orthonormal frame [q1, q2, q1 × q2] of the polar factor of the 3 × 2 map with
 /// columns `f0`, `f1`; `None` when the map has collapsed to a line.
+#[cfg(test)]
 fn plane_frame(f0: [f64; 3], f1: [f64; 3]) -> Option<[[f64; 3]; 3]> {
     let (c00, c01, c11) = (dot(f0, f0), dot(f0, f1), dot(f1, f1));
     let root_det = (c00 * c11 - c01 * c01).max(0.0).sqrt();
@@ -277,6 +419,73 @@ mod tests {
             axis[1] * half.sin(),
             axis[2] * half.sin(),
         ])
+    }
+
+    #[test]
+    fn batches_give_the_bits_of_one_triangle_at_a_time() {
+        use rand::{Rng, SeedableRng};
+        let mut random = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let vertices = 160;
+        let mut reference: Vec<[f64; 3]> = (0..vertices)
+            .map(|_| std::array::from_fn(|_| random.random_range(-1.0..1.0)))
+            .collect();
+        // A reference triangle with no plane (0, 1, 2 on a line), one whose frame collapses
+        // (3, 4, 5 at one point in the frame), and 300 random ones: several batches and a
+        // part.
+        reference[2] = [
+            2.0 * reference[1][0],
+            2.0 * reference[1][1],
+            2.0 * reference[1][2],
+        ];
+        reference[0] = [0.0; 3];
+        let mut triangles = vec![[0, 1, 2], [3, 4, 5]];
+        triangles.extend((0..300).map(|_| {
+            let a = random.random_range(6..vertices as u32);
+            let b = (a + 1 + random.random_range(0..20)) % vertices as u32;
+            let c = (b + 1 + random.random_range(0..20)) % vertices as u32;
+            [a, b, c]
+        }));
+        let topology = Topology {
+            vertex_count: vertices,
+            triangles,
+        };
+        let turn = about([0.3, -0.5, 0.8], 0.7);
+        let mut frame: Vec<[f64; 3]> = reference
+            .iter()
+            .map(|&p| {
+                let jitter: [f64; 3] = std::array::from_fn(|_| random.random_range(-0.2..0.2));
+                add(rotate(&turn, p), jitter)
+            })
+            .collect();
+        (frame[4], frame[5]) = (frame[3], frame[3]);
+        let rotations = ReferenceRotations::new(&reference, &topology);
+        let one_by_one = rotations.frame_rotations_one_by_one(&frame, &topology);
+        assert_eq!(one_by_one[0], [0.0; 3]);
+        assert_eq!(one_by_one[1], [0.0; 3]);
+        assert!(one_by_one[2..].iter().any(|v| norm(*v) > 0.1));
+
+        let global = best_linear_map(&rotations.centred, &frame);
+        let mut batch = Batch::default();
+        let mut batched = Vec::new();
+        let chunks = topology
+            .triangles
+            .chunks(BATCH)
+            .zip(rotations.bases.chunks(BATCH));
+        for (triangles, bases) in chunks {
+            batch.rotations(&frame, triangles, bases, &global);
+            batched.extend_from_slice(&batch.vectors[..triangles.len()]);
+        }
+        let bits = |vectors: &[[f64; 3]]| -> Vec<u64> {
+            vectors.iter().flatten().map(|v| v.to_bits()).collect()
+        };
+        assert_eq!(bits(&batched), bits(&one_by_one));
+
+        let stored: Vec<f32> = one_by_one.iter().flatten().map(|&v| v as f32).collect();
+        let mut out = vec![0.0; stored.len()];
+        rotations
+            .frame_rotations(&frame, &topology, &mut out)
+            .unwrap();
+        assert_eq!(out, stored);
     }
 
     fn two_triangles() -> (Vec<[f64; 3]>, Topology) {
