@@ -117,7 +117,7 @@ impl ReferenceRotations {
         Ok(())
     }
 
-    /// [`Self::frame_rotations`] one triangle at a time, by [`relative_rotation`]: the
+    /// [`Self::frame_rotations`] one triangle at a time, by `relative_rotation`: the
     /// definition the batches are checked against.
     #[cfg(test)]
     fn frame_rotations_one_by_one(
@@ -145,7 +145,7 @@ const BATCH: usize = 64;
 /// the whole batch: gathering the vertices, the two frames and their relative rotation up to
 /// its angle (no branch, so the compiler vectorises the square roots and divisions), the
 /// angles (`atan2`, a library call), then the vectors. Each value is computed with exactly the
-/// operations, in the order, of [`relative_rotation`], one triangle alone; a test compares the
+/// operations, in the order, of `relative_rotation`, one triangle alone; a test compares the
 /// bits. One triangle at a time, a third of the time went to waiting on the divider (perf, the
 /// 20,000-frame demo creature).
 struct Batch {
@@ -217,7 +217,7 @@ impl Batch {
         }
     }
 
-    /// The 3 × 2 maps of the two frames of each triangle, as [`relative_rotation`] forms
+    /// The 3 × 2 maps of the two frames of each triangle, as `relative_rotation` forms
     /// them; a triangle with no plane in the reference gets zero maps and is not defined.
     fn gather(
         &mut self,
@@ -304,7 +304,7 @@ fn relative_rotation(
     std::array::from_fn(|i| dot(vector, p[i]))
 }
 
-/// [`plane_frame`] without its early return, so that a batch of them vectorises: the frame
+/// `plane_frame` without its early return, so that a batch of them vectorises: the frame
 /// (of rounding noise, or not finite, when collapsed) and whether it is defined.
 #[inline(always)]
 fn plane_frame_anyway(f0: [f64; 3], f1: [f64; 3]) -> ([[f64; 3]; 3], bool) {
