@@ -146,8 +146,9 @@ const BATCH: usize = 64;
 /// its angle (no branch, so the compiler vectorises the square roots and divisions), the
 /// angles (`atan2`, a library call), then the vectors. Each value is computed with exactly the
 /// operations, in the order, of `relative_rotation`, one triangle alone; a test compares the
-/// bits. One triangle at a time, a third of the time went to waiting on the divider (perf, the
-/// 20,000-frame demo creature).
+/// bits. One triangle at a time, `atan2` took 29 % of the rotation's samples and the frames'
+/// arithmetic the rest (perf of the 20,000-frame demo creature's strain+rotation); batched,
+/// that arithmetic runs two lanes at a time and the triangles' chains overlap.
 struct Batch {
     own: [[[f64; 3]; 2]; BATCH],
     carried: [[[f64; 3]; 2]; BATCH],
