@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use deformseg::descriptor::Descriptor;
 use deformseg::descriptor::normalise::{gaussian_normalise, population_std};
 use deformseg::dissimilarity::frame::FrameVectors;
 use deformseg::dissimilarity::within_segment::{
@@ -94,6 +95,12 @@ fn stages_of(c: &mut Criterion, name: &str, sequence: &dyn FrameSource) {
     group.throughput(Throughput::Elements(sequence.frame_count() as u64));
     group.bench_function(BenchmarkId::new("2 strain", &label), |b| {
         b.iter(|| measure_strains(sequence, &reference, &params).unwrap())
+    });
+    // The rotation descriptor of the same frames (beyond the paper; `--descriptor rotation`,
+    // and half of strain+rotation, which the automatic method uses on deforming meshes).
+    let rotation = params.with_descriptor(Descriptor::Rotation);
+    group.bench_function(BenchmarkId::new("2 rotation descriptor", &label), |b| {
+        b.iter(|| measure_strains(sequence, &reference, &rotation).unwrap())
     });
     let (strains, _) = measure_strains(sequence, &reference, &params).unwrap();
     group.bench_function(BenchmarkId::new("3 normalisation (eq. 1)", &label), |b| {
