@@ -191,9 +191,8 @@ impl Batch {
         let n = triangles.len();
         self.gather(positions, triangles, bases, global);
         for i in 0..n {
-            let (own, own_defined) = plane_frame_anyway(self.own[i][0], self.own[i][1]);
+            let (q, own_defined) = plane_frame_anyway(self.own[i][0], self.own[i][1]);
             let (p, carried_defined) = plane_frame_anyway(self.carried[i][0], self.carried[i][1]);
-            let q = own;
             let trace: f64 = (0..3).map(|k| dot(q[k], p[k])).sum();
             let twice_axial = (0..3).fold([0.0; 3], |sum, k| add(sum, cross(p[k], q[k])));
             self.sines[i] = 0.5 * norm(twice_axial);
@@ -305,14 +304,17 @@ fn relative_rotation(
     std::array::from_fn(|i| dot(vector, p[i]))
 }
 
-/// `plane_frame` without its early return, so that a batch of them vectorises: the frame
-/// (of rounding noise, or not finite, when collapsed) and whether it is defined.
+/// The orthonormal frame [q1, q2, q1 × q2] of the polar factor of the 3 × 2 map with
+/// columns `f0`, `f1`, and whether it is defined: false when the map has collapsed to a line
+/// (the frame is then rounding noise, or not finite). No early return, so that a batch of
+/// them vectorises.
 #[inline(always)]
 fn plane_frame_anyway(f0: [f64; 3], f1: [f64; 3]) -> ([[f64; 3]; 3], bool) {
     let (c00, c01, c11) = (dot(f0, f0), dot(f0, f1), dot(f1, f1));
     let root_det = (c00 * c11 - c01 * c01).max(0.0).sqrt();
     let limit = COLLAPSED * (c00 + c11);
     let defined = !(root_det.is_nan() || limit.is_nan() || root_det <= limit);
+    // U = √C = [[a, b], [b, d]], det U = √det C; Q = F U⁻¹, U⁻¹ = [[d, −b], [−b, a]] / det U.
     let t = (c00 + c11 + 2.0 * root_det).sqrt();
     let (a, b, d) = ((c00 + root_det) / t, c01 / t, (c11 + root_det) / t);
     let q1 = scale(sub(scale(f0, d), scale(f1, b)), 1.0 / root_det);
@@ -320,22 +322,12 @@ fn plane_frame_anyway(f0: [f64; 3], f1: [f64; 3]) -> ([[f64; 3]; 3], bool) {
     ([q1, q2, cross(q1, q2)], defined)
 }
 
-/// The orthonormal frame [q1, q2, q1 × q2] of the polar factor of the 3 × 2 map with
-/// columns `f0`, `f1`; `None` when the map has collapsed to a line.
+/// [`plane_frame_anyway`]'s frame, `None` when the map has collapsed to a line: one
+/// triangle's view, for `relative_rotation`.
 #[cfg(test)]
 fn plane_frame(f0: [f64; 3], f1: [f64; 3]) -> Option<[[f64; 3]; 3]> {
-    let (c00, c01, c11) = (dot(f0, f0), dot(f0, f1), dot(f1, f1));
-    let root_det = (c00 * c11 - c01 * c01).max(0.0).sqrt();
-    let limit = COLLAPSED * (c00 + c11);
-    if root_det.is_nan() || limit.is_nan() || root_det <= limit {
-        return None;
-    }
-    // U = √C = [[a, b], [b, d]], det U = √det C; Q = F U⁻¹, U⁻¹ = [[d, −b], [−b, a]] / det U.
-    let t = (c00 + c11 + 2.0 * root_det).sqrt();
-    let (a, b, d) = ((c00 + root_det) / t, c01 / t, (c11 + root_det) / t);
-    let q1 = scale(sub(scale(f0, d), scale(f1, b)), 1.0 / root_det);
-    let q2 = scale(sub(scale(f1, a), scale(f0, b)), 1.0 / root_det);
-    Some([q1, q2, cross(q1, q2)])
+    let (frame, defined) = plane_frame_anyway(f0, f1);
+    defined.then_some(frame)
 }
 
 /// The 3 × 3 matrix (rows) applied to a vector.
