@@ -497,7 +497,7 @@ fn segment<'py>(
     })?;
     let json = segmentation.summary.to_json();
     // The analysis keeps upper triangles; the arrays are the full symmetric matrices,
-    // mirrored in place and handed to numpy without a copy.
+    // unpacked into full squares and handed to numpy without a copy.
     let mut analysis = segmentation.analysis;
     let square = |matrix: Option<deformseg::dissimilarity::symmetric::SymmetricMatrix>| {
         matrix

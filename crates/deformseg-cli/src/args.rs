@@ -238,7 +238,8 @@ impl MethodArgs {
 pub struct ComputeArgs {
     /// dense: full M × M D_f and D_s; banded: only what Algorithm 1 needs of the band below ρ
     /// (memory ∝ M, whatever the segment lengths); auto: dense when the matrices fit
-    /// --memory-budget (8·M² bytes, D_s written over D_f; 16·M² for the pictures).
+    /// --memory-budget (upper triangles, about 4·M(M + 256) bytes, D_s written over D_f; twice
+    /// that for the pictures).
     #[arg(long, value_enum, default_value_t = ComputeArg::Auto)]
     pub compute: ComputeArg,
     /// Memory the dense matrices may take before auto picks the band, and the limit every

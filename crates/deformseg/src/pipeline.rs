@@ -229,8 +229,8 @@ pub fn normalise_descriptors(strains: StrainMatrix, params: &ValidParams) -> Nor
 }
 
 /// Refuses, before reading a frame, a run whose strains (4·M·N bytes, twice when they are
-/// kept) or, on the dense path, matrices ([`ValidParams::dense_bytes`]: 8·M², 16·M² with
-/// D_f kept) would exceed the memory budget (the budget is what the dense matrices may
+/// kept) or, on the dense path, matrices ([`ValidParams::dense_bytes`]: about 4·M(M + 256)
+/// bytes, twice that with D_f kept) would exceed the memory budget (the budget is what the dense matrices may
 /// take, as `--compute auto` reads it).
 fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result<()> {
     check_strain_memory(frames, triangles, params)?;
@@ -249,14 +249,15 @@ fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result
 /// over the memory budget, naming them.
 fn check_dense_matrices(frames: usize, params: &ValidParams, hint: &'static str) -> Result<()> {
     let what = if params.keep_frame_dissimilarity() {
-        format!("the dense matrices D_f and D_s of {frames} frames (16·M² bytes)")
+        format!("the dense matrices D_f and D_s of {frames} frames (their upper triangles)")
     } else {
-        format!("the dense matrix D_s of {frames} frames (8·M² bytes)")
+        format!("the dense matrix D_s of {frames} frames (its upper triangle)")
     };
     params.check_memory(what, params.dense_bytes(frames), hint)
 }
 
-/// Refuses the dense D_f and D_s of M `frames` (16·M² bytes), the pictures' matrices, over
+/// Refuses the dense D_f and D_s of M `frames` (about 8·M(M + 256) bytes), the pictures'
+/// matrices, over
 /// the memory budget, with `hint` saying what would fit. [`analyse`] checks what it computes
 /// itself; a caller that computes the pictures' matrices after other work (the automatic
 /// method's pictures) checks first.

@@ -127,7 +127,7 @@ fn paths_agree_on_the_synthetic_creature() {
 
 #[test]
 fn auto_takes_the_band_when_the_dense_matrices_exceed_the_budget() {
-    // D_s alone (written over D_f): 8·M² bytes.
+    // D_s alone (written over D_f): 8·M² bytes below one block of 256 rows.
     let small = Params {
         memory_budget: 8 * 100 * 100,
         ..Params::default()
@@ -146,4 +146,14 @@ fn auto_takes_the_band_when_the_dense_matrices_exceed_the_budget() {
     .unwrap();
     assert_eq!(pictures.matrix_path(100), MatrixPath::Dense);
     assert_eq!(pictures.matrix_path(101), MatrixPath::Banded);
+    // Above one block, only the upper triangle's row blocks are stored: M(M + 256)/2 values
+    // for M a multiple of 256.
+    let upper = Params {
+        memory_budget: 8 * 1024 * (1024 + 256) / 2,
+        ..Params::default()
+    }
+    .validate()
+    .unwrap();
+    assert_eq!(upper.matrix_path(1024), MatrixPath::Dense);
+    assert_eq!(upper.matrix_path(1025), MatrixPath::Banded);
 }

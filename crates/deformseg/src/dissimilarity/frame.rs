@@ -717,7 +717,7 @@ impl FrameVectors {
     }
 
     /// The dense M × M matrix of D_f, from every upper tile (row blocks in parallel, each
-    /// writing its own rows); its lower triangle is not written
+    /// writing its own rows); its lower triangle is not stored
     /// ([`SymmetricMatrix::into_square`] writes it).
     pub fn dense(&self) -> SymmetricMatrix {
         self.dense_reporting(&Silent)
@@ -737,13 +737,15 @@ impl FrameVectors {
         }
         let widened = self.widened_frames();
         matrix
-            .storage_mut()
-            .par_chunks_mut(TILE * frames)
+            .row_blocks_mut()
+            .into_par_iter()
             .enumerate()
-            .for_each(|(i, rows)| {
+            .for_each(|(i, (rows, stride))| {
+                // Block i's rows hold columns from its own first frame on.
+                let first = self.block(i).start;
                 for j in i..blocks {
-                    let out = &mut rows[self.block(j).start..];
-                    self.distances_into(i, j, out, frames, widened.as_deref());
+                    let out = &mut rows[self.block(j).start - first..];
+                    self.distances_into(i, j, out, stride, widened.as_deref());
                     progress.advance(1);
                 }
             });

@@ -1,5 +1,5 @@
-//! A symmetric M × M matrix kept as its upper triangle: D_f and D_s as the paper's path
-//! computes them.
+//! A symmetric M × M matrix kept as its upper triangle, in row blocks: D_f and D_s as the
+//! paper's path computes them.
 //!
 //! Everything the method asks of D_f and D_s is a pair p ≤ q: Algorithm 1's windows, the
 //! merge's unions, ρ from D_s(0, M − 1), eq. (3)'s recurrence. Writing the lower triangle
@@ -8,15 +8,28 @@
 //! ([`SymmetricMatrix::into_square`], [`SymmetricMatrix::to_square`]): the npz file, the
 //! Python arrays, the kernel's Gram matrix.
 //!
-//! The storage is still M × M, row-major, so that tiles of D_f are written by the GEMM
-//! straight into their rows, and so that D_s can be written over D_f in place
-//! ([`crate::dissimilarity::within_segment::within_segment_in_place`]). What lies below
-//! the diagonal is not part of the matrix: zeros as allocated, or what a diagonal tile left
-//! there; nothing reads it.
+//! Nor is the lower triangle stored. The rows are cut into blocks of [`BLOCK`] (D_f's tile
+//! side, [`crate::dissimilarity::frame::TILE`]); block b, rows [bT, (b + 1)T), keeps the
+//! columns [bT, M) of each of its rows, row-major with rows M − bT apart. So every tile of
+//! D_f on or above the diagonal is written by its GEMM straight into its rows with one
+//! stride, D_s can be written over D_f in place
+//! ([`crate::dissimilarity::within_segment::within_segment_in_place`]), and each row from
+//! its diagonal on is one slice ([`SymmetricMatrix::upper_row`]). That is M(M + T)/2
+//! entries instead of M²: 58 % of them at Face2's 1,472 frames, 52 % at 10,000, so the
+//! dense path fits about 1.4 times the frames in the same memory, and the allocator zeroes
+//! (and the kernel faults in) that much less before D_f is written. What lies left of the
+//! diagonal inside a block (a diagonal tile's lower half) is not part of the matrix: zeros
+//! as allocated, or what a diagonal tile left there; nothing reads it.
+
+use rayon::prelude::*;
 
 use crate::dissimilarity::matrix::SquareMatrix;
 
-/// An M × M symmetric matrix of `f64` of which only the entries (p, q) with q ≥ p are kept.
+/// Rows per block of the storage: D_f's tile side, so that each tile lies in one block.
+pub const BLOCK: usize = crate::dissimilarity::frame::TILE;
+
+/// An M × M symmetric matrix of `f64` of which only the entries (p, q) with q ≥ p are kept,
+/// in row blocks of [`BLOCK`] (the module's doc).
 ///
 /// ```
 /// use deformseg::dissimilarity::{matrix::SquareMatrix, symmetric::SymmetricMatrix};
@@ -27,42 +40,84 @@ use crate::dissimilarity::matrix::SquareMatrix;
 /// ```
 #[derive(Debug, Clone)]
 pub struct SymmetricMatrix {
-    /// Row-major M × M storage; entries below the diagonal are not part of the matrix.
-    storage: SquareMatrix,
+    /// M.
+    size: usize,
+    /// The row blocks one after another ([`stored_entries`] values); block b's row p holds
+    /// columns [bT, M), entry (p, q) at [`SymmetricMatrix::offset`].
+    values: Vec<f64>,
+}
+
+/// Entries stored for an M × M matrix: M(M + T)/2 for M a multiple of T = [`BLOCK`], at
+/// most M² (what [`crate::params::ValidParams::dense_bytes`] counts).
+///
+/// ```
+/// use deformseg::dissimilarity::symmetric::stored_entries;
+/// assert_eq!(stored_entries(3), 9); // one block: the whole square
+/// assert_eq!(stored_entries(512), 256 * 512 + 256 * 256);
+/// ```
+pub fn stored_entries(size: usize) -> usize {
+    match size.div_ceil(BLOCK) {
+        0 => 0,
+        blocks => {
+            let first = (blocks - 1) * BLOCK;
+            block_offset(size, blocks - 1) + (size - first) * (size - first)
+        }
+    }
+}
+
+/// Where block `block` (not past the last) of an M × M matrix begins: the entries of the
+/// full blocks before it, Σ_{c < block} T (M − cT) = T·block·M − T²·block(block − 1)/2.
+#[inline]
+fn block_offset(size: usize, block: usize) -> usize {
+    BLOCK * block * size - BLOCK * BLOCK * block * block.saturating_sub(1) / 2
 }
 
 impl SymmetricMatrix {
-    /// An M × M matrix of zeros ([`SquareMatrix::zeros`]: nothing is written).
+    /// An M × M matrix of zeros. The allocation is zeroed by the allocator (a fresh mapping of
+    /// zero pages for a large one), not written here: the callers then write every entry in
+    /// parallel, so the pages are first touched by all threads at once. A large one is backed
+    /// by huge pages where the system allows it ([`super::huge_pages`]), before anything
+    /// touches it.
     pub fn zeros(size: usize) -> Self {
-        Self {
-            storage: SquareMatrix::zeros(size),
-        }
+        let mut values = vec![0.0; stored_entries(size)];
+        super::huge_pages::advise_huge_pages(&mut values);
+        Self { size, values }
     }
 
     /// The symmetric matrix whose upper triangle (diagonal included) is that of `square`;
     /// the lower triangle of `square` is ignored.
     pub fn from_upper(square: SquareMatrix) -> Self {
-        Self { storage: square }
+        let mut matrix = Self::zeros(square.size());
+        for (p, origin, row) in matrix.rows_mut() {
+            row.copy_from_slice(&square.row(p)[origin..]);
+        }
+        matrix
     }
 
     /// M, the number of rows (and columns).
     pub fn size(&self) -> usize {
-        self.storage.size()
+        self.size
+    }
+
+    /// Where entry (p, q), q ≥ p, is stored.
+    #[inline]
+    fn offset(&self, p: usize, q: usize) -> usize {
+        let block = p / BLOCK;
+        let first = block * BLOCK;
+        block_offset(self.size, block) + (p - first) * (self.size - first) + (q - first)
     }
 
     /// Entry (p, q), which is entry (q, p).
     #[inline]
     pub fn get(&self, p: usize, q: usize) -> f64 {
-        if p <= q {
-            self.storage.get(p, q)
-        } else {
-            self.storage.get(q, p)
-        }
+        let (p, q) = if p <= q { (p, q) } else { (q, p) };
+        self.values[self.offset(p, q)]
     }
 
     /// Row p from the diagonal on: entries (p, p), (p, p + 1), …, (p, M − 1).
     pub fn upper_row(&self, p: usize) -> &[f64] {
-        &self.storage.row(p)[p..]
+        let start = self.offset(p, p);
+        &self.values[start..start + self.size - p]
     }
 
     /// The largest entry (0 for an empty matrix).
@@ -72,21 +127,58 @@ impl SymmetricMatrix {
             .fold(0.0, f64::max)
     }
 
-    /// The full matrix, its lower triangle mirrored from the upper one in place.
+    /// The full matrix, each entry (p, q) and (q, p) from the stored (p, q), q ≥ p; rows in
+    /// parallel. The square is allocated beside the stored triangle, which is then freed.
     pub fn into_square(self) -> SquareMatrix {
-        let mut square = self.storage;
-        square.mirror_upper();
+        let size = self.size;
+        let mut square = SquareMatrix::zeros(size);
+        if size == 0 {
+            return square;
+        }
+        square
+            .as_mut_slice()
+            .par_chunks_mut(size)
+            .enumerate()
+            .for_each(|(p, row)| {
+                for (q, value) in row[..p].iter_mut().enumerate() {
+                    *value = self.values[self.offset(q, p)];
+                }
+                row[p..].copy_from_slice(self.upper_row(p));
+            });
         square
     }
 
-    /// A full copy of the matrix ([`Self::into_square`] of a clone).
+    /// A full copy of the matrix ([`Self::into_square`] without consuming it).
     pub fn to_square(&self) -> SquareMatrix {
         self.clone().into_square()
     }
 
-    /// The row-major storage for writers, who write every entry (p, q) with q ≥ p.
-    pub(crate) fn storage_mut(&mut self) -> &mut [f64] {
-        self.storage.as_mut_slice()
+    /// The row blocks for writers, who write every entry (p, q) with q ≥ p: block b's
+    /// values (its rows, each holding columns [bT, M)) and its row stride M − bT.
+    pub(crate) fn row_blocks_mut(&mut self) -> Vec<(&mut [f64], usize)> {
+        let size = self.size;
+        let mut blocks = Vec::with_capacity(size.div_ceil(BLOCK));
+        let mut rest = self.values.as_mut_slice();
+        for first in (0..size).step_by(BLOCK) {
+            let stride = size - first;
+            let (block, after) = rest.split_at_mut((size - first).min(BLOCK) * stride);
+            blocks.push((block, stride));
+            rest = after;
+        }
+        blocks
+    }
+
+    /// Every row for writers: (p, the first column stored, the row's values from that column
+    /// to M − 1). The first column is that of p's block, at most p.
+    pub(crate) fn rows_mut(&mut self) -> Vec<(usize, usize, &mut [f64])> {
+        let mut rows = Vec::with_capacity(self.size);
+        for (block, (values, stride)) in self.row_blocks_mut().into_iter().enumerate() {
+            let first = block * BLOCK;
+            for (r, row) in values.chunks_mut(stride).enumerate() {
+                rows.push((first + r, first, row));
+            }
+        }
+        rows
     }
 }
 
@@ -117,6 +209,28 @@ mod tests {
             symmetric.to_square().as_slice(),
             &[0., 1., 2., 1., 0., 4., 2., 4., 0.]
         );
+    }
+
+    #[test]
+    fn every_entry_reads_back_across_blocks() {
+        for size in [0, 1, 255, 256, 257, 600] {
+            let mut square = SquareMatrix::zeros(size);
+            for p in 0..size {
+                for q in 0..size {
+                    square.set(p, q, (p.min(q) * 1000 + p.max(q)) as f64);
+                }
+            }
+            let symmetric = SymmetricMatrix::from_upper(square.clone());
+            for p in 0..size {
+                assert_eq!(
+                    symmetric.upper_row(p),
+                    &square.row(p)[p..],
+                    "row {p} of {size}"
+                );
+            }
+            assert_eq!(symmetric.into_square(), square, "{size}");
+        }
+        assert!(stored_entries(1472) * 100 < 59 * 1472 * 1472);
     }
 
     #[test]

@@ -63,19 +63,21 @@ fn within_segment_in_strips(mut within: SymmetricMatrix, strips: usize) -> Symme
         return within;
     }
     let starts = strip_starts(frames, strips);
-    let mut pieces: Vec<Vec<&mut [f64]>> = (1..starts.len()).map(|_| Vec::new()).collect();
-    for row in within.storage_mut().chunks_mut(frames) {
-        let mut rest = row;
+    let mut pieces: Vec<Vec<Piece<'_>>> = (1..starts.len()).map(|_| Vec::new()).collect();
+    for (_, stored_from, row) in within.rows_mut() {
+        let (mut rest, mut column) = (row, stored_from);
         for (strip, bounds) in pieces.iter_mut().zip(starts.windows(2)) {
-            let (piece, after) = rest.split_at_mut(bounds[1] - bounds[0]);
-            strip.push(piece);
+            let origin = bounds[0].max(column);
+            let (values, after) = rest.split_at_mut(bounds[1].saturating_sub(origin));
+            column = origin + values.len();
+            strip.push(Piece { origin, values });
             rest = after;
         }
     }
     pieces
         .par_iter_mut()
         .zip(starts.par_windows(2))
-        .for_each(|(rows, bounds)| strip_recurrence(bounds[0], rows));
+        .for_each(|(rows, bounds)| strip_recurrence(bounds[0]..bounds[1], rows));
     let earlier = earlier_windows(&pieces, &starts);
     pieces
         .par_iter_mut()
@@ -83,12 +85,37 @@ fn within_segment_in_strips(mut within: SymmetricMatrix, strips: usize) -> Symme
         .zip(earlier.par_iter())
         .for_each(|((rows, bounds), earlier)| {
             for (row, &before) in rows.iter_mut().zip(earlier).take(bounds[0]) {
-                row.iter_mut()
+                row.values
+                    .iter_mut()
                     .for_each(|value| *value = larger(*value, before));
             }
         });
     drop(pieces);
     within
+}
+
+/// One row's piece of a strip: its entries from column `origin` on (the strip's first
+/// column, or the first that the row's block stores, if later) to the strip's end.
+struct Piece<'a> {
+    origin: usize,
+    values: &'a mut [f64],
+}
+
+impl Piece<'_> {
+    /// The entries from column `column` (at least [`Self::origin`]) to the strip's end.
+    fn columns_from(&self, column: usize) -> &[f64] {
+        &self.values[column - self.origin..]
+    }
+
+    /// [`Self::columns_from`], mutable.
+    fn columns_from_mut(&mut self, column: usize) -> &mut [f64] {
+        &mut self.values[column - self.origin..]
+    }
+
+    /// Entry (p, `column`).
+    fn at(&mut self, column: usize) -> &mut f64 {
+        &mut self.values[column - self.origin]
+    }
 }
 
 /// The first column of each strip, then M: strips of about equal area of the upper
@@ -103,21 +130,23 @@ fn strip_starts(frames: usize, strips: usize) -> Vec<usize> {
     starts
 }
 
-/// E_k on one strip whose first column is `first`, in place: `rows` holds every row's piece
-/// of the strip, entry (p, q) with q > p holding D_f(p, q) on entry; it becomes the largest
-/// D_f(m, n) over p ≤ m < n ≤ q with n ≥ `first`.
-fn strip_recurrence(first: usize, rows: &mut [&mut [f64]]) {
-    let width = rows[0].len();
-    let end = first + width;
+/// E_k on one strip, columns `strip` = [first, end), in place: `rows` holds every row's
+/// piece of the strip, entry (p, q) with q > p holding D_f(p, q) on entry; it becomes the
+/// largest D_f(m, n) over p ≤ m < n ≤ q with n ≥ `first`.
+fn strip_recurrence(strip: std::ops::Range<usize>, rows: &mut [Piece<'_>]) {
     // Rows at or below the strip's last column hold no pair in it.
-    let mut next = end - 1;
+    let mut next = strip.end - 1;
     while next > 0 {
         let group = next.saturating_sub(ROWS)..next;
-        running_maxima(first, group.clone(), rows);
+        running_maxima(strip.clone(), group.clone(), rows);
         for p in group.rev() {
             let (upper, lower) = rows.split_at_mut(p + 1);
-            let start = (p + 1).max(first) - first;
-            for (value, &under) in upper[p][start..].iter_mut().zip(&lower[0][start..]) {
+            let column = (p + 1).max(strip.start);
+            for (value, &under) in upper[p]
+                .columns_from_mut(column)
+                .iter_mut()
+                .zip(lower[0].columns_from(column))
+            {
                 *value = larger(*value, under);
             }
         }
@@ -128,32 +157,36 @@ fn strip_recurrence(first: usize, rows: &mut [&mut [f64]]) {
 /// For the rows `group` (at most [`ROWS`]), entry (p, q) of the strip for q > p, which holds
 /// D_f(p, q), becomes the running maximum of D_f(p, n) over n in [max(p + 1, `first`), q]:
 /// each entry is read before it is written, in increasing q.
-fn running_maxima(first: usize, group: std::ops::Range<usize>, rows: &mut [&mut [f64]]) {
-    let end = first + rows[0].len();
+fn running_maxima(
+    strip: std::ops::Range<usize>,
+    group: std::ops::Range<usize>,
+    rows: &mut [Piece<'_>],
+) {
+    let (first, end) = (strip.start, strip.end);
     let mut running = [0.0f64; ROWS];
     // Columns where some rows of the group have not yet passed their diagonal.
     let shared = group.end.max(first).min(end);
     for q in (group.start + 1).max(first)..shared {
         for (t, p) in group.clone().enumerate().filter(|&(_, p)| p < q) {
-            running[t] = larger(running[t], rows[p][q - first]);
-            rows[p][q - first] = running[t];
+            let value = rows[p].at(q);
+            running[t] = larger(running[t], *value);
+            *value = running[t];
         }
     }
     if group.len() < ROWS {
         for q in shared..end {
             for (t, p) in group.clone().enumerate() {
-                running[t] = larger(running[t], rows[p][q - first]);
-                rows[p][q - first] = running[t];
+                let value = rows[p].at(q);
+                running[t] = larger(running[t], *value);
+                *value = running[t];
             }
         }
         return;
     }
     let (_, tail) = rows.split_at_mut(group.start);
     let mut tail = tail.iter_mut();
-    let values: [&mut [f64]; ROWS] = std::array::from_fn(|_| {
-        let row = tail.next().expect("a full group");
-        &mut row[shared - first..]
-    });
+    let values: [&mut [f64]; ROWS] =
+        std::array::from_fn(|_| tail.next().expect("a full group").columns_from_mut(shared));
     // Column by column across the group's rows, so that their chains of maxima overlap;
     // an iterator over one row at a time would serialise them.
     #[allow(clippy::needless_range_loop)]
@@ -167,13 +200,16 @@ fn running_maxima(first: usize, group: std::ops::Range<usize>, rows: &mut [&mut 
 
 /// For each strip k, D_s(p, c_k − 1) for p < c_k (0 for the first strip, which leaves no
 /// pair out): strip k − 1's last column, raised by what strip k − 1 itself left out.
-fn earlier_windows(pieces: &[Vec<&mut [f64]>], starts: &[usize]) -> Vec<Vec<f64>> {
+fn earlier_windows(pieces: &[Vec<Piece<'_>>], starts: &[usize]) -> Vec<Vec<f64>> {
     let mut earlier = vec![Vec::new()];
     for k in 1..pieces.len() {
         let previous = &earlier[k - 1];
         let column: Vec<f64> = (0..starts[k])
             .map(|p| {
-                let own = *pieces[k - 1][p].last().expect("strips are not empty");
+                let own = *pieces[k - 1][p]
+                    .values
+                    .last()
+                    .expect("strips are not empty");
                 larger(own, previous.get(p).copied().unwrap_or(0.0))
             })
             .collect();
@@ -236,6 +272,41 @@ mod tests {
                 within_segment_in_place(upper.clone()),
                 within_segment_dissimilarity(&upper)
             );
+        }
+    }
+
+    /// D_s by the other route: max(D_s(p + 1, q), D_s(p, q − 1), D_f(p, q)), on a full square.
+    fn by_squares(df: &SquareMatrix) -> SquareMatrix {
+        let frames = df.size();
+        let mut ds = SquareMatrix::zeros(frames);
+        for p in (0..frames).rev() {
+            for q in p + 1..frames {
+                let value = df.get(p, q).max(ds.get(p + 1, q)).max(ds.get(p, q - 1));
+                ds.set(p, q, value);
+                ds.set(q, p, value);
+            }
+        }
+        ds
+    }
+
+    #[test]
+    fn strips_across_row_blocks_equal_the_recurrence_on_squares() {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        for frames in [257, 520, 700] {
+            let mut df = SquareMatrix::zeros(frames);
+            for p in 0..frames {
+                for q in p + 1..frames {
+                    let value = rng.random_range(0.0..10.0);
+                    df.set(p, q, value);
+                    df.set(q, p, value);
+                }
+            }
+            let expected = by_squares(&df);
+            let upper = SymmetricMatrix::from_upper(df);
+            for strips in [1, 2, 3, 5] {
+                let ds = within_segment_in_strips(upper.clone(), strips).into_square();
+                assert_eq!(ds, expected, "{frames} frames, {strips} strips");
+            }
         }
     }
 

@@ -28,7 +28,8 @@ pub struct Params {
     pub sigma: Option<f64>,
     /// Dense M × M matrices, the band around the diagonal, or whichever fits the budget.
     pub matrices: MatrixPath,
-    /// Bytes the dense matrices ([`ValidParams::dense_bytes`]: 8 M², 16 M² with D_f kept) may
+    /// Bytes the dense matrices ([`ValidParams::dense_bytes`]: about 4·M(M + 256) for their
+    /// upper triangles, twice that with D_f kept) may
     /// take before `Auto` picks the band. Must be > 0.
     pub memory_budget: u64,
     /// Whether [`crate::pipeline::Analysis`] keeps the raw strains (M × N `f32`); off by
@@ -38,7 +39,8 @@ pub struct Params {
     /// Whether [`crate::pipeline::Analysis`] keeps D_f (eq. 2, M × M) on the dense path; off
     /// by default. Without it, D_s (eq. 3) is written over D_f's storage
     /// ([`crate::dissimilarity::within_segment::within_segment_in_place`]), so the dense path
-    /// holds one M × M matrix (8·M² bytes) instead of two. The pictures need it.
+    /// holds one M × M matrix (its upper triangle, about 4·M(M + 256) bytes) instead of two.
+    /// The pictures need it.
     pub keep_frame_dissimilarity: bool,
     /// Strains whose absolute values all stay below this are rounding, not deformation
     /// (a mesh that only moves rigidly): eq. (1) would divide that noise by its own tiny
@@ -286,16 +288,25 @@ impl ValidParams {
         })
     }
 
-    /// Bytes of the dense matrices of M frames on the paper's path: 8 M² for D_s, written
-    /// over D_f, and 16 M² when D_f is kept beside it
-    /// ([`Params::keep_frame_dissimilarity`]).
+    /// Bytes of the dense matrices of M frames on the paper's path, each stored as its upper
+    /// triangle in row blocks ([`crate::dissimilarity::symmetric::stored_entries`]: at most
+    /// M(M + 256)/2 `f64` and at most M²): one for D_s, written over D_f, and two when D_f
+    /// is kept beside it ([`Params::keep_frame_dissimilarity`]).
+    ///
+    /// ```
+    /// use deformseg::params::Params;
+    /// let params = Params::default().validate()?;
+    /// assert_eq!(params.dense_bytes(100), 8 * 100 * 100); // one block: the whole square
+    /// assert_eq!(params.dense_bytes(1024), 8 * 1024 * (1024 + 256) / 2);
+    /// # Ok::<(), deformseg::Error>(())
+    /// ```
     pub fn dense_bytes(&self, frames: usize) -> u128 {
         let matrices = if self.0.keep_frame_dissimilarity {
             2
         } else {
             1
         };
-        8 * matrices * (frames as u128) * (frames as u128)
+        8 * matrices * crate::dissimilarity::symmetric::stored_entries(frames) as u128
     }
 
     /// The path actually taken for M frames: `Auto` resolved against the memory budget.

@@ -74,13 +74,11 @@ pub fn into_kernel(
     kind: KernelKind,
     bandwidth: f64,
 ) -> SquareMatrix {
-    let size = distances.size().max(1);
     distances
-        .storage_mut()
-        .par_chunks_mut(size)
-        .enumerate()
-        .for_each(|(p, row)| {
-            for value in &mut row[p..] {
+        .rows_mut()
+        .into_par_iter()
+        .for_each(|(p, first, row)| {
+            for value in &mut row[p - first..] {
                 *value = kind.of_distance(*value, bandwidth);
             }
         });
