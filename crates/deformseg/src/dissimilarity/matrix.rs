@@ -1,7 +1,5 @@
 //! A dense square matrix of `f64`, row-major, the storage of D_f and D_s.
 
-use rayon::prelude::*;
-
 /// An M × M matrix of `f64`, stored row-major: entry (p, q) at `p * M + q`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SquareMatrix {
@@ -75,53 +73,14 @@ impl SquareMatrix {
     }
 
     /// Copies the upper triangle onto the lower one, so that the matrix is exactly symmetric.
-    /// Row blocks of the lower triangle in parallel, each in square blocks so that the strided
-    /// reads stay in cache.
+    /// (The dense D_f and D_s are [`super::symmetric::SymmetricMatrix`], which builds its
+    /// full square itself; this is for matrices written whole, such as tests'.)
     pub fn mirror_upper(&mut self) {
-        const BLOCK: usize = 64;
         let n = self.size;
-        let shared = LowerWrites(self.values.as_mut_ptr());
-        (0..n.div_ceil(BLOCK)).into_par_iter().for_each(|block| {
-            let row_block = block * BLOCK;
-            for column_block in (0..=row_block).step_by(BLOCK) {
-                for row in row_block..(row_block + BLOCK).min(n) {
-                    for column in column_block..(column_block + BLOCK).min(row) {
-                        // SAFETY: `column < row < n`, so both offsets lie inside the n × n
-                        // values. Every task reads only entries above the diagonal
-                        // (column, row) and writes only entries below it (row, column) in
-                        // its own rows, so no entry is written by two tasks or read while
-                        // written; `self` is borrowed mutably for the whole call.
-                        unsafe {
-                            let value = shared.read(column * n + row);
-                            shared.write(row * n + column, value);
-                        }
-                    }
-                }
+        for row in 1..n {
+            for column in 0..row {
+                self.values[row * n + column] = self.values[column * n + row];
             }
-        });
-    }
-}
-
-/// The values of a matrix being mirrored, shared by the tasks of
-/// [`SquareMatrix::mirror_upper`], which read above the diagonal and write below it.
-#[derive(Clone, Copy)]
-struct LowerWrites(*mut f64);
-
-// SAFETY: the pointer is only used by `mirror_upper`, whose tasks touch disjoint entries
-// (see there) while the matrix is mutably borrowed.
-unsafe impl Send for LowerWrites {}
-unsafe impl Sync for LowerWrites {}
-
-impl LowerWrites {
-    /// # Safety
-    /// `offset` is inside the matrix and no task writes it concurrently.
-    unsafe fn read(self, offset: usize) -> f64 {
-        unsafe { *self.0.add(offset) }
-    }
-
-    /// # Safety
-    /// `offset` is inside the matrix and no other task reads or writes it concurrently.
-    unsafe fn write(self, offset: usize, value: f64) {
-        unsafe { *self.0.add(offset) = value }
+        }
     }
 }
