@@ -249,13 +249,18 @@ def test_the_gil_is_released_while_rust_computes() -> None:
 
     # The fastest of seven runs of each, interleaved, so that a burst of load during some
     # runs does not decide; measured again, up to five times, while the yardstick finds the
-    # second core busy.
+    # second core busy, or while the calls do not reach the bound: load that comes and goes
+    # can spare the short yardstick and not the calls (seen once, with another build running
+    # beside the tests). A held GIL misses the bound in every try (two calls take twice one).
+    tries = []
     for _ in range(5):
         runs = [(timed(segment, 1), timed(segment, 2), timed(hashing, 1), timed(hashing, 2)) for _ in range(7)]
         one, two, hash_one, hash_two = (min(r[k] for r in runs) for k in range(4))
         if hash_two < 1.4 * hash_one:
-            assert two < 1.6 * one, runs
-            return
+            if two < 1.6 * one:
+                return
+            tries.append(runs)
+    assert not tries, f"two calls took 1.6× one or more in every try with two free cores: {tries}"
     pytest.skip(
         f"NOT MEASURED: another job kept the second core busy (sha256 in 2 threads took "
         f"{hash_two / hash_one:.2f}× 1 thread), so two calls' speed-up could not be checked"
