@@ -229,9 +229,9 @@ pub fn normalise_descriptors(strains: StrainMatrix, params: &ValidParams) -> Nor
 }
 
 /// Refuses, before reading a frame, a run whose strains (4·M·N bytes, twice when they are
-/// kept) or, on the dense path, matrices ([`ValidParams::dense_bytes`]: about 4·M(M + 256)
-/// bytes, twice that with D_f kept) would exceed the memory budget (the budget is what the dense matrices may
-/// take, as `--compute auto` reads it).
+/// kept) or, on the dense path, matrices ([`ValidParams::dense_bytes`]: about
+/// 4·M(M + 256) bytes, twice that with D_f kept) would exceed the memory budget (the budget
+/// is what the dense matrices may take, as `--compute auto` reads it).
 fn check_memory(frames: usize, triangles: usize, params: &ValidParams) -> Result<()> {
     check_strain_memory(frames, triangles, params)?;
     if params.matrix_path(frames) == MatrixPath::Dense {
@@ -257,8 +257,7 @@ fn check_dense_matrices(frames: usize, params: &ValidParams, hint: &'static str)
 }
 
 /// Refuses the dense D_f and D_s of M `frames` (about 8·M(M + 256) bytes), the pictures'
-/// matrices, over
-/// the memory budget, with `hint` saying what would fit. [`analyse`] checks what it computes
+/// matrices, over the memory budget, with `hint` saying what would fit. [`analyse`] checks what it computes
 /// itself; a caller that computes the pictures' matrices after other work (the automatic
 /// method's pictures) checks first.
 pub fn check_dense_memory(frames: usize, params: &ValidParams, hint: &'static str) -> Result<()> {

@@ -15,7 +15,7 @@
 //! stride, D_s can be written over D_f in place
 //! ([`crate::dissimilarity::within_segment::within_segment_in_place`]), and each row from
 //! its diagonal on is one slice ([`SymmetricMatrix::upper_row`]). That is M(M + T)/2
-//! entries instead of M²: 58 % of them at Face2's 1,472 frames, 52 % at 10,000, so the
+//! entries instead of M²: 58 % of them at Face2's 1,472 frames, 51 % at 10,000, so the
 //! dense path fits about 1.4 times the frames in the same memory, and the allocator zeroes
 //! (and the kernel faults in) that much less before D_f is written. What lies left of the
 //! diagonal inside a block (a diagonal tile's lower half) is not part of the matrix: zeros

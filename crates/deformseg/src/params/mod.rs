@@ -29,8 +29,8 @@ pub struct Params {
     /// Dense M × M matrices, the band around the diagonal, or whichever fits the budget.
     pub matrices: MatrixPath,
     /// Bytes the dense matrices ([`ValidParams::dense_bytes`]: about 4·M(M + 256) for their
-    /// upper triangles, twice that with D_f kept) may
-    /// take before `Auto` picks the band. Must be > 0.
+    /// upper triangles, twice that with D_f kept) may take before `Auto` picks the band.
+    /// Must be > 0.
     pub memory_budget: u64,
     /// Whether [`crate::pipeline::Analysis`] keeps the raw strains (M × N `f32`); off by
     /// default. Without them, eq. (1) runs in place on the one strain buffer, so a long
