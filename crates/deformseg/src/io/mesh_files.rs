@@ -145,7 +145,7 @@ pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
             None => by_format.push((format, vec![path])),
         }
     }
-    let mut files = match by_format.len() {
+    let files = match by_format.len() {
         0 => {
             return Err(Error::NoFrames {
                 path: folder.to_path_buf(),
@@ -167,8 +167,19 @@ pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
             });
         }
     };
-    files.sort_by(|a, b| natural_cmp(&a.to_string_lossy(), &b.to_string_lossy()));
-    Ok(files)
+    Ok(in_natural_order(files))
+}
+
+/// `files` sorted by [`natural_cmp`] of their paths as text, each converted once: converting
+/// in every comparison (validating the UTF-8 of both paths) was a fifth of listing a
+/// 1,472-file folder.
+fn in_natural_order(files: Vec<PathBuf>) -> Vec<PathBuf> {
+    let mut named: Vec<(String, PathBuf)> = files
+        .into_iter()
+        .map(|path| (path.to_string_lossy().into_owned(), path))
+        .collect();
+    named.sort_by(|(a, _), (b, _)| natural_cmp(a, b));
+    named.into_iter().map(|(_, path)| path).collect()
 }
 
 /// Whether a folder's entry is a file, or a link to one. The entry's own type comes with
