@@ -5,7 +5,8 @@
 //!
 //! `cargo run --release -p deformseg --example stage_times [STAGE] [RUNS]`, STAGE one of
 //! `strain`, `normalise`, `frame`, `within`, `all` (default: every stage in turn), RUNS
-//! 100 by default. Prints the median and the fastest run per stage, in milliseconds.
+//! 100 by default. Prints the median and the fastest run per stage, in milliseconds, and for
+//! `all` the median of each stage time that `analyse` records.
 //! BENCHMARKS.md quotes its output; run it under `perf record` to see where the time goes.
 
 use std::hint::black_box;
@@ -55,6 +56,7 @@ fn main() -> deformseg::Result<()> {
             continue;
         }
         let mut times = Vec::with_capacity(runs);
+        let mut inside: Vec<[f64; 5]> = Vec::new();
         for _ in 0..runs {
             let clock = Instant::now();
             match stage {
@@ -62,7 +64,19 @@ fn main() -> deformseg::Result<()> {
                 "normalise" => drop(black_box(normalise())),
                 "frame" => drop(black_box(vectors.dense())),
                 "within" => drop(black_box(within_segment_dissimilarity(&frame))),
-                _ => drop(black_box(analyse(&sequence, &reference, &params)?)),
+                _ => {
+                    let timings = black_box(analyse(&sequence, &reference, &params)?).timings;
+                    inside.push(
+                        [
+                            timings.strain,
+                            timings.normalise,
+                            timings.frame_dissimilarity,
+                            timings.within_segment,
+                            timings.segmentation,
+                        ]
+                        .map(|time| time.as_secs_f64() * 1e3),
+                    );
+                }
             }
             times.push(clock.elapsed().as_secs_f64() * 1e3);
         }
@@ -72,6 +86,27 @@ fn main() -> deformseg::Result<()> {
             times[runs / 2],
             times[0]
         );
+        print_inside(&inside);
     }
     Ok(())
+}
+
+/// The medians of the stage times `analyse` itself records ([`deformseg::pipeline::Timings`]),
+/// for the end-to-end runs: what each stage costs inside the pipeline, allocations included.
+fn print_inside(inside: &[[f64; 5]]) {
+    if inside.is_empty() {
+        return;
+    }
+    let names = ["strain", "eq. (1)", "D_f", "D_s", "Algorithm 1 and merge"];
+    let medians: Vec<String> = (0..names.len())
+        .map(|stage| {
+            let mut times: Vec<f64> = inside.iter().map(|run| run[stage]).collect();
+            times.sort_by(f64::total_cmp);
+            format!("{} {:.2}", names[stage], times[times.len() / 2])
+        })
+        .collect();
+    println!(
+        "           inside analyse, medians (ms): {}",
+        medians.join(", ")
+    );
 }

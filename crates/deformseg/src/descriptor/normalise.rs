@@ -155,18 +155,109 @@ pub fn normalised(strain: f64, sigma: f64) -> f64 {
 }
 
 /// Eq. (1) in place on stored strains: each s becomes [`normalised`]`(s, δ)`, computed in
-/// `f64` and rounded to `f32` for storage.
+/// `f64` and rounded to `f32` for storage ([`stored_normalised`]).
 pub fn gaussian_normalise(strains: &mut [f32], sigma: f64) {
     strains
         .par_chunks_mut(CHUNK)
         .for_each(|chunk| gaussian_normalise_serial(chunk, sigma));
 }
 
-/// Eq. (1) on `strains` in place, on this thread.
+/// Eq. (1) on `strains` in place, on this thread (δ > 0 by then, or every value is 1).
+///
+/// Compiled for baseline x86-64 and for AVX2, the second chosen at run time where the
+/// processor has it (`multiversion`): [`exp_nonpositive`] has no branch and no call, so the
+/// loop runs four values per instruction there. Either build gives the same bits (the same
+/// IEEE operations in the same order, never fused).
+#[multiversion::multiversion(targets("x86_64+avx2+fma"))]
 fn gaussian_normalise_serial(strains: &mut [f32], sigma: f64) {
-    for s in strains {
-        *s = normalised(f64::from(*s), sigma) as f32;
+    if sigma == 0.0 {
+        strains.fill(1.0);
+        return;
     }
+    for s in strains {
+        *s = stored_exponential(*s, sigma);
+    }
+}
+
+/// [`normalised`] of one stored strain (δ > 0), rounded to `f32`: the exponent computed as
+/// [`normalised`] computes it, the exponential by [`exp_nonpositive`].
+#[inline(always)]
+fn stored_exponential(strain: f32, sigma: f64) -> f32 {
+    let s = f64::from(strain);
+    exp_nonpositive(-0.5 * s * s / (sigma * sigma)) as f32
+}
+
+/// 2⁵² + 2⁵¹: added to a value of magnitude below 2⁵¹, the sum's last bits are that value
+/// rounded to an integer (the addition rounds to nearest, ties to even).
+const ROUNDING_SHIFT: f64 = 6_755_399_441_055_744.0;
+
+/// ln 2 in two parts, high: 15 significant bits, so k · it is exact for every |k| ≤ 1022.
+const LN2_HIGH: f64 = 0.693_145_751_953_125;
+/// ln 2 in two parts, low: ln 2 − [`LN2_HIGH`], rounded.
+const LN2_LOW: f64 = 1.428_606_820_309_417_3e-6;
+
+/// 1/n! for n = 13 down to 2, the Taylor coefficients of eʳ that Horner's rule starts from.
+const INVERSE_FACTORIALS: [f64; 12] = [
+    1.0 / 6_227_020_800.0,
+    1.0 / 479_001_600.0,
+    1.0 / 39_916_800.0,
+    1.0 / 3_628_800.0,
+    1.0 / 362_880.0,
+    1.0 / 40_320.0,
+    1.0 / 5_040.0,
+    1.0 / 720.0,
+    1.0 / 120.0,
+    1.0 / 24.0,
+    1.0 / 6.0,
+    1.0 / 2.0,
+];
+
+/// eˣ for x ≤ 0, within an ulp or two of `f64` of libm's `exp`; e⁻⁷⁰⁸ (3·10⁻³⁰⁸, far below the
+/// smallest `f32`) for every x below −708, −∞ included.
+///
+/// Written by hand because eq. (1) needs an exponential the compiler can vectorise under
+/// run-time dispatch: libm's is a call per value (a third of eq. (1) on Face2-size), and
+/// `wide`'s `f64x4::exp`, tried in session 18, picks its instructions when the crate is
+/// compiled (SSE2 here, two values per instruction) and was no faster. The method is the
+/// textbook one (as in Cephes and `wide`): x = k ln 2 + r with k = round(x / ln 2) and
+/// |r| ≤ ln 2 / 2 (ln 2 in two parts, so r is exact), eʳ by its Taylor series to r¹³
+/// (the remainder is below 10⁻¹⁷), and 2ᵏ written into the exponent bits.
+///
+/// It differs from libm's by an ulp or two of `f64`, so the `f32` stored from it differs only
+/// where the exact value lies that close to the midpoint between two `f32`: none of the
+/// sixteen million strains a test tries.
+#[inline(always)]
+fn exp_nonpositive(x: f64) -> f64 {
+    let x = x.max(-708.0);
+    let shifted = x * std::f64::consts::LOG2_E + ROUNDING_SHIFT;
+    let k = shifted - ROUNDING_SHIFT;
+    let r = (x - k * LN2_HIGH) - k * LN2_LOW;
+    let mut series = INVERSE_FACTORIALS[0];
+    for coefficient in &INVERSE_FACTORIALS[1..] {
+        series = series * r + coefficient;
+    }
+    let series = (series * r + 1.0) * r + 1.0;
+    // k is in the low bits of `shifted`: 2ᵏ has the biased exponent k + 1023.
+    let k_bits = shifted.to_bits().wrapping_sub(ROUNDING_SHIFT.to_bits());
+    let power = f64::from_bits(k_bits.wrapping_add(1023) << 52);
+    series * power
+}
+
+/// Eq. (1) for one strain, as [`gaussian_normalise`] stores it: [`normalised`] rounded to
+/// `f32`, except that the exponential is [`exp_nonpositive`] (see there for how seldom the
+/// two differ).
+///
+/// ```
+/// use deformseg::descriptor::normalise::stored_normalised;
+/// assert_eq!(stored_normalised(0.0, 1.0), 1.0);
+/// assert_eq!(stored_normalised(1.0, 1.0), (-0.5f64).exp() as f32);
+/// assert_eq!(stored_normalised(3.0, 0.0), 1.0);
+/// ```
+pub fn stored_normalised(strain: f32, sigma: f64) -> f32 {
+    if sigma == 0.0 {
+        return 1.0;
+    }
+    stored_exponential(strain, sigma)
 }
 
 #[cfg(test)]
@@ -240,6 +331,41 @@ mod tests {
                 .collect();
             assert_eq!(read, copied);
         }
+    }
+
+    #[test]
+    fn stored_values_are_libms_rounded_to_f32_but_for_rare_midpoints() {
+        // Four million strains from 0 to 40 δ, at four δ: the stored value against libm's
+        // exp rounded to f32. They could differ by one f32 ulp where the exact value lies
+        // within an f64 ulp or two of a midpoint between two f32; none of these do.
+        let mut strains: Vec<f32> = (0..4_000_000u32)
+            .map(|i| (f64::from(i) * 1e-5) as f32)
+            .collect();
+        let mut differing = 0;
+        for sigma in [1.0, 0.37, 2.5e-3, 1.7e4] {
+            let scaled: Vec<f32> = strains
+                .iter()
+                .map(|&s| (f64::from(s) * sigma) as f32)
+                .collect();
+            let mut stored = scaled.clone();
+            gaussian_normalise(&mut stored, sigma);
+            for (&s, &value) in scaled.iter().zip(&stored) {
+                let libm = normalised(f64::from(s), sigma) as f32;
+                assert_eq!(value, stored_normalised(s, sigma));
+                if value != libm {
+                    differing += 1;
+                    assert_eq!(
+                        value.to_bits().abs_diff(libm.to_bits()),
+                        1,
+                        "s {s}, δ {sigma}"
+                    );
+                }
+            }
+        }
+        assert_eq!(differing, 0, "of 16 million");
+        strains.truncate(7);
+        gaussian_normalise(&mut strains, 1.0);
+        assert_eq!(strains[6], stored_normalised(6e-5, 1.0));
     }
 
     #[test]

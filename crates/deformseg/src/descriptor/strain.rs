@@ -112,21 +112,50 @@ impl ReferenceShape {
         measure: StrainMeasure,
         out: &mut [T],
     ) -> std::result::Result<(), usize> {
-        let mut tensors = CauchyGreen::default();
-        let chunks = topology
-            .triangles
-            .chunks(STRAIN_CHUNK)
-            .zip(self.inverse_edges.chunks(STRAIN_CHUNK))
-            .zip(out.chunks_mut(STRAIN_CHUNK));
-        for (chunk, ((triangles, inverses), slots)) in chunks.enumerate() {
-            tensors.measure(positions, triangles, inverses);
-            tensors.strains_into(measure, slots);
-            if let Some(first) = slots.iter().position(|slot| !slot.finite()) {
-                return Err(chunk * STRAIN_CHUNK + first);
-            }
-        }
-        Ok(())
+        strains_of_frame(
+            &self.inverse_edges,
+            positions,
+            &topology.triangles,
+            measure,
+            out,
+        )
     }
+}
+
+/// [`ReferenceShape::frame_strains`]: the strains of one frame, chunk by chunk.
+///
+/// Compiled twice, for baseline x86-64 (SSE2) and for AVX2, and the second is chosen at run
+/// time where the processor has it (`multiversion`): the square roots of a chunk's strains
+/// then run four `f64` at a time, where SSE2 ran two. The values are the same bits
+/// either way: no instruction set changes an IEEE addition, product or square root, and
+/// Rust never fuses a product and a sum into one FMA unless asked (a test checks the bits
+/// against each triangle alone, on the generic route). Measured in BENCHMARKS.md, session 18.
+#[multiversion::multiversion(targets("x86_64+avx2+fma"))]
+fn strains_of_frame<T: StoredStrain>(
+    inverse_edges: &[Option<[f64; 3]>],
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    measure: StrainMeasure,
+    out: &mut [T],
+) -> std::result::Result<(), usize> {
+    let mut tensors = CauchyGreen::default();
+    let chunks = triangles
+        .chunks(STRAIN_CHUNK)
+        .zip(inverse_edges.chunks(STRAIN_CHUNK))
+        .zip(out.chunks_mut(STRAIN_CHUNK));
+    for (chunk, ((triangles, inverses), slots)) in chunks.enumerate() {
+        tensors.measure(positions, triangles, inverses);
+        tensors.strains_into(measure, slots);
+        // One pass without an early exit (it vectorises), and the search only on failure.
+        let finite = slots
+            .iter()
+            .fold(true, |finite, slot| finite & slot.finite());
+        if !finite {
+            let first = slots.iter().position(|slot| !slot.finite()).unwrap_or(0);
+            return Err(chunk * STRAIN_CHUNK + first);
+        }
+    }
+    Ok(())
 }
 
 /// Triangles whose tensors are gathered before their strains are computed together.
@@ -158,6 +187,7 @@ impl Default for CauchyGreen {
 impl CauchyGreen {
     /// C of each triangle of `triangles` (at most [`STRAIN_CHUNK`]); the identity, which has
     /// strain 0 by either measure, for a degenerate one.
+    #[inline(always)]
     fn measure(
         &mut self,
         positions: &[[f64; 3]],
@@ -166,15 +196,18 @@ impl CauchyGreen {
     ) {
         self.count = triangles.len();
         for (i, (&triangle, inverse)) in triangles.iter().zip(inverses).enumerate() {
-            let (c00, c01, c11) = match inverse {
-                None => (1.0, 0.0, 1.0),
-                Some(inverse) => cauchy_green(positions, triangle, inverse),
-            };
-            (self.c00[i], self.c01[i], self.c11[i]) = (c00, c01, c11);
+            // Without a branch on the triangle's kind: every triangle is measured (a
+            // degenerate one with X⁻¹ = 0), then the identity is chosen for degenerate ones.
+            let (c00, c01, c11) = cauchy_green(positions, triangle, &inverse.unwrap_or([0.0; 3]));
+            let degenerate = inverse.is_none();
+            self.c00[i] = if degenerate { 1.0 } else { c00 };
+            self.c01[i] = if degenerate { 0.0 } else { c01 };
+            self.c11[i] = if degenerate { 1.0 } else { c11 };
         }
     }
 
     /// The strain of each measured triangle, stored as `T` in `out`.
+    #[inline(always)]
     fn strains_into<T: StoredStrain>(&self, measure: StrainMeasure, out: &mut [T]) {
         let n = self.count;
         let entries = self.c00[..n].iter().zip(&self.c01[..n]).zip(&self.c11[..n]);
@@ -259,18 +292,22 @@ pub trait StoredStrain: Copy {
 }
 
 impl StoredStrain for f32 {
+    #[inline(always)]
     fn store(value: f64) -> Self {
         value as f32
     }
+    #[inline(always)]
     fn finite(self) -> bool {
         self.is_finite()
     }
 }
 
 impl StoredStrain for f64 {
+    #[inline(always)]
     fn store(value: f64) -> Self {
         value
     }
+    #[inline(always)]
     fn finite(self) -> bool {
         self.is_finite()
     }

@@ -290,9 +290,7 @@ impl FrameVectors {
             }
             let own = self.squared_norms[p];
             let norms = &self.squared_norms[columns.start + first..columns.end];
-            for (value, &norm) in row[first..].iter_mut().zip(norms) {
-                *value = squared_distance(own, norm, *value).sqrt();
-            }
+            distances_from_dots(&mut row[first..], own, norms);
         }
     }
 
@@ -826,6 +824,21 @@ fn largest_in_bound_order(
     }
     progress.advance((tiles.len() - done) as u64);
     (best, computed)
+}
+
+/// Each dot product y_p·y_q of a row becomes D_f(p, q) = √[`squared_distance`], from
+/// ‖y_p‖² (`own`) and each ‖y_q‖² (`norms`, one per value).
+///
+/// Compiled for baseline x86-64 and for AVX2, chosen at run time (`multiversion`): four
+/// square roots per instruction instead of two (this loop had 5.6 % of `perf`'s samples of
+/// the whole method on Face2-size in session 18, against 48 % for the GEMMs). Square roots,
+/// sums and products are correctly rounded IEEE operations, never fused here, so the values
+/// are the same.
+#[multiversion::multiversion(targets("x86_64+avx2+fma"))]
+fn distances_from_dots(row: &mut [f64], own: f64, norms: &[f64]) {
+    for (value, &norm) in row.iter_mut().zip(norms) {
+        *value = squared_distance(own, norm, *value).sqrt();
+    }
 }
 
 /// D_f² from the two squared norms and the dot product: (a + b) − 2·dot, clamped at 0.
