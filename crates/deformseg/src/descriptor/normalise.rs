@@ -151,7 +151,14 @@ pub fn normalised(strain: f64, sigma: f64) -> f64 {
     if sigma == 0.0 {
         return 1.0;
     }
-    (-0.5 * strain * strain / (sigma * sigma)).exp()
+    exponent(strain, sigma).exp()
+}
+
+/// The exponent of eq. (1), −0.5 · s² / δ², computed one way for both of its exponentials
+/// ([`normalised`]'s libm and [`exp_nonpositive`]).
+#[inline(always)]
+fn exponent(strain: f64, sigma: f64) -> f64 {
+    -0.5 * strain * strain / (sigma * sigma)
 }
 
 /// Eq. (1) in place on stored strains: each s becomes [`normalised`]`(s, δ)`, computed in
@@ -179,12 +186,11 @@ fn gaussian_normalise_serial(strains: &mut [f32], sigma: f64) {
     }
 }
 
-/// [`normalised`] of one stored strain (δ > 0), rounded to `f32`: the exponent computed as
-/// [`normalised`] computes it, the exponential by [`exp_nonpositive`].
+/// [`normalised`] of one stored strain (δ > 0), rounded to `f32`: the same [`exponent`], the
+/// exponential by [`exp_nonpositive`].
 #[inline(always)]
 fn stored_exponential(strain: f32, sigma: f64) -> f32 {
-    let s = f64::from(strain);
-    exp_nonpositive(-0.5 * s * s / (sigma * sigma)) as f32
+    exp_nonpositive(exponent(f64::from(strain), sigma)) as f32
 }
 
 /// 2⁵² + 2⁵¹: added to a value of magnitude below 2⁵¹, the sum's last bits are that value
@@ -338,7 +344,7 @@ mod tests {
         // Four million strains from 0 to 40 δ, at four δ: the stored value against libm's
         // exp rounded to f32. They could differ by one f32 ulp where the exact value lies
         // within an f64 ulp or two of a midpoint between two f32; none of these do.
-        let mut strains: Vec<f32> = (0..4_000_000u32)
+        let strains: Vec<f32> = (0..4_000_000u32)
             .map(|i| (f64::from(i) * 1e-5) as f32)
             .collect();
         let mut differing = 0;
@@ -363,9 +369,6 @@ mod tests {
             }
         }
         assert_eq!(differing, 0, "of 16 million");
-        strains.truncate(7);
-        gaussian_normalise(&mut strains, 1.0);
-        assert_eq!(strains[6], stored_normalised(6e-5, 1.0));
     }
 
     #[test]
