@@ -48,10 +48,12 @@ pub const DEGENERATE_AREA_FRACTION: f64 = 1e-12;
 /// What the reference frame contributes to every strain: X⁻¹ for each triangle.
 #[derive(Debug, Clone)]
 pub struct ReferenceShape {
-    /// N entries of X⁻¹ = [[i00, i01], [0, i11]] (X is upper triangular in the basis used);
-    /// `None` for a degenerate triangle.
-    inverse_edges: Vec<Option<[f64; 3]>>,
-    degenerate: usize,
+    /// X⁻¹ = [[i00, i01], [0, i11]] of each triangle (X is upper triangular in the basis
+    /// used), entry by entry: three arrays of N, i00, i01 and i11, so that a chunk of
+    /// triangles reads each as one contiguous run. 0 for a degenerate triangle.
+    inverse: [Vec<f64>; 3],
+    /// Whether each triangle is degenerate (N).
+    degenerate: Vec<bool>,
 }
 
 impl ReferenceShape {
@@ -83,21 +85,36 @@ impl ReferenceShape {
                 }
             })
             .collect();
-        let degenerate = inverse_edges.iter().filter(|x| x.is_none()).count();
+        let entry = |e: usize| -> Vec<f64> {
+            inverse_edges
+                .iter()
+                .map(|inverse| inverse.map_or(0.0, |inverse| inverse[e]))
+                .collect()
+        };
         Self {
-            inverse_edges,
-            degenerate,
+            inverse: [entry(0), entry(1), entry(2)],
+            degenerate: inverse_edges.iter().map(Option::is_none).collect(),
         }
     }
 
     /// Number of degenerate triangles.
     pub fn degenerate_count(&self) -> usize {
         self.degenerate
+            .iter()
+            .filter(|&&degenerate| degenerate)
+            .count()
     }
 
     /// Number of triangles N.
     pub fn triangle_count(&self) -> usize {
-        self.inverse_edges.len()
+        self.degenerate.len()
+    }
+
+    /// X⁻¹ of triangle `triangle` as (i00, i01, i11); `None` for a degenerate one.
+    #[cfg(test)]
+    fn inverse_of(&self, triangle: usize) -> Option<[f64; 3]> {
+        let inverse = self.inverse.each_ref().map(|entry| entry[triangle]);
+        (!self.degenerate[triangle]).then_some(inverse)
     }
 
     /// Writes the N strains of one frame (positions: V × 3, same connectivity) into `out`,
@@ -112,13 +129,7 @@ impl ReferenceShape {
         measure: StrainMeasure,
         out: &mut [T],
     ) -> std::result::Result<(), usize> {
-        strains_of_frame(
-            &self.inverse_edges,
-            positions,
-            &topology.triangles,
-            measure,
-            out,
-        )
+        strains_of_frame(self, positions, &topology.triangles, measure, out)
     }
 }
 
@@ -132,19 +143,39 @@ impl ReferenceShape {
 /// against each triangle alone, on the generic route). Measured in BENCHMARKS.md, session 18.
 #[multiversion::multiversion(targets("x86_64+avx2+fma"))]
 fn strains_of_frame<T: StoredStrain>(
-    inverse_edges: &[Option<[f64; 3]>],
+    shape: &ReferenceShape,
     positions: &[[f64; 3]],
     triangles: &[[u32; 3]],
     measure: StrainMeasure,
     out: &mut [T],
 ) -> std::result::Result<(), usize> {
-    let mut tensors = CauchyGreen::default();
+    TENSORS.with_borrow_mut(|tensors| {
+        strains_by_chunk(tensors, shape, positions, triangles, measure, out)
+    })
+}
+
+thread_local! {
+    /// Each thread's [`CauchyGreen`] buffers (18 KB), kept from frame to frame: zeroed anew
+    /// for every frame, they were a tenth of the strain's time (`perf`, session 19).
+    static TENSORS: std::cell::RefCell<Box<CauchyGreen>> = std::cell::RefCell::new(Box::default());
+}
+
+/// [`strains_of_frame`] with the buffers given.
+#[inline(always)]
+fn strains_by_chunk<T: StoredStrain>(
+    tensors: &mut CauchyGreen,
+    shape: &ReferenceShape,
+    positions: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    measure: StrainMeasure,
+    out: &mut [T],
+) -> std::result::Result<(), usize> {
     let chunks = triangles
         .chunks(STRAIN_CHUNK)
-        .zip(inverse_edges.chunks(STRAIN_CHUNK))
         .zip(out.chunks_mut(STRAIN_CHUNK));
-    for (chunk, ((triangles, inverses), slots)) in chunks.enumerate() {
-        tensors.measure(positions, triangles, inverses);
+    for (chunk, (triangles, slots)) in chunks.enumerate() {
+        let first = chunk * STRAIN_CHUNK;
+        tensors.measure(positions, triangles, shape, first);
         tensors.strains_into(measure, slots);
         // One pass without an early exit (it vectorises), and the search only on failure.
         let finite = slots
@@ -162,12 +193,16 @@ fn strains_of_frame<T: StoredStrain>(
 const STRAIN_CHUNK: usize = 256;
 
 /// The right Cauchy–Green tensors C = Fᵀ F of up to [`STRAIN_CHUNK`] triangles, in the plane
-/// of each reference triangle, one array per entry: gathered from the vertices first, so that
-/// the strains' square roots then run over contiguous arrays, which the compiler vectorises.
+/// of each reference triangle, one array per entry: the edges gathered from the vertices
+/// first, so that C and then the strains' square roots run over contiguous arrays, which the
+/// compiler vectorises.
 /// Each value is computed exactly as one triangle alone computes it (the same operations in
 /// the same order; a test checks the bits), so the strains do not depend on the chunking.
 struct CauchyGreen {
     count: usize,
+    /// The deformed edges e1' and e2' of each triangle, coordinate by coordinate: x, y, z of
+    /// e1', then of e2'.
+    edges: [[f64; STRAIN_CHUNK]; 6],
     c00: [f64; STRAIN_CHUNK],
     c01: [f64; STRAIN_CHUNK],
     c11: [f64; STRAIN_CHUNK],
@@ -177,6 +212,7 @@ impl Default for CauchyGreen {
     fn default() -> Self {
         Self {
             count: 0,
+            edges: [[0.0; STRAIN_CHUNK]; 6],
             c00: [0.0; STRAIN_CHUNK],
             c01: [0.0; STRAIN_CHUNK],
             c11: [0.0; STRAIN_CHUNK],
@@ -185,24 +221,46 @@ impl Default for CauchyGreen {
 }
 
 impl CauchyGreen {
-    /// C of each triangle of `triangles` (at most [`STRAIN_CHUNK`]); the identity, which has
-    /// strain 0 by either measure, for a degenerate one.
+    /// C of each triangle of `triangles` (at most [`STRAIN_CHUNK`], triangles `first..` of
+    /// `shape`); the identity, which has strain 0 by either measure, for a degenerate one.
+    ///
+    /// In two passes: the edges gathered from the vertices, coordinate by coordinate, then C
+    /// from contiguous arrays, a loop the compiler vectorises. One triangle at a time, the
+    /// compiler paired coordinates two by two with shuffles and spent the loop's issue slots
+    /// moving registers (BENCHMARKS.md, session 19). The operations and their order are
+    /// those of one triangle alone ([`tensor_from_edges`] of its edges), so the values are
+    /// the same bits.
     #[inline(always)]
     fn measure(
         &mut self,
         positions: &[[f64; 3]],
         triangles: &[[u32; 3]],
-        inverses: &[Option<[f64; 3]>],
+        shape: &ReferenceShape,
+        first: usize,
     ) {
-        self.count = triangles.len();
-        for (i, (&triangle, inverse)) in triangles.iter().zip(inverses).enumerate() {
+        let n = triangles.len();
+        self.count = n;
+        for (i, &triangle) in triangles.iter().enumerate() {
+            let (d1, d2) = edges(positions, triangle);
+            for (axis, value) in d1.into_iter().chain(d2).enumerate() {
+                self.edges[axis][i] = value;
+            }
+        }
+        let [x1, y1, z1, x2, y2, z2] = self.edges.each_ref().map(|axis| &axis[..n]);
+        let [i00, i01, i11] = shape
+            .inverse
+            .each_ref()
+            .map(|entry| &entry[first..first + n]);
+        let degenerate = &shape.degenerate[first..first + n];
+        let (c00, c01, c11) = (&mut self.c00[..n], &mut self.c01[..n], &mut self.c11[..n]);
+        for i in 0..n {
+            let (d1, d2) = ([x1[i], y1[i], z1[i]], [x2[i], y2[i], z2[i]]);
+            let c = tensor_from_edges(d1, d2, &[i00[i], i01[i], i11[i]]);
             // Without a branch on the triangle's kind: every triangle is measured (a
             // degenerate one with X⁻¹ = 0), then the identity is chosen for degenerate ones.
-            let (c00, c01, c11) = cauchy_green(positions, triangle, &inverse.unwrap_or([0.0; 3]));
-            let degenerate = inverse.is_none();
-            self.c00[i] = if degenerate { 1.0 } else { c00 };
-            self.c01[i] = if degenerate { 0.0 } else { c01 };
-            self.c11[i] = if degenerate { 1.0 } else { c11 };
+            c00[i] = if degenerate[i] { 1.0 } else { c.0 };
+            c01[i] = if degenerate[i] { 0.0 } else { c.1 };
+            c11[i] = if degenerate[i] { 1.0 } else { c.2 };
         }
     }
 
@@ -255,10 +313,17 @@ fn triangle_strain(
     }
 }
 
-/// C = Fᵀ F of one triangle against its reference (X⁻¹ given), as (c00, c01, c11).
-#[inline]
+/// C = Fᵀ F of one triangle against its reference (X⁻¹ given), as (c00, c01, c11): the
+/// route of one triangle alone.
+#[cfg(test)]
 fn cauchy_green(positions: &[[f64; 3]], triangle: [u32; 3], inverse: &[f64; 3]) -> (f64, f64, f64) {
     let (d1, d2) = edges(positions, triangle);
+    tensor_from_edges(d1, d2, inverse)
+}
+
+/// C = Fᵀ F from the deformed edges e1' and e2' and X⁻¹, as (c00, c01, c11).
+#[inline(always)]
+fn tensor_from_edges(d1: [f64; 3], d2: [f64; 3], inverse: &[f64; 3]) -> (f64, f64, f64) {
     let [i00, i01, i11] = *inverse;
     // F = E' X⁻¹: column 0 is i00·e1', column 1 is i01·e1' + i11·e2'.
     let f0 = scale(d1, i00);
@@ -542,14 +607,9 @@ mod tests {
             shape
                 .frame_strains(&deformed, &topology, measure, &mut out)
                 .unwrap();
-            for (i, (&triangle, inverse)) in topology
-                .triangles
-                .iter()
-                .zip(&shape.inverse_edges)
-                .enumerate()
-            {
-                let alone = inverse.as_ref().map_or(0.0, |inv| {
-                    triangle_strain(&deformed, triangle, inv, measure)
+            for (i, &triangle) in topology.triangles.iter().enumerate() {
+                let alone = shape.inverse_of(i).map_or(0.0, |inv| {
+                    triangle_strain(&deformed, triangle, &inv, measure)
                 });
                 assert_eq!(
                     out[i].to_bits(),

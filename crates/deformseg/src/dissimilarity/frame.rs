@@ -22,7 +22,9 @@
 //! tile's fixed shape. The dense matrix, the banded path and the all-pairs maximum therefore
 //! see bit-identical values, on any number of threads, and reach identical decisions.
 
+use std::mem::MaybeUninit;
 use std::ops::Range;
+use std::sync::Mutex;
 
 use faer::linalg::matmul::matmul;
 use faer::linalg::matmul::triangular::{self, BlockStructure};
@@ -32,7 +34,7 @@ use rayon::prelude::*;
 use crate::descriptor::strain::StrainMatrix;
 use crate::dissimilarity::low_rank_bound::LowRankBounds;
 use crate::dissimilarity::matrix::SquareMatrix;
-use crate::dissimilarity::symmetric::SymmetricMatrix;
+use crate::dissimilarity::symmetric::{SymmetricMatrix, TileRows};
 use crate::progress::{Progress, Silent, Stage};
 
 /// Frames per tile side: 256 × 256 dot products of N values per GEMM call.
@@ -257,40 +259,58 @@ impl FrameVectors {
         }
     }
 
-    /// D_f on tile (row_block, column_block), row_block ≤ column_block, written straight into
-    /// a row-major matrix whose rows are `stride` apart and whose first entry is the tile's
-    /// first: the values of [`Self::distance_tile`] for p < q, 0 on the diagonal, and
-    /// entries q < p untouched.
+    /// D_f on tile (row_block, column_block), row_block ≤ column_block, written into its
+    /// rows (`rows[a]`: the tile's columns of the row block's a-th frame), every entry of
+    /// them: the values of [`Self::distance_tile`] for p < q, and 0 for q ≤ p. The dot
+    /// products go through `dots`, a buffer the caller keeps from tile to tile (a diagonal
+    /// tile's kept ones are read where they are), and the square roots read them from there,
+    /// so writing the tile is that pass.
     fn distances_into(
         &self,
-        row_block: usize,
-        column_block: usize,
-        out: &mut [f64],
-        stride: usize,
-        widened: Option<&[f64]>,
+        (row_block, column_block): (usize, usize),
+        rows: Vec<&mut [MaybeUninit<f64>]>,
+        dots: &mut Vec<f64>,
+        widened: Option<&[Vec<f64>]>,
     ) {
-        let (rows, columns) = (self.block(row_block), self.block(column_block));
+        let (frames, columns) = (self.block(row_block), self.block(column_block));
         let c = columns.len();
-        match self.diagonal_tiles.get(row_block) {
-            Some(dots) if row_block == column_block => {
-                for (a, kept) in dots.chunks_exact(c).enumerate() {
-                    out[a * stride..a * stride + c].copy_from_slice(kept);
+        let dots: &[f64] = match self.diagonal_tiles.get(row_block) {
+            Some(kept) if row_block == column_block => kept,
+            _ => {
+                // Every entry read below is written first (a GEMM replaces them; a diagonal
+                // tile's, those with q ≥ p), so what an earlier tile left is never seen, and
+                // the buffer is only ever lengthened (zeroed once, not once per tile).
+                let length = frames.len() * c;
+                if dots.len() < length {
+                    dots.resize(length, 0.0);
                 }
+                let dots = &mut dots[..length];
+                match widened {
+                    Some(panels) => self.dots_of_widened(panels, (row_block, column_block), dots),
+                    None => self.dots_into(&frames, &columns, dots, c),
+                }
+                dots
             }
-            _ => match widened {
-                Some(widened) => self.dots_of_widened(widened, &rows, &columns, out, stride),
-                None => self.dots_into(&rows, &columns, out, stride),
-            },
-        }
-        for (a, p) in rows.enumerate() {
-            let row = &mut out[a * stride..a * stride + c];
+        };
+        debug_assert!(rows.len() == frames.len() && dots.len() == frames.len() * c);
+        for ((p, row), products) in frames.zip(rows).zip(dots.chunks_exact(c.max(1))) {
+            debug_assert_eq!(row.len(), c);
             let first = (p + 1).saturating_sub(columns.start).min(c);
-            if first > 0 && p >= columns.start {
-                row[p - columns.start] = 0.0;
-            }
+            row[..first].fill(MaybeUninit::new(0.0));
             let own = self.squared_norms[p];
             let norms = &self.squared_norms[columns.start + first..columns.end];
-            distances_from_dots(&mut row[first..], own, norms);
+            distances_from_dots(&mut row[first..], &products[first..], own, norms);
+        }
+    }
+
+    /// What tile (row_block, column_block)'s GEMM costs, in products per triangle: 0 for a
+    /// diagonal tile whose dot products are kept, half its square for another diagonal one.
+    fn tile_work(&self, row_block: usize, column_block: usize) -> usize {
+        let area = self.block(row_block).len() * self.block(column_block).len();
+        match row_block == column_block {
+            false => area,
+            true if row_block < self.diagonal_tiles.len() => 0,
+            true => area / 2,
         }
     }
 
@@ -364,47 +384,39 @@ impl FrameVectors {
         }
     }
 
-    /// [`Self::dots_into`] of an off-diagonal tile when N fits one chunk, from every frame's
-    /// widened and centred values (`widened`, frame after frame, [`Self::widened_frames`])
-    /// instead of panels widened for this tile: the same operands, so the same values.
+    /// [`Self::dots_into`] of an off-diagonal tile when N fits one chunk, row-major with rows
+    /// as long as the tile's, from each block's frames widened and centred once (`panels`,
+    /// [`Self::widened_frames`]) instead of panels widened for this tile: the same operands,
+    /// so the same values.
     fn dots_of_widened(
         &self,
-        widened: &[f64],
-        rows: &Range<usize>,
-        columns: &Range<usize>,
+        panels: &[Vec<f64>],
+        (row_block, column_block): (usize, usize),
         out: &mut [f64],
-        stride: usize,
     ) {
+        let shape = (self.block(row_block).len(), self.block(column_block).len());
+        let (left, right) = (&panels[row_block], &panels[column_block]);
         let n = self.triangles;
-        let left = &widened[rows.start * n..rows.end * n];
-        let right = &widened[columns.start * n..columns.end * n];
-        let shape = (rows.len(), columns.len());
-        panel_product(left, right, n, shape, (out, stride), Accum::Replace, false);
+        panel_product(left, right, n, shape, (out, shape.1), Accum::Replace, false);
     }
 
-    /// Every frame's values widened to `f64` and centred, frame after frame (M × N), when N
-    /// fits one chunk of a tile's GEMM ([`chunk_depth`]): each block's panel is then widened
-    /// once for the dense matrix instead of once per tile it takes part in (30 panels for
-    /// Face2's 15 off-diagonal tiles before). `None` for more triangles, whose M × N `f64`
+    /// Each block's frames widened to `f64` and centred, frame after frame (its frames × N),
+    /// when N fits one chunk of a tile's GEMM ([`chunk_depth`]): each block's panel is then
+    /// widened once for the dense matrix instead of once per tile it takes part in (30 panels
+    /// for Face2's 15 off-diagonal tiles before). `None` for more triangles, whose M × N `f64`
     /// values would take twice the strains' memory.
-    fn widened_frames(&self) -> Option<Vec<f64>> {
+    fn widened_frames(&self) -> Option<Vec<Vec<f64>>> {
         let n = self.triangles;
         if n > SINGLE_CHUNK {
             return None;
         }
-        let mut widened = vec![0.0; self.frames * n];
-        widened
-            .par_chunks_mut(TILE * n.max(1))
-            .enumerate()
-            .for_each(|(block, out)| {
-                for (frame, values) in self.block(block).zip(out.chunks_exact_mut(n.max(1))) {
-                    values
-                        .iter_mut()
-                        .zip(self.centred(frame, 0, n))
-                        .for_each(|(value, centred)| *value = centred);
-                }
-            });
-        Some(widened)
+        let panel = |block: usize| {
+            let frames = self.block(block);
+            let mut panel = Vec::with_capacity(frames.len() * n);
+            self.widen(&frames, 0, n, &mut panel);
+            panel
+        };
+        Some((0..self.blocks()).into_par_iter().map(panel).collect())
     }
 
     /// Triangles `start..start + depth` of each frame in `frames`, widened to `f64` and
@@ -714,8 +726,8 @@ impl FrameVectors {
         largest_in_bound_order(bounded, largest_inside, &Silent).0
     }
 
-    /// The dense M × M matrix of D_f, from every upper tile (row blocks in parallel, each
-    /// writing its own rows); its lower triangle is not stored
+    /// The dense M × M matrix of D_f, from every upper tile (the tiles in parallel, each
+    /// writing its own part of its rows); its lower triangle is not stored
     /// ([`SymmetricMatrix::into_square`] writes it).
     pub fn dense(&self) -> SymmetricMatrix {
         self.dense_reporting(&Silent)
@@ -729,26 +741,33 @@ impl FrameVectors {
             Stage::FrameDissimilarity,
             (blocks * (blocks + 1) / 2) as u64,
         );
-        let mut matrix = SymmetricMatrix::zeros(frames);
-        if frames == 0 {
-            return matrix;
-        }
         let widened = self.widened_frames();
-        matrix
-            .row_blocks_mut()
-            .into_par_iter()
-            .enumerate()
-            .for_each(|(i, (rows, stride))| {
-                // Block i's rows hold columns from its own first frame on.
-                let first = self.block(i).start;
-                for j in i..blocks {
-                    let out = &mut rows[self.block(j).start - first..];
-                    self.distances_into(i, j, out, stride, widened.as_deref());
-                    progress.advance(1);
-                }
-            });
-        matrix
+        let fill = |mut tiles: Vec<TileRows<'_, MaybeUninit<f64>>>| {
+            // Each thread takes the next tile when it is free, the largest GEMMs first (popped
+            // from the end) and the kept diagonal tiles last, so the threads finish within
+            // about one tile of each other. With the row blocks as the tasks, one thread had
+            // at least 7.25 of Face2's 13.75 tiles of work (BENCHMARKS.md, session 19).
+            tiles.sort_by_key(|&(i, j, _)| self.tile_work(i, j));
+            let queue = Mutex::new(tiles);
+            (0..rayon::current_num_threads())
+                .into_par_iter()
+                .for_each(|_| {
+                    let mut dots = Vec::new();
+                    while let Some((i, j, rows)) = next_tile(&queue) {
+                        self.distances_into((i, j), rows, &mut dots, widened.as_deref());
+                        progress.advance(1);
+                    }
+                });
+        };
+        // SAFETY: every tile is taken from the queue by a thread that runs until the queue
+        // is empty, and `distances_into` writes every entry of the tile's rows.
+        unsafe { SymmetricMatrix::from_tiles(frames, fill) }
     }
+}
+
+/// The next tile of a queue that several threads take from (the lock held only for the pop).
+fn next_tile<T>(queue: &Mutex<Vec<T>>) -> Option<T> {
+    queue.lock().expect("no panic holds the queue").pop()
 }
 
 /// The dot products of two widened panels (`depth` values a frame, frame after frame: r
@@ -826,8 +845,8 @@ fn largest_in_bound_order(
     (best, computed)
 }
 
-/// Each dot product y_p·y_q of a row becomes D_f(p, q) = √[`squared_distance`], from
-/// ‖y_p‖² (`own`) and each ‖y_q‖² (`norms`, one per value).
+/// Each dot product y_p·y_q of a row (`dots`) gives D_f(p, q) = √[`squared_distance`] in
+/// `out`, from ‖y_p‖² (`own`) and each ‖y_q‖² (`norms`, one per value).
 ///
 /// Compiled for baseline x86-64 and for AVX2, chosen at run time (`multiversion`): four
 /// square roots per instruction instead of two (this loop had 5.6 % of `perf`'s samples of
@@ -835,9 +854,10 @@ fn largest_in_bound_order(
 /// sums and products are correctly rounded IEEE operations, never fused here, so the values
 /// are the same.
 #[multiversion::multiversion(targets("x86_64+avx2+fma"))]
-fn distances_from_dots(row: &mut [f64], own: f64, norms: &[f64]) {
-    for (value, &norm) in row.iter_mut().zip(norms) {
-        *value = squared_distance(own, norm, *value).sqrt();
+fn distances_from_dots(out: &mut [MaybeUninit<f64>], dots: &[f64], own: f64, norms: &[f64]) {
+    debug_assert!(out.len() == dots.len() && out.len() == norms.len());
+    for ((value, &dot), &norm) in out.iter_mut().zip(dots).zip(norms) {
+        *value = MaybeUninit::new(squared_distance(own, norm, dot).sqrt());
     }
 }
 
@@ -1009,6 +1029,12 @@ mod tests {
                 }
             }
             assert!((0..frames).all(|p| dense.get(p, p) == 0.0));
+            // Diagonal tiles computed again, as for inputs of more than 128 blocks, whose
+            // diagonal dot products are not kept.
+            let mut unkept = vectors.clone();
+            unkept.diagonal_tiles.clear();
+            assert_eq!(unkept.tile_work(0, 0), TILE * TILE / 2);
+            assert_eq!(unkept.dense(), dense);
         }
     }
 

@@ -13,8 +13,9 @@
 /// Below this many bytes the hint is not worth a system call (a huge page is 2 MiB).
 const WORTH_ADVISING: usize = 4 << 20;
 
-/// Hints that `values`' pages be huge ones, when the slice is large and on Linux.
-pub fn advise_huge_pages(values: &mut [f64]) {
+/// Hints that `values`' pages be huge ones, when the slice is large and on Linux. The values
+/// may be uninitialised (the hint reads and writes none of them).
+pub fn advise_huge_pages<T>(values: &mut [T]) {
     let bytes = std::mem::size_of_val(values);
     if bytes < WORTH_ADVISING {
         return;

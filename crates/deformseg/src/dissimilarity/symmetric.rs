@@ -11,15 +11,17 @@
 //! Nor is the lower triangle stored. The rows are cut into blocks of [`BLOCK`] (D_f's tile
 //! side, [`crate::dissimilarity::frame::TILE`]); block b, rows [bT, (b + 1)T), keeps the
 //! columns [bT, M) of each of its rows, row-major with rows M − bT apart. So every tile of
-//! D_f on or above the diagonal is written by its GEMM straight into its rows with one
-//! stride, D_s can be written over D_f in place
+//! D_f on or above the diagonal is a set of runs of its rows that a writer fills on its own
+//! ([`TileRows`], [`SymmetricMatrix::from_tiles`]), D_s can be written over D_f in place
 //! ([`crate::dissimilarity::within_segment::within_segment_in_place`]), and each row from
 //! its diagonal on is one slice ([`SymmetricMatrix::upper_row`]). That is M(M + T)/2
 //! entries instead of M²: 58 % of them at Face2's 1,472 frames, 51 % at 10,000, so the
-//! dense path fits about 1.4 times the frames in the same memory, and the allocator zeroes
-//! (and the kernel faults in) that much less before D_f is written. What lies left of the
-//! diagonal inside a block (a diagonal tile's lower half) is not part of the matrix: zeros
-//! as allocated, or what a diagonal tile left there; nothing reads it.
+//! dense path fits about 1.4 times the frames in the same memory, and the kernel faults in
+//! that much less before D_f is written. What lies left of the diagonal inside a block (a
+//! diagonal tile's lower half) is not part of the matrix: D_f writes zeros there (so does
+//! [`SymmetricMatrix::zeros`]); nothing reads it.
+
+use std::mem::MaybeUninit;
 
 use rayon::prelude::*;
 
@@ -156,16 +158,33 @@ impl SymmetricMatrix {
     /// The row blocks for writers, who write every entry (p, q) with q ≥ p: block b's
     /// values (its rows, each holding columns [bT, M)) and its row stride M − bT.
     pub(crate) fn row_blocks_mut(&mut self) -> Vec<(&mut [f64], usize)> {
-        let size = self.size;
-        let mut blocks = Vec::with_capacity(size.div_ceil(BLOCK));
-        let mut rest = self.values.as_mut_slice();
-        for first in (0..size).step_by(BLOCK) {
-            let stride = size - first;
-            let (block, after) = rest.split_at_mut((size - first).min(BLOCK) * stride);
-            blocks.push((block, stride));
-            rest = after;
-        }
-        blocks
+        row_blocks(self.size, &mut self.values)
+    }
+
+    /// The M × M matrix whose stored entries `fill` writes, tile by tile ([`TileRows`] of
+    /// uninitialised values), without zeroing them first: where glibc hands back memory it
+    /// had (a benchmark's loop, a program that segments one sequence after another), zeroing
+    /// was one `memset` of the whole matrix on one thread before any tile was computed; where
+    /// it maps fresh memory (a one-off run) the kernel zeroes each page at its first write,
+    /// as before. Backed by huge pages where the system allows ([`super::huge_pages`]).
+    ///
+    /// # Safety
+    /// `fill` must write every entry of every tile it is given before it returns. (If it
+    /// panics, nothing is read: the storage is freed unread.)
+    pub(crate) unsafe fn from_tiles(
+        size: usize,
+        fill: impl FnOnce(Vec<TileRows<'_, MaybeUninit<f64>>>),
+    ) -> Self {
+        let entries = stored_entries(size);
+        let mut values: Vec<f64> = Vec::with_capacity(entries);
+        let storage = &mut values.spare_capacity_mut()[..entries];
+        super::huge_pages::advise_huge_pages(storage);
+        fill(tiles(size, storage));
+        // SAFETY: the capacity is at least `entries`; the tiles cover each of the first
+        // `entries` values exactly once (`tiles_cover_every_stored_entry_once`), and the
+        // caller's contract is that `fill` wrote every entry of every tile.
+        unsafe { values.set_len(entries) };
+        Self { size, values }
     }
 
     /// Every row for writers: (p, the first column stored, the row's values from that column
@@ -180,6 +199,45 @@ impl SymmetricMatrix {
         }
         rows
     }
+}
+
+/// One tile on or above the diagonal, for a writer: `(i, j, rows)` for blocks j ≥ i, where
+/// `rows[a]` is row iT + a's columns [jT, min((j + 1)T, M)).
+pub(crate) type TileRows<'a, T> = (usize, usize, Vec<&'a mut [T]>);
+
+/// The row blocks of an M × M matrix's storage `values` ([`stored_entries`] of them): block
+/// b's values and its row stride M − bT.
+fn row_blocks<T>(size: usize, values: &mut [T]) -> Vec<(&mut [T], usize)> {
+    let mut blocks = Vec::with_capacity(size.div_ceil(BLOCK));
+    let mut rest = values;
+    for first in (0..size).step_by(BLOCK) {
+        let stride = size - first;
+        let (block, after) = rest.split_at_mut((size - first).min(BLOCK) * stride);
+        blocks.push((block, stride));
+        rest = after;
+    }
+    blocks
+}
+
+/// The tiles on and above the diagonal of an M × M matrix's storage `values`, row block by
+/// row block, each block's rows cut at the columns' block boundaries.
+fn tiles<T>(size: usize, values: &mut [T]) -> Vec<TileRows<'_, T>> {
+    let blocks = size.div_ceil(BLOCK);
+    let mut tiles: Vec<TileRows<'_, T>> = Vec::with_capacity(blocks * (blocks + 1) / 2);
+    for (i, (values, stride)) in row_blocks(size, values).into_iter().enumerate() {
+        let first = tiles.len();
+        tiles.extend((i..blocks).map(|j| (i, j, Vec::with_capacity(BLOCK))));
+        for row in values.chunks_mut(stride) {
+            let mut rest = row;
+            for (_, j, rows) in &mut tiles[first..] {
+                let width = (size - *j * BLOCK).min(BLOCK);
+                let (piece, after) = std::mem::take(&mut rest).split_at_mut(width);
+                rows.push(piece);
+                rest = after;
+            }
+        }
+    }
+    tiles
 }
 
 /// Equal when the upper triangles are equal (what lies below the diagonal in the storage is
@@ -231,6 +289,34 @@ mod tests {
             assert_eq!(symmetric.into_square(), square, "{size}");
         }
         assert!(stored_entries(1472) * 100 < 59 * 1472 * 1472);
+    }
+
+    #[test]
+    fn tiles_cover_every_stored_entry_once() {
+        for size in [0, 1, 255, 256, 257, 600] {
+            let mut written = 0;
+            let fill = |tiles: Vec<TileRows<'_, MaybeUninit<f64>>>| {
+                for (i, j, rows) in tiles {
+                    assert!(j >= i && rows.len() == BLOCK.min(size - i * BLOCK));
+                    for (a, row) in rows.into_iter().enumerate() {
+                        assert_eq!(row.len(), BLOCK.min(size - j * BLOCK));
+                        for (b, value) in row.iter_mut().enumerate() {
+                            let (p, q) = (i * BLOCK + a, j * BLOCK + b);
+                            value.write((p * 1000 + q) as f64 + 1.0);
+                            written += 1;
+                        }
+                    }
+                }
+            };
+            // SAFETY: `fill` writes every entry of every tile.
+            let matrix = unsafe { SymmetricMatrix::from_tiles(size, fill) };
+            assert_eq!(written, stored_entries(size), "{size}");
+            for p in 0..size {
+                for (offset, &value) in matrix.upper_row(p).iter().enumerate() {
+                    assert_eq!(value, (p * 1000 + p + offset) as f64 + 1.0, "({p}, {size})");
+                }
+            }
+        }
     }
 
     #[test]
