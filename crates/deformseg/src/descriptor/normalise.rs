@@ -250,8 +250,9 @@ fn exp_nonpositive(x: f64) -> f64 {
 }
 
 /// Eq. (1) for one strain, as [`gaussian_normalise`] stores it: [`normalised`] rounded to
-/// `f32`, except that the exponential is [`exp_nonpositive`] (see there for how seldom the
-/// two differ).
+/// `f32`, except that the exponential is deformseg's own (`exp_nonpositive`, within an ulp or
+/// two of `f64` of libm's), so the two differ only where the exact value lies that close to a
+/// midpoint between two `f32` (none of sixteen million strains a test tries).
 ///
 /// ```
 /// use deformseg::descriptor::normalise::stored_normalised;

@@ -12,7 +12,7 @@
 //! side, [`crate::dissimilarity::frame::TILE`]); block b, rows [bT, (b + 1)T), keeps the
 //! columns [bT, M) of each of its rows, row-major with rows M − bT apart. So every tile of
 //! D_f on or above the diagonal is a set of runs of its rows that a writer fills on its own
-//! ([`TileRows`], [`SymmetricMatrix::from_tiles`]), D_s can be written over D_f in place
+//! (`TileRows`, `SymmetricMatrix::from_tiles`), D_s can be written over D_f in place
 //! ([`crate::dissimilarity::within_segment::within_segment_in_place`]), and each row from
 //! its diagonal on is one slice ([`SymmetricMatrix::upper_row`]). That is M(M + T)/2
 //! entries instead of M²: 58 % of them at Face2's 1,472 frames, 51 % at 10,000, so the
