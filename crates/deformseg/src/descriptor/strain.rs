@@ -150,43 +150,30 @@ fn strains_of_frame<T: StoredStrain>(
     out: &mut [T],
 ) -> std::result::Result<(), usize> {
     TENSORS.with_borrow_mut(|tensors| {
-        strains_by_chunk(tensors, shape, positions, triangles, measure, out)
+        let chunks = triangles
+            .chunks(STRAIN_CHUNK)
+            .zip(out.chunks_mut(STRAIN_CHUNK));
+        for (chunk, (triangles, slots)) in chunks.enumerate() {
+            tensors.measure(positions, triangles, shape, chunk * STRAIN_CHUNK);
+            tensors.strains_into(measure, slots);
+            // One pass without an early exit (it vectorises), and the search only on failure.
+            let finite = slots
+                .iter()
+                .fold(true, |finite, slot| finite & slot.finite());
+            if !finite {
+                let first = slots.iter().position(|slot| !slot.finite()).unwrap_or(0);
+                return Err(chunk * STRAIN_CHUNK + first);
+            }
+        }
+        Ok(())
     })
 }
 
 thread_local! {
-    /// Each thread's [`CauchyGreen`] buffers (18 KB), kept from frame to frame: zeroed anew
-    /// for every frame, they were a tenth of the strain's time (`perf`, session 19).
+    /// Each thread's [`CauchyGreen`] buffers (18 KB), kept from frame to frame: a first
+    /// version that allocated and zeroed them for every frame spent a tenth of the strain's
+    /// `perf` samples in `memset` (session 19).
     static TENSORS: std::cell::RefCell<Box<CauchyGreen>> = std::cell::RefCell::new(Box::default());
-}
-
-/// [`strains_of_frame`] with the buffers given.
-#[inline(always)]
-fn strains_by_chunk<T: StoredStrain>(
-    tensors: &mut CauchyGreen,
-    shape: &ReferenceShape,
-    positions: &[[f64; 3]],
-    triangles: &[[u32; 3]],
-    measure: StrainMeasure,
-    out: &mut [T],
-) -> std::result::Result<(), usize> {
-    let chunks = triangles
-        .chunks(STRAIN_CHUNK)
-        .zip(out.chunks_mut(STRAIN_CHUNK));
-    for (chunk, (triangles, slots)) in chunks.enumerate() {
-        let first = chunk * STRAIN_CHUNK;
-        tensors.measure(positions, triangles, shape, first);
-        tensors.strains_into(measure, slots);
-        // One pass without an early exit (it vectorises), and the search only on failure.
-        let finite = slots
-            .iter()
-            .fold(true, |finite, slot| finite & slot.finite());
-        if !finite {
-            let first = slots.iter().position(|slot| !slot.finite()).unwrap_or(0);
-            return Err(chunk * STRAIN_CHUNK + first);
-        }
-    }
-    Ok(())
 }
 
 /// Triangles whose tensors are gathered before their strains are computed together.

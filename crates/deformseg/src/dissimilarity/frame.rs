@@ -307,10 +307,12 @@ impl FrameVectors {
     /// diagonal tile whose dot products are kept, half its square for another diagonal one.
     fn tile_work(&self, row_block: usize, column_block: usize) -> usize {
         let area = self.block(row_block).len() * self.block(column_block).len();
-        match row_block == column_block {
-            false => area,
-            true if row_block < self.diagonal_tiles.len() => 0,
-            true => area / 2,
+        if row_block != column_block {
+            area
+        } else if row_block < self.diagonal_tiles.len() {
+            0
+        } else {
+            area / 2
         }
     }
 

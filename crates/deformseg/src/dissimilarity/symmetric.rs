@@ -155,12 +155,6 @@ impl SymmetricMatrix {
         self.clone().into_square()
     }
 
-    /// The row blocks for writers, who write every entry (p, q) with q ≥ p: block b's
-    /// values (its rows, each holding columns [bT, M)) and its row stride M − bT.
-    pub(crate) fn row_blocks_mut(&mut self) -> Vec<(&mut [f64], usize)> {
-        row_blocks(self.size, &mut self.values)
-    }
-
     /// The M × M matrix whose stored entries `fill` writes, tile by tile ([`TileRows`] of
     /// uninitialised values), without zeroing them first: where glibc hands back memory it
     /// had (a benchmark's loop, a program that segments one sequence after another), zeroing
@@ -191,7 +185,9 @@ impl SymmetricMatrix {
     /// to M − 1). The first column is that of p's block, at most p.
     pub(crate) fn rows_mut(&mut self) -> Vec<(usize, usize, &mut [f64])> {
         let mut rows = Vec::with_capacity(self.size);
-        for (block, (values, stride)) in self.row_blocks_mut().into_iter().enumerate() {
+        let size = self.size;
+        for (block, (values, stride)) in row_blocks(size, &mut self.values).into_iter().enumerate()
+        {
             let first = block * BLOCK;
             for (r, row) in values.chunks_mut(stride).enumerate() {
                 rows.push((first + r, first, row));
@@ -205,8 +201,9 @@ impl SymmetricMatrix {
 /// `rows[a]` is row iT + a's columns [jT, min((j + 1)T, M)).
 pub(crate) type TileRows<'a, T> = (usize, usize, Vec<&'a mut [T]>);
 
-/// The row blocks of an M × M matrix's storage `values` ([`stored_entries`] of them): block
-/// b's values and its row stride M − bT.
+/// The row blocks of an M × M matrix's storage `values` ([`stored_entries`] of them), for
+/// writers: block b's values (its rows, each holding columns [bT, M)) and its row stride
+/// M − bT.
 fn row_blocks<T>(size: usize, values: &mut [T]) -> Vec<(&mut [T], usize)> {
     let mut blocks = Vec::with_capacity(size.div_ceil(BLOCK));
     let mut rest = values;
