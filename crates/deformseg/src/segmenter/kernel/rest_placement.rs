@@ -15,8 +15,10 @@
 //! (a mesh that barely deforms anywhere, such as a robot of rigid parts under strain, has
 //! most frames there and tells nothing). A creature's boundaries between two actions, and a
 //! character's between two clips, mostly do not reach rest, and are left where they
-//! are. Then each boundary moves only to a strict dip: the smallest size within [`REACH`]
-//! (and within half the way to each neighbouring boundary) must lie inside that window, at
+//! are. Then each boundary moves only to a strict dip: the smallest size within the reach
+//! ([`REACH`] frames, or [`REACH_PER_TIME_SCALE`] times the sizes' own [`time_scale`] when
+//! that is more, so that a face filmed at 60 fps may move as far in seconds as one at 30)
+//! and within half the way to each neighbouring boundary must lie inside that window, at
 //! least [`DIP_MARGIN`] of the spread below both of its ends, so that a plateau or a slope,
 //! whose lowest frame is an end of the window, does not pull a boundary along. Last, a short
 //! segment that lies mostly at rest between two others, the rest itself cut out as a
@@ -27,8 +29,23 @@
 //! (raised, see there) and [`MIN_SPREAD`] (added for a sequence of held poses, whose sizes
 //! differ only by jitter); docs/results.md reports both splits with and without this step.
 
-/// Frames each side over which a boundary may move.
+/// Frames each side over which a boundary may move, at least.
 pub const REACH: usize = 12;
+
+/// The reach in units of the sizes' time scale ([`time_scale`]), when that is more than
+/// [`REACH`]. Chosen on the development split (session 20, a one-off harness): the time scale
+/// of its faces is 6–7 frames at 30 fps and 11–14 at 60, of Fox 5; factors of 1.5, 2, 2.5, 3
+/// and 4 gave faces 0.867, 0.873, 0.873, 0.873 and 0.873 against 0.853 with 12 frames
+/// throughout (its 60 fps noisy face 0.47 → 0.59), creatures and robot clips unchanged
+/// (their boundaries do not pass through rest, or are cuts), characters 0.801 up to 3 and
+/// 0.701 at 4, where Fox's boundaries reach dips inside its clips. The smallest factor of
+/// the plateau was taken.
+pub const REACH_PER_TIME_SCALE: usize = 2;
+
+/// The longest time scale [`time_scale`] looks for, in frames: it bounds the reach at
+/// [`REACH_PER_TIME_SCALE`] times this, and the search's cost at this many passes over the
+/// sizes, whatever the sequence's length.
+pub const LONGEST_TIME_SCALE: usize = 24;
 
 /// Frames each side in which a boundary must reach rest for the sequence's test. (The same
 /// test with [`REACH`] measured alike on the development split, and worse on the validation
@@ -128,6 +145,8 @@ struct Rest {
     low: f64,
     /// From their 10th to their 90th percentile.
     spread: f64,
+    /// Frames each side over which a boundary may move.
+    reach: usize,
 }
 
 impl Rest {
@@ -141,10 +160,12 @@ impl Rest {
         }
         let smoothed = moving_average(sizes, SMOOTHING);
         let (low, high) = (percentile(&smoothed, 0.1), percentile(&smoothed, 0.9));
+        let reach = REACH.max(REACH_PER_TIME_SCALE * time_scale(&smoothed));
         let rest = Self {
             spread: high - low,
             low,
             smoothed,
+            reach,
         };
         let frames_at_rest = rest.smoothed.iter().filter(|&&s| rest.holds(s)).count();
         let varied = rest.spread > MIN_SPREAD * high;
@@ -154,7 +175,7 @@ impl Rest {
     /// Each of `boundaries` (from 0) moved to the strict dip of the sizes near it, if any.
     fn place(&self, boundaries: &[usize]) -> Vec<usize> {
         let smoothed = &self.smoothed;
-        let dips = (1..boundaries.len()).map(|i| lowest_near(boundaries, i, smoothed, REACH));
+        let dips = (1..boundaries.len()).map(|i| lowest_near(boundaries, i, smoothed, self.reach));
         let mut placed = vec![boundaries[0]];
         for (dip, &boundary) in dips.zip(&boundaries[1..]) {
             let strict = dip.first < dip.lowest && dip.lowest < dip.last;
@@ -257,6 +278,43 @@ fn lowest_near(boundaries: &[usize], i: usize, sizes: &[f64], reach: usize) -> D
     }
 }
 
+/// The time scale of a sequence's deformation sizes, in frames: the least lag at which their
+/// autocorrelation about their mean falls below a half, at most [`LONGEST_TIME_SCALE`]; 0
+/// when the sizes do not vary. A face's sizes rise and fall with each expression, so the lag
+/// grows with the expressions' length in frames, i.e. with the frame rate, which a file
+/// seldom states (the frame rate itself was not used).
+///
+/// ```
+/// use deformseg::segmenter::kernel::rest_placement::time_scale;
+/// let ramps = |period: f64| -> Vec<f64> {
+///     (0..1200).map(|f| (std::f64::consts::PI * f as f64 / period).sin().abs()).collect()
+/// };
+/// // The same expressions at twice the frame rate take twice the frames.
+/// let (slow, fast) = (time_scale(&ramps(40.0)), time_scale(&ramps(80.0)));
+/// assert!(slow >= 4 && 2 * fast >= 3 * slow && 2 * fast <= 5 * slow);
+/// assert_eq!(time_scale(&[1.0; 50]), 0);
+/// ```
+pub fn time_scale(sizes: &[f64]) -> usize {
+    let frames = sizes.len();
+    let mean = sizes.iter().sum::<f64>() / frames.max(1) as f64;
+    let centred: Vec<f64> = sizes.iter().map(|size| size - mean).collect();
+    let at_zero: f64 = centred.iter().map(|c| c * c).sum();
+    if at_zero <= 0.0 {
+        return 0;
+    }
+    let longest = LONGEST_TIME_SCALE.min(frames.saturating_sub(1));
+    (1..=longest)
+        .find(|&lag| {
+            let at_lag: f64 = centred[..frames - lag]
+                .iter()
+                .zip(&centred[lag..])
+                .map(|(a, b)| a * b)
+                .sum();
+            at_lag < 0.5 * at_zero
+        })
+        .unwrap_or(longest)
+}
+
 /// Each value averaged with up to `half` values either side (fewer at the ends).
 fn moving_average(values: &[f64], half: usize) -> Vec<f64> {
     let last = values.len() - 1;
@@ -295,6 +353,27 @@ mod tests {
         assert_eq!(
             place_at_rest(&[0, 36, 86, 118, 163], &sizes),
             vec![0, 40, 80, 120, 160]
+        );
+    }
+
+    #[test]
+    fn at_twice_the_frame_rate_boundaries_reach_as_far_in_time() {
+        // The expressions of `boundaries_off_the_rest_move_to_it` at twice the frame rate,
+        // the boundaries found 13 frames off their rests: beyond 12 frames, within twice
+        // the sizes' time scale.
+        let sizes = expressions(5, 80);
+        let scale = time_scale(&moving_average(&sizes, SMOOTHING));
+        assert!(REACH_PER_TIME_SCALE * scale > 13, "time scale {scale}");
+        assert_eq!(
+            place_at_rest(&[0, 93, 147, 253, 307], &sizes),
+            vec![0, 80, 160, 240, 320]
+        );
+        // At the original rate the time scale is about half as long (the smoothing over
+        // five frames widens the shorter expressions' more).
+        let slow = time_scale(&moving_average(&expressions(5, 40), SMOOTHING));
+        assert!(
+            2 * scale >= 3 * slow && 2 * scale <= 5 * slow,
+            "{slow} frames at 40, {scale} at 80"
         );
     }
 
