@@ -145,8 +145,6 @@ struct Rest {
     low: f64,
     /// From their 10th to their 90th percentile.
     spread: f64,
-    /// Frames each side over which a boundary may move.
-    reach: usize,
 }
 
 impl Rest {
@@ -160,12 +158,10 @@ impl Rest {
         }
         let smoothed = moving_average(sizes, SMOOTHING);
         let (low, high) = (percentile(&smoothed, 0.1), percentile(&smoothed, 0.9));
-        let reach = REACH.max(REACH_PER_TIME_SCALE * time_scale(&smoothed));
         let rest = Self {
             spread: high - low,
             low,
             smoothed,
-            reach,
         };
         let frames_at_rest = rest.smoothed.iter().filter(|&&s| rest.holds(s)).count();
         let varied = rest.spread > MIN_SPREAD * high;
@@ -175,7 +171,9 @@ impl Rest {
     /// Each of `boundaries` (from 0) moved to the strict dip of the sizes near it, if any.
     fn place(&self, boundaries: &[usize]) -> Vec<usize> {
         let smoothed = &self.smoothed;
-        let dips = (1..boundaries.len()).map(|i| lowest_near(boundaries, i, smoothed, self.reach));
+        // Measured here, not with the rest: the test of rest does not need it.
+        let reach = REACH.max(REACH_PER_TIME_SCALE * time_scale(smoothed));
+        let dips = (1..boundaries.len()).map(|i| lowest_near(boundaries, i, smoothed, reach));
         let mut placed = vec![boundaries[0]];
         for (dip, &boundary) in dips.zip(&boundaries[1..]) {
             let strict = dip.first < dip.lowest && dip.lowest < dip.last;
