@@ -249,3 +249,58 @@ fn no_true_boundary_falls_past_the_last_frame() {
         assert_eq!(actions.last().unwrap().end, frames - 1);
     }
 }
+
+/// Regression: the truth of a transition was frame ⌊T / 2⌋ of it, so a cut (one frame of
+/// transition, whose frame still shows the old pose) had its boundary on the last frame of
+/// the old pose, one before the jump that the paper's method and the automatic one both find
+/// (session 21). Now it is the first frame whose blend weight is ½ or more, ⌈T / 2⌉ in: the
+/// first frame of the new pose for a cut.
+#[test]
+fn a_cut_s_true_boundary_is_the_first_frame_of_the_new_pose() {
+    use deformseg::sequence::FrameSource;
+    use deformseg::synth::Animation;
+    let step = |animation: &Animation, to: usize| -> f64 {
+        let (before, after) = (
+            animation.frame(to - 1).unwrap(),
+            animation.frame(to).unwrap(),
+        );
+        before
+            .iter()
+            .zip(after.iter())
+            .map(|(a, b)| (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>())
+            .sum::<f64>()
+            .sqrt()
+    };
+    for seed in [510, 511, 512] {
+        let cut = Animation::new(&SynthConfig {
+            seed,
+            transition_frames: 1,
+            ..SynthConfig::default()
+        });
+        for &boundary in &cut.boundaries()[1..] {
+            // The jump is into the boundary frame: larger than the steps either side.
+            let jump = step(&cut, boundary);
+            for other in [boundary - 1, boundary + 1] {
+                assert!(
+                    jump > 2.0 * step(&cut, other),
+                    "seed {seed}: boundary {boundary}, jump {jump}, step into {other}"
+                );
+            }
+        }
+        // The same script with three frames of transition: its boundaries are one frame
+        // later than the cut's (frame 2 of the three, weight 0.74; frame 1 has 0.26), and
+        // with two frames they are the cut's (frame 1 of the two, weight ½).
+        let config = |transition_frames| SynthConfig {
+            seed,
+            transition_frames,
+            ..SynthConfig::default()
+        };
+        let shifted: Vec<usize> = cut.boundaries()[1..].iter().map(|b| b + 1).collect();
+        assert_eq!(Animation::new(&config(3)).boundaries()[1..], shifted[..]);
+        assert_eq!(
+            Animation::new(&config(2)).boundaries(),
+            cut.boundaries(),
+            "seed {seed}"
+        );
+    }
+}

@@ -11,7 +11,11 @@
 //! curls, the spine arches. Between two actions the joint angles move from the old pose to
 //! the new one over `transition_frames` frames (smoothstep); the first action starts from the
 //! rest pose, so frame 0, the default reference, is the creature at rest. The truth boundary
-//! of an action is the middle frame of the transition into it (frame 0 for the first action).
+//! of an action is the middle of the transition into it (frame 0 for the first action): the
+//! first frame at least half-way there, i.e. whose blend weight is at least ½. Over T frames
+//! of transition, from the frame that still shows the old pose (weight 0), that is frame
+//! ⌈T / 2⌉ of it; a transition of one frame is a cut, and its boundary is the first frame of
+//! the new pose.
 //!
 //! Positions are in metres; the creature stands about 1.3 m tall, its torso along +x, +y up.
 
@@ -265,9 +269,10 @@ impl Animation {
         }
     }
 
-    /// True boundaries: the middle of each transition, 0 for the first action. An action cut
-    /// so short by the end of the sequence that the middle of its transition falls past the
-    /// last frame has no boundary (it is part of the one before).
+    /// True boundaries: the middle of each transition (its first frame of blend weight ½ or
+    /// more, ⌈T / 2⌉ frames in), 0 for the first action. An action cut so short by the end of
+    /// the sequence that the middle of its transition falls past the last frame has no
+    /// boundary (it is part of the one before).
     pub fn boundaries(&self) -> Vec<usize> {
         self.starting_actions()
             .map(|(boundary, _)| boundary)
@@ -276,7 +281,11 @@ impl Animation {
 
     /// Each action that starts a true segment: (its boundary, its index in the script).
     fn starting_actions(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
-        let half = self.transition / 2;
+        // The transition's frame k has weight smoothstep(k / T), from 0 at k = 0 (the old
+        // pose) to 1 at k = T: weight ½ or more from k = ⌈T / 2⌉ on. (T / 2 rounded down
+        // put a cut's boundary on the last frame of the old pose, one frame before the
+        // change that both the paper's method and the automatic one find.)
+        let half = self.transition.div_ceil(2);
         self.script
             .iter()
             .enumerate()
