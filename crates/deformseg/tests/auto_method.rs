@@ -439,6 +439,28 @@ fn clips_back_to_back_at_60_fps_are_still_taken_for_clips() {
     assert!(f1 > 0.9, "{f1}: {:?}", found.boundaries);
 }
 
+#[test]
+fn clips_back_to_back_whose_cuts_meet_few_boundaries_are_still_taken_for_clips() {
+    // In this order the optimum had 4 of its 9 boundaries at cuts but only 4 of the 13 cuts
+    // at its boundaries, under the third asked before session 22: not taken for clips, F1
+    // 0.36.
+    let test = "clips_back_to_back_whose_cuts_meet_few_boundaries_are_still_taken_for_clips";
+    let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
+        return;
+    };
+    let clips = back_to_back(&path, 30, 30.0);
+    let found = run(&clips, Descriptor::Strain).found;
+    assert!(found.clips_back_to_back, "{:?}", found.boundaries);
+    let f1 = score(
+        &found.boundaries,
+        &clips.boundaries(),
+        clips.frame_count(),
+        3,
+    )
+    .f1;
+    assert!(f1 > 0.9, "{f1}: {:?}", found.boundaries);
+}
+
 /// The creature moved rigidly as a whole: a rotation about a tilted axis and a translation,
 /// different in every frame.
 fn rigidly_moved(sequence: &Sequence) -> Sequence {

@@ -47,8 +47,12 @@ pub const CLIP_SHARE: f64 = 1.0 / 3.0;
 
 /// The least share of the cuts within [`CUT_NEAR`] frames of a boundary of the optimum for a
 /// sequence to be taken for clips back to back: noise whose steps jump here and there is
-/// not, whatever the optimum's few boundaries.
-pub const CUT_AGREEMENT: f64 = 1.0 / 3.0;
+/// not, whatever the optimum's few boundaries (the doc example of [`clips_back_to_back`]:
+/// one cut in eight). A quarter, not a third (session 22): RobotExpressive's 14 clips back
+/// to back in 20 more orders (seeds 11–30, outside the corpus) at 30, 60 and 120 fps had at
+/// least 0.31 of their cuts at the optimum's boundaries, and the order of seed 30 at 30 fps
+/// exactly 4 of 13, which a third missed; no crossfaded order passed the first test.
+pub const CUT_AGREEMENT: f64 = 0.25;
 
 /// The frames t ≥ 1 of `values` (M × N) into which the step is a cut, in order.
 ///
@@ -164,6 +168,12 @@ mod tests {
         let boundaries = [0, 30, 60, 90, 120];
         assert!(!clips_back_to_back(&boundaries, &[33]));
         assert!(clips_back_to_back(&boundaries, &[33, 62]));
+        // Four of thirteen cuts at the optimum's boundaries are enough (as for
+        // RobotExpressive's clips back to back in the order of seed 30), one of eight is not
+        // (noise, the doc example).
+        let cuts = [25, 50, 79, 126, 176, 205, 305, 334, 346, 367, 467, 517, 572];
+        let found = [0, 79, 127, 177, 205, 314, 340, 391, 434, 525];
+        assert!(clips_back_to_back(&found, &cuts));
         assert!(!clips_back_to_back(
             &[0, 30, 60, 90, 120, 150, 180, 210],
             &[33, 62]
