@@ -18,6 +18,8 @@
 //! 1001 and up, other scripts (other transition, frame-rate, noise and speed combinations,
 //! other expression counts) and the robot's clips in their file's order.
 //! Parameters are chosen on development only; validation figures are the ones reported.
+//! [`wider_development`] has more sequences of the development side (seeds 11–30 for the
+//! robot's orders, 200–259 for creatures), in neither split, to check a choice on.
 
 use std::path::Path;
 
@@ -192,24 +194,28 @@ pub fn corpus() -> Vec<Entry> {
 /// Development's robot clips: RobotExpressive's clips back to back (no crossfade, each
 /// played once), in the order of seeds 1–3.
 fn shuffled_robot_clips() -> Vec<Entry> {
-    (1..=3)
-        .map(|seed| Entry {
-            name: format!("RobotExpressive clips back to back, shuffled, seed {seed}"),
-            family: Family::RobotClips,
-            split: Split::Development,
-            generator: Generator::Crossfade(
-                ROBOT,
-                CrossfadeConfig {
-                    seed,
-                    min_crossfade_seconds: 0.0,
-                    max_crossfade_seconds: 0.0,
-                    min_clip_seconds: 0.0,
-                    ..CrossfadeConfig::default()
-                },
-                &[],
-            ),
-        })
-        .collect()
+    (1..=3).map(robot_clips_in_order).collect()
+}
+
+/// RobotExpressive's clips back to back (no crossfade, each played once) in the order of
+/// `seed`, on the development side.
+fn robot_clips_in_order(seed: u64) -> Entry {
+    Entry {
+        name: format!("RobotExpressive clips back to back, shuffled, seed {seed}"),
+        family: Family::RobotClips,
+        split: Split::Development,
+        generator: Generator::Crossfade(
+            ROBOT,
+            CrossfadeConfig {
+                seed,
+                min_crossfade_seconds: 0.0,
+                max_crossfade_seconds: 0.0,
+                min_clip_seconds: 0.0,
+                ..CrossfadeConfig::default()
+            },
+            &[],
+        ),
+    }
 }
 
 const ROBOT: &str = "gltf/RobotExpressive.glb";
@@ -249,21 +255,28 @@ fn creatures(split: Split) -> Vec<Entry> {
                 rings_per_bone: 3,
                 ..SynthConfig::default()
             };
-            out.push(Entry {
-                name: format!(
-                    "{body:?} seed {seed}, transition {}, {} fps, noise {} mm, speed ×{}",
-                    config.transition_frames,
-                    config.frame_rate,
-                    config.noise * 1e3,
-                    config.speed_change
-                ),
-                family: Family::Creatures,
-                split,
-                generator: Generator::Creature(config),
-            });
+            out.push(creature_entry(config, split));
         }
     }
     out
+}
+
+/// The corpus entry of the creature `config` makes.
+fn creature_entry(config: SynthConfig, split: Split) -> Entry {
+    Entry {
+        name: format!(
+            "{:?} seed {}, transition {}, {} fps, noise {} mm, speed ×{}",
+            config.body,
+            config.seed,
+            config.transition_frames,
+            config.frame_rate,
+            config.noise * 1e3,
+            config.speed_change
+        ),
+        family: Family::Creatures,
+        split,
+        generator: Generator::Creature(config),
+    }
 }
 
 /// Per split, eight faces of 600–1,500 frames at 30 or 60 fps.
@@ -316,26 +329,68 @@ fn characters(split: Split) -> Vec<Entry> {
     };
     [(ROBOT, 0), (ROBOT, 1), (ROBOT, 2), (FOX, 3), (FOX, 4)]
         .into_iter()
-        .map(|(file, i)| {
-            let config = CrossfadeConfig {
-                seed: first_seed + i,
-                ..CrossfadeConfig::default()
-            };
-            let character = if file == ROBOT {
-                "RobotExpressive"
-            } else {
-                "Fox"
-            };
-            Entry {
-                name: format!("{character} crossfaded, seed {}", config.seed),
-                family: Family::Characters,
-                split,
-                generator: Generator::Crossfade(
-                    file,
-                    config,
-                    if file == FOX { FOX_CUTS } else { &[] },
-                ),
-            }
-        })
+        .map(|(file, i)| crossfaded(file, first_seed + i, split))
         .collect()
+}
+
+/// The shared character `file` (RobotExpressive or Fox) crossfaded in the order of `seed`.
+fn crossfaded(file: &'static str, seed: u64, split: Split) -> Entry {
+    let config = CrossfadeConfig {
+        seed,
+        ..CrossfadeConfig::default()
+    };
+    let character = if file == ROBOT {
+        "RobotExpressive"
+    } else {
+        "Fox"
+    };
+    Entry {
+        name: format!("{character} crossfaded, seed {seed}"),
+        family: Family::Characters,
+        split,
+        generator: Generator::Crossfade(file, config, if file == FOX { FOX_CUTS } else { &[] }),
+    }
+}
+
+/// More development-side sequences, in neither split of [`corpus`]: what a choice made on
+/// the development split can be checked on before validation is run, where the corpus's
+/// few sequences of a kind (three crossfaded robots) make a gain of one sequence look like
+/// a rule. 60 creatures (seeds 200–259: each body plan with each transition of 1, 4, 8, 15
+/// and 30 frames at 30 fps and each frame rate of 24, 30, 60 and 120 fps, the noise and the
+/// speed change in turn) and RobotExpressive in 20 more clip orders (seeds 11–30),
+/// crossfaded and back to back. `cargo run --release -p deformseg --example
+/// wider_development` scores the automatic method on them (docs/method.md, session 22).
+///
+/// ```
+/// use deformseg::evaluation::corpus::{corpus, wider_development};
+/// let wider = wider_development();
+/// assert_eq!(wider.len(), 100);
+/// assert!(wider.iter().all(|e| corpus().iter().all(|c| c.name != e.name)));
+/// ```
+pub fn wider_development() -> Vec<Entry> {
+    let mut out = Vec::new();
+    let mut seed = 200;
+    let bodies = [BodyPlan::Quadruped, BodyPlan::Biped, BodyPlan::Serpent];
+    for (b, body) in bodies.into_iter().enumerate() {
+        for (t, transition_frames) in [1, 4, 8, 15, 30].into_iter().enumerate() {
+            for (r, frame_rate) in [24.0, 30.0, 60.0, 120.0].into_iter().enumerate() {
+                let config = SynthConfig {
+                    seed,
+                    body,
+                    transition_frames,
+                    frame_rate,
+                    noise: [0.0, 0.0005, 0.001][(b + t + r) % 3],
+                    speed_change: [1.0, 1.5, 0.6][(b + 2 * t + r) % 3],
+                    sides: 8,
+                    rings_per_bone: 3,
+                    ..SynthConfig::default()
+                };
+                out.push(creature_entry(config, Split::Development));
+                seed += 1;
+            }
+        }
+    }
+    out.extend((11..=30).map(|seed| crossfaded(ROBOT, seed, Split::Development)));
+    out.extend((11..=30).map(robot_clips_in_order));
+    out
 }
