@@ -1,8 +1,8 @@
 //! The automatic method, as shipped, on the development side's wider set
 //! ([`deformseg::evaluation::corpus::wider_development`]): 60 creatures over every
 //! transition length and frame rate, and RobotExpressive in 20 more clip orders, crossfaded
-//! and back to back. Mean F1 at ±3 frames per family, and for the creatures per frame rate
-//! and per transition length: what a choice made on the development split can be checked
+//! and back to back (at 30 fps, ten of them at 60 too). Mean F1 at ±3 frames per family and
+//! frame rate, and for the creatures per transition length: what a choice made on the development split can be checked
 //! on before the validation split is run.
 //!
 //! `cargo run --release -p deformseg --example wider_development [SHARED_DATA]`
@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 
 use deformseg::evaluation::corpus::{Entry, Family, Generator, wider_development};
 use deformseg::evaluation::metrics::score;
+use deformseg::io::gltf::GltfOptions;
 use deformseg::params::{Params, ValidParams};
 use deformseg::pipeline::Reference;
 use deformseg::progress::Silent;
@@ -20,9 +21,10 @@ use deformseg::segmenter::{auto, kernel::KernelParams};
 use deformseg::synth::SynthConfig;
 use rayon::prelude::*;
 
-/// One sequence's score, and the creature's settings when it is one.
+/// One sequence's score, its frame rate, and the creature's settings when it is one.
 struct Scored {
     family: Family,
+    fps: f64,
     creature: Option<SynthConfig>,
     f1: f64,
 }
@@ -47,13 +49,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let scored: Vec<Scored> = scored.into_iter().flatten().collect();
     for family in Family::ALL {
         report(family.name(), scored.iter().filter(|s| s.family == family));
-    }
-    for rate in [24.0, 30.0, 60.0, 120.0] {
-        let at = |s: &&Scored| s.creature.is_some_and(|c| c.frame_rate == rate);
-        report(
-            &format!("creatures at {rate} fps"),
-            scored.iter().filter(at),
-        );
+        for rate in [24.0, 30.0, 60.0, 120.0] {
+            let at = |s: &&Scored| s.family == family && s.fps == rate;
+            report(
+                &format!("  {} at {rate} fps", family.name()),
+                scored.iter().filter(at),
+            );
+        }
     }
     for frames in [1, 4, 8, 15, 30] {
         let of = |s: &&Scored| s.creature.is_some_and(|c| c.transition_frames == frames);
@@ -86,12 +88,15 @@ fn scored(entry: &Entry, shared: &Path, params: &ValidParams) -> deformseg::Resu
         3,
     )
     .f1;
-    let creature = match entry.generator {
-        Generator::Creature(config) => Some(config),
-        _ => None,
+    let (fps, creature) = match &entry.generator {
+        Generator::Creature(config) => (config.frame_rate, Some(*config)),
+        Generator::Crossfade(_, config, _) => (config.fps, None),
+        Generator::Face(config) => (config.frame_rate, None),
+        Generator::Clips(_) => (GltfOptions::default().fps, None),
     };
     Ok(Some(Scored {
         family: entry.family,
+        fps,
         creature,
         f1,
     }))

@@ -194,14 +194,19 @@ pub fn corpus() -> Vec<Entry> {
 /// Development's robot clips: RobotExpressive's clips back to back (no crossfade, each
 /// played once), in the order of seeds 1–3.
 fn shuffled_robot_clips() -> Vec<Entry> {
-    (1..=3).map(robot_clips_in_order).collect()
+    (1..=3)
+        .map(|seed| robot_clips_in_order(seed, 30.0))
+        .collect()
 }
 
 /// RobotExpressive's clips back to back (no crossfade, each played once) in the order of
-/// `seed`, on the development side.
-fn robot_clips_in_order(seed: u64) -> Entry {
+/// `seed`, sampled at `fps`, on the development side.
+fn robot_clips_in_order(seed: u64, fps: f64) -> Entry {
     Entry {
-        name: format!("RobotExpressive clips back to back, shuffled, seed {seed}"),
+        name: format!(
+            "RobotExpressive clips back to back, shuffled, seed {seed}{}",
+            rate_suffix(fps)
+        ),
         family: Family::RobotClips,
         split: Split::Development,
         generator: Generator::Crossfade(
@@ -211,10 +216,19 @@ fn robot_clips_in_order(seed: u64) -> Entry {
                 min_crossfade_seconds: 0.0,
                 max_crossfade_seconds: 0.0,
                 min_clip_seconds: 0.0,
-                ..CrossfadeConfig::default()
+                fps,
             },
             &[],
         ),
+    }
+}
+
+/// What a name says of a frame rate other than the corpus's 30 fps (nothing at 30).
+fn rate_suffix(fps: f64) -> String {
+    if fps == 30.0 {
+        String::new()
+    } else {
+        format!(", {fps} fps")
     }
 }
 
@@ -329,14 +343,16 @@ fn characters(split: Split) -> Vec<Entry> {
     };
     [(ROBOT, 0), (ROBOT, 1), (ROBOT, 2), (FOX, 3), (FOX, 4)]
         .into_iter()
-        .map(|(file, i)| crossfaded(file, first_seed + i, split))
+        .map(|(file, i)| crossfaded(file, first_seed + i, split, 30.0))
         .collect()
 }
 
-/// The shared character `file` (RobotExpressive or Fox) crossfaded in the order of `seed`.
-fn crossfaded(file: &'static str, seed: u64, split: Split) -> Entry {
+/// The shared character `file` (RobotExpressive or Fox) crossfaded in the order of `seed`,
+/// sampled at `fps`.
+fn crossfaded(file: &'static str, seed: u64, split: Split, fps: f64) -> Entry {
     let config = CrossfadeConfig {
         seed,
+        fps,
         ..CrossfadeConfig::default()
     };
     let character = if file == ROBOT {
@@ -345,7 +361,7 @@ fn crossfaded(file: &'static str, seed: u64, split: Split) -> Entry {
         "Fox"
     };
     Entry {
-        name: format!("{character} crossfaded, seed {seed}"),
+        name: format!("{character} crossfaded, seed {seed}{}", rate_suffix(fps)),
         family: Family::Characters,
         split,
         generator: Generator::Crossfade(file, config, if file == FOX { FOX_CUTS } else { &[] }),
@@ -358,13 +374,14 @@ fn crossfaded(file: &'static str, seed: u64, split: Split) -> Entry {
 /// a rule. 60 creatures (seeds 200–259: each body plan with each transition of 1, 4, 8, 15
 /// and 30 frames at 30 fps and each frame rate of 24, 30, 60 and 120 fps, the noise and the
 /// speed change in turn) and RobotExpressive in 20 more clip orders (seeds 11–30),
-/// crossfaded and back to back. `cargo run --release -p deformseg --example
-/// wider_development` scores the automatic method on them (docs/method.md, session 22).
+/// crossfaded and back to back at 30 fps, the first 10 of them at 60 fps too. `cargo run
+/// --release -p deformseg --example wider_development` scores the automatic method on them
+/// (docs/method.md, session 22).
 ///
 /// ```
 /// use deformseg::evaluation::corpus::{corpus, wider_development};
 /// let wider = wider_development();
-/// assert_eq!(wider.len(), 100);
+/// assert_eq!(wider.len(), 120);
 /// assert!(wider.iter().all(|e| corpus().iter().all(|c| c.name != e.name)));
 /// ```
 pub fn wider_development() -> Vec<Entry> {
@@ -390,7 +407,10 @@ pub fn wider_development() -> Vec<Entry> {
             }
         }
     }
-    out.extend((11..=30).map(|seed| crossfaded(ROBOT, seed, Split::Development)));
-    out.extend((11..=30).map(robot_clips_in_order));
+    out.extend((11..=30).map(|seed| crossfaded(ROBOT, seed, Split::Development, 30.0)));
+    out.extend((11..=30).map(|seed| robot_clips_in_order(seed, 30.0)));
+    // The penalty per segment is in frames: the same orders at twice the frame rate.
+    out.extend((11..=20).map(|seed| crossfaded(ROBOT, seed, Split::Development, 60.0)));
+    out.extend((11..=20).map(|seed| robot_clips_in_order(seed, 60.0)));
     out
 }
