@@ -422,21 +422,11 @@ fn back_to_back(path: &Path, seed: u64, fps: f64) -> Crossfade {
 fn clips_back_to_back_at_60_fps_are_still_taken_for_clips() {
     // At 60 fps the optimum cut this order into 22 segments, only 10 of its 21 boundaries
     // at a cut, and a bar of half its boundaries missed the clips (F1 0.59).
-    let test = "clips_back_to_back_at_60_fps_are_still_taken_for_clips";
-    let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
-        return;
-    };
-    let clips = back_to_back(&path, 2004, 60.0);
-    let found = run(&clips, Descriptor::Strain).found;
-    assert!(found.clips_back_to_back);
-    let f1 = score(
-        &found.boundaries,
-        &clips.boundaries(),
-        clips.frame_count(),
-        3,
-    )
-    .f1;
-    assert!(f1 > 0.9, "{f1}: {:?}", found.boundaries);
+    taken_for_clips(
+        "clips_back_to_back_at_60_fps_are_still_taken_for_clips",
+        2004,
+        60.0,
+    );
 }
 
 #[test]
@@ -444,11 +434,20 @@ fn clips_back_to_back_whose_cuts_meet_few_boundaries_are_still_taken_for_clips()
     // In this order the optimum had 4 of its 9 boundaries at cuts but only 4 of the 13 cuts
     // at its boundaries, under the third asked before session 22: not taken for clips, F1
     // 0.36.
-    let test = "clips_back_to_back_whose_cuts_meet_few_boundaries_are_still_taken_for_clips";
+    taken_for_clips(
+        "clips_back_to_back_whose_cuts_meet_few_boundaries_are_still_taken_for_clips",
+        30,
+        30.0,
+    );
+}
+
+/// RobotExpressive's clips back to back in the order of `seed` at `fps` are taken for clips
+/// back to back, and score F1 above 0.9 (skipped with a notice without `../shared`).
+fn taken_for_clips(test: &str, seed: u64, fps: f64) {
     let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
         return;
     };
-    let clips = back_to_back(&path, 30, 30.0);
+    let clips = back_to_back(&path, seed, fps);
     let found = run(&clips, Descriptor::Strain).found;
     assert!(found.clips_back_to_back, "{:?}", found.boundaries);
     let f1 = score(

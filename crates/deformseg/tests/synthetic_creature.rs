@@ -272,11 +272,12 @@ fn a_cut_s_true_boundary_is_the_first_frame_of_the_new_pose() {
             .sqrt()
     };
     for seed in [510, 511, 512] {
-        let cut = Animation::new(&SynthConfig {
+        let config = |transition_frames| SynthConfig {
             seed,
-            transition_frames: 1,
+            transition_frames,
             ..SynthConfig::default()
-        });
+        };
+        let cut = Animation::new(&config(1));
         for &boundary in &cut.boundaries()[1..] {
             // The jump is into the boundary frame: larger than the steps either side.
             let jump = step(&cut, boundary);
@@ -290,11 +291,6 @@ fn a_cut_s_true_boundary_is_the_first_frame_of_the_new_pose() {
         // The same script with three frames of transition: its boundaries are one frame
         // later than the cut's (frame 2 of the three, weight 0.74; frame 1 has 0.26), and
         // with two frames they are the cut's (frame 1 of the two, weight ½).
-        let config = |transition_frames| SynthConfig {
-            seed,
-            transition_frames,
-            ..SynthConfig::default()
-        };
         let shifted: Vec<usize> = cut.boundaries()[1..].iter().map(|b| b + 1).collect();
         assert_eq!(Animation::new(&config(3)).boundaries()[1..], shifted[..]);
         assert_eq!(
