@@ -349,6 +349,13 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
                 a.descriptor.name()
             );
         }
+        if a.smoothing_passes > 0 {
+            out += &format!(
+                "found on frames smoothed over the mesh ({} passes, which take vertex noise \
+                 away from the rest between deformations)\n",
+                a.smoothing_passes
+            );
+        }
         if a.moved_to_rest > 0 {
             out += &format!(
                 "{} boundaries moved to the rest between two deformations (the sequence's \

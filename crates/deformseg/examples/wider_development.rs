@@ -1,6 +1,7 @@
 //! The automatic method, as shipped, on the development side's wider set
 //! ([`deformseg::evaluation::corpus::wider_development`]): 60 creatures over every
-//! transition length and frame rate, and RobotExpressive in 20 more clip orders, crossfaded
+//! transition length and frame rate, 32 faces over four grids, four vertex noises and two
+//! frame rates, and RobotExpressive in 20 more clip orders, crossfaded
 //! and back to back (at 30 fps, ten of them at 60 too). Mean F1 at ±3 frames per family and
 //! frame rate, and for the creatures per transition length: what a choice made on the development split can be checked
 //! on before the validation split is run.

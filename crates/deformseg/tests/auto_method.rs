@@ -133,6 +133,43 @@ fn noisy_faces_get_their_boundaries_at_the_rest_between_expressions() {
 }
 
 #[test]
+fn noisy_faces_whose_noise_fills_the_rest_are_still_segmented_as_faces() {
+    // Seeds outside both splits; 0.4 mm of vertex noise on a finer grid than the corpus's,
+    // where, on the frames as they are, noise fills the band of rest, the rest test fails
+    // and the face was cut as a creature (F1 0 on such faces of the development side).
+    let params = Params::default().validate().unwrap();
+    for seed in [3101, 3102] {
+        let face = Face::new(&FaceConfig {
+            seed,
+            frames: 800,
+            resolution: 20,
+            noise: 0.0004,
+            ..FaceConfig::default()
+        });
+        let truth = face.boundaries();
+        let f1_with = |passes: usize| {
+            let kernel = KernelParams {
+                smoothing_passes: passes,
+                ..KernelParams::default()
+            };
+            let run =
+                auto::segment(&face, &Reference::Frame(0), &params, &kernel, &Silent).unwrap();
+            let f1 = score(&run.found.boundaries, &truth, face.frame_count(), 3).f1;
+            (f1, run.smoothing_passes, run.found.through_rest)
+        };
+        let (smoothed, passes, through_rest) = f1_with(KernelParams::default().smoothing_passes);
+        let (as_they_are, ..) = f1_with(0);
+        eprintln!("face seed {seed}: F1 {smoothed:.2} smoothed, {as_they_are:.2} as they are");
+        assert!(through_rest && passes == 8, "seed {seed}: {passes} passes");
+        assert!(smoothed >= 0.5, "seed {seed}: F1 {smoothed}");
+        assert!(
+            smoothed >= as_they_are + 0.3,
+            "seed {seed}: {smoothed} against {as_they_are}"
+        );
+    }
+}
+
+#[test]
 fn creatures_boundaries_are_not_placed_at_rest() {
     // Seeds outside both splits: a creature's boundaries between actions stay put.
     for (seed, body) in [

@@ -7,7 +7,9 @@
 //! - [`normalise`]: the Gaussian normalisation of eq. (1), which turns a descriptor into the
 //!   frame vectors s̄ that [`crate::dissimilarity`] compares;
 //! - [`rigid_parts`]: whether a mesh's strain sees its motion at all, or it moves as rigid
-//!   parts.
+//!   parts;
+//! - [`smoothed_frames`]: each frame's vertex positions averaged over the mesh, which takes
+//!   vertex noise away before the automatic method's first pass measures its descriptors.
 //!
 //! A new descriptor is a module here that yields a fixed number of values per triangle and
 //! frame ([`Kind::values_per_triangle`]: 1 for strain, 3 for the rotation vector) and a
@@ -21,6 +23,7 @@ use serde::Serialize;
 pub mod normalise;
 pub mod rigid_parts;
 pub mod rotation;
+pub mod smoothed_frames;
 pub mod strain;
 mod vector3;
 

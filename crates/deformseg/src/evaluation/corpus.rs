@@ -19,7 +19,7 @@
 //! other expression counts) and the robot's clips in their file's order.
 //! Parameters are chosen on development only; validation figures are the ones reported.
 //! [`wider_development`] has more sequences of the development side (seeds 11–30 for the
-//! robot's orders, 200–259 for creatures), in neither split, to check a choice on.
+//! robot's orders, 200–259 for creatures, 200–231 for faces), in neither split, to check a choice on.
 
 use std::path::Path;
 
@@ -317,22 +317,32 @@ fn faces(split: Split) -> Vec<Entry> {
                 resolution: 14,
                 ..FaceConfig::default()
             };
-            Entry {
-                name: format!(
-                    "face seed {}, {} frames, {} shapes, overlap {}, {} fps, noise {} mm",
-                    config.seed,
-                    config.frames,
-                    config.shapes,
-                    config.overlap_frames,
-                    config.frame_rate,
-                    config.noise * 1e3
-                ),
-                family: Family::Faces,
-                split,
-                generator: Generator::Face(config),
-            }
+            face_entry(config, split)
         })
         .collect()
+}
+
+/// The corpus entry of the face `config`, on `split`'s side.
+fn face_entry(config: FaceConfig, split: Split) -> Entry {
+    Entry {
+        name: format!(
+            "face seed {}, {} frames, {} shapes, overlap {}, {} fps, noise {} mm{}",
+            config.seed,
+            config.frames,
+            config.shapes,
+            config.overlap_frames,
+            config.frame_rate,
+            config.noise * 1e3,
+            if config.resolution == 14 {
+                String::new()
+            } else {
+                format!(", grid {}", config.resolution)
+            }
+        ),
+        family: Family::Faces,
+        split,
+        generator: Generator::Face(config),
+    }
 }
 
 /// Per split, RobotExpressive crossfaded in three orders and Fox in two.
@@ -368,12 +378,38 @@ fn crossfaded(file: &'static str, seed: u64, split: Split, fps: f64) -> Entry {
     }
 }
 
+/// 32 development-side faces (seeds 200–231), in neither split: each grid of 10, 14, 20 and
+/// 28 vertices a side with each vertex noise of 0, 0.1, 0.2 and 0.4 mm and each frame rate
+/// of 30 and 60 fps, the overlap, the number of shapes and the length in turn.
+fn wider_faces() -> Vec<Entry> {
+    let mut out = Vec::new();
+    for (g, resolution) in [10, 14, 20, 28].into_iter().enumerate() {
+        for (n, noise) in [0.0, 0.0001, 0.0002, 0.0004].into_iter().enumerate() {
+            for (r, frame_rate) in [30.0, 60.0].into_iter().enumerate() {
+                let config = FaceConfig {
+                    seed: 200 + out.len() as u64,
+                    frames: 600 + 150 * ((g + n + r) % 5),
+                    shapes: 6 + (g + 2 * n + r) % 5,
+                    overlap_frames: [0, 2, 4][(g + n + r) % 3],
+                    frame_rate,
+                    noise,
+                    resolution,
+                    ..FaceConfig::default()
+                };
+                out.push(face_entry(config, Split::Development));
+            }
+        }
+    }
+    out
+}
+
 /// More development-side sequences, in neither split of [`corpus`]: what a choice made on
 /// the development split can be checked on before validation is run, where the corpus's
 /// few sequences of a kind (three crossfaded robots) make a gain of one sequence look like
 /// a rule. 60 creatures (seeds 200–259: each body plan with each transition of 1, 4, 8, 15
 /// and 30 frames at 30 fps and each frame rate of 24, 30, 60 and 120 fps, the noise and the
-/// speed change in turn) and RobotExpressive in 20 more clip orders (seeds 11–30),
+/// speed change in turn), 32 faces ([`wider_faces`]: grids of 10–28 vertices a side,
+/// vertex noise of 0–0.4 mm, 30 and 60 fps) and RobotExpressive in 20 more clip orders (seeds 11–30),
 /// crossfaded and back to back at 30 fps, the first 10 of them at 60 fps too. `cargo run
 /// --release -p deformseg --example wider_development` scores the automatic method on them
 /// (docs/method.md, session 22).
@@ -381,7 +417,7 @@ fn crossfaded(file: &'static str, seed: u64, split: Split, fps: f64) -> Entry {
 /// ```
 /// use deformseg::evaluation::corpus::{corpus, wider_development};
 /// let wider = wider_development();
-/// assert_eq!(wider.len(), 120);
+/// assert_eq!(wider.len(), 152);
 /// assert!(wider.iter().all(|e| corpus().iter().all(|c| c.name != e.name)));
 /// ```
 pub fn wider_development() -> Vec<Entry> {
@@ -407,6 +443,7 @@ pub fn wider_development() -> Vec<Entry> {
             }
         }
     }
+    out.extend(wider_faces());
     out.extend((11..=30).map(|seed| crossfaded(ROBOT, seed, Split::Development, 30.0)));
     out.extend((11..=30).map(|seed| robot_clips_in_order(seed, 30.0)));
     // The penalty per segment is in frames: the same orders at twice the frame rate.

@@ -31,13 +31,14 @@ use rayon::prelude::*;
 
 use crate::descriptor::Descriptor;
 use crate::descriptor::rigid_parts::{DEFORMING_STRAIN, RIGID_PARTS_SHARE};
+use crate::descriptor::smoothed_frames::SmoothedFrames;
 use crate::descriptor::strain::StrainMatrix;
 use crate::error::Result;
 use crate::evaluation::corpus::{Entry, Family, Split, corpus};
 use crate::evaluation::fit_theta::{ThetaInterval, auto_theta1, fit, sweep};
 use crate::evaluation::metrics::score;
 use crate::evaluation::penalty_learning::{LearnedPenalty, at_beta, target_interval};
-use crate::params::Params;
+use crate::params::{Params, ValidParams};
 use crate::pipeline::{Reference, analyse_strains, measure_strains, normalise_descriptors};
 use crate::progress::{Progress, Stage};
 use crate::segmenter::baseline::{BaselineOptions, Features, Method};
@@ -49,6 +50,7 @@ use crate::segmenter::kernel::{
     KernelParams, KernelSegmentation, KernelTable, at_cuts, first_pass, in_chunks, segment,
 };
 use crate::segmenter::paper::consensus::persistent_boundaries;
+use crate::sequence::FrameSource;
 
 /// The descriptors studied.
 pub const DESCRIPTORS: [Descriptor; 3] = [
@@ -466,6 +468,13 @@ fn measure(
     let rigid_parts = normalised.rigid_parts;
     let normalised = normalised.values;
     let shipped_params = KernelParams::for_descriptor(descriptor);
+    // The first pass's embedding is measured on smoothed frames, as `auto::segment` measures
+    // it ([`KernelParams::smoothing_passes`]); the other on the frames as they are.
+    let smoothed = smoothed_descriptors(source, &params, shipped_params.smoothing_passes)?;
+    let passes = Passes {
+        first: smoothed.as_ref().unwrap_or(&normalised),
+        second: &normalised,
+    };
     let mut kernel = Vec::new();
     let mut paths = Vec::new();
     // Per embedding, the shipped penalty's segmentation with and without placement at rest,
@@ -476,31 +485,29 @@ fn measure(
             embedding,
             ..shipped_params
         };
-        let table = KernelTable::new(&normalised, &kernel_params);
+        let values = passes.of(embedding, &shipped_params);
+        let table = KernelTable::new(values, &kernel_params);
         paths.push((
             table.features(),
-            table.penalised_path(&normalised, shipped_params.transition_ratio),
+            table.penalised_path(values, shipped_params.transition_ratio),
         ));
         for ratio in TRANSITION_RATIOS {
             for penalty in penalties() {
-                kernel.push(
-                    table
-                        .segmentation_with(&normalised, penalty, ratio)
-                        .boundaries,
-                );
+                kernel.push(table.segmentation_with(values, penalty, ratio).boundaries);
             }
         }
         if !in_chunks(frames, &shipped_params) {
             let penalty = shipped_params.penalty_on(embedding);
             whole.push((
                 embedding,
-                table.segmentation(&normalised, penalty),
-                table.segmentation_unplaced(&normalised, penalty),
+                table.segmentation(values, penalty),
+                table.segmentation_unplaced(values, penalty),
             ));
         }
     }
-    kernel.extend(shipped_runs(&normalised, &shipped_params, &whole));
-    let (first_pass_stands, second_pass) = second_pass_alone(&normalised, &shipped_params, &whole);
+    kernel.extend(shipped_runs(&passes, &shipped_params, &whole));
+    let (first_pass_stands, second_pass) = second_pass_alone(&passes, &shipped_params, &whole);
+    drop(smoothed);
     let features = Features::new(
         frames,
         normalised.triangles(),
@@ -533,11 +540,67 @@ fn measure(
     }))
 }
 
+/// The normalised descriptors of `source`'s frames smoothed by `passes` passes
+/// ([`SmoothedFrames`]); `None` for 0 passes.
+fn smoothed_descriptors(
+    source: &dyn FrameSource,
+    params: &ValidParams,
+    passes: usize,
+) -> Result<Option<StrainMatrix>> {
+    if passes == 0 {
+        return Ok(None);
+    }
+    let frames = SmoothedFrames::new(source, passes);
+    let (strains, _) = measure_strains(&frames, &frames.reference(&Reference::Frame(0)), params)?;
+    Ok(Some(normalise_descriptors(strains, params).values))
+}
+
+/// The frame vectors each pass of the shipped method reads: the first pass's from smoothed
+/// frames ([`KernelParams::smoothing_passes`]), the second's from the frames as they are.
+struct Passes<'a> {
+    first: &'a StrainMatrix,
+    second: &'a StrainMatrix,
+}
+
+impl Passes<'_> {
+    /// The frame vectors of the pass on `embedding`: the first's for the shipped first
+    /// embedding, else the second's.
+    fn of(&self, embedding: Embedding, shipped: &KernelParams) -> &StrainMatrix {
+        if embedding == shipped.embedding {
+            self.first
+        } else {
+            self.second
+        }
+    }
+
+    /// What `auto::segment` finds with `params` once its descriptors are measured: the first
+    /// pass on [`Self::first`], and when its boundaries do not stand, the second on
+    /// [`Self::second`].
+    fn segment(&self, params: &KernelParams) -> Vec<usize> {
+        match first_pass(self.first, params) {
+            Ok(found) => found.boundaries,
+            Err(second) => segment(self.second, &second).boundaries,
+        }
+    }
+
+    /// `boundaries` after step 8 (the cuts of clips back to back), on the frame vectors of
+    /// the pass that found them (the first when `from_first`).
+    fn with_cuts(
+        &self,
+        params: &KernelParams,
+        boundaries: &[usize],
+        from_first: bool,
+    ) -> Vec<usize> {
+        let values = if from_first { self.first } else { self.second };
+        at_cuts(values, params, boundaries).unwrap_or_else(|| boundaries.to_vec())
+    }
+}
+
 /// Whether the shipped first pass stands, and the shipped second pass's boundaries alone
 /// with and without step 8: from the tables' `whole` segmentations, or by
 /// [`first_pass`] and [`segment`] when the sequence is taken in chunks.
 fn second_pass_alone(
-    normalised: &StrainMatrix,
+    passes: &Passes,
     shipped: &KernelParams,
     whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
 ) -> (bool, [Vec<usize>; 2]) {
@@ -554,20 +617,21 @@ fn second_pass_alone(
                 clips_at_cuts: false,
                 ..second
             };
-            let stands = first_pass(normalised, shipped).is_ok();
-            (stands, segment(normalised, &without_cuts).boundaries)
+            let stands = first_pass(passes.first, shipped).is_ok();
+            (stands, segment(passes.second, &without_cuts).boundaries)
         }
     };
-    let at_clip_cuts = at_cuts(normalised, &second, &found).unwrap_or_else(|| found.clone());
+    let at_clip_cuts = passes.with_cuts(&second, &found, false);
     (stands, [at_clip_cuts, found])
 }
 
 /// The shipped method's boundaries, without placement at rest, and on its first embedding
 /// for every sequence (the last three rows of [`Measured::kernel`]): composed from the
-/// tables' `whole` segmentations (embedding, placed, unplaced) as [`segment`] composes
-/// them, or by [`segment`] itself when it takes the sequence in chunks.
+/// tables' `whole` segmentations (embedding, placed, unplaced) as `auto::segment` composes
+/// them, or by its two passes themselves ([`Passes::segment`]) when it takes the sequence in
+/// chunks.
 fn shipped_runs(
-    normalised: &StrainMatrix,
+    passes: &Passes,
     shipped: &KernelParams,
     whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
 ) -> [Vec<usize>; 4] {
@@ -585,26 +649,24 @@ fn shipped_runs(
             ..*shipped
         };
         return [shipped, &without_rest, &one_embedding, &without_cuts]
-            .map(|params| segment(normalised, params).boundaries);
+            .map(|params| passes.segment(params));
     }
-    let [placed, unplaced, one] = composed(shipped, whole);
-    let with_cuts = |boundaries: &[usize]| {
-        at_cuts(normalised, shipped, boundaries).unwrap_or_else(|| boundaries.to_vec())
-    };
+    let ([placed, unplaced, one], from_first) = composed(shipped, whole);
     [
-        with_cuts(&placed),
-        with_cuts(&unplaced),
-        with_cuts(&one),
+        passes.with_cuts(shipped, &placed, from_first),
+        passes.with_cuts(shipped, &unplaced, from_first),
+        passes.with_cuts(shipped, &one, true),
         placed,
     ]
 }
 
 /// The shipped method's boundaries before step 8 (cuts), without placement at rest, and on
-/// its first embedding for every sequence, composed from the tables' `whole` segmentations.
+/// its first embedding for every sequence, composed from the tables' `whole` segmentations;
+/// and whether the first two are the first pass's.
 fn composed(
     shipped: &KernelParams,
     whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
-) -> [Vec<usize>; 3] {
+) -> ([Vec<usize>; 3], bool) {
     let of = |embedding: Embedding| {
         whole
             .iter()
@@ -615,17 +677,21 @@ fn composed(
     match shipped.second_pass() {
         Some(other) if !placed.through_rest => {
             let (_, _, again) = of(other.embedding);
-            [
+            let rows = [
                 again.boundaries.clone(),
                 again.boundaries.clone(),
                 placed.boundaries.clone(),
-            ]
+            ];
+            (rows, false)
         }
-        _ => [
-            placed.boundaries.clone(),
-            unplaced.boundaries.clone(),
-            placed.boundaries.clone(),
-        ],
+        _ => {
+            let rows = [
+                placed.boundaries.clone(),
+                unplaced.boundaries.clone(),
+                placed.boundaries.clone(),
+            ];
+            (rows, true)
+        }
     }
 }
 
@@ -904,14 +970,15 @@ mod tests {
 
     /// The tables' segmentations at the shipped penalty, as [`measure`] keeps them.
     fn whole(
-        normalised: &StrainMatrix,
+        passes: &Passes,
         shipped: &KernelParams,
     ) -> Vec<(Embedding, KernelSegmentation, KernelSegmentation)> {
         EMBEDDINGS
             .iter()
             .map(|&embedding| {
+                let values = passes.of(embedding, shipped);
                 let table = KernelTable::new(
-                    normalised,
+                    values,
                     &KernelParams {
                         embedding,
                         ..*shipped
@@ -920,8 +987,8 @@ mod tests {
                 let penalty = shipped.penalty_on(embedding);
                 (
                     embedding,
-                    table.segmentation(normalised, penalty),
-                    table.segmentation_unplaced(normalised, penalty),
+                    table.segmentation(values, penalty),
+                    table.segmentation_unplaced(values, penalty),
                 )
             })
             .collect()
@@ -929,11 +996,12 @@ mod tests {
 
     #[test]
     fn the_shipped_rows_from_the_tables_are_those_segment_gives() {
-        // A face (its boundaries pass through rest) and a creature (they do not), seeds
-        // outside both splits.
+        // A face with vertex noise (its boundaries pass through rest once its frames are
+        // smoothed) and a creature (they do not), seeds outside both splits.
         let face = Face::new(&FaceConfig {
             seed: 3005,
             frames: 500,
+            noise: 0.0002,
             ..FaceConfig::default()
         });
         let animation = Animation::new(&SynthConfig {
@@ -955,10 +1023,34 @@ mod tests {
                 let values = normalised_descriptors(source, &Reference::Frame(0), &params, &Silent)
                     .unwrap()
                     .values;
-                let from_tables = shipped_runs(&values, &shipped, &whole(&values, &shipped));
-                let from_segment = shipped_runs(&values, &shipped, &[]);
+                let smoothed = smoothed_descriptors(source, &params, shipped.smoothing_passes)
+                    .unwrap()
+                    .expect("the shipped method smooths its first pass");
+                let passes = Passes {
+                    first: &smoothed,
+                    second: &values,
+                };
+                let from_tables = shipped_runs(&passes, &shipped, &whole(&passes, &shipped));
+                let from_segment = shipped_runs(&passes, &shipped, &[]);
                 assert_eq!(from_tables, from_segment, "{descriptor:?}");
-                switched.push(segment(&values, &shipped).embedding != shipped.embedding);
+                // The study's shipped row is what `auto::segment` finds, the second pass on
+                // the descriptor asked for (the study takes strain's from strain+rotation's
+                // runs itself).
+                let kernel = KernelParams {
+                    rotation_off_rest: false,
+                    rotation_for_rigid_parts: false,
+                    ..shipped
+                };
+                let run = crate::segmenter::auto::segment(
+                    source,
+                    &Reference::Frame(0),
+                    &params,
+                    &kernel,
+                    &Silent,
+                )
+                .unwrap();
+                assert_eq!(from_tables[0], run.found.boundaries, "{descriptor:?}");
+                switched.push(run.smoothing_passes == 0);
             }
             assert_eq!(switched, [false, true], "{descriptor:?}");
         }

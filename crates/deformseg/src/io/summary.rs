@@ -98,6 +98,11 @@ pub struct AutoParameters {
     /// The embedding a sequence whose first boundaries do not pass through rest is segmented
     /// again with (`descriptors` by default; `null`: none).
     pub embedding_off_rest: Option<Embedding>,
+    /// Passes of the umbrella operator by which each frame's vertex positions were smoothed
+    /// before the descriptors of these boundaries were measured: the shipped 8 when the
+    /// first pass's boundaries (on directions) stand, 0 when the second pass found them on
+    /// the frames as they are.
+    pub smoothing_passes: usize,
     /// The kernel: `gaussian` or `linear`.
     pub kernel: KernelKind,
     /// The Gaussian kernel's bandwidth h, the median D_f (0 for the linear kernel).
@@ -228,6 +233,7 @@ impl Summary {
             embedding: found.embedding,
             through_rest: found.through_rest,
             embedding_off_rest: kernel.off_rest.map(|o| o.embedding),
+            smoothing_passes: run.smoothing_passes,
             kernel: kernel.kernel,
             bandwidth: found.bandwidth,
             penalty: kernel.penalty.name(),

@@ -13,6 +13,12 @@
 //! and segmented on the rotation descriptor, with a notice saying so; asked for strain by name
 //! ([`KernelParams::rotation_for_rigid_parts`] off), it is not.
 //!
+//! The first pass (on directions: the one whose boundaries a face's expressions keep)
+//! measures its descriptors on frames smoothed over the mesh
+//! ([`crate::descriptor::smoothed_frames`], [`KernelParams::smoothing_passes`]), so that
+//! vertex noise does not hide the rest between two expressions; a second pass measures the
+//! frames as they are.
+//!
 //! A sequence asked for strain (the default) whose boundaries on strain's directions do not
 //! pass through rest (not a face's expressions: a creature, a character) is measured again
 //! with strain and the rotation vector together, and its second pass runs on those, with
@@ -20,6 +26,7 @@
 //! name, it stays on strain.
 
 use crate::descriptor::rigid_parts::RIGID_PARTS_SHARE;
+use crate::descriptor::smoothed_frames::SmoothedFrames;
 use crate::descriptor::{Descriptor, Kind};
 use crate::error::Result;
 use crate::params::ValidParams;
@@ -44,6 +51,10 @@ pub struct AutoRun {
     pub notices: Vec<String>,
     /// Triangles with (near) zero reference area.
     pub degenerate_triangles: usize,
+    /// Passes of the umbrella operator the frames these boundaries were found on were
+    /// smoothed by ([`KernelParams::smoothing_passes`] when the first pass's boundaries stand,
+    /// 0 when the second pass found them on the frames as they are).
+    pub smoothing_passes: usize,
 }
 
 /// Segments `source` by the automatic method: `params` gives the descriptor, the strain
@@ -72,51 +83,84 @@ pub fn segment(
     progress: &dyn Progress,
 ) -> Result<AutoRun> {
     let measured = normalised_descriptors(source, reference, params, progress)?;
-    if measured.rigid_parts && kernel.rotation_for_rigid_parts {
-        let rotation = params.with_descriptor(Descriptor::Rotation);
-        let mut again = normalised_descriptors(source, reference, &rotation, progress)?;
-        again.notices.push(format!(
-            "fewer than {:.0} % of the triangles ever strain: a mesh of rigid parts, segmented \
-             on the rotation descriptor (--descriptor strain keeps strain)",
-            100.0 * RIGID_PARTS_SHARE
-        ));
-        return Ok(run(again, Descriptor::Rotation, kernel.for_rigid_parts()));
-    }
-    let turning = params.descriptor() == Descriptor::Strain && kernel.rotation_off_rest;
-    if !turning {
-        return Ok(run(measured, params.descriptor(), *kernel));
-    }
-    match kernel::first_pass(&measured.values, kernel) {
-        Ok(found) => Ok(with_found(measured, Descriptor::Strain, *kernel, found)),
-        Err(_) => {
-            drop(measured);
-            let both = Descriptor::StrainAndRotation;
-            let again =
-                normalised_descriptors(source, reference, &params.with_descriptor(both), progress)?;
-            let settings = kernel.for_rotation_off_rest();
-            let second = settings.second_pass().unwrap_or(settings);
-            let found = kernel::segment(&again.values, &second);
-            Ok(with_found(again, both, settings, found))
+    let rigid = measured.rigid_parts && kernel.rotation_for_rigid_parts;
+    let (descriptor, settings) = if rigid {
+        (Descriptor::Rotation, kernel.for_rigid_parts())
+    } else {
+        (params.descriptor(), *kernel)
+    };
+    let notices: Vec<String> = rigid.then(rigid_parts_notice).into_iter().collect();
+    let turning = !rigid && params.descriptor() == Descriptor::Strain && kernel.rotation_off_rest;
+    let measure = |descriptor: Descriptor, passes: usize| {
+        let asked = params.with_descriptor(descriptor);
+        if passes == 0 {
+            return normalised_descriptors(source, reference, &asked, progress);
         }
+        let smoothed = SmoothedFrames::new(source, passes);
+        normalised_descriptors(&smoothed, &smoothed.reference(reference), &asked, progress)
+    };
+    let passes = settings.smoothing_passes;
+    // The frames as they are, for the second pass when it reads the same descriptor (and
+    // for the first too when nothing is smoothed); not kept when neither will read them.
+    let mut as_they_are = (!rigid && (passes == 0 || !turning)).then_some(measured);
+    let first = match (passes, as_they_are.take()) {
+        (0, Some(measured)) => measured,
+        (_, kept) => {
+            as_they_are = kept;
+            measure(descriptor, passes)?
+        }
+    };
+    let second = match kernel::first_pass(&first.values, &settings) {
+        Ok(found) => {
+            return Ok(with_found(
+                first, descriptor, settings, found, passes, notices,
+            ));
+        }
+        Err(second) => second,
+    };
+    if turning {
+        drop((first, as_they_are));
+        let both = Descriptor::StrainAndRotation;
+        let again = measure(both, 0)?;
+        let settings = kernel.for_rotation_off_rest();
+        let second = settings.second_pass().unwrap_or(settings);
+        let found = kernel::segment(&again.values, &second);
+        return Ok(with_found(again, both, settings, found, 0, notices));
     }
+    let again = match as_they_are {
+        Some(measured) => measured,
+        None if passes == 0 => first,
+        None => {
+            drop(first);
+            measure(descriptor, 0)?
+        }
+    };
+    let found = kernel::segment(&again.values, &second);
+    Ok(with_found(again, descriptor, settings, found, 0, notices))
 }
 
-/// The kernel segmenter on `measured`.
-fn run(measured: NormalisedDescriptors, descriptor: Descriptor, kernel: KernelParams) -> AutoRun {
-    let found = kernel::segment(&measured.values, &kernel);
-    with_found(measured, descriptor, kernel, found)
+/// The notice of a mesh of rigid parts segmented on the rotation.
+fn rigid_parts_notice() -> String {
+    format!(
+        "fewer than {:.0} % of the triangles ever strain: a mesh of rigid parts, segmented on \
+         the rotation descriptor (--descriptor strain keeps strain)",
+        100.0 * RIGID_PARTS_SHARE
+    )
 }
 
-/// The run that found `found` on `measured`, `descriptor`, with `kernel`'s settings.
+/// The run that found `found` on `measured` (frames smoothed by `smoothing_passes`),
+/// `descriptor`, with `kernel`'s settings; `notices` after the measurement's own.
 fn with_found(
     measured: NormalisedDescriptors,
     descriptor: Descriptor,
     kernel: KernelParams,
     found: KernelSegmentation,
+    smoothing_passes: usize,
+    notices: Vec<String>,
 ) -> AutoRun {
     let NormalisedDescriptors {
         sigmas,
-        notices,
+        notices: measured_notices,
         degenerate_triangles,
         ..
     } = measured;
@@ -125,7 +169,8 @@ fn with_found(
         descriptor,
         kernel,
         sigmas,
-        notices,
+        notices: measured_notices.into_iter().chain(notices).collect(),
         degenerate_triangles,
+        smoothing_passes,
     }
 }

@@ -104,7 +104,20 @@ pub struct KernelParams {
     /// Whether a sequence taken for clips back to back (its boundaries and its cuts, frames
     /// where the animation jumps, agree) is given its cuts for boundaries ([`cuts`]).
     pub clips_at_cuts: bool,
+    /// Passes of the umbrella operator by which each frame's vertex positions are smoothed
+    /// before the descriptors of the first pass ([`Self::embedding`], directions) are
+    /// measured ([`crate::descriptor::smoothed_frames`]): vertex noise hides the rest
+    /// between a face's expressions. The second pass ([`Self::off_rest`]) measures the
+    /// frames as they are. 0: no smoothing. Applied by [`crate::segmenter::auto`], which
+    /// reads the frames; [`segment`] takes descriptors already measured.
+    pub smoothing_passes: usize,
 }
+
+/// [`KernelParams::smoothing_passes`] as shipped: chosen on the development side (the
+/// development split's faces and the 32 faces of
+/// [`crate::evaluation::corpus::wider_development`]; 2, 4, 6, 8 and 12 passes tried), where
+/// 8 had the best mean (docs/method.md, step 1).
+pub const LEARNED_SMOOTHING_PASSES: usize = 8;
 
 /// The second pass of [`segment`], for a sequence whose first boundaries do not pass
 /// through rest.
@@ -163,6 +176,7 @@ impl KernelParams {
             rotation_for_rigid_parts: true,
             rotation_off_rest: true,
             clips_at_cuts: true,
+            smoothing_passes: LEARNED_SMOOTHING_PASSES,
         }
     }
 
