@@ -374,6 +374,12 @@ pub struct SegmenterArgs {
     /// development corpus: 3, and 4 for the second pass with the rotation descriptor]
     #[arg(long, value_name = "BETA|slope", value_parser = parse_auto_penalty)]
     pub auto_penalty: Option<Penalty>,
+    /// --method auto: passes of the umbrella operator by which each frame's vertex positions
+    /// are smoothed over the mesh before its first pass (the one a face's expressions keep)
+    /// measures them; 0 measures the frames as they are. [default: 8, chosen on the
+    /// development corpus]
+    #[arg(long, value_name = "PASSES")]
+    pub auto_smoothing: Option<usize>,
     /// What the baselines see of each frame.
     #[arg(long, value_enum, default_value_t = FeaturesArg::Strains)]
     pub features: FeaturesArg,
@@ -399,25 +405,34 @@ impl SegmenterArgs {
         Ok(())
     }
 
-    /// Refuses --auto-penalty with a method other than auto (a usage error).
+    /// Refuses --auto-penalty or --auto-smoothing with a method other than auto (a usage
+    /// error).
     pub fn refuse_unused_auto_penalty(&self) -> anyhow::Result<()> {
         let chosen = self.method();
-        if chosen != Method::Auto && self.auto_penalty.is_some() {
-            return Err(crate::usage::usage(format!(
-                "--auto-penalty is --method auto's; --method {} does not use it",
+        let given = [
+            ("--auto-penalty", self.auto_penalty.is_some()),
+            ("--auto-smoothing", self.auto_smoothing.is_some()),
+        ];
+        match given.into_iter().find(|&(_, is_given)| is_given) {
+            Some((flag, _)) if chosen != Method::Auto => Err(crate::usage::usage(format!(
+                "{flag} is --method auto's; --method {} does not use it",
                 chosen.name()
-            )));
+            ))),
+            _ => Ok(()),
         }
-        Ok(())
     }
 
     /// The automatic method's settings ([`MethodArgs::kernel`]), with `--auto-penalty`'s β
-    /// for both its passes when given.
+    /// for both its passes and `--auto-smoothing`'s passes when given.
     fn kernel(&self, method: &MethodArgs, params: &ValidParams) -> KernelParams {
         let shipped = method.kernel(params);
-        match self.auto_penalty {
+        let penalised = match self.auto_penalty {
             Some(penalty) => shipped.with_penalty(penalty),
             None => shipped,
+        };
+        KernelParams {
+            smoothing_passes: self.auto_smoothing.unwrap_or(penalised.smoothing_passes),
+            ..penalised
         }
     }
 

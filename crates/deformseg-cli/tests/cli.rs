@@ -848,6 +848,35 @@ fn auto_penalty_is_refused_with_other_methods_and_bad_values() {
     assert_eq!(json["auto"]["penalty"], "slope-ach");
 }
 
+#[test]
+fn auto_smoothing_is_refused_with_other_methods_and_says_in_the_json_what_was_smoothed() {
+    // A face: its boundaries come from the first pass, whose frames are smoothed.
+    let dir = tempfile::tempdir().unwrap();
+    let face = deformseg::synth::face::Face::new(&deformseg::synth::face::FaceConfig {
+        seed: 3005,
+        frames: 300,
+        ..Default::default()
+    });
+    let format = deformseg::io::mesh_file::MeshFormat::Obj;
+    deformseg::io::mesh_files::write_folder(&face, dir.path(), "f", format, true).unwrap();
+    let folder = dir.path().to_str().unwrap();
+    let output = deformseg(&["segment", folder, "--auto-smoothing", "2"]);
+    assert_eq!(output.status.code(), Some(2));
+    assert_fails_with(&output, "--auto-smoothing is --method auto's");
+    let passes = |extra: &[&str]| {
+        let mut args = vec!["segment", folder, "--method", "auto", "--json"];
+        args.extend_from_slice(extra);
+        let output = deformseg(&args);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+        assert_eq!(json["auto"]["through_rest"], true, "{extra:?}");
+        json["auto"]["smoothing_passes"].as_u64().unwrap()
+    };
+    assert_eq!(passes(&[]), 8);
+    assert_eq!(passes(&["--auto-smoothing", "3"]), 3);
+    assert_eq!(passes(&["--auto-smoothing", "0"]), 0);
+}
+
 /// Regression: `--strains` stored every kind's values under a shape of M × N, so with
 /// strain+rotation (N strains and 3N rotation components a frame) the array did not hold
 /// its data; and the report coloured by whole frame vectors indexed as if of N values.
