@@ -1,10 +1,10 @@
 //! The automatic method, as shipped, on the development side's wider set
 //! ([`deformseg::evaluation::corpus::wider_development`]): 60 creatures over every
 //! transition length and frame rate, 32 faces over four grids, four vertex noises and two
-//! frame rates, and RobotExpressive in 20 more clip orders, crossfaded
-//! and back to back (at 30 fps, ten of them at 60 too). Mean F1 at ±3 frames per family and
-//! frame rate, and for the creatures per transition length: what a choice made on the development split can be checked
-//! on before the validation split is run.
+//! frame rates, and RobotExpressive in 20 more clip orders, crossfaded and back to back (at
+//! 30 fps, ten of them at 60 too). Mean F1 at ±3 frames per family and frame rate, for the
+//! faces per vertex noise and for the creatures per transition length: what a choice made
+//! on the development split can be checked on before the validation split is run.
 //!
 //! `cargo run --release -p deformseg --example wider_development [SHARED_DATA]`
 //! (`../shared/data` by default; without it, the robot's sequences are left out, and the
@@ -20,13 +20,16 @@ use deformseg::pipeline::Reference;
 use deformseg::progress::Silent;
 use deformseg::segmenter::{auto, kernel::KernelParams};
 use deformseg::synth::SynthConfig;
+use deformseg::synth::face::FaceConfig;
 use rayon::prelude::*;
 
-/// One sequence's score, its frame rate, and the creature's settings when it is one.
+/// One sequence's score, its frame rate, and the creature's or the face's settings when it
+/// is one.
 struct Scored {
     family: Family,
     fps: f64,
     creature: Option<SynthConfig>,
+    face: Option<FaceConfig>,
     f1: f64,
 }
 
@@ -57,6 +60,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 scored.iter().filter(at),
             );
         }
+    }
+    for noise in [0.0, 0.0001, 0.0002, 0.0004] {
+        let of = |s: &&Scored| s.face.is_some_and(|c| c.noise == noise);
+        report(
+            &format!("faces, vertex noise {} mm", noise * 1e3),
+            scored.iter().filter(of),
+        );
     }
     for frames in [1, 4, 8, 15, 30] {
         let of = |s: &&Scored| s.creature.is_some_and(|c| c.transition_frames == frames);
@@ -89,16 +99,17 @@ fn scored(entry: &Entry, shared: &Path, params: &ValidParams) -> deformseg::Resu
         3,
     )
     .f1;
-    let (fps, creature) = match &entry.generator {
-        Generator::Creature(config) => (config.frame_rate, Some(*config)),
-        Generator::Crossfade(_, config, _) => (config.fps, None),
-        Generator::Face(config) => (config.frame_rate, None),
-        Generator::Clips(_) => (GltfOptions::default().fps, None),
+    let (fps, creature, face) = match &entry.generator {
+        Generator::Creature(config) => (config.frame_rate, Some(*config), None),
+        Generator::Crossfade(_, config, _) => (config.fps, None, None),
+        Generator::Face(config) => (config.frame_rate, None, Some(*config)),
+        Generator::Clips(_) => (GltfOptions::default().fps, None, None),
     };
     Ok(Some(Scored {
         family: entry.family,
         fps,
         creature,
+        face,
         f1,
     }))
 }

@@ -170,6 +170,29 @@ fn noisy_faces_whose_noise_fills_the_rest_are_still_segmented_as_faces() {
 }
 
 #[test]
+fn a_rest_mesh_equal_to_the_first_frame_is_smoothed_as_the_first_frame_is() {
+    // The first pass smooths every frame and the reference alike: a separate rest mesh
+    // that is the first frame gives the boundaries of the first frame as reference.
+    let face = Face::new(&FaceConfig {
+        seed: 3103,
+        frames: 400,
+        noise: 0.0002,
+        ..FaceConfig::default()
+    });
+    let params = Params::default().validate().unwrap();
+    let rest = Reference::Mesh {
+        name: "rest.obj".to_owned(),
+        positions: face.frame(0).unwrap().into_owned(),
+    };
+    let kernel = KernelParams::default();
+    let by_frame = auto::segment(&face, &Reference::Frame(0), &params, &kernel, &Silent).unwrap();
+    let by_mesh = auto::segment(&face, &rest, &params, &kernel, &Silent).unwrap();
+    assert_eq!(by_frame.smoothing_passes, 8);
+    assert_eq!(by_mesh.found.boundaries, by_frame.found.boundaries);
+    assert_eq!(by_mesh.found.strengths, by_frame.found.strengths);
+}
+
+#[test]
 fn creatures_boundaries_are_not_placed_at_rest() {
     // Seeds outside both splits: a creature's boundaries between actions stay put.
     for (seed, body) in [
