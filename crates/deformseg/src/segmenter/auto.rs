@@ -91,13 +91,11 @@ pub fn segment(
     };
     let notices: Vec<String> = rigid.then(rigid_parts_notice).into_iter().collect();
     let turning = !rigid && params.descriptor() == Descriptor::Strain && kernel.rotation_off_rest;
-    let measure = |descriptor: Descriptor, passes: usize| {
-        let asked = params.with_descriptor(descriptor);
-        if passes == 0 {
-            return normalised_descriptors(source, reference, &asked, progress);
-        }
-        let smoothed = SmoothedFrames::new(source, passes);
-        normalised_descriptors(&smoothed, &smoothed.reference(reference), &asked, progress)
+    let measure = Measure {
+        source,
+        reference,
+        params,
+        progress,
     };
     let passes = settings.smoothing_passes;
     // The frames as they are, for the second pass when it reads the same descriptor (and
@@ -107,7 +105,7 @@ pub fn segment(
         (0, Some(measured)) => measured,
         (_, kept) => {
             as_they_are = kept;
-            measure(descriptor, passes)?
+            measure.descriptors(descriptor, passes)?
         }
     };
     let second = match kernel::first_pass(&first.values, &settings) {
@@ -120,23 +118,56 @@ pub fn segment(
     };
     if turning {
         drop((first, as_they_are));
-        let both = Descriptor::StrainAndRotation;
-        let again = measure(both, 0)?;
-        let settings = kernel.for_rotation_off_rest();
-        let second = settings.second_pass().unwrap_or(settings);
-        let found = kernel::segment(&again.values, &second);
-        return Ok(with_found(again, both, settings, found, 0, notices));
+        return on_strain_and_rotation(&measure, kernel, notices);
     }
     let again = match as_they_are {
         Some(measured) => measured,
         None if passes == 0 => first,
         None => {
             drop(first);
-            measure(descriptor, 0)?
+            measure.descriptors(descriptor, 0)?
         }
     };
     let found = kernel::segment(&again.values, &second);
     Ok(with_found(again, descriptor, settings, found, 0, notices))
+}
+
+/// What measures the descriptors of a run: its frames, reference, parameters and progress.
+struct Measure<'a> {
+    source: &'a dyn FrameSource,
+    reference: &'a Reference,
+    params: &'a ValidParams,
+    progress: &'a dyn Progress,
+}
+
+impl Measure<'_> {
+    /// The normalised `descriptor` of the frames smoothed by `passes` passes (0: as they
+    /// are), against the reference smoothed alike.
+    fn descriptors(&self, descriptor: Descriptor, passes: usize) -> Result<NormalisedDescriptors> {
+        let asked = self.params.with_descriptor(descriptor);
+        if passes == 0 {
+            return normalised_descriptors(self.source, self.reference, &asked, self.progress);
+        }
+        let smoothed = SmoothedFrames::new(self.source, passes);
+        let reference = smoothed.reference(self.reference);
+        normalised_descriptors(&smoothed, &reference, &asked, self.progress)
+    }
+}
+
+/// The second pass of a sequence asked for strain whose first boundaries do not pass
+/// through rest: on strain and the rotation together, of the frames as they are, with
+/// strain+rotation's settings ([`KernelParams::rotation_off_rest`]).
+fn on_strain_and_rotation(
+    measure: &Measure,
+    kernel: &KernelParams,
+    notices: Vec<String>,
+) -> Result<AutoRun> {
+    let both = Descriptor::StrainAndRotation;
+    let again = measure.descriptors(both, 0)?;
+    let settings = kernel.for_rotation_off_rest();
+    let second = settings.second_pass().unwrap_or(settings);
+    let found = kernel::segment(&again.values, &second);
+    Ok(with_found(again, both, settings, found, 0, notices))
 }
 
 /// The notice of a mesh of rigid parts segmented on the rotation.
