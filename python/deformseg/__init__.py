@@ -142,13 +142,16 @@ def segment(
     ppca_horizon: Optional[int] = None,
     pelt_penalty: Optional[float] = None,
     auto_penalty: Optional[Union[float, str]] = None,
+    auto_smoothing: Optional[int] = None,
 ) -> Segmentation:
     """Segments a deforming mesh in time, as ``deformseg segment`` does.
 
     vertices: (M, V, 3) float32 or float64 (other real dtypes are converted); faces: (F, 3)
     integer vertex indices. Options have the CLI's names and meanings: ``method`` one of
     paper, auto (no per-sequence parameter), pca, ppca, pca-both, pelt; ``auto_penalty``
-    (auto only) a penalty per segment in frames or ``"slope"``; ``theta1`` a number in (0, 1] or ``"auto"``;
+    (auto only) a penalty per segment in frames or ``"slope"``; ``auto_smoothing`` (auto
+    only) the passes by which its first pass smooths each frame over the mesh (0: none);
+    ``theta1`` a number in (0, 1] or ``"auto"``;
     ``descriptor`` strain, rotation or strain+rotation (unset: strain, and with method auto
     rotation for a mesh of rigid parts, whose strain sees only seams, and strain+rotation for
     the second pass of a sequence that is no face's expressions); ``compute`` auto, dense
@@ -211,6 +214,7 @@ def segment(
         features=features,
         baselines=baselines,
         auto_penalty=None if auto_penalty is None else str(auto_penalty),
+        auto_smoothing=None if auto_smoothing is None else int(auto_smoothing),
     )
     return Segmentation._from(text, (arrays[0], arrays[1], arrays[2]))
 

@@ -31,6 +31,7 @@ def segment(
     features: str,
     baselines: Dict[str, float],
     auto_penalty: Optional[str] = None,
+    auto_smoothing: Optional[int] = None,
 ) -> Tuple[str, Optional[NDArray[Any]], Optional[NDArray[Any]], Optional[NDArray[Any]]]:
     """Segments (M, V, 3) vertices with (F, 3) int64 faces; returns the CLI's JSON and arrays."""
 

@@ -211,28 +211,41 @@ fn method_of(name: &str) -> PyResult<Method> {
 }
 
 /// The automatic method's settings for `descriptor`: `auto_penalty` (β or `"slope"`, for
-/// both its passes) only with it.
+/// both its passes) and `auto_smoothing` (passes of its first pass's smoothing) only with it.
 fn kernel_of(
     method: Method,
     auto_penalty: Option<&str>,
+    auto_smoothing: Option<usize>,
     descriptor: Descriptor,
 ) -> PyResult<KernelParams> {
     let shipped = KernelParams::for_descriptor(descriptor);
-    let Some(text) = auto_penalty else {
-        return Ok(shipped);
-    };
-    if method != Method::Auto {
+    let given = [
+        ("auto_penalty", auto_penalty.is_some()),
+        ("auto_smoothing", auto_smoothing.is_some()),
+    ];
+    if let Some((name, _)) = given.into_iter().find(|&(_, is_given)| is_given)
+        && method != Method::Auto
+    {
         return Err(PyValueError::new_err(format!(
-            "auto_penalty is method 'auto''s; method {:?} does not use it",
+            "{name} is method 'auto''s; method {:?} does not use it",
             method.name()
         )));
     }
-    let penalty = Penalty::parse(text).ok_or_else(|| {
-        PyValueError::new_err(format!(
-            "auto_penalty must be a positive number of frames or 'slope', not {text:?}"
-        ))
-    })?;
-    Ok(shipped.with_penalty(penalty))
+    let penalised = match auto_penalty {
+        None => shipped,
+        Some(text) => {
+            let penalty = Penalty::parse(text).ok_or_else(|| {
+                PyValueError::new_err(format!(
+                    "auto_penalty must be a positive number of frames or 'slope', not {text:?}"
+                ))
+            })?;
+            shipped.with_penalty(penalty)
+        }
+    };
+    Ok(KernelParams {
+        smoothing_passes: auto_smoothing.unwrap_or(penalised.smoothing_passes),
+        ..penalised
+    })
 }
 
 /// The baselines' options from their CLI names with `_` (`pca_initial`, …, `pelt_penalty`).
@@ -356,7 +369,7 @@ type Segmented<'py> = (
 /// Segments M frames of V vertices: `vertices` (M, V, 3) float32 or float64, C-contiguous,
 /// and `faces` (F, 3) int64. The Python wrapper `deformseg.segment` documents every option.
 #[pyfunction]
-#[pyo3(signature = (vertices, faces, *, method, theta1, auto_theta1, theta2, reference, reference_mesh, strain, descriptor, sigma, compute, memory_budget, matrices, strains, threads, features, baselines, auto_penalty=None))]
+#[pyo3(signature = (vertices, faces, *, method, theta1, auto_theta1, theta2, reference, reference_mesh, strain, descriptor, sigma, compute, memory_budget, matrices, strains, threads, features, baselines, auto_penalty=None, auto_smoothing=None))]
 #[allow(clippy::too_many_arguments)]
 fn segment<'py>(
     py: Python<'py>,
@@ -379,6 +392,7 @@ fn segment<'py>(
     features: &str,
     baselines: HashMap<String, f64>,
     auto_penalty: Option<String>,
+    auto_smoothing: Option<usize>,
 ) -> PyResult<Segmented<'py>> {
     let method = method_of(method)?;
     let features = FeatureKind::parse(features).ok_or_else(|| {
@@ -398,7 +412,12 @@ fn segment<'py>(
         memory_budget,
         strains,
     )?;
-    let mut kernel = kernel_of(method, auto_penalty.as_deref(), params.descriptor)?;
+    let mut kernel = kernel_of(
+        method,
+        auto_penalty.as_deref(),
+        auto_smoothing,
+        params.descriptor,
+    )?;
     // A descriptor named by the caller is kept whatever the mesh.
     kernel.rotation_for_rigid_parts = named_descriptor.is_none();
     kernel.rotation_off_rest = named_descriptor.is_none();

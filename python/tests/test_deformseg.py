@@ -87,6 +87,10 @@ def test_segment_on_arrays_equals_the_cli_on_the_same_frames_as_obj(tmp_path: Pa
             {"method": "auto", "auto_penalty": 5, "descriptor": "rotation"},
             ["--method", "auto", "--auto-penalty", "5", "--descriptor", "rotation"],
         ),
+        (
+            {"method": "auto", "auto_smoothing": 0},
+            ["--method", "auto", "--auto-smoothing", "0"],
+        ),
     ]:
         found = deformseg.segment(vertices, faces, **options)
         printed = subprocess.run(
@@ -183,6 +187,8 @@ def test_bad_options_and_files_raise_with_the_cli_s_messages(tmp_path: Path) -> 
         deformseg.segment(vertices, faces, auto_penalty=2.0)
     with pytest.raises(ValueError, match="positive number of frames"):
         deformseg.segment(vertices, faces, method="auto", auto_penalty="lots")
+    with pytest.raises(ValueError, match="auto_smoothing is method 'auto''s"):
+        deformseg.segment(vertices, faces, auto_smoothing=2)
     with pytest.raises(ValueError, match="reference frame 99"):
         deformseg.segment(vertices, faces, reference=99)
     with pytest.raises(FileNotFoundError):
