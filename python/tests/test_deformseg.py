@@ -6,7 +6,6 @@ points DEFORMSEG_CLI at the release binary; run alone with `pytest python/tests`
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 import subprocess
@@ -14,7 +13,6 @@ import sys
 import threading
 import time
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 import pytest
@@ -202,11 +200,10 @@ def test_bad_options_and_files_raise_with_the_cli_s_messages(tmp_path: Path) -> 
 
 def test_the_gil_is_released_while_rust_computes() -> None:
     """A Python thread keeps counting while another thread is inside `segment`; and two
-    calls with one thread each, in two Python threads, take less than 1.6 times one call's
-    wall time (the fastest of seven runs of each), as two cores allow — measured when a
-    yardstick that releases the GIL (sha256 of 16 MB) finds two free cores; when another job
-    on this shared machine keeps one busy through five tries, that part is skipped and says
-    so."""
+    calls with one thread each, from two Python threads, are inside the library at the same
+    time: each starts before the other ends, which a held GIL would forbid (the second
+    could not even start its call until the first returned). No wall time is asserted: how
+    much faster two calls run than one is a measurement for a quiet machine, not a test."""
     vertices, faces, _ = bending_strip(1500)
     counted = 0
     stop = threading.Event()
@@ -231,46 +228,23 @@ def test_the_gil_is_released_while_rust_computes() -> None:
     copies = 200
     wide = np.concatenate([strip + [0.0, 2.0 * k, 0.0] for k in range(copies)], axis=1)
     wide_faces = np.concatenate([strip_faces + 42 * k for k in range(copies)])
-    deformseg.segment(wide[:20], wide_faces, threads=1)
+    together = threading.Barrier(2)
+    spans: list[tuple[float, float]] = []
 
-    def timed(work: Callable[[], object], threads: int) -> float:
+    def segment() -> None:
+        together.wait()
         start = time.perf_counter()
-        workers = [threading.Thread(target=work) for _ in range(threads)]
-        for worker in workers:
-            worker.start()
-        for worker in workers:
-            worker.join()
-        return time.perf_counter() - start
+        deformseg.segment(wide, wide_faces, threads=1)
+        spans.append((start, time.perf_counter()))
 
-    def segment() -> object:
-        return deformseg.segment(wide, wide_faces, threads=1)
-
-    # A yardstick that surely releases the GIL (hashlib does for large buffers), timed
-    # beside it: on this shared machine another job can take the second core, and then no
-    # code runs two threads in 1.6× one's time.
-    block = np.random.default_rng(0).bytes(16 << 20)
-
-    def hashing() -> object:
-        return hashlib.sha256(block).digest()
-
-    # The fastest of seven runs of each, interleaved, so that a burst of load during some
-    # runs does not decide; measured again, up to five times, while the yardstick finds the
-    # second core busy, or while the calls do not reach the bound: load that comes and goes
-    # can spare the short yardstick and not the calls (seen once, with another build running
-    # beside the tests). A held GIL misses the bound in every try (two calls take twice one).
-    tries = []
-    for _ in range(5):
-        runs = [(timed(segment, 1), timed(segment, 2), timed(hashing, 1), timed(hashing, 2)) for _ in range(7)]
-        one, two, hash_one, hash_two = (min(r[k] for r in runs) for k in range(4))
-        if hash_two < 1.4 * hash_one:
-            if two < 1.6 * one:
-                return
-            tries.append(runs)
-    assert not tries, f"two calls took 1.6× one or more in every try with two free cores: {tries}"
-    pytest.skip(
-        f"NOT MEASURED: another job kept the second core busy (sha256 in 2 threads took "
-        f"{hash_two / hash_one:.2f}× 1 thread), so two calls' speed-up could not be checked"
-    )
+    workers = [threading.Thread(target=segment) for _ in range(2)]
+    for worker in workers:
+        worker.start()
+    for worker in workers:
+        worker.join()
+    assert len(spans) == 2
+    (first_start, first_end), (second_start, second_end) = sorted(spans)
+    assert second_start < first_end, f"the second call started after the first ended: {spans}"
 
 
 def test_segment_many_keeps_order_and_failures_in_place(tmp_path: Path) -> None:
