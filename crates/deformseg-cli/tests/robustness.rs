@@ -5,7 +5,6 @@ use std::ffi::CString;
 use std::os::unix::fs::FileTypeExt;
 use std::path::Path;
 use std::process::{Command, Output};
-use std::time::Instant;
 
 fn deformseg(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_deformseg"))
@@ -166,11 +165,9 @@ fn an_output_keeps_the_kind_of_file_it_names() {
 fn outputs_and_option_combinations_are_checked_before_any_work() {
     let (dir, folder) = frames();
     let missing = dir.path().join("no/such/folder/result.json");
-    let clock = Instant::now();
     let output = segment_to(&folder, &missing);
     assert_fails(&output, 1, "does not exist");
     assert!(!stderr(&output).contains("frames"), "{}", stderr(&output));
-    let _ = clock.elapsed(); // not asserted: timing is for benches, not tests
     let heatmap = dir.path().join("no/heat.png");
     let output = deformseg(&["segment", &folder, "--heatmap", heatmap.to_str().unwrap()]);
     assert_fails(&output, 1, "does not exist");
