@@ -5,10 +5,10 @@
 //! vertex, so every triangle strains by it, and near the rest between two of a face's
 //! expressions, where both are faint, the frames then differ by noise alone (docs/method.md,
 //! "Noisy faces"). An expression moves a soft region of many vertices together, which an
-//! average over a vertex's neighbours keeps; the noise it averages away. Each pass
-//! multiplies the noise's standard deviation by about 0.6 on a regular mesh (valence 6),
-//! whatever the mesh's size or units, which is why the amount is given in passes, not in
-//! a distance. The reference is smoothed the same way ([`smoothed_reference`]), so a frame
+//! average over a vertex's neighbours keeps; the noise it averages away. The first pass
+//! multiplies independent noise's standard deviation by √(¼ + ¼/6) ≈ 0.54 on a regular
+//! mesh (valence 6), later passes by less (the noise is no longer independent), whatever
+//! the mesh's size or units, which is why the amount is given in passes, not in a distance. The reference is smoothed the same way ([`smoothed_reference`]), so a frame
 //! equal to it still has zero strain, and the average of rigidly moved points is the moved
 //! average, so a rigid motion of a frame moves its smoothed frame rigidly too (the
 //! descriptors stay invariant to it).
