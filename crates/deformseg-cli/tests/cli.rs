@@ -727,6 +727,15 @@ fn report_fits_its_size_limit_by_subsampling_frames() {
     assert_eq!(output.status.code(), Some(2), "a usage error");
 }
 
+/// The JSON of `segment INPUT --method auto --json` with `extra` options, which must succeed.
+fn auto_json(input: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec!["segment", input, "--method", "auto", "--json"];
+    args.extend_from_slice(extra);
+    let output = deformseg(&args);
+    assert!(output.status.success(), "{}", stderr(&output));
+    serde_json::from_str(&stdout(&output)).unwrap()
+}
+
 #[test]
 fn a_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named() {
     let test = "a_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named";
@@ -742,11 +751,7 @@ fn a_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named() 
     }
     let robot = robot.to_str().unwrap();
     let descriptor_of = |extra: &[&str]| {
-        let mut args = vec!["segment", robot, "--method", "auto", "--json"];
-        args.extend_from_slice(extra);
-        let output = deformseg(&args);
-        assert!(output.status.success(), "{}", stderr(&output));
-        let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+        let json = auto_json(robot, extra);
         // `notices` is left out when there is none.
         let rigid = json
             .get("notices")
@@ -864,11 +869,7 @@ fn auto_smoothing_is_refused_with_other_methods_and_says_in_the_json_what_was_sm
     assert_eq!(output.status.code(), Some(2));
     assert_fails_with(&output, "--auto-smoothing is --method auto's");
     let passes = |extra: &[&str]| {
-        let mut args = vec!["segment", folder, "--method", "auto", "--json"];
-        args.extend_from_slice(extra);
-        let output = deformseg(&args);
-        assert!(output.status.success(), "{}", stderr(&output));
-        let json: serde_json::Value = serde_json::from_str(&stdout(&output)).unwrap();
+        let json = auto_json(folder, extra);
         assert_eq!(json["auto"]["through_rest"], true, "{extra:?}");
         json["auto"]["smoothing_passes"].as_u64().unwrap()
     };

@@ -19,7 +19,7 @@ use deformseg::segmenter::kernel::embedding::Embedding;
 use deformseg::segmenter::kernel::gram::{KernelKind, into_kernel, median_distance};
 use deformseg::segmenter::kernel::partition::{Partitions, segment_cost};
 use deformseg::segmenter::kernel::penalty::{Penalty, choose};
-use deformseg::segmenter::kernel::{KernelParams, KernelTable, segment};
+use deformseg::segmenter::kernel::{KernelParams, KernelTable, LEARNED_SMOOTHING_PASSES, segment};
 use deformseg::sequence::{FrameSource, Sequence};
 use deformseg::synth::crossfade::{Crossfade, CrossfadeConfig};
 use deformseg::synth::deformation_transfer::transfer;
@@ -157,10 +157,13 @@ fn noisy_faces_whose_noise_fills_the_rest_are_still_segmented_as_faces() {
             let f1 = score(&run.found.boundaries, &truth, face.frame_count(), 3).f1;
             (f1, run.smoothing_passes, run.found.through_rest)
         };
-        let (smoothed, passes, through_rest) = f1_with(KernelParams::default().smoothing_passes);
+        let (smoothed, passes, through_rest) = f1_with(LEARNED_SMOOTHING_PASSES);
         let (as_they_are, ..) = f1_with(0);
         eprintln!("face seed {seed}: F1 {smoothed:.2} smoothed, {as_they_are:.2} as they are");
-        assert!(through_rest && passes == 8, "seed {seed}: {passes} passes");
+        assert!(
+            through_rest && passes == LEARNED_SMOOTHING_PASSES,
+            "seed {seed}: {passes} passes"
+        );
         assert!(smoothed >= 0.5, "seed {seed}: F1 {smoothed}");
         assert!(
             smoothed >= as_they_are + 0.3,
@@ -187,7 +190,7 @@ fn a_rest_mesh_equal_to_the_first_frame_is_smoothed_as_the_first_frame_is() {
     let kernel = KernelParams::default();
     let by_frame = auto::segment(&face, &Reference::Frame(0), &params, &kernel, &Silent).unwrap();
     let by_mesh = auto::segment(&face, &rest, &params, &kernel, &Silent).unwrap();
-    assert_eq!(by_frame.smoothing_passes, 8);
+    assert_eq!(by_frame.smoothing_passes, LEARNED_SMOOTHING_PASSES);
     assert_eq!(by_mesh.found.boundaries, by_frame.found.boundaries);
     assert_eq!(by_mesh.found.strengths, by_frame.found.strengths);
 }

@@ -31,7 +31,6 @@ use rayon::prelude::*;
 
 use crate::descriptor::Descriptor;
 use crate::descriptor::rigid_parts::{DEFORMING_STRAIN, RIGID_PARTS_SHARE};
-use crate::descriptor::smoothed_frames::SmoothedFrames;
 use crate::descriptor::strain::StrainMatrix;
 use crate::error::Result;
 use crate::evaluation::corpus::{Entry, Family, Split, corpus};
@@ -40,7 +39,8 @@ use crate::evaluation::metrics::score;
 use crate::evaluation::penalty_learning::{LearnedPenalty, at_beta, target_interval};
 use crate::params::{Params, ValidParams};
 use crate::pipeline::{Reference, analyse_strains, measure_strains, normalise_descriptors};
-use crate::progress::{Progress, Stage};
+use crate::progress::{Progress, Silent, Stage};
+use crate::segmenter::auto;
 use crate::segmenter::baseline::{BaselineOptions, Features, Method};
 use crate::segmenter::kernel::embedding::Embedding;
 use crate::segmenter::kernel::penalty::{PathStep, PenalisedPath, Penalty};
@@ -540,8 +540,8 @@ fn measure(
     }))
 }
 
-/// The normalised descriptors of `source`'s frames smoothed by `passes` passes
-/// ([`SmoothedFrames`]); `None` for 0 passes.
+/// The normalised descriptors of `source`'s frames smoothed by `passes` passes, as the
+/// shipped first pass reads them ([`auto::smoothed_descriptors`]); `None` for 0 passes.
 fn smoothed_descriptors(
     source: &dyn FrameSource,
     params: &ValidParams,
@@ -550,9 +550,9 @@ fn smoothed_descriptors(
     if passes == 0 {
         return Ok(None);
     }
-    let frames = SmoothedFrames::new(source, passes);
-    let (strains, _) = measure_strains(&frames, &frames.reference(&Reference::Frame(0)), params)?;
-    Ok(Some(normalise_descriptors(strains, params).values))
+    let measured =
+        auto::smoothed_descriptors(source, &Reference::Frame(0), params, passes, &Silent)?;
+    Ok(Some(measured.values))
 }
 
 /// The frame vectors each pass of the shipped method reads: the first pass's from smoothed
@@ -963,7 +963,6 @@ fn split_name(split: Split) -> &'static str {
 mod tests {
     use super::*;
     use crate::pipeline::normalised_descriptors;
-    use crate::progress::Silent;
     use crate::sequence::FrameSource;
     use crate::synth::face::{Face, FaceConfig};
     use crate::synth::{Animation, SynthConfig};
@@ -1041,14 +1040,8 @@ mod tests {
                     rotation_for_rigid_parts: false,
                     ..shipped
                 };
-                let run = crate::segmenter::auto::segment(
-                    source,
-                    &Reference::Frame(0),
-                    &params,
-                    &kernel,
-                    &Silent,
-                )
-                .unwrap();
+                let run =
+                    auto::segment(source, &Reference::Frame(0), &params, &kernel, &Silent).unwrap();
                 assert_eq!(from_tables[0], run.found.boundaries, "{descriptor:?}");
                 switched.push(run.smoothing_passes == 0);
             }

@@ -142,16 +142,29 @@ struct Measure<'a> {
 
 impl Measure<'_> {
     /// The normalised `descriptor` of the frames smoothed by `passes` passes (0: as they
-    /// are), against the reference smoothed alike.
+    /// are), against the reference smoothed alike ([`smoothed_descriptors`]).
     fn descriptors(&self, descriptor: Descriptor, passes: usize) -> Result<NormalisedDescriptors> {
         let asked = self.params.with_descriptor(descriptor);
-        if passes == 0 {
-            return normalised_descriptors(self.source, self.reference, &asked, self.progress);
-        }
-        let smoothed = SmoothedFrames::new(self.source, passes);
-        let reference = smoothed.reference(self.reference);
-        normalised_descriptors(&smoothed, &reference, &asked, self.progress)
+        smoothed_descriptors(self.source, self.reference, &asked, passes, self.progress)
     }
+}
+
+/// The normalised descriptors `params` ask for, of `source`'s frames smoothed by `passes`
+/// passes over the mesh ([`SmoothedFrames`]; 0: the frames as they are), against
+/// `reference` smoothed alike: what the first pass reads
+/// ([`KernelParams::smoothing_passes`]).
+pub fn smoothed_descriptors(
+    source: &dyn FrameSource,
+    reference: &Reference,
+    params: &ValidParams,
+    passes: usize,
+    progress: &dyn Progress,
+) -> Result<NormalisedDescriptors> {
+    if passes == 0 {
+        return normalised_descriptors(source, reference, params, progress);
+    }
+    let smoothed = SmoothedFrames::new(source, passes);
+    normalised_descriptors(&smoothed, &smoothed.reference(reference), params, progress)
 }
 
 /// The second pass of a sequence asked for strain whose first boundaries do not pass
