@@ -363,6 +363,13 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
                 a.moved_to_rest
             );
         }
+        if a.moved_to_blend_middles > 0 {
+            out += &format!(
+                "{} boundaries moved to the middle of the blend between two holds they lay in \
+                 (found on the frames' speeds)\n",
+                a.moved_to_blend_middles
+            );
+        }
         if a.clips_back_to_back {
             out += &format!(
                 "clips back to back: the boundaries are the frames where the animation jumps \

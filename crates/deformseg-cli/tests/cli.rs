@@ -871,11 +871,39 @@ fn auto_smoothing_is_refused_with_other_methods_and_says_in_the_json_what_was_sm
     let passes = |extra: &[&str]| {
         let json = auto_json(folder, extra);
         assert_eq!(json["auto"]["through_rest"], true, "{extra:?}");
+        // A face's boundaries are the first pass's: none moved to a blend's middle.
+        assert_eq!(json["auto"]["moved_to_blend_middles"], 0, "{extra:?}");
         json["auto"]["smoothing_passes"].as_u64().unwrap()
     };
     assert_eq!(passes(&[]), 8);
     assert_eq!(passes(&["--auto-smoothing", "3"]), 3);
     assert_eq!(passes(&["--auto-smoothing", "0"]), 0);
+}
+
+#[test]
+fn a_creature_s_boundaries_in_long_blends_are_said_to_be_moved_to_their_middles() {
+    // 120 fps, transitions of 60 frames: the second pass's boundaries move to the blends'
+    // middles, and both the JSON and the text say how many.
+    let dir = tempfile::tempdir().unwrap();
+    let creature = deformseg::synth::Animation::new(&deformseg::synth::SynthConfig {
+        seed: 602,
+        frame_rate: 120.0,
+        transition_frames: 15,
+        sides: 8,
+        rings_per_bone: 3,
+        ..Default::default()
+    });
+    let format = deformseg::io::mesh_file::MeshFormat::Obj;
+    deformseg::io::mesh_files::write_folder(&creature, dir.path(), "f", format, true).unwrap();
+    let folder = dir.path().to_str().unwrap();
+    let json = auto_json(folder, &[]);
+    assert_eq!(json["auto"]["blend_placement"], true);
+    let moved = json["auto"]["moved_to_blend_middles"].as_u64().unwrap();
+    assert!(moved > 0, "{}", json["auto"]);
+    let output = deformseg(&["segment", folder, "--method", "auto"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let said = format!("{moved} boundaries moved to the middle of the blend");
+    assert!(stdout(&output).contains(&said), "{}", stdout(&output));
 }
 
 /// Regression: `--strains` stored every kind's values under a shape of M × N, so with

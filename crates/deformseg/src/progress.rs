@@ -44,6 +44,9 @@ pub enum Stage {
     /// The banded path's scan for D_f ≥ ρ near the diagonal; unit: column blocks of `TILE`
     /// frames.
     Band,
+    /// [`crate::descriptor::frame_speed`]: each frame's speed, for the automatic method's
+    /// placement of boundaries in blends; unit: frames.
+    FrameSpeeds,
     /// [`crate::evaluation::evaluate::evaluate`]: one method after another on one sequence; unit: methods.
     Methods,
     /// [`crate::evaluation::suite::run`]: every sequence of the suite, synthetic then shared; unit:
@@ -58,6 +61,7 @@ impl Stage {
             Stage::Strains => "reading frames",
             Stage::FrameDissimilarity => "frame dissimilarities",
             Stage::Band => "band below rho",
+            Stage::FrameSpeeds => "frame speeds",
             Stage::Methods => "evaluating",
             Stage::Sequences => "evaluating the suite",
         }
@@ -69,6 +73,7 @@ impl Stage {
             Stage::Strains => "frames",
             Stage::FrameDissimilarity => "tiles",
             Stage::Band => "blocks",
+            Stage::FrameSpeeds => "frames",
             Stage::Methods => "methods",
             Stage::Sequences => "sequences",
         }

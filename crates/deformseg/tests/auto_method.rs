@@ -427,6 +427,8 @@ fn clips_back_to_back_are_cut_where_their_clips_change() {
         let run = run(&clips, Descriptor::Strain);
         let found = &run.found;
         assert!(found.clips_back_to_back, "seed {seed}");
+        // Its boundaries are its cuts: none is moved to the middle of a blend.
+        assert_eq!(found.moved_to_blend_middles, 0, "seed {seed}");
         // A clip's own animation can jump too, and a clip can end in the pose the next one
         // begins in: nearly every boundary, not every one, is a clip change.
         let on_truth = |from: &[usize], to: &[usize]| {
@@ -521,6 +523,64 @@ fn taken_for_clips(test: &str, seed: u64, fps: f64) {
     )
     .f1;
     assert!(f1 > 0.9, "{f1}: {:?}", found.boundaries);
+}
+
+/// F1 at ±3 frames of the automatic method on `creature`, with `blend_placement` or not,
+/// and how many boundaries it moved to the middle of a blend.
+fn with_blends_or_not(creature: &Animation, blend_placement: bool) -> (f64, usize) {
+    let params = Params::default().validate().unwrap();
+    let kernel = KernelParams {
+        blend_placement,
+        ..KernelParams::default()
+    };
+    let found = auto::segment(creature, &Reference::Frame(0), &params, &kernel, &Silent)
+        .unwrap()
+        .found;
+    let f1 = score(
+        &found.boundaries,
+        &creature.boundaries(),
+        creature.frame_count(),
+        3,
+    )
+    .f1;
+    (f1, found.moved_to_blend_middles)
+}
+
+/// At 60 and 120 fps a transition of 15–30 frames of 30 fps spans 60 frames, across which
+/// the kernel's cost is nearly flat: its boundaries landed 4–19 frames from the blends'
+/// middles, or two to a blend. Placed at the middles of the bursts of speed between holds,
+/// they score higher on every one of these creatures, none lower (seeds outside both splits
+/// and the wider development side; measured when the step was added: a mean of 0.567
+/// without it, 0.754 with it).
+#[test]
+fn long_blends_at_high_frame_rates_get_their_boundaries_at_their_middles() {
+    let bodies = [BodyPlan::Quadruped, BodyPlan::Biped, BodyPlan::Serpent];
+    let (mut without, mut with) = (0.0, 0.0);
+    for i in 0..12 {
+        let (frame_rate, transition_frames) = if i < 6 { (120.0, 15) } else { (60.0, 30) };
+        let creature = Animation::new(&SynthConfig {
+            seed: 601 + i as u64,
+            body: bodies[i % 3],
+            frame_rate,
+            transition_frames,
+            sides: 8,
+            rings_per_bone: 3,
+            ..SynthConfig::default()
+        });
+        let (off, _) = with_blends_or_not(&creature, false);
+        let (on, moved) = with_blends_or_not(&creature, true);
+        assert!(
+            on >= off,
+            "seed {}: {on} with the step, {off} without",
+            601 + i
+        );
+        assert!(moved > 0, "seed {}", 601 + i);
+        (without, with) = (without + off / 12.0, with + on / 12.0);
+    }
+    assert!(
+        with >= without + 0.15,
+        "{with} with the step, {without} without"
+    );
 }
 
 /// The creature moved rigidly as a whole: a rotation about a tilted axis and a translation,

@@ -9,7 +9,9 @@
 //! - [`rigid_parts`]: whether a mesh's strain sees its motion at all, or it moves as rigid
 //!   parts;
 //! - [`smoothed_frames`]: each frame's vertex positions averaged over the mesh, which takes
-//!   vertex noise away before the automatic method's first pass measures its descriptors.
+//!   vertex noise away before the automatic method's first pass measures its descriptors;
+//! - [`frame_speed`]: how fast each frame's mesh moves, rigid motion taken away
+//!   ([`rigid_alignment`]), where the automatic method looks for the middle of a blend.
 //!
 //! A new descriptor is a module here that yields a fixed number of values per triangle and
 //! frame ([`Kind::values_per_triangle`]: 1 for strain, 3 for the rotation vector) and a
@@ -20,7 +22,9 @@
 
 use serde::Serialize;
 
+pub mod frame_speed;
 pub mod normalise;
+pub mod rigid_alignment;
 pub mod rigid_parts;
 pub mod rotation;
 pub mod smoothed_frames;

@@ -30,6 +30,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use crate::descriptor::Descriptor;
+use crate::descriptor::frame_speed::frame_speeds;
 use crate::descriptor::rigid_parts::{DEFORMING_STRAIN, RIGID_PARTS_SHARE};
 use crate::descriptor::strain::StrainMatrix;
 use crate::error::Result;
@@ -42,6 +43,7 @@ use crate::pipeline::{Reference, analyse_strains, measure_strains, normalise_des
 use crate::progress::{Progress, Silent, Stage};
 use crate::segmenter::auto;
 use crate::segmenter::baseline::{BaselineOptions, Features, Method};
+use crate::segmenter::kernel::blend_placement::place_at_blend_middles;
 use crate::segmenter::kernel::embedding::Embedding;
 use crate::segmenter::kernel::penalty::{PathStep, PenalisedPath, Penalty};
 use crate::segmenter::kernel::penalty_features::PenaltyFeatures;
@@ -104,9 +106,15 @@ fn one_embedding_index() -> usize {
 }
 
 /// The index of the shipped configuration without step 8 (clips back to back not cut at
-/// their cuts), last.
+/// their cuts).
 fn without_cuts_index() -> usize {
     shipped_index() + 3
+}
+
+/// The index of the shipped configuration without step 9 (no boundary moved to the middle
+/// of a blend), last.
+fn without_blends_index() -> usize {
+    shipped_index() + 4
 }
 
 /// The range of θ1 over which boundaries must persist, (low, high].
@@ -141,10 +149,11 @@ struct Measured {
     /// Whether the shipped first pass's boundaries stand (they pass through rest), so that
     /// no second pass runs ([`first_pass`]).
     first_pass_stands: bool,
-    /// The shipped second pass alone ([`KernelParams::second_pass`]): its boundaries with
-    /// and without step 8 (cuts). What strain's shipped method takes from strain+rotation
-    /// where its first pass does not stand ([`KernelParams::rotation_off_rest`]).
-    second_pass: [Vec<usize>; 2],
+    /// The shipped second pass alone ([`KernelParams::second_pass`]): its boundaries as
+    /// shipped, without step 8 (cuts) and without step 9 (blends). What strain's shipped
+    /// method takes from strain+rotation where its first pass does not stand
+    /// ([`KernelParams::rotation_off_rest`]).
+    second_pass: [Vec<usize>; 3],
     /// Per embedding: the sequence's features and its penalised path at the shipped
     /// transition ratio.
     paths: Vec<(PenaltyFeatures, PenalisedPath)>,
@@ -350,7 +359,12 @@ pub fn run_on(
                 return None;
             }
             let second = &run_of(m, Descriptor::StrainAndRotation).second_pass;
-            Some(second[usize::from(index == without_cuts_index())].clone())
+            let row = match index {
+                i if i == without_cuts_index() => 1,
+                i if i == without_blends_index() => 2,
+                _ => 0,
+            };
+            Some(second[row].clone())
         };
         // The row on the descriptor asked for, the rotation for a mesh of rigid parts.
         let strain_alone = |m: &Measured, index: usize| {
@@ -382,6 +396,10 @@ pub fn run_on(
         candidates.push(table(
             "auto, as shipped but clips back to back not cut at their cuts".into(),
             &|m| shipped_run(m, without_cuts_index()),
+        ));
+        candidates.push(table(
+            "auto, as shipped but no boundary moved to the middle of a blend".into(),
+            &|m| shipped_run(m, without_blends_index()),
         ));
         if descriptor == Descriptor::Strain {
             candidates.push(table(
@@ -471,9 +489,11 @@ fn measure(
     // The first pass's embedding is measured on smoothed frames, as `auto::segment` measures
     // it ([`KernelParams::smoothing_passes`]); the other on the frames as they are.
     let smoothed = smoothed_descriptors(source, &params, shipped_params.smoothing_passes)?;
+    let speeds = frame_speeds(source, &Silent)?;
     let passes = Passes {
         first: smoothed.as_ref().unwrap_or(&normalised),
         second: &normalised,
+        speeds: &speeds,
     };
     let mut kernel = Vec::new();
     let mut paths = Vec::new();
@@ -560,6 +580,8 @@ fn smoothed_descriptors(
 struct Passes<'a> {
     first: &'a StrainMatrix,
     second: &'a StrainMatrix,
+    /// The frames' speeds ([`frame_speeds`]), for step 9's blends.
+    speeds: &'a [f64],
 }
 
 impl Passes<'_> {
@@ -579,12 +601,20 @@ impl Passes<'_> {
     fn segment(&self, params: &KernelParams) -> Vec<usize> {
         match first_pass(self.first, params) {
             Ok(found) => found.boundaries,
-            Err(second) => segment(self.second, &second).boundaries,
+            Err(second) => {
+                let found = segment(self.second, &second);
+                if found.clips_back_to_back {
+                    found.boundaries
+                } else {
+                    self.at_blends(&second, &found.boundaries, false)
+                }
+            }
         }
     }
 
     /// `boundaries` after step 8 (the cuts of clips back to back), on the frame vectors of
-    /// the pass that found them (the first when `from_first`).
+    /// the pass that found them (the first when `from_first`), and when they are not cuts,
+    /// after step 9 ([`Self::at_blends`]).
     fn with_cuts(
         &self,
         params: &KernelParams,
@@ -592,20 +622,36 @@ impl Passes<'_> {
         from_first: bool,
     ) -> Vec<usize> {
         let values = if from_first { self.first } else { self.second };
-        at_cuts(values, params, boundaries).unwrap_or_else(|| boundaries.to_vec())
+        at_cuts(values, params, boundaries)
+            .unwrap_or_else(|| self.at_blends(params, boundaries, from_first))
+    }
+
+    /// `boundaries` after step 9: a second pass's (not `from_first`) moved to the middles
+    /// of the blends they lie in, when `params` ask for it ([`KernelParams::blend_placement`]).
+    fn at_blends(
+        &self,
+        params: &KernelParams,
+        boundaries: &[usize],
+        from_first: bool,
+    ) -> Vec<usize> {
+        if from_first || !params.blend_placement || boundaries.len() < 2 {
+            return boundaries.to_vec();
+        }
+        place_at_blend_middles(boundaries, self.speeds).0
     }
 }
 
 /// Whether the shipped first pass stands, and the shipped second pass's boundaries alone
-/// with and without step 8: from the tables' `whole` segmentations, or by
-/// [`first_pass`] and [`segment`] when the sequence is taken in chunks.
+/// as shipped, without step 8 and without step 9 ([`Measured::second_pass`]): from the
+/// tables' `whole` segmentations, or by [`first_pass`] and [`segment`] when the sequence is
+/// taken in chunks.
 fn second_pass_alone(
     passes: &Passes,
     shipped: &KernelParams,
     whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
-) -> (bool, [Vec<usize>; 2]) {
+) -> (bool, [Vec<usize>; 3]) {
     let Some(second) = shipped.second_pass() else {
-        return (true, [Vec::new(), Vec::new()]);
+        return (true, [Vec::new(), Vec::new(), Vec::new()]);
     };
     let of = |embedding: Embedding| whole.iter().find(|w| w.0 == embedding);
     let (stands, found): (bool, Vec<usize>) = match (of(shipped.embedding), of(second.embedding)) {
@@ -621,12 +667,19 @@ fn second_pass_alone(
             (stands, segment(passes.second, &without_cuts).boundaries)
         }
     };
-    let at_clip_cuts = passes.with_cuts(&second, &found, false);
-    (stands, [at_clip_cuts, found])
+    let without_blends = KernelParams {
+        blend_placement: false,
+        ..second
+    };
+    let shipped_run = passes.with_cuts(&second, &found, false);
+    let without_cuts = passes.at_blends(&second, &found, false);
+    let at_clip_cuts_only = passes.with_cuts(&without_blends, &found, false);
+    (stands, [shipped_run, without_cuts, at_clip_cuts_only])
 }
 
-/// The shipped method's boundaries, without placement at rest, and on its first embedding
-/// for every sequence (the last three rows of [`Measured::kernel`]): composed from the
+/// The shipped method's boundaries, without placement at rest, on its first embedding for
+/// every sequence, without step 8 and without step 9 (the last five rows of
+/// [`Measured::kernel`]): composed from the
 /// tables' `whole` segmentations (embedding, placed, unplaced) as `auto::segment` composes
 /// them, or by its two passes themselves ([`Passes::segment`]) when it takes the sequence in
 /// chunks.
@@ -634,7 +687,7 @@ fn shipped_runs(
     passes: &Passes,
     shipped: &KernelParams,
     whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
-) -> [Vec<usize>; 4] {
+) -> [Vec<usize>; 5] {
     let one_embedding = KernelParams {
         off_rest: None,
         ..*shipped
@@ -643,20 +696,31 @@ fn shipped_runs(
         clips_at_cuts: false,
         ..*shipped
     };
+    let without_blends = KernelParams {
+        blend_placement: false,
+        ..*shipped
+    };
     if whole.is_empty() {
         let without_rest = KernelParams {
             rest_placement: false,
             ..*shipped
         };
-        return [shipped, &without_rest, &one_embedding, &without_cuts]
-            .map(|params| passes.segment(params));
+        return [
+            shipped,
+            &without_rest,
+            &one_embedding,
+            &without_cuts,
+            &without_blends,
+        ]
+        .map(|params| passes.segment(params));
     }
     let ([placed, unplaced, one], from_first) = composed(shipped, whole);
     [
         passes.with_cuts(shipped, &placed, from_first),
         passes.with_cuts(shipped, &unplaced, from_first),
         passes.with_cuts(shipped, &one, true),
-        placed,
+        passes.at_blends(shipped, &placed, from_first),
+        passes.with_cuts(&without_blends, &placed, from_first),
     ]
 }
 
@@ -1025,9 +1089,11 @@ mod tests {
                 let smoothed = smoothed_descriptors(source, &params, shipped.smoothing_passes)
                     .unwrap()
                     .expect("the shipped method smooths its first pass");
+                let speeds = frame_speeds(source, &Silent).unwrap();
                 let passes = Passes {
                     first: &smoothed,
                     second: &values,
+                    speeds: &speeds,
                 };
                 let from_tables = shipped_runs(&passes, &shipped, &whole(&passes, &shipped));
                 let from_segment = shipped_runs(&passes, &shipped, &[]);

@@ -135,6 +135,13 @@ pub struct AutoParameters {
     /// Of those boundaries, how many the optimum had not put within 3 frames of them (0 for
     /// any other sequence).
     pub placed_at_cuts: usize,
+    /// Whether the second pass's boundaries that lie in a blend between two holds were to be
+    /// moved to its middle.
+    pub blend_placement: bool,
+    /// How many boundaries were moved to the middle of the blend they lay in, or merged
+    /// with the one before at it (0: none, or the boundaries are the first pass's, or clips
+    /// back to back).
+    pub moved_to_blend_middles: usize,
 }
 
 /// A reference as JSON: a number for a frame, a string for a file.
@@ -247,6 +254,8 @@ impl Summary {
             moved_to_rest: found.moved_to_rest,
             clips_back_to_back: found.clips_back_to_back,
             placed_at_cuts: found.placed_at_cuts,
+            blend_placement: kernel.blend_placement,
+            moved_to_blend_middles: found.moved_to_blend_middles,
         });
         summary.notices = run.notices.clone();
         summary

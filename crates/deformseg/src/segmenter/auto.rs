@@ -24,7 +24,12 @@
 //! with strain and the rotation vector together, and its second pass runs on those, with
 //! strain+rotation's settings ([`KernelParams::rotation_off_rest`]); asked for strain by
 //! name, it stays on strain.
+//!
+//! The second pass's boundaries that lie in a blend between two holds then move to its
+//! middle, found on the frames' speeds ([`blend_placement`],
+//! [`KernelParams::blend_placement`]); the frames are read once more for it.
 
+use crate::descriptor::frame_speed::frame_speeds;
 use crate::descriptor::rigid_parts::RIGID_PARTS_SHARE;
 use crate::descriptor::smoothed_frames::SmoothedFrames;
 use crate::descriptor::{Descriptor, Kind};
@@ -32,7 +37,7 @@ use crate::error::Result;
 use crate::params::ValidParams;
 use crate::pipeline::{NormalisedDescriptors, Reference, normalised_descriptors};
 use crate::progress::Progress;
-use crate::segmenter::kernel::{self, KernelParams, KernelSegmentation};
+use crate::segmenter::kernel::{self, KernelParams, KernelSegmentation, blend_placement};
 use crate::sequence::FrameSource;
 
 /// The automatic method's result, with what eq. (1) measured on the way.
@@ -129,6 +134,7 @@ pub fn segment(
         }
     };
     let found = kernel::segment(&again.values, &second);
+    let found = measure.at_blend_middles(&again, &second, found)?;
     Ok(with_found(again, descriptor, settings, found, 0, notices))
 }
 
@@ -146,6 +152,29 @@ impl Measure<'_> {
     fn descriptors(&self, descriptor: Descriptor, passes: usize) -> Result<NormalisedDescriptors> {
         let asked = self.params.with_descriptor(descriptor);
         smoothed_descriptors(self.source, self.reference, &asked, passes, self.progress)
+    }
+
+    /// `found`, a second pass's boundaries on `measured` with `settings`, those that lie in
+    /// a blend between two holds moved to its middle, on the frames' speeds
+    /// ([`blend_placement`]), with their strengths; as it is when `settings` do not ask for
+    /// it, when the sequence was taken for clips back to back (its boundaries are its cuts)
+    /// or when it has no boundary to move.
+    fn at_blend_middles(
+        &self,
+        measured: &NormalisedDescriptors,
+        settings: &KernelParams,
+        mut found: KernelSegmentation,
+    ) -> Result<KernelSegmentation> {
+        if !settings.blend_placement || found.clips_back_to_back || found.boundaries.len() < 2 {
+            return Ok(found);
+        }
+        let speeds = frame_speeds(self.source, self.progress)?;
+        let (placed, moved) = blend_placement::place_at_blend_middles(&found.boundaries, &speeds);
+        if moved > 0 {
+            found = kernel::with_boundaries(&measured.values, settings, found, placed);
+            found.moved_to_blend_middles = moved;
+        }
+        Ok(found)
     }
 }
 
@@ -180,6 +209,7 @@ fn on_strain_and_rotation(
     let settings = kernel.for_rotation_off_rest();
     let second = settings.second_pass().unwrap_or(settings);
     let found = kernel::segment(&again.values, &second);
+    let found = measure.at_blend_middles(&again, &second, found)?;
     Ok(with_found(again, both, settings, found, 0, notices))
 }
 

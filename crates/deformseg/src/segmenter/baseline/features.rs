@@ -2,9 +2,8 @@
 
 use std::borrow::Cow;
 
-use faer::Mat;
-
 use crate::descriptor::normalise::normalised;
+use crate::descriptor::rigid_alignment::align;
 use crate::descriptor::strain::StrainMatrix;
 use crate::error::Result;
 use crate::sequence::FrameSource;
@@ -86,76 +85,5 @@ impl Features {
             .flat_map(|f| self.frame(f).iter().copied())
             .collect();
         Self::new(self.frames, self.dims, values)
-    }
-}
-
-/// `points` moved by the rigid motion that best maps them onto `target` (same length).
-fn align(points: &[[f64; 3]], target: &[[f64; 3]]) -> Vec<[f64; 3]> {
-    let centroid = |p: &[[f64; 3]]| {
-        let mut c = [0.0; 3];
-        for q in p {
-            (0..3).for_each(|k| c[k] += q[k]);
-        }
-        c.map(|v| v / p.len().max(1) as f64)
-    };
-    let (cp, ct) = (centroid(points), centroid(target));
-    let mut covariance = Mat::<f64>::zeros(3, 3);
-    for (p, t) in points.iter().zip(target) {
-        for a in 0..3 {
-            for b in 0..3 {
-                covariance[(a, b)] += (p[a] - cp[a]) * (t[b] - ct[b]);
-            }
-        }
-    }
-    let rotation = match covariance.svd() {
-        Ok(svd) => {
-            let (u, v) = (svd.U(), svd.V());
-            let mut r = v * u.transpose();
-            if r.determinant() < 0.0 {
-                let mut flip = Mat::<f64>::identity(3, 3);
-                flip[(2, 2)] = -1.0;
-                r = v * &flip * u.transpose();
-            }
-            r
-        }
-        Err(_) => Mat::<f64>::identity(3, 3),
-    };
-    points
-        .iter()
-        .map(|p| {
-            let d = [p[0] - cp[0], p[1] - cp[1], p[2] - cp[2]];
-            std::array::from_fn(|a| ct[a] + (0..3).map(|b| rotation[(a, b)] * d[b]).sum::<f64>())
-        })
-        .collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn alignment_undoes_a_rigid_motion() {
-        let target = vec![
-            [0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [0.0, 2.0, 0.0],
-            [0.0, 0.0, 3.0],
-        ];
-        let (s, c) = 0.7f64.sin_cos();
-        let moved: Vec<[f64; 3]> = target
-            .iter()
-            .map(|p| {
-                [
-                    c * p[0] - s * p[1] + 5.0,
-                    s * p[0] + c * p[1] - 2.0,
-                    p[2] + 1.0,
-                ]
-            })
-            .collect();
-        for (a, b) in align(&moved, &target).iter().zip(&target) {
-            for k in 0..3 {
-                assert!((a[k] - b[k]).abs() < 1e-12, "{a:?} vs {b:?}");
-            }
-        }
     }
 }

@@ -86,6 +86,7 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
         placed_at_cuts: 0,
         embedding: params.embedding,
         through_rest,
+        moved_to_blend_middles: 0,
     }
 }
 

@@ -19,7 +19,10 @@
 //!    for the Gaussian kernel);
 //! 8. a sequence whose boundaries and cuts (frames where the animation jumps) agree, taken
 //!    for clips back to back and given its cuts for boundaries, with their strengths
-//!    ([`cuts`]).
+//!    ([`cuts`]);
+//! 9. in any other sequence, the second pass's boundaries that lie in a blend between two
+//!    holds moved to its middle, on the frames' speeds ([`blend_placement`]; applied by
+//!    [`crate::segmenter::auto`], which reads the frames, through [`with_boundaries`]).
 //!
 //! Sequences longer than [`KernelParams::dp_frames`] are segmented chunk by chunk on every
 //! frame when the penalty is per segment ([`chunked`]); with the slope heuristic, which
@@ -28,6 +31,7 @@
 //! each boundary found is then placed at the frame, within r of it, that minimises the cost
 //! of its two neighbouring segments on every frame of a window around it ([`refine`]).
 
+pub mod blend_placement;
 pub mod chunked;
 pub mod cuts;
 pub mod embedding;
@@ -111,6 +115,12 @@ pub struct KernelParams {
     /// frames as they are. 0: no smoothing. Applied by [`crate::segmenter::auto`], which
     /// reads the frames; [`segment`] takes descriptors already measured.
     pub smoothing_passes: usize,
+    /// Whether the second pass's boundaries ([`Self::off_rest`]: a creature's, a
+    /// character's) that lie in a blend between two holds move to its middle
+    /// ([`blend_placement`], on the frames' speeds). Not for clips back to back, whose
+    /// boundaries are their cuts. Applied by [`crate::segmenter::auto`], which reads the
+    /// frames; [`segment`] does not move them.
+    pub blend_placement: bool,
 }
 
 /// [`KernelParams::smoothing_passes`] as shipped: chosen on the development side (the
@@ -177,6 +187,7 @@ impl KernelParams {
             rotation_off_rest: true,
             clips_at_cuts: true,
             smoothing_passes: LEARNED_SMOOTHING_PASSES,
+            blend_placement: true,
         }
     }
 
@@ -316,6 +327,10 @@ pub struct KernelSegmentation {
     /// Whether the boundaries found with [`KernelParams::embedding`] pass through rest
     /// ([`rest_placement::pass_through_rest`]); false when no size was measured.
     pub through_rest: bool,
+    /// Boundaries moved to the middle of the blend they lay in, or merged with the one
+    /// before at it ([`blend_placement`], [`KernelParams::blend_placement`]); 0 when the step
+    /// is off or moved none.
+    pub moved_to_blend_middles: usize,
 }
 
 /// Segments the normalised frame vectors (M frames × N values, M ≥ 1) with `params`.
@@ -347,9 +362,27 @@ fn with_cuts(
     let Some(boundaries) = at_cuts(normalised, params, &found.boundaries) else {
         return found;
     };
+    let placed_at_cuts = boundaries[1..]
+        .iter()
+        .filter(|&&boundary| !cuts::near_one_of(boundary, &found.boundaries))
+        .count();
+    found = with_boundaries(normalised, params, found, boundaries);
+    found.placed_at_cuts = placed_at_cuts;
+    found.clips_back_to_back = true;
+    found
+}
+
+/// `found` (by [`segment`] of `normalised` with `params`) with other `boundaries` (sorted,
+/// from 0), each with its strength on the kernel `found` was found with: a whole sequence's
+/// on its whole segments, as step 7 has them; a long one's on at most half a chunk either
+/// side, as its chunks have them.
+pub fn with_boundaries(
+    normalised: &StrainMatrix,
+    params: &KernelParams,
+    mut found: KernelSegmentation,
+    boundaries: Vec<usize>,
+) -> KernelSegmentation {
     let frames = normalised.frames();
-    // A whole sequence's strengths on its whole segments, as step 7 has them; a long one's
-    // on at most half a chunk either side, as its chunks have them.
     let window = if in_chunks(frames, params) {
         chunk_length_and_overlap(params).0
     } else {
@@ -360,12 +393,7 @@ fn with_cuts(
         .into_par_iter()
         .map(|i| local_strength(&embedded, &boundaries, i, window, params, found.bandwidth))
         .collect();
-    found.placed_at_cuts = boundaries[1..]
-        .iter()
-        .filter(|&&boundary| !cuts::near_one_of(boundary, &found.boundaries))
-        .count();
     found.boundaries = boundaries;
-    found.clips_back_to_back = true;
     found
 }
 
@@ -655,6 +683,7 @@ impl Optimum<'_> {
             placed_at_cuts: 0,
             embedding,
             through_rest: false,
+            moved_to_blend_middles: 0,
         }
     }
 }
