@@ -1,14 +1,15 @@
 //! The automatic method, as shipped, on the development side's wider set
 //! ([`deformseg::evaluation::corpus::wider_development`]): 60 creatures over every
 //! transition length and frame rate, 32 faces over four grids, four vertex noises and two
-//! frame rates, and RobotExpressive in 20 more clip orders, crossfaded and back to back (at
-//! 30 fps, ten of them at 60 too). Mean F1 at ±3 frames per family and frame rate, for the
-//! faces per vertex noise and for the creatures per transition length: what a choice made
-//! on the development split can be checked on before the validation split is run.
+//! frame rates, RobotExpressive in 20 more clip orders, crossfaded and back to back (at
+//! 30 fps, ten of them at 60 too), and Fox crossfaded in 20 more orders. Mean F1 at ±3
+//! frames per family and frame rate, for the characters per character, for the faces per
+//! vertex noise and for the creatures per transition length: what a choice made on the
+//! development split can be checked on before the validation split is run.
 //!
 //! `cargo run --release -p deformseg --example wider_development [SHARED_DATA]`
-//! (`../shared/data` by default; without it, the robot's sequences are left out, and the
-//! output says so).
+//! (`../shared/data` by default; without it, the robot's and Fox's sequences are left out,
+//! and the output says so).
 
 use std::path::{Path, PathBuf};
 
@@ -23,11 +24,12 @@ use deformseg::synth::SynthConfig;
 use deformseg::synth::face::FaceConfig;
 use rayon::prelude::*;
 
-/// One sequence's score, its frame rate, and the creature's or the face's settings when it
-/// is one.
+/// One sequence's score, its frame rate, the shared file of a crossfaded character, and the
+/// creature's or the face's settings when it is one.
 struct Scored {
     family: Family,
     fps: f64,
+    character: Option<&'static str>,
     creature: Option<SynthConfig>,
     face: Option<FaceConfig>,
     f1: f64,
@@ -60,6 +62,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 scored.iter().filter(at),
             );
         }
+    }
+    for (file, name) in [
+        ("gltf/RobotExpressive.glb", "RobotExpressive"),
+        ("gltf/Fox.glb", "Fox"),
+    ] {
+        let of = |s: &&Scored| s.family == Family::Characters && s.character == Some(file);
+        report(&format!("characters, {name}"), scored.iter().filter(of));
     }
     for noise in [0.0, 0.0001, 0.0002, 0.0004] {
         let of = |s: &&Scored| s.face.is_some_and(|c| c.noise == noise);
@@ -105,9 +114,14 @@ fn scored(entry: &Entry, shared: &Path, params: &ValidParams) -> deformseg::Resu
         Generator::Face(config) => (config.frame_rate, None, Some(*config)),
         Generator::Clips(_) => (GltfOptions::default().fps, None, None),
     };
+    let character = match &entry.generator {
+        Generator::Crossfade(file, ..) => Some(*file),
+        _ => None,
+    };
     Ok(Some(Scored {
         family: entry.family,
         fps,
+        character,
         creature,
         face,
         f1,

@@ -268,6 +268,45 @@ fn crossfaded_characters_switch_to_descriptors() {
     assert_eq!(found.embedding, Embedding::Descriptors);
 }
 
+/// Regression (session 25): Fox crossfaded as walk, run, then survey, whose survey returns
+/// to a pose like the reference again and again after a walk and a run that never do, was
+/// taken for a face on the survey's boundaries (six of seven at rest) and cut at every look
+/// around (F1 0 or 0.25). Counted by their segments' frames, its boundaries fall short of
+/// rest; it is segmented on the descriptors, into its three behaviours.
+#[test]
+fn a_character_at_rest_only_in_its_last_clip_is_not_taken_for_a_face() {
+    let test = "a_character_at_rest_only_in_its_last_clip_is_not_taken_for_a_face";
+    let Some(path) = common::shared(test, "gltf/Fox.glb") else {
+        return;
+    };
+    // Fox's one take cut where its behaviour changes, as the corpus cuts it; seeds of the
+    // development side outside both splits, whose order is walk, run, survey.
+    let cuts = [214.0 / 30.0, 324.0 / 30.0];
+    for seed in [16, 21] {
+        let config = CrossfadeConfig {
+            seed,
+            ..CrossfadeConfig::default()
+        };
+        let fox = Crossfade::open(&path, &config, &cuts).unwrap();
+        let truth = fox.boundaries();
+        let found = run(&fox, Descriptor::Strain).found;
+        assert!(!found.through_rest, "seed {seed}");
+        assert_eq!(found.embedding, Embedding::Descriptors, "seed {seed}");
+        assert_eq!(
+            found.boundaries.len(),
+            truth.len(),
+            "seed {seed}: {:?}",
+            found.boundaries
+        );
+        for (found, truth) in found.boundaries.iter().zip(&truth) {
+            assert!(
+                found.abs_diff(*truth) <= 6,
+                "seed {seed}: {found} for {truth}"
+            );
+        }
+    }
+}
+
 #[test]
 fn a_mesh_of_rigid_parts_asked_for_strain_is_segmented_on_the_rotation() {
     let (arms, truth) = common::hinged_arms();

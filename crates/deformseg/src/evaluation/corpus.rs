@@ -19,7 +19,8 @@
 //! other expression counts) and the robot's clips in their file's order.
 //! Parameters are chosen on development only; validation figures are the ones reported.
 //! [`wider_development`] has more sequences of the development side (seeds 11–30 for the
-//! robot's orders, 200–259 for creatures, 200–231 for faces), in neither split, to check a choice on.
+//! robot's and Fox's orders, 200–259 for creatures, 200–231 for faces), in neither split, to
+//! check a choice on.
 
 use std::path::Path;
 
@@ -409,15 +410,17 @@ fn wider_faces() -> Vec<Entry> {
 /// a rule. 60 creatures (seeds 200–259: each body plan with each transition of 1, 4, 8, 15
 /// and 30 frames at 30 fps and each frame rate of 24, 30, 60 and 120 fps, the noise and the
 /// speed change in turn), 32 faces ([`wider_faces`]: grids of 10–28 vertices a side,
-/// vertex noise of 0–0.4 mm, 30 and 60 fps) and RobotExpressive in 20 more clip orders (seeds 11–30),
-/// crossfaded and back to back at 30 fps, the first 10 of them at 60 fps too. `cargo run
-/// --release -p deformseg --example wider_development` scores the automatic method on them
+/// vertex noise of 0–0.4 mm, 30 and 60 fps), RobotExpressive in 20 more clip orders (seeds 11–30),
+/// crossfaded and back to back at 30 fps, the first 10 of them at 60 fps too, and Fox
+/// crossfaded in 20 more orders of its three behaviours (seeds 11–30, 30 fps; the
+/// development split's two orders both happened to pass, session 25). `cargo run --release
+/// -p deformseg --example wider_development` scores the automatic method on them
 /// (docs/method.md, session 22).
 ///
 /// ```
 /// use deformseg::evaluation::corpus::{corpus, wider_development};
 /// let wider = wider_development();
-/// assert_eq!(wider.len(), 152);
+/// assert_eq!(wider.len(), 172);
 /// assert!(wider.iter().all(|e| corpus().iter().all(|c| c.name != e.name)));
 /// ```
 pub fn wider_development() -> Vec<Entry> {
@@ -449,5 +452,6 @@ pub fn wider_development() -> Vec<Entry> {
     // The penalty per segment is in frames: the same orders at twice the frame rate.
     out.extend((11..=20).map(|seed| crossfaded(ROBOT, seed, Split::Development, 60.0)));
     out.extend((11..=20).map(|seed| robot_clips_in_order(seed, 60.0)));
+    out.extend((11..=30).map(|seed| crossfaded(FOX, seed, Split::Development, 30.0)));
     out
 }

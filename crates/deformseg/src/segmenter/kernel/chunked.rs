@@ -18,6 +18,7 @@
 use rayon::prelude::*;
 
 use super::gram::{KernelKind, into_kernel, median_distance};
+use super::rest_placement::{Part, pass_through_rest_in_parts};
 use super::slope_heuristic::Selection;
 use super::{
     KernelParams, KernelSegmentation, penalised_starts, placed_at_rest, rows, strengths, transition,
@@ -94,10 +95,10 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
 pub const SAMPLED_CHUNKS: usize = 4;
 
 /// Whether a long sequence's boundaries with `params.embedding` pass through rest
-/// ([`super::rest_placement::pass_through_rest_in_parts`]), judged on at most
-/// [`SAMPLED_CHUNKS`] of its chunks, evenly spread, each segmented whole with β and its
-/// transitions folded, instead of on the whole sequence: so that a long sequence that is no
-/// face pays for its second embedding's pass and a few chunks, not for two whole passes.
+/// ([`pass_through_rest_in_parts`]), judged on at most [`SAMPLED_CHUNKS`] of its chunks,
+/// evenly spread, each segmented whole with β and its transitions folded, instead of on the
+/// whole sequence: so that a long sequence that is no face pays for its second embedding's
+/// pass and a few chunks, not for two whole passes.
 pub fn sampled_through_rest(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> bool {
     let (embedded, sizes) = params.embedding.view_and_sizes(normalised, true);
     let sizes = sizes.expect("sizes were asked for");
@@ -112,7 +113,7 @@ pub fn sampled_through_rest(normalised: &StrainMatrix, params: &KernelParams, be
             .map(|k| starts[k * (starts.len() - 1) / (SAMPLED_CHUNKS - 1)])
             .collect()
     };
-    let parts: Vec<Vec<usize>> = sampled
+    let parts: Vec<(Vec<usize>, usize)> = sampled
         .par_iter()
         .map(|&start| {
             let end = (start + length).min(frames);
@@ -120,14 +121,21 @@ pub fn sampled_through_rest(normalised: &StrainMatrix, params: &KernelParams, be
             let local: Vec<usize> = std::iter::once(0)
                 .chain(found.iter().map(|b| b - start))
                 .collect();
-            transition::collapse(&local, end - start, params.transition_ratio)
+            let folded = transition::collapse(&local, end - start, params.transition_ratio)
                 .into_iter()
                 .map(|b| b + start)
-                .collect()
+                .collect();
+            (folded, end)
         })
         .collect();
-    let parts: Vec<&[usize]> = parts.iter().map(Vec::as_slice).collect();
-    super::rest_placement::pass_through_rest_in_parts(&parts, &sizes)
+    let parts: Vec<Part> = parts
+        .iter()
+        .map(|(boundaries, end)| Part {
+            boundaries,
+            end: *end,
+        })
+        .collect();
+    pass_through_rest_in_parts(&parts, &sizes)
 }
 
 /// Frames per chunk, and by how many consecutive chunks overlap.

@@ -9,13 +9,20 @@
 //!
 //! Only sequences whose boundaries do pass through rest are touched. Their sizes must vary
 //! (the spread from the 10th to the 90th percentile at least [`MIN_SPREAD`] of the 90th),
-//! and of the boundaries found at least [`SHARE_AT_REST`] must have a frame within
-//! [`TEST_REACH`] whose size is in the least-deformed band (the 10th percentile plus a tenth
-//! of the spread), while at most [`SHARE_OF_FRAMES_AT_REST`] of all frames lie in that band
-//! (a mesh that barely deforms anywhere, such as a robot of rigid parts under strain, has
-//! most frames there and tells nothing). A creature's boundaries between two actions, and a
-//! character's between two clips, mostly do not reach rest, and are left where they
-//! are. Then each boundary moves only to a strict dip: the smallest size within the reach
+//! and the boundaries found, each counted by the frames of its two segments, must have at
+//! least [`SHARE_AT_REST`] of that count on boundaries with a frame within [`TEST_REACH`]
+//! whose size is in the least-deformed band (the 10th percentile plus a tenth of the
+//! spread), while at most [`SHARE_OF_FRAMES_AT_REST`] of all frames lie in that band (a mesh
+//! that barely deforms anywhere, such as a robot of rigid parts under strain, has most frames
+//! there and tells nothing). A creature's boundaries between two actions, and a character's
+//! between two clips, mostly do not reach rest, and are left where they are. Each boundary
+//! counts by its segments' frames, not once, because a face is at rest again and again from
+//! its first frame to its last: a character that walks, runs, then idles in a pose like its
+//! reference has many short segments at rest in the idle and one long stretch without rest
+//! before it, and counted once each its boundaries looked like a face's (regression test
+//! `a_character_at_rest_only_in_its_last_clip_is_no_face`).
+//!
+//! Then each boundary moves only to a strict dip: the smallest size within the reach
 //! ([`REACH`] frames, or [`REACH_PER_TIME_SCALE`] times the sizes' own [`time_scale`] when
 //! that is more, so that a face filmed at 60 fps may move as far in seconds as one at 30)
 //! and within half the way to each neighbouring boundary must lie inside that window, at
@@ -55,11 +62,14 @@ pub const TEST_REACH: usize = 8;
 /// Frames each side of the moving average of the sizes.
 const SMOOTHING: usize = 2;
 
-/// The least share of boundaries that must reach the band of rest. The development split
-/// gave 0.7 (its creatures reach at most 0.67, its faces 0.70–1.00); a biped whose boundaries
-/// reach 0.80 with strain, and 0.40 once its motion is carried onto another body, then
-/// segmented differently, so the bar stands higher, above every creature seen and below
-/// every face but one (a development face at 0.70).
+/// The least share of boundaries that must reach the band of rest, each boundary counted by
+/// the frames of its two segments (since session 25; before, each counted once). The
+/// development split gave 0.7 (its creatures reach at most 0.67, its faces 0.70–1.00); a
+/// biped whose boundaries reach 0.80 with strain, and 0.40 once its motion is carried onto
+/// another body, then segmented differently, so the bar stands higher, above every creature
+/// seen and below every face but one (a development face at 0.70). Counted by frames, the
+/// development side's 40 faces reach 0.92–1.00 and its 84 creatures at most 0.70
+/// (docs/method.md, step 6), so the bar was kept.
 pub const SHARE_AT_REST: f64 = 0.85;
 
 /// The largest share of all frames that may lie in the band of rest.
@@ -119,21 +129,47 @@ pub fn tested_and_placed(boundaries: &[usize], sizes: &[f64], place: bool) -> (V
 /// Whether `boundaries` (sorted, from 0) pass through rest, by the test of the module's
 /// doc, given every frame's deformation size: what [`place_at_rest`] asks before it moves
 /// anything.
+///
+/// ```
+/// use deformseg::segmenter::kernel::rest_placement::pass_through_rest;
+/// // Three expressions, each rising from rest (1) to 11 and falling back.
+/// let ramp = |t: usize| (std::f64::consts::PI * t as f64 / 40.0).sin();
+/// let sizes: Vec<f64> = (0..120).map(|f| 1.0 + 10.0 * ramp(f % 40)).collect();
+/// assert!(pass_through_rest(&[0, 40, 80], &sizes));
+/// assert!(!pass_through_rest(&[0, 20, 60, 100], &sizes));
+/// ```
 pub fn pass_through_rest(boundaries: &[usize], sizes: &[f64]) -> bool {
-    pass_through_rest_in_parts(std::slice::from_ref(&boundaries), sizes)
+    let whole = Part {
+        boundaries,
+        end: sizes.len(),
+    };
+    pass_through_rest_in_parts(&[whole], sizes)
+}
+
+/// A part of a sequence segmented apart (a sampled chunk of a long one).
+#[derive(Debug, Clone, Copy)]
+pub struct Part<'a> {
+    /// Its boundaries, sorted, its first frame first (not itself a boundary).
+    pub boundaries: &'a [usize],
+    /// The frame after its last.
+    pub end: usize,
 }
 
 /// [`pass_through_rest`] on parts of a sequence segmented apart (the sampled chunks of a long
-/// one): each part's boundaries, sorted, its first frame first (not itself a boundary); the
-/// share that reaches rest is taken over the boundaries of all the parts together.
-pub fn pass_through_rest_in_parts(parts: &[&[usize]], sizes: &[f64]) -> bool {
+/// one); the share that reaches rest is taken over the boundaries of all the parts together.
+pub fn pass_through_rest_in_parts(parts: &[Part], sizes: &[f64]) -> bool {
     let Some(rest) = Rest::of(sizes) else {
         return false;
     };
-    let (reaching, total) = parts
+    let counts = parts
         .iter()
         .map(|part| rest.reaching(part))
         .fold((0, 0), |(r, t), (a, b)| (r + a, t + b));
+    enough_at_rest(counts)
+}
+
+/// Whether (reaching, total) frames' worth of boundaries reach rest by [`SHARE_AT_REST`].
+fn enough_at_rest((reaching, total): (usize, usize)) -> bool {
     total > 0 && reaching as f64 >= SHARE_AT_REST * total as f64
 }
 
@@ -228,23 +264,31 @@ impl Rest {
         size <= self.low + REST_BAND * self.spread
     }
 
-    /// Whether at least [`SHARE_AT_REST`] of `boundaries` (from 0, at least one besides it)
-    /// have a frame within [`TEST_REACH`] in the band of rest.
+    /// Whether `boundaries` (from 0, at least one besides it) of the whole sequence reach rest
+    /// by the share [`SHARE_AT_REST`] ([`Self::reaching`]).
     fn reached_by(&self, boundaries: &[usize]) -> bool {
-        let (reaching, total) = self.reaching(boundaries);
-        total > 0 && reaching as f64 >= SHARE_AT_REST * total as f64
+        let whole = Part {
+            boundaries,
+            end: self.smoothed.len(),
+        };
+        enough_at_rest(self.reaching(&whole))
     }
 
-    /// Of `boundaries` after the first, how many have a frame within [`TEST_REACH`] in the
-    /// band of rest, and how many there are.
-    fn reaching(&self, boundaries: &[usize]) -> (usize, usize) {
-        let reaching = (1..boundaries.len())
-            .filter(|&i| {
+    /// Of `part`'s boundaries after its first, each counted by the frames of its two
+    /// segments: the count of those with a frame within [`TEST_REACH`] in the band of rest,
+    /// and the count of all.
+    fn reaching(&self, part: &Part) -> (usize, usize) {
+        let boundaries = part.boundaries;
+        let end = part.end.min(self.smoothed.len());
+        (1..boundaries.len())
+            .map(|i| {
+                let after = boundaries.get(i + 1).copied().unwrap_or(end);
+                let frames = after.saturating_sub(boundaries[i - 1]);
                 let near = lowest_near(boundaries, i, &self.smoothed, TEST_REACH);
-                self.holds(self.smoothed[near.lowest])
+                let reaches = self.holds(self.smoothed[near.lowest]);
+                (if reaches { frames } else { 0 }, frames)
             })
-            .count();
-        (reaching, boundaries.len().saturating_sub(1))
+            .fold((0, 0), |(r, t), (a, b)| (r + a, t + b))
     }
 }
 
@@ -413,6 +457,42 @@ mod tests {
         let sizes = expressions(6, 40);
         let boundaries = [0, 20, 60, 83, 140];
         assert_eq!(place_at_rest(&boundaries, &sizes), boundaries.to_vec());
+    }
+
+    #[test]
+    fn a_character_at_rest_only_in_its_last_clip_is_no_face() {
+        // Fox crossfaded as walk, run, then survey (a development-side clip order): the walk
+        // and the run never come near the reference pose, the survey returns to it again and
+        // again. Six of the seven boundaries found are at rest, 0.86 of them counted once
+        // each, as the test did before session 25; counted by their segments' frames, 0.70.
+        let mut sizes: Vec<f64> = (0..240)
+            .map(|f| 9.0 + 0.5 * (f as f64 / 3.0).sin())
+            .collect();
+        sizes.extend(expressions(6, 40));
+        let boundaries = [0, 120, 240, 280, 320, 360, 400, 440];
+        assert!(!pass_through_rest(&boundaries, &sizes));
+        assert_eq!(place_at_rest(&boundaries, &sizes), boundaries.to_vec());
+        // The survey alone is at rest at each of its boundaries, as a face is.
+        let survey = &sizes[240..];
+        assert!(pass_through_rest(&[0, 40, 80, 120, 160, 200], survey));
+    }
+
+    #[test]
+    fn parts_count_their_boundaries_up_to_their_own_ends() {
+        // Two chunks of a long face, each with its boundaries at rest: the last segment of
+        // the first chunk ends where the chunk does, not at the sequence's end.
+        let sizes = expressions(12, 40);
+        let first = Part {
+            boundaries: &[0, 40, 80, 120],
+            end: 160,
+        };
+        let second = Part {
+            boundaries: &[240, 280, 320, 360],
+            end: 400,
+        };
+        assert!(pass_through_rest_in_parts(&[first, second], &sizes));
+        let rest = Rest::of(&sizes).expect("the sizes have a rest");
+        assert_eq!(rest.reaching(&first), (240, 240));
     }
 
     #[test]
