@@ -4,6 +4,8 @@
 
 use faer::Mat;
 
+use super::vector3::centroid;
+
 /// `points` moved by the rotation and translation that minimise the sum of squared
 /// distances to `target` (both V × 3, the same vertices in the same order). Reflections are
 /// excluded; a degenerate set (all points on a line, say) may get any of its best rotations,
@@ -27,15 +29,6 @@ pub fn align(points: &[[f64; 3]], target: &[[f64; 3]]) -> Vec<[f64; 3]> {
             std::array::from_fn(|a| to[a] + (0..3).map(|b| rotation[(a, b)] * d[b]).sum::<f64>())
         })
         .collect()
-}
-
-/// The mean of `points` (the origin for none).
-fn centroid(points: &[[f64; 3]]) -> [f64; 3] {
-    let mut sum = [0.0; 3];
-    for point in points {
-        (0..3).for_each(|k| sum[k] += point[k]);
-    }
-    sum.map(|v| v / points.len().max(1) as f64)
 }
 
 /// The proper rotation R minimising Σ ‖R (p − from) − (t − to)‖²: V Uᵀ from the SVD of the

@@ -42,7 +42,7 @@
 //! inverting; only A's action in the triangles' plane is used, which that leaves exact to
 //! about 1e-9.
 
-use crate::descriptor::vector3::{add, cross, dot, edges, norm, scale, sub};
+use crate::descriptor::vector3::{add, centroid, cross, dot, edges, norm, scale, sub};
 use crate::mesh::Topology;
 
 /// Values per triangle: the rotation vector's three components.
@@ -239,12 +239,6 @@ impl Batch {
             self.defined[i] = true;
         }
     }
-}
-
-/// The mean of the positions (the origin for none).
-fn centroid(positions: &[[f64; 3]]) -> [f64; 3] {
-    let sum = positions.iter().fold([0.0; 3], |sum, &p| add(sum, p));
-    scale(sum, 1.0 / positions.len().max(1) as f64)
 }
 
 fn triangle_basis(positions: &[[f64; 3]], triangle: [u32; 3]) -> Option<TriangleBasis> {

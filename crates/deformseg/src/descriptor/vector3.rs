@@ -24,6 +24,12 @@ pub(crate) fn scale(a: [f64; 3], s: f64) -> [f64; 3] {
     [a[0] * s, a[1] * s, a[2] * s]
 }
 
+/// The mean of `points` (the origin for none).
+pub(crate) fn centroid(points: &[[f64; 3]]) -> [f64; 3] {
+    let sum = points.iter().fold([0.0; 3], |sum, &p| add(sum, p));
+    scale(sum, 1.0 / points.len().max(1) as f64)
+}
+
 /// a · b.
 pub(crate) fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
