@@ -157,10 +157,32 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
         name="θ2", description="Merge segments shorter than θ2 · frames", default=0.02, min=0.0, max=1.0
     )
     method: bpy.props.EnumProperty(name="Method", items=METHODS, default="paper")
+    # 0 stands for the learned penalty, so that its value lives once, in the library.
+    auto_penalty: bpy.props.FloatProperty(
+        name="Penalty β",
+        description=(
+            "The automatic method's penalty per segment, in frames: larger gives fewer "
+            "segments. 0: the penalty learned on the labelled corpus"
+        ),
+        default=0.0,
+        min=0.0,
+        soft_max=50.0,
+    )
     descriptor: bpy.props.EnumProperty(name="Descriptor", items=DESCRIPTORS, default="default")
     split_nla: bpy.props.BoolProperty(
         name="Split into NLA strips", description="One NLA strip per segment", default=False
     )
+
+    def draw(self, context):
+        # Only the settings the chosen method reads: θ1 is the paper's, β the automatic one's.
+        layout = self.layout
+        layout.prop(self, "method")
+        if self.method == "paper":
+            layout.prop(self, "theta1")
+        if self.method == "auto":
+            layout.prop(self, "auto_penalty")
+        for name in ("theta2", "descriptor", "split_nla"):
+            layout.prop(self, name)
 
     @classmethod
     def poll(cls, context):
@@ -177,6 +199,8 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
                 options["descriptor"] = self.descriptor
             if self.method == "paper":
                 options["theta1"] = self.theta1
+            if self.method == "auto" and self.auto_penalty > 0.0:
+                options["auto_penalty"] = self.auto_penalty
             result = deformseg.segment(vertices, faces, **options)
         except Exception as error:  # every failure is reported, none crashes Blender
             self.report({"ERROR"}, f"deformseg: {error}")

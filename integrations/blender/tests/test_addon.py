@@ -1,7 +1,9 @@
 """The Blender add-on, headless with the `bpy` module (issue 10): a column bent by a keyframed
 Simple Deform modifier through three motions gets `seg N` markers within ±3 frames of the
-changes; a rerun replaces its own markers and keeps the user's; the NLA option makes one
-strip per segment; the packaged zip installs and enables from Blender's preferences."""
+changes; a rerun replaces its own markers and keeps the user's; the automatic method's
+penalty sets how finely it cuts; the redo panel shows the settings the chosen method reads;
+the NLA option makes one strip per segment; the packaged zip installs and enables from
+Blender's preferences."""
 
 from __future__ import annotations
 
@@ -53,6 +55,47 @@ def test_the_automatic_method_needs_no_threshold(addon) -> None:
     assert markers[0][0] == 1
     for change in CHANGES:
         assert any(abs(frame - change) <= 3 for frame, _ in markers), (markers, CHANGES)
+
+
+def test_the_automatic_method_s_penalty_sets_how_finely_it_cuts(addon) -> None:
+    scene, _ = build_scene()
+    assert bpy.ops.deformseg.segment_deformation(method="auto") == {"FINISHED"}
+    learned = own_markers(scene)
+    assert len(learned) >= 1 + len(CHANGES), learned
+    # A penalty per segment above what any boundary saves leaves the range one segment.
+    assert bpy.ops.deformseg.segment_deformation(method="auto", auto_penalty=1e6) == {"FINISHED"}
+    assert own_markers(scene) == [(1, "seg 1")]
+    # 0 stands for the learned penalty.
+    assert bpy.ops.deformseg.segment_deformation(method="auto", auto_penalty=0.0) == {"FINISHED"}
+    assert own_markers(scene) == learned
+
+
+class _Layout:
+    """Records the properties a panel draws."""
+
+    def __init__(self) -> None:
+        self.drawn: list[str] = []
+
+    def prop(self, _owner: object, name: str) -> None:
+        self.drawn.append(name)
+
+
+def test_the_redo_panel_shows_the_settings_the_chosen_method_reads() -> None:
+    operator = deformseg_addon.DEFORMSEG_OT_segment_deformation
+    properties = set(operator.__annotations__)
+    for method, shown, hidden in [
+        ("paper", "theta1", "auto_penalty"),
+        ("auto", "auto_penalty", "theta1"),
+        ("pca", "descriptor", "theta1"),
+    ]:
+        layout = _Layout()
+        operator.draw(type("Redo", (), {"layout": layout, "method": method})(), None)
+        assert shown in layout.drawn and hidden not in layout.drawn, (method, layout.drawn)
+        assert set(layout.drawn) <= properties, layout.drawn
+    everything = _Layout()
+    for method in ("paper", "auto"):
+        operator.draw(type("Redo", (), {"layout": everything, "method": method})(), None)
+    assert set(everything.drawn) == properties, everything.drawn
 
 
 def test_the_nla_option_makes_one_strip_per_segment(addon) -> None:
