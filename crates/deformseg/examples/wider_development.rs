@@ -108,15 +108,11 @@ fn scored(entry: &Entry, shared: &Path, params: &ValidParams) -> deformseg::Resu
         3,
     )
     .f1;
-    let (fps, creature, face) = match &entry.generator {
-        Generator::Creature(config) => (config.frame_rate, Some(*config), None),
-        Generator::Crossfade(_, config, _) => (config.fps, None, None),
-        Generator::Face(config) => (config.frame_rate, None, Some(*config)),
-        Generator::Clips(_) => (GltfOptions::default().fps, None, None),
-    };
-    let character = match &entry.generator {
-        Generator::Crossfade(file, ..) => Some(*file),
-        _ => None,
+    let (fps, character, creature, face) = match &entry.generator {
+        Generator::Creature(config) => (config.frame_rate, None, Some(*config), None),
+        Generator::Crossfade(file, config, _) => (config.fps, Some(*file), None, None),
+        Generator::Face(config) => (config.frame_rate, None, None, Some(*config)),
+        Generator::Clips(_) => (GltfOptions::default().fps, None, None, None),
     };
     Ok(Some(Scored {
         family: entry.family,

@@ -14,6 +14,7 @@ use std::borrow::Cow;
 use rayon::prelude::*;
 
 use super::rigid_alignment::align;
+use super::vector3::{dot, sub};
 use crate::error::Result;
 use crate::progress::{Progress, Stage};
 use crate::sequence::FrameSource;
@@ -88,7 +89,10 @@ fn distance_after_alignment(later: &[[f64; 3]], earlier: &[[f64; 3]]) -> f64 {
     align(later, earlier)
         .iter()
         .zip(earlier)
-        .map(|(p, q)| (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>())
+        .map(|(&p, &q)| {
+            let d = sub(p, q);
+            dot(d, d)
+        })
         .sum::<f64>()
         .sqrt()
 }

@@ -4,7 +4,7 @@
 
 use faer::Mat;
 
-use super::vector3::centroid;
+use super::vector3::{centroid, sub};
 
 /// `points` moved by the rotation and translation that minimise the sum of squared
 /// distances to `target` (both V × 3, the same vertices in the same order). Reflections are
@@ -25,7 +25,7 @@ pub fn align(points: &[[f64; 3]], target: &[[f64; 3]]) -> Vec<[f64; 3]> {
     points
         .iter()
         .map(|p| {
-            let d = [p[0] - from[0], p[1] - from[1], p[2] - from[2]];
+            let d = sub(*p, from);
             std::array::from_fn(|a| to[a] + (0..3).map(|b| rotation[(a, b)] * d[b]).sum::<f64>())
         })
         .collect()
