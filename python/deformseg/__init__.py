@@ -33,6 +33,7 @@ __all__ = [
     "Segmentation",
     "SegmentationFailure",
     "__version__",
+    "defaults",
     "evaluate",
     "fit_theta",
     "read",
@@ -40,7 +41,24 @@ __all__ = [
     "segment_many",
 ]
 
-_DEFAULT_THETA1, _DEFAULT_THETA2 = _deformseg.defaults()
+_DEFAULT_THETA1, _DEFAULT_THETA2, _DEFAULT_AUTO_SMOOTHING = _deformseg.defaults()
+
+
+def defaults() -> Dict[str, Union[float, int]]:
+    """The library's defaults (the CLI's) as :func:`segment` takes them when they are not
+    given: the paper's ``theta1`` and ``theta2`` and the automatic method's
+    ``auto_smoothing``. For front ends that show them, such as the Blender add-on, so that
+    the values live once, in the library. A copy: changing it changes nothing.
+
+    >>> import deformseg
+    >>> sorted(deformseg.defaults())
+    ['auto_smoothing', 'theta1', 'theta2']
+    """
+    return {
+        "theta1": _DEFAULT_THETA1,
+        "theta2": _DEFAULT_THETA2,
+        "auto_smoothing": _DEFAULT_AUTO_SMOOTHING,
+    }
 
 
 @dataclass(frozen=True)
@@ -143,6 +161,7 @@ def segment(
     pelt_penalty: Optional[float] = None,
     auto_penalty: Optional[Union[float, str]] = None,
     auto_smoothing: Optional[int] = None,
+    auto_without: Optional[Union[str, Sequence[str]]] = None,
 ) -> Segmentation:
     """Segments a deforming mesh in time, as ``deformseg segment`` does.
 
@@ -151,6 +170,8 @@ def segment(
     paper, auto (no per-sequence parameter), pca, ppca, pca-both, pelt; ``auto_penalty``
     (auto only) a penalty per segment in frames or ``"slope"``; ``auto_smoothing`` (auto
     only) the passes by which its first pass smooths each frame over the mesh (0: none);
+    ``auto_without`` (auto only) steps to leave out, by the CLI's names (``rigid-parts``,
+    ``rest``, ``second-pass-rotation``, ``cuts``, ``blends``; docs/method.md);
     ``theta1`` a number in (0, 1] or ``"auto"``;
     ``descriptor`` strain, rotation or strain+rotation (unset: strain, and with method auto
     rotation for a mesh of rigid parts, whose strain sees only seams, and strain+rotation for
@@ -215,8 +236,17 @@ def segment(
         baselines=baselines,
         auto_penalty=None if auto_penalty is None else str(auto_penalty),
         auto_smoothing=None if auto_smoothing is None else int(auto_smoothing),
+        auto_without=None if auto_without is None else _step_names(auto_without),
     )
     return Segmentation._from(text, (arrays[0], arrays[1], arrays[2]))
+
+
+def _step_names(steps: Union[str, Sequence[str]]) -> List[str]:
+    """``auto_without``'s steps as a list of names: a sequence of them, or one string of
+    comma-separated names as the CLI takes them."""
+    if isinstance(steps, str):
+        return [name for name in steps.split(",") if name]
+    return [str(name) for name in steps]
 
 
 def read(

@@ -32,6 +32,7 @@ def segment(
     baselines: Dict[str, float],
     auto_penalty: Optional[str] = None,
     auto_smoothing: Optional[int] = None,
+    auto_without: Optional[List[str]] = None,
 ) -> Tuple[str, Optional[NDArray[Any]], Optional[NDArray[Any]], Optional[NDArray[Any]]]:
     """Segments (M, V, 3) vertices with (F, 3) int64 faces; returns the CLI's JSON and arrays."""
 
@@ -56,5 +57,5 @@ def fit_theta(
 ) -> str:
     """Learns θ1 from (vertices, faces) pairs and their true boundaries; the fit as JSON."""
 
-def defaults() -> Tuple[float, float]:
-    """The default θ1 and θ2."""
+def defaults() -> Tuple[float, float, int]:
+    """The default θ1, θ2 and the automatic method's smoothing passes."""

@@ -8,6 +8,7 @@
 
 use deformseg::segmenter::kernel::KernelParams;
 use deformseg::segmenter::kernel::penalty::Penalty;
+use deformseg::segmenter::kernel::steps::Step;
 use std::collections::HashMap;
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::PathBuf;
@@ -211,17 +212,26 @@ fn method_of(name: &str) -> PyResult<Method> {
 }
 
 /// The automatic method's settings for `descriptor`: `auto_penalty` (β or `"slope"`, for
-/// both its passes) and `auto_smoothing` (passes of its first pass's smoothing) only with it.
+/// both its passes), `auto_smoothing` (passes of its first pass's smoothing) and
+/// `auto_without` (steps left out, by name) only with it.
 fn kernel_of(
     method: Method,
     auto_penalty: Option<&str>,
     auto_smoothing: Option<usize>,
+    auto_without: Option<&[String]>,
     descriptor: Descriptor,
+    descriptor_named: bool,
 ) -> PyResult<KernelParams> {
-    let shipped = KernelParams::for_descriptor(descriptor);
+    // A descriptor named by the caller is kept whatever the mesh.
+    let shipped = KernelParams {
+        rotation_for_rigid_parts: !descriptor_named,
+        rotation_off_rest: !descriptor_named,
+        ..KernelParams::for_descriptor(descriptor)
+    };
     let given = [
         ("auto_penalty", auto_penalty.is_some()),
         ("auto_smoothing", auto_smoothing.is_some()),
+        ("auto_without", auto_without.is_some()),
     ];
     if let Some((name, _)) = given.into_iter().find(|&(_, is_given)| is_given)
         && method != Method::Auto
@@ -242,10 +252,17 @@ fn kernel_of(
             shipped.with_penalty(penalty)
         }
     };
-    Ok(KernelParams {
+    let smoothed = KernelParams {
         smoothing_passes: auto_smoothing.unwrap_or(penalised.smoothing_passes),
         ..penalised
-    })
+    };
+    let steps = auto_without
+        .unwrap_or_default()
+        .iter()
+        .map(|name| Step::named(name))
+        .collect::<Result<Vec<Step>, String>>()
+        .map_err(|message| PyValueError::new_err(format!("auto_without: {message}")))?;
+    Ok(smoothed.without_all(steps))
 }
 
 /// The baselines' options from their CLI names with `_` (`pca_initial`, …, `pelt_penalty`).
@@ -369,7 +386,7 @@ type Segmented<'py> = (
 /// Segments M frames of V vertices: `vertices` (M, V, 3) float32 or float64, C-contiguous,
 /// and `faces` (F, 3) int64. The Python wrapper `deformseg.segment` documents every option.
 #[pyfunction]
-#[pyo3(signature = (vertices, faces, *, method, theta1, auto_theta1, theta2, reference, reference_mesh, strain, descriptor, sigma, compute, memory_budget, matrices, strains, threads, features, baselines, auto_penalty=None, auto_smoothing=None))]
+#[pyo3(signature = (vertices, faces, *, method, theta1, auto_theta1, theta2, reference, reference_mesh, strain, descriptor, sigma, compute, memory_budget, matrices, strains, threads, features, baselines, auto_penalty=None, auto_smoothing=None, auto_without=None))]
 #[allow(clippy::too_many_arguments)]
 fn segment<'py>(
     py: Python<'py>,
@@ -393,6 +410,7 @@ fn segment<'py>(
     baselines: HashMap<String, f64>,
     auto_penalty: Option<String>,
     auto_smoothing: Option<usize>,
+    auto_without: Option<Vec<String>>,
 ) -> PyResult<Segmented<'py>> {
     let method = method_of(method)?;
     let features = FeatureKind::parse(features).ok_or_else(|| {
@@ -412,15 +430,14 @@ fn segment<'py>(
         memory_budget,
         strains,
     )?;
-    let mut kernel = kernel_of(
+    let kernel = kernel_of(
         method,
         auto_penalty.as_deref(),
         auto_smoothing,
+        auto_without.as_deref(),
         params.descriptor,
+        named_descriptor.is_some(),
     )?;
-    // A descriptor named by the caller is kept whatever the mesh.
-    kernel.rotation_for_rigid_parts = named_descriptor.is_none();
-    kernel.rotation_off_rest = named_descriptor.is_none();
     if matrices {
         if !matches!(method, Method::Paper | Method::Auto) {
             return Err(PyValueError::new_err(format!(
@@ -621,13 +638,15 @@ fn evaluate(
     serde_json::to_string(&scores).map_err(|e| PyRuntimeError::new_err(e.to_string()))
 }
 
-/// The validated form of the defaults, for the wrapper's docstrings and checks.
+/// The validated form of the defaults, for the wrapper's docstrings and checks: θ1, θ2 and
+/// the automatic method's smoothing passes.
 #[pyfunction]
-fn defaults() -> (f64, f64) {
+fn defaults() -> (f64, f64, usize) {
     let params: ValidParams = Params::default()
         .validate()
         .expect("the defaults are valid");
-    (params.theta1(), params.theta2())
+    let passes = KernelParams::default().smoothing_passes;
+    (params.theta1(), params.theta2(), passes)
 }
 
 /// The extension module.

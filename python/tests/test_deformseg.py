@@ -89,6 +89,14 @@ def test_segment_on_arrays_equals_the_cli_on_the_same_frames_as_obj(tmp_path: Pa
             {"method": "auto", "auto_smoothing": 0},
             ["--method", "auto", "--auto-smoothing", "0"],
         ),
+        (
+            {"method": "auto", "auto_without": ["blends", "second-pass-rotation"]},
+            ["--method", "auto", "--auto-without", "blends,second-pass-rotation"],
+        ),
+        (
+            {"method": "auto", "auto_without": "rigid-parts,cuts"},
+            ["--method", "auto", "--auto-without", "rigid-parts,cuts"],
+        ),
     ]:
         found = deformseg.segment(vertices, faces, **options)
         printed = subprocess.run(
@@ -105,6 +113,57 @@ def test_segment_on_arrays_equals_the_cli_on_the_same_frames_as_obj(tmp_path: Pa
             segment["first_file"] = None
         assert mine == document, options
     assert deformseg.segment(vertices, faces, theta1=0.4).boundaries == truth
+
+
+def test_the_defaults_are_the_cli_s_and_what_segment_takes_unasked(tmp_path: Path) -> None:
+    vertices, faces, _ = bending_strip()
+    write_obj_folder(tmp_path / "frames", vertices, faces)
+    printed = subprocess.run(
+        [cli(), "segment", str(tmp_path / "frames"), "--json"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    parameters = json.loads(printed)["parameters"]
+    defaults = deformseg.defaults()
+    assert (defaults["theta1"], defaults["theta2"]) == (parameters["theta1"], parameters["theta2"])
+    paper = {name: defaults[name] for name in ("theta1", "theta2")}
+    unasked = deformseg.segment(vertices, faces).to_dict()
+    assert deformseg.segment(vertices, faces, **paper).to_dict() == unasked
+    passes = defaults["auto_smoothing"]
+    unasked = deformseg.segment(vertices, faces, method="auto").to_dict()
+    asked = deformseg.segment(vertices, faces, method="auto", auto_smoothing=passes)
+    assert asked.to_dict() == unasked
+    # A copy: changing it changes nothing of the package's.
+    defaults["theta1"] = 0.1
+    assert deformseg.defaults()["theta1"] == parameters["theta1"]
+
+
+def test_the_threads_benchmark_runs_and_reports_each_way(tmp_path: Path) -> None:
+    # It measures; this only checks that it runs and says what it measured (no time is
+    # asserted: the machine is shared).
+    vertices, faces, _ = bending_strip(60)
+    write_obj_folder(tmp_path / "frames", vertices, faces)
+    script = ROOT / "python" / "benchmarks" / "threads.py"
+    printed = subprocess.run(
+        [sys.executable, str(script), str(tmp_path / "frames"), "--rounds", "1"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout.splitlines()
+    assert "60 frames × 40 triangles" in printed[0], printed
+    assert [line.split(":")[0].strip() for line in printed[1:]] == [
+        "two calls in turn, every core each",
+        "two calls in turn, threads=1 each",
+        "two calls side by side, threads=1 each",
+    ], printed
+
+
+def test_the_package_s_doc_examples_run() -> None:
+    import doctest
+
+    failed, tried = doctest.testmod(deformseg)
+    assert tried >= 2 and failed == 0, (failed, tried)
 
 
 def test_float32_and_float64_agree() -> None:
@@ -187,6 +246,10 @@ def test_bad_options_and_files_raise_with_the_cli_s_messages(tmp_path: Path) -> 
         deformseg.segment(vertices, faces, method="auto", auto_penalty="lots")
     with pytest.raises(ValueError, match="auto_smoothing is method 'auto''s"):
         deformseg.segment(vertices, faces, auto_smoothing=2)
+    with pytest.raises(ValueError, match="auto_without is method 'auto''s"):
+        deformseg.segment(vertices, faces, auto_without=["rest"])
+    with pytest.raises(ValueError, match="auto_without: expected one of rigid-parts, rest, second"):
+        deformseg.segment(vertices, faces, method="auto", auto_without=["fold"])
     with pytest.raises(ValueError, match="reference frame 99"):
         deformseg.segment(vertices, faces, reference=99)
     with pytest.raises(FileNotFoundError):

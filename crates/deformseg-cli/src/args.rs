@@ -14,6 +14,7 @@ use deformseg::params::{
 use deformseg::segmenter::baseline::{BaselineOptions, Method};
 use deformseg::segmenter::kernel::KernelParams;
 use deformseg::segmenter::kernel::penalty::Penalty;
+use deformseg::segmenter::kernel::steps::Step;
 use deformseg::segmenter::run::Request;
 use deformseg::synth::BodyPlan;
 
@@ -380,6 +381,14 @@ pub struct SegmenterArgs {
     /// development corpus]
     #[arg(long, value_name = "PASSES")]
     pub auto_smoothing: Option<usize>,
+    /// --method auto: leave out these steps (comma-separated; docs/method.md numbers them):
+    /// rigid-parts (a mesh of rigid parts segmented on the rotation, step 0), rest
+    /// (boundaries moved to a face's rest, step 6), second-pass-rotation (strain and rotation
+    /// for the second pass; strain alone without it, step 7), cuts (clips back to back given
+    /// their cuts, step 10), blends (boundaries moved to a blend's middle, step 11). The
+    /// JSON's `auto.without` lists them.
+    #[arg(long, value_name = "STEP,...", value_delimiter = ',', value_parser = Step::named)]
+    pub auto_without: Vec<Step>,
     /// What the baselines see of each frame.
     #[arg(long, value_enum, default_value_t = FeaturesArg::Strains)]
     pub features: FeaturesArg,
@@ -405,13 +414,14 @@ impl SegmenterArgs {
         Ok(())
     }
 
-    /// Refuses --auto-penalty or --auto-smoothing with a method other than auto (a usage
-    /// error).
+    /// Refuses --auto-penalty, --auto-smoothing or --auto-without with a method other than
+    /// auto (a usage error).
     pub fn refuse_unused_auto_penalty(&self) -> anyhow::Result<()> {
         let chosen = self.method();
         let given = [
             ("--auto-penalty", self.auto_penalty.is_some()),
             ("--auto-smoothing", self.auto_smoothing.is_some()),
+            ("--auto-without", !self.auto_without.is_empty()),
         ];
         match given.into_iter().find(|&(_, is_given)| is_given) {
             Some((flag, _)) if chosen != Method::Auto => Err(crate::usage::usage(format!(
@@ -423,17 +433,19 @@ impl SegmenterArgs {
     }
 
     /// The automatic method's settings ([`MethodArgs::kernel`]), with `--auto-penalty`'s β
-    /// for both its passes and `--auto-smoothing`'s passes when given.
+    /// for both its passes, `--auto-smoothing`'s passes when given, and without
+    /// `--auto-without`'s steps.
     fn kernel(&self, method: &MethodArgs, params: &ValidParams) -> KernelParams {
         let shipped = method.kernel(params);
         let penalised = match self.auto_penalty {
             Some(penalty) => shipped.with_penalty(penalty),
             None => shipped,
         };
-        KernelParams {
+        let smoothed = KernelParams {
             smoothing_passes: self.auto_smoothing.unwrap_or(penalised.smoothing_passes),
             ..penalised
-        }
+        };
+        smoothed.without_all(self.auto_without.iter().copied())
     }
 
     /// The library's request: this method with `params`, θ1 `auto` if `method` asks for it,

@@ -904,6 +904,50 @@ fn a_creature_s_boundaries_in_long_blends_are_said_to_be_moved_to_their_middles(
     assert!(output.status.success(), "{}", stderr(&output));
     let said = format!("{moved} boundaries moved to the middle of the blend");
     assert!(stdout(&output).contains(&said), "{}", stdout(&output));
+    // Without step 11 none moves, and the JSON says which steps were left out.
+    let json = auto_json(folder, &["--auto-without", "blends"]);
+    assert_eq!(json["auto"]["blend_placement"], false);
+    assert_eq!(json["auto"]["moved_to_blend_middles"], 0);
+    assert_eq!(json["auto"]["without"], serde_json::json!(["blends"]));
+}
+
+#[test]
+fn auto_without_leaves_out_the_steps_it_names_and_refuses_others() {
+    let dir = demo_folder(14);
+    let folder = dir.path().join("creature");
+    let folder = folder.to_str().unwrap();
+    let shipped = auto_json(folder, &[]);
+    assert_eq!(shipped["auto"]["without"], serde_json::json!([]));
+    assert_eq!(shipped["auto"]["descriptor"], "strain+rotation");
+    // Without step 7's rotation, the second pass reads strain alone; the order given does
+    // not matter, and the JSON lists the steps in the method's order.
+    let json = auto_json(folder, &["--auto-without", "blends,second-pass-rotation"]);
+    assert_eq!(json["auto"]["descriptor"], "strain");
+    let both = serde_json::json!(["second-pass-rotation", "blends"]);
+    assert_eq!(json["auto"]["without"], both);
+    let repeated = [
+        "--auto-without",
+        "second-pass-rotation",
+        "--auto-without",
+        "blends",
+    ];
+    assert_eq!(auto_json(folder, &repeated)["auto"]["without"], both);
+    let output = deformseg(&[
+        "segment",
+        folder,
+        "--method",
+        "auto",
+        "--auto-without",
+        "fold",
+    ]);
+    assert_eq!(output.status.code(), Some(2));
+    assert_fails_with(
+        &output,
+        "expected one of rigid-parts, rest, second-pass-rotation",
+    );
+    let output = deformseg(&["segment", folder, "--auto-without", "rest"]);
+    assert_eq!(output.status.code(), Some(2));
+    assert_fails_with(&output, "--auto-without is --method auto's");
 }
 
 /// Regression: `--strains` stored every kind's values under a shape of M × N, so with

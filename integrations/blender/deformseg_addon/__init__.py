@@ -150,13 +150,17 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
     bl_label = "Segment Deformation"
     bl_options = {"REGISTER", "UNDO"}
 
+    # θ1 and θ2 have no default of their own: while the user has not set one, it is the
+    # library's (deformseg.defaults(), take_library_defaults), so that its value lives once,
+    # in the library.
     theta1: bpy.props.FloatProperty(
-        name="θ1", description="ρ = θ1 · max D_s (the paper's method)", default=0.8, min=0.001, max=1.0
+        name="θ1", description="ρ = θ1 · max D_s (the paper's method)", min=0.001, max=1.0
     )
     theta2: bpy.props.FloatProperty(
-        name="θ2", description="Merge segments shorter than θ2 · frames", default=0.02, min=0.0, max=1.0
+        name="θ2", description="Merge segments shorter than θ2 · frames", min=0.0, max=1.0
     )
-    method: bpy.props.EnumProperty(name="Method", items=METHODS, default="paper")
+    # The automatic method needs no per-sequence value: an animator does not know a θ1.
+    method: bpy.props.EnumProperty(name="Method", items=METHODS, default="auto")
     # 0 stands for the learned penalty, so that its value lives once, in the library.
     auto_penalty: bpy.props.FloatProperty(
         name="Penalty β",
@@ -167,6 +171,17 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
         default=0.0,
         min=0.0,
         soft_max=50.0,
+    )
+    # Like θ1 and θ2, the library's until the user sets it.
+    auto_smoothing: bpy.props.IntProperty(
+        name="Smoothing passes",
+        description=(
+            "The automatic method's first pass smooths each frame over the mesh this many "
+            "times before measuring it, so that vertex noise does not hide a face's rest "
+            "between expressions (0: none)"
+        ),
+        min=0,
+        soft_max=32,
     )
     descriptor: bpy.props.EnumProperty(name="Descriptor", items=DESCRIPTORS, default="default")
     split_nla: bpy.props.BoolProperty(
@@ -181,8 +196,17 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
             layout.prop(self, "theta1")
         if self.method == "auto":
             layout.prop(self, "auto_penalty")
+            layout.prop(self, "auto_smoothing")
         for name in ("theta2", "descriptor", "split_nla"):
             layout.prop(self, name)
+
+    def take_library_defaults(self, deformseg):
+        """θ1, θ2 and the smoothing passes that the user has not set become the library's,
+        written into the operator so that the redo panel shows the values used (and a redo
+        keeps them)."""
+        for name, value in deformseg.defaults().items():
+            if not self.properties.is_property_set(name):
+                setattr(self, name, value)
 
     @classmethod
     def poll(cls, context):
@@ -193,14 +217,17 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
         start = time.perf_counter()
         try:
             deformseg = _deformseg()
+            self.take_library_defaults(deformseg)
             vertices, faces = evaluated_frames(context, context.active_object)
             options = dict(theta2=self.theta2, method=self.method)
             if self.descriptor != "default":
                 options["descriptor"] = self.descriptor
             if self.method == "paper":
                 options["theta1"] = self.theta1
-            if self.method == "auto" and self.auto_penalty > 0.0:
-                options["auto_penalty"] = self.auto_penalty
+            if self.method == "auto":
+                options["auto_smoothing"] = self.auto_smoothing
+                if self.auto_penalty > 0.0:
+                    options["auto_penalty"] = self.auto_penalty
             result = deformseg.segment(vertices, faces, **options)
         except Exception as error:  # every failure is reported, none crashes Blender
             self.report({"ERROR"}, f"deformseg: {error}")

@@ -2,8 +2,9 @@
 Simple Deform modifier through three motions gets `seg N` markers within ±3 frames of the
 changes; a rerun replaces its own markers and keeps the user's; the automatic method's
 penalty sets how finely it cuts; the redo panel shows the settings the chosen method reads;
-the NLA option makes one strip per segment; the packaged zip installs and enables from
-Blender's preferences."""
+the automatic method is the default, unset settings are the library's and each reaches it as
+the chosen method reads it; the NLA option makes one strip per segment; the packaged zip
+installs and enables from Blender's preferences."""
 
 from __future__ import annotations
 
@@ -34,7 +35,7 @@ def addon():
 
 def test_markers_sit_at_the_motion_changes_and_a_rerun_replaces_only_its_own(addon) -> None:
     scene, _ = build_scene()
-    assert bpy.ops.deformseg.segment_deformation(theta1=0.6) == {"FINISHED"}
+    assert bpy.ops.deformseg.segment_deformation(method="paper", theta1=0.6) == {"FINISHED"}
     markers = own_markers(scene)
     assert [name for _, name in markers] == ["seg 1", "seg 2", "seg 3"], markers
     assert markers[0][0] == 1
@@ -42,7 +43,7 @@ def test_markers_sit_at_the_motion_changes_and_a_rerun_replaces_only_its_own(add
         assert abs(frame - change) <= 3, markers
     scene.timeline_markers.new("mine", frame=10)
     scene.timeline_markers.new("seg 9", frame=100)  # the user's, though it looks like ours
-    assert bpy.ops.deformseg.segment_deformation(theta1=0.6) == {"FINISHED"}
+    assert bpy.ops.deformseg.segment_deformation(method="paper", theta1=0.6) == {"FINISHED"}
     assert own_markers(scene) == sorted(markers + [(100, "seg 9")])
     assert any(m.name == "mine" and m.frame == 10 for m in scene.timeline_markers)
     assert len(scene.timeline_markers) == len(markers) + 2
@@ -84,13 +85,14 @@ def test_the_redo_panel_shows_the_settings_the_chosen_method_reads() -> None:
     operator = deformseg_addon.DEFORMSEG_OT_segment_deformation
     properties = set(operator.__annotations__)
     for method, shown, hidden in [
-        ("paper", "theta1", "auto_penalty"),
-        ("auto", "auto_penalty", "theta1"),
-        ("pca", "descriptor", "theta1"),
+        ("paper", {"theta1"}, {"auto_penalty", "auto_smoothing"}),
+        ("auto", {"auto_penalty", "auto_smoothing"}, {"theta1"}),
+        ("pca", {"descriptor"}, {"theta1", "auto_smoothing"}),
     ]:
         layout = _Layout()
         operator.draw(type("Redo", (), {"layout": layout, "method": method})(), None)
-        assert shown in layout.drawn and hidden not in layout.drawn, (method, layout.drawn)
+        drawn = set(layout.drawn)
+        assert shown <= drawn and not hidden & drawn, (method, layout.drawn)
         assert set(layout.drawn) <= properties, layout.drawn
     everything = _Layout()
     for method in ("paper", "auto"):
@@ -98,9 +100,63 @@ def test_the_redo_panel_shows_the_settings_the_chosen_method_reads() -> None:
     assert set(everything.drawn) == properties, everything.drawn
 
 
+def test_the_automatic_method_is_the_default_and_unset_settings_are_the_library_s(addon) -> None:
+    import deformseg
+
+    properties = bpy.ops.deformseg.segment_deformation.get_rna_type().properties
+    assert properties["method"].default == "auto"
+    scene, _ = build_scene()
+    assert bpy.ops.deformseg.segment_deformation() == {"FINISHED"}
+    unasked = own_markers(scene)
+    assert bpy.ops.deformseg.segment_deformation(method="auto") == {"FINISHED"}
+    assert own_markers(scene) == unasked
+    # The paper's method with no θ1 or θ2 runs on the library's (the add-on has none of its
+    # own: its properties' own default, 0, is no θ1 the library takes).
+    assert bpy.ops.deformseg.segment_deformation(method="paper") == {"FINISHED"}
+    assert own_markers(scene)[0] == (1, "seg 1")
+    # Unset ones are written into the operator, for the redo panel; set ones are kept.
+    written = {}
+
+    class Unset:
+        properties = type("Properties", (), {"is_property_set": lambda self, name: name == "theta2"})()
+
+        def __setattr__(self, name, value):
+            written[name] = value
+
+    deformseg_addon.DEFORMSEG_OT_segment_deformation.take_library_defaults(Unset(), deformseg)
+    library = deformseg.defaults()
+    assert written == {name: library[name] for name in ("theta1", "auto_smoothing")}
+
+
+def test_the_settings_reach_the_library_as_the_chosen_method_reads_them(addon, monkeypatch) -> None:
+    import deformseg
+
+    asked = []
+    segment = deformseg.segment
+
+    def recorded(vertices, faces, **options):
+        asked.append(options)
+        return segment(vertices, faces, **options)
+
+    monkeypatch.setattr(deformseg, "segment", recorded)
+    build_scene()
+    library = deformseg.defaults()
+    for settings, expected in [
+        ({}, {"method": "auto", "auto_smoothing": library["auto_smoothing"]}),
+        ({"auto_smoothing": 3, "auto_penalty": 5.0}, {"method": "auto", "auto_smoothing": 3, "auto_penalty": 5.0}),
+        ({"method": "paper"}, {"method": "paper", "theta1": library["theta1"]}),
+        ({"method": "paper", "theta1": 0.6, "descriptor": "rotation"}, {"method": "paper", "theta1": 0.6, "descriptor": "rotation"}),
+        ({"method": "pelt", "theta1": 0.6, "auto_smoothing": 3}, {"method": "pelt"}),
+    ]:
+        assert bpy.ops.deformseg.segment_deformation(**settings) == {"FINISHED"}
+        options = asked.pop()
+        assert options.pop("theta2") == pytest.approx(library["theta2"])
+        assert options == pytest.approx(expected), settings
+
+
 def test_the_nla_option_makes_one_strip_per_segment(addon) -> None:
     scene, obj = build_scene()
-    assert bpy.ops.deformseg.segment_deformation(theta1=0.6, split_nla=True) == {"FINISHED"}
+    assert bpy.ops.deformseg.segment_deformation(method="paper", theta1=0.6, split_nla=True) == {"FINISHED"}
     tracks = [t for t in obj.animation_data.nla_tracks if t.name == deformseg_addon.NLA_TRACK]
     assert len(tracks) == 1
     strips = sorted(tracks[0].strips, key=lambda s: s.frame_start)
@@ -133,7 +189,7 @@ assert bpy.ops.preferences.addon_install(filepath={str(archive)!r}, overwrite=Tr
 assert bpy.ops.preferences.addon_enable(module="deformseg_addon") == {{"FINISHED"}}
 import deformseg_addon
 assert deformseg_addon.__file__.startswith({str(tmp_path)!r}), deformseg_addon.__file__
-assert bpy.ops.deformseg.segment_deformation(theta1=0.6) == {{"FINISHED"}}
+assert bpy.ops.deformseg.segment_deformation() == {{"FINISHED"}}
 print(len(own_markers(scene)))
 """
     environment = {

@@ -409,7 +409,7 @@ fn wider_faces() -> Vec<Entry> {
 /// few sequences of a kind (three crossfaded robots) make a gain of one sequence look like
 /// a rule. 60 creatures (seeds 200–259: each body plan with each transition of 1, 4, 8, 15
 /// and 30 frames at 30 fps and each frame rate of 24, 30, 60 and 120 fps, the noise and the
-/// speed change in turn), 32 faces ([`wider_faces`]: grids of 10–28 vertices a side,
+/// speed change in turn), 32 faces (`wider_faces`: grids of 10–28 vertices a side,
 /// vertex noise of 0–0.4 mm, 30 and 60 fps), RobotExpressive in 20 more clip orders (seeds 11–30),
 /// crossfaded and back to back at 30 fps, the first 10 of them at 60 fps too, and Fox
 /// crossfaded in 20 more orders of its three behaviours (seeds 11–30, 30 fps; the

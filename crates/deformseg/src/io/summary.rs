@@ -16,6 +16,7 @@ use crate::segmenter::auto::AutoRun;
 use crate::segmenter::baseline::Method;
 use crate::segmenter::kernel::embedding::Embedding;
 use crate::segmenter::kernel::gram::KernelKind;
+use crate::segmenter::kernel::steps::Step;
 use crate::sequence::FrameSource;
 
 /// The whole document.
@@ -142,6 +143,8 @@ pub struct AutoParameters {
     /// with the one before at it (0: none, or the boundaries are the first pass's, or clips
     /// back to back).
     pub moved_to_blend_middles: usize,
+    /// The steps left out (`--auto-without`), by name; empty for the method as shipped.
+    pub without: Vec<Step>,
 }
 
 /// A reference as JSON: a number for a frame, a string for a file.
@@ -256,6 +259,7 @@ impl Summary {
             placed_at_cuts: found.placed_at_cuts,
             blend_placement: kernel.blend_placement,
             moved_to_blend_middles: found.moved_to_blend_middles,
+            without: kernel.left_out(),
         });
         summary.notices = run.notices.clone();
         summary

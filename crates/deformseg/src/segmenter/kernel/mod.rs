@@ -24,6 +24,9 @@
 //!    holds moved to its middle, on the frames' speeds ([`blend_placement`]; applied by
 //!    [`crate::segmenter::auto`], which reads the frames, through [`with_boundaries`]).
 //!
+//! The steps that are switches (the rigid parts' rotation, the moves to rest, the second
+//! pass's rotation, the cuts, the blends' middles) can be left out by name ([`steps`]).
+//!
 //! Sequences longer than [`KernelParams::dp_frames`] are segmented chunk by chunk on every
 //! frame when the penalty is per segment ([`chunked`]); with the slope heuristic, which
 //! needs the costs of the whole sequence, they are segmented on every r-th frame
@@ -43,6 +46,7 @@ pub mod penalty_features;
 pub mod refine;
 pub mod rest_placement;
 pub mod slope_heuristic;
+pub mod steps;
 pub mod transition;
 
 use crate::descriptor::Descriptor;
