@@ -384,9 +384,10 @@ pub struct SegmenterArgs {
     /// --method auto: leave out these steps (comma-separated; docs/method.md numbers them):
     /// rigid-parts (a mesh of rigid parts segmented on the rotation, step 0), rest
     /// (boundaries moved to a face's rest, step 6), second-pass-rotation (strain and rotation
-    /// for the second pass; strain alone without it, step 7), cuts (clips back to back given
-    /// their cuts, step 10), blends (boundaries moved to a blend's middle, step 11). The
-    /// JSON's `auto.without` lists them.
+    /// for the second pass; strain alone without it, step 7), strain-when-stronger (that
+    /// second pass's boundaries on strain alone kept when they are the stronger, step 7),
+    /// cuts (clips back to back given their cuts, step 10), blends (boundaries moved to a
+    /// blend's middle, step 11). The JSON's `auto.without` lists them.
     #[arg(long, value_name = "STEP,...", value_delimiter = ',', value_parser = Step::named)]
     pub auto_without: Vec<Step>,
     /// What the baselines see of each frame.

@@ -932,6 +932,13 @@ fn auto_without_leaves_out_the_steps_it_names_and_refuses_others() {
         "blends",
     ];
     assert_eq!(auto_json(folder, &repeated)["auto"]["without"], both);
+    // Without step 7's choice, the second pass stays on strain and the rotation.
+    let json = auto_json(folder, &["--auto-without", "strain-when-stronger"]);
+    assert_eq!(json["auto"]["descriptor"], "strain+rotation");
+    assert_eq!(
+        json["auto"]["without"],
+        serde_json::json!(["strain-when-stronger"])
+    );
     let output = deformseg(&[
         "segment",
         folder,

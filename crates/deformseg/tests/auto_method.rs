@@ -15,10 +15,12 @@ use deformseg::progress::Silent;
 use deformseg::segmenter::auto;
 use deformseg::segmenter::kernel::chunked::sampled_through_rest;
 use deformseg::segmenter::kernel::cuts::cuts;
+use deformseg::segmenter::kernel::descriptor_choice::strain_is_stronger;
 use deformseg::segmenter::kernel::embedding::Embedding;
 use deformseg::segmenter::kernel::gram::{KernelKind, into_kernel, median_distance};
 use deformseg::segmenter::kernel::partition::{Partitions, segment_cost};
 use deformseg::segmenter::kernel::penalty::{Penalty, choose};
+use deformseg::segmenter::kernel::steps::Step;
 use deformseg::segmenter::kernel::{KernelParams, KernelTable, LEARNED_SMOOTHING_PASSES, segment};
 use deformseg::sequence::{FrameSource, Sequence};
 use deformseg::synth::crossfade::{Crossfade, CrossfadeConfig};
@@ -28,20 +30,22 @@ use deformseg::synth::{Animation, BodyPlan, SynthConfig, creature};
 use std::path::Path;
 
 fn run(source: &dyn FrameSource, descriptor: Descriptor) -> auto::AutoRun {
+    run_with(source, descriptor, &KernelParams::default())
+}
+
+/// [`run`] with the automatic method's settings `kernel`.
+fn run_with(
+    source: &dyn FrameSource,
+    descriptor: Descriptor,
+    kernel: &KernelParams,
+) -> auto::AutoRun {
     let params = Params {
         descriptor,
         ..Params::default()
     }
     .validate()
     .unwrap();
-    auto::segment(
-        source,
-        &Reference::Frame(0),
-        &params,
-        &KernelParams::default(),
-        &Silent,
-    )
-    .unwrap()
+    auto::segment(source, &Reference::Frame(0), &params, kernel, &Silent).unwrap()
 }
 
 #[test]
@@ -360,18 +364,21 @@ fn a_face_stays_on_strain_and_a_creature_turns_to_strain_and_rotation_off_rest()
         (&face as &dyn FrameSource, Descriptor::Strain),
         (&animation, Descriptor::StrainAndRotation),
     ];
+    // Step 7's choice of strain alone when it is stronger is the next test's.
+    let never_strain_alone = KernelParams::default().without(Step::StrainWhenStronger);
     for (source, descriptor) in expected {
-        let found = run(source, Descriptor::Strain);
+        let found = run_with(source, Descriptor::Strain, &never_strain_alone);
         assert_eq!(found.descriptor, descriptor);
         assert!(found.notices.is_empty(), "{:?}", found.notices);
         let kinds: Vec<Kind> = found.sigmas.iter().map(|&(kind, _)| kind).collect();
         assert_eq!(kinds, descriptor.kinds());
     }
-    let creature = run(&animation, Descriptor::Strain);
+    let creature = run_with(&animation, Descriptor::Strain, &never_strain_alone);
     assert_eq!(creature.found.embedding, Embedding::Descriptors);
     assert_eq!(
         creature.kernel,
         KernelParams::for_descriptor(Descriptor::StrainAndRotation)
+            .without(Step::StrainWhenStronger)
     );
     let truth = animation.boundaries();
     assert!(
@@ -387,6 +394,48 @@ fn a_face_stays_on_strain_and_a_creature_turns_to_strain_and_rotation_off_rest()
     );
     // Asked for strain by name: strain throughout.
     assert_eq!(named_strain(&animation).descriptor, Descriptor::Strain);
+}
+
+/// Two routes to step 7's choice: the shipped method's run is, of the run on strain and the
+/// rotation alone and the run on strain alone, the one whose boundaries have the larger
+/// median strength (a tie keeps strain and the rotation). Creatures where each wins and the
+/// two differ: a serpent whose strain alone misses its first change yet is the stronger
+/// (seed 15), and one whose strain alone adds a change the rotation keeps it from (seed 10).
+#[test]
+fn the_second_pass_keeps_whichever_of_strain_and_strain_with_rotation_is_stronger() {
+    let mut winners = Vec::new();
+    for seed in [15, 10] {
+        let serpent = Animation::new(&SynthConfig {
+            seed,
+            body: BodyPlan::Serpent,
+            ..SynthConfig::default()
+        });
+        let shipped = run(&serpent, Descriptor::Strain);
+        let both = run_with(
+            &serpent,
+            Descriptor::Strain,
+            &KernelParams::default().without(Step::StrainWhenStronger),
+        );
+        let alone = run_with(
+            &serpent,
+            Descriptor::Strain,
+            &KernelParams::default().without(Step::SecondPassRotation),
+        );
+        assert_eq!(both.descriptor, Descriptor::StrainAndRotation);
+        assert_eq!(alone.descriptor, Descriptor::Strain);
+        assert_ne!(both.found.boundaries, alone.found.boundaries, "seed {seed}");
+        let strain_wins = strain_is_stronger(&alone.found.strengths, &both.found.strengths);
+        let chosen = if strain_wins { &alone } else { &both };
+        assert_eq!(shipped.descriptor, chosen.descriptor, "seed {seed}");
+        assert_eq!(shipped.found, chosen.found, "seed {seed}");
+        assert_eq!(shipped.sigmas, chosen.sigmas, "seed {seed}");
+        winners.push(shipped.descriptor);
+    }
+    assert_eq!(
+        winners,
+        [Descriptor::Strain, Descriptor::StrainAndRotation],
+        "each route wins once"
+    );
 }
 
 #[test]

@@ -44,12 +44,14 @@ use crate::progress::{Progress, Silent, Stage};
 use crate::segmenter::auto;
 use crate::segmenter::baseline::{BaselineOptions, Features, Method};
 use crate::segmenter::kernel::blend_placement::place_at_blend_middles;
+use crate::segmenter::kernel::descriptor_choice::strain_is_stronger;
 use crate::segmenter::kernel::embedding::Embedding;
 use crate::segmenter::kernel::penalty::{PathStep, PenalisedPath, Penalty};
 use crate::segmenter::kernel::penalty_features::PenaltyFeatures;
 use crate::segmenter::kernel::slope_heuristic::PenaltyShape;
 use crate::segmenter::kernel::{
     KernelParams, KernelSegmentation, KernelTable, at_cuts, first_pass, in_chunks, segment,
+    with_boundaries,
 };
 use crate::segmenter::paper::consensus::persistent_boundaries;
 use crate::sequence::FrameSource;
@@ -154,6 +156,10 @@ struct Measured {
     /// method takes from strain+rotation where its first pass does not stand
     /// ([`KernelParams::rotation_off_rest`]).
     second_pass: [Vec<usize>; 3],
+    /// The strengths of [`Self::second_pass`]'s boundaries, row by row, on its kernel: what
+    /// step 7's choice between strain and strain+rotation compares
+    /// ([`crate::segmenter::kernel::descriptor_choice`]).
+    second_pass_strengths: [Vec<f64>; 3],
     /// Per embedding: the sequence's features and its penalised path at the shipped
     /// transition ratio.
     paths: Vec<(PenaltyFeatures, PenalisedPath)>,
@@ -349,23 +355,32 @@ pub fn run_on(
                 .find(|r| r.entry == m.entry && r.descriptor == other)
                 .expect("every sequence is measured with every descriptor")
         };
-        // A row's boundaries where strain's second pass is taken from strain+rotation: the
-        // second pass alone, with or without cuts as the row asks; none on one embedding.
-        let turning = |m: &Measured, index: usize| {
+        // A row's boundaries where strain's second pass is taken from strain+rotation, or,
+        // when `choosing`, from strain alone where its boundaries are the more strongly
+        // supported (step 7's choice): the second pass alone, with or without cuts as the
+        // row asks; none on one embedding.
+        let turning_or_not = |m: &Measured, index: usize, choosing: bool| {
             if descriptor != Descriptor::Strain
                 || m.first_pass_stands
                 || index == one_embedding_index()
             {
                 return None;
             }
-            let second = &run_of(m, Descriptor::StrainAndRotation).second_pass;
+            let both = run_of(m, Descriptor::StrainAndRotation);
             let row = match index {
                 i if i == without_cuts_index() => 1,
                 i if i == without_blends_index() => 2,
                 _ => 0,
             };
-            Some(second[row].clone())
+            let strain_wins = choosing
+                && strain_is_stronger(
+                    &m.second_pass_strengths[row],
+                    &both.second_pass_strengths[row],
+                );
+            let chosen = if strain_wins { m } else { both };
+            Some(chosen.second_pass[row].clone())
         };
+        let turning = |m: &Measured, index: usize| turning_or_not(m, index, true);
         // The row on the descriptor asked for, the rotation for a mesh of rigid parts.
         let strain_alone = |m: &Measured, index: usize| {
             let source = if m.rigid_parts {
@@ -411,6 +426,16 @@ pub fn run_on(
             candidates.push(table(
                 "auto, as shipped but the second pass on strain alone".into(),
                 &|m| strain_alone(m, shipped_index()),
+            ));
+            candidates.push(table(
+                "auto, as shipped but the second pass on strain+rotation, never strain alone"
+                    .into(),
+                &|m| {
+                    let turned = (!m.rigid_parts)
+                        .then(|| turning_or_not(m, shipped_index(), false))
+                        .flatten();
+                    turned.unwrap_or_else(|| strain_alone(m, shipped_index()))
+                },
             ));
         }
         for (b, method) in BASELINES.iter().enumerate() {
@@ -526,7 +551,19 @@ fn measure(
         }
     }
     kernel.extend(shipped_runs(&passes, &shipped_params, &whole));
-    let (first_pass_stands, second_pass) = second_pass_alone(&passes, &shipped_params, &whole);
+    let SecondPass {
+        stands: first_pass_stands,
+        boundaries: second_pass,
+        strengths: second_pass_strengths,
+    } = second_pass_alone(
+        &passes,
+        &shipped_params,
+        &whole,
+        matches!(
+            descriptor,
+            Descriptor::Strain | Descriptor::StrainAndRotation
+        ),
+    );
     drop(smoothed);
     let features = Features::new(
         frames,
@@ -555,6 +592,7 @@ fn measure(
         kernel,
         first_pass_stands,
         second_pass,
+        second_pass_strengths,
         paths,
         baselines,
     }))
@@ -641,40 +679,67 @@ impl Passes<'_> {
     }
 }
 
+/// The shipped second pass alone ([`second_pass_alone`]): whether the first pass stands,
+/// the second's boundaries as shipped, without step 8 and without step 9, and their
+/// strengths on the second pass's kernel.
+struct SecondPass {
+    stands: bool,
+    boundaries: [Vec<usize>; 3],
+    strengths: [Vec<f64>; 3],
+}
+
 /// Whether the shipped first pass stands, and the shipped second pass's boundaries alone
-/// as shipped, without step 8 and without step 9 ([`Measured::second_pass`]): from the
-/// tables' `whole` segmentations, or by [`first_pass`] and [`segment`] when the sequence is
-/// taken in chunks.
+/// as shipped, without step 8 and without step 9 ([`Measured::second_pass`]), with their
+/// strengths when `reads_strengths` ([`Measured::second_pass_strengths`]; empty otherwise):
+/// from the tables' `whole` segmentations, or by [`first_pass`] and [`segment`] when the
+/// sequence is taken in chunks.
 fn second_pass_alone(
     passes: &Passes,
     shipped: &KernelParams,
     whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
-) -> (bool, [Vec<usize>; 3]) {
+    reads_strengths: bool,
+) -> SecondPass {
     let Some(second) = shipped.second_pass() else {
-        return (true, [Vec::new(), Vec::new(), Vec::new()]);
+        return SecondPass {
+            stands: true,
+            boundaries: Default::default(),
+            strengths: Default::default(),
+        };
     };
     let of = |embedding: Embedding| whole.iter().find(|w| w.0 == embedding);
-    let (stands, found): (bool, Vec<usize>) = match (of(shipped.embedding), of(second.embedding)) {
-        (Some((_, placed, _)), Some((_, _, again))) => {
-            (placed.through_rest, again.boundaries.clone())
-        }
+    let (stands, found) = match (of(shipped.embedding), of(second.embedding)) {
+        (Some((_, placed, _)), Some((_, _, again))) => (placed.through_rest, again.clone()),
         _ => {
             let without_cuts = KernelParams {
                 clips_at_cuts: false,
                 ..second
             };
             let stands = first_pass(passes.first, shipped).is_ok();
-            (stands, segment(passes.second, &without_cuts).boundaries)
+            (stands, segment(passes.second, &without_cuts))
         }
     };
     let without_blends = KernelParams {
         blend_placement: false,
         ..second
     };
-    let shipped_run = passes.with_cuts(&second, &found, false);
-    let without_cuts = passes.at_blends(&second, &found, false);
-    let at_clip_cuts_only = passes.with_cuts(&without_blends, &found, false);
-    (stands, [shipped_run, without_cuts, at_clip_cuts_only])
+    let shipped_run = passes.with_cuts(&second, &found.boundaries, false);
+    let without_cuts = passes.at_blends(&second, &found.boundaries, false);
+    let at_clip_cuts_only = passes.with_cuts(&without_blends, &found.boundaries, false);
+    let boundaries = [shipped_run, without_cuts, at_clip_cuts_only];
+    // Step 7's choice between strain and strain+rotation reads them (`auto::segment`'s
+    // strengths of the same boundaries, on the same kernel); no other descriptor's are read.
+    let strengths = if reads_strengths {
+        boundaries
+            .clone()
+            .map(|placed| with_boundaries(passes.second, &second, found.clone(), placed).strengths)
+    } else {
+        Default::default()
+    };
+    SecondPass {
+        stands,
+        boundaries,
+        strengths,
+    }
 }
 
 /// The shipped method's boundaries, without placement at rest, on its first embedding for

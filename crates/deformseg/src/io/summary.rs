@@ -84,7 +84,9 @@ pub struct AutoParameters {
     /// The reference: a frame index, or the rest mesh's file.
     pub reference: ReferenceLabel,
     /// What was measured per triangle for these boundaries: the descriptor asked for, or
-    /// `rotation` for a mesh of rigid parts asked for strain by default (a notice says so).
+    /// `rotation` for a mesh of rigid parts asked for strain by default (a notice says so),
+    /// or `strain+rotation` for another sequence asked for strain by default whose second
+    /// pass ran on both kinds (`strain` when strain alone's boundaries were the stronger).
     pub descriptor: Descriptor,
     /// The strain scalar.
     pub strain: StrainMeasure,

@@ -23,7 +23,9 @@
 //! pass through rest (not a face's expressions: a creature, a character) is measured again
 //! with strain and the rotation vector together, and its second pass runs on those, with
 //! strain+rotation's settings ([`KernelParams::rotation_off_rest`]); asked for strain by
-//! name, it stays on strain.
+//! name, it stays on strain. Its second pass also runs on strain alone, and strain's
+//! boundaries are kept when they are the more strongly supported
+//! ([`kernel::descriptor_choice`], [`KernelParams::strain_when_stronger`]).
 //!
 //! The second pass's boundaries that lie in a blend between two holds then move to its
 //! middle, found on the frames' speeds ([`blend_placement`],
@@ -37,8 +39,10 @@ use crate::error::Result;
 use crate::params::ValidParams;
 use crate::pipeline::{NormalisedDescriptors, Reference, normalised_descriptors};
 use crate::progress::Progress;
+use crate::segmenter::kernel::descriptor_choice::strain_is_stronger;
 use crate::segmenter::kernel::{self, KernelParams, KernelSegmentation, blend_placement};
 use crate::sequence::FrameSource;
+use std::cell::OnceCell;
 
 /// The automatic method's result, with what eq. (1) measured on the way.
 #[derive(Debug, Clone)]
@@ -96,16 +100,19 @@ pub fn segment(
     };
     let notices: Vec<String> = rigid.then(rigid_parts_notice).into_iter().collect();
     let turning = !rigid && params.descriptor() == Descriptor::Strain && kernel.rotation_off_rest;
+    let choosing = turning && kernel.strain_when_stronger;
     let measure = Measure {
         source,
         reference,
         params,
         progress,
+        speeds: OnceCell::new(),
     };
     let passes = settings.smoothing_passes;
-    // The frames as they are, for the second pass when it reads the same descriptor (and
-    // for the first too when nothing is smoothed); not kept when neither will read them.
-    let mut as_they_are = (!rigid && (passes == 0 || !turning)).then_some(measured);
+    // The frames as they are, for the second pass when it reads the same descriptor or may
+    // choose it (and for the first too when nothing is smoothed); not kept when neither
+    // will read them.
+    let mut as_they_are = (!rigid && (passes == 0 || !turning || choosing)).then_some(measured);
     let first = match (passes, as_they_are.take()) {
         (0, Some(measured)) => measured,
         (_, kept) => {
@@ -122,8 +129,36 @@ pub fn segment(
         Err(second) => second,
     };
     if turning {
-        drop((first, as_they_are));
-        return on_strain_and_rotation(&measure, kernel, notices);
+        // Strain alone's second pass, when step 7 may choose it, on the frames as they are:
+        // those kept from the first measurement, or the first pass's own when nothing was
+        // smoothed.
+        let alone = match (choosing, as_they_are) {
+            (true, Some(again)) => {
+                drop(first);
+                Some(again)
+            }
+            (true, None) => Some(first),
+            (false, kept) => {
+                drop((first, kept));
+                None
+            }
+        };
+        let strain = match alone {
+            Some(again) => {
+                let found = kernel::segment(&again.values, &second);
+                let found = measure.at_blend_middles(&again, &second, found)?;
+                let run = with_found(again, descriptor, settings, found, 0, notices.clone());
+                Some(run)
+            }
+            None => None,
+        };
+        let both = on_strain_and_rotation(&measure, kernel, notices)?;
+        return Ok(match strain {
+            Some(strain) if strain_is_stronger(&strain.found.strengths, &both.found.strengths) => {
+                strain
+            }
+            _ => both,
+        });
     }
     let again = match as_they_are {
         Some(measured) => measured,
@@ -144,6 +179,8 @@ struct Measure<'a> {
     reference: &'a Reference,
     params: &'a ValidParams,
     progress: &'a dyn Progress,
+    /// The frames' speeds, read once for step 11 whichever routes need them.
+    speeds: OnceCell<Vec<f64>>,
 }
 
 impl Measure<'_> {
@@ -168,8 +205,11 @@ impl Measure<'_> {
         if !settings.blend_placement || found.clips_back_to_back || found.boundaries.len() < 2 {
             return Ok(found);
         }
-        let speeds = frame_speeds(self.source, self.progress)?;
-        let (placed, moved) = blend_placement::place_at_blend_middles(&found.boundaries, &speeds);
+        if self.speeds.get().is_none() {
+            let _ = self.speeds.set(frame_speeds(self.source, self.progress)?);
+        }
+        let speeds = self.speeds.get().expect("the speeds were just read");
+        let (placed, moved) = blend_placement::place_at_blend_middles(&found.boundaries, speeds);
         if moved > 0 {
             found = kernel::with_boundaries(&measured.values, settings, found, placed);
             found.moved_to_blend_middles = moved;

@@ -25,7 +25,9 @@
 //!    [`crate::segmenter::auto`], which reads the frames, through [`with_boundaries`]).
 //!
 //! The steps that are switches (the rigid parts' rotation, the moves to rest, the second
-//! pass's rotation, the cuts, the blends' middles) can be left out by name ([`steps`]).
+//! pass's rotation and its choice of strain alone when that is stronger
+//! ([`descriptor_choice`]), the cuts, the blends' middles) can be left out by name
+//! ([`steps`]).
 //!
 //! Sequences longer than [`KernelParams::dp_frames`] are segmented chunk by chunk on every
 //! frame when the penalty is per segment ([`chunked`]); with the slope heuristic, which
@@ -37,6 +39,7 @@
 pub mod blend_placement;
 pub mod chunked;
 pub mod cuts;
+pub mod descriptor_choice;
 pub mod embedding;
 pub mod gram;
 pub mod partition;
@@ -109,6 +112,11 @@ pub struct KernelParams {
     /// joints, and about which axis the strain does not say. Off when the user asked for
     /// strain by name.
     pub rotation_off_rest: bool,
+    /// With [`Self::rotation_off_rest`], whether that second pass also runs on strain alone,
+    /// with strain's settings, and keeps strain's boundaries when they are the more strongly
+    /// supported (a larger median strength, [`descriptor_choice`]): a character whose joints
+    /// turn alike in two clips (a walk, a run) is told apart better by strain alone.
+    pub strain_when_stronger: bool,
     /// Whether a sequence taken for clips back to back (its boundaries and its cuts, frames
     /// where the animation jumps, agree) is given its cuts for boundaries ([`cuts`]).
     pub clips_at_cuts: bool,
@@ -189,6 +197,7 @@ impl KernelParams {
             }),
             rotation_for_rigid_parts: true,
             rotation_off_rest: true,
+            strain_when_stronger: true,
             clips_at_cuts: true,
             smoothing_passes: LEARNED_SMOOTHING_PASSES,
             blend_placement: true,

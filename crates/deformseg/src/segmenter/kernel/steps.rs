@@ -23,6 +23,10 @@ pub enum Step {
     /// Step 7: the second pass of a sequence asked for strain by default reads strain and
     /// rotation together ([`KernelParams::rotation_off_rest`]); without it, strain alone.
     SecondPassRotation,
+    /// Step 7: of that second pass on strain and rotation and one on strain alone, the one
+    /// whose boundaries are more strongly supported is kept
+    /// ([`KernelParams::strain_when_stronger`]); without it, strain and rotation always.
+    StrainWhenStronger,
     /// Step 10: clips back to back get their cuts for boundaries
     /// ([`KernelParams::clips_at_cuts`]).
     Cuts,
@@ -33,10 +37,11 @@ pub enum Step {
 
 impl Step {
     /// Every step, in the order the method takes them.
-    pub const ALL: [Step; 5] = [
+    pub const ALL: [Step; 6] = [
         Step::RigidParts,
         Step::Rest,
         Step::SecondPassRotation,
+        Step::StrainWhenStronger,
         Step::Cuts,
         Step::Blends,
     ];
@@ -47,6 +52,7 @@ impl Step {
             Step::RigidParts => "rigid-parts",
             Step::Rest => "rest",
             Step::SecondPassRotation => "second-pass-rotation",
+            Step::StrainWhenStronger => "strain-when-stronger",
             Step::Cuts => "cuts",
             Step::Blends => "blends",
         }
@@ -71,7 +77,8 @@ impl Step {
     /// assert_eq!(Step::named("rest"), Ok(Step::Rest));
     /// assert_eq!(
     ///     Step::named("fold").unwrap_err(),
-    ///     "expected one of rigid-parts, rest, second-pass-rotation, cuts, blends, got \"fold\""
+    ///     "expected one of rigid-parts, rest, second-pass-rotation, strain-when-stronger, cuts, \
+    ///      blends, got \"fold\""
     /// );
     /// ```
     pub fn named(name: &str) -> Result<Step, String> {
@@ -124,6 +131,7 @@ impl KernelParams {
             Step::RigidParts => &mut self.rotation_for_rigid_parts,
             Step::Rest => &mut self.rest_placement,
             Step::SecondPassRotation => &mut self.rotation_off_rest,
+            Step::StrainWhenStronger => &mut self.strain_when_stronger,
             Step::Cuts => &mut self.clips_at_cuts,
             Step::Blends => &mut self.blend_placement,
         }
