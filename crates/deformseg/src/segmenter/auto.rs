@@ -131,27 +131,11 @@ pub fn segment(
     if turning {
         // Strain alone's second pass, when step 7 may choose it, on the frames as they are:
         // those kept from the first measurement, or the first pass's own when nothing was
-        // smoothed.
-        let alone = match (choosing, as_they_are) {
-            (true, Some(again)) => {
-                drop(first);
-                Some(again)
-            }
-            (true, None) => Some(first),
-            (false, kept) => {
-                drop((first, kept));
-                None
-            }
-        };
-        let strain = match alone {
-            Some(again) => {
-                let found = kernel::segment(&again.values, &second);
-                let found = measure.at_blend_middles(&again, &second, found)?;
-                let run = with_found(again, descriptor, settings, found, 0, notices.clone());
-                Some(run)
-            }
-            None => None,
-        };
+        // smoothed. When it may not, the closure drops the frames it holds, unread.
+        let alone = choosing.then(|| as_they_are.unwrap_or(first));
+        let strain = alone
+            .map(|again| measure.second_pass(again, descriptor, &second, settings, notices.clone()))
+            .transpose()?;
         let both = on_strain_and_rotation(&measure, kernel, notices)?;
         return Ok(match strain {
             Some(strain) if strain_is_stronger(&strain.found.strengths, &both.found.strengths) => {
@@ -168,9 +152,7 @@ pub fn segment(
             measure.descriptors(descriptor, 0)?
         }
     };
-    let found = kernel::segment(&again.values, &second);
-    let found = measure.at_blend_middles(&again, &second, found)?;
-    Ok(with_found(again, descriptor, settings, found, 0, notices))
+    measure.second_pass(again, descriptor, &second, settings, notices)
 }
 
 /// What measures the descriptors of a run: its frames, reference, parameters and progress.
@@ -184,6 +166,24 @@ struct Measure<'a> {
 }
 
 impl Measure<'_> {
+    /// The run of a second pass on `measured`, the frames' `descriptor` as they are, with
+    /// `second`, the settings the first pass handed on (`settings` are the run's own): its
+    /// boundaries at blend middles ([`Measure::at_blend_middles`]).
+    fn second_pass(
+        &self,
+        measured: NormalisedDescriptors,
+        descriptor: Descriptor,
+        second: &KernelParams,
+        settings: KernelParams,
+        notices: Vec<String>,
+    ) -> Result<AutoRun> {
+        let found = kernel::segment(&measured.values, second);
+        let found = self.at_blend_middles(&measured, second, found)?;
+        Ok(with_found(
+            measured, descriptor, settings, found, 0, notices,
+        ))
+    }
+
     /// The normalised `descriptor` of the frames smoothed by `passes` passes (0: as they
     /// are), against the reference smoothed alike ([`smoothed_descriptors`]).
     fn descriptors(&self, descriptor: Descriptor, passes: usize) -> Result<NormalisedDescriptors> {
