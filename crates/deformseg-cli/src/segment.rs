@@ -370,6 +370,13 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
                 a.moved_to_blend_middles
             );
         }
+        if a.split_at_oscillations > 0 {
+            out += &format!(
+                "{} segments split where an oscillation begins or ends beside a hold (found on \
+                 the frames' speeds)\n",
+                a.split_at_oscillations
+            );
+        }
         if a.clips_back_to_back {
             out += &format!(
                 "clips back to back: the boundaries are the frames where the animation jumps \

@@ -912,6 +912,38 @@ fn a_creature_s_boundaries_in_long_blends_are_said_to_be_moved_to_their_middles(
 }
 
 #[test]
+fn a_creature_s_held_arm_and_its_wave_are_said_to_be_split() {
+    // The development split's biped seed 10: its arm raises and holds, then waves. Step 12
+    // splits the segment the kernel joins them in, and the JSON and the text say so.
+    let dir = tempfile::tempdir().unwrap();
+    let entry = deformseg::evaluation::corpus::corpus()
+        .into_iter()
+        .find(|e| e.name.starts_with("Biped seed 10,"))
+        .unwrap();
+    let deformseg::evaluation::corpus::Generator::Creature(config) = entry.generator else {
+        panic!("a creature");
+    };
+    let creature = deformseg::synth::Animation::new(&config);
+    let format = deformseg::io::mesh_file::MeshFormat::Obj;
+    deformseg::io::mesh_files::write_folder(&creature, dir.path(), "f", format, true).unwrap();
+    let folder = dir.path().to_str().unwrap();
+    let json = auto_json(folder, &[]);
+    assert_eq!(json["auto"]["hold_oscillation"], true);
+    assert_eq!(json["auto"]["split_at_oscillations"], 1, "{}", json["auto"]);
+    let output = deformseg(&["segment", folder, "--method", "auto"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let said = "1 segments split where an oscillation begins or ends beside a hold";
+    assert!(stdout(&output).contains(said), "{}", stdout(&output));
+    let json = auto_json(folder, &["--auto-without", "hold-oscillation"]);
+    assert_eq!(json["auto"]["hold_oscillation"], false);
+    assert_eq!(json["auto"]["split_at_oscillations"], 0);
+    assert_eq!(
+        json["auto"]["without"],
+        serde_json::json!(["hold-oscillation"])
+    );
+}
+
+#[test]
 fn auto_without_leaves_out_the_steps_it_names_and_refuses_others() {
     let dir = demo_folder(14);
     let folder = dir.path().join("creature");

@@ -7,6 +7,7 @@ use deformseg::descriptor::rigid_parts::{RIGID_PARTS_SHARE, deforming_share};
 use deformseg::descriptor::strain::StrainMatrix;
 use deformseg::descriptor::{Descriptor, Kind};
 use deformseg::dissimilarity::frame::frame_dissimilarity;
+use deformseg::evaluation::corpus::{Generator, corpus};
 use deformseg::evaluation::metrics::score;
 use deformseg::io::mesh_files::MeshFiles;
 use deformseg::params::Params;
@@ -411,20 +412,22 @@ fn the_second_pass_keeps_whichever_of_strain_and_strain_with_rotation_is_stronge
             ..SynthConfig::default()
         });
         let shipped = run(&serpent, Descriptor::Strain);
-        let both = run_with(
-            &serpent,
-            Descriptor::Strain,
-            &KernelParams::default().without(Step::StrainWhenStronger),
-        );
-        let alone = run_with(
-            &serpent,
-            Descriptor::Strain,
-            &KernelParams::default().without(Step::SecondPassRotation),
-        );
+        let route = |step: Step| {
+            let kernel = KernelParams::default().without(step);
+            // The choice reads the strengths before step 12's splits.
+            let before_splits = kernel.without(Step::HoldOscillation);
+            let support = run_with(&serpent, Descriptor::Strain, &before_splits);
+            (run_with(&serpent, Descriptor::Strain, &kernel), support)
+        };
+        let (both, both_support) = route(Step::StrainWhenStronger);
+        let (alone, alone_support) = route(Step::SecondPassRotation);
         assert_eq!(both.descriptor, Descriptor::StrainAndRotation);
         assert_eq!(alone.descriptor, Descriptor::Strain);
         assert_ne!(both.found.boundaries, alone.found.boundaries, "seed {seed}");
-        let strain_wins = strain_is_stronger(&alone.found.strengths, &both.found.strengths);
+        let strain_wins = strain_is_stronger(
+            &alone_support.found.strengths,
+            &both_support.found.strengths,
+        );
         let chosen = if strain_wins { &alone } else { &both };
         assert_eq!(shipped.descriptor, chosen.descriptor, "seed {seed}");
         assert_eq!(shipped.found, chosen.found, "seed {seed}");
@@ -435,6 +438,54 @@ fn the_second_pass_keeps_whichever_of_strain_and_strain_with_rotation_is_stronge
         winners,
         [Descriptor::Strain, Descriptor::StrainAndRotation],
         "each route wins once"
+    );
+}
+
+#[test]
+fn an_arm_raised_and_held_then_waved_is_split_where_the_wave_begins() {
+    // The development split's biped seed 10: its arm raises and holds (frames 29–63), then
+    // waves (64–87), about nearly the same pose. The kernel joins the two (docs/method.md,
+    // step 12); the frames' speeds part them.
+    let entry = corpus()
+        .into_iter()
+        .find(|e| e.name.starts_with("Biped seed 10,"))
+        .expect("the corpus has the biped seed 10");
+    let Generator::Creature(config) = entry.generator else {
+        panic!("a creature");
+    };
+    let biped = Animation::new(&config);
+    let labels: Vec<String> = biped.actions().iter().map(|a| a.label.clone()).collect();
+    let held = labels
+        .iter()
+        .position(|l| l == "right arm raises and holds")
+        .expect("the arm raises and holds");
+    assert_eq!(labels[held + 1], "right arm waves");
+    let wave_begins = biped.actions()[held + 1].start;
+    let near = |found: &[usize]| found.iter().any(|&b| b.abs_diff(wave_begins) <= 3);
+    let shipped = run(&biped, Descriptor::Strain);
+    let without = run_with(
+        &biped,
+        Descriptor::Strain,
+        &KernelParams::default().without(Step::HoldOscillation),
+    );
+    assert!(
+        near(&shipped.found.boundaries),
+        "{:?}",
+        shipped.found.boundaries
+    );
+    assert!(
+        !near(&without.found.boundaries),
+        "{:?}",
+        without.found.boundaries
+    );
+    assert_eq!(shipped.found.split_at_oscillations, 1);
+    assert_eq!(without.found.split_at_oscillations, 0);
+    let truth = biped.boundaries();
+    let f1 = |found: &[usize]| score(found, &truth, biped.frame_count(), 3).f1;
+    assert!(f1(&shipped.found.boundaries) > f1(&without.found.boundaries));
+    assert_eq!(
+        shipped.found.strengths.len(),
+        shipped.found.boundaries.len() - 1
     );
 }
 

@@ -46,6 +46,7 @@ use crate::segmenter::baseline::{BaselineOptions, Features, Method};
 use crate::segmenter::kernel::blend_placement::place_at_blend_middles;
 use crate::segmenter::kernel::descriptor_choice::strain_is_stronger;
 use crate::segmenter::kernel::embedding::Embedding;
+use crate::segmenter::kernel::hold_oscillation::split_holds_from_oscillations;
 use crate::segmenter::kernel::penalty::{PathStep, PenalisedPath, Penalty};
 use crate::segmenter::kernel::penalty_features::PenaltyFeatures;
 use crate::segmenter::kernel::slope_heuristic::PenaltyShape;
@@ -114,9 +115,15 @@ fn without_cuts_index() -> usize {
 }
 
 /// The index of the shipped configuration without step 9 (no boundary moved to the middle
-/// of a blend), last.
+/// of a blend).
 fn without_blends_index() -> usize {
     shipped_index() + 4
+}
+
+/// The index of the shipped configuration without step 12 (no segment split where an
+/// oscillation begins or ends beside a hold), last.
+fn without_holds_index() -> usize {
+    shipped_index() + 5
 }
 
 /// The range of θ1 over which boundaries must persist, (low, high].
@@ -145,21 +152,22 @@ struct Measured {
     intervals: Vec<ThetaInterval>,
     /// Boundaries per (embedding, ratio, penalty) ([`kernel_index`]), then the shipped
     /// configuration's, then the shipped configuration's without placement at rest, then
-    /// its on one embedding for every sequence, then its without step 8 (cuts)
-    /// ([`shipped_runs`]).
+    /// its on one embedding for every sequence, then its without step 8 (cuts), without
+    /// step 9 (blends) and without step 12 (holds beside oscillations) ([`shipped_runs`]).
     kernel: Vec<Vec<usize>>,
     /// Whether the shipped first pass's boundaries stand (they pass through rest), so that
     /// no second pass runs ([`first_pass`]).
     first_pass_stands: bool,
     /// The shipped second pass alone ([`KernelParams::second_pass`]): its boundaries as
-    /// shipped, without step 8 (cuts) and without step 9 (blends). What strain's shipped
+    /// shipped, without step 8 (cuts), without step 9 (blends) and without step 12 (holds
+    /// beside oscillations). What strain's shipped
     /// method takes from strain+rotation where its first pass does not stand
     /// ([`KernelParams::rotation_off_rest`]).
-    second_pass: [Vec<usize>; 3],
+    second_pass: [Vec<usize>; 4],
     /// The strengths of [`Self::second_pass`]'s boundaries, row by row, on its kernel: what
     /// step 7's choice between strain and strain+rotation compares
     /// ([`crate::segmenter::kernel::descriptor_choice`]).
-    second_pass_strengths: [Vec<f64>; 3],
+    second_pass_strengths: [Vec<f64>; 4],
     /// Per embedding: the sequence's features and its penalised path at the shipped
     /// transition ratio.
     paths: Vec<(PenaltyFeatures, PenalisedPath)>,
@@ -370,6 +378,7 @@ pub fn run_on(
             let row = match index {
                 i if i == without_cuts_index() => 1,
                 i if i == without_blends_index() => 2,
+                i if i == without_holds_index() => 3,
                 _ => 0,
             };
             let strain_wins = choosing
@@ -415,6 +424,10 @@ pub fn run_on(
         candidates.push(table(
             "auto, as shipped but no boundary moved to the middle of a blend".into(),
             &|m| shipped_run(m, without_blends_index()),
+        ));
+        candidates.push(table(
+            "auto, as shipped but no segment split beside an oscillation".into(),
+            &|m| shipped_run(m, without_holds_index()),
         ));
         if descriptor == Descriptor::Strain {
             candidates.push(table(
@@ -664,18 +677,29 @@ impl Passes<'_> {
             .unwrap_or_else(|| self.at_blends(params, boundaries, from_first))
     }
 
-    /// `boundaries` after step 9: a second pass's (not `from_first`) moved to the middles
-    /// of the blends they lie in, when `params` ask for it ([`KernelParams::blend_placement`]).
+    /// `boundaries` after the steps on the frames' speeds: a second pass's (not
+    /// `from_first`) moved to the middles of the blends they lie in, when `params` ask for
+    /// it ([`KernelParams::blend_placement`]), then its segments that hold and oscillate
+    /// split ([`KernelParams::hold_oscillation`]), as `auto::segment` does.
     fn at_blends(
         &self,
         params: &KernelParams,
         boundaries: &[usize],
         from_first: bool,
     ) -> Vec<usize> {
-        if from_first || !params.blend_placement || boundaries.len() < 2 {
+        if from_first {
             return boundaries.to_vec();
         }
-        place_at_blend_middles(boundaries, self.speeds).0
+        let placed = if params.blend_placement && boundaries.len() >= 2 {
+            place_at_blend_middles(boundaries, self.speeds).0
+        } else {
+            boundaries.to_vec()
+        };
+        if params.hold_oscillation {
+            split_holds_from_oscillations(&placed, self.speeds).0
+        } else {
+            placed
+        }
     }
 }
 
@@ -684,12 +708,13 @@ impl Passes<'_> {
 /// strengths on the second pass's kernel.
 struct SecondPass {
     stands: bool,
-    boundaries: [Vec<usize>; 3],
-    strengths: [Vec<f64>; 3],
+    boundaries: [Vec<usize>; 4],
+    strengths: [Vec<f64>; 4],
 }
 
 /// Whether the shipped first pass stands, and the shipped second pass's boundaries alone
-/// as shipped, without step 8 and without step 9 ([`Measured::second_pass`]), with their
+/// as shipped, without step 8, without step 9 and without step 12
+/// ([`Measured::second_pass`]), with their
 /// strengths when `reads_strengths` ([`Measured::second_pass_strengths`]; empty otherwise):
 /// from the tables' `whole` segmentations, or by [`first_pass`] and [`segment`] when the
 /// sequence is taken in chunks.
@@ -722,15 +747,24 @@ fn second_pass_alone(
         blend_placement: false,
         ..second
     };
-    let shipped_run = passes.with_cuts(&second, &found.boundaries, false);
-    let without_cuts = passes.at_blends(&second, &found.boundaries, false);
-    let at_clip_cuts_only = passes.with_cuts(&without_blends, &found.boundaries, false);
-    let boundaries = [shipped_run, without_cuts, at_clip_cuts_only];
-    // Step 7's choice between strain and strain+rotation reads them (`auto::segment`'s
-    // strengths of the same boundaries, on the same kernel); no other descriptor's are read.
+    let before_holds = |params: &KernelParams| KernelParams {
+        hold_oscillation: false,
+        ..*params
+    };
+    let rows = |second: &KernelParams, without_blends: &KernelParams| {
+        [
+            passes.with_cuts(second, &found.boundaries, false),
+            passes.at_blends(second, &found.boundaries, false),
+            passes.with_cuts(without_blends, &found.boundaries, false),
+            passes.with_cuts(&before_holds(second), &found.boundaries, false),
+        ]
+    };
+    let boundaries = rows(&second, &without_blends);
+    // Step 7's choice between strain and strain+rotation reads their strengths before step
+    // 12 (`auto::segment`'s strengths of the same boundaries, on the same kernel); no other
+    // descriptor's are read.
     let strengths = if reads_strengths {
-        boundaries
-            .clone()
+        rows(&before_holds(&second), &before_holds(&without_blends))
             .map(|placed| with_boundaries(passes.second, &second, found.clone(), placed).strengths)
     } else {
         Default::default()
@@ -743,8 +777,8 @@ fn second_pass_alone(
 }
 
 /// The shipped method's boundaries, without placement at rest, on its first embedding for
-/// every sequence, without step 8 and without step 9 (the last five rows of
-/// [`Measured::kernel`]): composed from the
+/// every sequence, without step 8, without step 9 and without step 12 (the last six rows
+/// of [`Measured::kernel`]): composed from the
 /// tables' `whole` segmentations (embedding, placed, unplaced) as `auto::segment` composes
 /// them, or by its two passes themselves ([`Passes::segment`]) when it takes the sequence in
 /// chunks.
@@ -752,7 +786,7 @@ fn shipped_runs(
     passes: &Passes,
     shipped: &KernelParams,
     whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
-) -> [Vec<usize>; 5] {
+) -> [Vec<usize>; 6] {
     let one_embedding = KernelParams {
         off_rest: None,
         ..*shipped
@@ -763,6 +797,10 @@ fn shipped_runs(
     };
     let without_blends = KernelParams {
         blend_placement: false,
+        ..*shipped
+    };
+    let without_holds = KernelParams {
+        hold_oscillation: false,
         ..*shipped
     };
     if whole.is_empty() {
@@ -776,6 +814,7 @@ fn shipped_runs(
             &one_embedding,
             &without_cuts,
             &without_blends,
+            &without_holds,
         ]
         .map(|params| passes.segment(params));
     }
@@ -786,6 +825,7 @@ fn shipped_runs(
         passes.with_cuts(shipped, &one, true),
         passes.at_blends(shipped, &placed, from_first),
         passes.with_cuts(&without_blends, &placed, from_first),
+        passes.with_cuts(&without_holds, &placed, from_first),
     ]
 }
 

@@ -145,6 +145,12 @@ pub struct AutoParameters {
     /// with the one before at it (0: none, or the boundaries are the first pass's, or clips
     /// back to back).
     pub moved_to_blend_middles: usize,
+    /// Whether the second pass's segments that hold a pose and oscillate about it were to
+    /// be split where the oscillation begins or ends.
+    pub hold_oscillation: bool,
+    /// How many such segments were split (0: none, or the boundaries are the first pass's,
+    /// or clips back to back).
+    pub split_at_oscillations: usize,
     /// The steps left out (`--auto-without`), by name; empty for the method as shipped.
     pub without: Vec<Step>,
 }
@@ -261,6 +267,8 @@ impl Summary {
             placed_at_cuts: found.placed_at_cuts,
             blend_placement: kernel.blend_placement,
             moved_to_blend_middles: found.moved_to_blend_middles,
+            hold_oscillation: kernel.hold_oscillation,
+            split_at_oscillations: found.split_at_oscillations,
             without: kernel.left_out(),
         });
         summary.notices = run.notices.clone();

@@ -29,7 +29,9 @@
 //!
 //! The second pass's boundaries that lie in a blend between two holds then move to its
 //! middle, found on the frames' speeds ([`blend_placement`],
-//! [`KernelParams::blend_placement`]); the frames are read once more for it.
+//! [`KernelParams::blend_placement`]); the frames are read once more for it. On the same
+//! speeds, each of its segments that holds a pose and oscillates about it is split where
+//! the oscillation begins or ends ([`hold_oscillation`], [`KernelParams::hold_oscillation`]).
 
 use crate::descriptor::frame_speed::frame_speeds;
 use crate::descriptor::rigid_parts::RIGID_PARTS_SHARE;
@@ -40,7 +42,9 @@ use crate::params::ValidParams;
 use crate::pipeline::{NormalisedDescriptors, Reference, normalised_descriptors};
 use crate::progress::Progress;
 use crate::segmenter::kernel::descriptor_choice::strain_is_stronger;
-use crate::segmenter::kernel::{self, KernelParams, KernelSegmentation, blend_placement};
+use crate::segmenter::kernel::{
+    self, KernelParams, KernelSegmentation, blend_placement, hold_oscillation,
+};
 use crate::sequence::FrameSource;
 use std::cell::OnceCell;
 
@@ -137,11 +141,11 @@ pub fn segment(
             .map(|again| measure.second_pass(again, descriptor, &second, settings, notices.clone()))
             .transpose()?;
         let both = on_strain_and_rotation(&measure, kernel, notices)?;
+        // The choice reads the boundaries' support before step 12, whose splits the kernel
+        // does not support (that is why they are made), so they do not sway it.
         return Ok(match strain {
-            Some(strain) if strain_is_stronger(&strain.found.strengths, &both.found.strengths) => {
-                strain
-            }
-            _ => both,
+            Some((strain, support)) if strain_is_stronger(&support, &both.1) => strain,
+            _ => both.0,
         });
     }
     let again = match as_they_are {
@@ -152,7 +156,9 @@ pub fn segment(
             measure.descriptors(descriptor, 0)?
         }
     };
-    measure.second_pass(again, descriptor, &second, settings, notices)
+    Ok(measure
+        .second_pass(again, descriptor, &second, settings, notices)?
+        .0)
 }
 
 /// What measures the descriptors of a run: its frames, reference, parameters and progress.
@@ -161,14 +167,15 @@ struct Measure<'a> {
     reference: &'a Reference,
     params: &'a ValidParams,
     progress: &'a dyn Progress,
-    /// The frames' speeds, read once for step 11 whichever routes need them.
+    /// The frames' speeds, read once for steps 11 and 12 whichever routes need them.
     speeds: OnceCell<Vec<f64>>,
 }
 
 impl Measure<'_> {
     /// The run of a second pass on `measured`, the frames' `descriptor` as they are, with
     /// `second`, the settings the first pass handed on (`settings` are the run's own): its
-    /// boundaries at blend middles ([`Measure::at_blend_middles`]).
+    /// boundaries after the steps on the frames' speeds ([`Measure::on_speeds`]), and the
+    /// strengths of its boundaries before step 12 (what step 7 compares).
     fn second_pass(
         &self,
         measured: NormalisedDescriptors,
@@ -176,12 +183,11 @@ impl Measure<'_> {
         second: &KernelParams,
         settings: KernelParams,
         notices: Vec<String>,
-    ) -> Result<AutoRun> {
+    ) -> Result<(AutoRun, Vec<f64>)> {
         let found = kernel::segment(&measured.values, second);
-        let found = self.at_blend_middles(&measured, second, found)?;
-        Ok(with_found(
-            measured, descriptor, settings, found, 0, notices,
-        ))
+        let (found, support) = self.on_speeds(&measured, second, found)?;
+        let run = with_found(measured, descriptor, settings, found, 0, notices);
+        Ok((run, support))
     }
 
     /// The normalised `descriptor` of the frames smoothed by `passes` passes (0: as they
@@ -191,30 +197,46 @@ impl Measure<'_> {
         smoothed_descriptors(self.source, self.reference, &asked, passes, self.progress)
     }
 
-    /// `found`, a second pass's boundaries on `measured` with `settings`, those that lie in
-    /// a blend between two holds moved to its middle, on the frames' speeds
-    /// ([`blend_placement`]), with their strengths; as it is when `settings` do not ask for
-    /// it, when the sequence was taken for clips back to back (its boundaries are its cuts)
-    /// or when it has no boundary to move.
-    fn at_blend_middles(
+    /// `found`, a second pass's boundaries on `measured` with `settings`, after the steps
+    /// that read the frames' speeds: those that lie in a blend between two holds moved to
+    /// its middle (step 11, [`blend_placement`]), then each segment that holds and
+    /// oscillates split where the oscillation begins or ends (step 12,
+    /// [`hold_oscillation`]), with their strengths; and the strengths after step 11 alone.
+    /// Neither step applies to clips back to back (their boundaries are their cuts), nor
+    /// when `settings` do not ask for it.
+    fn on_speeds(
         &self,
         measured: &NormalisedDescriptors,
         settings: &KernelParams,
         mut found: KernelSegmentation,
-    ) -> Result<KernelSegmentation> {
-        if !settings.blend_placement || found.clips_back_to_back || found.boundaries.len() < 2 {
-            return Ok(found);
+    ) -> Result<(KernelSegmentation, Vec<f64>)> {
+        let blends = settings.blend_placement && found.boundaries.len() >= 2;
+        if found.clips_back_to_back || !(blends || settings.hold_oscillation) {
+            let support = found.strengths.clone();
+            return Ok((found, support));
         }
         if self.speeds.get().is_none() {
             let _ = self.speeds.set(frame_speeds(self.source, self.progress)?);
         }
         let speeds = self.speeds.get().expect("the speeds were just read");
-        let (placed, moved) = blend_placement::place_at_blend_middles(&found.boundaries, speeds);
-        if moved > 0 {
-            found = kernel::with_boundaries(&measured.values, settings, found, placed);
-            found.moved_to_blend_middles = moved;
+        if blends {
+            let (placed, moved) =
+                blend_placement::place_at_blend_middles(&found.boundaries, speeds);
+            if moved > 0 {
+                found = kernel::with_boundaries(&measured.values, settings, found, placed);
+                found.moved_to_blend_middles = moved;
+            }
         }
-        Ok(found)
+        let support = found.strengths.clone();
+        if settings.hold_oscillation {
+            let (split, splits) =
+                hold_oscillation::split_holds_from_oscillations(&found.boundaries, speeds);
+            if splits > 0 {
+                found = kernel::with_boundaries(&measured.values, settings, found, split);
+                found.split_at_oscillations = splits;
+            }
+        }
+        Ok((found, support))
     }
 }
 
@@ -238,19 +260,18 @@ pub fn smoothed_descriptors(
 
 /// The second pass of a sequence asked for strain whose first boundaries do not pass
 /// through rest: on strain and the rotation together, of the frames as they are, with
-/// strain+rotation's settings ([`KernelParams::rotation_off_rest`]).
+/// strain+rotation's settings ([`KernelParams::rotation_off_rest`]); and its boundaries'
+/// strengths before step 12, as [`Measure::second_pass`] gives them.
 fn on_strain_and_rotation(
     measure: &Measure,
     kernel: &KernelParams,
     notices: Vec<String>,
-) -> Result<AutoRun> {
+) -> Result<(AutoRun, Vec<f64>)> {
     let both = Descriptor::StrainAndRotation;
     let again = measure.descriptors(both, 0)?;
     let settings = kernel.for_rotation_off_rest();
     let second = settings.second_pass().unwrap_or(settings);
-    let found = kernel::segment(&again.values, &second);
-    let found = measure.at_blend_middles(&again, &second, found)?;
-    Ok(with_found(again, both, settings, found, 0, notices))
+    measure.second_pass(again, both, &second, settings, notices)
 }
 
 /// The notice of a mesh of rigid parts segmented on the rotation.

@@ -88,6 +88,7 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
         embedding: params.embedding,
         through_rest,
         moved_to_blend_middles: 0,
+        split_at_oscillations: 0,
     }
 }
 

@@ -21,13 +21,15 @@
 //!    for clips back to back and given its cuts for boundaries, with their strengths
 //!    ([`cuts`]);
 //! 9. in any other sequence, the second pass's boundaries that lie in a blend between two
-//!    holds moved to its middle, on the frames' speeds ([`blend_placement`]; applied by
-//!    [`crate::segmenter::auto`], which reads the frames, through [`with_boundaries`]).
+//!    holds moved to its middle, on the frames' speeds ([`blend_placement`]), and each of
+//!    its segments that holds and oscillates split where the oscillation begins or ends
+//!    ([`hold_oscillation`]; both applied by [`crate::segmenter::auto`], which reads the
+//!    frames, through [`with_boundaries`]).
 //!
 //! The steps that are switches (the rigid parts' rotation, the moves to rest, the second
 //! pass's rotation and its choice of strain alone when that is stronger
-//! ([`descriptor_choice`]), the cuts, the blends' middles) can be left out by name
-//! ([`steps`]).
+//! ([`descriptor_choice`]), the cuts, the blends' middles, the holds beside oscillations)
+//! can be left out by name ([`steps`]).
 //!
 //! Sequences longer than [`KernelParams::dp_frames`] are segmented chunk by chunk on every
 //! frame when the penalty is per segment ([`chunked`]); with the slope heuristic, which
@@ -42,6 +44,7 @@ pub mod cuts;
 pub mod descriptor_choice;
 pub mod embedding;
 pub mod gram;
+pub mod hold_oscillation;
 pub mod partition;
 pub mod penalised_partition;
 pub mod penalty;
@@ -133,6 +136,11 @@ pub struct KernelParams {
     /// boundaries are their cuts. Applied by [`crate::segmenter::auto`], which reads the
     /// frames; [`segment`] does not move them.
     pub blend_placement: bool,
+    /// Whether a second pass's segment that holds a pose and then oscillates about it (or
+    /// the reverse) is split where the oscillation begins (or ends), on the frames' speeds
+    /// ([`hold_oscillation`]), after [`Self::blend_placement`]. Not for clips back to back.
+    /// Applied by [`crate::segmenter::auto`], which reads the frames.
+    pub hold_oscillation: bool,
 }
 
 /// [`KernelParams::smoothing_passes`] as shipped: chosen on the development side (the
@@ -201,6 +209,7 @@ impl KernelParams {
             clips_at_cuts: true,
             smoothing_passes: LEARNED_SMOOTHING_PASSES,
             blend_placement: true,
+            hold_oscillation: true,
         }
     }
 
@@ -344,6 +353,10 @@ pub struct KernelSegmentation {
     /// before at it ([`blend_placement`], [`KernelParams::blend_placement`]); 0 when the step
     /// is off or moved none.
     pub moved_to_blend_middles: usize,
+    /// Segments split where an oscillation begins or ends beside a hold
+    /// ([`hold_oscillation`], [`KernelParams::hold_oscillation`]); 0 when the step is off or
+    /// split none.
+    pub split_at_oscillations: usize,
 }
 
 /// Segments the normalised frame vectors (M frames × N values, M ≥ 1) with `params`.
@@ -697,6 +710,7 @@ impl Optimum<'_> {
             embedding,
             through_rest: false,
             moved_to_blend_middles: 0,
+            split_at_oscillations: 0,
         }
     }
 }

@@ -33,17 +33,21 @@ pub enum Step {
     /// Step 11: the second pass's boundaries in a blend between two holds move to its
     /// middle ([`KernelParams::blend_placement`]).
     Blends,
+    /// Step 12: the second pass's segments that hold a pose and oscillate about it are split
+    /// where the oscillation begins or ends ([`KernelParams::hold_oscillation`]).
+    HoldOscillation,
 }
 
 impl Step {
     /// Every step, in the order the method takes them.
-    pub const ALL: [Step; 6] = [
+    pub const ALL: [Step; 7] = [
         Step::RigidParts,
         Step::Rest,
         Step::SecondPassRotation,
         Step::StrainWhenStronger,
         Step::Cuts,
         Step::Blends,
+        Step::HoldOscillation,
     ];
 
     /// The step's name, as `--auto-without` takes it and the JSON's `auto.without` gives it.
@@ -55,6 +59,7 @@ impl Step {
             Step::StrainWhenStronger => "strain-when-stronger",
             Step::Cuts => "cuts",
             Step::Blends => "blends",
+            Step::HoldOscillation => "hold-oscillation",
         }
     }
 
@@ -78,7 +83,7 @@ impl Step {
     /// assert_eq!(
     ///     Step::named("fold").unwrap_err(),
     ///     "expected one of rigid-parts, rest, second-pass-rotation, strain-when-stronger, cuts, \
-    ///      blends, got \"fold\""
+    ///      blends, hold-oscillation, got \"fold\""
     /// );
     /// ```
     pub fn named(name: &str) -> Result<Step, String> {
@@ -134,6 +139,7 @@ impl KernelParams {
             Step::StrainWhenStronger => &mut self.strain_when_stronger,
             Step::Cuts => &mut self.clips_at_cuts,
             Step::Blends => &mut self.blend_placement,
+            Step::HoldOscillation => &mut self.hold_oscillation,
         }
     }
 }
