@@ -312,6 +312,11 @@ pub fn parse_reference(text: Option<&str>, sequence: &Input) -> Result<Reference
     })
 }
 
+/// `count` and the noun for it: "1 boundary", "3 boundaries".
+fn counted(count: usize, one: &str, many: &str) -> String {
+    format!("{count} {}", if count == 1 { one } else { many })
+}
+
 fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
     let name = match inputs {
         [single] => single.display().to_string(),
@@ -358,23 +363,23 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
         }
         if a.moved_to_rest > 0 {
             out += &format!(
-                "{} boundaries moved to the rest between two deformations (the sequence's \
-                 boundaries pass through rest)\n",
-                a.moved_to_rest
+                "{} moved to the rest between two deformations (the sequence's boundaries \
+                 pass through rest)\n",
+                counted(a.moved_to_rest, "boundary", "boundaries")
             );
         }
         if a.moved_to_blend_middles > 0 {
             out += &format!(
-                "{} boundaries moved to the middle of the blend between two holds they lay in \
-                 (found on the frames' speeds)\n",
-                a.moved_to_blend_middles
+                "{} moved to the middle of the blend between two holds they lay in (found on \
+                 the frames' speeds)\n",
+                counted(a.moved_to_blend_middles, "boundary", "boundaries")
             );
         }
         if a.split_at_oscillations > 0 {
             out += &format!(
-                "{} segments split where an oscillation begins or ends beside a hold (found on \
-                 the frames' speeds)\n",
-                a.split_at_oscillations
+                "{} split where an oscillation begins or ends beside a hold (found on the \
+                 frames' speeds)\n",
+                counted(a.split_at_oscillations, "segment", "segments")
             );
         }
         if a.clips_back_to_back {

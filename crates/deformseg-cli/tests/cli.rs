@@ -902,7 +902,8 @@ fn a_creature_s_boundaries_in_long_blends_are_said_to_be_moved_to_their_middles(
     assert!(moved > 0, "{}", json["auto"]);
     let output = deformseg(&["segment", folder, "--method", "auto"]);
     assert!(output.status.success(), "{}", stderr(&output));
-    let said = format!("{moved} boundaries moved to the middle of the blend");
+    let noun = if moved == 1 { "boundary" } else { "boundaries" };
+    let said = format!("{moved} {noun} moved to the middle of the blend");
     assert!(stdout(&output).contains(&said), "{}", stdout(&output));
     // Without step 11 none moves, and the JSON says which steps were left out.
     let json = auto_json(folder, &["--auto-without", "blends"]);
@@ -932,7 +933,7 @@ fn a_creature_s_held_arm_and_its_wave_are_said_to_be_split() {
     assert_eq!(json["auto"]["split_at_oscillations"], 1, "{}", json["auto"]);
     let output = deformseg(&["segment", folder, "--method", "auto"]);
     assert!(output.status.success(), "{}", stderr(&output));
-    let said = "1 segments split where an oscillation begins or ends beside a hold";
+    let said = "1 segment split where an oscillation begins or ends beside a hold";
     assert!(stdout(&output).contains(said), "{}", stdout(&output));
     let json = auto_json(folder, &["--auto-without", "hold-oscillation"]);
     assert_eq!(json["auto"]["hold_oscillation"], false);

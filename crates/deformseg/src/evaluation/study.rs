@@ -108,13 +108,13 @@ fn one_embedding_index() -> usize {
     shipped_index() + 2
 }
 
-/// The index of the shipped configuration without step 8 (clips back to back not cut at
+/// The index of the shipped configuration without step 10 (clips back to back not cut at
 /// their cuts).
 fn without_cuts_index() -> usize {
     shipped_index() + 3
 }
 
-/// The index of the shipped configuration without step 9 (no boundary moved to the middle
+/// The index of the shipped configuration without step 11 (no boundary moved to the middle
 /// of a blend).
 fn without_blends_index() -> usize {
     shipped_index() + 4
@@ -152,14 +152,14 @@ struct Measured {
     intervals: Vec<ThetaInterval>,
     /// Boundaries per (embedding, ratio, penalty) ([`kernel_index`]), then the shipped
     /// configuration's, then the shipped configuration's without placement at rest, then
-    /// its on one embedding for every sequence, then its without step 8 (cuts), without
-    /// step 9 (blends) and without step 12 (holds beside oscillations) ([`shipped_runs`]).
+    /// its on one embedding for every sequence, then its without step 10 (cuts), without
+    /// step 11 (blends) and without step 12 (holds beside oscillations) ([`shipped_runs`]).
     kernel: Vec<Vec<usize>>,
     /// Whether the shipped first pass's boundaries stand (they pass through rest), so that
     /// no second pass runs ([`first_pass`]).
     first_pass_stands: bool,
     /// The shipped second pass alone ([`KernelParams::second_pass`]): its boundaries as
-    /// shipped, without step 8 (cuts), without step 9 (blends) and without step 12 (holds
+    /// shipped, without step 10 (cuts), without step 11 (blends) and without step 12 (holds
     /// beside oscillations). What strain's shipped
     /// method takes from strain+rotation where its first pass does not stand
     /// ([`KernelParams::rotation_off_rest`]).
@@ -631,7 +631,7 @@ fn smoothed_descriptors(
 struct Passes<'a> {
     first: &'a StrainMatrix,
     second: &'a StrainMatrix,
-    /// The frames' speeds ([`frame_speeds`]), for step 9's blends.
+    /// The frames' speeds ([`frame_speeds`]), for step 11's blends.
     speeds: &'a [f64],
 }
 
@@ -657,15 +657,15 @@ impl Passes<'_> {
                 if found.clips_back_to_back {
                     found.boundaries
                 } else {
-                    self.at_blends(&second, &found.boundaries, false)
+                    self.on_speeds(&second, &found.boundaries, false)
                 }
             }
         }
     }
 
-    /// `boundaries` after step 8 (the cuts of clips back to back), on the frame vectors of
+    /// `boundaries` after step 10 (the cuts of clips back to back), on the frame vectors of
     /// the pass that found them (the first when `from_first`), and when they are not cuts,
-    /// after step 9 ([`Self::at_blends`]).
+    /// after steps 11 and 12 ([`Self::on_speeds`]).
     fn with_cuts(
         &self,
         params: &KernelParams,
@@ -674,14 +674,14 @@ impl Passes<'_> {
     ) -> Vec<usize> {
         let values = if from_first { self.first } else { self.second };
         at_cuts(values, params, boundaries)
-            .unwrap_or_else(|| self.at_blends(params, boundaries, from_first))
+            .unwrap_or_else(|| self.on_speeds(params, boundaries, from_first))
     }
 
     /// `boundaries` after the steps on the frames' speeds: a second pass's (not
     /// `from_first`) moved to the middles of the blends they lie in, when `params` ask for
     /// it ([`KernelParams::blend_placement`]), then its segments that hold and oscillate
     /// split ([`KernelParams::hold_oscillation`]), as `auto::segment` does.
-    fn at_blends(
+    fn on_speeds(
         &self,
         params: &KernelParams,
         boundaries: &[usize],
@@ -704,7 +704,7 @@ impl Passes<'_> {
 }
 
 /// The shipped second pass alone ([`second_pass_alone`]): whether the first pass stands,
-/// the second's boundaries as shipped, without step 8 and without step 9, and their
+/// the second's boundaries as shipped, without step 10 and without step 11, and their
 /// strengths on the second pass's kernel.
 struct SecondPass {
     stands: bool,
@@ -713,7 +713,7 @@ struct SecondPass {
 }
 
 /// Whether the shipped first pass stands, and the shipped second pass's boundaries alone
-/// as shipped, without step 8, without step 9 and without step 12
+/// as shipped, without step 10, without step 11 and without step 12
 /// ([`Measured::second_pass`]), with their
 /// strengths when `reads_strengths` ([`Measured::second_pass_strengths`]; empty otherwise):
 /// from the tables' `whole` segmentations, or by [`first_pass`] and [`segment`] when the
@@ -754,7 +754,7 @@ fn second_pass_alone(
     let rows = |second: &KernelParams, without_blends: &KernelParams| {
         [
             passes.with_cuts(second, &found.boundaries, false),
-            passes.at_blends(second, &found.boundaries, false),
+            passes.on_speeds(second, &found.boundaries, false),
             passes.with_cuts(without_blends, &found.boundaries, false),
             passes.with_cuts(&before_holds(second), &found.boundaries, false),
         ]
@@ -777,7 +777,7 @@ fn second_pass_alone(
 }
 
 /// The shipped method's boundaries, without placement at rest, on its first embedding for
-/// every sequence, without step 8, without step 9 and without step 12 (the last six rows
+/// every sequence, without step 10, without step 11 and without step 12 (the last six rows
 /// of [`Measured::kernel`]): composed from the
 /// tables' `whole` segmentations (embedding, placed, unplaced) as `auto::segment` composes
 /// them, or by its two passes themselves ([`Passes::segment`]) when it takes the sequence in
@@ -823,13 +823,13 @@ fn shipped_runs(
         passes.with_cuts(shipped, &placed, from_first),
         passes.with_cuts(shipped, &unplaced, from_first),
         passes.with_cuts(shipped, &one, true),
-        passes.at_blends(shipped, &placed, from_first),
+        passes.on_speeds(shipped, &placed, from_first),
         passes.with_cuts(&without_blends, &placed, from_first),
         passes.with_cuts(&without_holds, &placed, from_first),
     ]
 }
 
-/// The shipped method's boundaries before step 8 (cuts), without placement at rest, and on
+/// The shipped method's boundaries before step 10 (cuts), without placement at rest, and on
 /// its first embedding for every sequence, composed from the tables' `whole` segmentations;
 /// and whether the first two are the first pass's.
 fn composed(

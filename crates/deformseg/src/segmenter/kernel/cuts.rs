@@ -28,6 +28,7 @@
 
 use rayon::prelude::*;
 
+use super::order_statistics::upper_median;
 use crate::descriptor::strain::StrainMatrix;
 
 /// How many times larger than its neighbours' (and than the median) a cut's step is.
@@ -65,7 +66,7 @@ pub const CUT_AGREEMENT: f64 = 0.25;
 /// ```
 pub fn cuts(values: &StrainMatrix) -> Vec<usize> {
     let steps = steps(values);
-    let median = median(&steps);
+    let median = upper_median(&steps).unwrap_or(0.0);
     (0..steps.len())
         .filter(|&i| {
             let around = (i.saturating_sub(CUT_WINDOW)..(i + CUT_WINDOW + 1).min(steps.len()))
@@ -76,16 +77,6 @@ pub fn cuts(values: &StrainMatrix) -> Vec<usize> {
         })
         .map(|i| i + 1)
         .collect()
-}
-
-/// The upper median of `values` (0 for none).
-fn median(values: &[f64]) -> f64 {
-    let mut copy = values.to_vec();
-    if copy.is_empty() {
-        return 0.0;
-    }
-    let middle = copy.len() / 2;
-    *copy.select_nth_unstable_by(middle, f64::total_cmp).1
 }
 
 /// ‖values_t − values_{t−1}‖ for t = 1 … M − 1.

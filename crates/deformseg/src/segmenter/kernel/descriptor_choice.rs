@@ -17,6 +17,7 @@
 //! the mean, the least strength and the strength per frame were compared there (the mean
 //! and the strength per frame lost creatures, the least lost Fox).
 
+use super::order_statistics::upper_median;
 use crate::segmenter::paper::tie::ties;
 
 /// The median of `strengths` (the upper one of an even count: the larger of two), 0 when
@@ -29,9 +30,7 @@ use crate::segmenter::paper::tie::ties;
 /// assert_eq!(median_strength(&[]), 0.0);
 /// ```
 pub fn median_strength(strengths: &[f64]) -> f64 {
-    let mut sorted = strengths.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    sorted.get(sorted.len() / 2).copied().unwrap_or(0.0)
+    upper_median(strengths).unwrap_or(0.0)
 }
 
 /// Whether strain alone's boundaries, of `strain_strengths`, are more strongly supported

@@ -10,6 +10,7 @@
 
 use rayon::prelude::*;
 
+use super::order_statistics::upper_median_in_place;
 use crate::dissimilarity::matrix::SquareMatrix;
 use crate::dissimilarity::symmetric::SymmetricMatrix;
 
@@ -58,12 +59,10 @@ pub fn median_distance(distances: &SymmetricMatrix) -> f64 {
     let mut upper: Vec<f64> = (0..size)
         .flat_map(|p| distances.upper_row(p)[1..].iter().copied())
         .collect();
-    if upper.is_empty() {
-        return 1.0;
+    match upper_median_in_place(&mut upper) {
+        Some(median) if median > 0.0 => median,
+        _ => 1.0,
     }
-    let middle = upper.len() / 2;
-    let (_, median, _) = upper.select_nth_unstable_by(middle, f64::total_cmp);
-    if *median > 0.0 { *median } else { 1.0 }
 }
 
 /// Turns D_f (M × M) into the full kernel matrix: the kernel of each entry on and above the

@@ -34,6 +34,8 @@
 //! Written here rather than taken from a crate: it is a reading of a speed profile (runs
 //! and peaks), no general algorithm a crate offers.
 
+use super::order_statistics::{Rank, quantile, upper_median};
+
 /// The floor of the speeds: this quantile of all the sequence's frames' speeds.
 pub const FLOOR_QUANTILE: f64 = 0.1;
 
@@ -85,8 +87,8 @@ pub const NEAREST: usize = 3;
 pub fn split_holds_from_oscillations(boundaries: &[usize], speeds: &[f64]) -> (Vec<usize>, usize) {
     let frames = speeds.len();
     let fastest = speeds.iter().copied().fold(0.0, f64::max);
-    let still =
-        (STILL_OVER_FLOOR * quantile(speeds, FLOOR_QUANTILE)).max(STILL_OF_FASTEST * fastest);
+    let still = (STILL_OVER_FLOOR * quantile(speeds, FLOOR_QUANTILE, Rank::Nearest).unwrap_or(0.0))
+        .max(STILL_OF_FASTEST * fastest);
     let mut split = Vec::with_capacity(boundaries.len());
     let mut made = 0;
     for (k, &start) in boundaries.iter().enumerate() {
@@ -114,9 +116,11 @@ fn onset(speeds: &[f64], still: f64) -> Option<usize> {
     }
     let oscillates = |stretch: &[f64]| {
         let peaks = peaks(stretch);
-        let period = median(&peak_distances(&peaks));
+        // No hold is long enough beside fewer than two peaks.
+        let period = upper_median(&peak_distances(&peaks)).unwrap_or(f64::INFINITY);
         let enough = peaks.len() >= FEWEST_PEAKS && (to - from) as f64 >= HOLD_OVER_PERIOD * period;
-        enough.then(|| ONSET_SHARE * median(&peaks.iter().map(|p| p.1).collect::<Vec<_>>()))
+        let heights: Vec<f64> = peaks.iter().map(|p| p.1).collect();
+        enough.then(|| ONSET_SHARE * upper_median(&heights).unwrap_or(f64::INFINITY))
     };
     if let Some(level) = oscillates(&speeds[to..]) {
         return (to..speeds.len()).find(|&t| speeds[t] >= level);
@@ -169,25 +173,6 @@ fn peaks(stretch: &[f64]) -> Vec<(usize, f64)> {
 /// The distances between consecutive peaks' starts.
 fn peak_distances(peaks: &[(usize, f64)]) -> Vec<f64> {
     peaks.windows(2).map(|w| (w[1].0 - w[0].0) as f64).collect()
-}
-
-/// The median of `values` (the upper one of an even count); infinite when there are none,
-/// so that no hold is long enough beside fewer than two peaks.
-fn median(values: &[f64]) -> f64 {
-    if values.is_empty() {
-        return f64::INFINITY;
-    }
-    quantile(values, 0.5)
-}
-
-/// The `q` quantile of `values` (nearest rank, rounded), 0 when there are none.
-fn quantile(values: &[f64], q: f64) -> f64 {
-    if values.is_empty() {
-        return 0.0;
-    }
-    let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    sorted[((sorted.len() - 1) as f64 * q).round() as usize]
 }
 
 #[cfg(test)]

@@ -45,6 +45,7 @@ pub mod descriptor_choice;
 pub mod embedding;
 pub mod gram;
 pub mod hold_oscillation;
+pub mod order_statistics;
 pub mod partition;
 pub mod penalised_partition;
 pub mod penalty;

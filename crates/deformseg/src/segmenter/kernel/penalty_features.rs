@@ -6,6 +6,7 @@
 //! All three are logarithms, so that a linear function of them is a penalty β = e^f that
 //! scales as a power of each ([`crate::evaluation::penalty_learning`] fits it).
 
+use super::order_statistics::upper_median;
 use crate::descriptor::strain::StrainMatrix;
 
 /// Distances below this are taken for it before their logarithm: a millionth of the
@@ -40,7 +41,7 @@ impl PenaltyFeatures {
     /// ```
     pub fn new(embedded: &StrainMatrix, spread: f64) -> Self {
         let frames = embedded.frames();
-        let mut steps: Vec<f64> = (1..frames)
+        let steps: Vec<f64> = (1..frames)
             .map(|f| {
                 embedded
                     .frame(f)
@@ -51,8 +52,7 @@ impl PenaltyFeatures {
                     .sqrt()
             })
             .collect();
-        steps.sort_by(f64::total_cmp);
-        let noise = steps.get(steps.len() / 2).copied().unwrap_or(0.0);
+        let noise = upper_median(&steps).unwrap_or(0.0);
         Self {
             log_frames: (frames.max(1) as f64).ln(),
             log_noise: noise.max(FLOOR).ln(),

@@ -36,6 +36,8 @@
 //! (raised, see there) and [`MIN_SPREAD`] (added for a sequence of held poses, whose sizes
 //! differ only by jitter); docs/results.md reports both splits with and without this step.
 
+use super::order_statistics::{Rank, quantile, upper_median};
+
 /// Frames each side over which a boundary may move, at least.
 pub const REACH: usize = 12;
 
@@ -193,7 +195,8 @@ impl Rest {
             return None;
         }
         let smoothed = moving_average(sizes, SMOOTHING);
-        let (low, high) = (percentile(&smoothed, 0.1), percentile(&smoothed, 0.9));
+        let percentile = |share| quantile(&smoothed, share, Rank::Below).unwrap_or(0.0);
+        let (low, high) = (percentile(0.1), percentile(0.9));
         let rest = Self {
             spread: high - low,
             low,
@@ -231,9 +234,8 @@ impl Rest {
     /// least [`REST_SEGMENT_SHARE`] of its frames within the wider band [`REST_SEGMENT_BAND`].
     fn rests_merged(&self, boundaries: &[usize]) -> Vec<usize> {
         let smoothed = &self.smoothed;
-        let mut lengths: Vec<usize> = boundaries.windows(2).map(|w| w[1] - w[0]).collect();
-        lengths.sort_unstable();
-        let median = lengths.get(lengths.len() / 2).copied().unwrap_or(0) as f64;
+        let lengths: Vec<usize> = boundaries.windows(2).map(|w| w[1] - w[0]).collect();
+        let median = upper_median(&lengths).unwrap_or(0) as f64;
         let band = self.low + REST_SEGMENT_BAND * self.spread;
         let mut merged = vec![boundaries[0]];
         let mut i = 1;
@@ -366,13 +368,6 @@ fn moving_average(values: &[f64], half: usize) -> Vec<f64> {
             values[from..=to].iter().sum::<f64>() / (to - from + 1) as f64
         })
         .collect()
-}
-
-/// The value at `share` of the way through the sorted values (nearest rank below).
-fn percentile(values: &[f64], share: f64) -> f64 {
-    let mut sorted = values.to_vec();
-    sorted.sort_by(f64::total_cmp);
-    sorted[((sorted.len() - 1) as f64 * share) as usize]
 }
 
 #[cfg(test)]

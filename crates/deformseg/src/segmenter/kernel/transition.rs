@@ -8,6 +8,8 @@
 //! boundaries become one, at its middle, where the truth of a blend is marked. The rule is
 //! relative to the sequence, so it needs no frame rate.
 
+use super::order_statistics::upper_median;
+
 /// `boundaries` (sorted, from 0) of `frames` frames with every short inner segment replaced
 /// by one boundary at its middle, and a short first or last segment (the way into the first
 /// pose, or out of the last) joined to its neighbour.
@@ -22,9 +24,7 @@ pub fn collapse(boundaries: &[usize], frames: usize, ratio: f64) -> Vec<usize> {
         return boundaries.to_vec();
     }
     let lengths: Vec<usize> = segment_lengths(boundaries, frames);
-    let mut sorted = lengths.clone();
-    sorted.sort_unstable();
-    let median = sorted[sorted.len() / 2] as f64;
+    let median = upper_median(&lengths).unwrap_or(0) as f64;
     let short = |length: usize| (length as f64) < ratio * median;
     let last = boundaries.len() - 1;
     let mut out = vec![0];
