@@ -388,7 +388,9 @@ pub struct SegmenterArgs {
     /// second pass's boundaries on strain alone kept when they are the stronger, step 7),
     /// cuts (clips back to back given their cuts, step 10), blends (boundaries moved to a
     /// blend's middle, step 11), hold-oscillation (a segment that holds and oscillates split
-    /// where the oscillation begins or ends, step 12). The JSON's `auto.without` lists them.
+    /// where the oscillation begins or ends, step 12), hold-edges (a boundary with a hold on
+    /// one side only placed from the hold's edge, step 13). The JSON's `auto.without` lists
+    /// them.
     #[arg(long, value_name = "STEP,...", value_delimiter = ',', value_parser = Step::named)]
     pub auto_without: Vec<Step>,
     /// What the baselines see of each frame.

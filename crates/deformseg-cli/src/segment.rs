@@ -382,6 +382,13 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
                 counted(a.split_at_oscillations, "segment", "segments")
             );
         }
+        if a.moved_from_hold_edges > 0 {
+            out += &format!(
+                "{} placed from the edge of the hold beside them, as far as the sequence's \
+                 blends between two holds place their middles (found on the frames' speeds)\n",
+                counted(a.moved_from_hold_edges, "boundary", "boundaries")
+            );
+        }
         if a.clips_back_to_back {
             out += &format!(
                 "clips back to back: the boundaries are the frames where the animation jumps \

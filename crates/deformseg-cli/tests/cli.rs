@@ -945,6 +945,38 @@ fn a_creature_s_held_arm_and_its_wave_are_said_to_be_split() {
 }
 
 #[test]
+fn a_creature_s_nod_after_a_hold_is_said_to_be_placed_from_the_hold_s_edge() {
+    // The wider development side's biped seed 233: a held bow, then a nod. Step 13 moves
+    // the boundary on the first nod back to the blend's middle, and the JSON and the text
+    // say so.
+    let dir = tempfile::tempdir().unwrap();
+    let entry = deformseg::evaluation::corpus::wider_development()
+        .into_iter()
+        .find(|e| e.name.starts_with("Biped seed 233,"))
+        .unwrap();
+    let deformseg::evaluation::corpus::Generator::Creature(config) = entry.generator else {
+        panic!("a creature");
+    };
+    let creature = deformseg::synth::Animation::new(&config);
+    let format = deformseg::io::mesh_file::MeshFormat::Obj;
+    deformseg::io::mesh_files::write_folder(&creature, dir.path(), "f", format, true).unwrap();
+    let folder = dir.path().to_str().unwrap();
+    let json = auto_json(folder, &[]);
+    assert_eq!(json["auto"]["hold_edge_placement"], true);
+    let moved = json["auto"]["moved_from_hold_edges"].as_u64().unwrap();
+    assert!(moved > 0, "{}", json["auto"]);
+    let output = deformseg(&["segment", folder, "--method", "auto"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let noun = if moved == 1 { "boundary" } else { "boundaries" };
+    let said = format!("{moved} {noun} placed from the edge of the hold beside them");
+    assert!(stdout(&output).contains(&said), "{}", stdout(&output));
+    let json = auto_json(folder, &["--auto-without", "hold-edges"]);
+    assert_eq!(json["auto"]["hold_edge_placement"], false);
+    assert_eq!(json["auto"]["moved_from_hold_edges"], 0);
+    assert_eq!(json["auto"]["without"], serde_json::json!(["hold-edges"]));
+}
+
+#[test]
 fn auto_without_leaves_out_the_steps_it_names_and_refuses_others() {
     let dir = demo_folder(14);
     let folder = dir.path().join("creature");

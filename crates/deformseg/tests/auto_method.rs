@@ -7,7 +7,7 @@ use deformseg::descriptor::rigid_parts::{RIGID_PARTS_SHARE, deforming_share};
 use deformseg::descriptor::strain::StrainMatrix;
 use deformseg::descriptor::{Descriptor, Kind};
 use deformseg::dissimilarity::frame::frame_dissimilarity;
-use deformseg::evaluation::corpus::{Generator, corpus};
+use deformseg::evaluation::corpus::{Generator, corpus, wider_development};
 use deformseg::evaluation::metrics::score;
 use deformseg::io::mesh_files::MeshFiles;
 use deformseg::params::Params;
@@ -439,6 +439,52 @@ fn the_second_pass_keeps_whichever_of_strain_and_strain_with_rotation_is_stronge
         [Descriptor::Strain, Descriptor::StrainAndRotation],
         "each route wins once"
     );
+}
+
+#[test]
+fn a_nod_after_a_held_bow_begins_where_its_blend_is_half_done() {
+    // The wider development side's biped seed 233: its torso bows and holds, then the head
+    // nods. The kernel's boundary lands on the first nod, 4 frames late; the bow's hold
+    // ends where the blend into the nod begins, and the biped's blends between two holds
+    // say how far from a hold a blend's middle lies (docs/method.md, step 13).
+    let entry = wider_development()
+        .into_iter()
+        .find(|e| e.name.starts_with("Biped seed 233,"))
+        .expect("the wider development side has the biped seed 233");
+    let Generator::Creature(config) = entry.generator else {
+        panic!("a creature");
+    };
+    let biped = Animation::new(&config);
+    let actions = biped.actions();
+    let nod = actions
+        .iter()
+        .position(|a| a.label == "head nods")
+        .expect("the head nods");
+    assert_eq!(actions[nod - 1].label, "torso bows and holds");
+    let nod_begins = actions[nod].start;
+    let near = |found: &[usize]| found.iter().any(|&b| b.abs_diff(nod_begins) <= 3);
+    let shipped = run(&biped, Descriptor::Strain);
+    let without = run_with(
+        &biped,
+        Descriptor::Strain,
+        &KernelParams::default().without(Step::HoldEdges),
+    );
+    assert!(
+        near(&shipped.found.boundaries),
+        "{:?}",
+        shipped.found.boundaries
+    );
+    assert!(
+        !near(&without.found.boundaries),
+        "{:?}",
+        without.found.boundaries
+    );
+    assert!(shipped.found.moved_from_hold_edges >= 1);
+    assert_eq!(without.found.moved_from_hold_edges, 0);
+    let truth = biped.boundaries();
+    let f1 = |found: &[usize]| score(found, &truth, biped.frame_count(), 3).f1;
+    assert_eq!(f1(&shipped.found.boundaries), 1.0);
+    assert!(f1(&without.found.boundaries) < 1.0);
 }
 
 #[test]

@@ -46,6 +46,7 @@ use crate::segmenter::baseline::{BaselineOptions, Features, Method};
 use crate::segmenter::kernel::blend_placement::place_at_blend_middles;
 use crate::segmenter::kernel::descriptor_choice::strain_is_stronger;
 use crate::segmenter::kernel::embedding::Embedding;
+use crate::segmenter::kernel::hold_edge_placement::place_beside_holds;
 use crate::segmenter::kernel::hold_oscillation::split_holds_from_oscillations;
 use crate::segmenter::kernel::penalty::{PathStep, PenalisedPath, Penalty};
 use crate::segmenter::kernel::penalty_features::PenaltyFeatures;
@@ -121,9 +122,15 @@ fn without_blends_index() -> usize {
 }
 
 /// The index of the shipped configuration without step 12 (no segment split where an
-/// oscillation begins or ends beside a hold), last.
+/// oscillation begins or ends beside a hold).
 fn without_holds_index() -> usize {
     shipped_index() + 5
+}
+
+/// The index of the shipped configuration without step 13 (no boundary placed from the edge
+/// of the hold beside it), last.
+fn without_hold_edges_index() -> usize {
+    shipped_index() + 6
 }
 
 /// The range of θ1 over which boundaries must persist, (low, high].
@@ -153,21 +160,23 @@ struct Measured {
     /// Boundaries per (embedding, ratio, penalty) ([`kernel_index`]), then the shipped
     /// configuration's, then the shipped configuration's without placement at rest, then
     /// its on one embedding for every sequence, then its without step 10 (cuts), without
-    /// step 11 (blends) and without step 12 (holds beside oscillations) ([`shipped_runs`]).
+    /// step 11 (blends), without step 12 (holds beside oscillations) and without step 13
+    /// (boundaries beside holds) ([`shipped_runs`]).
     kernel: Vec<Vec<usize>>,
     /// Whether the shipped first pass's boundaries stand (they pass through rest), so that
     /// no second pass runs ([`first_pass`]).
     first_pass_stands: bool,
     /// The shipped second pass alone ([`KernelParams::second_pass`]): its boundaries as
-    /// shipped, without step 10 (cuts), without step 11 (blends) and without step 12 (holds
-    /// beside oscillations). What strain's shipped
+    /// shipped, without step 10 (cuts), without step 11 (blends), without step 12 (holds
+    /// beside oscillations) and without step 13 (boundaries beside holds). What strain's
+    /// shipped
     /// method takes from strain+rotation where its first pass does not stand
     /// ([`KernelParams::rotation_off_rest`]).
-    second_pass: [Vec<usize>; 4],
+    second_pass: [Vec<usize>; 5],
     /// The strengths of [`Self::second_pass`]'s boundaries, row by row, on its kernel: what
     /// step 7's choice between strain and strain+rotation compares
     /// ([`crate::segmenter::kernel::descriptor_choice`]).
-    second_pass_strengths: [Vec<f64>; 4],
+    second_pass_strengths: [Vec<f64>; 5],
     /// Per embedding: the sequence's features and its penalised path at the shipped
     /// transition ratio.
     paths: Vec<(PenaltyFeatures, PenalisedPath)>,
@@ -379,6 +388,7 @@ pub fn run_on(
                 i if i == without_cuts_index() => 1,
                 i if i == without_blends_index() => 2,
                 i if i == without_holds_index() => 3,
+                i if i == without_hold_edges_index() => 4,
                 _ => 0,
             };
             let strain_wins = choosing
@@ -428,6 +438,10 @@ pub fn run_on(
         candidates.push(table(
             "auto, as shipped but no segment split beside an oscillation".into(),
             &|m| shipped_run(m, without_holds_index()),
+        ));
+        candidates.push(table(
+            "auto, as shipped but no boundary placed from the edge of a hold".into(),
+            &|m| shipped_run(m, without_hold_edges_index()),
         ));
         if descriptor == Descriptor::Strain {
             candidates.push(table(
@@ -631,7 +645,7 @@ fn smoothed_descriptors(
 struct Passes<'a> {
     first: &'a StrainMatrix,
     second: &'a StrainMatrix,
-    /// The frames' speeds ([`frame_speeds`]), for step 11's blends.
+    /// The frames' speeds ([`frame_speeds`]), for steps 11–13.
     speeds: &'a [f64],
 }
 
@@ -680,7 +694,8 @@ impl Passes<'_> {
     /// `boundaries` after the steps on the frames' speeds: a second pass's (not
     /// `from_first`) moved to the middles of the blends they lie in, when `params` ask for
     /// it ([`KernelParams::blend_placement`]), then its segments that hold and oscillate
-    /// split ([`KernelParams::hold_oscillation`]), as `auto::segment` does.
+    /// split ([`KernelParams::hold_oscillation`]), then its boundaries beside a hold placed
+    /// from the hold's edge ([`KernelParams::hold_edge_placement`]), as `auto::segment` does.
     fn on_speeds(
         &self,
         params: &KernelParams,
@@ -695,10 +710,15 @@ impl Passes<'_> {
         } else {
             boundaries.to_vec()
         };
-        if params.hold_oscillation {
+        let split = if params.hold_oscillation {
             split_holds_from_oscillations(&placed, self.speeds).0
         } else {
             placed
+        };
+        if params.hold_edge_placement && split.len() >= 2 {
+            place_beside_holds(&split, self.speeds).0
+        } else {
+            split
         }
     }
 }
@@ -708,12 +728,12 @@ impl Passes<'_> {
 /// strengths on the second pass's kernel.
 struct SecondPass {
     stands: bool,
-    boundaries: [Vec<usize>; 4],
-    strengths: [Vec<f64>; 4],
+    boundaries: [Vec<usize>; 5],
+    strengths: [Vec<f64>; 5],
 }
 
 /// Whether the shipped first pass stands, and the shipped second pass's boundaries alone
-/// as shipped, without step 10, without step 11 and without step 12
+/// as shipped, without step 10, without step 11, without step 12 and without step 13
 /// ([`Measured::second_pass`]), with their
 /// strengths when `reads_strengths` ([`Measured::second_pass_strengths`]; empty otherwise):
 /// from the tables' `whole` segmentations, or by [`first_pass`] and [`segment`] when the
@@ -747,21 +767,27 @@ fn second_pass_alone(
         blend_placement: false,
         ..second
     };
-    let before_holds = |params: &KernelParams| KernelParams {
+    let without_holds = |params: &KernelParams| KernelParams {
         hold_oscillation: false,
         ..*params
     };
+    let without_hold_edges = |params: &KernelParams| KernelParams {
+        hold_edge_placement: false,
+        ..*params
+    };
+    let before_holds = |params: &KernelParams| without_hold_edges(&without_holds(params));
     let rows = |second: &KernelParams, without_blends: &KernelParams| {
         [
             passes.with_cuts(second, &found.boundaries, false),
             passes.on_speeds(second, &found.boundaries, false),
             passes.with_cuts(without_blends, &found.boundaries, false),
-            passes.with_cuts(&before_holds(second), &found.boundaries, false),
+            passes.with_cuts(&without_holds(second), &found.boundaries, false),
+            passes.with_cuts(&without_hold_edges(second), &found.boundaries, false),
         ]
     };
     let boundaries = rows(&second, &without_blends);
-    // Step 7's choice between strain and strain+rotation reads their strengths before step
-    // 12 (`auto::segment`'s strengths of the same boundaries, on the same kernel); no other
+    // Step 7's choice between strain and strain+rotation reads their strengths before steps
+    // 12 and 13 (`auto::segment`'s strengths of the same boundaries, on the same kernel); no other
     // descriptor's are read.
     let strengths = if reads_strengths {
         rows(&before_holds(&second), &before_holds(&without_blends))
@@ -777,8 +803,8 @@ fn second_pass_alone(
 }
 
 /// The shipped method's boundaries, without placement at rest, on its first embedding for
-/// every sequence, without step 10, without step 11 and without step 12 (the last six rows
-/// of [`Measured::kernel`]): composed from the
+/// every sequence, without step 10, without step 11, without step 12 and without step 13
+/// (the last seven rows of [`Measured::kernel`]): composed from the
 /// tables' `whole` segmentations (embedding, placed, unplaced) as `auto::segment` composes
 /// them, or by its two passes themselves ([`Passes::segment`]) when it takes the sequence in
 /// chunks.
@@ -786,7 +812,7 @@ fn shipped_runs(
     passes: &Passes,
     shipped: &KernelParams,
     whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
-) -> [Vec<usize>; 6] {
+) -> [Vec<usize>; 7] {
     let one_embedding = KernelParams {
         off_rest: None,
         ..*shipped
@@ -803,6 +829,10 @@ fn shipped_runs(
         hold_oscillation: false,
         ..*shipped
     };
+    let without_hold_edges = KernelParams {
+        hold_edge_placement: false,
+        ..*shipped
+    };
     if whole.is_empty() {
         let without_rest = KernelParams {
             rest_placement: false,
@@ -815,6 +845,7 @@ fn shipped_runs(
             &without_cuts,
             &without_blends,
             &without_holds,
+            &without_hold_edges,
         ]
         .map(|params| passes.segment(params));
     }
@@ -826,6 +857,7 @@ fn shipped_runs(
         passes.on_speeds(shipped, &placed, from_first),
         passes.with_cuts(&without_blends, &placed, from_first),
         passes.with_cuts(&without_holds, &placed, from_first),
+        passes.with_cuts(&without_hold_edges, &placed, from_first),
     ]
 }
 

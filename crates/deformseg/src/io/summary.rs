@@ -151,6 +151,12 @@ pub struct AutoParameters {
     /// How many such segments were split (0: none, or the boundaries are the first pass's,
     /// or clips back to back).
     pub split_at_oscillations: usize,
+    /// Whether the second pass's boundaries with a hold on one side only were to be placed
+    /// from the hold's edge as the sequence's blends between holds place their middles.
+    pub hold_edge_placement: bool,
+    /// How many boundaries were so placed (0: none, or the boundaries are the first pass's,
+    /// or clips back to back).
+    pub moved_from_hold_edges: usize,
     /// The steps left out (`--auto-without`), by name; empty for the method as shipped.
     pub without: Vec<Step>,
 }
@@ -269,6 +275,8 @@ impl Summary {
             moved_to_blend_middles: found.moved_to_blend_middles,
             hold_oscillation: kernel.hold_oscillation,
             split_at_oscillations: found.split_at_oscillations,
+            hold_edge_placement: kernel.hold_edge_placement,
+            moved_from_hold_edges: found.moved_from_hold_edges,
             without: kernel.left_out(),
         });
         summary.notices = run.notices.clone();

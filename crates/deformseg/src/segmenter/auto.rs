@@ -31,7 +31,10 @@
 //! middle, found on the frames' speeds ([`blend_placement`],
 //! [`KernelParams::blend_placement`]); the frames are read once more for it. On the same
 //! speeds, each of its segments that holds a pose and oscillates about it is split where
-//! the oscillation begins or ends ([`hold_oscillation`], [`KernelParams::hold_oscillation`]).
+//! the oscillation begins or ends ([`hold_oscillation`], [`KernelParams::hold_oscillation`]),
+//! and each boundary with a hold on one side only is placed as far from the hold's edge as
+//! the sequence's blends between two holds place their middles ([`hold_edge_placement`],
+//! [`KernelParams::hold_edge_placement`]).
 
 use crate::descriptor::frame_speed::frame_speeds;
 use crate::descriptor::rigid_parts::RIGID_PARTS_SHARE;
@@ -43,7 +46,7 @@ use crate::pipeline::{NormalisedDescriptors, Reference, normalised_descriptors};
 use crate::progress::Progress;
 use crate::segmenter::kernel::descriptor_choice::strain_is_stronger;
 use crate::segmenter::kernel::{
-    self, KernelParams, KernelSegmentation, blend_placement, hold_oscillation,
+    self, KernelParams, KernelSegmentation, blend_placement, hold_edge_placement, hold_oscillation,
 };
 use crate::sequence::FrameSource;
 use std::cell::OnceCell;
@@ -201,9 +204,10 @@ impl Measure<'_> {
     /// that read the frames' speeds: those that lie in a blend between two holds moved to
     /// its middle (step 11, [`blend_placement`]), then each segment that holds and
     /// oscillates split where the oscillation begins or ends (step 12,
-    /// [`hold_oscillation`]), with their strengths; and the strengths after step 11 alone.
-    /// Neither step applies to clips back to back (their boundaries are their cuts), nor
-    /// when `settings` do not ask for it.
+    /// [`hold_oscillation`]), then each boundary with a hold on one side only placed from
+    /// the hold's edge (step 13, [`hold_edge_placement`]), with their strengths; and the
+    /// strengths after step 11 alone. No step applies to clips back to back (their
+    /// boundaries are their cuts), nor when `settings` do not ask for it.
     fn on_speeds(
         &self,
         measured: &NormalisedDescriptors,
@@ -211,7 +215,8 @@ impl Measure<'_> {
         mut found: KernelSegmentation,
     ) -> Result<(KernelSegmentation, Vec<f64>)> {
         let blends = settings.blend_placement && found.boundaries.len() >= 2;
-        if found.clips_back_to_back || !(blends || settings.hold_oscillation) {
+        let any = blends || settings.hold_oscillation || settings.hold_edge_placement;
+        if found.clips_back_to_back || !any {
             let support = found.strengths.clone();
             return Ok((found, support));
         }
@@ -234,6 +239,14 @@ impl Measure<'_> {
             if splits > 0 {
                 found = kernel::with_boundaries(&measured.values, settings, found, split);
                 found.split_at_oscillations = splits;
+            }
+        }
+        if settings.hold_edge_placement && found.boundaries.len() >= 2 {
+            let (placed, moved) =
+                hold_edge_placement::place_beside_holds(&found.boundaries, speeds);
+            if moved > 0 {
+                found = kernel::with_boundaries(&measured.values, settings, found, placed);
+                found.moved_from_hold_edges = moved;
             }
         }
         Ok((found, support))

@@ -78,6 +78,19 @@ pub fn place_at_blend_middles(boundaries: &[usize], speeds: &[f64]) -> (Vec<usiz
 
 /// The middle of the blend boundary `k` of `boundaries` lies in, if it lies in one.
 fn blend_middle(boundaries: &[usize], k: usize, speeds: &[f64]) -> Option<usize> {
+    let (starts, ends) = blend_edges(boundaries, k, speeds)?;
+    (starts..=ends)
+        .contains(&boundaries[k])
+        .then_some((starts + ends).div_ceil(2))
+}
+
+/// The edges (first and last frame) of the burst between two holds nearest boundary `k` of
+/// `boundaries`, if its fastest frame nearby is one.
+pub(super) fn blend_edges(
+    boundaries: &[usize],
+    k: usize,
+    speeds: &[f64],
+) -> Option<(usize, usize)> {
     let frames = speeds.len();
     let boundary = boundaries[k];
     let before = boundaries[k - 1];
@@ -85,6 +98,9 @@ fn blend_middle(boundaries: &[usize], k: usize, speeds: &[f64]) -> Option<usize>
         return None;
     }
     let after = boundaries.get(k + 1).copied().unwrap_or(frames);
+    if after < boundary {
+        return None;
+    }
     let low = boundary - share_of(boundary - before);
     let high = (boundary + share_of(after - boundary)).min(frames - 1);
     let peak_at = fastest(speeds, low, high);
@@ -126,9 +142,7 @@ fn blend_middle(boundaries: &[usize], k: usize, speeds: &[f64]) -> Option<usize>
         floor_to,
         edge(slowest(&speeds[peak_at..=floor_to])),
     );
-    (starts..=ends)
-        .contains(&boundary)
-        .then_some((starts + ends).div_ceil(2))
+    Some((starts, ends))
 }
 
 /// ⌊[`REACH`] × `distance`⌋.

@@ -89,6 +89,7 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
         through_rest,
         moved_to_blend_middles: 0,
         split_at_oscillations: 0,
+        moved_from_hold_edges: 0,
     }
 }
 

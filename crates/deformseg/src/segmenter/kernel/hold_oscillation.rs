@@ -86,9 +86,7 @@ pub const NEAREST: usize = 3;
 /// ```
 pub fn split_holds_from_oscillations(boundaries: &[usize], speeds: &[f64]) -> (Vec<usize>, usize) {
     let frames = speeds.len();
-    let fastest = speeds.iter().copied().fold(0.0, f64::max);
-    let still = (STILL_OVER_FLOOR * quantile(speeds, FLOOR_QUANTILE, Rank::Nearest).unwrap_or(0.0))
-        .max(STILL_OF_FASTEST * fastest);
+    let still = still_speed(speeds);
     let mut split = Vec::with_capacity(boundaries.len());
     let mut made = 0;
     for (k, &start) in boundaries.iter().enumerate() {
@@ -105,6 +103,24 @@ pub fn split_holds_from_oscillations(boundaries: &[usize], speeds: &[f64]) -> (V
         }
     }
     (split, made)
+}
+
+/// The speed at or below which a frame of a sequence whose frames move at `speeds` is still:
+/// [`STILL_OVER_FLOOR`] times the [`FLOOR_QUANTILE`] quantile of the speeds, or
+/// [`STILL_OF_FASTEST`] of the fastest, whichever is larger (steps 12 and 13).
+///
+/// ```
+/// use deformseg::segmenter::kernel::hold_oscillation::still_speed;
+/// // Nine frames at the noise's 0.02, then a burst.
+/// let speeds = [0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 0.02, 1.0, 2.0, 1.0];
+/// assert!((still_speed(&speeds) - 0.03).abs() < 1e-12);
+/// // Without noise, a millionth of the fastest.
+/// assert_eq!(still_speed(&[0.0, 0.0, 0.0, 0.0, 4.0]), 4e-6);
+/// ```
+pub fn still_speed(speeds: &[f64]) -> f64 {
+    let fastest = speeds.iter().copied().fold(0.0, f64::max);
+    let floor = quantile(speeds, FLOOR_QUANTILE, Rank::Nearest).unwrap_or(0.0);
+    (STILL_OVER_FLOOR * floor).max(STILL_OF_FASTEST * fastest)
 }
 
 /// Where the one segment whose frames move at `speeds` turns from its hold to an

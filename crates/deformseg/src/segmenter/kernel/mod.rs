@@ -23,12 +23,15 @@
 //! 9. in any other sequence, the second pass's boundaries that lie in a blend between two
 //!    holds moved to its middle, on the frames' speeds ([`blend_placement`]), and each of
 //!    its segments that holds and oscillates split where the oscillation begins or ends
-//!    ([`hold_oscillation`]; both applied by [`crate::segmenter::auto`], which reads the
-//!    frames, through [`with_boundaries`]).
+//!    ([`hold_oscillation`]), then each boundary with a hold on one side only placed as far
+//!    from the hold as the sequence's blends between holds place their middles
+//!    ([`hold_edge_placement`]; all three applied by [`crate::segmenter::auto`], which reads
+//!    the frames, through [`with_boundaries`]).
 //!
 //! The steps that are switches (the rigid parts' rotation, the moves to rest, the second
 //! pass's rotation and its choice of strain alone when that is stronger
-//! ([`descriptor_choice`]), the cuts, the blends' middles, the holds beside oscillations)
+//! ([`descriptor_choice`]), the cuts, the blends' middles, the holds beside oscillations,
+//! the boundaries beside holds)
 //! can be left out by name ([`steps`]).
 //!
 //! Sequences longer than [`KernelParams::dp_frames`] are segmented chunk by chunk on every
@@ -44,6 +47,7 @@ pub mod cuts;
 pub mod descriptor_choice;
 pub mod embedding;
 pub mod gram;
+pub mod hold_edge_placement;
 pub mod hold_oscillation;
 pub mod order_statistics;
 pub mod partition;
@@ -142,6 +146,12 @@ pub struct KernelParams {
     /// ([`hold_oscillation`]), after [`Self::blend_placement`]. Not for clips back to back.
     /// Applied by [`crate::segmenter::auto`], which reads the frames.
     pub hold_oscillation: bool,
+    /// Whether a second pass's boundary with a hold on one side only (a pose held, then a
+    /// nod or a wave) is placed as far from the hold's edge as the sequence's blends between
+    /// two holds place their middles ([`hold_edge_placement`], on the frames' speeds), after
+    /// [`Self::hold_oscillation`]. Not for clips back to back. Applied by
+    /// [`crate::segmenter::auto`], which reads the frames.
+    pub hold_edge_placement: bool,
 }
 
 /// [`KernelParams::smoothing_passes`] as shipped: chosen on the development side (the
@@ -211,6 +221,7 @@ impl KernelParams {
             smoothing_passes: LEARNED_SMOOTHING_PASSES,
             blend_placement: true,
             hold_oscillation: true,
+            hold_edge_placement: true,
         }
     }
 
@@ -358,6 +369,9 @@ pub struct KernelSegmentation {
     /// ([`hold_oscillation`], [`KernelParams::hold_oscillation`]); 0 when the step is off or
     /// split none.
     pub split_at_oscillations: usize,
+    /// Boundaries placed from the edge of the hold beside them ([`hold_edge_placement`],
+    /// [`KernelParams::hold_edge_placement`]); 0 when the step is off or moved none.
+    pub moved_from_hold_edges: usize,
 }
 
 /// Segments the normalised frame vectors (M frames × N values, M ≥ 1) with `params`.
@@ -712,6 +726,7 @@ impl Optimum<'_> {
             through_rest: false,
             moved_to_blend_middles: 0,
             split_at_oscillations: 0,
+            moved_from_hold_edges: 0,
         }
     }
 }

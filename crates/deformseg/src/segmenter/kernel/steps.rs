@@ -36,11 +36,15 @@ pub enum Step {
     /// Step 12: the second pass's segments that hold a pose and oscillate about it are split
     /// where the oscillation begins or ends ([`KernelParams::hold_oscillation`]).
     HoldOscillation,
+    /// Step 13: the second pass's boundaries with a hold on one side only are placed as far
+    /// from the hold as the sequence's blends between holds place their middles
+    /// ([`KernelParams::hold_edge_placement`]).
+    HoldEdges,
 }
 
 impl Step {
     /// Every step, in the order the method takes them.
-    pub const ALL: [Step; 7] = [
+    pub const ALL: [Step; 8] = [
         Step::RigidParts,
         Step::Rest,
         Step::SecondPassRotation,
@@ -48,6 +52,7 @@ impl Step {
         Step::Cuts,
         Step::Blends,
         Step::HoldOscillation,
+        Step::HoldEdges,
     ];
 
     /// The step's name, as `--auto-without` takes it and the JSON's `auto.without` gives it.
@@ -60,6 +65,7 @@ impl Step {
             Step::Cuts => "cuts",
             Step::Blends => "blends",
             Step::HoldOscillation => "hold-oscillation",
+            Step::HoldEdges => "hold-edges",
         }
     }
 
@@ -83,7 +89,7 @@ impl Step {
     /// assert_eq!(
     ///     Step::named("fold").unwrap_err(),
     ///     "expected one of rigid-parts, rest, second-pass-rotation, strain-when-stronger, cuts, \
-    ///      blends, hold-oscillation, got \"fold\""
+    ///      blends, hold-oscillation, hold-edges, got \"fold\""
     /// );
     /// ```
     pub fn named(name: &str) -> Result<Step, String> {
@@ -140,6 +146,7 @@ impl KernelParams {
             Step::Cuts => &mut self.clips_at_cuts,
             Step::Blends => &mut self.blend_placement,
             Step::HoldOscillation => &mut self.hold_oscillation,
+            Step::HoldEdges => &mut self.hold_edge_placement,
         }
     }
 }
