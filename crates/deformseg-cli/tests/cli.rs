@@ -912,21 +912,30 @@ fn a_creature_s_boundaries_in_long_blends_are_said_to_be_moved_to_their_middles(
     assert_eq!(json["auto"]["without"], serde_json::json!(["blends"]));
 }
 
+/// An OBJ folder of the development side's creature (the corpus's development split or the
+/// wider development side) whose name starts with `name`.
+fn development_creature_folder(name: &str) -> tempfile::TempDir {
+    use deformseg::evaluation::corpus::{Generator, corpus, wider_development};
+    let entry = corpus()
+        .into_iter()
+        .chain(wider_development())
+        .find(|e| e.name.starts_with(name))
+        .unwrap_or_else(|| panic!("the development side has {name}"));
+    let Generator::Creature(config) = entry.generator else {
+        panic!("{name} is a creature");
+    };
+    let creature = deformseg::synth::Animation::new(&config);
+    let dir = tempfile::tempdir().unwrap();
+    let format = deformseg::io::mesh_file::MeshFormat::Obj;
+    deformseg::io::mesh_files::write_folder(&creature, dir.path(), "f", format, true).unwrap();
+    dir
+}
+
 #[test]
 fn a_creature_s_held_arm_and_its_wave_are_said_to_be_split() {
     // The development split's biped seed 10: its arm raises and holds, then waves. Step 12
     // splits the segment the kernel joins them in, and the JSON and the text say so.
-    let dir = tempfile::tempdir().unwrap();
-    let entry = deformseg::evaluation::corpus::corpus()
-        .into_iter()
-        .find(|e| e.name.starts_with("Biped seed 10,"))
-        .unwrap();
-    let deformseg::evaluation::corpus::Generator::Creature(config) = entry.generator else {
-        panic!("a creature");
-    };
-    let creature = deformseg::synth::Animation::new(&config);
-    let format = deformseg::io::mesh_file::MeshFormat::Obj;
-    deformseg::io::mesh_files::write_folder(&creature, dir.path(), "f", format, true).unwrap();
+    let dir = development_creature_folder("Biped seed 10,");
     let folder = dir.path().to_str().unwrap();
     let json = auto_json(folder, &[]);
     assert_eq!(json["auto"]["hold_oscillation"], true);
@@ -949,17 +958,7 @@ fn a_creature_s_nod_after_a_hold_is_said_to_be_placed_from_the_hold_s_edge() {
     // The wider development side's biped seed 233: a held bow, then a nod. Step 13 moves
     // the boundary on the first nod back to the blend's middle, and the JSON and the text
     // say so.
-    let dir = tempfile::tempdir().unwrap();
-    let entry = deformseg::evaluation::corpus::wider_development()
-        .into_iter()
-        .find(|e| e.name.starts_with("Biped seed 233,"))
-        .unwrap();
-    let deformseg::evaluation::corpus::Generator::Creature(config) = entry.generator else {
-        panic!("a creature");
-    };
-    let creature = deformseg::synth::Animation::new(&config);
-    let format = deformseg::io::mesh_file::MeshFormat::Obj;
-    deformseg::io::mesh_files::write_folder(&creature, dir.path(), "f", format, true).unwrap();
+    let dir = development_creature_folder("Biped seed 233,");
     let folder = dir.path().to_str().unwrap();
     let json = auto_json(folder, &[]);
     assert_eq!(json["auto"]["hold_edge_placement"], true);

@@ -441,33 +441,44 @@ fn the_second_pass_keeps_whichever_of_strain_and_strain_with_rotation_is_stronge
     );
 }
 
-#[test]
-fn a_nod_after_a_held_bow_begins_where_its_blend_is_half_done() {
-    // The wider development side's biped seed 233: its torso bows and holds, then the head
-    // nods. The kernel's boundary lands on the first nod, 4 frames late; the bow's hold
-    // ends where the blend into the nod begins, and the biped's blends between two holds
-    // say how far from a hold a blend's middle lies (docs/method.md, step 13).
-    let entry = wider_development()
+/// The creature of the development side (the corpus's development split or the wider
+/// development side) whose name starts with `name`.
+fn development_creature(name: &str) -> Animation {
+    let entry = corpus()
         .into_iter()
-        .find(|e| e.name.starts_with("Biped seed 233,"))
-        .expect("the wider development side has the biped seed 233");
+        .chain(wider_development())
+        .find(|e| e.name.starts_with(name))
+        .unwrap_or_else(|| panic!("the development side has {name}"));
     let Generator::Creature(config) = entry.generator else {
-        panic!("a creature");
+        panic!("{name} is a creature");
     };
-    let biped = Animation::new(&config);
-    let actions = biped.actions();
-    let nod = actions
+    Animation::new(&config)
+}
+
+/// Where in `creature` the action labelled `second` begins, after the one labelled `first`.
+fn where_second_begins(creature: &Animation, first: &str, second: &str) -> usize {
+    let actions = creature.actions();
+    let at = actions
         .iter()
-        .position(|a| a.label == "head nods")
-        .expect("the head nods");
-    assert_eq!(actions[nod - 1].label, "torso bows and holds");
-    let nod_begins = actions[nod].start;
-    let near = |found: &[usize]| found.iter().any(|&b| b.abs_diff(nod_begins) <= 3);
-    let shipped = run(&biped, Descriptor::Strain);
+        .position(|a| a.label == second)
+        .unwrap_or_else(|| panic!("the creature has {second:?}"));
+    assert_eq!(actions[at - 1].label, first);
+    actions[at].start
+}
+
+/// The shipped method's run on `creature` and its run without `step`, after checking that
+/// the first has a boundary within 3 frames of `truth` and the second has none.
+fn found_only_with(
+    creature: &Animation,
+    step: Step,
+    truth: usize,
+) -> (auto::AutoRun, auto::AutoRun) {
+    let near = |found: &[usize]| found.iter().any(|&b| b.abs_diff(truth) <= 3);
+    let shipped = run(creature, Descriptor::Strain);
     let without = run_with(
-        &biped,
+        creature,
         Descriptor::Strain,
-        &KernelParams::default().without(Step::HoldEdges),
+        &KernelParams::default().without(step),
     );
     assert!(
         near(&shipped.found.boundaries),
@@ -479,6 +490,18 @@ fn a_nod_after_a_held_bow_begins_where_its_blend_is_half_done() {
         "{:?}",
         without.found.boundaries
     );
+    (shipped, without)
+}
+
+#[test]
+fn a_nod_after_a_held_bow_begins_where_its_blend_is_half_done() {
+    // The wider development side's biped seed 233: its torso bows and holds, then the head
+    // nods. The kernel's boundary lands on the first nod, 4 frames late; the bow's hold
+    // ends where the blend into the nod begins, and the biped's blends between two holds
+    // say how far from a hold a blend's middle lies (docs/method.md, step 13).
+    let biped = development_creature("Biped seed 233,");
+    let nod_begins = where_second_begins(&biped, "torso bows and holds", "head nods");
+    let (shipped, without) = found_only_with(&biped, Step::HoldEdges, nod_begins);
     assert!(shipped.found.moved_from_hold_edges >= 1);
     assert_eq!(without.found.moved_from_hold_edges, 0);
     let truth = biped.boundaries();
@@ -492,38 +515,9 @@ fn an_arm_raised_and_held_then_waved_is_split_where_the_wave_begins() {
     // The development split's biped seed 10: its arm raises and holds (frames 29–63), then
     // waves (64–87), about nearly the same pose. The kernel joins the two (docs/method.md,
     // step 12); the frames' speeds part them.
-    let entry = corpus()
-        .into_iter()
-        .find(|e| e.name.starts_with("Biped seed 10,"))
-        .expect("the corpus has the biped seed 10");
-    let Generator::Creature(config) = entry.generator else {
-        panic!("a creature");
-    };
-    let biped = Animation::new(&config);
-    let labels: Vec<String> = biped.actions().iter().map(|a| a.label.clone()).collect();
-    let held = labels
-        .iter()
-        .position(|l| l == "right arm raises and holds")
-        .expect("the arm raises and holds");
-    assert_eq!(labels[held + 1], "right arm waves");
-    let wave_begins = biped.actions()[held + 1].start;
-    let near = |found: &[usize]| found.iter().any(|&b| b.abs_diff(wave_begins) <= 3);
-    let shipped = run(&biped, Descriptor::Strain);
-    let without = run_with(
-        &biped,
-        Descriptor::Strain,
-        &KernelParams::default().without(Step::HoldOscillation),
-    );
-    assert!(
-        near(&shipped.found.boundaries),
-        "{:?}",
-        shipped.found.boundaries
-    );
-    assert!(
-        !near(&without.found.boundaries),
-        "{:?}",
-        without.found.boundaries
-    );
+    let biped = development_creature("Biped seed 10,");
+    let wave_begins = where_second_begins(&biped, "right arm raises and holds", "right arm waves");
+    let (shipped, without) = found_only_with(&biped, Step::HoldOscillation, wave_begins);
     assert_eq!(shipped.found.split_at_oscillations, 1);
     assert_eq!(without.found.split_at_oscillations, 0);
     let truth = biped.boundaries();
