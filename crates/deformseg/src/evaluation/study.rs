@@ -679,7 +679,7 @@ impl Passes<'_> {
 
     /// `boundaries` after step 10 (the cuts of clips back to back), on the frame vectors of
     /// the pass that found them (the first when `from_first`), and when they are not cuts,
-    /// after steps 11 and 12 ([`Self::on_speeds`]).
+    /// after steps 11–13 ([`Self::on_speeds`]).
     fn with_cuts(
         &self,
         params: &KernelParams,

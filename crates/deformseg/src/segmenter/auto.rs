@@ -233,21 +233,21 @@ impl Measure<'_> {
             }
         }
         let support = found.strengths.clone();
+        // Steps 12 and 13 change the boundaries one after the other; their strengths are
+        // computed once, on the boundaries both leave.
+        let mut boundaries = found.boundaries.clone();
+        let (mut splits, mut moved) = (0, 0);
         if settings.hold_oscillation {
-            let (split, splits) =
-                hold_oscillation::split_holds_from_oscillations(&found.boundaries, speeds);
-            if splits > 0 {
-                found = kernel::with_boundaries(&measured.values, settings, found, split);
-                found.split_at_oscillations = splits;
-            }
+            (boundaries, splits) =
+                hold_oscillation::split_holds_from_oscillations(&boundaries, speeds);
         }
-        if settings.hold_edge_placement && found.boundaries.len() >= 2 {
-            let (placed, moved) =
-                hold_edge_placement::place_beside_holds(&found.boundaries, speeds);
-            if moved > 0 {
-                found = kernel::with_boundaries(&measured.values, settings, found, placed);
-                found.moved_from_hold_edges = moved;
-            }
+        if settings.hold_edge_placement && boundaries.len() >= 2 {
+            (boundaries, moved) = hold_edge_placement::place_beside_holds(&boundaries, speeds);
+        }
+        if splits + moved > 0 {
+            found = kernel::with_boundaries(&measured.values, settings, found, boundaries);
+            found.split_at_oscillations = splits;
+            found.moved_from_hold_edges = moved;
         }
         Ok((found, support))
     }

@@ -146,7 +146,7 @@ pub(super) fn blend_edges(
 }
 
 /// ⌊[`REACH`] × `distance`⌋.
-fn share_of(distance: usize) -> usize {
+pub(super) fn share_of(distance: usize) -> usize {
     (distance as f64 * REACH) as usize
 }
 

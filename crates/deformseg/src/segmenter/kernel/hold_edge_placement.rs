@@ -13,7 +13,7 @@
 //!    first still frame after it (the *fall*); the sequence's rise and fall are their upper
 //!    medians;
 //! 2. a boundary that is not in a hold, nor at a blend between two holds (step 11's), whose
-//!    nearest still frame within [`REACH`] of the way to the boundary before it is the last
+//!    nearest still frame within [`REACH`](super::blend_placement::REACH) of the way to the boundary before it is the last
 //!    of a hold (at least [`SHORTEST_HOLD`] still frames), with no such hold as near after
 //!    it, moves to that frame plus the rise; with a hold after it and none before, to the
 //!    hold's first frame minus the fall. Only motion lies between the boundary and its
@@ -28,13 +28,9 @@
 //! Written here rather than taken from a crate: like steps 11 and 12, it reads a speed
 //! profile (holds and blends), no general algorithm a crate offers.
 
-use super::blend_placement::{MERGE_WITHIN, blend_edges};
+use super::blend_placement::{MERGE_WITHIN, blend_edges, share_of};
 use super::hold_oscillation::{SHORTEST_HOLD, still_speed};
 use super::order_statistics::upper_median;
-
-/// How far a boundary's hold is looked for: this share of the way to either neighbouring
-/// boundary (or to the sequence's end), as step 11 looks for its blend.
-pub const REACH: f64 = super::blend_placement::REACH;
 
 /// What the sequence's blends between two holds measure, in frames.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -72,13 +68,21 @@ struct Blends {
 /// ```
 pub fn place_beside_holds(boundaries: &[usize], speeds: &[f64]) -> (Vec<usize>, usize) {
     let still = still_speed(speeds);
-    let Some(blends) = measure_blends(boundaries, speeds, still) else {
+    // The blend between two holds at each boundary after the first (step 11's), found once:
+    // what the rise is measured on, and the boundaries this step leaves to step 11.
+    let edges: Vec<Option<(usize, usize)>> = (1..boundaries.len())
+        .map(|k| blend_edges(boundaries, k, speeds))
+        .collect();
+    let Some(blends) = measure_blends(edges.iter().flatten(), speeds, still) else {
         return (boundaries.to_vec(), 0);
     };
     let frames = speeds.len();
     let mut placed = boundaries.to_vec();
     let mut moved = 0;
     for k in 1..boundaries.len() {
+        if edges[k - 1].is_some() {
+            continue;
+        }
         let boundary = boundaries[k];
         let after = boundaries.get(k + 1).copied().unwrap_or(frames).min(frames);
         let Some(target) = beside_hold(boundaries, k, speeds, still, blends) else {
@@ -93,18 +97,19 @@ pub fn place_beside_holds(boundaries: &[usize], speeds: &[f64]) -> (Vec<usize>, 
     (placed, moved)
 }
 
-/// The rise, fall and width of the blends between two holds at `boundaries`, if any has a
-/// still frame before it and one after it, however far: one rise measured across other
-/// motion hardly moves the median, and no boundary moves more than a blend width.
-fn measure_blends(boundaries: &[usize], speeds: &[f64], still: f64) -> Option<Blends> {
-    let edges: Vec<(usize, usize)> = (1..boundaries.len())
-        .filter_map(|k| blend_edges(boundaries, k, speeds))
-        .collect();
-    let widths: Vec<usize> = edges.iter().map(|&(starts, ends)| ends - starts).collect();
-    let width = upper_median(&widths)?;
+/// The rise, fall and width of the blends between two holds whose `edges` (first and last
+/// frame) are given, if any has a still frame before it and one after it, however far: one
+/// rise measured across other motion hardly moves the median, and no boundary moves more
+/// than a blend width.
+fn measure_blends<'a>(
+    edges: impl Iterator<Item = &'a (usize, usize)>,
+    speeds: &[f64],
+    still: f64,
+) -> Option<Blends> {
     let is_still = |t: usize| speeds[t] <= still;
-    let (mut rises, mut falls) = (Vec::new(), Vec::new());
-    for &(starts, ends) in &edges {
+    let (mut widths, mut rises, mut falls) = (Vec::new(), Vec::new(), Vec::new());
+    for &(starts, ends) in edges {
+        widths.push(ends - starts);
         let middle = (starts + ends).div_ceil(2);
         if let Some(left) = (0..=starts).rev().find(|&t| is_still(t)) {
             rises.push(middle - left);
@@ -114,14 +119,14 @@ fn measure_blends(boundaries: &[usize], speeds: &[f64], still: f64) -> Option<Bl
         }
     }
     Some(Blends {
-        width,
+        width: upper_median(&widths)?,
         rise: upper_median(&rises)?,
         fall: upper_median(&falls)?,
     })
 }
 
-/// Where boundary `k` of `boundaries` belongs when it has a hold on one side only: the
-/// hold's last frame plus the rise, or its first minus the fall.
+/// Where boundary `k` of `boundaries`, at no blend between two holds, belongs when it has a
+/// hold on one side only: the hold's last frame plus the rise, or its first minus the fall.
 fn beside_hold(
     boundaries: &[usize],
     k: usize,
@@ -137,10 +142,6 @@ fn beside_hold(
     if boundary >= frames || boundary <= before || after <= boundary || is_still(boundary) {
         return None;
     }
-    if blend_edges(boundaries, k, speeds).is_some() {
-        return None;
-    }
-    let reach = |distance: usize| (distance as f64 * REACH) as usize;
     // A hold is a run of SHORTEST_HOLD still frames between the neighbours; the boundary's
     // nearest still frame within reach must be its edge, so that the boundary is reached
     // from the hold by motion alone.
@@ -149,11 +150,11 @@ fn beside_hold(
             && from + SHORTEST_HOLD <= after
             && (from..from + SHORTEST_HOLD).all(is_still)
     };
-    let hold_before = (boundary - reach(boundary - before)..boundary)
+    let hold_before = (boundary - share_of(boundary - before)..boundary)
         .rev()
         .find(|&t| is_still(t))
         .filter(|&last| last + 1 >= SHORTEST_HOLD && held(last + 1 - SHORTEST_HOLD));
-    let hold_after = (boundary + 1..(boundary + reach(after - boundary)).min(frames))
+    let hold_after = (boundary + 1..(boundary + share_of(after - boundary)).min(frames))
         .find(|&t| is_still(t))
         .filter(|&first| held(first));
     match (hold_before, hold_after) {
