@@ -169,8 +169,7 @@ struct Measured {
     /// The shipped second pass alone ([`KernelParams::second_pass`]): its boundaries as
     /// shipped, without step 10 (cuts), without step 11 (blends), without step 12 (holds
     /// beside oscillations) and without step 13 (boundaries beside holds). What strain's
-    /// shipped
-    /// method takes from strain+rotation where its first pass does not stand
+    /// shipped method takes from strain+rotation where its first pass does not stand
     /// ([`KernelParams::rotation_off_rest`]).
     second_pass: [Vec<usize>; 5],
     /// The strengths of [`Self::second_pass`]'s boundaries, row by row, on its kernel: what
@@ -724,8 +723,8 @@ impl Passes<'_> {
 }
 
 /// The shipped second pass alone ([`second_pass_alone`]): whether the first pass stands,
-/// the second's boundaries as shipped, without step 10 and without step 11, and their
-/// strengths on the second pass's kernel.
+/// the second's boundaries as shipped, without step 10, without step 11, without step 12
+/// and without step 13, and their strengths on the second pass's kernel.
 struct SecondPass {
     stands: bool,
     boundaries: [Vec<usize>; 5],
@@ -787,8 +786,8 @@ fn second_pass_alone(
     };
     let boundaries = rows(&second, &without_blends);
     // Step 7's choice between strain and strain+rotation reads their strengths before steps
-    // 12 and 13 (`auto::segment`'s strengths of the same boundaries, on the same kernel); no other
-    // descriptor's are read.
+    // 12 and 13 (`auto::segment`'s strengths of the same boundaries, on the same kernel); no
+    // other descriptor's are read.
     let strengths = if reads_strengths {
         rows(&before_holds(&second), &before_holds(&without_blends))
             .map(|placed| with_boundaries(passes.second, &second, found.clone(), placed).strengths)
