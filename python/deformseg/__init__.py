@@ -171,8 +171,8 @@ def segment(
     (auto only) a penalty per segment in frames or ``"slope"``; ``auto_smoothing`` (auto
     only) the passes by which its first pass smooths each frame over the mesh (0: none);
     ``auto_without`` (auto only) steps to leave out, by the CLI's names (``rigid-parts``,
-    ``rest``, ``second-pass-rotation``, ``strain-when-stronger``, ``cuts``, ``blends``,
-    ``hold-oscillation``, ``hold-edges``; docs/method.md);
+    ``unpaid``, ``rest``, ``second-pass-rotation``, ``strain-when-stronger``, ``cuts``,
+    ``blends``, ``hold-oscillation``, ``hold-edges``; docs/method.md);
     ``theta1`` a number in (0, 1] or ``"auto"``;
     ``descriptor`` strain, rotation or strain+rotation (unset: strain, and with method auto
     rotation for a mesh of rigid parts, whose strain sees only seams, and strain+rotation for

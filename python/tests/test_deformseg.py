@@ -248,7 +248,7 @@ def test_bad_options_and_files_raise_with_the_cli_s_messages(tmp_path: Path) -> 
         deformseg.segment(vertices, faces, auto_smoothing=2)
     with pytest.raises(ValueError, match="auto_without is method 'auto''s"):
         deformseg.segment(vertices, faces, auto_without=["rest"])
-    with pytest.raises(ValueError, match="auto_without: expected one of rigid-parts, rest, second"):
+    with pytest.raises(ValueError, match="auto_without: expected one of rigid-parts, unpaid, rest, second"):
         deformseg.segment(vertices, faces, method="auto", auto_without=["fold"])
     with pytest.raises(ValueError, match="reference frame 99"):
         deformseg.segment(vertices, faces, reference=99)

@@ -382,7 +382,9 @@ pub struct SegmenterArgs {
     #[arg(long, value_name = "PASSES")]
     pub auto_smoothing: Option<usize>,
     /// --method auto: leave out these steps (comma-separated; docs/method.md numbers them):
-    /// rigid-parts (a mesh of rigid parts segmented on the rotation, step 0), rest
+    /// rigid-parts (a mesh of rigid parts segmented on the rotation, step 0), unpaid
+    /// (boundaries that do not pay the penalty per segment once transitions are folded
+    /// dropped, step 5), rest
     /// (boundaries moved to a face's rest, step 6), second-pass-rotation (strain and rotation
     /// for the second pass; strain alone without it, step 7), strain-when-stronger (that
     /// second pass's boundaries on strain alone kept when they are the stronger, step 7),

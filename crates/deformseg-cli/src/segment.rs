@@ -361,6 +361,13 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
                 a.smoothing_passes
             );
         }
+        if a.dropped_unpaid > 0 {
+            out += &format!(
+                "{} dropped after the transitions were folded, for not paying the penalty per \
+                 segment\n",
+                counted(a.dropped_unpaid, "boundary", "boundaries")
+            );
+        }
         if a.moved_to_rest > 0 {
             out += &format!(
                 "{} moved to the rest between two deformations (the sequence's boundaries \

@@ -773,6 +773,41 @@ fn a_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named() 
 }
 
 #[test]
+fn boundaries_that_do_not_pay_the_penalty_are_said_to_be_dropped() {
+    let test = "boundaries_that_do_not_pay_the_penalty_are_said_to_be_dropped";
+    let robot = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/gltf/RobotExpressive.glb");
+    if !robot.is_file() {
+        let why = format!(
+            "{} is absent (a fresh clone has no ../shared)",
+            robot.display()
+        );
+        common::skipped(test, &why);
+        return;
+    }
+    // RobotExpressive's 14 clips back to back: folding their short segments leaves
+    // boundaries between stretches alike, which step 5 drops.
+    let robot = robot.to_str().unwrap();
+    let json = auto_json(robot, &[]);
+    assert_eq!(json["auto"]["unpaid_boundaries"], true);
+    let dropped = json["auto"]["dropped_unpaid"].as_u64().unwrap();
+    assert!(dropped > 0, "{}", json["auto"]);
+    let output = deformseg(&["segment", robot, "--method", "auto"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let noun = if dropped == 1 {
+        "boundary"
+    } else {
+        "boundaries"
+    };
+    let said = format!("{dropped} {noun} dropped after the transitions were folded");
+    assert!(stdout(&output).contains(&said), "{}", stdout(&output));
+    let json = auto_json(robot, &["--auto-without", "unpaid"]);
+    assert_eq!(json["auto"]["unpaid_boundaries"], false);
+    assert_eq!(json["auto"]["dropped_unpaid"], 0);
+    assert_eq!(json["auto"]["without"], serde_json::json!(["unpaid"]));
+}
+
+#[test]
 fn automatic_method_json_carries_strengths_and_its_choices() {
     let dir = demo_folder(3);
     let folder = dir.path().join("creature");
@@ -1014,7 +1049,7 @@ fn auto_without_leaves_out_the_steps_it_names_and_refuses_others() {
     assert_eq!(output.status.code(), Some(2));
     assert_fails_with(
         &output,
-        "expected one of rigid-parts, rest, second-pass-rotation",
+        "expected one of rigid-parts, unpaid, rest, second-pass-rotation",
     );
     let output = deformseg(&["segment", folder, "--auto-without", "rest"]);
     assert_eq!(output.status.code(), Some(2));

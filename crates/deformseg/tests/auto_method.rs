@@ -273,6 +273,50 @@ fn crossfaded_characters_switch_to_descriptors() {
     assert_eq!(found.embedding, Embedding::Descriptors);
 }
 
+/// Regression (session 31): RobotExpressive's Dance, a clip of several quick moves, was cut
+/// inside in most clip orders: the optimum gave a move a short segment of its own, step 5
+/// folded it into one boundary at its middle, and that boundary, between two stretches of
+/// the dance alike, cost less to remove than β. Dropped for not paying β, it leaves the clip
+/// whole (development split, the robot's order of seed 1).
+#[test]
+fn a_quick_move_inside_a_dance_is_no_boundary() {
+    let test = "a_quick_move_inside_a_dance_is_no_boundary";
+    let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
+        return;
+    };
+    let robot = Crossfade::open(&path, &CrossfadeConfig::default(), &[]).unwrap();
+    let truth = robot.boundaries();
+    let dance = robot
+        .clip_names()
+        .iter()
+        .position(|name| name == "Dance")
+        .expect("RobotExpressive has a Dance");
+    let (start, end) = (truth[dance], truth[dance + 1]);
+    let inside = |found: &[usize]| {
+        found
+            .iter()
+            .filter(|&&b| b > start + 3 && b + 3 < end)
+            .count()
+    };
+    let shipped = run(&robot, Descriptor::Strain);
+    let without = run_with(
+        &robot,
+        Descriptor::Strain,
+        &KernelParams::default().without(Step::Unpaid),
+    );
+    assert!(shipped.found.dropped_unpaid >= 1);
+    assert_eq!(without.found.dropped_unpaid, 0);
+    assert!(
+        inside(&shipped.found.boundaries) < inside(&without.found.boundaries),
+        "Dance {start}..{end}: {:?} against {:?}",
+        shipped.found.boundaries,
+        without.found.boundaries
+    );
+    let frames = robot.frame_count();
+    let f1 = |found: &[usize]| score(found, &truth, frames, 3).f1;
+    assert!(f1(&shipped.found.boundaries) > f1(&without.found.boundaries));
+}
+
 /// Regression (session 25): Fox crossfaded as walk, run, then survey, whose survey returns
 /// to a pose like the reference again and again after a walk and a run that never do, was
 /// taken for a face on the survey's boundaries (six of seven at rest) and cut at every look

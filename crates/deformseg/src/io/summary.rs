@@ -125,6 +125,12 @@ pub struct AutoParameters {
     pub decimation: usize,
     /// Frames per chunk of a long sequence segmented chunk by chunk (0: whole).
     pub chunk_frames: usize,
+    /// Whether, after the transitions were folded, boundaries that do not pay the
+    /// per-segment penalty were to be dropped.
+    pub unpaid_boundaries: bool,
+    /// How many were so dropped, in the pass whose boundaries these are (0: none, or the
+    /// slope heuristic chose the number of segments).
+    pub dropped_unpaid: usize,
     /// Whether boundaries that pass through rest were to be moved to it.
     pub rest_placement: bool,
     /// How many boundaries were moved to the rest near them, or merged with a neighbour at
@@ -267,6 +273,8 @@ impl Summary {
             min_length: kernel.min_length,
             decimation: found.decimation,
             chunk_frames: found.chunk_frames,
+            unpaid_boundaries: kernel.unpaid_boundaries,
+            dropped_unpaid: found.dropped_unpaid,
             rest_placement: kernel.rest_placement,
             moved_to_rest: found.moved_to_rest,
             clips_back_to_back: found.clips_back_to_back,

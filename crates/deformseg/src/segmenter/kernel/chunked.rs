@@ -20,6 +20,7 @@ use rayon::prelude::*;
 use super::gram::{KernelKind, into_kernel, median_distance};
 use super::rest_placement::{Part, pass_through_rest_in_parts};
 use super::slope_heuristic::Selection;
+use super::unpaid_boundaries::{Paid, drop_unpaid};
 use super::{
     KernelParams, KernelSegmentation, penalised_starts, placed_at_rest, rows, strengths, transition,
 };
@@ -62,15 +63,23 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
     raw.sort_unstable();
     raw.dedup();
     // Transitions are folded on the whole sequence, against its own median segment.
+    let folded = transition::collapse(&raw, frames, params.transition_ratio);
+    let paid = paid(&embedded, folded, length, params, bandwidth, beta);
     let (boundaries, moved_to_rest, through_rest) = placed_at_rest(
-        transition::collapse(&raw, frames, params.transition_ratio),
+        paid.boundaries.clone(),
         sizes.as_deref(),
         params.rest_placement,
     );
-    let strengths = (1..boundaries.len())
-        .into_par_iter()
-        .map(|i| local_strength(&embedded, &boundaries, i, length, params, bandwidth))
-        .collect();
+    // The strengths measured on the way hold unless a boundary moved to rest.
+    let strengths = if boundaries == paid.boundaries {
+        paid.strengths
+    } else {
+        (1..boundaries.len())
+            .into_par_iter()
+            .map(|i| local_strength(&embedded, &boundaries, i, length, params, bandwidth))
+            .collect()
+    };
+    let dropped_unpaid = paid.dropped;
     KernelSegmentation {
         selection: Selection {
             segments: boundaries.len(),
@@ -90,7 +99,26 @@ pub fn segment(normalised: &StrainMatrix, params: &KernelParams, beta: f64) -> K
         moved_to_blend_middles: 0,
         split_at_oscillations: 0,
         moved_from_hold_edges: 0,
+        dropped_unpaid,
     }
+}
+
+/// `folded` without the boundaries that do not pay β, each measured on its neighbouring
+/// segments cut to `length / 2` frames ([`local_strength`]), when `params` ask for it
+/// ([`super::unpaid_boundaries`]; otherwise a bar of 0 drops nothing), with the strengths
+/// of those left.
+fn paid(
+    embedded: &StrainMatrix,
+    folded: Vec<usize>,
+    length: usize,
+    params: &KernelParams,
+    bandwidth: f64,
+    beta: f64,
+) -> Paid {
+    let bar = if params.unpaid_boundaries { beta } else { 0.0 };
+    drop_unpaid(folded, bar, |boundaries, i| {
+        local_strength(embedded, boundaries, i, length, params, bandwidth)
+    })
 }
 
 /// Chunks segmented by [`sampled_through_rest`] at most.
@@ -123,11 +151,11 @@ pub fn sampled_through_rest(normalised: &StrainMatrix, params: &KernelParams, be
             let local: Vec<usize> = std::iter::once(0)
                 .chain(found.iter().map(|b| b - start))
                 .collect();
-            let folded = transition::collapse(&local, end - start, params.transition_ratio)
-                .into_iter()
-                .map(|b| b + start)
-                .collect();
-            (folded, end)
+            let folded = transition::collapse(&local, end - start, params.transition_ratio);
+            let chunk_frames = rows(&embedded, start..end);
+            let paid = paid(&chunk_frames, folded, length, params, bandwidth, beta);
+            let boundaries = paid.boundaries.into_iter().map(|b| b + start).collect();
+            (boundaries, end)
         })
         .collect();
     let parts: Vec<Part> = parts

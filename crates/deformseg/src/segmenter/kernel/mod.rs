@@ -8,7 +8,8 @@
 //! 3. K chosen by a per-segment penalty learned once on a labelled corpus, or by the slope
 //!    heuristic ([`penalty`], [`slope_heuristic`]);
 //! 4. short segments between two others taken for transitions and folded into one boundary
-//!    at their middle ([`transition`]);
+//!    at their middle ([`transition`]), then the boundaries that no longer pay the
+//!    per-segment penalty dropped, the weakest first ([`unpaid_boundaries`]);
 //! 5. in a sequence whose boundaries pass through rest (a face's expressions), each boundary
 //!    moved to the least-deformed frame near it ([`rest_placement`]);
 //! 6. any other sequence (a creature's actions, a character's clips) segmented again, steps
@@ -28,11 +29,10 @@
 //!    ([`hold_edge_placement`]; all three applied by [`crate::segmenter::auto`], which reads
 //!    the frames, through [`with_boundaries`]).
 //!
-//! The steps that are switches (the rigid parts' rotation, the moves to rest, the second
-//! pass's rotation and its choice of strain alone when that is stronger
-//! ([`descriptor_choice`]), the cuts, the blends' middles, the holds beside oscillations,
-//! the boundaries beside holds)
-//! can be left out by name ([`steps`]).
+//! The steps that are switches (the rigid parts' rotation, the drop of unpaid boundaries,
+//! the moves to rest, the second pass's rotation and its choice of strain alone when that
+//! is stronger ([`descriptor_choice`]), the cuts, the blends' middles, the holds beside
+//! oscillations, the boundaries beside holds) can be left out by name ([`steps`]).
 //!
 //! Sequences longer than [`KernelParams::dp_frames`] are segmented chunk by chunk on every
 //! frame when the penalty is per segment ([`chunked`]); with the slope heuristic, which
@@ -59,6 +59,7 @@ pub mod rest_placement;
 pub mod slope_heuristic;
 pub mod steps;
 pub mod transition;
+pub mod unpaid_boundaries;
 
 use crate::descriptor::Descriptor;
 use crate::descriptor::strain::StrainMatrix;
@@ -76,6 +77,7 @@ use penalty::{
 use penalty_features::PenaltyFeatures;
 use rayon::prelude::*;
 use slope_heuristic::Selection;
+use unpaid_boundaries::{Paid, drop_unpaid};
 
 /// The kernel segmenter's settings; the defaults are those `--method auto` ships, chosen on
 /// the development split of the corpus (docs/results.md).
@@ -99,6 +101,11 @@ pub struct KernelParams {
     /// A segment shorter than this × the median segment length, between two others, is a
     /// transition, folded into one boundary at its middle ([`transition`]); 0 keeps all.
     pub transition_ratio: f64,
+    /// Whether, after the transitions are folded, boundaries whose strength is below the
+    /// per-segment penalty β are dropped, the weakest first ([`unpaid_boundaries`]): a
+    /// folded transition's boundary between two segments alike is one the penalty would not
+    /// have bought.
+    pub unpaid_boundaries: bool,
     /// Whether boundaries that pass through rest are moved to it ([`rest_placement`]).
     pub rest_placement: bool,
     /// How a sequence whose boundaries, found with [`Self::embedding`], do not pass through
@@ -222,6 +229,7 @@ impl KernelParams {
             blend_placement: true,
             hold_oscillation: true,
             hold_edge_placement: true,
+            unpaid_boundaries: true,
         }
     }
 
@@ -372,6 +380,10 @@ pub struct KernelSegmentation {
     /// Boundaries placed from the edge of the hold beside them ([`hold_edge_placement`],
     /// [`KernelParams::hold_edge_placement`]); 0 when the step is off or moved none.
     pub moved_from_hold_edges: usize,
+    /// Boundaries dropped after step 5 for not paying the per-segment penalty
+    /// ([`unpaid_boundaries`], [`KernelParams::unpaid_boundaries`]); 0 when the step is off
+    /// or dropped none.
+    pub dropped_unpaid: usize,
 }
 
 /// Segments the normalised frame vectors (M frames × N values, M ≥ 1) with `params`.
@@ -568,8 +580,9 @@ impl KernelTable {
     }
 
     /// Every segmentation a per-segment penalty can give, with the stretch of β that gives
-    /// it ([`penalty_path`]), short segments folded at `transition_ratio`: what a penalty is
-    /// learned from.
+    /// it ([`penalty_path`]), short segments folded at `transition_ratio` and the boundaries
+    /// that do not pay a β inside the stretch dropped ([`unpaid_boundaries`]): what a
+    /// penalty is learned from.
     pub fn penalised_path(
         &self,
         normalised: &StrainMatrix,
@@ -580,19 +593,29 @@ impl KernelTable {
         penalty_path(&costs)
             .into_iter()
             .map(|step| {
+                // A β inside the stretch: the boundaries that do not pay it are dropped
+                // after the transitions are folded, as the method does with its own β.
+                let inside = if step.high.is_finite() {
+                    0.5 * (step.low + step.high)
+                } else {
+                    2.0 * step.low + 1.0
+                };
                 let boundaries = if self.decimation == 1 {
                     let folded = transition::collapse(
                         &self.partitions.boundaries(step.segments),
                         self.kernel.size(),
                         transition_ratio,
                     );
-                    placed_at_rest(folded, self.sizes.as_deref(), self.params.rest_placement).0
-                } else {
-                    let inside = if step.high.is_finite() {
-                        0.5 * (step.low + step.high)
+                    let paid = if self.params.unpaid_boundaries {
+                        drop_unpaid(folded, inside, |boundaries, i| {
+                            strength_of(&self.kernel, boundaries, i)
+                        })
+                        .boundaries
                     } else {
-                        2.0 * step.low + 1.0
+                        folded
                     };
+                    placed_at_rest(paid, self.sizes.as_deref(), self.params.rest_placement).0
+                } else {
                     self.segmentation_with(
                         normalised,
                         Penalty::PerSegment(inside),
@@ -651,18 +674,17 @@ impl KernelTable {
             bandwidth: self.bandwidth,
             max_segments: self.partitions.max_segments(),
             selection,
+            penalty,
         };
         if decimation == 1 {
             return optimum.finished(starts, params, sizes, transition_ratio, place);
         }
-        let coarse = transition::collapse(&starts, self.kernel.size(), transition_ratio);
+        let folded = transition::collapse(&starts, self.kernel.size(), transition_ratio);
+        let paid = optimum.paid(folded, params, decimation);
         // On every r-th frame, boundaries are placed at rest after they are refined (the
-        // strengths are those of the coarse ones).
-        let strengths = strengths(&self.kernel, &coarse)
-            .into_iter()
-            .map(|s| s * decimation as f64)
-            .collect();
-        let full: Vec<usize> = coarse.iter().map(|&b| b * decimation).collect();
+        // strengths are those of the coarse ones, r frames a frame).
+        let (strengths, dropped_unpaid) = (paid.strengths, paid.dropped);
+        let full: Vec<usize> = paid.boundaries.iter().map(|&b| b * decimation).collect();
         let embedded = params.embedding.view(normalised);
         let refined = refine::refine(&embedded, &full, decimation, params, self.bandwidth);
         let (boundaries, moved_to_rest, through_rest) = placed_at_rest(refined, sizes, place);
@@ -672,6 +694,7 @@ impl KernelTable {
             decimation,
             moved_to_rest,
             through_rest,
+            dropped_unpaid,
             ..optimum.segmentation(params.embedding)
         }
     }
@@ -684,6 +707,8 @@ struct Optimum<'a> {
     /// K_max the partition was allowed.
     max_segments: usize,
     selection: Selection,
+    /// The penalty that chose the partition.
+    penalty: Penalty,
 }
 
 impl Optimum<'_> {
@@ -699,14 +724,38 @@ impl Optimum<'_> {
         place: bool,
     ) -> KernelSegmentation {
         let folded = transition::collapse(&starts, self.kernel.size(), transition_ratio);
-        let (boundaries, moved_to_rest, through_rest) = placed_at_rest(folded, sizes, place);
+        let paid = self.paid(folded, params, 1);
+        let (boundaries, moved_to_rest, through_rest) =
+            placed_at_rest(paid.boundaries.clone(), sizes, place);
+        // The strengths measured on the way hold unless a boundary moved to rest.
+        let strengths = if boundaries == paid.boundaries {
+            paid.strengths
+        } else {
+            strengths(self.kernel, &boundaries)
+        };
         KernelSegmentation {
-            strengths: strengths(self.kernel, &boundaries),
+            strengths,
             boundaries,
             moved_to_rest,
             through_rest,
+            dropped_unpaid: paid.dropped,
             ..self.segmentation(params.embedding)
         }
+    }
+
+    /// `folded` without the boundaries that do not pay the per-segment penalty, when
+    /// `params` ask for it ([`unpaid_boundaries`], [`KernelParams::unpaid_boundaries`]), with
+    /// the strengths of those left; the slope heuristic has no per-segment penalty to pay
+    /// (nothing is dropped: a bar of 0). On every `decimation`-th frame a strength counts
+    /// `decimation` frames a frame, as the costs do when β chooses K ([`choose`]).
+    fn paid(&self, folded: Vec<usize>, params: &KernelParams, decimation: usize) -> Paid {
+        let bar = match self.penalty {
+            Penalty::PerSegment(beta) if params.unpaid_boundaries => beta,
+            _ => 0.0,
+        };
+        drop_unpaid(folded, bar, |boundaries, i| {
+            strength_of(self.kernel, boundaries, i) * decimation as f64
+        })
     }
 
     /// Everything but the boundaries, strengths and placement at rest.
@@ -727,6 +776,7 @@ impl Optimum<'_> {
             moved_to_blend_middles: 0,
             split_at_oscillations: 0,
             moved_from_hold_edges: 0,
+            dropped_unpaid: 0,
         }
     }
 }
@@ -757,6 +807,7 @@ fn penalised_whole(
             segments: starts.len(),
             constants: (beta, 0.0),
         },
+        penalty: Penalty::PerSegment(beta),
     };
     let place = params.rest_placement;
     optimum.finished(
@@ -828,15 +879,17 @@ pub(crate) fn rows(values: &StrainMatrix, which: impl Iterator<Item = usize>) ->
 /// C(a, c) − C(a, b) − C(b, c) for each boundary b after the first, a and c its neighbours
 /// (c = M after the last).
 pub(crate) fn strengths(kernel: &SquareMatrix, boundaries: &[usize]) -> Vec<f64> {
-    let frames = kernel.size();
     (1..boundaries.len())
-        .map(|i| {
-            let (a, b) = (boundaries[i - 1], boundaries[i]);
-            let c = boundaries.get(i + 1).copied().unwrap_or(frames);
-            let joined = segment_cost(kernel, a, c);
-            (joined - segment_cost(kernel, a, b) - segment_cost(kernel, b, c)).max(0.0)
-        })
+        .map(|i| strength_of(kernel, boundaries, i))
         .collect()
+}
+
+/// [`strengths`] of boundary `i ≥ 1` alone.
+fn strength_of(kernel: &SquareMatrix, boundaries: &[usize], i: usize) -> f64 {
+    let (a, b) = (boundaries[i - 1], boundaries[i]);
+    let c = boundaries.get(i + 1).copied().unwrap_or(kernel.size());
+    let joined = segment_cost(kernel, a, c);
+    (joined - segment_cost(kernel, a, b) - segment_cost(kernel, b, c)).max(0.0)
 }
 
 #[cfg(test)]

@@ -17,6 +17,9 @@ pub enum Step {
     /// Step 0: a mesh of rigid parts, asked for strain by default, is segmented on the
     /// rotation descriptor ([`KernelParams::rotation_for_rigid_parts`]).
     RigidParts,
+    /// Step 5's second half: after the transitions are folded, boundaries that do not pay
+    /// the per-segment penalty are dropped ([`KernelParams::unpaid_boundaries`]).
+    Unpaid,
     /// Step 6: boundaries that pass through rest move to it
     /// ([`KernelParams::rest_placement`]). The test of rest, which chooses the pass, stays.
     Rest,
@@ -44,8 +47,9 @@ pub enum Step {
 
 impl Step {
     /// Every step, in the order the method takes them.
-    pub const ALL: [Step; 8] = [
+    pub const ALL: [Step; 9] = [
         Step::RigidParts,
+        Step::Unpaid,
         Step::Rest,
         Step::SecondPassRotation,
         Step::StrainWhenStronger,
@@ -59,6 +63,7 @@ impl Step {
     pub fn name(self) -> &'static str {
         match self {
             Step::RigidParts => "rigid-parts",
+            Step::Unpaid => "unpaid",
             Step::Rest => "rest",
             Step::SecondPassRotation => "second-pass-rotation",
             Step::StrainWhenStronger => "strain-when-stronger",
@@ -88,8 +93,8 @@ impl Step {
     /// assert_eq!(Step::named("rest"), Ok(Step::Rest));
     /// assert_eq!(
     ///     Step::named("fold").unwrap_err(),
-    ///     "expected one of rigid-parts, rest, second-pass-rotation, strain-when-stronger, cuts, \
-    ///      blends, hold-oscillation, hold-edges, got \"fold\""
+    ///     "expected one of rigid-parts, unpaid, rest, second-pass-rotation, \
+    ///      strain-when-stronger, cuts, blends, hold-oscillation, hold-edges, got \"fold\""
     /// );
     /// ```
     pub fn named(name: &str) -> Result<Step, String> {
@@ -140,6 +145,7 @@ impl KernelParams {
     fn switch(&mut self, step: Step) -> &mut bool {
         match step {
             Step::RigidParts => &mut self.rotation_for_rigid_parts,
+            Step::Unpaid => &mut self.unpaid_boundaries,
             Step::Rest => &mut self.rest_placement,
             Step::SecondPassRotation => &mut self.rotation_off_rest,
             Step::StrainWhenStronger => &mut self.strain_when_stronger,
