@@ -128,9 +128,45 @@ fn without_holds_index() -> usize {
 }
 
 /// The index of the shipped configuration without step 13 (no boundary placed from the edge
-/// of the hold beside it), last.
+/// of the hold beside it).
 fn without_hold_edges_index() -> usize {
     shipped_index() + 6
+}
+
+/// The index of the shipped configuration without step 5's drop (boundaries that do not
+/// pay the penalty kept), last.
+fn without_unpaid_index() -> usize {
+    shipped_index() + 7
+}
+
+/// One embedding's table segmentations at the shipped penalty: with and without placement
+/// at rest, each also keeping the boundaries that do not pay the penalty.
+struct Whole {
+    embedding: Embedding,
+    placed: KernelSegmentation,
+    unplaced: KernelSegmentation,
+    /// `placed`, the boundaries that do not pay the penalty kept (step 5's drop left out).
+    placed_keeping_unpaid: KernelSegmentation,
+    /// `unplaced`, the boundaries that do not pay the penalty kept.
+    unplaced_keeping_unpaid: KernelSegmentation,
+}
+
+impl Whole {
+    /// The segmentations of `table` (of `values`) at `penalty`.
+    fn of(
+        embedding: Embedding,
+        table: &KernelTable,
+        values: &StrainMatrix,
+        penalty: Penalty,
+    ) -> Self {
+        Whole {
+            embedding,
+            placed: table.segmentation(values, penalty),
+            unplaced: table.segmentation_unplaced(values, penalty),
+            placed_keeping_unpaid: table.segmentation_keeping_unpaid(values, penalty, true),
+            unplaced_keeping_unpaid: table.segmentation_keeping_unpaid(values, penalty, false),
+        }
+    }
 }
 
 /// The range of θ1 over which boundaries must persist, (low, high].
@@ -160,22 +196,23 @@ struct Measured {
     /// Boundaries per (embedding, ratio, penalty) ([`kernel_index`]), then the shipped
     /// configuration's, then the shipped configuration's without placement at rest, then
     /// its on one embedding for every sequence, then its without step 10 (cuts), without
-    /// step 11 (blends), without step 12 (holds beside oscillations) and without step 13
-    /// (boundaries beside holds) ([`shipped_runs`]).
+    /// step 11 (blends), without step 12 (holds beside oscillations), without step 13
+    /// (boundaries beside holds) and without step 5's drop (unpaid boundaries kept)
+    /// ([`shipped_runs`]).
     kernel: Vec<Vec<usize>>,
     /// Whether the shipped first pass's boundaries stand (they pass through rest), so that
-    /// no second pass runs ([`first_pass`]).
-    first_pass_stands: bool,
+    /// no second pass runs ([`first_pass`]); and whether they do without step 5's drop.
+    first_pass_stands: [bool; 2],
     /// The shipped second pass alone ([`KernelParams::second_pass`]): its boundaries as
     /// shipped, without step 10 (cuts), without step 11 (blends), without step 12 (holds
-    /// beside oscillations) and without step 13 (boundaries beside holds). What strain's
-    /// shipped method takes from strain+rotation where its first pass does not stand
-    /// ([`KernelParams::rotation_off_rest`]).
-    second_pass: [Vec<usize>; 5],
+    /// beside oscillations), without step 13 (boundaries beside holds) and without step 5's
+    /// drop. What strain's shipped method takes from strain+rotation where its first pass
+    /// does not stand ([`KernelParams::rotation_off_rest`]).
+    second_pass: [Vec<usize>; 6],
     /// The strengths of [`Self::second_pass`]'s boundaries, row by row, on its kernel: what
     /// step 7's choice between strain and strain+rotation compares
     /// ([`crate::segmenter::kernel::descriptor_choice`]).
-    second_pass_strengths: [Vec<f64>; 5],
+    second_pass_strengths: [Vec<f64>; 6],
     /// Per embedding: the sequence's features and its penalised path at the shipped
     /// transition ratio.
     paths: Vec<(PenaltyFeatures, PenalisedPath)>,
@@ -376,10 +413,8 @@ pub fn run_on(
         // supported (step 7's choice): the second pass alone, with or without cuts as the
         // row asks; none on one embedding.
         let turning_or_not = |m: &Measured, index: usize, choosing: bool| {
-            if descriptor != Descriptor::Strain
-                || m.first_pass_stands
-                || index == one_embedding_index()
-            {
+            let stands = m.first_pass_stands[usize::from(index == without_unpaid_index())];
+            if descriptor != Descriptor::Strain || stands || index == one_embedding_index() {
                 return None;
             }
             let both = run_of(m, Descriptor::StrainAndRotation);
@@ -388,6 +423,7 @@ pub fn run_on(
                 i if i == without_blends_index() => 2,
                 i if i == without_holds_index() => 3,
                 i if i == without_hold_edges_index() => 4,
+                i if i == without_unpaid_index() => 5,
                 _ => 0,
             };
             let strain_wins = choosing
@@ -441,6 +477,10 @@ pub fn run_on(
         candidates.push(table(
             "auto, as shipped but no boundary placed from the edge of a hold".into(),
             &|m| shipped_run(m, without_hold_edges_index()),
+        ));
+        candidates.push(table(
+            "auto, as shipped but boundaries that do not pay the penalty kept".into(),
+            &|m| shipped_run(m, without_unpaid_index()),
         ));
         if descriptor == Descriptor::Strain {
             candidates.push(table(
@@ -569,11 +609,7 @@ fn measure(
         }
         if !in_chunks(frames, &shipped_params) {
             let penalty = shipped_params.penalty_on(embedding);
-            whole.push((
-                embedding,
-                table.segmentation(values, penalty),
-                table.segmentation_unplaced(values, penalty),
-            ));
+            whole.push(Whole::of(embedding, &table, values, penalty));
         }
     }
     kernel.extend(shipped_runs(&passes, &shipped_params, &whole));
@@ -722,17 +758,19 @@ impl Passes<'_> {
     }
 }
 
-/// The shipped second pass alone ([`second_pass_alone`]): whether the first pass stands,
-/// the second's boundaries as shipped, without step 10, without step 11, without step 12
-/// and without step 13, and their strengths on the second pass's kernel.
+/// The shipped second pass alone ([`second_pass_alone`]): whether the first pass stands
+/// (as shipped, and without step 5's drop), the second's boundaries as shipped, without
+/// step 10, without step 11, without step 12, without step 13 and without step 5's drop,
+/// and their strengths on the second pass's kernel.
 struct SecondPass {
-    stands: bool,
-    boundaries: [Vec<usize>; 5],
-    strengths: [Vec<f64>; 5],
+    stands: [bool; 2],
+    boundaries: [Vec<usize>; 6],
+    strengths: [Vec<f64>; 6],
 }
 
-/// Whether the shipped first pass stands, and the shipped second pass's boundaries alone
-/// as shipped, without step 10, without step 11, without step 12 and without step 13
+/// Whether the shipped first pass stands (as shipped, and without step 5's drop), and the
+/// shipped second pass's boundaries alone as shipped, without step 10, without step 11,
+/// without step 12, without step 13 and without step 5's drop
 /// ([`Measured::second_pass`]), with their
 /// strengths when `reads_strengths` ([`Measured::second_pass_strengths`]; empty otherwise):
 /// from the tables' `whole` segmentations, or by [`first_pass`] and [`segment`] when the
@@ -740,26 +778,45 @@ struct SecondPass {
 fn second_pass_alone(
     passes: &Passes,
     shipped: &KernelParams,
-    whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
+    whole: &[Whole],
     reads_strengths: bool,
 ) -> SecondPass {
     let Some(second) = shipped.second_pass() else {
         return SecondPass {
-            stands: true,
+            stands: [true; 2],
             boundaries: Default::default(),
             strengths: Default::default(),
         };
     };
-    let of = |embedding: Embedding| whole.iter().find(|w| w.0 == embedding);
-    let (stands, found) = match (of(shipped.embedding), of(second.embedding)) {
-        (Some((_, placed, _)), Some((_, _, again))) => (placed.through_rest, again.clone()),
+    let keeping_unpaid = |params: &KernelParams| KernelParams {
+        unpaid_boundaries: false,
+        ..*params
+    };
+    let of = |embedding: Embedding| whole.iter().find(|w| w.embedding == embedding);
+    let (stands, found, found_keeping_unpaid) = match (of(shipped.embedding), of(second.embedding))
+    {
+        (Some(first), Some(again)) => (
+            [
+                first.placed.through_rest,
+                first.placed_keeping_unpaid.through_rest,
+            ],
+            again.unplaced.clone(),
+            again.unplaced_keeping_unpaid.clone(),
+        ),
         _ => {
             let without_cuts = KernelParams {
                 clips_at_cuts: false,
                 ..second
             };
-            let stands = first_pass(passes.first, shipped).is_ok();
-            (stands, segment(passes.second, &without_cuts))
+            let stands = [
+                first_pass(passes.first, shipped).is_ok(),
+                first_pass(passes.first, &keeping_unpaid(shipped)).is_ok(),
+            ];
+            (
+                stands,
+                segment(passes.second, &without_cuts),
+                segment(passes.second, &keeping_unpaid(&without_cuts)),
+            )
         }
     };
     let without_blends = KernelParams {
@@ -782,6 +839,7 @@ fn second_pass_alone(
             passes.with_cuts(without_blends, &found.boundaries, false),
             passes.with_cuts(&without_holds(second), &found.boundaries, false),
             passes.with_cuts(&without_hold_edges(second), &found.boundaries, false),
+            passes.with_cuts(second, &found_keeping_unpaid.boundaries, false),
         ]
     };
     let boundaries = rows(&second, &without_blends);
@@ -789,8 +847,16 @@ fn second_pass_alone(
     // 12 and 13 (`auto::segment`'s strengths of the same boundaries, on the same kernel); no
     // other descriptor's are read.
     let strengths = if reads_strengths {
-        rows(&before_holds(&second), &before_holds(&without_blends))
-            .map(|placed| with_boundaries(passes.second, &second, found.clone(), placed).strengths)
+        let before = rows(&before_holds(&second), &before_holds(&without_blends));
+        // The last row's boundaries are found keeping the unpaid ones.
+        std::array::from_fn(|row| {
+            let found = if row == 5 {
+                &found_keeping_unpaid
+            } else {
+                &found
+            };
+            with_boundaries(passes.second, &second, found.clone(), before[row].clone()).strengths
+        })
     } else {
         Default::default()
     };
@@ -802,16 +868,11 @@ fn second_pass_alone(
 }
 
 /// The shipped method's boundaries, without placement at rest, on its first embedding for
-/// every sequence, without step 10, without step 11, without step 12 and without step 13
-/// (the last seven rows of [`Measured::kernel`]): composed from the
-/// tables' `whole` segmentations (embedding, placed, unplaced) as `auto::segment` composes
-/// them, or by its two passes themselves ([`Passes::segment`]) when it takes the sequence in
-/// chunks.
-fn shipped_runs(
-    passes: &Passes,
-    shipped: &KernelParams,
-    whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
-) -> [Vec<usize>; 7] {
+/// every sequence, without step 10, without step 11, without step 12, without step 13 and
+/// without step 5's drop (the last eight rows of [`Measured::kernel`]): composed from the
+/// tables' `whole` segmentations as `auto::segment` composes them, or by its two passes
+/// themselves ([`Passes::segment`]) when it takes the sequence in chunks.
+fn shipped_runs(passes: &Passes, shipped: &KernelParams, whole: &[Whole]) -> [Vec<usize>; 8] {
     let one_embedding = KernelParams {
         off_rest: None,
         ..*shipped
@@ -832,6 +893,10 @@ fn shipped_runs(
         hold_edge_placement: false,
         ..*shipped
     };
+    let without_unpaid = KernelParams {
+        unpaid_boundaries: false,
+        ..*shipped
+    };
     if whole.is_empty() {
         let without_rest = KernelParams {
             rest_placement: false,
@@ -845,10 +910,12 @@ fn shipped_runs(
             &without_blends,
             &without_holds,
             &without_hold_edges,
+            &without_unpaid,
         ]
         .map(|params| passes.segment(params));
     }
     let ([placed, unplaced, one], from_first) = composed(shipped, whole);
+    let (kept, kept_from_first) = composed_keeping_unpaid(shipped, whole);
     [
         passes.with_cuts(shipped, &placed, from_first),
         passes.with_cuts(shipped, &unplaced, from_first),
@@ -857,26 +924,21 @@ fn shipped_runs(
         passes.with_cuts(&without_blends, &placed, from_first),
         passes.with_cuts(&without_holds, &placed, from_first),
         passes.with_cuts(&without_hold_edges, &placed, from_first),
+        passes.with_cuts(&without_unpaid, &kept, kept_from_first),
     ]
 }
 
 /// The shipped method's boundaries before step 10 (cuts), without placement at rest, and on
 /// its first embedding for every sequence, composed from the tables' `whole` segmentations;
 /// and whether the first two are the first pass's.
-fn composed(
-    shipped: &KernelParams,
-    whole: &[(Embedding, KernelSegmentation, KernelSegmentation)],
-) -> ([Vec<usize>; 3], bool) {
-    let of = |embedding: Embedding| {
-        whole
-            .iter()
-            .find(|w| w.0 == embedding)
-            .expect("every embedding has its table")
-    };
-    let (_, placed, unplaced) = of(shipped.embedding);
+fn composed(shipped: &KernelParams, whole: &[Whole]) -> ([Vec<usize>; 3], bool) {
+    let of = |embedding: Embedding| embedding_of(whole, embedding);
+    let Whole {
+        placed, unplaced, ..
+    } = of(shipped.embedding);
     match shipped.second_pass() {
         Some(other) if !placed.through_rest => {
-            let (_, _, again) = of(other.embedding);
+            let again = &of(other.embedding).unplaced;
             let rows = [
                 again.boundaries.clone(),
                 again.boundaries.clone(),
@@ -893,6 +955,27 @@ fn composed(
             (rows, true)
         }
     }
+}
+
+/// [`composed`]'s first row keeping the boundaries that do not pay the penalty (step 5's
+/// drop left out), and whether it is the first pass's.
+fn composed_keeping_unpaid(shipped: &KernelParams, whole: &[Whole]) -> (Vec<usize>, bool) {
+    let first = &embedding_of(whole, shipped.embedding).placed_keeping_unpaid;
+    match shipped.second_pass() {
+        Some(other) if !first.through_rest => {
+            let again = &embedding_of(whole, other.embedding).unplaced_keeping_unpaid;
+            (again.boundaries.clone(), false)
+        }
+        _ => (first.boundaries.clone(), true),
+    }
+}
+
+/// The segmentations of `embedding` in `whole`.
+fn embedding_of(whole: &[Whole], embedding: Embedding) -> &Whole {
+    whole
+        .iter()
+        .find(|w| w.embedding == embedding)
+        .expect("every embedding has its table")
 }
 
 /// A sentence on what `--method auto` ships per descriptor ([`KernelParams::for_descriptor`]).
@@ -1168,10 +1251,7 @@ mod tests {
     use crate::synth::{Animation, SynthConfig};
 
     /// The tables' segmentations at the shipped penalty, as [`measure`] keeps them.
-    fn whole(
-        passes: &Passes,
-        shipped: &KernelParams,
-    ) -> Vec<(Embedding, KernelSegmentation, KernelSegmentation)> {
+    fn whole(passes: &Passes, shipped: &KernelParams) -> Vec<Whole> {
         EMBEDDINGS
             .iter()
             .map(|&embedding| {
@@ -1183,12 +1263,7 @@ mod tests {
                         ..*shipped
                     },
                 );
-                let penalty = shipped.penalty_on(embedding);
-                (
-                    embedding,
-                    table.segmentation(values, penalty),
-                    table.segmentation_unplaced(values, penalty),
-                )
+                Whole::of(embedding, &table, values, shipped.penalty_on(embedding))
             })
             .collect()
     }

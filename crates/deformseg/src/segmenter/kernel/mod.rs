@@ -642,7 +642,8 @@ impl KernelTable {
         transition_ratio: f64,
     ) -> KernelSegmentation {
         let place = self.params.rest_placement;
-        self.segmentation_placed(normalised, penalty, transition_ratio, place)
+        let unpaid = self.params.unpaid_boundaries;
+        self.segmentation_placed(normalised, penalty, transition_ratio, place, unpaid)
     }
 
     /// [`Self::segmentation`] with no boundary placed at rest, whatever the parameters: what
@@ -652,21 +653,39 @@ impl KernelTable {
         normalised: &StrainMatrix,
         penalty: Penalty,
     ) -> KernelSegmentation {
-        self.segmentation_placed(normalised, penalty, self.params.transition_ratio, false)
+        let (ratio, unpaid) = (self.params.transition_ratio, self.params.unpaid_boundaries);
+        self.segmentation_placed(normalised, penalty, ratio, false, unpaid)
     }
 
-    /// The segmentation `penalty` chooses, boundaries placed at rest when `place`. (The
-    /// table is of one embedding: it does not switch to [`KernelParams::off_rest`],
-    /// which [`segment`] does.)
+    /// [`Self::segmentation`] keeping the boundaries that do not pay the penalty, whatever the
+    /// parameters, placed at rest when `place`: what the study compares step 5's drop with.
+    pub fn segmentation_keeping_unpaid(
+        &self,
+        normalised: &StrainMatrix,
+        penalty: Penalty,
+        place: bool,
+    ) -> KernelSegmentation {
+        let ratio = self.params.transition_ratio;
+        self.segmentation_placed(normalised, penalty, ratio, place, false)
+    }
+
+    /// The segmentation `penalty` chooses, boundaries placed at rest when `place` and those
+    /// that do not pay the penalty dropped when `unpaid`. (The table is of one embedding: it
+    /// does not switch to [`KernelParams::off_rest`], which [`segment`] does.)
     fn segmentation_placed(
         &self,
         normalised: &StrainMatrix,
         penalty: Penalty,
         transition_ratio: f64,
         place: bool,
+        unpaid: bool,
     ) -> KernelSegmentation {
         let sizes = self.sizes.as_deref();
-        let (params, decimation) = (&self.params, self.decimation);
+        let params = &KernelParams {
+            unpaid_boundaries: unpaid,
+            ..self.params
+        };
+        let decimation = self.decimation;
         let selection = choose(self.partitions.costs(), self.frames, decimation, penalty);
         let starts = self.partitions.boundaries(selection.segments);
         let optimum = Optimum {
