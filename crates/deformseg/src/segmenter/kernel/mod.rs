@@ -1,33 +1,38 @@
-//! Kernel change-point detection with the number of segments chosen by the slope
-//! heuristic: the segmenter behind `--method auto`.
+//! Kernel change-point detection with the number of segments chosen by a learned penalty
+//! or the slope heuristic: the segmenter behind `--method auto`. The steps are numbered as
+//! docs/method.md numbers them ("The automatic method"; step 0, a mesh of rigid parts, is
+//! [`crate::segmenter::auto`]'s):
 //!
-//! 1. The kernel matrix of the normalised frame vectors, as they are or their directions
-//!    ([`embedding`]): Gaussian on their distances (D_f for the vectors as they are) with
-//!    the median heuristic's bandwidth, or linear ([`gram`]);
-//! 2. the optimal partition into K segments for every K ≤ K_max ([`partition`]);
-//! 3. K chosen by a per-segment penalty learned once on a labelled corpus, or by the slope
+//! 1. the frame vectors as they are or their directions ([`embedding`]);
+//! 2. their kernel matrix: Gaussian on their distances (D_f for the vectors as they are)
+//!    with the median heuristic's bandwidth, or linear ([`gram`]);
+//! 3. the optimal partition into K segments for every K ≤ K_max ([`partition`]), or the
+//!    penalised optimum directly ([`penalised_partition`](mod@penalised_partition));
+//! 4. K chosen by a per-segment penalty learned once on a labelled corpus, or by the slope
 //!    heuristic ([`penalty`], [`slope_heuristic`]);
-//! 4. short segments between two others taken for transitions and folded into one boundary
+//! 5. short segments between two others taken for transitions and folded into one boundary
 //!    at their middle ([`transition`]), then the boundaries that no longer pay the
 //!    per-segment penalty dropped, the weakest first ([`unpaid_boundaries`]);
-//! 5. in a sequence whose boundaries pass through rest (a face's expressions), each boundary
+//! 6. in a sequence whose boundaries pass through rest (a face's expressions), each boundary
 //!    moved to the least-deformed frame near it ([`rest_placement`]);
-//! 6. any other sequence (a creature's actions, a character's clips) segmented again, steps
-//!    1–4, on [`KernelParams::off_rest`] (the descriptors themselves, with a penalty of
-//!    their own);
-//! 7. a strength for each boundary: how much the total cost would grow if it were removed
+//! 7. any other sequence (a creature's actions, a character's clips) segmented again, steps
+//!    2–6, on [`KernelParams::off_rest`] (the descriptors themselves, with a penalty of
+//!    their own; strain's or strain and rotation's, [`descriptor_choice`]);
+//! 8. a strength for each boundary: how much the total cost would grow if it were removed
 //!    and its two segments joined, C(a, c) − C(a, b) − C(b, c), in the kernel's units (frames
 //!    for the Gaussian kernel);
-//! 8. a sequence whose boundaries and cuts (frames where the animation jumps) agree, taken
-//!    for clips back to back and given its cuts for boundaries, with their strengths
-//!    ([`cuts`]);
-//! 9. in any other sequence, the second pass's boundaries that lie in a blend between two
-//!    holds moved to its middle, on the frames' speeds ([`blend_placement`]), and each of
-//!    its segments that holds and oscillates split where the oscillation begins or ends
-//!    ([`hold_oscillation`]), then each boundary with a hold on one side only placed as far
-//!    from the hold as the sequence's blends between holds place their middles
-//!    ([`hold_edge_placement`]; all three applied by [`crate::segmenter::auto`], which reads
-//!    the frames, through [`with_boundaries`]).
+//! 9. sequences longer than [`KernelParams::dp_frames`] taken chunk by chunk (below);
+//! 10. a sequence whose boundaries and cuts (frames where the animation jumps) agree, taken
+//!     for clips back to back and given its cuts for boundaries, with their strengths
+//!     ([`cuts`]);
+//! 11. in any other sequence, the second pass's boundaries that lie in a blend between two
+//!     holds moved to its middle, on the frames' speeds ([`blend_placement`]);
+//! 12. each of its segments that holds and oscillates split where the oscillation begins or
+//!     ends ([`hold_oscillation`]);
+//! 13. each boundary with a hold on one side only placed as far from the hold as the
+//!     sequence's blends between holds place their middles ([`hold_edge_placement`]; steps
+//!     11–13 applied by [`crate::segmenter::auto`], which reads the frames, through
+//!     [`with_boundaries`]).
 //!
 //! The steps that are switches (the rigid parts' rotation, the drop of unpaid boundaries,
 //! the moves to rest, the second pass's rotation and its choice of strain alone when that

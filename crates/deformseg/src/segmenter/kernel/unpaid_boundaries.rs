@@ -2,15 +2,15 @@
 //!
 //! The penalised optimum of step 4 minimises Σ (C(segment) + β), so each of its boundaries
 //! pays for itself: removing it alone would save β and cost its strength,
-//! C(a, c) − C(a, b) − C(b, c) ≥ β ([`super::strengths`]). Step 5 then folds each short
-//! segment (a transition) into one boundary at its middle. A boundary so made, and its
-//! neighbours, whose segments changed, need not pay any more: a short stretch that differs
-//! from both sides (a quick move inside a long clip, RobotExpressive's Dance) gets a
-//! boundary between two segments that are alike. Such a boundary is one the penalty would
-//! not have bought, so the weakest boundary whose strength is below β is dropped, the
-//! strengths of its two neighbours are measured again, and so on until every boundary pays
-//! (docs/method.md, step 5). No constant is added: the bar is the penalty the partition was
-//! found with.
+//! C(a, c) − C(a, b) − C(b, c) ≥ β ([`super::KernelSegmentation::strengths`]). Step 5
+//! folds each short segment (a transition) into one boundary at its middle. A boundary so
+//! made, and its neighbours, whose segments changed, need not pay any more: a short
+//! stretch that differs from both sides (a quick move inside a long clip, RobotExpressive's
+//! Dance) gets a boundary between two segments that are alike. Such a boundary is one the
+//! penalty would not have bought, so the weakest boundary whose strength is below β is
+//! dropped, the strengths of its two neighbours are measured again, and so on until every
+//! boundary pays (docs/method.md, step 5). No constant is added: the bar is the penalty the
+//! partition was found with.
 
 use rayon::prelude::*;
 
