@@ -317,6 +317,47 @@ fn a_quick_move_inside_a_dance_is_no_boundary() {
     assert!(f1(&shipped.found.boundaries) > f1(&without.found.boundaries));
 }
 
+/// Step 5's drop on the route of long sequences: the same robot taken in chunks of 300
+/// frames (its 521 frames are short of the shipped 2,000), each boundary's strength measured
+/// on its neighbouring segments cut to half a chunk, drops unpaid boundaries too, and fewer
+/// boundaries are left inside Dance than with the drop left out.
+#[test]
+fn a_sequence_taken_in_chunks_drops_unpaid_boundaries_too() {
+    let test = "a_sequence_taken_in_chunks_drops_unpaid_boundaries_too";
+    let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
+        return;
+    };
+    let robot = Crossfade::open(&path, &CrossfadeConfig::default(), &[]).unwrap();
+    let truth = robot.boundaries();
+    let dance = robot
+        .clip_names()
+        .iter()
+        .position(|name| name == "Dance")
+        .expect("RobotExpressive has a Dance");
+    let (start, end) = (truth[dance], truth[dance + 1]);
+    let inside = |found: &[usize]| {
+        found
+            .iter()
+            .filter(|&&b| b > start + 3 && b + 3 < end)
+            .count()
+    };
+    let chunked = KernelParams {
+        dp_frames: 300,
+        ..KernelParams::default()
+    };
+    let shipped = run_with(&robot, Descriptor::Strain, &chunked);
+    let without = run_with(&robot, Descriptor::Strain, &chunked.without(Step::Unpaid));
+    assert_eq!(shipped.found.chunk_frames, 300);
+    assert!(shipped.found.dropped_unpaid >= 1);
+    assert_eq!(without.found.dropped_unpaid, 0);
+    assert!(
+        inside(&shipped.found.boundaries) < inside(&without.found.boundaries),
+        "Dance {start}..{end}: {:?} against {:?}",
+        shipped.found.boundaries,
+        without.found.boundaries
+    );
+}
+
 /// Regression (session 25): Fox crossfaded as walk, run, then survey, whose survey returns
 /// to a pose like the reference again and again after a walk and a run that never do, was
 /// taken for a face on the survey's boundaries (six of seven at rest) and cut at every look
