@@ -736,20 +736,29 @@ fn auto_json(input: &str, extra: &[&str]) -> serde_json::Value {
     serde_json::from_str(&stdout(&output)).unwrap()
 }
 
+/// The shared RobotExpressive.glb's path, or `None` with `test`'s skip recorded when
+/// `../shared` is absent.
+fn shared_robot(test: &str) -> Option<String> {
+    let robot = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/gltf/RobotExpressive.glb");
+    if robot.is_file() {
+        return Some(robot.to_str().unwrap().to_owned());
+    }
+    let why = format!(
+        "{} is absent (a fresh clone has no ../shared)",
+        robot.display()
+    );
+    common::skipped(test, &why);
+    None
+}
+
 #[test]
 fn a_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named() {
     let test = "a_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named";
-    let robot = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/gltf/RobotExpressive.glb");
-    if !robot.is_file() {
-        let why = format!(
-            "{} is absent (a fresh clone has no ../shared)",
-            robot.display()
-        );
-        common::skipped(test, &why);
+    let Some(robot) = shared_robot(test) else {
         return;
-    }
-    let robot = robot.to_str().unwrap();
+    };
+    let robot = robot.as_str();
     let descriptor_of = |extra: &[&str]| {
         let json = auto_json(robot, extra);
         // `notices` is left out when there is none.
@@ -775,19 +784,12 @@ fn a_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named() 
 #[test]
 fn boundaries_that_do_not_pay_the_penalty_are_said_to_be_dropped() {
     let test = "boundaries_that_do_not_pay_the_penalty_are_said_to_be_dropped";
-    let robot = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/data/gltf/RobotExpressive.glb");
-    if !robot.is_file() {
-        let why = format!(
-            "{} is absent (a fresh clone has no ../shared)",
-            robot.display()
-        );
-        common::skipped(test, &why);
+    let Some(robot) = shared_robot(test) else {
         return;
-    }
+    };
     // RobotExpressive's 14 clips back to back: folding their short segments leaves
     // boundaries between stretches alike, which step 5 drops.
-    let robot = robot.to_str().unwrap();
+    let robot = robot.as_str();
     let json = auto_json(robot, &[]);
     assert_eq!(json["auto"]["unpaid_boundaries"], true);
     let dropped = json["auto"]["dropped_unpaid"].as_u64().unwrap();

@@ -285,34 +285,8 @@ fn a_quick_move_inside_a_dance_is_no_boundary() {
         return;
     };
     let robot = Crossfade::open(&path, &CrossfadeConfig::default(), &[]).unwrap();
-    let truth = robot.boundaries();
-    let dance = robot
-        .clip_names()
-        .iter()
-        .position(|name| name == "Dance")
-        .expect("RobotExpressive has a Dance");
-    let (start, end) = (truth[dance], truth[dance + 1]);
-    let inside = |found: &[usize]| {
-        found
-            .iter()
-            .filter(|&&b| b > start + 3 && b + 3 < end)
-            .count()
-    };
-    let shipped = run(&robot, Descriptor::Strain);
-    let without = run_with(
-        &robot,
-        Descriptor::Strain,
-        &KernelParams::default().without(Step::Unpaid),
-    );
-    assert!(shipped.found.dropped_unpaid >= 1);
-    assert_eq!(without.found.dropped_unpaid, 0);
-    assert!(
-        inside(&shipped.found.boundaries) < inside(&without.found.boundaries),
-        "Dance {start}..{end}: {:?} against {:?}",
-        shipped.found.boundaries,
-        without.found.boundaries
-    );
-    let frames = robot.frame_count();
+    let (shipped, without) = fewer_inside_dance_with_the_drop(&robot, &KernelParams::default());
+    let (truth, frames) = (robot.boundaries(), robot.frame_count());
     let f1 = |found: &[usize]| score(found, &truth, frames, 3).f1;
     assert!(f1(&shipped.found.boundaries) > f1(&without.found.boundaries));
 }
@@ -328,6 +302,21 @@ fn a_sequence_taken_in_chunks_drops_unpaid_boundaries_too() {
         return;
     };
     let robot = Crossfade::open(&path, &CrossfadeConfig::default(), &[]).unwrap();
+    let chunked = KernelParams {
+        dp_frames: 300,
+        ..KernelParams::default()
+    };
+    let (shipped, _) = fewer_inside_dance_with_the_drop(&robot, &chunked);
+    assert_eq!(shipped.found.chunk_frames, 300);
+}
+
+/// `robot`'s runs with `settings` and with step 5's drop left out, after checking that the
+/// first drops a boundary, the second none, and that the first leaves fewer boundaries more
+/// than 3 frames inside Dance.
+fn fewer_inside_dance_with_the_drop(
+    robot: &Crossfade,
+    settings: &KernelParams,
+) -> (auto::AutoRun, auto::AutoRun) {
     let truth = robot.boundaries();
     let dance = robot
         .clip_names()
@@ -341,13 +330,8 @@ fn a_sequence_taken_in_chunks_drops_unpaid_boundaries_too() {
             .filter(|&&b| b > start + 3 && b + 3 < end)
             .count()
     };
-    let chunked = KernelParams {
-        dp_frames: 300,
-        ..KernelParams::default()
-    };
-    let shipped = run_with(&robot, Descriptor::Strain, &chunked);
-    let without = run_with(&robot, Descriptor::Strain, &chunked.without(Step::Unpaid));
-    assert_eq!(shipped.found.chunk_frames, 300);
+    let shipped = run_with(robot, Descriptor::Strain, settings);
+    let without = run_with(robot, Descriptor::Strain, &settings.without(Step::Unpaid));
     assert!(shipped.found.dropped_unpaid >= 1);
     assert_eq!(without.found.dropped_unpaid, 0);
     assert!(
@@ -356,6 +340,7 @@ fn a_sequence_taken_in_chunks_drops_unpaid_boundaries_too() {
         shipped.found.boundaries,
         without.found.boundaries
     );
+    (shipped, without)
 }
 
 /// Regression (session 25): Fox crossfaded as walk, run, then survey, whose survey returns
