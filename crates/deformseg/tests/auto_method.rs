@@ -1066,6 +1066,21 @@ fn a_long_sequence_judged_on_sampled_chunks_is_judged_as_on_all_of_them() {
             segment(&values, &chunks.second_pass().unwrap())
         };
         assert_eq!(segment(&values, &chunks), expected);
+        // Without step 5's drop the sampled chunks measure no strength; the judgement
+        // still agrees with the one on every chunk.
+        let keeping_unpaid = KernelParams {
+            unpaid_boundaries: false,
+            ..directions_only
+        };
+        assert_eq!(segment(&values, &keeping_unpaid).through_rest, is_face);
+        let chunks_keeping_unpaid = KernelParams {
+            unpaid_boundaries: false,
+            ..chunks
+        };
+        assert_eq!(
+            sampled_through_rest(&values, &chunks_keeping_unpaid, 3.0),
+            is_face
+        );
     }
 }
 

@@ -152,9 +152,15 @@ pub fn sampled_through_rest(normalised: &StrainMatrix, params: &KernelParams, be
                 .chain(found.iter().map(|b| b - start))
                 .collect();
             let folded = transition::collapse(&local, end - start, params.transition_ratio);
-            let chunk_frames = rows(&embedded, start..end);
-            let paid = paid(&chunk_frames, folded, length, params, bandwidth, beta);
-            let boundaries = paid.boundaries.into_iter().map(|b| b + start).collect();
+            // Only the boundaries are read here: without step 5's drop, no strength is
+            // measured.
+            let kept = if params.unpaid_boundaries {
+                let chunk_frames = rows(&embedded, start..end);
+                paid(&chunk_frames, folded, length, params, bandwidth, beta).boundaries
+            } else {
+                folded
+            };
+            let boundaries = kept.into_iter().map(|b| b + start).collect();
             (boundaries, end)
         })
         .collect();
