@@ -102,32 +102,40 @@ pub enum Frame {
 }
 
 /// Reads a later frame of a sequence whose first frame, if OBJ, gave `first_faces`. Errors
-/// are those of [`open`].
+/// are those of [`open`]. The file is read into a buffer the thread reuses
+/// ([`crate::io::byte_source::with_file_bytes`]), since a folder holds many such files.
 pub fn open_frame(path: &Path, first_faces: Option<&obj::FaceLines>) -> Result<Frame> {
-    let (bytes, format) = read_with_format(path)?;
-    if let (MeshFormat::Obj, Some(first_faces)) = (format, first_faces) {
-        if let Some(positions) = obj::parse_repeating(&bytes, path, first_faces)? {
-            return Ok(Frame::Repeating(positions));
+    crate::io::byte_source::with_file_bytes(path, |bytes| {
+        let format = format_of(bytes, path)?;
+        if let (MeshFormat::Obj, Some(first_faces)) = (format, first_faces) {
+            if let Some(positions) = obj::parse_repeating(bytes, path, first_faces)? {
+                return Ok(Frame::Repeating(positions));
+            }
         }
-    }
-    format.parse(&bytes, path).map(Frame::Whole)
+        format.parse(bytes, path).map(Frame::Whole)
+    })
 }
 
 /// The bytes of a mesh file and the format [`open`] reads them in.
 fn read_with_format(path: &Path) -> Result<(Vec<u8>, MeshFormat)> {
     let bytes = crate::io::byte_source::read_file(path)?;
-    if let Some(kind) = not_a_mesh(&bytes, path) {
+    let format = format_of(&bytes, path)?;
+    Ok((bytes, format))
+}
+
+/// The format [`open`] reads `bytes` (the contents of `path`) in.
+fn format_of(bytes: &[u8], path: &Path) -> Result<MeshFormat> {
+    if let Some(kind) = not_a_mesh(bytes, path) {
         return Err(crate::error::Error::Unsupported {
             path: path.to_path_buf(),
             message: format!("is {kind}, not a mesh (OBJ, PLY or OFF)"),
         });
     }
-    let format = if bytes.starts_with(b"ply") {
+    Ok(if bytes.starts_with(b"ply") {
         MeshFormat::Ply
     } else {
-        MeshFormat::from_extension(path).unwrap_or_else(|| sniff(&bytes))
-    };
-    Ok((bytes, format))
+        MeshFormat::from_extension(path).unwrap_or_else(|| sniff(bytes))
+    })
 }
 
 /// The kind of a file that is not a mesh, from its first bytes (or an MDD's extension).
