@@ -3,11 +3,13 @@
 //! then a whole folder of frames, read in parallel versus read and parsed in parallel.
 //! Uses horse-gallop when `../shared` is present, else frames of the synthetic creature; and
 //! a Face2-size folder (1,472 small files of 269 triangles, the synthetic creature written by
-//! `write_folder`), where per-file costs (open, close, allocation) weigh most.
+//! `write_folder`), where per-file costs (open, close, allocation) weigh most: there also the
+//! pipeline's own reading alone (each thread's reused buffer, no parse).
 
 use std::path::{Path, PathBuf};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use deformseg::io::byte_source::with_file_bytes;
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::mesh_files::{MeshFiles, list_folder, write_folder};
 use deformseg::io::obj;
@@ -127,6 +129,15 @@ fn parsers(c: &mut Criterion) {
                         .sum::<f64>()
                 })
                 .sum::<f64>()
+        })
+    });
+    // The pipeline's own reading, without the parse: each thread's reused buffer.
+    group.bench_function("with_file_bytes (reused buffers), parallel", |b| {
+        b.iter(|| {
+            files
+                .par_iter()
+                .map(|f| with_file_bytes(f, |bytes| Ok(bytes.len())).unwrap())
+                .sum::<usize>()
         })
     });
     group.bench_function("MeshFiles::open + every frame, parallel", |b| {
