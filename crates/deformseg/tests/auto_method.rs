@@ -259,15 +259,14 @@ fn faces_stay_on_directions_and_creatures_and_characters_switch_to_descriptors()
 #[test]
 fn crossfaded_characters_switch_to_descriptors() {
     let test = "crossfaded_characters_switch_to_descriptors";
-    let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
-        return;
-    };
     // A seed outside both splits of the corpus.
     let config = CrossfadeConfig {
         seed: 2001,
         ..CrossfadeConfig::default()
     };
-    let robot = Crossfade::open(&path, &config, &[]).unwrap();
+    let Some(robot) = crossfaded_robot(test, &config) else {
+        return;
+    };
     let found = run(&robot, Descriptor::Strain).found;
     assert!(!found.through_rest);
     assert_eq!(found.embedding, Embedding::Descriptors);
@@ -281,10 +280,9 @@ fn crossfaded_characters_switch_to_descriptors() {
 #[test]
 fn a_quick_move_inside_a_dance_is_no_boundary() {
     let test = "a_quick_move_inside_a_dance_is_no_boundary";
-    let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
+    let Some(robot) = crossfaded_robot(test, &CrossfadeConfig::default()) else {
         return;
     };
-    let robot = Crossfade::open(&path, &CrossfadeConfig::default(), &[]).unwrap();
     let (shipped, without) = fewer_inside_dance_with_the_drop(&robot, &KernelParams::default());
     let (truth, frames) = (robot.boundaries(), robot.frame_count());
     let f1 = |found: &[usize]| score(found, &truth, frames, 3).f1;
@@ -298,16 +296,22 @@ fn a_quick_move_inside_a_dance_is_no_boundary() {
 #[test]
 fn a_sequence_taken_in_chunks_drops_unpaid_boundaries_too() {
     let test = "a_sequence_taken_in_chunks_drops_unpaid_boundaries_too";
-    let Some(path) = common::shared(test, "gltf/RobotExpressive.glb") else {
+    let Some(robot) = crossfaded_robot(test, &CrossfadeConfig::default()) else {
         return;
     };
-    let robot = Crossfade::open(&path, &CrossfadeConfig::default(), &[]).unwrap();
     let chunked = KernelParams {
         dp_frames: 300,
         ..KernelParams::default()
     };
     let (shipped, _) = fewer_inside_dance_with_the_drop(&robot, &chunked);
     assert_eq!(shipped.found.chunk_frames, 300);
+}
+
+/// The shared RobotExpressive's clips crossfaded as `config` asks, or `None` with `test`'s
+/// skip recorded when `../shared` is absent.
+fn crossfaded_robot(test: &str, config: &CrossfadeConfig) -> Option<Crossfade> {
+    let path = common::shared(test, "gltf/RobotExpressive.glb")?;
+    Some(Crossfade::open(&path, config, &[]).unwrap())
 }
 
 /// `robot`'s runs with `settings` and with step 5's drop left out, after checking that the
