@@ -217,7 +217,11 @@ pub fn normalised_descriptors(
 /// Eq. (1) per kind on descriptors already measured ([`measure_strains`]), in place;
 /// `degenerate_triangles` is left at 0.
 pub fn normalise_descriptors(strains: StrainMatrix, params: &ValidParams) -> NormalisedDescriptors {
-    let rigid_parts = params.descriptor() == Descriptor::Strain && moves_as_rigid_parts(&strains);
+    // One frame strains against nothing but itself (or a rest mesh): not evidence of how
+    // the mesh moves.
+    let rigid_parts = params.descriptor() == Descriptor::Strain
+        && strains.frames() > 1
+        && moves_as_rigid_parts(&strains);
     let (values, sigmas, notices) = normalise_kinds(strains, params.descriptor().kinds(), params);
     NormalisedDescriptors {
         values,
@@ -373,8 +377,19 @@ fn normalise_kinds(
         sigmas.push((kind, sigma));
         notices.extend(notice);
     }
+    if values.frames() == 1 {
+        // One frame has no motion to explain, so what the floor's notices say of rounding
+        // and rigid motion would mislead; the sequence is one segment for want of another
+        // frame.
+        notices = vec![ONE_FRAME_NOTICE.to_owned()];
+    }
     (values, sigmas, notices)
 }
+
+/// The notice of an input of one frame, whatever the method: a glob or a folder that
+/// matched one file is the likely mistake.
+pub const ONE_FRAME_NOTICE: &str =
+    "the input has one frame: there is nothing to compare it with, so it is one segment";
 
 /// The rounding floor, δ and eq. (1) in place on one kind's values.
 fn normalise_kind(
@@ -794,6 +809,50 @@ mod tests {
         assert_eq!(kept.within_segment, over.within_segment);
         assert_eq!(kept.segments, over.segments);
         assert_eq!(kept.rho, over.rho);
+    }
+
+    /// Regression: an input of one frame was one segment with notices of rounding and
+    /// rigid motion ("no deformation … rounding of a rigid motion"), which a single frame
+    /// cannot show. Now one notice says what happened, with every descriptor and reference.
+    #[test]
+    fn one_frame_is_one_segment_with_a_notice_that_says_so() {
+        let creature = creature(&SynthConfig {
+            frames: Some(20),
+            triangles: Some(200),
+            ..SynthConfig::default()
+        })
+        .sequence;
+        let frames = creature.frames();
+        let one =
+            crate::sequence::Sequence::new(creature.topology().clone(), vec![frames[10].clone()])
+                .unwrap();
+        let rest = Reference::Mesh {
+            name: "rest".to_owned(),
+            positions: frames[0].clone(),
+        };
+        for descriptor in [
+            Descriptor::Strain,
+            Descriptor::Rotation,
+            Descriptor::StrainAndRotation,
+        ] {
+            let params = Params {
+                descriptor,
+                ..Params::default()
+            }
+            .validate()
+            .unwrap();
+            for reference in [Reference::Frame(0), rest.clone()] {
+                let analysis = analyse(&one, &reference, &params).unwrap();
+                assert_eq!(analysis.boundaries(), vec![0]);
+                assert_eq!(analysis.notices, vec![ONE_FRAME_NOTICE.to_owned()]);
+            }
+        }
+        // Two frames are a sequence: no such notice.
+        let two = crate::sequence::Sequence::new(creature.topology().clone(), frames[..2].to_vec())
+            .unwrap();
+        let params = Params::default().validate().unwrap();
+        let analysis = analyse(&two, &Reference::Frame(0), &params).unwrap();
+        assert!(analysis.notices.is_empty(), "{:?}", analysis.notices);
     }
 
     /// Regression: a mesh that only rotates rigidly has strains of ≈ 1e-16, δ of ≈ 1e-16,

@@ -386,6 +386,27 @@ fn a_character_at_rest_only_in_its_last_clip_is_not_taken_for_a_face() {
     }
 }
 
+/// Regression: one frame strains by nothing, so it was taken for a mesh of rigid parts and
+/// segmented on the rotation, with notices of rigid parts and rigid motion. Now it is not
+/// switched to the rotation, and is one segment with the one-frame notice alone.
+#[test]
+fn one_frame_is_not_taken_for_a_mesh_of_rigid_parts() {
+    let creature = creature(&SynthConfig {
+        frames: Some(2),
+        triangles: Some(200),
+        ..SynthConfig::default()
+    })
+    .sequence;
+    let one = Sequence::new(creature.topology().clone(), creature.frames()[..1].to_vec()).unwrap();
+    let found = run(&one, Descriptor::Strain);
+    assert_ne!(found.descriptor, Descriptor::Rotation);
+    assert_eq!(found.found.boundaries, vec![0]);
+    assert_eq!(
+        found.notices,
+        vec![deformseg::pipeline::ONE_FRAME_NOTICE.to_owned()]
+    );
+}
+
 #[test]
 fn a_mesh_of_rigid_parts_asked_for_strain_is_segmented_on_the_rotation() {
     let (arms, truth) = common::hinged_arms();
