@@ -231,17 +231,14 @@ fn input_name(inputs: &[PathBuf]) -> String {
 }
 
 fn heatmap_title(name: &str, summary: &Summary, analysis: &Analysis) -> String {
-    let segments = analysis.segments.len();
+    let segments = counted(analysis.segments.len(), "segment", "segments");
     match (&summary.parameters, &summary.auto) {
-        (Some(p), _) => format!(
-            "{name}: θ₁ = {}, ρ = {:.3}, {segments} segments",
-            p.theta1, p.rho
-        ),
+        (Some(p), _) => format!("{name}: θ₁ = {}, ρ = {:.3}, {segments}", p.theta1, p.rho),
         (None, Some(auto)) => format!(
-            "{name}: automatic method on {}, {segments} segments",
+            "{name}: automatic method on {}, {segments}",
             auto.descriptor.name()
         ),
-        (None, None) => format!("{name}: {segments} segments"),
+        (None, None) => format!("{name}: {segments}"),
     }
 }
 
@@ -323,9 +320,9 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
         many => format!("{} files", many.len()),
     };
     let mut out = format!(
-        "{name}: {} frames, {} triangles ({} degenerate), method {}\n",
-        summary.frames,
-        summary.triangles,
+        "{name}: {}, {} ({} degenerate), method {}\n",
+        counted(summary.frames, "frame", "frames"),
+        counted(summary.triangles, "triangle", "triangles"),
         summary.degenerate_triangles,
         summary.method.name()
     );
@@ -337,9 +334,9 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
     }
     if let Some(a) = &summary.auto {
         out += &format!(
-            "{} segments in the kernel's optimum, of at most {} ({} kernel on {}, bandwidth \
-             {:.4}, penalty {})\n",
-            a.chosen_segments,
+            "{} in the kernel's optimum, of at most {} ({} kernel on {}, bandwidth {:.4}, \
+             penalty {})\n",
+            counted(a.chosen_segments, "segment", "segments"),
             a.max_segments,
             a.kernel.name(),
             a.embedding.name(),
@@ -440,8 +437,8 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
     };
     out += &format_table(header, &rows);
     out += &format!(
-        "\n{} segments (frames are 0-based, last inclusive)\n",
-        rows.len()
+        "\n{} (frames are 0-based, last inclusive)\n",
+        counted(rows.len(), "segment", "segments")
     );
     out
 }

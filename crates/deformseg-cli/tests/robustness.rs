@@ -496,3 +496,41 @@ fn binary_ply_errors_name_their_frame_and_an_overflowing_strain_names_the_input(
         stderr(&output)
     );
 }
+
+/// Regression: a folder that held one frame was one segment with a note that it was
+/// "rounding of a rigid motion", and with `--method auto` notes of rigid parts too. Now one
+/// note says the input has one frame, with either method.
+#[test]
+fn a_folder_of_one_frame_is_said_to_be_one_frame() {
+    let (dir, folder) = frames();
+    let single = dir.path().join("single");
+    std::fs::create_dir(&single).unwrap();
+    std::fs::copy(
+        Path::new(&folder).join("creature-0007.obj"),
+        single.join("creature-0007.obj"),
+    )
+    .unwrap();
+    for method in ["paper", "auto"] {
+        let output = deformseg(&["segment", single.to_str().unwrap(), "--method", method]);
+        assert!(output.status.success(), "{}", stderr(&output));
+        let notes: Vec<String> = stderr(&output)
+            .lines()
+            .filter(|line| line.contains("note:"))
+            .map(str::to_owned)
+            .collect();
+        assert_eq!(
+            notes,
+            vec![
+                "deformseg: note: the input has one frame: there is nothing to compare it \
+                 with, so it is one segment"
+                    .to_owned()
+            ],
+            "{method}"
+        );
+        assert!(
+            String::from_utf8_lossy(&output.stdout).contains("\n1 segment (frames"),
+            "{}",
+            String::from_utf8_lossy(&output.stdout)
+        );
+    }
+}
