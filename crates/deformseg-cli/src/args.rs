@@ -53,10 +53,10 @@ pub enum Command {
 #[derive(Debug, clap::Args)]
 pub struct SegmentManyArgs {
     /// Sequences: a folder of sequences (its subfolders of frames and its .pc2, .mdd, .npy,
-    /// .npz, .gltf and .glb files, in natural order; a folder that holds OBJ, PLY or OFF
-    /// frames itself is one sequence), one sequence file, or a list file (.txt or .list: one
-    /// path per line, relative to the list's folder; blank lines and lines starting with #
-    /// are skipped).
+    /// .npz, .gltf and .glb files, in natural order, other subfolders searched the same
+    /// way; a folder that holds OBJ, PLY or OFF frames itself is one sequence), one sequence
+    /// file, or a list file (.txt or .list: one path per line, relative to the list's
+    /// folder; blank lines and lines starting with # are skipped).
     #[arg(required = true, value_name = "LIST_OR_DIR")]
     pub inputs: Vec<PathBuf>,
     /// The JSON Lines file: one line per sequence, `{"input": PATH, "result": {…}}` (the

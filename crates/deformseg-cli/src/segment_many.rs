@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use anyhow::{Context, Result, bail};
+use deformseg::io::input::SEQUENCE_FILE_EXTENSIONS;
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::natural_order::natural_cmp;
 use deformseg::pipeline::Reference;
@@ -24,9 +25,6 @@ use serde_json::json;
 use crate::args::SegmentManyArgs;
 use crate::segment::open_segmentable;
 use crate::usage::usage;
-
-/// Extensions of files that hold a whole sequence.
-const SEQUENCE_FILES: [&str; 6] = ["pc2", "mdd", "npy", "npz", "gltf", "glb"];
 
 pub fn run(args: &SegmentManyArgs) -> Result<()> {
     args.segmenter.refuse_unused_theta1(&args.method)?;
@@ -137,10 +135,25 @@ fn is_list(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("txt") || e.eq_ignore_ascii_case("list"))
 }
 
-/// A folder of frames is one sequence; any other folder holds sequences: its subfolders and
-/// its sequence files, in natural order.
+/// A folder of frames is one sequence; any other folder holds sequences: its sequence files
+/// and its subfolders, in natural order, a subfolder of frames as one sequence and any other
+/// searched the same way (a folder of glTF files beside folders of frames, say). A subfolder
+/// in which nothing is found stays in the list, so that its line says why; a folder reached
+/// again through a link is searched once.
 fn sequences_in(folder: &Path) -> Result<Vec<PathBuf>> {
-    let entries: Vec<PathBuf> = std::fs::read_dir(folder)
+    let mut searched = HashSet::new();
+    Ok(sequences_below(folder, &mut searched)?.unwrap_or_default())
+}
+
+/// [`sequences_in`] of `folder`; `None` when it is in `searched` (canonical paths) already.
+fn sequences_below(folder: &Path, searched: &mut HashSet<PathBuf>) -> Result<Option<Vec<PathBuf>>> {
+    let canonical = folder
+        .canonicalize()
+        .with_context(|| format!("cannot list {}", folder.display()))?;
+    if !searched.insert(canonical) {
+        return Ok(None);
+    }
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(folder)
         .with_context(|| format!("cannot list {}", folder.display()))?
         .map(|entry| entry.map(|e| e.path()))
         .collect::<std::io::Result<_>>()
@@ -149,21 +162,32 @@ fn sequences_in(folder: &Path) -> Result<Vec<PathBuf>> {
         .iter()
         .any(|p| p.is_file() && MeshFormat::from_extension(p).is_some())
     {
-        return Ok(vec![folder.to_path_buf()]);
+        return Ok(Some(vec![folder.to_path_buf()]));
     }
-    let mut sequences: Vec<PathBuf> = entries
-        .into_iter()
-        .filter(|p| {
-            p.is_dir()
-                || p.extension().is_some_and(|e| {
-                    SEQUENCE_FILES
-                        .iter()
-                        .any(|known| e.eq_ignore_ascii_case(known))
-                })
-        })
-        .collect();
-    sequences.sort_by(|a, b| natural_cmp(&a.to_string_lossy(), &b.to_string_lossy()));
-    Ok(sequences)
+    entries.sort_by(|a, b| natural_cmp(&a.to_string_lossy(), &b.to_string_lossy()));
+    let mut sequences = Vec::new();
+    for entry in entries {
+        if entry.is_dir() {
+            match sequences_below(&entry, searched)? {
+                Some(inner) if inner.is_empty() => sequences.push(entry),
+                Some(inner) => sequences.extend(inner),
+                None => {}
+            }
+        } else if is_sequence_file(&entry) {
+            sequences.push(entry);
+        }
+    }
+    Ok(Some(sequences))
+}
+
+/// Whether `path` names a file that holds a whole sequence
+/// ([`SEQUENCE_FILE_EXTENSIONS`]).
+fn is_sequence_file(path: &Path) -> bool {
+    path.extension().is_some_and(|e| {
+        SEQUENCE_FILE_EXTENSIONS
+            .iter()
+            .any(|known| e.eq_ignore_ascii_case(known))
+    })
 }
 
 /// The paths of a list file, relative to its folder.

@@ -161,3 +161,49 @@ fn a_list_file_names_sequences_relative_to_itself() {
     assert!(run.status.success(), "{}", stderr(&run));
     assert_eq!(lines(&output_file).len(), 2);
 }
+
+/// Regression: `segment-many` on a folder whose subfolder held glTF files (as `../shared/data`
+/// holds `gltf/`) took that subfolder for frames and failed it ("no frames found"). Now a
+/// subfolder that holds no frames is searched like the folder itself; one in which nothing is
+/// found still gets its line saying why; a link back up is searched once.
+#[test]
+fn subfolders_without_frames_are_searched_for_sequences() {
+    let dir = tempfile::tempdir().unwrap();
+    sequences(dir.path());
+    let captures = dir.path().join("captures");
+    let clips = captures.join("e-clips");
+    std::fs::create_dir(&clips).unwrap();
+    std::fs::rename(captures.join("c.npz"), clips.join("c.npz")).unwrap();
+    std::fs::rename(captures.join("b"), clips.join("b")).unwrap();
+    std::fs::remove_dir_all(captures.join("d")).unwrap();
+    std::fs::create_dir(captures.join("f-empty")).unwrap();
+    std::os::unix::fs::symlink(&captures, clips.join("up")).unwrap();
+    let output_file = dir.path().join("out.jsonl");
+    let run = deformseg(&[
+        "segment-many",
+        captures.to_str().unwrap(),
+        "--output",
+        output_file.to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(1), "{}", stderr(&run));
+    let mut inputs: Vec<(String, bool)> = lines(&output_file)
+        .iter()
+        .map(|l| {
+            let input = l["input"].as_str().unwrap();
+            let relative = Path::new(input).strip_prefix(&captures).unwrap();
+            (relative.display().to_string(), l.get("error").is_some())
+        })
+        .collect();
+    inputs.sort();
+    let expected = [
+        ("a", false),
+        ("e-clips/b", false),
+        ("e-clips/c.npz", false),
+        ("f-empty", true),
+    ];
+    let expected: Vec<(String, bool)> = expected
+        .iter()
+        .map(|&(name, failed)| (name.to_owned(), failed))
+        .collect();
+    assert_eq!(inputs, expected);
+}

@@ -81,8 +81,8 @@ pub enum Error {
     NoFrames {
         /// The folder or list that was given.
         path: PathBuf,
-        /// What was looked for.
-        hint: &'static str,
+        /// What was looked for, and what is there instead when that helps.
+        hint: String,
     },
     /// A sequence built in memory is inconsistent.
     #[error("invalid sequence: {message}")]

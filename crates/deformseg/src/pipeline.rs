@@ -174,7 +174,7 @@ fn frame_count(source: &dyn FrameSource) -> Result<usize> {
     match source.frame_count() {
         0 => Err(Error::NoFrames {
             path: "<input>".into(),
-            hint: "the sequence is empty",
+            hint: "the sequence is empty".to_owned(),
         }),
         frames => Ok(frames),
     }

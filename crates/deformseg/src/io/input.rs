@@ -108,6 +108,10 @@ impl Input {
     }
 }
 
+/// Extensions (lower case) of the files that hold a whole sequence, as [`detect`] reads them;
+/// OBJ, PLY and OFF files hold one frame each.
+pub const SEQUENCE_FILE_EXTENSIONS: [&str; 6] = ["pc2", "mdd", "npy", "npz", "gltf", "glb"];
+
 /// The format of the single file `path`, from its first bytes, else its extension.
 pub fn detect(path: &Path) -> Result<Format> {
     let mut head = Vec::with_capacity(16);
@@ -165,7 +169,7 @@ pub fn open(inputs: &[PathBuf], options: &InputOptions) -> Result<Input> {
     match inputs {
         [] => Err(Error::NoFrames {
             path: PathBuf::from("<no input>"),
-            hint: "no input given",
+            hint: "no input given".to_owned(),
         }),
         [single] if single.is_dir() => mesh_input(MeshFiles::open(single)?),
         [single] => open_file(single, options),

@@ -7,6 +7,7 @@ use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
+use crate::io::input::SEQUENCE_FILE_EXTENSIONS;
 use crate::io::mesh_file::{self, Frame, MeshFile, MeshFormat};
 use crate::io::natural_order::natural_cmp;
 use crate::io::obj;
@@ -39,7 +40,7 @@ impl MeshFiles {
     pub fn from_files(files: Vec<PathBuf>) -> Result<Self> {
         let first = files.first().ok_or_else(|| Error::NoFrames {
             path: PathBuf::from("<empty list>"),
-            hint: "no files given",
+            hint: "no files given".to_owned(),
         })?;
         let (mesh, first_faces) = mesh_file::open_first(first)?;
         if mesh.triangles.is_empty() {
@@ -131,10 +132,14 @@ pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
         source,
     };
     let mut by_format: Vec<(MeshFormat, Vec<PathBuf>)> = Vec::new();
+    // What else the folder holds that a user might have meant, for the error when it holds
+    // no frames: files of whole sequences, and folders (of frames, perhaps).
+    let mut elsewhere = Elsewhere::default();
     for entry in std::fs::read_dir(folder).map_err(io_error)? {
         let entry = entry.map_err(io_error)?;
         let path = entry.path();
         let Some(format) = MeshFormat::from_extension(&path) else {
+            elsewhere.note(&entry, path);
             continue;
         };
         if !is_file(&entry, &path) {
@@ -149,7 +154,10 @@ pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
         0 => {
             return Err(Error::NoFrames {
                 path: folder.to_path_buf(),
-                hint: "no *.obj, *.ply or *.off files in the folder",
+                hint: format!(
+                    "no *.obj, *.ply or *.off files in the folder{}",
+                    elsewhere.hint()
+                ),
             });
         }
         1 => by_format.pop().expect("one format").1,
@@ -168,6 +176,63 @@ pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
         }
     };
     Ok(in_natural_order(files))
+}
+
+/// Entries of a folder without frames that a user may have meant instead: files that hold a
+/// whole sequence ([`SEQUENCE_FILE_EXTENSIONS`]) and folders.
+#[derive(Debug, Default)]
+struct Elsewhere {
+    sequence_files: Vec<PathBuf>,
+    folders: Vec<PathBuf>,
+}
+
+impl Elsewhere {
+    /// Names shown of each kind, at most.
+    const SHOWN: usize = 3;
+
+    /// Keeps `path` (the path of `entry`) if it is a sequence file or a folder.
+    fn note(&mut self, entry: &std::fs::DirEntry, path: PathBuf) {
+        let sequence = path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| SEQUENCE_FILE_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()));
+        if sequence {
+            self.sequence_files.push(path);
+        } else if is_folder(entry, &path) {
+            self.folders.push(path);
+        }
+    }
+
+    /// "; it holds …: give one of them", or nothing when it holds neither.
+    fn hint(self) -> String {
+        let mut out = String::new();
+        for (paths, what) in [
+            (self.sequence_files, "sequence files"),
+            (self.folders, "folders"),
+        ] {
+            if paths.is_empty() {
+                continue;
+            }
+            let mut names: Vec<String> = paths
+                .iter()
+                .filter_map(|p| p.file_name().map(|n| n.to_string_lossy().into_owned()))
+                .collect();
+            names.sort_by(|a, b| natural_cmp(a, b));
+            let more = names.len().saturating_sub(Self::SHOWN);
+            names.truncate(Self::SHOWN);
+            let tail = if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            };
+            out += &format!(
+                "; it holds {} {what} ({}{tail}): give one of them",
+                paths.len(),
+                names.join(", ")
+            );
+        }
+        out
+    }
 }
 
 /// `files` sorted by [`natural_cmp`] of their paths as text, each converted once: converting
@@ -190,6 +255,15 @@ fn is_file(entry: &std::fs::DirEntry, path: &Path) -> bool {
         Ok(kind) if kind.is_file() => true,
         Ok(kind) if kind.is_dir() => false,
         _ => path.is_file(),
+    }
+}
+
+/// Whether a folder's entry is a folder, or a link to one ([`is_file`]'s counterpart).
+fn is_folder(entry: &std::fs::DirEntry, path: &Path) -> bool {
+    match entry.file_type() {
+        Ok(kind) if kind.is_dir() => true,
+        Ok(kind) if kind.is_file() => false,
+        _ => path.is_dir(),
     }
 }
 
@@ -396,9 +470,32 @@ mod tests {
     #[test]
     fn empty_folder_is_an_error() {
         let dir = folder(&[("readme.txt", "x")]);
-        assert!(matches!(
-            MeshFiles::open(dir.path()).unwrap_err(),
-            Error::NoFrames { .. }
-        ));
+        let error = MeshFiles::open(dir.path()).unwrap_err();
+        assert!(matches!(error, Error::NoFrames { .. }));
+        assert!(
+            error
+                .to_string()
+                .ends_with("(no *.obj, *.ply or *.off files in the folder)"),
+            "{error}"
+        );
+    }
+
+    /// Regression: a folder of glTF files, or of folders of frames (`../shared/data`), was
+    /// refused as having no frames, with no word of what it did hold.
+    #[test]
+    fn a_folder_without_frames_names_the_sequences_it_holds() {
+        let dir = folder(&[("robot.GLB", "x"), ("fox.glb", "x"), ("notes.txt", "x")]);
+        for name in ["take1", "take2", "take3", "take10"] {
+            std::fs::create_dir(dir.path().join(name)).unwrap();
+        }
+        let message = MeshFiles::open(dir.path()).unwrap_err().to_string();
+        assert!(
+            message.ends_with(
+                "(no *.obj, *.ply or *.off files in the folder; it holds 2 sequence files \
+                 (fox.glb, robot.GLB): give one of them; it holds 4 folders (take1, take2, \
+                 take3 and 1 more): give one of them)"
+            ),
+            "{message}"
+        );
     }
 }
