@@ -15,6 +15,7 @@ use std::sync::Mutex;
 use anyhow::{Context, Result, bail};
 use deformseg::io::input::SEQUENCE_FILE_EXTENSIONS;
 use deformseg::io::mesh_file::MeshFormat;
+use deformseg::io::mesh_files::is_hidden;
 use deformseg::io::natural_order::natural_cmp;
 use deformseg::pipeline::Reference;
 use deformseg::progress::Silent;
@@ -139,7 +140,8 @@ fn is_list(path: &Path) -> bool {
 /// and its subfolders, in natural order, a subfolder of frames as one sequence and any other
 /// searched the same way (a folder of glTF files beside folders of frames, say). A subfolder
 /// in which nothing is found stays in the list, so that its line says why; a folder reached
-/// again through a link is searched once.
+/// again through a link is searched once; hidden entries (`.git`, macOS's `._take.glb`) are
+/// passed over, as [`deformseg::io::mesh_files::list_folder`] passes over hidden frames.
 fn sequences_in(folder: &Path) -> Result<Vec<PathBuf>> {
     let mut searched = HashSet::new();
     Ok(sequences_below(folder, &mut searched)?.unwrap_or_default())
@@ -155,6 +157,7 @@ fn sequences_below(folder: &Path, searched: &mut HashSet<PathBuf>) -> Result<Opt
     }
     let mut entries: Vec<PathBuf> = std::fs::read_dir(folder)
         .with_context(|| format!("cannot list {}", folder.display()))?
+        .filter(|entry| entry.as_ref().map_or(true, |e| !is_hidden(&e.file_name())))
         .map(|entry| entry.map(|e| e.path()))
         .collect::<std::io::Result<_>>()
         .with_context(|| format!("cannot list {}", folder.display()))?;

@@ -165,7 +165,8 @@ fn a_list_file_names_sequences_relative_to_itself() {
 /// Regression: `segment-many` on a folder whose subfolder held glTF files (as `../shared/data`
 /// holds `gltf/`) took that subfolder for frames and failed it ("no frames found"). Now a
 /// subfolder that holds no frames is searched like the folder itself; one in which nothing is
-/// found still gets its line saying why; a link back up is searched once.
+/// found still gets its line saying why; a link back up is searched once; hidden entries are
+/// passed over.
 #[test]
 fn subfolders_without_frames_are_searched_for_sequences() {
     let dir = tempfile::tempdir().unwrap();
@@ -178,6 +179,10 @@ fn subfolders_without_frames_are_searched_for_sequences() {
     std::fs::remove_dir_all(captures.join("d")).unwrap();
     std::fs::create_dir(captures.join("f-empty")).unwrap();
     std::os::unix::fs::symlink(&captures, clips.join("up")).unwrap();
+    // Hidden entries are passed over: a repository's .git, macOS's AppleDouble files.
+    std::fs::create_dir_all(captures.join(".git/objects")).unwrap();
+    std::fs::write(captures.join(".git/objects/x.obj"), "not a frame").unwrap();
+    std::fs::write(clips.join("._c.npz"), "\0\u{5}\u{16}\u{7}").unwrap();
     let output_file = dir.path().join("out.jsonl");
     let run = deformseg(&[
         "segment-many",

@@ -124,7 +124,9 @@ fn one_based(triangle: &[u32; 3]) -> [u32; 3] {
 
 /// The mesh files directly inside `folder`, in natural order: those of the one single-mesh
 /// format (OBJ, PLY or OFF, extension in any case) the folder holds. A folder mixing formats
-/// is an error, since which files are frames would be a guess.
+/// is an error, since which files are frames would be a guess. Hidden files (names that
+/// begin with `.`) are not frames, as a shell's `*.obj` does not match them: macOS leaves
+/// `._f1.obj` beside `f1.obj` (its AppleDouble metadata) on drives and shares it copies to.
 pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
     let io_error = |source| Error::Io {
         path: folder.to_path_buf(),
@@ -137,6 +139,9 @@ pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
     let mut elsewhere = Elsewhere::default();
     for entry in std::fs::read_dir(folder).map_err(io_error)? {
         let entry = entry.map_err(io_error)?;
+        if is_hidden(&entry.file_name()) {
+            continue;
+        }
         let path = entry.path();
         let Some(format) = MeshFormat::from_extension(&path) else {
             elsewhere.note(&entry, path);
@@ -258,6 +263,12 @@ fn is_file(entry: &std::fs::DirEntry, path: &Path) -> bool {
     }
 }
 
+/// Whether a folder's entry of this name is hidden: its name begins with `.` (`.DS_Store`,
+/// macOS's `._f1.obj`, `.git`).
+pub fn is_hidden(name: &std::ffi::OsStr) -> bool {
+    name.as_encoded_bytes().first() == Some(&b'.')
+}
+
 /// Whether a folder's entry is a folder, or a link to one ([`is_file`]'s counterpart).
 fn is_folder(entry: &std::fs::DirEntry, path: &Path) -> bool {
     match entry.file_type() {
@@ -371,6 +382,24 @@ mod tests {
         std::fs::create_dir(dir.path().join("sub.obj")).unwrap();
         std::fs::write(dir.path().join("notes.txt"), "x").unwrap();
         assert_eq!(frame_names(dir.path()), vec!["f1.OBJ", "f2.obj", "f10.obj"]);
+    }
+
+    /// Regression: a folder copied from a Mac holds `._f1.obj` (AppleDouble metadata, binary)
+    /// beside `f1.obj`, and reading it as a frame failed the folder.
+    #[test]
+    fn hidden_files_are_not_frames() {
+        let dir = folder(&[
+            ("f1.obj", TRIANGLE),
+            ("._f1.obj", "\0\u{5}\u{16}\u{7}\0\u{2}Mac OS X"),
+            (".f0.obj", TRIANGLE),
+            ("f2.obj", TRIANGLE),
+        ]);
+        assert_eq!(frame_names(dir.path()), vec!["f1.obj", "f2.obj"]);
+        let only_hidden = folder(&[("._f1.obj", "x"), (".DS_Store", "x")]);
+        assert!(matches!(
+            MeshFiles::open(only_hidden.path()).unwrap_err(),
+            Error::NoFrames { .. }
+        ));
     }
 
     #[cfg(unix)]
