@@ -139,10 +139,11 @@ pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
     let mut elsewhere = Elsewhere::default();
     for entry in std::fs::read_dir(folder).map_err(io_error)? {
         let entry = entry.map_err(io_error)?;
-        if is_hidden(&entry.file_name()) {
+        let path = entry.path();
+        // The name borrowed from the path: `DirEntry::file_name` would allocate per entry.
+        if path.file_name().is_some_and(is_hidden) {
             continue;
         }
-        let path = entry.path();
         let Some(format) = MeshFormat::from_extension(&path) else {
             elsewhere.note(&entry, path);
             continue;
