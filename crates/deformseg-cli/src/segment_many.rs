@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use anyhow::{Context, Result, bail};
-use deformseg::io::input::SEQUENCE_FILE_EXTENSIONS;
+use deformseg::io::input::is_sequence_file;
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::mesh_files::is_hidden;
 use deformseg::io::natural_order::natural_cmp;
@@ -181,16 +181,6 @@ fn sequences_below(folder: &Path, searched: &mut HashSet<PathBuf>) -> Result<Opt
         }
     }
     Ok(Some(sequences))
-}
-
-/// Whether `path` names a file that holds a whole sequence
-/// ([`SEQUENCE_FILE_EXTENSIONS`]).
-fn is_sequence_file(path: &Path) -> bool {
-    path.extension().is_some_and(|e| {
-        SEQUENCE_FILE_EXTENSIONS
-            .iter()
-            .any(|known| e.eq_ignore_ascii_case(known))
-    })
 }
 
 /// The paths of a list file, relative to its folder.

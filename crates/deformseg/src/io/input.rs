@@ -110,7 +110,24 @@ impl Input {
 
 /// Extensions (lower case) of the files that hold a whole sequence, as [`detect`] reads them;
 /// OBJ, PLY and OFF files hold one frame each.
-pub const SEQUENCE_FILE_EXTENSIONS: [&str; 6] = ["pc2", "mdd", "npy", "npz", "gltf", "glb"];
+const SEQUENCE_FILE_EXTENSIONS: [&str; 6] = ["pc2", "mdd", "npy", "npz", "gltf", "glb"];
+
+/// Whether `path`'s extension (in any case) is that of a file holding a whole sequence
+/// (PC2, MDD, NPY, NPZ, glTF), not one frame.
+///
+/// ```
+/// use deformseg::io::input::is_sequence_file;
+/// use std::path::Path;
+/// assert!(is_sequence_file(Path::new("robot.GLB")));
+/// assert!(!is_sequence_file(Path::new("frame-0001.obj")));
+/// ```
+pub fn is_sequence_file(path: &Path) -> bool {
+    path.extension().is_some_and(|extension| {
+        SEQUENCE_FILE_EXTENSIONS
+            .iter()
+            .any(|known| extension.eq_ignore_ascii_case(known))
+    })
+}
 
 /// The format of the single file `path`, from its first bytes, else its extension.
 pub fn detect(path: &Path) -> Result<Format> {

@@ -7,7 +7,7 @@ use std::borrow::Cow;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::io::input::SEQUENCE_FILE_EXTENSIONS;
+use crate::io::input::is_sequence_file;
 use crate::io::mesh_file::{self, Frame, MeshFile, MeshFormat};
 use crate::io::natural_order::natural_cmp;
 use crate::io::obj;
@@ -185,7 +185,7 @@ pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
 }
 
 /// Entries of a folder without frames that a user may have meant instead: files that hold a
-/// whole sequence ([`SEQUENCE_FILE_EXTENSIONS`]) and folders.
+/// whole sequence ([`is_sequence_file`]) and folders.
 #[derive(Debug, Default)]
 struct Elsewhere {
     sequence_files: Vec<PathBuf>,
@@ -198,11 +198,7 @@ impl Elsewhere {
 
     /// Keeps `path` (the path of `entry`) if it is a sequence file or a folder.
     fn note(&mut self, entry: &std::fs::DirEntry, path: PathBuf) {
-        let sequence = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .is_some_and(|e| SEQUENCE_FILE_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()));
-        if sequence {
+        if is_sequence_file(&path) {
             self.sequence_files.push(path);
         } else if is_folder(entry, &path) {
             self.folders.push(path);
