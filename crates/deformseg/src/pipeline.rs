@@ -195,6 +195,9 @@ pub struct NormalisedDescriptors {
     /// With the strain descriptor, whether the mesh moves as rigid parts: its strain sees
     /// only a few seams ([`crate::descriptor::rigid_parts`]); false for the other descriptors.
     pub rigid_parts: bool,
+    /// The kinds wholly below the rounding floor (their values zeroed), each with its
+    /// largest magnitude before: what the floor's notices say.
+    pub below_floor: Vec<(Kind, f32)>,
 }
 
 /// The first two stages of [`analyse`] (the descriptors and eq. 1), for segmenters that
@@ -222,13 +225,19 @@ pub fn normalise_descriptors(strains: StrainMatrix, params: &ValidParams) -> Nor
     let rigid_parts = params.descriptor() == Descriptor::Strain
         && strains.frames() > 1
         && moves_as_rigid_parts(&strains);
-    let (values, sigmas, notices) = normalise_kinds(strains, params.descriptor().kinds(), params);
+    let NormalisedKinds {
+        values,
+        sigmas,
+        notices,
+        below_floor,
+    } = normalise_kinds(strains, params.descriptor().kinds(), params);
     NormalisedDescriptors {
         values,
         sigmas,
         notices,
         degenerate_triangles: 0,
         rigid_parts,
+        below_floor,
     }
 }
 
@@ -326,7 +335,12 @@ fn analyse_strains_reporting(
     let mut timings = Timings::default();
     let clock = Instant::now();
     let kept = params.keep_strains().then(|| strains.clone());
-    let (normalised, sigmas, notices) = normalise_kinds(strains, kinds, params);
+    let NormalisedKinds {
+        values: normalised,
+        sigmas,
+        notices,
+        ..
+    } = normalise_kinds(strains, kinds, params);
     let sigma = sigmas.first().map_or(0.0, |&(_, sigma)| sigma);
     let vectors = FrameVectors::new(normalised);
     timings.normalise = clock.elapsed();
@@ -362,28 +376,43 @@ fn analyse_strains_reporting(
 /// Eq. (1) on each kind of the descriptor with its own δ (given for the first kind, else the
 /// population standard deviation of that kind's values), after zeroing a kind that lies
 /// wholly below the rounding floor; in place, each kind read where it lies in the frame
-/// vectors ([`Run`]), never copied out.
+/// vectors ([`Run`]), never copied out; with the notices and the kinds below the floor.
 fn normalise_kinds(
     mut values: StrainMatrix,
     kinds: &[Kind],
     params: &ValidParams,
-) -> (StrainMatrix, Vec<(Kind, f64)>, Vec<String>) {
+) -> NormalisedKinds {
     let width = values.triangles();
     let mut sigmas = Vec::new();
-    let mut notices = Vec::new();
+    let mut below_floor = Vec::new();
     for (index, (run, &kind)) in kind_runs(width, kinds).iter().zip(kinds).enumerate() {
         let given = if index == 0 { params.sigma() } else { None };
-        let (sigma, notice) = normalise_kind(values.as_mut_slice(), run, kind, given, params);
+        let (sigma, largest) = normalise_kind(values.as_mut_slice(), run, given, params);
         sigmas.push((kind, sigma));
-        notices.extend(notice);
+        below_floor.extend(largest.map(|largest| (kind, largest)));
     }
-    if values.frames() == 1 {
+    let notices = if values.frames() == 1 {
         // One frame has no motion to explain, so what the floor's notices say of rounding
         // and rigid motion would mislead; the sequence is one segment for want of another
         // frame.
-        notices = vec![ONE_FRAME_NOTICE.to_owned()];
+        vec![ONE_FRAME_NOTICE.to_owned()]
+    } else {
+        floor_notices(&below_floor, kinds.len(), params.strain_floor())
+    };
+    NormalisedKinds {
+        values,
+        sigmas,
+        notices,
+        below_floor,
     }
-    (values, sigmas, notices)
+}
+
+/// What [`normalise_kinds`] gives: the fields of [`NormalisedDescriptors`] it computes.
+struct NormalisedKinds {
+    values: StrainMatrix,
+    sigmas: Vec<(Kind, f64)>,
+    notices: Vec<String>,
+    below_floor: Vec<(Kind, f32)>,
 }
 
 /// The notice of an input of one frame, whatever the method: a glob or a folder that
@@ -391,19 +420,19 @@ fn normalise_kinds(
 pub const ONE_FRAME_NOTICE: &str =
     "the input has one frame: there is nothing to compare it with, so it is one segment";
 
-/// The rounding floor, δ and eq. (1) in place on one kind's values.
+/// The rounding floor, δ and eq. (1) in place on one kind's values; the kind's largest
+/// magnitude when it lies wholly below the floor.
 fn normalise_kind(
     values: &mut [f32],
     run: &Run,
-    kind: Kind,
     given: Option<f64>,
     params: &ValidParams,
-) -> (f64, Option<String>) {
+) -> (f64, Option<f32>) {
     // Values below the rounding floor are zeroed first, so that δ is then 0.
-    let notice = below_the_rounding_floor(values, run, kind, params);
+    let largest = below_the_rounding_floor(values, run, params);
     let sigma = given.unwrap_or_else(|| population_std_of_run(values, run));
     gaussian_normalise_run(values, run, sigma);
-    (sigma, notice)
+    (sigma, largest)
 }
 
 /// Where each kind's values lie in frame vectors of `width` values.
@@ -423,14 +452,9 @@ fn kind_runs(width: usize, kinds: &[Kind]) -> Vec<Run> {
 
 /// When every value of a kind is below the floor that rounding explains
 /// ([`ValidParams::strain_floor`]), sets them all to 0 (so δ = 0, every s̄ is 1 and the kind
-/// contributes nothing to D_f; with no other kind the sequence is one segment) and says so;
-/// otherwise leaves them.
-fn below_the_rounding_floor(
-    values: &mut [f32],
-    run: &Run,
-    kind: Kind,
-    params: &ValidParams,
-) -> Option<String> {
+/// contributes nothing to D_f; with no other kind the sequence is one segment) and returns
+/// their largest magnitude, for the notice; otherwise leaves them.
+fn below_the_rounding_floor(values: &mut [f32], run: &Run, params: &ValidParams) -> Option<f32> {
     let floor = params.strain_floor();
     let rows = || {
         values
@@ -447,34 +471,71 @@ fn below_the_rounding_floor(
     let largest = rows()
         .map(|row| row.iter().fold(0.0f32, |l, v| l.max(v.abs())))
         .reduce(|| 0.0, f32::max);
-    if largest == 0.0 {
-        return None;
+    // A mesh that does not move at all has exact zeros: nothing to zero, the same notice.
+    if largest > 0.0 {
+        values
+            .par_chunks_mut(run.width.max(1))
+            .for_each(|row| row[run.run.clone()].fill(0.0));
     }
-    values
-        .par_chunks_mut(run.width.max(1))
-        .for_each(|row| row[run.run.clone()].fill(0.0));
-    let only = params.descriptor().kinds().len() == 1;
-    Some(match (kind, only) {
-        (Kind::Strain, true) => format!(
-            "no deformation: every strain is below {floor:e} (the largest is {largest:.1e}), \
-             which is rounding of a rigid motion, not deformation; the sequence is one \
-             segment. Parts that move rigidly are seen by --descriptor rotation or \
-             strain+rotation"
+    Some(largest)
+}
+
+/// The notices of the kinds wholly below the rounding `floor` (`below_floor`, each with its
+/// largest magnitude), of a descriptor of `kinds` kinds: one per kind, or, when every kind
+/// of two lies below it, one that says the mesh neither deforms nor turns.
+fn floor_notices(below_floor: &[(Kind, f32)], kinds: usize, floor: f64) -> Vec<String> {
+    let notice = match below_floor {
+        [] => return Vec::new(),
+        [(Kind::Strain, strain), (Kind::Rotation, rotation)] => {
+            still_mesh_notice(*strain, *rotation, floor)
+        }
+        [(Kind::Strain, largest)] if kinds == 1 => format!(
+            "no deformation: every strain is below {floor:e} ({}), which is rounding of a \
+             rigid motion, not deformation; the sequence is one segment. Parts that move \
+             rigidly are seen by --descriptor rotation or strain+rotation",
+            largest_magnitude(*largest, "the largest is")
         ),
-        (Kind::Strain, false) => format!(
-            "no deformation: every strain is below {floor:e} (the largest is {largest:.1e}), \
-             rounding of rigid motion; the segments come from the rotation alone"
+        [(Kind::Strain, largest)] => format!(
+            "no deformation: every strain is below {floor:e} ({}), rounding of rigid motion; \
+             the segments come from the rotation alone",
+            largest_magnitude(*largest, "the largest is")
         ),
-        (Kind::Rotation, true) => format!(
-            "no turning parts: every rotation is below {floor:e} rad (the largest component \
-             is {largest:.1e}), rounding of a rigid motion of the whole mesh; the sequence is \
-             one segment"
+        [(Kind::Rotation, largest)] if kinds == 1 => format!(
+            "no turning parts: every rotation is below {floor:e} rad ({}), rounding of a rigid \
+             motion of the whole mesh; the sequence is one segment",
+            largest_magnitude(*largest, "the largest component is")
         ),
-        (Kind::Rotation, false) => format!(
-            "no turning parts: every rotation is below {floor:e} rad (the largest component \
-             is {largest:.1e}); the segments come from the strain alone"
+        [(Kind::Rotation, largest), ..] => format!(
+            "no turning parts: every rotation is below {floor:e} rad ({}); the segments come \
+             from the strain alone",
+            largest_magnitude(*largest, "the largest component is")
         ),
-    })
+        [(Kind::Strain, _), ..] => unreachable!("a descriptor holds strain once, first"),
+    };
+    vec![notice]
+}
+
+/// The one notice of a mesh whose strains and rotations both lie below the rounding
+/// `floor` (`strain` and `rotation` their largest magnitudes): it moves rigidly as a whole,
+/// or not at all. With strain+rotation, and from the automatic method, whose test of rigid
+/// parts (step 0) such a mesh passes, since none of its triangles strains.
+pub fn still_mesh_notice(strain: f32, rotation: f32, floor: f64) -> String {
+    format!(
+        "no deformation and no turning parts: every strain is below {floor:e} ({}) and every \
+         rotation below {floor:e} rad ({}), rounding of a rigid motion of the whole mesh, or \
+         no motion at all; the sequence is one segment",
+        largest_magnitude(strain, "the largest is"),
+        largest_magnitude(rotation, "the largest component is")
+    )
+}
+
+/// `the largest is 7.8e-16`, or `all are 0` for a mesh that does not move at all.
+fn largest_magnitude(largest: f32, said: &str) -> String {
+    if largest == 0.0 {
+        "all are 0".to_owned()
+    } else {
+        format!("{said} {largest:.1e}")
+    }
 }
 
 /// Eq. (2) and (3) as M × M matrices, then Algorithm 1 and the merge.
@@ -857,13 +918,13 @@ mod tests {
 
     /// Regression: a mesh that only rotates rigidly has strains of ≈ 1e-16, δ of ≈ 1e-16,
     /// and eq. (1) turned that rounding into 5 segments. Now: one segment, and a notice.
-    #[test]
-    fn a_rigidly_rotating_mesh_is_one_segment_with_a_notice() {
+    /// The synthetic creature's first pose turned rigidly through three phases (about z,
+    /// then x, then back, with a drift), 90 frames.
+    fn rigidly_turning_creature() -> crate::sequence::Sequence {
         let rest = creature(&SynthConfig::default()).sequence;
         let pose = rest.frames()[0].clone();
         let frames: Vec<Positions> = (0..90)
             .map(|t| {
-                // Three phases of rotation: about z, then x, then back, with a drift.
                 let angle = f64::from(t) * 0.05;
                 let (sin, cos) = angle.sin_cos();
                 pose.iter()
@@ -875,7 +936,59 @@ mod tests {
                     .collect()
             })
             .collect();
-        let sequence = crate::sequence::Sequence::new(rest.topology().clone(), frames).unwrap();
+        crate::sequence::Sequence::new(rest.topology().clone(), frames).unwrap()
+    }
+
+    /// Regression: with strain+rotation, a mesh that neither deformed nor turned got two
+    /// notices that contradicted each other ("the segments come from the rotation alone",
+    /// "… from the strain alone"); and a mesh that did not move at all (every strain exactly
+    /// 0) got none. Now one notice says what the mesh does.
+    #[test]
+    fn a_mesh_that_neither_strains_nor_turns_gets_one_notice_that_says_so() {
+        let params = |descriptor| {
+            Params {
+                descriptor,
+                ..Params::default()
+            }
+            .validate()
+            .unwrap()
+        };
+        let turning = rigidly_turning_creature();
+        let both = analyse(
+            &turning,
+            &Reference::Frame(0),
+            &params(Descriptor::StrainAndRotation),
+        );
+        let both = both.unwrap();
+        assert_eq!(both.boundaries(), vec![0]);
+        assert_eq!(both.notices.len(), 1, "{:?}", both.notices);
+        assert!(both.notices[0].starts_with("no deformation and no turning parts: every strain"));
+        // A triangle in the axes' planes that never moves: its strains and rotations are 0.
+        let triangle = Topology {
+            vertex_count: 3,
+            triangles: vec![[0, 1, 2]],
+        };
+        let pose = vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+        let still = crate::sequence::Sequence::new(triangle, vec![pose; 5]).unwrap();
+        for descriptor in [
+            Descriptor::Strain,
+            Descriptor::Rotation,
+            Descriptor::StrainAndRotation,
+        ] {
+            let analysis = analyse(&still, &Reference::Frame(0), &params(descriptor)).unwrap();
+            assert_eq!(analysis.boundaries(), vec![0]);
+            assert_eq!(analysis.notices.len(), 1, "{:?}", analysis.notices);
+            assert!(
+                analysis.notices[0].contains("(all are 0)"),
+                "{:?}",
+                analysis.notices
+            );
+        }
+    }
+
+    #[test]
+    fn a_rigidly_rotating_mesh_is_one_segment_with_a_notice() {
+        let sequence = rigidly_turning_creature();
         let params = Params::default().validate().unwrap();
         let analysis = analyse(&sequence, &Reference::default(), &params).unwrap();
         assert_eq!(analysis.boundaries(), vec![0]);

@@ -1249,3 +1249,44 @@ fn the_same_motion_carried_onto_another_body_segments_alike() {
         }
     }
 }
+
+/// Regression: a mesh that does not deform (here it turns rigidly as a whole) strains by
+/// nothing, so step 0 took it for a mesh of rigid parts, and it was said to be one with the
+/// rotation's floor notice beside it ("no turning parts"). It is one segment, with one
+/// notice that says it neither deforms nor turns; rigid pieces that turn keep theirs.
+#[test]
+fn a_mesh_that_does_not_deform_is_not_said_to_be_of_rigid_parts() {
+    let pose = creature(&SynthConfig {
+        frames: Some(2),
+        triangles: Some(200),
+        ..SynthConfig::default()
+    })
+    .sequence;
+    let frames = (0..60)
+        .map(|t| {
+            let (sin, cos) = (f64::from(t) * 0.04).sin_cos();
+            let turned = pose.frames()[0].iter();
+            turned
+                .map(|&[x, y, z]| {
+                    [
+                        cos * x - sin * z,
+                        y + 0.01 * f64::from(t),
+                        sin * x + cos * z,
+                    ]
+                })
+                .collect()
+        })
+        .collect();
+    let turning = Sequence::new(pose.topology().clone(), frames).unwrap();
+    let found = run(&turning, Descriptor::Strain);
+    assert_eq!(found.found.boundaries, vec![0]);
+    assert_eq!(found.notices.len(), 1, "{:?}", found.notices);
+    assert!(
+        found.notices[0].starts_with("no deformation and no turning parts"),
+        "{:?}",
+        found.notices
+    );
+    let (arms, _) = common::hinged_arms();
+    let switched = run(&arms, Descriptor::Strain);
+    assert!(switched.notices.iter().any(|n| n.contains("rigid parts")));
+}

@@ -105,7 +105,8 @@ pub fn segment(
     } else {
         (params.descriptor(), *kernel)
     };
-    let notices: Vec<String> = rigid.then(rigid_parts_notice).into_iter().collect();
+    let still_strain = measured.below_floor.first().map(|&(_, largest)| largest);
+    let mut notices: Vec<String> = rigid.then(rigid_parts_notice).into_iter().collect();
     let turning = !rigid && params.descriptor() == Descriptor::Strain && kernel.rotation_off_rest;
     let choosing = turning && kernel.strain_when_stronger;
     let measure = Measure {
@@ -120,13 +121,27 @@ pub fn segment(
     // choose it (and for the first too when nothing is smoothed); not kept when neither
     // will read them.
     let mut as_they_are = (!rigid && (passes == 0 || !turning || choosing)).then_some(measured);
-    let first = match (passes, as_they_are.take()) {
+    let mut first = match (passes, as_they_are.take()) {
         (0, Some(measured)) => measured,
         (_, kept) => {
             as_they_are = kept;
             measure.descriptors(descriptor, passes)?
         }
     };
+    // A mesh that neither strains nor turns (still, or moved rigidly as a whole) passes
+    // step 0's test, since none of its triangles strains, but is no mesh of rigid parts:
+    // one notice says what it is, in place of the rigid parts' and the rotation's floor's.
+    let still = match (rigid, still_strain, first.below_floor.first()) {
+        (true, Some(strain), Some(&(_, rotation))) => {
+            let floor = params.strain_floor();
+            Some(crate::pipeline::still_mesh_notice(strain, rotation, floor))
+        }
+        _ => None,
+    };
+    if let Some(notice) = &still {
+        notices = vec![notice.clone()];
+        first.notices.clear();
+    }
     let second = match kernel::first_pass(&first.values, &settings) {
         Ok(found) => {
             return Ok(with_found(
@@ -151,7 +166,7 @@ pub fn segment(
             _ => both.0,
         });
     }
-    let again = match as_they_are {
+    let mut again = match as_they_are {
         Some(measured) => measured,
         None if passes == 0 => first,
         None => {
@@ -159,6 +174,9 @@ pub fn segment(
             measure.descriptors(descriptor, 0)?
         }
     };
+    if still.is_some() {
+        again.notices.clear();
+    }
     Ok(measure
         .second_pass(again, descriptor, &second, settings, notices)?
         .0)
