@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
 from typing import Any, Dict, List, Optional, Sequence, Tuple, Union
@@ -29,6 +30,7 @@ __version__: str = _deformseg.__version__
 
 __all__ = [
     "FormatError",
+    "Notice",
     "Segment",
     "Segmentation",
     "SegmentationFailure",
@@ -42,6 +44,21 @@ __all__ = [
 ]
 
 _DEFAULT_THETA1, _DEFAULT_THETA2, _DEFAULT_AUTO_SMOOTHING = _deformseg.defaults()
+
+
+class Notice(UserWarning):
+    """What the library says of an input or a result that its user should know (the CLI's
+    ``deformseg: note:`` lines): no deformation, one frame, a mesh of rigid parts measured
+    with the rotation, skin weights normalised. :func:`segment` and :func:`read` issue each
+    as a warning of this class, and also return them (``Segmentation.notices``,
+    ``info["notices"]``); ``warnings.simplefilter("ignore", deformseg.Notice)`` silences them.
+    """
+
+
+def _issue(notices: Sequence[str]) -> None:
+    # stacklevel 3: the warning names the line that called segment() or read().
+    for notice in notices:
+        warnings.warn(notice, Notice, stacklevel=3)
 
 
 def defaults() -> Dict[str, Union[float, int]]:
@@ -72,7 +89,9 @@ class Segment:
 
 @dataclass(frozen=True)
 class Segmentation:
-    """The result of :func:`segment`: the CLI's JSON (``to_dict()``) and, on request, arrays."""
+    """The result of :func:`segment`: the CLI's JSON (``to_dict()``) and, on request, arrays.
+    ``notices`` are what the CLI prints as ``deformseg: note:`` (also issued as
+    :class:`Notice` warnings), ``[]`` when there is nothing to say."""
 
     boundaries: List[int]
     segments: List[Segment]
@@ -81,6 +100,7 @@ class Segmentation:
     sigma: Optional[float]
     degenerate_triangles: int
     strengths: Optional[List[Optional[float]]] = None
+    notices: List[str] = field(default_factory=list)
     frame_dissimilarity: Optional[NDArray[Any]] = None
     within_segment: Optional[NDArray[Any]] = None
     strains: Optional[NDArray[Any]] = None
@@ -103,6 +123,7 @@ class Segmentation:
             sigma=parameters.get("sigma"),
             degenerate_triangles=document["degenerate_triangles"],
             strengths=document.get("strengths"),
+            notices=list(document.get("notices", [])),
             frame_dissimilarity=arrays[0],
             within_segment=arrays[1],
             strains=arrays[2],
@@ -239,7 +260,9 @@ def segment(
         auto_smoothing=None if auto_smoothing is None else int(auto_smoothing),
         auto_without=None if auto_without is None else _step_names(auto_without),
     )
-    return Segmentation._from(text, (arrays[0], arrays[1], arrays[2]))
+    result = Segmentation._from(text, (arrays[0], arrays[1], arrays[2]))
+    _issue(result.notices)
+    return result
 
 
 def _step_names(steps: Union[str, Sequence[str]]) -> List[str]:
@@ -261,7 +284,8 @@ def read(
 
     ``topology`` gives the triangles of a point cache (PC2, MDD) or .npy; ``fps`` and
     ``animation`` choose how a glTF is sampled. ``info`` says the format, frame rate, clips
-    (a glTF's animations, with their first and last frames) and notices.
+    (a glTF's animations, with their first and last frames) and notices (each also issued
+    as a :class:`Notice` warning).
     """
     vertices, faces, info = _deformseg.read(
         os.fspath(path),
@@ -269,7 +293,9 @@ def read(
         fps=float(fps),
         animation=animation,
     )
-    return vertices, faces, json.loads(info)
+    described: Dict[str, Any] = json.loads(info)
+    _issue(described.get("notices", []))
+    return vertices, faces, described
 
 
 def evaluate(

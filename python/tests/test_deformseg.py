@@ -12,6 +12,7 @@ import subprocess
 import sys
 import threading
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -363,6 +364,31 @@ def test_the_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_
     assert any("rigid parts" in notice for notice in chosen["notices"])
     named = deformseg.segment(vertices, faces, method="auto", descriptor="strain").to_dict()
     assert named["auto"]["descriptor"] == "strain"
+
+
+def test_notices_are_returned_and_issued_as_warnings(tmp_path: Path) -> None:
+    """Regression: the package dropped the library's notices (the CLI's `deformseg: note:`
+    lines), so a mesh that only turned rigidly came back as one segment with no word why."""
+    vertices, faces, _ = bending_strip(60)
+    angles = np.linspace(0.0, 1.0, 60)
+    turns = np.stack(
+        [[[np.cos(a), -np.sin(a), 0.0], [np.sin(a), np.cos(a), 0.0], [0.0, 0.0, 1.0]] for a in angles]
+    )
+    turned = np.einsum("mij,vj->mvi", turns, vertices[0]) + angles[:, None, None]
+    with pytest.warns(deformseg.Notice, match="no deformation"):
+        rigid = deformseg.segment(turned, faces)
+    assert rigid.boundaries == [0]
+    assert rigid.notices == rigid.to_dict()["notices"] and len(rigid.notices) == 1
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a sequence that deforms has nothing to say
+        assert deformseg.segment(vertices, faces).notices == []
+    # read() issues the input's notices too: a Fortran-ordered .npy is read whole.
+    np.save(tmp_path / "frames.npy", np.asfortranarray(vertices))
+    write_obj_folder(tmp_path / "topology", vertices[:1], faces)
+    topology = next((tmp_path / "topology").iterdir())
+    with pytest.warns(deformseg.Notice, match="Fortran-ordered"):
+        _, _, info = deformseg.read(tmp_path / "frames.npy", topology=topology)
+    assert len(info["notices"]) == 1
 
 
 def test_the_readme_s_python_and_dask_examples_run_as_written(tmp_path: Path) -> None:

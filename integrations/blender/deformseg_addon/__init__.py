@@ -8,6 +8,7 @@ vertex positions to the deformseg Python package, which does all the work.
 from __future__ import annotations
 
 import time
+import warnings
 
 import bpy
 import numpy as np
@@ -211,7 +212,17 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
     @classmethod
     def poll(cls, context):
         obj = context.active_object
-        return obj is not None and obj.type == "MESH"
+        if obj is None:
+            cls.poll_message_set("No active object: select the mesh whose deformation to segment")
+            return False
+        if obj.type != "MESH":
+            # Most often the rig of a character: its mesh is what deforms.
+            cls.poll_message_set(
+                f"The active object, {obj.name}, is {obj.type.lower()}, not a mesh: select "
+                "the mesh it moves"
+            )
+            return False
+        return True
 
     def execute(self, context):
         start = time.perf_counter()
@@ -228,7 +239,10 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
                 options["auto_smoothing"] = self.auto_smoothing
                 if self.auto_penalty > 0.0:
                     options["auto_penalty"] = self.auto_penalty
-            result = deformseg.segment(vertices, faces, **options)
+            with warnings.catch_warnings():
+                # The notices are reported below, where an animator sees them.
+                warnings.simplefilter("ignore", deformseg.Notice)
+                result = deformseg.segment(vertices, faces, **options)
         except Exception as error:  # every failure is reported, none crashes Blender
             self.report({"ERROR"}, f"deformseg: {error}")
             return {"CANCELLED"}
@@ -238,10 +252,19 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
         note = ""
         if self.split_nla:
             strips = split_into_strips(context.active_object, segments)
-            note = "; nothing is animated to split" if strips is None else f"; {strips} NLA strips"
+            note = "; nothing is animated to split" if strips is None else f"; {counted(strips, 'NLA strip')}"
         seconds = time.perf_counter() - start
-        self.report({"INFO"}, f"deformseg: {len(segments)} segments in {seconds:.2f} s{note}")
+        self.report({"INFO"}, f"deformseg: {counted(len(segments), 'segment')} in {seconds:.2f} s{note}")
+        # After the summary, so that the status bar shows the last of them: what the library
+        # says of the result (no deformation, rigid parts, one frame), as the CLI's notes.
+        for notice in result.notices:
+            self.report({"WARNING"}, f"deformseg: {notice}")
         return {"FINISHED"}
+
+
+def counted(count, noun):
+    """`1 segment`, `3 segments`."""
+    return f"{count} {noun}" if count == 1 else f"{count} {noun}s"
 
 
 def menu_entry(self, context):

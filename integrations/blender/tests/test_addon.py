@@ -3,8 +3,9 @@ Simple Deform modifier through three motions gets `seg N` markers within ±3 fra
 changes; a rerun replaces its own markers and keeps the user's; the automatic method's
 penalty sets how finely it cuts; the redo panel shows the settings the chosen method reads;
 the automatic method is the default, unset settings are the library's and each reaches it as
-the chosen method reads it; the NLA option makes one strip per segment; the packaged zip
-installs and enables from Blender's preferences."""
+the chosen method reads it; the NLA option makes one strip per segment; the operator says why
+it cannot run (no mesh active, a rig active) and reports the library's notices; the packaged
+zip installs and enables from Blender's preferences."""
 
 from __future__ import annotations
 
@@ -169,8 +170,40 @@ def test_the_operator_is_in_the_menus_and_reports_failures(addon) -> None:
     for menu in ("TIME_MT_view", "VIEW3D_MT_object"):
         assert deformseg_addon.menu_entry in getattr(bpy.types, menu).draw._draw_funcs, menu
     bpy.ops.wm.read_factory_settings(use_empty=True)
-    # No active mesh: the operator cannot run.
+    # No active mesh: the operator cannot run, and says why.
     assert not bpy.ops.deformseg.segment_deformation.poll()
+    with pytest.raises(RuntimeError, match="No active object"):
+        bpy.ops.deformseg.segment_deformation()
+
+
+def test_a_rig_selected_instead_of_its_mesh_is_told_to_select_the_mesh(addon) -> None:
+    """Regression: with a character's armature active (as it is while animating), the menu
+    entry was greyed out with no reason given."""
+    build_scene()
+    rig = bpy.data.objects.new("Rig", bpy.data.armatures.new("Rig"))
+    bpy.context.scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    assert not bpy.ops.deformseg.segment_deformation.poll()
+    with pytest.raises(RuntimeError, match="The active object, Rig, is armature, not a mesh"):
+        bpy.ops.deformseg.segment_deformation()
+
+
+def test_the_library_s_notices_are_reported_after_the_count(addon, capfd) -> None:
+    """Regression: the notices were dropped, so an object moved only by its transform (its
+    mesh never deforms) got one marker and "1 segments", with no word why."""
+    scene, obj = build_scene()
+    obj.modifiers.clear()
+    obj.animation_data_clear()
+    for frame in (1, 120):
+        obj.location = (0.0, 0.0, 0.05 * frame)
+        obj.keyframe_insert("location", frame=frame)
+    capfd.readouterr()
+    assert bpy.ops.deformseg.segment_deformation() == {"FINISHED"}
+    printed = capfd.readouterr().out
+    assert own_markers(scene) == [(1, "seg 1")]
+    assert "Info: deformseg: 1 segment in" in printed, printed
+    warning = printed.index("Warning: deformseg: ")
+    assert "no deformation" in printed[warning:] and warning > printed.index("Info: deformseg: ")
 
 
 def test_the_packaged_zip_installs_and_enables_from_preferences(tmp_path: Path) -> None:
