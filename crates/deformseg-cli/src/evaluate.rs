@@ -62,6 +62,9 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     let bars = Bars::new(!args.json);
     let results = evaluate(&methods, sequence, &reference, &options, &truth, &bars)?;
     bars.finish();
+    for notice in input.notices.iter().chain(&method_notices(&results)) {
+        eprintln!("deformseg: note: {notice}");
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&results)?);
     } else {
@@ -75,6 +78,26 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         print!("{}", markdown_table(&results, &truth, args.tolerance));
     }
     Ok(())
+}
+
+/// Each notice of the methods' runs once, after the methods that gave it, in the order of
+/// the first that did (`paper, pca: no deformation: …`): the methods that read the same
+/// descriptors say the same.
+fn method_notices(results: &[Evaluation]) -> Vec<String> {
+    let mut grouped: Vec<(Vec<&str>, &str)> = Vec::new();
+    for evaluation in results {
+        let method = evaluation.run.method.name();
+        for notice in &evaluation.run.notices {
+            match grouped.iter_mut().find(|(_, text)| text == notice) {
+                Some((methods, _)) => methods.push(method),
+                None => grouped.push((vec![method], notice)),
+            }
+        }
+    }
+    grouped
+        .into_iter()
+        .map(|(methods, notice)| format!("{}: {notice}", methods.join(", ")))
+        .collect()
 }
 
 /// One row per method: its boundaries, every metric and its time.

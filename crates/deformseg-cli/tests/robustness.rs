@@ -534,3 +534,44 @@ fn a_folder_of_one_frame_is_said_to_be_one_frame() {
         );
     }
 }
+
+/// Regression: `evaluate` printed no notices at all, and its baselines cut a folder of one
+/// frame copied ten times into pieces of rounding. Now each method's notice is printed once,
+/// after the methods that gave it, every method gives one segment, and the JSON carries
+/// the notices per method.
+#[test]
+fn evaluate_says_what_each_method_noticed() {
+    let (dir, folder) = frames();
+    let copies = dir.path().join("copies");
+    std::fs::create_dir(&copies).unwrap();
+    for index in 0..10 {
+        let name = format!("frame-{index:02}.obj");
+        std::fs::copy(
+            Path::new(&folder).join("creature-0007.obj"),
+            copies.join(name),
+        )
+        .unwrap();
+    }
+    let truth = dir.path().join("truth.json");
+    std::fs::write(&truth, r#"{"boundaries": [0]}"#).unwrap();
+    let (copies, truth) = (copies.to_str().unwrap(), truth.to_str().unwrap());
+    let output = deformseg(&["evaluate", copies, "--truth", truth]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let notes: Vec<String> = stderr(&output)
+        .lines()
+        .filter(|line| line.contains("note:"))
+        .map(str::to_owned)
+        .collect();
+    assert_eq!(notes.len(), 2, "{notes:?}");
+    assert!(notes[0].starts_with(
+        "deformseg: note: paper, pca, ppca, pca-both, pelt: no deformation: every strain"
+    ));
+    assert!(notes[1].starts_with("deformseg: note: auto: no deformation and no turning parts"));
+    let table = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(table.matches("| [0] | 1.000").count(), 6, "{table}");
+    let json = deformseg(&["evaluate", copies, "--truth", truth, "--json"]);
+    let runs: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    for run in runs.as_array().unwrap() {
+        assert_eq!(run["notices"].as_array().map(Vec::len), Some(1), "{run}");
+    }
+}

@@ -29,7 +29,7 @@ pub mod rigid_parts;
 pub mod rotation;
 pub mod smoothed_frames;
 pub mod strain;
-mod vector3;
+pub(crate) mod vector3;
 
 /// One kind of per-triangle value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

@@ -4,11 +4,10 @@ use std::time::Instant;
 
 use serde::Serialize;
 
-use crate::descriptor::normalise::population_std;
 use crate::error::Result;
 use crate::evaluation::metrics::{Scores, score};
 use crate::params::ValidParams;
-use crate::pipeline::{Reference, analyse, measure_strains};
+use crate::pipeline::{Reference, analyse, measure_strains, normalise_descriptors};
 use crate::progress::{Progress, Silent, Stage};
 use crate::segmenter::auto;
 use crate::segmenter::baseline::{BaselineOptions, Features, Method};
@@ -52,6 +51,10 @@ pub struct MethodRun {
     pub boundaries: Vec<usize>,
     /// Seconds it took, strains included.
     pub seconds: f64,
+    /// What the user should know of the run (the descriptors below the rounding floor, a
+    /// mesh of rigid parts), as the JSON's `notices`; absent when there is nothing to say.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notices: Vec<String>,
 }
 
 /// How a method runs: the paper's parameters, what the baselines see, their options, and the
@@ -80,40 +83,60 @@ pub fn run_method(
 ) -> Result<MethodRun> {
     let (params, features, tolerance) = (options.params, options.features, options.tolerance);
     let clock = Instant::now();
-    let boundaries = match method {
-        Method::Paper => analyse(source, reference, params)?.boundaries(),
+    let (boundaries, notices) = match method {
+        Method::Paper => {
+            let analysis = analyse(source, reference, params)?;
+            (analysis.boundaries(), analysis.notices)
+        }
         Method::Auto => {
-            auto::segment(source, reference, params, &options.kernel, &Silent)?
-                .found
-                .boundaries
+            let run = auto::segment(source, reference, params, &options.kernel, &Silent)?;
+            (run.found.boundaries, run.notices)
         }
         baseline => {
-            let vectors = match features {
-                FeatureKind::Strains => {
-                    let (strains, _) = measure_strains(source, reference, params)?;
-                    let sigma = params
-                        .sigma()
-                        .unwrap_or_else(|| population_std(strains.as_slice()));
-                    Features::normalised_strains(&strains, sigma)
-                }
-                FeatureKind::Positions => {
-                    let target = match reference {
-                        Reference::Frame(index) => source.frame(*index)?.into_owned(),
-                        Reference::Mesh { positions, .. } => positions.clone(),
-                    };
-                    Features::aligned_positions(source, &target)?
-                }
-            };
-            baseline
+            let (vectors, notices) = baseline_features(features, source, reference, params)?;
+            let boundaries = baseline
                 .run_baseline(&vectors, &options.baselines, tolerance)
-                .expect("every method but the paper's is a baseline")
+                .expect("every method but the paper's is a baseline");
+            (boundaries, notices)
         }
     };
     Ok(MethodRun {
         method,
         boundaries,
         seconds: clock.elapsed().as_secs_f64(),
+        notices,
     })
+}
+
+/// What a baseline segments, with the notices of its measurement. The strains are the
+/// paper's frame vectors exactly (eq. 1 per kind, after the rounding floor: a mesh that
+/// only moves rigidly is one segment, not its rounding cut into pieces); the positions are
+/// aligned to the reference, and taken as the reference itself when every aligned vertex
+/// lies within the rounding floor of it, relative to the reference's size.
+fn baseline_features(
+    kind: FeatureKind,
+    source: &dyn FrameSource,
+    reference: &Reference,
+    params: &ValidParams,
+) -> Result<(Features, Vec<String>)> {
+    match kind {
+        FeatureKind::Strains => {
+            let (strains, _) = measure_strains(source, reference, params)?;
+            let normalised = normalise_descriptors(strains, params);
+            Ok((
+                Features::from_normalised(&normalised.values),
+                normalised.notices,
+            ))
+        }
+        FeatureKind::Positions => {
+            let target = match reference {
+                Reference::Frame(index) => source.frame(*index)?.into_owned(),
+                Reference::Mesh { positions, .. } => positions.clone(),
+            };
+            let aligned = Features::aligned_positions(source, &target)?;
+            Ok(aligned.or_still(&target, params.strain_floor()))
+        }
+    }
 }
 
 /// A method's run with its scores against truth.
@@ -182,5 +205,62 @@ mod tests {
         assert_eq!(results.len(), 2);
         let stages = recorded.stages.into_inner().unwrap();
         assert_eq!(stages, vec![(Stage::Methods, 2, 2)]);
+    }
+
+    /// Regression: the baselines read strains without the rounding floor and positions
+    /// whose alignment left rounding, so a mesh that only turns rigidly (or stands still)
+    /// was cut into 2–6 pieces of rounding, with no notice. Now every method gives one
+    /// segment, and says why.
+    #[test]
+    fn baselines_give_a_rigidly_moving_mesh_one_segment_and_say_so() {
+        let pose = creature(&SynthConfig {
+            frames: Some(2),
+            triangles: Some(200),
+            ..SynthConfig::default()
+        })
+        .sequence;
+        let frames = (0..60)
+            .map(|t| {
+                let (sin, cos) = (f64::from(t) * 0.04).sin_cos();
+                let turned = pose.frames()[0].iter();
+                turned.map(move |&[x, y, z]| {
+                    [
+                        cos * x - sin * z,
+                        y + 0.01 * f64::from(t),
+                        sin * x + cos * z,
+                    ]
+                })
+            })
+            .map(Iterator::collect)
+            .collect();
+        let turning = crate::sequence::Sequence::new(pose.topology().clone(), frames).unwrap();
+        let still = crate::sequence::Sequence::new(
+            pose.topology().clone(),
+            vec![pose.frames()[0].clone(); 30],
+        )
+        .unwrap();
+        let params = Params::default().validate().unwrap();
+        for source in [&turning, &still] {
+            for features in [FeatureKind::Strains, FeatureKind::Positions] {
+                let options = RunOptions {
+                    params: &params,
+                    features,
+                    baselines: BaselineOptions::default(),
+                    kernel: KernelParams::default(),
+                    tolerance: 3,
+                };
+                for method in Method::ALL {
+                    let run = run_method(method, source, &Reference::default(), &options).unwrap();
+                    let name = method.name();
+                    assert_eq!(run.boundaries, vec![0], "{name} on {features:?}");
+                    assert_eq!(run.notices.len(), 1, "{name}: {:?}", run.notices);
+                    assert!(
+                        run.notices[0].starts_with("no deformation"),
+                        "{:?}",
+                        run.notices
+                    );
+                }
+            }
+        }
     }
 }

@@ -627,15 +627,7 @@ fn measure(
         ),
     );
     drop(smoothed);
-    let features = Features::new(
-        frames,
-        normalised.triangles(),
-        normalised
-            .as_slice()
-            .iter()
-            .map(|&v| f64::from(v))
-            .collect(),
-    );
+    let features = Features::from_normalised(&normalised);
     let baselines = BASELINES
         .iter()
         .map(|method| {

@@ -71,8 +71,10 @@ pub fn segment(
             tolerance: 3,
         };
         let run = run_method(request.method, source, reference, &options)?;
+        let mut summary = Summary::from_boundaries(request.method, &run.boundaries, source, 0);
+        summary.notices = run.notices;
         return Ok(Segmentation {
-            summary: Summary::from_boundaries(request.method, &run.boundaries, source, 0),
+            summary,
             analysis: None,
             params: *params,
         });

@@ -2,9 +2,9 @@
 
 use std::borrow::Cow;
 
-use crate::descriptor::normalise::normalised;
 use crate::descriptor::rigid_alignment::align;
 use crate::descriptor::strain::StrainMatrix;
+use crate::descriptor::vector3::{norm, sub};
 use crate::error::Result;
 use crate::sequence::FrameSource;
 
@@ -34,14 +34,16 @@ impl Features {
         }
     }
 
-    /// The paper's vectors: normalised strains s̄^p = exp(−0.5 s² / δ²) (eq. 1).
-    pub fn normalised_strains(strains: &StrainMatrix, sigma: f64) -> Self {
-        let values = strains
+    /// The paper's frame vectors s̄^p (eq. 1, M × N values a kind, as
+    /// [`crate::pipeline::normalise_descriptors`] gives them), widened to `f64`: the values
+    /// the paper's D_f compares, and the study's baselines segment.
+    pub fn from_normalised(normalised: &StrainMatrix) -> Self {
+        let values = normalised
             .as_slice()
             .iter()
-            .map(|&s| normalised(f64::from(s), sigma))
+            .map(|&v| f64::from(v))
             .collect();
-        Self::new(strains.frames(), strains.triangles(), values)
+        Self::new(normalised.frames(), normalised.triangles(), values)
     }
 
     /// Vertex positions (3V values a frame), each frame rigidly aligned to `reference`
@@ -56,6 +58,40 @@ impl Features {
             }
         }
         Ok(Self::new(source.frame_count(), vertices * 3, values))
+    }
+
+    /// These aligned positions ([`Self::aligned_positions`]), or `reference` in every frame
+    /// with a notice when each frame's vertices lie within `floor` of it, relative to its
+    /// size (the diagonal of its bounding box): what a mesh that only moves rigidly leaves
+    /// after alignment is rounding, which the baselines would otherwise cut into pieces.
+    pub fn or_still(self, reference: &[[f64; 3]], floor: f64) -> (Self, Vec<String>) {
+        let size = bounding_diagonal(reference);
+        let largest = (0..self.frames)
+            .flat_map(|f| self.frame(f).chunks_exact(3).zip(reference))
+            .map(|(point, &target)| norm(sub([point[0], point[1], point[2]], target)))
+            .fold(0.0, f64::max);
+        if self.frames < 2 || largest >= floor * size {
+            return (self, Vec::new());
+        }
+        let values = reference.iter().flatten().copied().cycle();
+        let values = values.take(self.values.len()).collect();
+        let notice = format!(
+            "no deformation: aligned rigidly onto the reference, every vertex lies within \
+             {floor:e} of the mesh's size of it (the farthest {:.1e}), which is rounding of a \
+             rigid motion; the sequence is one segment",
+            largest / size
+        );
+        (Self::new(self.frames, self.dims, values), vec![notice])
+    }
+
+    /// Whether every frame holds the same values as the first (true for at most one).
+    pub fn frames_are_equal(&self) -> bool {
+        let Some(first) = self.values.get(..self.dims) else {
+            return true;
+        };
+        self.values
+            .chunks_exact(self.dims.max(1))
+            .all(|frame| frame == first)
     }
 
     /// M.
@@ -86,4 +122,18 @@ impl Features {
             .collect();
         Self::new(self.frames, self.dims, values)
     }
+}
+
+/// The diagonal of `points`' bounding box (0 for none).
+fn bounding_diagonal(points: &[[f64; 3]]) -> f64 {
+    let Some(&first) = points.first() else {
+        return 0.0;
+    };
+    let (low, high) = points.iter().fold((first, first), |(low, high), p| {
+        (
+            std::array::from_fn(|axis| low[axis].min(p[axis])),
+            std::array::from_fn(|axis| high[axis].max(p[axis])),
+        )
+    });
+    norm(sub(high, low))
 }

@@ -79,7 +79,9 @@ impl Method {
     /// Runs a baseline (not [`Method::Paper`] nor [`Method::Auto`], which need the
     /// pipeline's descriptors) with `options`
     /// (defaults scaled to the sequence where unset), `tolerance` frames merging the two-way
-    /// cuts.
+    /// cuts. Frames that are all equal are one segment: each baseline's test compares
+    /// quantities that are then rounding alone (a window's centred values, its eigenvalues),
+    /// which would cut them anywhere.
     pub fn run_baseline(
         self,
         features: &Features,
@@ -89,6 +91,7 @@ impl Method {
         let frames = features.frames();
         Some(match self {
             Method::Paper | Method::Auto => return None,
+            _ if features.frames_are_equal() => vec![0],
             Method::Pca => pca::segment(features, &options.pca(frames)),
             Method::Ppca => ppca::segment(features, &options.ppca(frames)),
             Method::PcaBoth => both_ways::segment(features, &options.pca(frames), tolerance),
