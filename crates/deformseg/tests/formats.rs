@@ -450,3 +450,39 @@ fn a_wrong_dtype_is_named_as_numpy_names_it_at_the_header() {
     assert!(!error.contains("Dtype {"), "{error}");
     assert!(error.contains("byte 10"), "{error}");
 }
+
+/// Regression: `deformseg segment a/ b/` read both as frame files and failed on the first
+/// with "a: cannot read: Is a directory". A list that holds a folder or a file of a whole
+/// sequence is refused before any frame is read, with what to do instead.
+#[test]
+fn a_list_of_frames_that_holds_a_folder_or_a_sequence_file_is_refused_up_front() {
+    let (sequence, _) = creature();
+    let dir = tempfile::tempdir().unwrap();
+    write_all(&sequence, dir.path());
+    let folder = dir.path().join("obj");
+    let frame = folder.join("frame-0001.obj");
+    for (entry, what) in [
+        (dir.path().join("ply"), "is a folder"),
+        (dir.path().join("cache.pc2"), "holds a whole sequence"),
+    ] {
+        let inputs = [frame.clone(), entry.clone()];
+        let error = input::open(&inputs, &InputOptions::default())
+            .err()
+            .unwrap();
+        let message = error.to_string();
+        assert!(
+            message.starts_with(&format!("{}: {what}", entry.display())),
+            "{message}"
+        );
+        assert!(message.contains("segment-many"), "{message}");
+    }
+    // Frame files alone are a list, as before.
+    let frames = [frame, folder.join("frame-0002.obj")];
+    assert_eq!(
+        input::open(&frames, &InputOptions::default())
+            .unwrap()
+            .source()
+            .frame_count(),
+        2
+    );
+}

@@ -190,8 +190,38 @@ pub fn open(inputs: &[PathBuf], options: &InputOptions) -> Result<Input> {
         }),
         [single] if single.is_dir() => mesh_input(MeshFiles::open(single)?),
         [single] => open_file(single, options),
-        many => mesh_input(MeshFiles::from_files(many.to_vec())?),
+        many => {
+            check_list_entries(many)?;
+            mesh_input(MeshFiles::from_files(many.to_vec())?)
+        }
     }
+}
+
+/// Refuses, before any frame is read, a list of frame files that holds a folder or a file
+/// of a whole sequence: several sequences given to `segment`, most likely, which would
+/// otherwise fail when that entry's turn to be read as a frame came ("Is a directory").
+fn check_list_entries(entries: &[PathBuf]) -> Result<()> {
+    let Some((entry, what)) = entries.iter().find_map(|entry| {
+        let what = if entry.is_dir() {
+            "is a folder"
+        } else if is_sequence_file(entry) {
+            "holds a whole sequence"
+        } else {
+            return None;
+        };
+        Some((entry, what))
+    }) else {
+        return Ok(());
+    };
+    Err(Error::Unsupported {
+        path: entry.clone(),
+        message: format!(
+            "{what}, but it is one of {} inputs, which are read as the frames of one sequence \
+             (OBJ, PLY or OFF files in time order): give it alone, or segment several \
+             sequences with `deformseg segment-many INPUT... --output FILE.jsonl`",
+            entries.len()
+        ),
+    })
 }
 
 fn mesh_input(files: MeshFiles) -> Result<Input> {
