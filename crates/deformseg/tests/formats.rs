@@ -452,8 +452,10 @@ fn a_wrong_dtype_is_named_as_numpy_names_it_at_the_header() {
 }
 
 /// Regression: `deformseg segment a/ b/` read both as frame files and failed on the first
-/// with "a: cannot read: Is a directory". A list that holds a folder or a file of a whole
-/// sequence is refused before any frame is read, with what to do instead.
+/// with "a: cannot read: Is a directory", and `segment frames/*` on Blender's OBJ export
+/// failed on its first `.mtl` with "unknown statement newmtl". A list that holds a folder,
+/// a file of a whole sequence or a file that sits beside frames is refused before any
+/// frame is read, with what to do instead.
 #[test]
 fn a_list_of_frames_that_holds_a_folder_or_a_sequence_file_is_refused_up_front() {
     let (sequence, _) = creature();
@@ -461,9 +463,12 @@ fn a_list_of_frames_that_holds_a_folder_or_a_sequence_file_is_refused_up_front()
     write_all(&sequence, dir.path());
     let folder = dir.path().join("obj");
     let frame = folder.join("frame-0001.obj");
+    let materials = folder.join("frame-0001.mtl");
+    std::fs::write(&materials, "newmtl Material\nKd 0.8 0.8 0.8\n").unwrap();
     for (entry, what) in [
         (dir.path().join("ply"), "is a folder"),
         (dir.path().join("cache.pc2"), "holds a whole sequence"),
+        (materials, "a .mtl file is not a frame"),
     ] {
         let inputs = [frame.clone(), entry.clone()];
         let error = input::open(&inputs, &InputOptions::default())
@@ -474,7 +479,10 @@ fn a_list_of_frames_that_holds_a_folder_or_a_sequence_file_is_refused_up_front()
             message.starts_with(&format!("{}: {what}", entry.display())),
             "{message}"
         );
-        assert!(message.contains("segment-many"), "{message}");
+        assert!(
+            message.contains("segment-many") || message.contains("give the folder"),
+            "{message}"
+        );
     }
     // Frame files alone are a list, as before.
     let frames = [frame, folder.join("frame-0002.obj")];

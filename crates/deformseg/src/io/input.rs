@@ -197,31 +197,67 @@ pub fn open(inputs: &[PathBuf], options: &InputOptions) -> Result<Input> {
     }
 }
 
-/// Refuses, before any frame is read, a list of frame files that holds a folder or a file
-/// of a whole sequence: several sequences given to `segment`, most likely, which would
-/// otherwise fail when that entry's turn to be read as a frame came ("Is a directory").
+/// Files that sit beside mesh frames and are never frames themselves, by extension: OBJ's
+/// material libraries (Blender writes one per frame), textures, and JSON such as a truth
+/// file. A shell's `*` matches them with the frames.
+const COMPANION_EXTENSIONS: [&str; 11] = [
+    "mtl", "png", "jpg", "jpeg", "tga", "bmp", "tif", "tiff", "exr", "json", "md",
+];
+
+/// Refuses, before any frame is read, a list of frame files that holds a folder, a file of
+/// a whole sequence (several sequences given to `segment`, most likely) or a file that sits
+/// beside frames but is none (`frames/*` matching the `.mtl` files); each would otherwise
+/// fail when its turn to be read as a frame came ("Is a directory", "unknown statement
+/// newmtl").
 fn check_list_entries(entries: &[PathBuf]) -> Result<()> {
-    let Some((entry, what)) = entries.iter().find_map(|entry| {
+    let Some((entry, message)) = entries.iter().find_map(|entry| {
+        let several = "give it alone, or segment several sequences with `deformseg \
+                       segment-many INPUT... --output FILE.jsonl`";
         let what = if entry.is_dir() {
             "is a folder"
         } else if is_sequence_file(entry) {
             "holds a whole sequence"
+        } else if is_companion_file(entry) {
+            return Some((entry, companion_message(entry, entries.len())));
         } else {
             return None;
         };
-        Some((entry, what))
+        Some((entry, format!("{what}, but it is one of {} inputs, which are read as the frames of one sequence (OBJ, PLY or OFF files in time order): {several}", entries.len())))
     }) else {
         return Ok(());
     };
     Err(Error::Unsupported {
         path: entry.clone(),
-        message: format!(
-            "{what}, but it is one of {} inputs, which are read as the frames of one sequence \
-             (OBJ, PLY or OFF files in time order): give it alone, or segment several \
-             sequences with `deformseg segment-many INPUT... --output FILE.jsonl`",
-            entries.len()
-        ),
+        message,
     })
+}
+
+/// Whether `path`'s extension is one of [`COMPANION_EXTENSIONS`], in any case.
+fn is_companion_file(path: &Path) -> bool {
+    path.extension().is_some_and(|extension| {
+        COMPANION_EXTENSIONS
+            .iter()
+            .any(|known| extension.eq_ignore_ascii_case(known))
+    })
+}
+
+/// What to say of a companion file among `count` inputs: what it is, and how to give the
+/// frames alone.
+fn companion_message(path: &Path, count: usize) -> String {
+    let extension = path
+        .extension()
+        .map_or(String::new(), |e| e.to_string_lossy().to_lowercase());
+    let folder = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    format!(
+        "a .{extension} file is not a frame, but it is one of {count} inputs, which are read as \
+         the frames of one sequence (a shell's `*` matches every file): give the folder \
+         (`deformseg segment {}`), whose OBJ, PLY or OFF files alone are read, or the frames \
+         alone (`*.obj`)",
+        folder.display()
+    )
 }
 
 fn mesh_input(files: MeshFiles) -> Result<Input> {
