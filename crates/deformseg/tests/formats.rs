@@ -494,3 +494,35 @@ fn a_list_of_frames_that_holds_a_folder_or_a_sequence_file_is_refused_up_front()
         2
     );
 }
+
+/// Regression: an Alembic cache, an FBX, a USD stage or a BVH (what animation tools write
+/// most) got only "unknown format"; the error now names what the file looks like and the
+/// export that gives a format deformseg reads. Told by first bytes too: an Alembic cache
+/// renamed without its extension is still named.
+#[test]
+fn formats_that_animation_tools_write_are_named_with_the_export_to_use() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, bytes, said) in [
+        ("cache.abc", &b"Ogawa\xff\x00\x00"[..], "an Alembic cache"),
+        ("cache", &b"Ogawa\xff\x00\x00"[..], "an Alembic cache"),
+        ("rig.fbx", &b"Kaydara FBX Binary  \x00"[..], "an FBX file"),
+        ("stage.usda", &b"#usda 1.0\n"[..], "a USD stage"),
+        (
+            "walk.bvh",
+            &b"HIERARCHY\nROOT Hips\n"[..],
+            "BVH, a skeleton's motion without a mesh",
+        ),
+    ] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let error = input::open(&[path], &InputOptions::default())
+            .err()
+            .unwrap();
+        let message = error.to_string();
+        assert!(
+            message.contains(&format!("it looks like {said}")),
+            "{message}"
+        );
+        assert!(message.contains("glTF 2.0"), "{message}");
+    }
+}

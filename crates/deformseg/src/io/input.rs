@@ -172,13 +172,47 @@ pub fn detect(path: &Path) -> Result<Format> {
             "obj" => Format::Obj,
             _ if crate::io::off::looks_like_off(head) => Format::Off,
             _ => {
+                let known = unread_format(&extension, head)
+                    .map_or(String::new(), |advice| format!("; {advice}"));
                 return Err(Error::Unsupported {
                     path: path.to_path_buf(),
-                    message: "unknown format: expected a folder of .obj/.ply/.off frames, or a .pc2, .mdd, .npy, .npz, .gltf or .glb file".into(),
+                    message: format!(
+                        "unknown format: expected a folder of .obj/.ply/.off frames, or a .pc2, .mdd, .npy, .npz, .gltf or .glb file{known}"
+                    ),
                 });
             }
         }
     })
+}
+
+/// What to say of a format that animation tools write and deformseg does not read (told by
+/// `extension`, lower case, or the file's first bytes `head`): what it is, and the export
+/// that gives a format it reads. Blender, which imports them all, writes glTF with its
+/// animation baked.
+fn unread_format(extension: &str, head: &[u8]) -> Option<String> {
+    let name = match extension {
+        _ if head.starts_with(b"Ogawa") => "an Alembic cache",
+        "abc" => "an Alembic cache",
+        _ if head.starts_with(b"Kaydara FBX") => "an FBX file",
+        "fbx" => "an FBX file",
+        _ if head.starts_with(b"PXR-USDC") || head.starts_with(b"#usda") => "a USD stage",
+        "usd" | "usda" | "usdc" | "usdz" => "a USD stage",
+        "bvh" => {
+            return Some(
+                "it looks like BVH, a skeleton's motion without a mesh: skin a mesh to it \
+                 (in Blender, import it and parent the mesh to its armature with automatic \
+                 weights) and export glTF 2.0 (.glb) with its animation"
+                    .to_owned(),
+            );
+        }
+        _ => return None,
+    };
+    Some(format!(
+        "it looks like {name}, which deformseg does not read: export the animated mesh as \
+         glTF 2.0 (.glb, with its animation; Blender: File › Export › glTF 2.0), as a point \
+         cache (.pc2 or .mdd) with its rest mesh as OBJ for --topology, or as a folder of \
+         OBJ frames"
+    ))
 }
 
 /// Opens `inputs`: one folder, one file, or a list of mesh files in time order.
