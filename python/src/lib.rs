@@ -139,7 +139,8 @@ fn topology_of(faces: &PyReadonlyArray2<'_, i64>, vertices: usize) -> PyResult<T
         for (slot, &index) in triangle.iter_mut().zip(row.iter()) {
             if index < 0 || index as usize >= vertices {
                 return Err(PyValueError::new_err(format!(
-                    "face {face} has vertex index {index}, outside 0..{vertices}"
+                    "face {face} has vertex index {index}, outside 0..{vertices}{}",
+                    one_based_hint(&faces, index, vertices)
                 )));
             }
             *slot = index as u32;
@@ -155,6 +156,21 @@ fn topology_of(faces: &PyReadonlyArray2<'_, i64>, vertices: usize) -> PyResult<T
         vertex_count: vertices,
         triangles,
     })
+}
+
+/// A hint for an index one past the last vertex in faces whose smallest index is 1: faces
+/// numbered from 1, as OBJ writes them (and MATLAB, Julia), given to a 0-based API.
+fn one_based_hint(
+    faces: &numpy::ndarray::ArrayView2<'_, i64>,
+    index: i64,
+    vertices: usize,
+) -> &'static str {
+    let smallest = faces.iter().copied().min().unwrap_or(0);
+    if index as usize == vertices && smallest == 1 {
+        " (the indices run from 1 to the vertex count: faces numbered from 1, as OBJ writes them? pass faces - 1)"
+    } else {
+        ""
+    }
 }
 
 /// The method's parameters from the keyword arguments, as `deformseg segment` reads its flags.

@@ -223,6 +223,7 @@ def test_the_automatic_method_returns_the_paper_matrices_of_its_descriptors() ->
         (lambda v, f: (np.where(np.arange(v.size).reshape(v.shape) == 3 * 42 * 5 + 7, np.nan, v), f),
          ValueError, "frame 5"),
         (lambda v, f: (v, np.where(f == 5, 99, f)), ValueError, "outside 0..42"),
+        (lambda v, f: (v, f + 1), ValueError, "outside 0..42 (the indices run from 1 to the vertex count"),
         (lambda v, f: (v, f[:, :2]), ValueError, "shape (F, 3)"),
         (lambda v, f: (v, f.astype(np.float64)), ValueError, "integer"),
         (lambda v, f: (v.astype(np.complex128), f), ValueError, "real numbers"),
