@@ -59,13 +59,15 @@ pub struct SegmentManyArgs {
     /// folder; blank lines and lines starting with # are skipped).
     #[arg(required = true, value_name = "LIST_OR_DIR")]
     pub inputs: Vec<PathBuf>,
-    /// The JSON Lines file: one line per sequence, `{"input": PATH, "result": {…}}` (the
-    /// document `segment --json` prints) or `{"input": PATH, "error": MESSAGE}`. Appended to
-    /// as sequences finish; an existing file is refused unless --resume.
+    /// The JSON Lines file: one line per sequence, `{"input": PATH, "settings": {…},
+    /// "result": {…}}` (the document `segment --json` prints; `settings` the options that
+    /// shape it, null where unset) or `{"input": PATH, "settings": {…}, "error": MESSAGE}`.
+    /// Appended to as sequences finish; an existing file is refused unless --resume.
     #[arg(long, value_name = "FILE.jsonl")]
     pub output: PathBuf,
     /// Continue an earlier run: sequences with a result line in --output are skipped (those
-    /// that failed are tried again), and new lines are appended.
+    /// that failed are tried again), and new lines are appended. Refused, naming what
+    /// differs, when the file's lines were written with other settings.
     #[arg(long)]
     pub resume: bool,
     #[command(flatten)]

@@ -13,17 +13,21 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use anyhow::{Context, Result, bail};
+use deformseg::descriptor::Descriptor;
+use deformseg::descriptor::strain::StrainMeasure;
+use deformseg::evaluation::evaluate::FeatureKind;
 use deformseg::io::input::is_sequence_file;
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::mesh_files::is_hidden;
 use deformseg::io::natural_order::natural_cmp;
 use deformseg::pipeline::Reference;
 use deformseg::progress::Silent;
+use deformseg::segmenter::kernel::penalty::Penalty;
 use deformseg::segmenter::run::{Request, segment};
 use rayon::prelude::*;
 use serde_json::json;
 
-use crate::args::SegmentManyArgs;
+use crate::args::{SegmentManyArgs, Theta1Arg};
 use crate::segment::open_segmentable;
 use crate::usage::usage;
 
@@ -36,8 +40,11 @@ pub fn run(args: &SegmentManyArgs) -> Result<()> {
     if sequences.iter().any(|s| same_file(s, &args.output)) {
         bail!("--output {} is one of the inputs", args.output.display());
     }
+    let settings = settings(args);
     let done = if args.resume {
-        finished(&args.output)?
+        let (done, earlier) = finished(&args.output)?;
+        refuse_other_settings(&args.output, earlier.as_ref(), &settings)?;
+        done
     } else if args.output.exists() {
         return Err(usage(format!(
             "--output {} exists: give --resume to continue it, or another file",
@@ -56,10 +63,16 @@ pub fn run(args: &SegmentManyArgs) -> Result<()> {
         .par_iter()
         .map(|path| {
             let line = match segment_one(path, args, &request) {
-                Ok(result) => json!({ "input": path.display().to_string(), "result": result }),
-                Err(error) => {
-                    json!({ "input": path.display().to_string(), "error": format!("{error:#}") })
-                }
+                Ok(result) => json!({
+                    "input": path.display().to_string(),
+                    "settings": settings,
+                    "result": result,
+                }),
+                Err(error) => json!({
+                    "input": path.display().to_string(),
+                    "settings": settings,
+                    "error": format!("{error:#}"),
+                }),
             };
             let ok = line.get("result").is_some();
             let mut file = output.lock().expect("no writer panicked");
@@ -197,26 +210,106 @@ fn listed(list: &Path) -> Result<Vec<PathBuf>> {
 }
 
 /// Inputs with a result line in an earlier output (lines that do not parse, as the last one
-/// of a run that was stopped mid-write, are ignored; failed inputs are tried again).
-fn finished(output: &Path) -> Result<HashSet<String>> {
+/// of a run that was stopped mid-write, are ignored; failed inputs are tried again), and the
+/// settings of the first line that records them.
+fn finished(output: &Path) -> Result<(HashSet<String>, Option<serde_json::Value>)> {
     let file = match File::open(output) {
         Ok(file) => file,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(HashSet::new()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((HashSet::new(), None)),
         Err(e) => return Err(e).with_context(|| format!("cannot read {}", output.display())),
     };
     let mut done = HashSet::new();
+    let mut settings = None;
     for line in BufReader::new(file).lines() {
         let line = line.with_context(|| format!("cannot read {}", output.display()))?;
-        let Ok(value) = serde_json::from_str::<serde_json::Value>(&line) else {
+        let Ok(mut value) = serde_json::from_str::<serde_json::Value>(&line) else {
             continue;
         };
+        if settings.is_none() {
+            settings = value.get_mut("settings").map(serde_json::Value::take);
+        }
         if value.get("result").is_some() {
             if let Some(input) = value.get("input").and_then(|i| i.as_str()) {
                 done.insert(input.to_owned());
             }
         }
     }
-    Ok(done)
+    Ok((done, settings))
+}
+
+/// The options that shape each line's result, as given (`null` where left to a default that
+/// depends on the sequence or the method; θ1 and the glTF frame rate with their values):
+/// written on every line as `settings`, so that `--resume` can tell a run continued with
+/// other options, which would mix two kinds of result in one file. How much memory or which
+/// path computes them does not change a result, so `--compute` and `--memory-budget` are
+/// not among them.
+fn settings(args: &SegmentManyArgs) -> serde_json::Value {
+    let (reading, method, segmenter) = (&args.reading, &args.method, &args.segmenter);
+    let baselines = &segmenter.baselines;
+    let descriptor = method.descriptor.map(|d| Descriptor::from(d).name());
+    let without: Vec<&str> = segmenter.auto_without.iter().map(|s| s.name()).collect();
+    json!({
+        "method": segmenter.method().name(),
+        "theta1": match method.theta1 {
+            Some(Theta1Arg::Auto) => "auto".to_owned(),
+            _ => method.params().theta1.to_string(),
+        },
+        "theta2": method.theta2,
+        "descriptor": descriptor,
+        "strain": StrainMeasure::from(method.strain).name(),
+        "sigma": method.sigma,
+        "auto_penalty": segmenter.auto_penalty.map(Penalty::name),
+        "auto_smoothing": segmenter.auto_smoothing,
+        "auto_without": without,
+        "features": FeatureKind::from(segmenter.features).name(),
+        "baselines": {
+            "pca_initial": baselines.pca_initial,
+            "pca_lag": baselines.pca_lag,
+            "pca_energy": baselines.pca_energy,
+            "pca_deviations": baselines.pca_deviations,
+            "ppca_initial": baselines.ppca_initial,
+            "ppca_ahead": baselines.ppca_ahead,
+            "ppca_step": baselines.ppca_step,
+            "ppca_energy": baselines.ppca_energy,
+            "ppca_horizon": baselines.ppca_horizon,
+            "pelt_penalty": baselines.pelt_penalty,
+        },
+        "topology": reading.topology.as_ref().map(|p| p.display().to_string()),
+        "fps": reading.options().gltf.fps,
+        "animation": reading.animation,
+        "gltf_buffers_anywhere": reading.gltf_buffers_anywhere,
+    })
+}
+
+/// Refuses to resume `output` with `settings` other than the `earlier` ones it records
+/// (a file written before lines had settings records none, and is resumed as before),
+/// naming each setting that differs.
+fn refuse_other_settings(
+    output: &Path,
+    earlier: Option<&serde_json::Value>,
+    settings: &serde_json::Value,
+) -> Result<()> {
+    let (Some(earlier), Some(now)) = (earlier.and_then(|e| e.as_object()), settings.as_object())
+    else {
+        return Ok(());
+    };
+    let differing: Vec<String> = now
+        .iter()
+        .filter(|(name, value)| earlier.get(*name) != Some(value))
+        .map(|(name, value)| {
+            let was = earlier.get(name).unwrap_or(&serde_json::Value::Null);
+            format!("{name}: {was} there, {value} now")
+        })
+        .collect();
+    if differing.is_empty() {
+        return Ok(());
+    }
+    Err(usage(format!(
+        "--resume: {} was written with other settings ({}; null is an option left unset): \
+         give the options of the run that wrote it, or another --output",
+        output.display(),
+        differing.join("; ")
+    )))
 }
 
 /// The output opened for appending, after a line end if the last line was cut off.

@@ -145,6 +145,65 @@ fn each_sequence_gets_the_line_segment_would_print_and_resume_retries_only_failu
     assert!(written[4]["result"]["boundaries"].is_array());
 }
 
+/// Regression: `--resume` with other options (the method forgotten, another θ1) carried on
+/// silently, so one file mixed two kinds of result. Every line records the settings that
+/// shape its result, and resuming with others is refused (a usage error), naming each,
+/// before anything is appended; the same settings, or the defaults given by value, resume.
+#[test]
+fn resuming_with_other_settings_is_refused_and_names_them() {
+    let dir = tempfile::tempdir().unwrap();
+    sequences(dir.path());
+    let captures = dir.path().join("captures");
+    std::fs::remove_dir_all(captures.join("d")).unwrap();
+    let output_file = dir.path().join("results.jsonl");
+    let (folder, out) = (captures.to_str().unwrap(), output_file.to_str().unwrap());
+    let first = deformseg(&["segment-many", folder, "--output", out, "--method", "auto"]);
+    assert!(first.status.success(), "{}", stderr(&first));
+    let written = lines(&output_file);
+    for line in &written {
+        assert_eq!(line["settings"]["method"], "auto", "{line}");
+        assert_eq!(line["settings"]["theta1"], "0.8", "{line}");
+    }
+    std::fs::remove_file(captures.join("c.npz")).unwrap();
+    let other = deformseg(&[
+        "segment-many",
+        folder,
+        "--output",
+        out,
+        "--resume",
+        "--descriptor",
+        "rotation",
+    ]);
+    assert_eq!(other.status.code(), Some(2), "{}", stderr(&other));
+    let said = stderr(&other);
+    assert!(
+        said.contains("method: \"auto\" there, \"paper\" now"),
+        "{said}"
+    );
+    assert!(
+        said.contains("descriptor: null there, \"rotation\" now"),
+        "{said}"
+    );
+    assert_eq!(lines(&output_file), written);
+    let same = deformseg(&[
+        "segment-many",
+        folder,
+        "--output",
+        out,
+        "--resume",
+        "--method",
+        "auto",
+        "--fps",
+        "30",
+    ]);
+    assert!(same.status.success(), "{}", stderr(&same));
+    assert!(
+        stderr(&same).contains("0 segmented, 0 failed, 2 skipped"),
+        "{}",
+        stderr(&same)
+    );
+}
+
 #[test]
 fn a_list_file_names_sequences_relative_to_itself() {
     let dir = tempfile::tempdir().unwrap();
