@@ -17,6 +17,15 @@ fn stderr(output: &Output) -> String {
     String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
+/// The `deformseg: note: …` lines the command printed on stderr.
+fn notes(output: &Output) -> Vec<String> {
+    stderr(output)
+        .lines()
+        .filter(|line| line.contains("note:"))
+        .map(str::to_owned)
+        .collect()
+}
+
 /// The command failed with `status`, and its message says `text`.
 fn assert_fails(output: &Output, status: i32, text: &str) {
     assert_eq!(output.status.code(), Some(status), "{}", stderr(output));
@@ -513,11 +522,7 @@ fn a_folder_of_one_frame_is_said_to_be_one_frame() {
     for method in ["paper", "auto"] {
         let output = deformseg(&["segment", single.to_str().unwrap(), "--method", method]);
         assert!(output.status.success(), "{}", stderr(&output));
-        let notes: Vec<String> = stderr(&output)
-            .lines()
-            .filter(|line| line.contains("note:"))
-            .map(str::to_owned)
-            .collect();
+        let notes = notes(&output);
         assert_eq!(
             notes,
             vec![
@@ -557,11 +562,7 @@ fn evaluate_says_what_each_method_noticed() {
     let (copies, truth) = (copies.to_str().unwrap(), truth.to_str().unwrap());
     let output = deformseg(&["evaluate", copies, "--truth", truth]);
     assert!(output.status.success(), "{}", stderr(&output));
-    let notes: Vec<String> = stderr(&output)
-        .lines()
-        .filter(|line| line.contains("note:"))
-        .map(str::to_owned)
-        .collect();
+    let notes = notes(&output);
     assert_eq!(notes.len(), 2, "{notes:?}");
     assert!(notes[0].starts_with(
         "deformseg: note: paper, pca, ppca, pca-both, pelt: no deformation: every strain"

@@ -1262,22 +1262,7 @@ fn a_mesh_that_does_not_deform_is_not_said_to_be_of_rigid_parts() {
         ..SynthConfig::default()
     })
     .sequence;
-    let frames = (0..60)
-        .map(|t| {
-            let (sin, cos) = (f64::from(t) * 0.04).sin_cos();
-            let turned = pose.frames()[0].iter();
-            turned
-                .map(|&[x, y, z]| {
-                    [
-                        cos * x - sin * z,
-                        y + 0.01 * f64::from(t),
-                        sin * x + cos * z,
-                    ]
-                })
-                .collect()
-        })
-        .collect();
-    let turning = Sequence::new(pose.topology().clone(), frames).unwrap();
+    let turning = deformseg::synth::rigid_motion::turning(&pose.frames()[0], pose.topology(), 60);
     let found = run(&turning, Descriptor::Strain);
     assert_eq!(found.found.boundaries, vec![0]);
     assert_eq!(found.notices.len(), 1, "{:?}", found.notices);

@@ -219,21 +219,7 @@ mod tests {
             ..SynthConfig::default()
         })
         .sequence;
-        let frames = (0..60)
-            .map(|t| {
-                let (sin, cos) = (f64::from(t) * 0.04).sin_cos();
-                let turned = pose.frames()[0].iter();
-                turned.map(move |&[x, y, z]| {
-                    [
-                        cos * x - sin * z,
-                        y + 0.01 * f64::from(t),
-                        sin * x + cos * z,
-                    ]
-                })
-            })
-            .map(Iterator::collect)
-            .collect();
-        let turning = crate::sequence::Sequence::new(pose.topology().clone(), frames).unwrap();
+        let turning = crate::synth::rigid_motion::turning(&pose.frames()[0], pose.topology(), 60);
         let still = crate::sequence::Sequence::new(
             pose.topology().clone(),
             vec![pose.frames()[0].clone(); 30],

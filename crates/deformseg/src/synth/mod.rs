@@ -9,13 +9,15 @@
 //!   crossfading into the next;
 //! - [`deformation_transfer`]: the motion of one mesh carried onto another shape of the
 //!   same connectivity (Sumner & Popović 2004);
-//! - [`noise`]: vertex noise independent of the order frames are posed in.
+//! - [`noise`]: vertex noise independent of the order frames are posed in;
+//! - [`rigid_motion`]: a mesh that only moves rigidly, whose truth is one segment.
 
 pub mod creature;
 pub mod crossfade;
 pub mod deformation_transfer;
 pub mod face;
 pub mod noise;
+pub mod rigid_motion;
 
 pub use creature::*;
 
