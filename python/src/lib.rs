@@ -604,6 +604,7 @@ fn read<'py>(
         let input = open(&[path], &options)?;
         let source = input.source();
         let (frames, vertices) = (source.frame_count(), source.topology().vertex_count);
+        check_array_memory(frames, vertices)?;
         let mut values: Vec<f64> = Vec::with_capacity(frames * vertices * 3);
         for index in 0..frames {
             let frame = source.frame(index).map_err(|e| e.in_frame(index))?;
@@ -623,6 +624,27 @@ fn read<'py>(
     let vertices_array = PyArray1::from_vec(py, values).reshape([frames, vertices, 3])?;
     let faces_array = PyArray1::from_vec(py, faces).reshape([triangles, 3])?;
     Ok((vertices_array.into_any(), faces_array.into_any(), info))
+}
+
+/// Refuses, before allocating it, an array of `frames` × `vertices` × 3 `f64` larger than
+/// the machine's memory: the allocation would abort the Python process. The command line
+/// reads such an input frame by frame, in bounded memory.
+fn check_array_memory(frames: usize, vertices: usize) -> deformseg::Result<()> {
+    let needed = (frames as u128) * (vertices as u128) * 24;
+    let Some(machine) = deformseg::params::machine_memory() else {
+        return Ok(());
+    };
+    if needed <= u128::from(machine) {
+        return Ok(());
+    }
+    Err(deformseg::Error::OverMemoryBudget {
+        what: format!("reading {frames} frames of {vertices} vertices as one float64 array"),
+        needed: u64::try_from(needed).unwrap_or(u64::MAX),
+        budget: machine,
+        hint: "that is more than this machine's memory: read fewer frames (a glTF at a lower \
+               fps, one --animation) or segment the file with the deformseg command, which \
+               reads it frame by frame",
+    })
 }
 
 /// What an input says about itself, as JSON: format, frame rate, clips, notices.

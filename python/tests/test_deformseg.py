@@ -392,6 +392,28 @@ def test_notices_are_returned_and_issued_as_warnings(tmp_path: Path) -> None:
     assert len(info["notices"]) == 1
 
 
+def test_reading_more_than_the_machine_holds_raises_memory_error_before_allocating(tmp_path: Path) -> None:
+    """Regression: read() allocated the whole float64 array unchecked, so a capture larger
+    than the machine's memory aborted the Python process. Here a sparse PC2 whose header and
+    size claim twice the machine's memory (nothing is written to disk)."""
+    total = next(
+        int(line.split()[1]) * 1024
+        for line in Path("/proc/meminfo").read_text().splitlines()
+        if line.startswith("MemTotal:")
+    )
+    points = 1000
+    frames = 2 * total // (points * 24) + 1
+    cache = tmp_path / "huge.pc2"
+    with cache.open("wb") as out:
+        out.write(b"POINTCACHE2\0" + np.array([1, points], "<i4").tobytes())
+        out.write(np.array([0.0, 1.0], "<f4").tobytes() + np.array([frames], "<i4").tobytes())
+        out.truncate(32 + frames * points * 12)
+    topology = tmp_path / "topology.obj"
+    topology.write_text("".join(f"v {i} 0 0\n" for i in range(points - 2)) + "v 0 1 0\nv 0 0 1\nf 1 999 1000\n")
+    with pytest.raises(MemoryError, match=f"reading {frames} frames of {points} vertices"):
+        deformseg.read(cache, topology=topology)
+
+
 def test_the_readme_s_python_and_dask_examples_run_as_written(tmp_path: Path) -> None:
     import re
 
