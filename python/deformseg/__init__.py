@@ -14,6 +14,7 @@ message is the library's, the same as the ``deformseg`` command line's. See docs
 from __future__ import annotations
 
 import json
+import numbers
 import os
 import warnings
 from concurrent.futures import ThreadPoolExecutor
@@ -200,7 +201,7 @@ def segment(
     the second pass of a sequence that is no face's expressions); ``compute`` auto, dense
     or banded;
     ``memory_budget`` a size such as ``"1GB"`` or a number of bytes; ``reference`` a frame
-    index or a rest mesh file (OBJ, PLY, OFF) with the sequence's vertices; ``features``
+    index (negative counts from the end: -1 is the last frame) or a rest mesh file (OBJ, PLY, OFF) with the sequence's vertices; ``features``
     (``strains`` or ``positions``) and the ``pca_*``, ``ppca_*`` and ``pelt_penalty``
     options are the baselines' (unset: scaled to the sequence), which ignore ``theta1``. ``matrices=True``
     returns D_f and D_s as (M, M) arrays (with method auto, the paper's matrices of the
@@ -233,12 +234,13 @@ def segment(
         ).items()
         if value is not None
     }
+    array = _vertices(vertices)
     if isinstance(reference, (str, os.PathLike)):
         frame, mesh = 0, os.fspath(reference)
     else:
-        frame, mesh = int(reference), None
+        frame, mesh = _frame_index(reference, array.shape[0]), None
     text, *arrays = _deformseg.segment(
-        _vertices(vertices),
+        array,
         _faces(faces),
         method=method,
         theta1=value,
@@ -263,6 +265,23 @@ def segment(
     result = Segmentation._from(text, (arrays[0], arrays[1], arrays[2]))
     _issue(result.notices)
     return result
+
+
+def _frame_index(reference: Any, frames: int) -> int:
+    """``reference`` as a frame index, counted from the end when negative as Python indexes
+    (-1 the last frame); the library says when it is past the last."""
+    if isinstance(reference, bool) or not isinstance(reference, numbers.Integral):
+        raise TypeError(
+            f"reference must be a frame index (an int) or a rest mesh file, not {reference!r}"
+        )
+    index = int(reference)
+    if index < 0:
+        if index + frames < 0:
+            raise ValueError(
+                f"reference frame {index} does not exist: the sequence has {frames} frames"
+            )
+        index += frames
+    return index
 
 
 def _step_names(steps: Union[str, Sequence[str]]) -> List[str]:

@@ -414,6 +414,22 @@ def test_reading_more_than_the_machine_holds_raises_memory_error_before_allocati
         deformseg.read(cache, topology=topology)
 
 
+def test_a_negative_reference_counts_from_the_end_and_a_non_integer_is_refused() -> None:
+    """Regression: reference=-1 raised "OverflowError: can't convert negative int to
+    unsigned", and reference=2.5 was taken silently as frame 2."""
+    vertices, faces, _ = bending_strip(60)
+    last = deformseg.segment(vertices, faces, reference=59).to_dict()
+    assert deformseg.segment(vertices, faces, reference=-1).to_dict() == last
+    assert deformseg.segment(vertices, faces, reference=np.int64(-60)).to_dict() == (
+        deformseg.segment(vertices, faces).to_dict()
+    )
+    with pytest.raises(ValueError, match="reference frame -61 does not exist"):
+        deformseg.segment(vertices, faces, reference=-61)
+    for wrong in (2.5, True):
+        with pytest.raises(TypeError, match="reference must be a frame index"):
+            deformseg.segment(vertices, faces, reference=wrong)
+
+
 def test_the_readme_s_python_and_dask_examples_run_as_written(tmp_path: Path) -> None:
     import re
 
