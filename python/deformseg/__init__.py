@@ -255,16 +255,26 @@ def segment(
         memory_budget=budget,
         matrices=matrices,
         strains=strains,
-        threads=None if threads is None else int(threads),
+        threads=None if threads is None else _count("threads", threads, 1),
         features=features,
         baselines=baselines,
         auto_penalty=None if auto_penalty is None else str(auto_penalty),
-        auto_smoothing=None if auto_smoothing is None else int(auto_smoothing),
+        auto_smoothing=None if auto_smoothing is None else _count("auto_smoothing", auto_smoothing, 0),
         auto_without=None if auto_without is None else _step_names(auto_without),
     )
     result = Segmentation._from(text, (arrays[0], arrays[1], arrays[2]))
     _issue(result.notices)
     return result
+
+
+def _count(name: str, value: Any, least: int) -> int:
+    """``value`` as a count of at least ``least``: an int, not a bool or a fraction (the
+    extension would say only "can't convert negative int to unsigned" of a negative one)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an int, not {value!r}")
+    if value < least:
+        raise ValueError(f"{name} must be at least {least}, not {value}")
+    return int(value)
 
 
 def _frame_index(reference: Any, frames: int) -> int:

@@ -414,7 +414,7 @@ def test_reading_more_than_the_machine_holds_raises_memory_error_before_allocati
         deformseg.read(cache, topology=topology)
 
 
-def test_a_negative_reference_counts_from_the_end_and_a_non_integer_is_refused() -> None:
+def test_a_negative_reference_counts_from_the_end_and_bad_counts_are_refused() -> None:
     """Regression: reference=-1 raised "OverflowError: can't convert negative int to
     unsigned", and reference=2.5 was taken silently as frame 2."""
     vertices, faces, _ = bending_strip(60)
@@ -428,6 +428,11 @@ def test_a_negative_reference_counts_from_the_end_and_a_non_integer_is_refused()
     for wrong in (2.5, True):
         with pytest.raises(TypeError, match="reference must be a frame index"):
             deformseg.segment(vertices, faces, reference=wrong)
+    # The same for the other counts: threads=-1 and auto_smoothing=-1 raised OverflowError.
+    with pytest.raises(ValueError, match="threads must be at least 1, not -1"):
+        deformseg.segment(vertices, faces, threads=-1)
+    with pytest.raises(ValueError, match="auto_smoothing must be at least 0, not -1"):
+        deformseg.segment(vertices, faces, method="auto", auto_smoothing=-1)
 
 
 def test_the_readme_s_python_and_dask_examples_run_as_written(tmp_path: Path) -> None:

@@ -410,6 +410,12 @@ fn baseline_parameters_and_truth_are_checked_and_evaluate_names_its_theta1() {
         ("--pelt-penalty", "NaN"),
         ("--pca-energy", "1.5"),
         ("--pca-deviations", "-2"),
+        // Regression: counts below what a method needs were raised in silence.
+        ("--pca-initial", "1"),
+        ("--pca-lag", "0"),
+        ("--ppca-initial", "1"),
+        ("--ppca-ahead", "0"),
+        ("--ppca-step", "0"),
     ] {
         let output = deformseg(&[
             "segment",

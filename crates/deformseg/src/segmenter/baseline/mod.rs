@@ -136,7 +136,8 @@ pub struct BaselineOptions {
 
 impl BaselineOptions {
     /// Checks every value given: energies τ in (0, 1], k_σ and β finite and > 0 (a NaN or a
-    /// negative one would silently give nonsense segments).
+    /// negative one would silently give nonsense segments), and the counts of frames at
+    /// least what their method needs (k and K0 two frames, ℓ, T and Δ one).
     ///
     /// ```
     /// use deformseg::segmenter::baseline::BaselineOptions;
@@ -160,6 +161,35 @@ impl BaselineOptions {
         for (name, value, reason) in positive {
             if let Some(v) = value.filter(|v| !(v.is_finite() && *v > 0.0)) {
                 return Err(invalid(name, v, reason));
+            }
+        }
+        // Counts of frames each method needs at least (a PCA of two frames, a lag of one):
+        // smaller ones were raised to these in silence before session 35.
+        let counts = [
+            (
+                "pca-initial",
+                self.pca_initial,
+                2,
+                "k must be at least 2 frames",
+            ),
+            ("pca-lag", self.pca_lag, 1, "ℓ must be at least 1 frame"),
+            (
+                "ppca-initial",
+                self.ppca_initial,
+                2,
+                "K0 must be at least 2 frames",
+            ),
+            (
+                "ppca-ahead",
+                self.ppca_ahead,
+                1,
+                "T must be at least 1 frame",
+            ),
+            ("ppca-step", self.ppca_step, 1, "Δ must be at least 1 frame"),
+        ];
+        for (name, value, least, reason) in counts {
+            if let Some(v) = value.filter(|&v| v < least) {
+                return Err(invalid(name, v as f64, reason));
             }
         }
         let energies = [
