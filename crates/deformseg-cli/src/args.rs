@@ -583,8 +583,10 @@ pub struct EvaluateArgs {
     #[command(flatten)]
     pub reading: ReadingArgs,
     /// The true boundaries: JSON {"boundaries": [...]} or {"segments": [{"start", "end",
-    /// "label"}]}, as `deformseg demo --out` writes. For a glTF input with several
-    /// animations it may be left out: the animations' first frames are the truth.
+    /// "label"}]}, as `deformseg demo --out` writes, a JSON array [0, 30, ...], or plain text
+    /// of frame numbers (white space or commas between them, # comments). For a glTF input
+    /// with several animations it may be left out: the animations' first frames are the
+    /// truth.
     #[arg(long, value_name = "FILE")]
     pub truth: Option<PathBuf>,
     /// The methods to run, comma-separated.
@@ -620,7 +622,7 @@ pub struct FitThetaArgs {
     pub inputs: Vec<PathBuf>,
     #[command(flatten)]
     pub reading: ReadingArgs,
-    /// One truth file per input, in the same order.
+    /// One truth file per input, in the same order (any form `evaluate --truth` reads).
     #[arg(long, required = true, num_args = 1.., value_name = "FILE")]
     pub truth: Vec<PathBuf>,
     /// A found boundary matches a true one within ±this many frames.

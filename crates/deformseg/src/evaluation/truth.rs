@@ -3,7 +3,10 @@
 //! Two JSON forms are read: `{"boundaries": [0, 30, ...]}` (0-based first frames) and
 //! `{"segments": [{"start": 0, "end": 29, "label": "walk"}, ...]}` (0-based, `end`
 //! inclusive, `label` optional), which is also what `deformseg demo --out` writes (it has
-//! both keys; `boundaries` wins). A list of boundaries is sorted, deduplicated, and always
+//! both keys; `boundaries` wins). So are the forms a person or a script writes by hand
+//! (since session 35): a bare JSON array of boundaries, `[0, 30, ...]`, and plain text, the
+//! boundaries separated by white space or commas, lines from `#` on ignored (what
+//! `np.savetxt` writes, one per line). A list of boundaries is sorted, deduplicated, and always
 //! includes 0; segments must be in time order, each starting where the last ended, or the
 //! file is refused. [`Truth::check_frames`] refuses boundaries past a sequence's last frame.
 
@@ -89,6 +92,18 @@ pub fn open(path: &Path) -> Result<Truth> {
 }
 
 fn parse(text: &str, path: &Path) -> Result<Truth> {
+    let start = text.trim_start();
+    if start.starts_with('[') {
+        let boundaries: Vec<usize> = serde_json::from_str(text).map_err(|e| Error::Parse {
+            path: path.to_path_buf(),
+            line: e.line(),
+            message: format!("not a list of boundaries (frame numbers from 0): {e}"),
+        })?;
+        return Ok(Truth::from_boundaries(boundaries));
+    }
+    if !start.starts_with('{') {
+        return plain_text(text, path);
+    }
     let file: TruthFile = serde_json::from_str(text).map_err(|e| Error::Parse {
         path: path.to_path_buf(),
         line: e.line(),
@@ -115,6 +130,39 @@ fn parse(text: &str, path: &Path) -> Result<Truth> {
             message: "a truth file needs \"boundaries\" or \"segments\"".to_owned(),
         }),
     }
+}
+
+/// Boundaries written as plain text: frame numbers separated by white space or commas,
+/// anything from `#` to the end of a line a comment.
+fn plain_text(text: &str, path: &Path) -> Result<Truth> {
+    let mut boundaries = Vec::new();
+    for (index, line) in text.lines().enumerate() {
+        let content = line.split('#').next().unwrap_or_default();
+        for word in content.split(|c: char| c.is_whitespace() || c == ',') {
+            if word.is_empty() {
+                continue;
+            }
+            let frame = word.parse().map_err(|_| Error::Parse {
+                path: path.to_path_buf(),
+                line: index + 1,
+                message: format!(
+                    "not a truth file: {} is not a frame number (a truth file is JSON, \
+                     {{\"boundaries\": [...]}} or {{\"segments\": [...]}} or [...], or plain \
+                     text of frame numbers from 0)",
+                    crate::io::excerpt::quoted(word.as_bytes())
+                ),
+            })?;
+            boundaries.push(frame);
+        }
+    }
+    if boundaries.is_empty() {
+        return Err(Error::Parse {
+            path: path.to_path_buf(),
+            line: 1,
+            message: "not a truth file: it holds no boundaries".to_owned(),
+        });
+    }
+    Ok(Truth::from_boundaries(boundaries))
 }
 
 /// Segments in time order, each starting just after the last one's end (when it has one).
@@ -161,6 +209,25 @@ mod tests {
         let truth = read(&text[..]).unwrap();
         assert_eq!(truth.boundaries, vec![0, 10]);
         assert_eq!(truth.labels, Some(vec!["a".to_owned(), "b".to_owned()]));
+    }
+
+    /// Regression: a bare JSON array of boundaries and a plain-text list (what `np.savetxt`
+    /// writes) were refused as "not a truth file: invalid type: integer `0`".
+    #[test]
+    fn a_bare_array_and_plain_text_are_read_as_boundaries() {
+        let truth = read(&b" [30, 0, 12]\n"[..]).unwrap();
+        assert_eq!(truth.boundaries, vec![0, 12, 30]);
+        let text = b"# boundaries\n0\n12 # the leg\n30, 45\n\n";
+        assert_eq!(read(&text[..]).unwrap().boundaries, vec![0, 12, 30, 45]);
+        let error = read(&b"0\n12\nwalk\n"[..]).unwrap_err().to_string();
+        assert!(
+            error.starts_with("<reader>:3: not a truth file: \"walk\""),
+            "{error}"
+        );
+        let error = read(&b"# nothing\n"[..]).unwrap_err().to_string();
+        assert!(error.contains("holds no boundaries"), "{error}");
+        let error = read(&b"[0, -3]"[..]).unwrap_err().to_string();
+        assert!(error.contains("not a list of boundaries"), "{error}");
     }
 
     /// Regression: unsorted segments and boundaries past the last frame were accepted.
