@@ -49,8 +49,8 @@ _DEFAULT_THETA1, _DEFAULT_THETA2, _DEFAULT_AUTO_SMOOTHING = _deformseg.defaults(
 
 class Notice(UserWarning):
     """What the library says of an input or a result that its user should know (the CLI's
-    ``deformseg: note:`` lines): no deformation, one frame, a mesh of rigid parts measured
-    with the rotation, skin weights normalised. :func:`segment` and :func:`read` issue each
+    ``deformseg: note:`` lines): no deformation, a mesh of rigid parts measured with the
+    rotation, skin weights normalised, an array read whole. :func:`segment` and :func:`read` issue each
     as a warning of this class, and also return them (``Segmentation.notices``,
     ``info["notices"]``); ``warnings.simplefilter("ignore", deformseg.Notice)`` silences them.
     """
@@ -201,7 +201,8 @@ def segment(
     the second pass of a sequence that is no face's expressions); ``compute`` auto, dense
     or banded;
     ``memory_budget`` a size such as ``"1GB"`` or a number of bytes; ``reference`` a frame
-    index (negative counts from the end: -1 is the last frame) or a rest mesh file (OBJ, PLY, OFF) with the sequence's vertices; ``features``
+    index (negative counts from the end: -1 is the last frame) or a rest mesh file (OBJ,
+    PLY, OFF) with the sequence's vertices; ``features``
     (``strains`` or ``positions``) and the ``pca_*``, ``ppca_*`` and ``pelt_penalty``
     options are the baselines' (unset: scaled to the sequence), which ignore ``theta1``. ``matrices=True``
     returns D_f and D_s as (M, M) arrays (with method auto, the paper's matrices of the

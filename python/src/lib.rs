@@ -642,7 +642,7 @@ fn check_array_memory(frames: usize, vertices: usize) -> deformseg::Result<()> {
         needed: u64::try_from(needed).unwrap_or(u64::MAX),
         budget: machine,
         hint: "that is more than this machine's memory: read fewer frames (a glTF at a lower \
-               fps, one --animation) or segment the file with the deformseg command, which \
+               fps, or one animation) or segment the file with the deformseg command, which \
                reads it frame by frame",
     })
 }

@@ -916,8 +916,6 @@ mod tests {
         assert!(analysis.notices.is_empty(), "{:?}", analysis.notices);
     }
 
-    /// Regression: a mesh that only rotates rigidly has strains of ≈ 1e-16, δ of ≈ 1e-16,
-    /// and eq. (1) turned that rounding into 5 segments. Now: one segment, and a notice.
     /// The synthetic creature's first pose turned rigidly through three phases (about z,
     /// then x, then back, with a drift), 90 frames.
     fn rigidly_turning_creature() -> crate::sequence::Sequence {
@@ -986,6 +984,8 @@ mod tests {
         }
     }
 
+    /// Regression: a mesh that only rotates rigidly has strains of ≈ 1e-16, δ of ≈ 1e-16,
+    /// and eq. (1) turned that rounding into 5 segments. Now: one segment, and a notice.
     #[test]
     fn a_rigidly_rotating_mesh_is_one_segment_with_a_notice() {
         let sequence = rigidly_turning_creature();

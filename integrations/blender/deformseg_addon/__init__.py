@@ -256,7 +256,7 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
         seconds = time.perf_counter() - start
         self.report({"INFO"}, f"deformseg: {counted(len(segments), 'segment')} in {seconds:.2f} s{note}")
         # After the summary, so that the status bar shows the last of them: what the library
-        # says of the result (no deformation, rigid parts, one frame), as the CLI's notes.
+        # says of the result (no deformation, a mesh of rigid parts), as the CLI's notes.
         for notice in result.notices:
             self.report({"WARNING"}, f"deformseg: {notice}")
         return {"FINISHED"}

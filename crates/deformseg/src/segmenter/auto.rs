@@ -42,7 +42,9 @@ use crate::descriptor::smoothed_frames::SmoothedFrames;
 use crate::descriptor::{Descriptor, Kind};
 use crate::error::Result;
 use crate::params::ValidParams;
-use crate::pipeline::{NormalisedDescriptors, Reference, normalised_descriptors};
+use crate::pipeline::{
+    NormalisedDescriptors, Reference, normalised_descriptors, still_mesh_notice,
+};
 use crate::progress::Progress;
 use crate::segmenter::kernel::descriptor_choice::strain_is_stronger;
 use crate::segmenter::kernel::{
@@ -134,7 +136,7 @@ pub fn segment(
     let still = match (rigid, still_strain, first.below_floor.first()) {
         (true, Some(strain), Some(&(_, rotation))) => {
             let floor = params.strain_floor();
-            Some(crate::pipeline::still_mesh_notice(strain, rotation, floor))
+            Some(still_mesh_notice(strain, rotation, floor))
         }
         _ => None,
     };
