@@ -122,8 +122,13 @@ const SEQUENCE_FILE_EXTENSIONS: [&str; 6] = ["pc2", "mdd", "npy", "npz", "gltf",
 /// assert!(!is_sequence_file(Path::new("frame-0001.obj")));
 /// ```
 pub fn is_sequence_file(path: &Path) -> bool {
+    has_extension_among(path, &SEQUENCE_FILE_EXTENSIONS)
+}
+
+/// Whether `path`'s extension is one of `extensions` (lower case), in any case.
+fn has_extension_among(path: &Path, extensions: &[&str]) -> bool {
     path.extension().is_some_and(|extension| {
-        SEQUENCE_FILE_EXTENSIONS
+        extensions
             .iter()
             .any(|known| extension.eq_ignore_ascii_case(known))
     })
@@ -244,35 +249,35 @@ const COMPANION_EXTENSIONS: [&str; 11] = [
 /// fail when its turn to be read as a frame came ("Is a directory", "unknown statement
 /// newmtl").
 fn check_list_entries(entries: &[PathBuf]) -> Result<()> {
-    let Some((entry, message)) = entries.iter().find_map(|entry| {
-        let several = "give it alone, or segment several sequences with `deformseg \
-                       segment-many INPUT... --output FILE.jsonl`";
-        let what = if entry.is_dir() {
-            "is a folder"
-        } else if is_sequence_file(entry) {
-            "holds a whole sequence"
-        } else if is_companion_file(entry) {
-            return Some((entry, companion_message(entry, entries.len())));
-        } else {
-            return None;
-        };
-        Some((entry, format!("{what}, but it is one of {} inputs, which are read as the frames of one sequence (OBJ, PLY or OFF files in time order): {several}", entries.len())))
-    }) else {
-        return Ok(());
-    };
-    Err(Error::Unsupported {
-        path: entry.clone(),
-        message,
-    })
+    let count = entries.len();
+    match entries
+        .iter()
+        .find_map(|entry| Some((entry, list_entry_problem(entry, count)?)))
+    {
+        Some((entry, message)) => Err(Error::Unsupported {
+            path: entry.clone(),
+            message,
+        }),
+        None => Ok(()),
+    }
 }
 
-/// Whether `path`'s extension is one of [`COMPANION_EXTENSIONS`], in any case.
-fn is_companion_file(path: &Path) -> bool {
-    path.extension().is_some_and(|extension| {
-        COMPANION_EXTENSIONS
-            .iter()
-            .any(|known| extension.eq_ignore_ascii_case(known))
-    })
+/// What is wrong with `entry` as one of `count` frame files, if anything.
+fn list_entry_problem(entry: &Path, count: usize) -> Option<String> {
+    let what = if entry.is_dir() {
+        "is a folder"
+    } else if is_sequence_file(entry) {
+        "holds a whole sequence"
+    } else if has_extension_among(entry, &COMPANION_EXTENSIONS) {
+        return Some(companion_message(entry, count));
+    } else {
+        return None;
+    };
+    Some(format!(
+        "{what}, but it is one of {count} inputs, which are read as the frames of one \
+         sequence (OBJ, PLY or OFF files in time order): give it alone, or segment several \
+         sequences with `deformseg segment-many INPUT... --output FILE.jsonl`"
+    ))
 }
 
 /// What to say of a companion file among `count` inputs: what it is, and how to give the
