@@ -435,6 +435,13 @@ fn segment<'py>(
         ))
     })?;
     let baselines = baseline_options(&baselines)?;
+    if let Some((option, readers)) = baselines.unused_by(method) {
+        return Err(PyValueError::new_err(format!(
+            "{} is read by method {readers}; method {:?} does not use it",
+            option.replace('-', "_"),
+            method.name()
+        )));
+    }
     let named_descriptor = descriptor;
     let mut params = params_of(
         theta1,

@@ -433,6 +433,9 @@ def test_a_negative_reference_counts_from_the_end_and_bad_counts_are_refused() -
         deformseg.segment(vertices, faces, threads=-1)
     with pytest.raises(ValueError, match="auto_smoothing must be at least 0, not -1"):
         deformseg.segment(vertices, faces, method="auto", auto_smoothing=-1)
+    # A baseline's option given to a method that does not read it was ignored in silence.
+    with pytest.raises(ValueError, match="pca_initial is read by method pca and pca-both; method \"pelt\""):
+        deformseg.segment(vertices, faces, method="pelt", pca_initial=10)
 
 
 def test_the_readme_s_python_and_dask_examples_run_as_written(tmp_path: Path) -> None:

@@ -422,6 +422,19 @@ impl SegmenterArgs {
         Ok(())
     }
 
+    /// Refuses a baseline's option given to a method that does not read it (PCA's k given
+    /// to PELT), which would be ignored in silence.
+    pub fn refuse_unused_baseline_options(&self) -> anyhow::Result<()> {
+        let chosen = self.method();
+        match self.baselines.options().unused_by(chosen) {
+            Some((option, readers)) => Err(crate::usage::usage(format!(
+                "--{option} is read by --method {readers}; --method {} does not use it",
+                chosen.name()
+            ))),
+            None => Ok(()),
+        }
+    }
+
     /// Refuses --auto-penalty, --auto-smoothing or --auto-without with a method other than
     /// auto (a usage error).
     pub fn refuse_unused_auto_penalty(&self) -> anyhow::Result<()> {

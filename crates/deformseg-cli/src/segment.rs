@@ -118,6 +118,7 @@ fn check_options(args: &SegmentArgs, method: Method) -> Result<()> {
     }
     args.segmenter.refuse_unused_theta1(&args.method)?;
     args.segmenter.refuse_unused_auto_penalty()?;
+    args.segmenter.refuse_unused_baseline_options()?;
     if !(args.report_max_mb.is_finite() && args.report_max_mb > 0.0) {
         return Err(usage(format!(
             "--report-max-mb {} must be a positive number of megabytes",

@@ -34,6 +34,7 @@ use crate::usage::usage;
 pub fn run(args: &SegmentManyArgs) -> Result<()> {
     args.segmenter.refuse_unused_theta1(&args.method)?;
     args.segmenter.refuse_unused_auto_penalty()?;
+    args.segmenter.refuse_unused_baseline_options()?;
     args.segmenter.baselines.options().validate()?;
     let params = args.method.params().validate()?;
     let sequences = expand(&args.inputs)?;

@@ -426,6 +426,20 @@ fn baseline_parameters_and_truth_are_checked_and_evaluate_names_its_theta1() {
         ]);
         assert_fails(&output, 2, &flag[2..]);
     }
+    // Regression: a baseline's option given to a method that does not read it was ignored.
+    let output = deformseg(&[
+        "segment",
+        &folder,
+        "--method",
+        "pelt",
+        "--pca-initial",
+        "10",
+    ]);
+    assert_fails(
+        &output,
+        2,
+        "--pca-initial is read by --method pca and pca-both",
+    );
     let truth = dir.path().join("truth.json");
     std::fs::write(&truth, r#"{"boundaries": [0, 50, 500]}"#).unwrap();
     let output = deformseg(&["evaluate", &folder, "--truth", truth.to_str().unwrap()]);

@@ -204,6 +204,37 @@ impl BaselineOptions {
         Ok(())
     }
 
+    /// The first option given that `method` does not read, with the methods that do:
+    /// `("pca-initial", "pca and pca-both")` for PCA's k given to PELT, which would ignore it
+    /// in silence. `None` when every option given is `method`'s.
+    ///
+    /// ```
+    /// use deformseg::segmenter::baseline::{BaselineOptions, Method};
+    /// let options = BaselineOptions { pca_initial: Some(20), ..Default::default() };
+    /// assert_eq!(options.unused_by(Method::Pelt), Some(("pca-initial", "pca and pca-both")));
+    /// assert_eq!(options.unused_by(Method::PcaBoth), None);
+    /// ```
+    pub fn unused_by(&self, method: Method) -> Option<(&'static str, &'static str)> {
+        let pca = ("pca and pca-both", &[Method::Pca, Method::PcaBoth][..]);
+        let ppca = ("ppca", &[Method::Ppca][..]);
+        let pelt = ("pelt", &[Method::Pelt][..]);
+        [
+            ("pca-initial", self.pca_initial.is_some(), pca),
+            ("pca-lag", self.pca_lag.is_some(), pca),
+            ("pca-energy", self.pca_energy.is_some(), pca),
+            ("pca-deviations", self.pca_deviations.is_some(), pca),
+            ("ppca-initial", self.ppca_initial.is_some(), ppca),
+            ("ppca-ahead", self.ppca_ahead.is_some(), ppca),
+            ("ppca-step", self.ppca_step.is_some(), ppca),
+            ("ppca-energy", self.ppca_energy.is_some(), ppca),
+            ("ppca-horizon", self.ppca_horizon.is_some(), ppca),
+            ("pelt-penalty", self.pelt_penalty.is_some(), pelt),
+        ]
+        .into_iter()
+        .find(|(_, given, (_, readers))| *given && !readers.contains(&method))
+        .map(|(option, _, (readers, _))| (option, readers))
+    }
+
     /// PCA parameters for M frames: the defaults for the first window, overridden where set.
     pub fn pca(&self, frames: usize) -> pca::PcaParams {
         let initial = self.pca_initial.unwrap_or(scaled_initial(frames)).max(2);
