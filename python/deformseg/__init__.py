@@ -304,7 +304,7 @@ def _step_names(steps: Union[str, Sequence[str]]) -> List[str]:
 
 
 def read(
-    path: Union[str, os.PathLike[str]],
+    path: Union[str, "os.PathLike[str]", Sequence[Union[str, "os.PathLike[str]"]]],
     *,
     topology: Optional[Union[str, os.PathLike[str]]] = None,
     fps: float = 30.0,
@@ -312,13 +312,16 @@ def read(
 ) -> Tuple[NDArray[Any], NDArray[Any], Dict[str, Any]]:
     """Reads any input the CLI reads: (vertices (M, V, 3) float64, faces (F, 3) int64, info).
 
+    ``path`` is one file or folder, or a list of frame files in time order (as
+    ``sorted(glob(...))`` gives them, or the CLI's ``deformseg segment f1.obj f2.obj``).
     ``topology`` gives the triangles of a point cache (PC2, MDD) or .npy; ``fps`` and
     ``animation`` choose how a glTF is sampled. ``info`` says the format, frame rate, clips
     (a glTF's animations, with their first and last frames) and notices (each also issued
     as a :class:`Notice` warning).
     """
+    paths = [path] if isinstance(path, (str, os.PathLike)) else list(path)
     vertices, faces, info = _deformseg.read(
-        os.fspath(path),
+        [os.fspath(p) for p in paths],
         topology=None if topology is None else os.fspath(topology),
         fps=float(fps),
         animation=animation,

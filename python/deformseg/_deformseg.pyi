@@ -37,9 +37,14 @@ def segment(
     """Segments (M, V, 3) vertices with (F, 3) int64 faces; returns the CLI's JSON and arrays."""
 
 def read(
-    path: str, *, topology: Optional[str] = None, fps: float = 30.0, animation: Optional[str] = None
+    paths: list[str],
+    *,
+    topology: Optional[str] = None,
+    fps: float = 30.0,
+    animation: Optional[str] = None,
 ) -> Tuple[NDArray[Any], NDArray[Any], str]:
-    """Reads any input the CLI reads: vertices, faces and the input's description as JSON."""
+    """Reads any input the CLI reads (one path, or frame files in time order): vertices,
+    faces and the input's description as JSON."""
 
 def evaluate(
     found: list[int], truth: list[int], *, tolerance: int = 3, frames: Optional[int] = None

@@ -584,12 +584,13 @@ fn segment<'py>(
     Ok((json, frame, within, raw))
 }
 
-/// Reads any input the CLI reads: (vertices (M, V, 3) float64, faces (F, 3) int64, info JSON).
+/// Reads any input the CLI reads, one path or a list of frame files in time order:
+/// (vertices (M, V, 3) float64, faces (F, 3) int64, info JSON).
 #[pyfunction]
-#[pyo3(signature = (path, *, topology=None, fps=30.0, animation=None))]
+#[pyo3(signature = (paths, *, topology=None, fps=30.0, animation=None))]
 fn read<'py>(
     py: Python<'py>,
-    path: PathBuf,
+    paths: Vec<PathBuf>,
     topology: Option<PathBuf>,
     fps: f64,
     animation: Option<String>,
@@ -608,7 +609,7 @@ fn read<'py>(
         },
     };
     let (values, faces, frames, vertices, info) = without_gil(py, None, || {
-        let input = open(&[path], &options)?;
+        let input = open(&paths, &options)?;
         let source = input.source();
         let (frames, vertices) = (source.frame_count(), source.topology().vertex_count);
         check_array_memory(frames, vertices)?;

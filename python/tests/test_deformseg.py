@@ -438,6 +438,20 @@ def test_a_negative_reference_counts_from_the_end_and_bad_counts_are_refused() -
         deformseg.segment(vertices, faces, method="pelt", pca_initial=10)
 
 
+def test_read_takes_a_list_of_frame_files_as_the_cli_does(tmp_path: Path) -> None:
+    """Regression: read() took one path only, so the frames of a glob (sorted(glob(...))),
+    which `deformseg segment f1.obj f2.obj` takes, raised a TypeError from os.fspath."""
+    vertices, faces, _ = bending_strip(30)
+    write_obj_folder(tmp_path / "frames", vertices, faces)
+    whole, _, _ = deformseg.read(tmp_path / "frames")
+    files = sorted((tmp_path / "frames").glob("*.obj"))
+    listed, listed_faces, info = deformseg.read(files)
+    assert np.array_equal(listed, whole) and info["frames"] == 30
+    assert np.array_equal(listed_faces, faces)
+    first_ten, _, _ = deformseg.read([str(f) for f in files[:10]])
+    assert np.array_equal(first_ten, whole[:10])
+
+
 def test_the_readme_s_python_and_dask_examples_run_as_written(tmp_path: Path) -> None:
     import re
 
