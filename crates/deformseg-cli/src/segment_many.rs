@@ -246,7 +246,6 @@ fn finished(output: &Path) -> Result<(HashSet<String>, Option<serde_json::Value>
 /// not among them.
 fn settings(args: &SegmentManyArgs) -> serde_json::Value {
     let (reading, method, segmenter) = (&args.reading, &args.method, &args.segmenter);
-    let baselines = &segmenter.baselines;
     let descriptor = method.descriptor.map(|d| Descriptor::from(d).name());
     let without: Vec<&str> = segmenter.auto_without.iter().map(|s| s.name()).collect();
     json!({
@@ -263,18 +262,7 @@ fn settings(args: &SegmentManyArgs) -> serde_json::Value {
         "auto_smoothing": segmenter.auto_smoothing,
         "auto_without": without,
         "features": FeatureKind::from(segmenter.features).name(),
-        "baselines": {
-            "pca_initial": baselines.pca_initial,
-            "pca_lag": baselines.pca_lag,
-            "pca_energy": baselines.pca_energy,
-            "pca_deviations": baselines.pca_deviations,
-            "ppca_initial": baselines.ppca_initial,
-            "ppca_ahead": baselines.ppca_ahead,
-            "ppca_step": baselines.ppca_step,
-            "ppca_energy": baselines.ppca_energy,
-            "ppca_horizon": baselines.ppca_horizon,
-            "pelt_penalty": baselines.pelt_penalty,
-        },
+        "baselines": segmenter.baselines.options(),
         "topology": reading.topology.as_ref().map(|p| p.display().to_string()),
         "fps": reading.options().gltf.fps,
         "animation": reading.animation,

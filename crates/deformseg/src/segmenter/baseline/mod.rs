@@ -109,8 +109,9 @@ fn invalid(name: &'static str, value: f64, reason: &'static str) -> crate::Error
 }
 
 /// The baselines' parameters; each one left `None` takes its default scaled to the sequence
-/// ([`pca::PcaParams::scaled`], [`ppca::PpcaParams::scaled`], BIC for PELT).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+/// ([`pca::PcaParams::scaled`], [`ppca::PpcaParams::scaled`], BIC for PELT). Serialised as
+/// given, `null` where unset (`segment-many` records them in its settings).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct BaselineOptions {
     /// PCA: k, frames of the initial fit.
     pub pca_initial: Option<usize>,
