@@ -502,11 +502,10 @@ fn segment<'py>(
             "vertices must have shape (M, V, 3), not {shape:?}"
         )));
     }
-    if shape[0] < 2 {
-        return Err(PyValueError::new_err(format!(
-            "vertices holds {} frame(s): a deforming mesh needs at least 2",
-            shape[0]
-        )));
+    if shape[0] == 0 {
+        return Err(PyValueError::new_err(
+            "vertices holds no frame: a deforming mesh needs at least 1",
+        ));
     }
     let coordinates = coordinates.ok_or_else(|| {
         PyValueError::new_err(

@@ -214,12 +214,23 @@ def test_the_automatic_method_returns_the_paper_matrices_of_its_descriptors() ->
         deformseg.segment(vertices, faces, method="pelt", matrices=True)
 
 
+def test_an_array_of_one_frame_is_one_segment_with_a_notice_as_the_cli_gives() -> None:
+    # Python refused one frame while `deformseg segment` on a folder of one file gives one
+    # segment and says why; both now give the library's answer.
+    vertices, faces, _ = bending_strip(30)
+    for method in ("paper", "auto", "pelt"):
+        with pytest.warns(deformseg.Notice, match="the input has one frame"):
+            result = deformseg.segment(vertices[:1], faces, method=method)
+        assert result.boundaries == [0], method
+        assert any("one frame" in notice for notice in result.notices)
+
+
 @pytest.mark.parametrize(
     "change, exception, message",
     [
         (lambda v, f: (v[0], f), ValueError, "shape (M, V, 3)"),
         (lambda v, f: (v[..., :2], f), ValueError, "shape (M, V, 3)"),
-        (lambda v, f: (v[:1], f), ValueError, "at least 2"),
+        (lambda v, f: (v[:0], f), ValueError, "no frame"),
         (lambda v, f: (np.where(np.arange(v.size).reshape(v.shape) == 3 * 42 * 5 + 7, np.nan, v), f),
          ValueError, "frame 5"),
         (lambda v, f: (v, np.where(f == 5, 99, f)), ValueError, "outside 0..42"),
