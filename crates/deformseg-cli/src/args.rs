@@ -61,7 +61,8 @@ pub struct SegmentManyArgs {
     pub inputs: Vec<PathBuf>,
     /// The JSON Lines file: one line per sequence, `{"input": PATH, "settings": {…},
     /// "result": {…}}` (the document `segment --json` prints; `settings` the options that
-    /// shape it, null where unset) or `{"input": PATH, "settings": {…}, "error": MESSAGE}`.
+    /// shape it, resolved where the sequence does not change them, null where it does) or
+    /// `{"input": PATH, "settings": {…}, "error": MESSAGE}`.
     /// Appended to as sequences finish; an existing file is refused unless --resume.
     #[arg(long, value_name = "FILE.jsonl")]
     pub output: PathBuf,

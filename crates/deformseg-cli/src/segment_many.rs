@@ -13,16 +13,14 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use anyhow::{Context, Result, bail};
-use deformseg::descriptor::Descriptor;
 use deformseg::descriptor::strain::StrainMeasure;
-use deformseg::evaluation::evaluate::FeatureKind;
 use deformseg::io::input::is_sequence_file;
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::mesh_files::is_hidden;
 use deformseg::io::natural_order::natural_cmp;
 use deformseg::pipeline::Reference;
 use deformseg::progress::Silent;
-use deformseg::segmenter::kernel::penalty::Penalty;
+use deformseg::segmenter::baseline::Method;
 use deformseg::segmenter::run::{Request, segment};
 use rayon::prelude::*;
 use serde_json::json;
@@ -41,7 +39,8 @@ pub fn run(args: &SegmentManyArgs) -> Result<()> {
     if sequences.iter().any(|s| same_file(s, &args.output)) {
         bail!("--output {} is one of the inputs", args.output.display());
     }
-    let settings = settings(args);
+    let request = args.segmenter.request(&args.method, &params);
+    let settings = settings(args, &request);
     let done = if args.resume {
         let (done, earlier) = finished(&args.output)?;
         refuse_other_settings(&args.output, earlier.as_ref(), &settings)?;
@@ -59,7 +58,6 @@ pub fn run(args: &SegmentManyArgs) -> Result<()> {
         .filter(|s| !done.contains(&s.display().to_string()))
         .collect();
     let output = Mutex::new(open_for_appending(&args.output)?);
-    let request = args.segmenter.request(&args.method, &params);
     let outcomes: Vec<bool> = to_do
         .par_iter()
         .map(|path| {
@@ -238,31 +236,30 @@ fn finished(output: &Path) -> Result<(HashSet<String>, Option<serde_json::Value>
     Ok((done, settings))
 }
 
-/// The options that shape each line's result, as given (`null` where left to a default that
-/// depends on the sequence or the method; θ1 and the glTF frame rate with their values):
+/// The options that shape each line's result, resolved where they do not depend on the
+/// sequence (θ1, the descriptor, the automatic method's settings as [`KernelParams`], the
+/// glTF frame rate), `null` where left to a default that does (σ, a baseline's counts):
 /// written on every line as `settings`, so that `--resume` can tell a run continued with
-/// other options, which would mix two kinds of result in one file. How much memory or which
-/// path computes them does not change a result, so `--compute` and `--memory-budget` are
-/// not among them.
-fn settings(args: &SegmentManyArgs) -> serde_json::Value {
+/// other options, which would mix two kinds of result in one file, while the defaults given
+/// by value (`--auto-smoothing 8`, `--theta1 0.8`) resume. How much memory or which path
+/// computes them does not change a result, so `--compute` and `--memory-budget` are not
+/// among them.
+fn settings(args: &SegmentManyArgs, request: &Request) -> serde_json::Value {
     let (reading, method, segmenter) = (&args.reading, &args.method, &args.segmenter);
-    let descriptor = method.descriptor.map(|d| Descriptor::from(d).name());
-    let without: Vec<&str> = segmenter.auto_without.iter().map(|s| s.name()).collect();
+    let chosen = segmenter.method();
     json!({
-        "method": segmenter.method().name(),
+        "method": chosen.name(),
         "theta1": match method.theta1 {
             Some(Theta1Arg::Auto) => "auto".to_owned(),
-            _ => method.params().theta1.to_string(),
+            _ => request.params.theta1().to_string(),
         },
-        "theta2": method.theta2,
-        "descriptor": descriptor,
+        "theta2": request.params.theta2(),
+        "descriptor": request.params.descriptor().name(),
         "strain": StrainMeasure::from(method.strain).name(),
         "sigma": method.sigma,
-        "auto_penalty": segmenter.auto_penalty.map(Penalty::name),
-        "auto_smoothing": segmenter.auto_smoothing,
-        "auto_without": without,
-        "features": FeatureKind::from(segmenter.features).name(),
-        "baselines": segmenter.baselines.options(),
+        "auto": (chosen == Method::Auto).then_some(request.kernel),
+        "features": request.features.name(),
+        "baselines": request.baselines,
         "topology": reading.topology.as_ref().map(|p| p.display().to_string()),
         "fps": reading.options().gltf.fps,
         "animation": reading.animation,
@@ -270,9 +267,10 @@ fn settings(args: &SegmentManyArgs) -> serde_json::Value {
     })
 }
 
-/// Refuses to resume `output` with `settings` other than the `earlier` ones it records
-/// (a file written before lines had settings records none, and is resumed as before),
-/// naming each setting that differs.
+/// Refuses to resume `output` with `settings` other than the `earlier` ones it records,
+/// naming each setting that differs. A file written before lines had settings records none,
+/// and one written when they were recorded otherwise (session 35's, as given) records other
+/// names: both came from an earlier deformseg and are resumed as before.
 fn refuse_other_settings(
     output: &Path,
     earlier: Option<&serde_json::Value>,
@@ -282,14 +280,13 @@ fn refuse_other_settings(
     else {
         return Ok(());
     };
-    let differing: Vec<String> = now
-        .iter()
-        .filter(|(name, value)| earlier.get(*name) != Some(value))
-        .map(|(name, value)| {
-            let was = earlier.get(name).unwrap_or(&serde_json::Value::Null);
-            format!("{name}: {was} there, {value} now")
-        })
-        .collect();
+    if !earlier.keys().eq(now.keys()) {
+        return Ok(());
+    }
+    let mut differing = Vec::new();
+    for (name, value) in now {
+        differences(name, &earlier[name], value, &mut differing);
+    }
     if differing.is_empty() {
         return Ok(());
     }
@@ -299,6 +296,39 @@ fn refuse_other_settings(
         output.display(),
         differing.join("; ")
     )))
+}
+
+/// Each value of `now` that differs from `was`, as `name: WAS there, NOW now`; the settings
+/// of a group (`auto.smoothing_passes`) named one by one, so that one changed option is not
+/// shown as the whole group.
+fn differences(
+    name: &str,
+    was: &serde_json::Value,
+    now: &serde_json::Value,
+    differing: &mut Vec<String>,
+) {
+    match (was.as_object(), now.as_object()) {
+        (Some(was), Some(now)) => {
+            for (inner, value) in now {
+                let missing = serde_json::Value::Null;
+                let before = was.get(inner).unwrap_or(&missing);
+                differences(&format!("{name}.{inner}"), before, value, differing);
+            }
+        }
+        _ if was != now => {
+            differing.push(format!("{name}: {} there, {} now", shown(was), shown(now)))
+        }
+        _ => {}
+    }
+}
+
+/// A setting's value as the refusal names it; a group as `{…}`.
+fn shown(value: &serde_json::Value) -> String {
+    if value.is_object() {
+        "{…}".to_owned()
+    } else {
+        value.to_string()
+    }
 }
 
 /// The output opened for appending, after a line end if the last line was cut off.

@@ -149,6 +149,8 @@ fn each_sequence_gets_the_line_segment_would_print_and_resume_retries_only_failu
 /// silently, so one file mixed two kinds of result. Every line records the settings that
 /// shape its result, and resuming with others is refused (a usage error), naming each,
 /// before anything is appended; the same settings, or the defaults given by value, resume.
+/// The settings are resolved where they do not depend on the sequence: `--auto-smoothing 8`,
+/// the shipped number of passes, resumed a run that left it unset only since session 36.
 #[test]
 fn resuming_with_other_settings_is_refused_and_names_them() {
     let dir = tempfile::tempdir().unwrap();
@@ -181,7 +183,25 @@ fn resuming_with_other_settings_is_refused_and_names_them() {
         "{said}"
     );
     assert!(
-        said.contains("descriptor: null there, \"rotation\" now"),
+        said.contains("descriptor: \"strain\" there, \"rotation\" now"),
+        "{said}"
+    );
+    assert!(said.contains("auto: {…} there, null now"), "{said}");
+    let smoother = deformseg(&[
+        "segment-many",
+        folder,
+        "--output",
+        out,
+        "--resume",
+        "--method",
+        "auto",
+        "--auto-smoothing",
+        "0",
+    ]);
+    assert_eq!(smoother.status.code(), Some(2), "{}", stderr(&smoother));
+    let said = stderr(&smoother);
+    assert!(
+        said.contains("auto.smoothing_passes: 8 there, 0 now") && !said.contains("method:"),
         "{said}"
     );
     assert_eq!(lines(&output_file), written);
@@ -193,6 +213,8 @@ fn resuming_with_other_settings_is_refused_and_names_them() {
         "--resume",
         "--method",
         "auto",
+        "--auto-smoothing",
+        "8",
         "--fps",
         "30",
     ]);
@@ -202,6 +224,31 @@ fn resuming_with_other_settings_is_refused_and_names_them() {
         "{}",
         stderr(&same)
     );
+}
+
+/// A file whose lines record their settings as session 35 did (as given, under other names,
+/// `auto_penalty` rather than `auto`) came from an earlier deformseg: it is resumed as before,
+/// not refused for names it could not have written.
+#[test]
+fn a_file_that_records_settings_under_earlier_names_is_resumed() {
+    let dir = tempfile::tempdir().unwrap();
+    sequences(dir.path());
+    let captures = dir.path().join("captures");
+    let output_file = dir.path().join("results.jsonl");
+    let earlier = serde_json::json!({
+        "input": captures.join("a").display().to_string(),
+        "settings": {"method": "paper", "descriptor": null, "auto_penalty": null},
+        "result": {"boundaries": [0]},
+    });
+    std::fs::write(&output_file, format!("{earlier}\n")).unwrap();
+    let (folder, out) = (captures.to_str().unwrap(), output_file.to_str().unwrap());
+    let resumed = deformseg(&["segment-many", folder, "--output", out, "--resume"]);
+    assert!(
+        stderr(&resumed).contains("1 skipped"),
+        "{}",
+        stderr(&resumed)
+    );
+    assert!(lines(&output_file).len() > 1);
 }
 
 #[test]
