@@ -422,6 +422,35 @@ fn two_animations_are_sampled_one_after_another_as_clips() {
     assert_eq!(only.frame_count(), 5);
 }
 
+/// Regression: a frame rate given in the wrong unit (1e-9 for 1e9) sampled each animation
+/// once and said only that the input has one frame; each animation that lasts yet is
+/// sampled once is now named, with its length and the frame rate.
+#[test]
+fn an_animation_sampled_once_at_a_low_frame_rate_is_named_with_a_notice() {
+    let bytes = animated_triangle(
+        0,
+        "translation",
+        "VEC3",
+        3,
+        &[0.0, 0.0, 0.0, 1.0, 0.0, 0.0],
+        "LINEAR",
+    );
+    let slow = GltfOptions {
+        fps: 1e-9,
+        ..GltfOptions::default()
+    };
+    let sequence = gltf::read(bytes.as_slice(), &slow).unwrap();
+    assert_eq!(sequence.frame_count(), 1);
+    assert_eq!(
+        sequence.notices(),
+        [
+            "at 1e-9 frames per second, animation \"move\" (1.000 s) is sampled once, at its \
+          start: a higher frame rate samples its motion"
+        ]
+    );
+    assert!(at_two_fps(&bytes).notices().is_empty());
+}
+
 #[test]
 fn a_document_without_animation_is_one_frame_with_a_notice() {
     let mut b = Builder::default();

@@ -253,6 +253,28 @@ fn document_error(path: &Path, error: gltf::Error) -> Error {
     }
 }
 
+/// The notice of animations that last, yet at `fps` give one frame each (a frame rate
+/// given in the wrong unit, 1e-9 for 1e9 or 0.03 for 30): each is then read at its start.
+fn sampled_once_notice(animations: &[String], fps: f64) -> String {
+    format!(
+        "at {fps:?} frames per second, {} sampled once, at {}: a higher frame rate samples {}",
+        match animations {
+            [one] => format!("animation {one} is"),
+            many => format!("animations {} are", many.join(", ")),
+        },
+        if animations.len() == 1 {
+            "its start"
+        } else {
+            "their starts"
+        },
+        if animations.len() == 1 {
+            "its motion"
+        } else {
+            "their motion"
+        },
+    )
+}
+
 impl GltfSequence {
     fn plan(scene: Scene, options: &GltfOptions, path: &Path) -> Result<Self> {
         let chosen: Vec<usize> = match &options.animation {
@@ -273,6 +295,7 @@ impl GltfSequence {
         let mut plan = Vec::new();
         let mut clips = Vec::new();
         let mut notices = Vec::new();
+        let mut sampled_once = Vec::new();
         for &animation in &chosen {
             let (start, end) = scene.animation_span(animation);
             let span = ((end - start) * options.fps + 1e-6).floor();
@@ -288,6 +311,13 @@ impl GltfSequence {
                 });
             }
             let frames = span as usize + 1;
+            if frames == 1 && end > start {
+                sampled_once.push(format!(
+                    "{:?} ({:.3} s)",
+                    scene.animation_name(animation),
+                    end - start
+                ));
+            }
             let first = plan.len();
             plan.extend((0..frames).map(|k| (Some(animation), start + k as f64 / options.fps)));
             clips.push(Clip {
@@ -295,6 +325,9 @@ impl GltfSequence {
                 first,
                 last: plan.len() - 1,
             });
+        }
+        if !sampled_once.is_empty() {
+            notices.push(sampled_once_notice(&sampled_once, options.fps));
         }
         let renormalised = scene.renormalised_vertices();
         if renormalised > 0 {
