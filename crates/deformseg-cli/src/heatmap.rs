@@ -183,7 +183,9 @@ fn draw_ticks(canvas: &mut Canvas, frames: usize, scale: Scale, x: usize, y: usi
     }
 }
 
-/// The colour bar from 0 (bottom) to max D_s (top), with ρ marked when there is one.
+/// The colour bar from 0 (bottom) to max D_s (top), with ρ marked when there is one. A
+/// motionless input, whose D_s is all 0, has its top labelled "all 0"; ρ's label is kept
+/// clear of the two ends' labels (its mark stays where ρ is).
 fn draw_colour_bar(
     canvas: &mut Canvas,
     x: usize,
@@ -196,8 +198,17 @@ fn draw_colour_bar(
         let t = 1.0 - row as f64 / (height.max(2) - 1) as f64;
         canvas.fill_rect(x, y + row, BAR, 1, viridis(t));
     }
-    canvas.text(x + BAR + 8, y, &format!("{max:.3}"), TEXT, INK);
-    canvas.text(x + BAR + 8, y + height - 16, "0", TEXT, INK);
+    let all_zero = max <= f64::MIN_POSITIVE;
+    let top = if all_zero {
+        "all 0".to_owned()
+    } else {
+        bar_value(max)
+    };
+    canvas.text(x + BAR + 8, y, &top, TEXT, INK);
+    let bottom = y + height.saturating_sub(16);
+    if !all_zero {
+        canvas.text(x + BAR + 8, bottom, "0", TEXT, INK);
+    }
     let Some(rho) = rho else {
         return;
     };
@@ -205,9 +216,50 @@ fn draw_colour_bar(
     canvas.fill_rect(x - 6, at, BAR + 12, 2, [220, 30, 30]);
     canvas.text(
         x + BAR + 8,
-        at.saturating_sub(8),
-        &format!("ρ = {rho:.3}"),
+        rho_label_top(at, y, bottom),
+        &format!("ρ = {}", bar_value(rho)),
         TEXT,
         [200, 20, 20],
     );
+}
+
+/// Where ρ's label starts: centred on its mark at `at`, but at least one label's height
+/// (16 px) and a gap below the top label at `top` and above the bottom one at `bottom`,
+/// which it overlapped when ρ was 0 or max D_s.
+fn rho_label_top(at: usize, top: usize, bottom: usize) -> usize {
+    let (highest, lowest) = (top + 22, bottom.saturating_sub(22));
+    at.saturating_sub(8).clamp(highest, lowest.max(highest))
+}
+
+/// A value on the colour bar: three decimals, or three significant digits for values too
+/// small or large for them (a D_s of 1e-5 is not "0.000").
+fn bar_value(value: f64) -> String {
+    if value == 0.0 || (1e-3..1e4).contains(&value.abs()) {
+        format!("{value:.3}")
+    } else {
+        format!("{value:.2e}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Regression: a motionless input's colour bar wrote ρ = 0.000 over its bottom label.
+    #[test]
+    fn rho_s_label_keeps_clear_of_the_bar_s_end_labels() {
+        let (top, bottom) = (70, 650);
+        assert_eq!(rho_label_top(666, top, bottom), 628);
+        assert_eq!(rho_label_top(70, top, bottom), 92);
+        assert_eq!(rho_label_top(300, top, bottom), 292);
+        assert_eq!(rho_label_top(80, 70, 90), 92);
+    }
+
+    #[test]
+    fn bar_values_too_small_for_three_decimals_keep_their_digits() {
+        assert_eq!(bar_value(22.1554), "22.155");
+        assert_eq!(bar_value(0.0), "0.000");
+        assert_eq!(bar_value(1.234e-5), "1.23e-5");
+        assert_eq!(bar_value(5.0e6), "5.00e6");
+    }
 }
