@@ -124,7 +124,9 @@ class Segmentation:
             sigma=parameters.get("sigma"),
             degenerate_triangles=document["degenerate_triangles"],
             strengths=document.get("strengths"),
-            notices=list(document.get("notices", [])),
+            # In Python's terms (compute="banded", not --compute banded); to_dict() keeps
+            # the CLI's document as it prints it.
+            notices=[_deformseg.in_python_terms(n) for n in document.get("notices", [])],
             frame_dissimilarity=arrays[0],
             within_segment=arrays[1],
             strains=arrays[2],
@@ -309,15 +311,18 @@ def read(
     topology: Optional[Union[str, os.PathLike[str]]] = None,
     fps: float = 30.0,
     animation: Optional[str] = None,
+    gltf_buffers_anywhere: bool = False,
 ) -> Tuple[NDArray[Any], NDArray[Any], Dict[str, Any]]:
     """Reads any input the CLI reads: (vertices (M, V, 3) float64, faces (F, 3) int64, info).
 
     ``path`` is one file or folder, or a list of frame files in time order (as
     ``sorted(glob(...))`` gives them, or the CLI's ``deformseg segment f1.obj f2.obj``).
     ``topology`` gives the triangles of a point cache (PC2, MDD) or .npy; ``fps`` and
-    ``animation`` choose how a glTF is sampled. ``info`` says the format, frame rate, clips
-    (a glTF's animations, with their first and last frames) and notices (each also issued
-    as a :class:`Notice` warning).
+    ``animation`` choose how a glTF is sampled; ``gltf_buffers_anywhere`` lets a .gltf's
+    buffer name a file outside its folder (refused by default, as by the CLI's
+    ``--gltf-buffers-anywhere``: a downloaded model should not make it read other files).
+    ``info`` says the format, frame rate, clips (a glTF's animations, with their first and
+    last frames) and notices (each also issued as a :class:`Notice` warning).
     """
     paths = [path] if isinstance(path, (str, os.PathLike)) else list(path)
     vertices, faces, info = _deformseg.read(
@@ -325,6 +330,7 @@ def read(
         topology=None if topology is None else os.fspath(topology),
         fps=float(fps),
         animation=animation,
+        gltf_buffers_anywhere=bool(gltf_buffers_anywhere),
     )
     described: Dict[str, Any] = json.loads(info)
     _issue(described.get("notices", []))
@@ -385,7 +391,8 @@ Input = Union[str, os.PathLike[str], Tuple[Any, Any]]
 
 
 def _segment_one(item: Input, options: Dict[str, Any]) -> Union[Segmentation, SegmentationFailure]:
-    reading = {k: options.pop(k) for k in ("topology", "fps", "animation") if k in options}
+    reading_keys = ("topology", "fps", "animation", "gltf_buffers_anywhere")
+    reading = {k: options.pop(k) for k in reading_keys if k in options}
     try:
         if isinstance(item, tuple):
             vertices, faces = item
@@ -401,8 +408,8 @@ def segment_many(
 ) -> List[Union[Segmentation, SegmentationFailure]]:
     """Segments many sequences in parallel on this machine, results in input order.
 
-    Each input is a path (read with :func:`read`; pass ``topology``, ``fps`` or
-    ``animation`` among the options for that) or a ``(vertices, faces)`` pair. A failing
+    Each input is a path (read with :func:`read`; pass ``topology``, ``fps``, ``animation``
+    or ``gltf_buffers_anywhere`` among the options for that) or a ``(vertices, faces)`` pair. A failing
     input gives a :class:`SegmentationFailure` in its place. ``workers`` sequences (default:
     the machine's cores) run at once, each on a thread of its own: the library releases the
     GIL, so they run in parallel.

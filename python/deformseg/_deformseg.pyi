@@ -42,6 +42,7 @@ def read(
     topology: Optional[str] = None,
     fps: float = 30.0,
     animation: Optional[str] = None,
+    gltf_buffers_anywhere: bool = False,
 ) -> Tuple[NDArray[Any], NDArray[Any], str]:
     """Reads any input the CLI reads (one path, or frame files in time order): vertices,
     faces and the input's description as JSON."""
@@ -64,3 +65,6 @@ def fit_theta(
 
 def defaults() -> Tuple[float, float, int]:
     """The default θ1, θ2 and the automatic method's smoothing passes."""
+
+def in_python_terms(message: str) -> str:
+    """A library message with the command line's options it names as Python keywords."""

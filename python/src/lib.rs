@@ -6,6 +6,10 @@
 //! the matrices. Library errors become Python exceptions with the CLI's messages; a panic is
 //! caught and becomes a `RuntimeError`, so none crosses into Python.
 
+mod python_terms;
+
+use python_terms::in_python_terms;
+
 use deformseg::segmenter::kernel::KernelParams;
 use deformseg::segmenter::kernel::penalty::Penalty;
 use deformseg::segmenter::kernel::steps::Step;
@@ -47,7 +51,7 @@ create_exception!(
 /// The library's error as the Python exception a user expects, with the CLI's message.
 fn to_python(error: deformseg::Error) -> PyErr {
     use deformseg::Error as E;
-    let message = message_of(&error);
+    let message = in_python_terms(&message_of(&error));
     match &error {
         E::Io { source, .. } => match source.kind() {
             std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(message),
@@ -586,13 +590,14 @@ fn segment<'py>(
 /// Reads any input the CLI reads, one path or a list of frame files in time order:
 /// (vertices (M, V, 3) float64, faces (F, 3) int64, info JSON).
 #[pyfunction]
-#[pyo3(signature = (paths, *, topology=None, fps=30.0, animation=None))]
+#[pyo3(signature = (paths, *, topology=None, fps=30.0, animation=None, gltf_buffers_anywhere=false))]
 fn read<'py>(
     py: Python<'py>,
     paths: Vec<PathBuf>,
     topology: Option<PathBuf>,
     fps: f64,
     animation: Option<String>,
+    gltf_buffers_anywhere: bool,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, String)> {
     if !(fps.is_finite() && fps > 0.0) {
         return Err(PyValueError::new_err(format!(
@@ -604,7 +609,7 @@ fn read<'py>(
         gltf: GltfOptions {
             fps,
             animation,
-            ..GltfOptions::default()
+            buffers_outside_folder: gltf_buffers_anywhere,
         },
     };
     let (values, faces, frames, vertices, info) = without_gil(py, None, || {
@@ -663,7 +668,7 @@ fn serde_json_info(input: &deformseg::io::input::Input, frames: usize, vertices:
         "frame_rate": input.frame_rate,
         "double_precision": input.double_precision,
         "clips": input.clips,
-        "notices": input.notices,
+        "notices": input.notices.iter().map(|n| in_python_terms(n)).collect::<Vec<_>>(),
     })
     .to_string()
 }
@@ -704,5 +709,6 @@ fn _deformseg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(evaluate, m)?)?;
     m.add_function(wrap_pyfunction!(fit_theta, m)?)?;
     m.add_function(wrap_pyfunction!(defaults, m)?)?;
+    m.add_function(wrap_pyfunction!(in_python_terms, m)?)?;
     Ok(())
 }

@@ -371,11 +371,65 @@ def test_the_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_
     if not robot.exists():
         pytest.skip(f"{robot} is absent (../shared is not beside the project)")
     vertices, faces, _ = deformseg.read(robot)
-    chosen = deformseg.segment(vertices, faces, method="auto").to_dict()
+    with pytest.warns(deformseg.Notice, match='descriptor="strain" keeps strain'):
+        result = deformseg.segment(vertices, faces, method="auto")
+    chosen = result.to_dict()
     assert chosen["auto"]["descriptor"] == "rotation"
     assert any("rigid parts" in notice for notice in chosen["notices"])
+    # to_dict() is the CLI's document, word for word; the notices are in Python's terms.
+    assert any("--descriptor strain" in notice for notice in chosen["notices"])
+    assert not any("--" in notice for notice in result.notices)
     named = deformseg.segment(vertices, faces, method="auto", descriptor="strain").to_dict()
     assert named["auto"]["descriptor"] == "strain"
+
+
+def test_messages_name_the_package_s_keywords_not_the_cli_s_flags(tmp_path: Path) -> None:
+    """Regression: errors and notices told Python users to pass `--compute banded`,
+    `--memory-budget`, `--gltf-buffers-anywhere` (which read() did not take) or to run
+    `deformseg segment-many`."""
+    vertices, faces, _ = bending_strip(300)
+    with pytest.raises(MemoryError) as dense:
+        deformseg.segment(vertices, faces, compute="dense", memory_budget="100KB")
+    with pytest.raises(MemoryError) as strains:
+        deformseg.segment(vertices, faces, memory_budget="10KB")
+    write_obj_folder(tmp_path / "frames", vertices[:3], faces)
+    (tmp_path / "frames" / "scene.glb").write_bytes(b"glTF")
+    with pytest.raises(deformseg.FormatError) as listed:
+        deformseg.read(sorted((tmp_path / "frames").iterdir()))
+    said = [str(e.value) for e in (dense, strains, listed)]
+    assert 'use compute="banded"' in said[0] and 'theta1="auto" and matrices=True' in said[0]
+    assert "a larger memory_budget" in said[1]
+    assert "deformseg.segment_many" in said[2]
+    assert not any("--" in message for message in said), said
+    # Only whole phrases are rewritten: a path that holds an option's name stays as it is.
+    assert deformseg._deformseg.in_python_terms("/data/--fps/a.obj") == "/data/--fps/a.obj"
+
+
+def test_a_gltf_buffer_outside_its_folder_is_read_when_the_caller_trusts_it(tmp_path: Path) -> None:
+    """read() had no way to say what the refusal's message asked for."""
+    (tmp_path / "buffers").mkdir()
+    (tmp_path / "model").mkdir()
+    triangle = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], dtype="<f4")
+    (tmp_path / "buffers" / "triangle.bin").write_bytes(triangle.tobytes())
+    document = {
+        "asset": {"version": "2.0"},
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": [{"uri": "../buffers/triangle.bin", "byteLength": 36}],
+        "bufferViews": [{"buffer": 0, "byteLength": 36}],
+        "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                       "min": [0, 0, 0], "max": [1, 1, 0]}],
+    }
+    model = tmp_path / "model" / "triangle.gltf"
+    model.write_text(json.dumps(document))
+    with pytest.raises(Exception, match="gltf_buffers_anywhere=True") as refused:
+        deformseg.read(model)
+    assert "--" not in str(refused.value)
+    with pytest.warns(deformseg.Notice, match="no animation"):
+        vertices, faces, info = deformseg.read(model, gltf_buffers_anywhere=True)
+    assert vertices.shape == (1, 3, 3) and faces.tolist() == [[0, 1, 2]]
+    assert np.allclose(vertices[0], triangle)
 
 
 def test_notices_are_returned_and_issued_as_warnings(tmp_path: Path) -> None:
@@ -390,7 +444,8 @@ def test_notices_are_returned_and_issued_as_warnings(tmp_path: Path) -> None:
     with pytest.warns(deformseg.Notice, match="no deformation"):
         rigid = deformseg.segment(turned, faces)
     assert rigid.boundaries == [0]
-    assert rigid.notices == rigid.to_dict()["notices"] and len(rigid.notices) == 1
+    assert len(rigid.notices) == 1 == len(rigid.to_dict()["notices"])
+    assert rigid.notices[0].endswith('seen by descriptor="rotation" or "strain+rotation"')
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # a sequence that deforms has nothing to say
         assert deformseg.segment(vertices, faces).notices == []

@@ -23,6 +23,24 @@ bl_info = {
     "category": "Animation",
 }
 
+# The package's notices name its keywords where they say what to change; an animator has
+# the operator's Descriptor instead. Whole phrases, as the library writes them.
+BLENDER_TERMS = (
+    ('descriptor="strain" keeps strain', "Descriptor set to Strain keeps strain"),
+    (
+        'descriptor="rotation" or "strain+rotation"',
+        "Descriptor set to Rotation or to Strain and rotation",
+    ),
+)
+
+
+def in_blender_terms(notice):
+    """A notice of the package with the keywords it names as the operator's settings."""
+    for python, blender in BLENDER_TERMS:
+        notice = notice.replace(python, blender)
+    return notice
+
+
 # The markers this add-on made, by name, kept on the scene so that a rerun replaces only them.
 OWN_MARKERS = "deformseg_markers"
 NLA_TRACK = "deformseg segments"
@@ -258,7 +276,7 @@ class DEFORMSEG_OT_segment_deformation(bpy.types.Operator):
         # After the summary, so that the status bar shows the last of them: what the library
         # says of the result (no deformation, a mesh of rigid parts), as the CLI's notes.
         for notice in result.notices:
-            self.report({"WARNING"}, f"deformseg: {notice}")
+            self.report({"WARNING"}, f"deformseg: {in_blender_terms(notice)}")
         return {"FINISHED"}
 
 

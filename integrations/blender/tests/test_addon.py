@@ -206,6 +206,48 @@ def test_the_library_s_notices_are_reported_after_the_count(addon, capfd) -> Non
     assert "no deformation" in printed[warning:] and warning > printed.index("Info: deformseg: ")
 
 
+def test_a_mesh_of_rigid_parts_is_told_of_the_operator_s_descriptor(addon, capfd) -> None:
+    """Regression: the notice of a mesh of rigid parts told an animator to pass
+    `--descriptor strain` (a flag of the command line; `descriptor="strain"` in Python), where
+    the operator has its Descriptor setting. Two tetrahedra, each wholly on one bone of a
+    rig, one of them turning: a robot's kind of motion."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 60
+    corners = [(0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)]
+    points = corners + [(x + 3.0, y, z) for x, y, z in corners]
+    sides = [(0, 1, 2), (0, 1, 3), (0, 2, 3), (1, 2, 3)]
+    faces = [(4 * k + a, 4 * k + b, 4 * k + c) for k in range(2) for a, b, c in sides]
+    mesh = bpy.data.meshes.new("parts")
+    mesh.from_pydata(points, [], faces)
+    obj = bpy.data.objects.new("Parts", mesh)
+    armature = bpy.data.armatures.new("rig")
+    rig = bpy.data.objects.new("Rig", armature)
+    for each in (obj, rig):
+        scene.collection.objects.link(each)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+    for name, x in (("fixed", 0.3), ("turning", 3.3)):
+        bone = armature.edit_bones.new(name)
+        bone.head, bone.tail = (x, 0.3, 0.0), (x, 0.3, 1.0)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    for name, indices in (("fixed", range(4)), ("turning", range(4, 8))):
+        obj.vertex_groups.new(name=name).add(list(indices), 1.0, "REPLACE")
+    obj.modifiers.new("Rig", "ARMATURE").object = rig
+    turning = rig.pose.bones["turning"]
+    turning.rotation_mode = "XYZ"
+    for frame, angle in ((1, 0.0), (30, 0.0), (60, 1.5)):
+        turning.rotation_euler = (0.0, angle, 0.0)
+        turning.keyframe_insert("rotation_euler", frame=frame)
+    bpy.context.view_layer.objects.active = obj
+    capfd.readouterr()
+    assert bpy.ops.deformseg.segment_deformation() == {"FINISHED"}
+    printed = capfd.readouterr().out
+    assert "a mesh of rigid parts" in printed, printed
+    assert "(Descriptor set to Strain keeps strain)" in printed, printed
+    assert "descriptor=" not in printed and "--descriptor" not in printed, printed
+
+
 def test_the_packaged_zip_installs_and_enables_from_preferences(tmp_path: Path) -> None:
     subprocess.run(["sh", str(ROOT / "scripts" / "package_blender_addon.sh"), str(tmp_path)], check=True)
     archive = tmp_path / "deformseg-blender-addon.zip"
