@@ -20,6 +20,11 @@ import pytest
 
 import deformseg
 
+# The library's notices on these tests' own inputs (a strip that bends without turning has
+# "no turning parts") are expected; the tests of notices catch them with pytest.warns, which
+# records them whatever this filter says, so the summary does not list them as warnings.
+pytestmark = pytest.mark.filterwarnings("ignore::deformseg.Notice")
+
 ROOT = Path(__file__).resolve().parents[2]
 SHARED = ROOT.parent / "shared" / "data"
 
