@@ -82,7 +82,38 @@ pub fn run(args: &ConvertArgs) -> Result<()> {
         source.topology().vertex_count,
         output.display()
     );
+    let has_triangles = !source.topology().triangles.is_empty();
+    if has_triangles && matches!(kind, Output::Pc2 | Output::Mdd) {
+        let mesh = topology_mesh(args.reading.topology.as_deref(), &read);
+        eprintln!("deformseg: note: {}", positions_only_notice(output, mesh));
+    }
     Ok(())
+}
+
+/// A mesh file that holds the converted frames' triangles, to name for `--topology`: the one
+/// the input was read with, or the input's first frame when that is a mesh file.
+fn topology_mesh<'a>(given: Option<&'a Path>, read: &[&'a Path]) -> Option<&'a Path> {
+    given.or_else(|| {
+        read.first()
+            .copied()
+            .filter(|first| MeshFormat::from_extension(first).is_some())
+    })
+}
+
+/// What to say after writing a point cache, which keeps no triangles: how to segment it
+/// (a user who converted a folder of OBJ to PC2 otherwise meets "give --topology MESH" only
+/// when they segment it).
+fn positions_only_notice(output: &Path, mesh: Option<&Path>) -> String {
+    let how = match mesh {
+        Some(mesh) => format!("give --topology {} to segment it", mesh.display()),
+        None => "segment it with --topology MESH, a mesh of the same vertices and triangles \
+                 (`deformseg convert INPUT DIR` writes the frames as OBJ; the first is one)"
+            .to_owned(),
+    };
+    format!(
+        "{} holds vertex positions only, not the triangles: {how}",
+        output.display()
+    )
 }
 
 fn write_streamed(

@@ -84,6 +84,14 @@ fn every_convert_output_segments_to_the_same_boundaries() {
             "{output}: {}",
             String::from_utf8_lossy(&converted.stderr)
         );
+        // A point cache keeps no triangles: the note says which mesh gives them back.
+        let said = String::from_utf8_lossy(&converted.stderr);
+        let cache_output = matches!(output, "again.pc2" | "cache.mdd");
+        let named = format!(
+            "holds vertex positions only, not the triangles: give --topology {}",
+            text(&topology)
+        );
+        assert_eq!(said.contains(&named), cache_output, "{output}: {said}");
         let boundaries = match output {
             "again.pc2" | "cache.mdd" => segment(&[text(&target), "--topology", text(&topology)]),
             _ => segment(&[text(&target)]),
