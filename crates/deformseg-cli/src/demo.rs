@@ -16,6 +16,7 @@ use deformseg::synth::{ActionSpan, Animation, SynthConfig};
 use crate::args::{DemoArgs, OutFormat};
 use crate::progress::Bars;
 use crate::table::{describe_timings, format_table};
+use crate::usage::usage;
 
 /// How far (in frames) a found boundary may be from a true one.
 pub const TOLERANCE: usize = 3;
@@ -23,6 +24,7 @@ pub const TOLERANCE: usize = 3;
 const MAX_ROWS: usize = 40;
 
 pub fn run(args: &DemoArgs) -> Result<()> {
+    refuse_impossible_creature(args)?;
     let params = Params {
         theta1: args.theta1,
         theta2: args.theta2,
@@ -218,4 +220,33 @@ fn write_creature(
     std::fs::write(&path, serde_json::to_string_pretty(&truth)? + "\n")
         .with_context(|| format!("{}: cannot write", path.display()))?;
     Ok(())
+}
+
+/// Refuses, as usage errors, a creature the generator cannot make as asked: it made 2 frames
+/// for `--frames 0`, 102 for `--frames 50 --hold 100`, a mesh of no triangles for
+/// `--triangles 0` (which then failed as "<input>: the mesh has no triangles"), and took
+/// `--noise nan`.
+fn refuse_impossible_creature(args: &DemoArgs) -> Result<()> {
+    let problem = if args.frames.is_some_and(|frames| frames < 2) {
+        Some("--frames must be at least 2: a deforming mesh needs two frames to compare".to_owned())
+    } else if let Some(frames) = args.frames.filter(|&frames| args.hold + 2 > frames) {
+        Some(format!(
+            "--hold {} leaves fewer than 2 of --frames {frames} for the actions: hold at most {}",
+            args.hold,
+            frames - 2
+        ))
+    } else if args.triangles == Some(0) {
+        Some("--triangles must be at least 1".to_owned())
+    } else if !(args.noise.is_finite() && args.noise >= 0.0) {
+        Some(format!(
+            "--noise must be a finite number of metres, 0 or more, not {}",
+            args.noise
+        ))
+    } else {
+        None
+    };
+    match problem {
+        Some(message) => Err(usage(message)),
+        None => Ok(()),
+    }
 }

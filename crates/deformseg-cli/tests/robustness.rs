@@ -233,6 +233,43 @@ fn nonsense_is_a_usage_error_with_status_2() {
     assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
 }
 
+/// Regression: `demo` made 2 frames for `--frames 0`, 102 for `--frames 50 --hold 100`, a
+/// mesh of no triangles for `--triangles 0` (failing as "<input>: the mesh has no
+/// triangles") and took `--noise nan`; each is a usage error now, before anything is made.
+#[test]
+fn a_demo_creature_that_cannot_be_made_as_asked_is_a_usage_error() {
+    for (args, text) in [
+        (vec!["--frames", "0"], "--frames must be at least 2"),
+        (vec!["--frames", "1"], "--frames must be at least 2"),
+        (
+            vec!["--frames", "50", "--hold", "100"],
+            "--hold 100 leaves fewer than 2 of --frames 50 for the actions: hold at most 48",
+        ),
+        (vec!["--triangles", "0"], "--triangles must be at least 1"),
+        (vec!["--noise", "nan"], "--noise must be a finite number"),
+        (vec!["--noise=-0.001"], "--noise must be a finite number"),
+    ] {
+        let mut all = vec!["demo"];
+        all.extend(args.iter().copied());
+        assert_fails(&deformseg(&all), 2, text);
+    }
+    let edge = deformseg(&[
+        "demo",
+        "--frames",
+        "50",
+        "--hold",
+        "48",
+        "--triangles",
+        "50",
+    ]);
+    assert!(edge.status.success(), "{}", stderr(&edge));
+    assert!(
+        String::from_utf8_lossy(&edge.stdout).contains(": 50 frames, 50 triangles"),
+        "{}",
+        String::from_utf8_lossy(&edge.stdout)
+    );
+}
+
 /// Regression: `--memory-budget 1MB` was refused; sizes take the units people write.
 #[test]
 fn memory_budget_takes_decimal_and_binary_units() {
