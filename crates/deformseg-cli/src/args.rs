@@ -190,9 +190,10 @@ pub struct MethodArgs {
     /// θ2 in [0, 1]: segments shorter than θ2 · M frames are merged into a neighbour.
     #[arg(long, default_value_t = DEFAULT_THETA2)]
     pub theta2: f64,
-    /// What is measured per triangle: strain (the paper's); rotation, the angle of each
-    /// triangle's rotation relative to the whole mesh's best-fit rotation (sees parts that
-    /// turn rigidly); or strain+rotation, each normalised by eq. (1) with its own δ.
+    /// What is measured per triangle: strain (the paper's); rotation, each triangle's
+    /// rotation relative to the whole mesh's best-fit linear motion, as its rotation vector
+    /// (axis × angle; sees parts that turn rigidly); or strain+rotation, each normalised by
+    /// eq. (1) with its own δ.
     /// [default: strain; with --method auto, rotation for a mesh of rigid parts, whose
     /// strain sees only seams]
     #[arg(long, value_enum)]
@@ -201,9 +202,10 @@ pub struct MethodArgs {
     #[arg(long, value_enum, default_value_t = StrainArg::Principal)]
     pub strain: StrainArg,
     /// Fix δ of eq. (1) instead of using the strains' standard deviation (lets several
-    /// sequences share one scale); with --descriptor rotation it is the angles' δ, in
-    /// radians, and with strain+rotation the strain's (the rotation's δ is then its standard
-    /// deviation). [default: the standard deviation of all M × N values]
+    /// sequences share one scale); with --descriptor rotation it is the rotation vectors' δ,
+    /// in radians, and with strain+rotation the strain's (the rotation's δ is then its
+    /// standard deviation). [default: the standard deviation of all M × N values, M × 3N of
+    /// the rotation vectors' components]
     #[arg(long, value_name = "VALUE")]
     pub sigma: Option<f64>,
     #[command(flatten)]
