@@ -13,6 +13,7 @@ message is the library's, the same as the ``deformseg`` command line's. See docs
 
 from __future__ import annotations
 
+import inspect
 import json
 import numbers
 import os
@@ -214,16 +215,19 @@ def segment(
     thread pool) or, with ``threads=k``, on k threads of the call's own, so that calls from
     several Python threads run side by side.
     """
-    if isinstance(theta1, str):
-        if theta1 != "auto":
-            raise ValueError(f"theta1 must be a number in (0, 1] or 'auto', not {theta1!r}")
-        auto, value = True, _DEFAULT_THETA1
-    else:
-        auto, value = False, float(theta1)
-    budget = None if memory_budget is None else str(memory_budget)
-    baselines = {
-        name: float(value)
-        for name, value in dict(
+    options = _options(
+        method=method,
+        theta1=theta1,
+        theta2=theta2,
+        strain=strain,
+        descriptor=descriptor,
+        sigma=sigma,
+        compute=compute,
+        memory_budget=memory_budget,
+        matrices=matrices,
+        strains=strains,
+        features=features,
+        baselines=dict(
             pca_initial=pca_initial,
             pca_lag=pca_lag,
             pca_energy=pca_energy,
@@ -234,9 +238,11 @@ def segment(
             ppca_energy=ppca_energy,
             ppca_horizon=ppca_horizon,
             pelt_penalty=pelt_penalty,
-        ).items()
-        if value is not None
-    }
+        ),
+        auto_penalty=auto_penalty,
+        auto_smoothing=auto_smoothing,
+        auto_without=auto_without,
+    )
     array = _vertices(vertices)
     if isinstance(reference, (str, os.PathLike)):
         frame, mesh = 0, os.fspath(reference)
@@ -245,29 +251,95 @@ def segment(
     text, *arrays = _deformseg.segment(
         array,
         _faces(faces),
-        method=method,
-        theta1=value,
-        auto_theta1=auto,
-        theta2=float(theta2),
         reference=frame,
         reference_mesh=mesh,
-        strain=strain,
-        descriptor=descriptor,
-        sigma=None if sigma is None else float(sigma),
-        compute=compute,
-        memory_budget=budget,
-        matrices=matrices,
-        strains=strains,
         threads=None if threads is None else _count("threads", threads, 1),
-        features=features,
-        baselines=baselines,
-        auto_penalty=None if auto_penalty is None else str(auto_penalty),
-        auto_smoothing=None if auto_smoothing is None else _count("auto_smoothing", auto_smoothing, 0),
-        auto_without=None if auto_without is None else _step_names(auto_without),
+        **options,
     )
     result = Segmentation._from(text, (arrays[0], arrays[1], arrays[2]))
     _issue(result.notices)
     return result
+
+
+# segment()'s keyword options, their defaults, and those that are the baselines': what
+# _check_options completes a batch's options with, read from the signature so that each
+# default is written once.
+_SEGMENT_DEFAULTS: Dict[str, Any] = {
+    name: parameter.default
+    for name, parameter in inspect.signature(segment).parameters.items()
+    if parameter.kind is inspect.Parameter.KEYWORD_ONLY
+}
+_SEGMENT_KEYWORDS = tuple(_SEGMENT_DEFAULTS)
+_BASELINE_KEYWORDS = tuple(n for n in _SEGMENT_KEYWORDS if n.startswith(("pca_", "ppca_", "pelt_")))
+for _name in _BASELINE_KEYWORDS + ("reference", "threads"):
+    del _SEGMENT_DEFAULTS[_name]
+
+
+def _options(
+    *,
+    method: str,
+    theta1: Union[float, str],
+    theta2: float,
+    strain: str,
+    descriptor: Optional[str],
+    sigma: Optional[float],
+    compute: str,
+    memory_budget: Optional[Union[str, int]],
+    matrices: bool,
+    strains: bool,
+    features: str,
+    baselines: Dict[str, Any],
+    auto_penalty: Optional[Union[float, str]],
+    auto_smoothing: Optional[int],
+    auto_without: Optional[Union[str, Sequence[str]]],
+) -> Dict[str, Any]:
+    """:func:`segment`'s options (all but the arrays, ``reference`` and ``threads``) as the
+    extension takes them, for its ``segment`` and its ``check_options``."""
+    if isinstance(theta1, str):
+        if theta1 != "auto":
+            raise ValueError(f"theta1 must be a number in (0, 1] or 'auto', not {theta1!r}")
+        auto, value = True, _DEFAULT_THETA1
+    else:
+        auto, value = False, float(theta1)
+    return dict(
+        method=method,
+        theta1=value,
+        auto_theta1=auto,
+        theta2=float(theta2),
+        strain=strain,
+        descriptor=descriptor,
+        sigma=None if sigma is None else float(sigma),
+        compute=compute,
+        memory_budget=None if memory_budget is None else str(memory_budget),
+        matrices=matrices,
+        strains=strains,
+        features=features,
+        baselines={name: float(value) for name, value in baselines.items() if value is not None},
+        auto_penalty=None if auto_penalty is None else str(auto_penalty),
+        auto_smoothing=None if auto_smoothing is None else _count("auto_smoothing", auto_smoothing, 0),
+        auto_without=None if auto_without is None else _step_names(auto_without),
+    )
+
+
+_READING = ("topology", "fps", "animation", "gltf_buffers_anywhere")
+_PER_SEQUENCE = ("reference", "threads")
+
+
+def _check_options(options: Dict[str, Any]) -> None:
+    """Raises what :func:`segment` would raise of these options (an unknown keyword, a value
+    out of range, options that do not go together) before any input is read, so that a
+    batch with a typo fails once, not once per input, as ``deformseg segment-many`` does.
+    ``reference`` and ``threads``, which depend on each sequence or on nothing the library
+    checks, and the reading options are left to each call."""
+    unknown = set(options) - set(_SEGMENT_KEYWORDS) - set(_READING)
+    if unknown:
+        raise TypeError(f"segment() got unexpected keyword arguments: {', '.join(sorted(unknown))}")
+    given = {k: v for k, v in options.items() if k not in _READING and k not in _PER_SEQUENCE}
+    chosen = {**_SEGMENT_DEFAULTS, **given}
+    baselines = {name: chosen.pop(name, None) for name in _BASELINE_KEYWORDS}
+    arguments = _options(baselines=baselines, **chosen)
+    del arguments["auto_theta1"]
+    _deformseg.check_options(**arguments)
 
 
 def _count(name: str, value: Any, least: int) -> int:
@@ -409,11 +481,13 @@ def segment_many(
     """Segments many sequences in parallel on this machine, results in input order.
 
     Each input is a path (read with :func:`read`; pass ``topology``, ``fps``, ``animation``
-    or ``gltf_buffers_anywhere`` among the options for that) or a ``(vertices, faces)`` pair. A failing
-    input gives a :class:`SegmentationFailure` in its place. ``workers`` sequences (default:
+    or ``gltf_buffers_anywhere`` among the options for that) or a ``(vertices, faces)``
+    pair. A failing input gives a :class:`SegmentationFailure` in its place. ``workers`` sequences (default:
     the machine's cores) run at once, each on a thread of its own: the library releases the
-    GIL, so they run in parallel.
+    GIL, so they run in parallel. A bad option (an unknown keyword, a value out of range) is
+    raised once, before any input is read.
     """
+    _check_options(options)
     workers = workers or os.cpu_count() or 1
     options.setdefault("threads", 1)
     with ThreadPoolExecutor(max_workers=workers) as pool:

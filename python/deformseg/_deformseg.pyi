@@ -68,3 +68,23 @@ def defaults() -> Tuple[float, float, int]:
 
 def in_python_terms(message: str) -> str:
     """A library message with the command line's options it names as Python keywords."""
+
+def check_options(
+    *,
+    method: str,
+    theta1: float,
+    theta2: float,
+    strain: str,
+    descriptor: Optional[str],
+    sigma: Optional[float],
+    compute: str,
+    memory_budget: Optional[str],
+    matrices: bool,
+    strains: bool,
+    features: str,
+    baselines: Dict[str, float],
+    auto_penalty: Optional[str] = None,
+    auto_smoothing: Optional[int] = None,
+    auto_without: Optional[List[str]] = None,
+) -> None:
+    """Raises what segment() would of these options, without arrays."""

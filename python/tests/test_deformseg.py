@@ -347,6 +347,34 @@ def test_segment_many_keeps_order_and_failures_in_place(tmp_path: Path) -> None:
     assert from_folder.boundaries == deformseg.segment(*sequences[0], theta1=0.7).boundaries
 
 
+def test_a_batch_with_a_bad_option_raises_once_before_reading_any_input(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Regression: segment_many(paths, method="bogus") read every input and returned one
+    SegmentationFailure per input, each with the same ValueError; `deformseg segment-many`
+    refuses such options before it reads anything."""
+    import deformseg.dask
+
+    read: list[object] = []
+    monkeypatch.setattr(deformseg, "read", lambda *args, **kwargs: read.append(args))
+    for options, exception, message in [
+        (dict(method="bogus"), ValueError, "method must be one of"),
+        (dict(thetal=0.7), TypeError, "unexpected keyword arguments: thetal"),
+        (dict(theta1=2.0), ValueError, "θ1 must be in"),
+        (dict(method="pelt", pca_initial=3), ValueError, "pca_initial is read by method pca"),
+        (dict(auto_smoothing=3), ValueError, "does not use it"),
+        (dict(matrices=True, compute="banded"), ValueError, "needs the dense matrices"),
+    ]:
+        with pytest.raises(exception, match=message):
+            deformseg.segment_many(["a", "b"], **options)
+        with pytest.raises(exception, match=message):
+            deformseg.dask.segment_many(None, ["a", "b"], **options)
+    assert read == []
+    # What depends on each sequence is left to each: a reference past a short one fails it.
+    vertices, faces, _ = bending_strip(30)
+    results = deformseg.segment_many([(vertices, faces), (vertices[:5], faces)], reference=10, fps=24)
+    assert isinstance(results[0], deformseg.Segmentation)
+    assert isinstance(results[1], deformseg.SegmentationFailure)
+
+
 def test_dask_segment_many_equals_segment_many_on_a_local_cluster() -> None:
     distributed = pytest.importorskip("distributed", reason="dask.distributed is not installed")
     import deformseg.dask
