@@ -329,11 +329,17 @@ def _check_options(options: Dict[str, Any]) -> None:
     """Raises what :func:`segment` would raise of these options (an unknown keyword, a value
     out of range, options that do not go together) before any input is read, so that a
     batch with a typo fails once, not once per input, as ``deformseg segment-many`` does.
-    ``reference`` and ``threads``, which depend on each sequence or on nothing the library
-    checks, and the reading options are left to each call."""
+    Of ``reference`` only the type is checked (whether it is past the last frame depends on
+    each sequence); ``threads`` as :func:`segment` checks it; the reading options are left
+    to each :func:`read`."""
     unknown = set(options) - set(_SEGMENT_KEYWORDS) - set(_READING)
     if unknown:
         raise TypeError(f"segment() got unexpected keyword arguments: {', '.join(sorted(unknown))}")
+    if options.get("threads") is not None:
+        _count("threads", options["threads"], 1)
+    reference = options.get("reference", 0)
+    if not isinstance(reference, (str, os.PathLike)):
+        _frame_index(reference, 2**62)  # its type here; whether it is past the last frame, per sequence
     given = {k: v for k, v in options.items() if k not in _READING and k not in _PER_SEQUENCE}
     chosen = {**_SEGMENT_DEFAULTS, **given}
     baselines = {name: chosen.pop(name, None) for name in _BASELINE_KEYWORDS}

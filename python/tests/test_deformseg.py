@@ -362,6 +362,8 @@ def test_a_batch_with_a_bad_option_raises_once_before_reading_any_input(monkeypa
         (dict(method="pelt", pca_initial=3), ValueError, "pca_initial is read by method pca"),
         (dict(auto_smoothing=3), ValueError, "does not use it"),
         (dict(matrices=True, compute="banded"), ValueError, "needs the dense matrices"),
+        (dict(threads=0), ValueError, "threads must be at least 1"),
+        (dict(reference=1.5), TypeError, "reference must be a frame index"),
     ]:
         with pytest.raises(exception, match=message):
             deformseg.segment_many(["a", "b"], **options)
