@@ -321,6 +321,7 @@ def _options(
     )
 
 
+# read()'s options, which segment_many passes to it for each path.
 _READING = ("topology", "fps", "animation", "gltf_buffers_anywhere")
 _PER_SEQUENCE = ("reference", "threads")
 
@@ -469,8 +470,7 @@ Input = Union[str, os.PathLike[str], Tuple[Any, Any]]
 
 
 def _segment_one(item: Input, options: Dict[str, Any]) -> Union[Segmentation, SegmentationFailure]:
-    reading_keys = ("topology", "fps", "animation", "gltf_buffers_anywhere")
-    reading = {k: options.pop(k) for k in reading_keys if k in options}
+    reading = {k: options.pop(k) for k in _READING if k in options}
     try:
         if isinstance(item, tuple):
             vertices, faces = item
