@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
+use deformseg::io::gltf::Clip;
 use deformseg::io::input::{Format, Input};
 use deformseg::io::summary::Summary;
 use deformseg::pipeline::{Analysis, Reference, check_dense_memory};
@@ -315,6 +316,16 @@ fn counted(count: usize, one: &str, many: &str) -> String {
     format!("{count} {}", if count == 1 { one } else { many })
 }
 
+/// The clip that `frame` lies in, by name, with how far into it when that is not its first
+/// frame (`Dance`, `Walking +12`); `None` for an input without clips.
+fn clip_at(clips: &[Clip], frame: usize) -> Option<String> {
+    let clip = clips.iter().find(|c| (c.first..=c.last).contains(&frame))?;
+    Some(match frame - clip.first {
+        0 => clip.name.clone(),
+        into => format!("{} +{into}", clip.name),
+    })
+}
+
 fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
     let name = match inputs {
         [single] => single.display().to_string(),
@@ -420,23 +431,25 @@ fn describe(summary: &Summary, inputs: &[PathBuf]) -> String {
                 let strength = summary.strengths.get(i).copied().flatten();
                 row.push(strength.map_or_else(String::new, |s| format!("{s:.2}")));
             }
-            row.push(s.first_file.clone().unwrap_or_default());
+            row.push(match clip_at(&summary.clips, s.start) {
+                Some(clip) => clip,
+                None => s.first_file.clone().unwrap_or_default(),
+            });
             row
         })
         .collect();
-    let header: &[&str] = if with_strengths {
-        &[
-            "segment",
-            "first",
-            "last",
-            "frames",
-            "strength",
-            "first file",
-        ]
+    // A glTF's frames have no files; its animations say where each segment begins.
+    let last = if summary.clips.is_empty() {
+        "first file"
     } else {
-        &["segment", "first", "last", "frames", "first file"]
+        "clip at first"
     };
-    out += &format_table(header, &rows);
+    let mut header = vec!["segment", "first", "last", "frames"];
+    if with_strengths {
+        header.push("strength");
+    }
+    header.push(last);
+    out += &format_table(&header, &rows);
     out += &format!(
         "\n{} (frames are 0-based, last inclusive)\n",
         counted(rows.len(), "segment", "segments")

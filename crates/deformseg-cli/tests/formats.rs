@@ -209,6 +209,27 @@ fn segment_json_of_a_gltf_lists_its_clips() {
     assert!(String::from_utf8_lossy(&missing.stderr).contains("no animation named \"nope\""));
 }
 
+/// A glTF's frames have no files, so the table's last column was empty; it names the clip
+/// each segment begins in, and how far into it.
+#[test]
+fn the_table_of_a_gltf_names_the_clip_each_segment_begins_in() {
+    let glb = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/seeds/gltf/seed.glb");
+    let table = run_ok(&["segment", text(&glb), "--fps", "10"]);
+    let lines: Vec<&str> = table.lines().collect();
+    let header = lines
+        .iter()
+        .position(|l| l.starts_with("segment "))
+        .unwrap();
+    assert!(lines[header].ends_with("clip at first"), "{table}");
+    let rows: Vec<Vec<&str>> = lines[header + 1..]
+        .iter()
+        .take_while(|l| !l.is_empty())
+        .map(|l| l.split_whitespace().collect())
+        .collect();
+    assert_eq!(rows[0][1..], ["0", "1", "2", "a"], "{table}");
+    assert_eq!(rows[1][1..], ["2", "32", "31", "a", "+2"], "{table}");
+}
+
 #[test]
 fn json_output_has_nothing_on_stderr() {
     let dir = creature_cache();
