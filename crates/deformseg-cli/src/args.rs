@@ -355,9 +355,9 @@ pub struct SegmentArgs {
     /// first).
     #[arg(long)]
     pub strains: bool,
-    /// Write a self-contained HTML report: input, parameters, timings, heatmaps, a timeline,
-    /// the segments (with --method auto, their strengths), and a 3D viewer that plays the
-    /// animation coloured by segment.
+    /// Write a self-contained HTML report: input, parameters, timings, heatmaps, a timeline
+    /// (with a glTF's clips), the segments (with --method auto, their strengths), and a 3D
+    /// viewer that plays the animation coloured by segment.
     #[arg(long, value_name = "OUT.html")]
     pub report: Option<PathBuf>,
     /// Largest report, in megabytes: frames are subsampled and positions quantised to fit.

@@ -81,6 +81,7 @@ pub fn render(input: &ReportInput<'_>) -> Result<String> {
         "strengths": input.summary.strengths,
         "timings": timings(t, input.summary.auto.is_some()),
         "segments": input.summary.segments,
+        "clips": input.summary.clips,
         "kept": kept,
         "notice": notice,
         "indices": STANDARD.encode(index_bytes(input.sequence)),

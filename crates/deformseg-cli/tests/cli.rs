@@ -557,13 +557,18 @@ fn report_works_in_a_real_browser() {
     }
     let dir = demo_folder(12);
     let folder = dir.path().join("creature");
-    // The paper's method and the automatic one write the same report.
-    for (name, method) in [
-        ("paper", ["--theta1", "0.6"]),
-        ("auto", ["--method", "auto"]),
-    ] {
+    let folder = folder.to_str().unwrap().to_owned();
+    // The paper's method and the automatic one write the same report; a glTF's has its clips.
+    let mut cases = vec![
+        ("paper", folder.clone(), ["--theta1", "0.6"]),
+        ("auto", folder, ["--method", "auto"]),
+    ];
+    if let Some(robot) = shared_robot("report_works_in_a_real_browser (its glTF case)") {
+        cases.push(("gltf", robot, ["--method", "auto"]));
+    }
+    for (name, input, method) in cases {
         let report = dir.path().join(format!("report-{name}.html"));
-        let mut args = vec!["segment", folder.to_str().unwrap()];
+        let mut args = vec!["segment", input.as_str()];
         args.extend(method);
         args.extend(["--report", report.to_str().unwrap()]);
         let output = deformseg(&args);

@@ -1,6 +1,6 @@
 // Drives a deformseg HTML report in headless Chromium and checks what a person would:
 // no console errors, a drawn mesh, the slider moving the frame and the timeline marker,
-// a click on a segment row jumping to it. Saves screenshots. Prints one JSON line.
+// a click on a segment row jumping to it, a glTF's clips named. Saves screenshots. Prints one JSON line.
 // Usage: node report.mjs REPORT.html OUT_DIR
 import { chromium } from "playwright-core";
 import { pathToFileURL } from "node:url";
@@ -52,6 +52,16 @@ const rowStart = Number(await page.locator("#segments tbody tr").nth(row).getAtt
 await page.locator("#segments tbody tr").nth(row).click();
 const afterClick = await page.evaluate(() => window.deformseg.state.frame);
 
+// A glTF's clips: the frame's label names the clip it lies in, the table's last column is
+// the clip each segment begins in.
+const clipsNamed = await page.evaluate(() => {
+  const d = window.deformseg.data, frame = window.deformseg.state.frame;
+  if (!(d.clips || []).length) return true;
+  const clip = d.clips.find(c => c.first <= frame && frame <= c.last);
+  return document.getElementById("frame-label").textContent.includes(clip.name)
+    && document.getElementById("last-column").textContent === "clip at first";
+});
+
 await page.selectOption("#colour", "strain");
 const strainView = await colours();
 await page.screenshot({ path: path.join(out, "report-strain.png"), fullPage: true });
@@ -65,6 +75,7 @@ const checks = {
   sliderChangesPicture: second.hash !== first.hash,
   rowJumps: afterClick === rowStart,
   strainColouring: strainView.hash !== second.hash,
+  clipsNamed,
 };
 console.log(JSON.stringify({ checks, errors, first, second, rows, rowStart, afterClick }));
 process.exit(Object.values(checks).every(Boolean) ? 0 : 1);
