@@ -26,6 +26,11 @@ pub fn write_file_atomically(
     inputs: &[&Path],
     fill: impl FnOnce(&mut File) -> Result<()>,
 ) -> Result<()> {
+    if is_standard_output(path) {
+        let mut file = standard_output()?;
+        fill(&mut file)?;
+        return file.flush().context("standard output: cannot write");
+    }
     refuse_inputs(path, inputs)?;
     let (target, mode) = match destination(path)? {
         Destination::Special(target) => {
@@ -51,6 +56,46 @@ pub fn write_file_atomically(
     file.persist(&target)
         .with_context(|| format!("{}: cannot write", path.display()))?;
     Ok(())
+}
+
+/// Whether an output path is `-`, standard output (the commands that take it say so; the
+/// others refuse it with [`refuse_standard_output`] rather than write a file named `-`).
+pub fn is_standard_output(path: &Path) -> bool {
+    path.as_os_str() == "-"
+}
+
+/// Refuses `-` for an output that cannot go to standard output (`why`), a usage error: it
+/// would otherwise be written as a file named `-`.
+pub fn refuse_standard_output(option: &str, path: &Path, why: &str) -> Result<()> {
+    if is_standard_output(path) {
+        return Err(crate::usage::usage(format!(
+            "{option} -: {why}; name a file"
+        )));
+    }
+    Ok(())
+}
+
+/// Standard output as a file of its own (a duplicate of its descriptor), so that an output
+/// is streamed to it as to any file.
+fn standard_output() -> Result<File> {
+    #[cfg(unix)]
+    {
+        use std::os::fd::AsFd;
+        let owned = std::io::stdout()
+            .as_fd()
+            .try_clone_to_owned()
+            .context("standard output: cannot open for writing")?;
+        Ok(File::from(owned))
+    }
+    #[cfg(windows)]
+    {
+        use std::os::windows::io::AsHandle;
+        let owned = std::io::stdout()
+            .as_handle()
+            .try_clone_to_owned()
+            .context("standard output: cannot open for writing")?;
+        Ok(File::from(owned))
+    }
 }
 
 /// Where an output goes, by the kind of file that is there.
@@ -121,6 +166,9 @@ fn permissions_of(metadata: &std::fs::Metadata) -> u32 {
 /// Checks, before any work is done, that an output file could be written: not an input, not
 /// a folder, in a folder that exists. The write itself checks again.
 pub fn check_output(path: &Path, inputs: &[&Path]) -> Result<()> {
+    if is_standard_output(path) {
+        return Ok(());
+    }
     refuse_inputs(path, inputs)?;
     destination(path).map(|_| ())
 }
@@ -132,6 +180,11 @@ pub fn write_folder_atomically(
     inputs: &[&Path],
     fill: impl FnOnce(&Path) -> Result<()>,
 ) -> Result<()> {
+    refuse_standard_output(
+        "the output",
+        path,
+        "a folder of frames cannot go to standard output",
+    )?;
     refuse_inputs(path, inputs)?;
     if path.exists() {
         let empty = path.is_dir()

@@ -9,7 +9,7 @@ use deformseg::io::mesh_files::write_folder;
 use deformseg::io::{mdd, npz, pc2};
 
 use crate::args::ConvertArgs;
-use crate::atomic_write::{write_file_atomically, write_folder_atomically};
+use crate::atomic_write::{refuse_standard_output, write_file_atomically, write_folder_atomically};
 use crate::progress::{Bars, Observed};
 use crate::segment::open_input;
 
@@ -46,6 +46,11 @@ impl Output {
 pub fn run(args: &ConvertArgs) -> Result<()> {
     let (output, inputs): (&PathBuf, &[PathBuf]) =
         args.paths.split_last().expect("clap requires 2");
+    refuse_standard_output(
+        "convert's output",
+        output,
+        "the output's format is chosen by its extension",
+    )?;
     let kind = Output::from_path(output)?;
     let input = open_input(inputs, &args.reading)?;
     let double = input.double_precision;

@@ -6,7 +6,7 @@ use deformseg::evaluation::{study, suite};
 use deformseg::segmenter::baseline::Method;
 
 use crate::args::EvaluateArgs;
-use crate::atomic_write::{check_output, write_atomically};
+use crate::atomic_write::{check_output, refuse_standard_output, write_atomically};
 use crate::progress::Bars;
 use crate::segment::{open_segmentable, parse_reference};
 use crate::usage::usage;
@@ -27,6 +27,11 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         )));
     }
     if args.suite {
+        refuse_standard_output(
+            "--results",
+            &args.results,
+            "the results are printed on standard output too",
+        )?;
         check_output(&args.results, &[])?;
         let shared = std::path::Path::new("../shared/data");
         let bars = Bars::new(!args.json);

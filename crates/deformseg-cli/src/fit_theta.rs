@@ -4,7 +4,7 @@ use anyhow::{Result, bail};
 use deformseg::evaluation::fit_theta::{Labelled, fit_sequences};
 
 use crate::args::FitThetaArgs;
-use crate::atomic_write::{check_output, write_atomically};
+use crate::atomic_write::{check_output, refuse_standard_output, write_atomically};
 use crate::progress::Bars;
 use crate::segment::open_segmentable;
 use crate::theta_plot;
@@ -20,6 +20,7 @@ pub fn run(args: &FitThetaArgs) -> Result<()> {
     let params = args.method.params().validate()?.dense();
     if let Some(path) = &args.plot {
         let truths: Vec<&std::path::Path> = args.truth.iter().map(|p| p.as_path()).collect();
+        refuse_standard_output("--plot", path, "the fit's table is printed there")?;
         check_output(path, &truths)?;
     }
     let bars = Bars::new(!args.json);

@@ -2,6 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
+use std::io::IsTerminal;
+
 use anyhow::{Context, Result, bail};
 use deformseg::io::gltf::Clip;
 use deformseg::io::input::{Format, Input};
@@ -13,7 +15,7 @@ use deformseg::segmenter::run::{matrices_for_auto, segment};
 use deformseg::sequence::FrameSource;
 
 use crate::args::{ComputeArg, ReadingArgs, SegmentArgs, Theta1Arg};
-use crate::atomic_write::{check_output, write_atomically};
+use crate::atomic_write::{check_output, is_standard_output, write_atomically};
 use crate::progress::{Bars, Observed};
 use crate::table::{describe_timings, format_table};
 use crate::usage::usage;
@@ -41,6 +43,7 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     for path in outputs(args) {
         check_output(path, &input_refs)?;
     }
+    check_standard_output(args)?;
     // The pictures and the auto θ1 need the dense matrices; the library checks that they fit
     // the budget before it reads a frame.
     let needs_dense = pictures_asked(args) || matches!(args.method.theta1, Some(Theta1Arg::Auto));
@@ -90,6 +93,11 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     }
     if args.json {
         println!("{json}");
+    } else if outputs(args).any(|path| is_standard_output(path)) {
+        // Standard output holds that output alone, for a pipe; the notices stay on stderr.
+        for notice in input.notices.iter().chain(&summary.notices) {
+            eprintln!("deformseg: note: {notice}");
+        }
     } else {
         for notice in input.notices.iter().chain(&summary.notices) {
             eprintln!("deformseg: note: {notice}");
@@ -132,6 +140,42 @@ fn check_options(args: &SegmentArgs, method: Method) -> Result<()> {
         ));
     }
     Ok(())
+}
+
+/// Refuses, as usage errors, outputs to standard output (`-`) that cannot share it (two of
+/// them, or one with --json's document) or that would write a picture, an archive or a page
+/// of megabytes to a terminal.
+fn check_standard_output(args: &SegmentArgs) -> Result<()> {
+    let named = [
+        ("--output", &args.output),
+        ("--heatmap", &args.heatmap),
+        ("--matrices", &args.matrices),
+        ("--report", &args.report),
+    ];
+    let to_standard_output: Vec<&str> = named
+        .iter()
+        .filter(|(_, path)| path.as_deref().is_some_and(is_standard_output))
+        .map(|(option, _)| *option)
+        .collect();
+    match to_standard_output.as_slice() {
+        [] => Ok(()),
+        [one] if args.json => Err(usage(format!(
+            "{one} - and --json both write to standard output: give {one} a file"
+        ))),
+        [one] if *one != "--output" && std::io::stdout().is_terminal() => Err(usage(format!(
+            "{one} - would write {} to the terminal: redirect it (> FILE) or name a file",
+            match *one {
+                "--heatmap" => "a PNG picture",
+                "--matrices" => "an NPZ archive",
+                _ => "an HTML page",
+            }
+        ))),
+        [_] => Ok(()),
+        many => Err(usage(format!(
+            "{} all write to standard output (-): give all but one of them a file",
+            many.join(", ")
+        ))),
+    }
 }
 
 /// Whether any option draws or saves the dense matrices.

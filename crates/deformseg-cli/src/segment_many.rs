@@ -26,6 +26,7 @@ use rayon::prelude::*;
 use serde_json::json;
 
 use crate::args::{SegmentManyArgs, Theta1Arg};
+use crate::atomic_write::refuse_standard_output;
 use crate::segment::open_segmentable;
 use crate::usage::usage;
 
@@ -35,6 +36,11 @@ pub fn run(args: &SegmentManyArgs) -> Result<()> {
     args.segmenter.refuse_unused_baseline_options()?;
     args.segmenter.baselines.options().validate()?;
     let params = args.method.params().validate()?;
+    refuse_standard_output(
+        "--output",
+        &args.output,
+        "segment-many appends to its output as sequences finish, and --resume reads it back",
+    )?;
     let sequences = expand(&args.inputs)?;
     if sequences.iter().any(|s| same_file(s, &args.output)) {
         bail!("--output {} is one of the inputs", args.output.display());

@@ -307,6 +307,27 @@ fn on_a_terminal(term: &str, args: &[&str]) -> std::io::Result<String> {
     Ok(String::from_utf8_lossy(&output.stdout).into_owned())
 }
 
+/// `-` is standard output for `segment`'s outputs; a picture, an archive or a page would
+/// fill a terminal with bytes, so there it is refused (a pipe takes it).
+#[test]
+fn a_binary_output_to_standard_output_is_refused_on_a_terminal() {
+    let dir = creature_cache();
+    let cache = dir.path().join("c/creature.pc2");
+    let topology = dir.path().join("c/topology.obj");
+    if !script_is_installed("a_binary_output_to_standard_output_is_refused_on_a_terminal") {
+        return;
+    }
+    let base = ["segment", text(&cache), "--topology", text(&topology)];
+    let seen = on_a_terminal("xterm-256color", &[&base[..], &["--heatmap", "-"]].concat()).unwrap();
+    assert!(
+        seen.contains("--heatmap - would write a PNG picture to the terminal"),
+        "{seen}"
+    );
+    assert!(!seen.contains("PNG\r\n"), "{seen}");
+    let seen = on_a_terminal("xterm-256color", &[&base[..], &["--output", "-"]].concat()).unwrap();
+    assert!(seen.contains("\"boundaries\""), "{seen}");
+}
+
 #[test]
 fn a_terminal_shows_a_progress_bar_but_json_output_does_not() {
     let dir = creature_cache();

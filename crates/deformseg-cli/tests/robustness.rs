@@ -233,6 +233,49 @@ fn nonsense_is_a_usage_error_with_status_2() {
     assert_eq!(output.status.code(), Some(1), "{}", stderr(&output));
 }
 
+/// Regression: `--output -` wrote a file named `-` (and `--heatmap -` then replaced it with
+/// a PNG). `-` is standard output for `segment`'s outputs, alone there (no table); every
+/// other command refuses it, naming why, rather than write a file called `-`.
+#[test]
+fn a_dash_is_standard_output_for_segment_and_refused_elsewhere() {
+    let (dir, folder) = frames();
+    let json = deformseg(&["segment", &folder, "--output", "-"]);
+    assert!(json.status.success(), "{}", stderr(&json));
+    let document: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    assert!(document["boundaries"].is_array());
+    let picture = deformseg(&["segment", &folder, "--heatmap", "-"]);
+    assert!(picture.status.success(), "{}", stderr(&picture));
+    assert!(picture.stdout.starts_with(b"\x89PNG\r\n"));
+    let truth = format!("{folder}/truth.json");
+    for (args, text) in [
+        (
+            vec!["segment", &folder, "--output", "-", "--heatmap", "-"],
+            "--output, --heatmap all write to standard output",
+        ),
+        (
+            vec!["segment", &folder, "--output", "-", "--json"],
+            "--output - and --json both write to standard output",
+        ),
+        (vec!["convert", &folder, "-"], "convert's output -:"),
+        (
+            vec!["segment-many", &folder, "--output", "-"],
+            "--output -: segment-many appends",
+        ),
+        (
+            vec!["fit-theta", &folder, "--truth", &truth, "--plot", "-"],
+            "--plot -: the fit's table is printed there",
+        ),
+        (
+            vec!["evaluate", "--suite", "--results", "-"],
+            "--results -: the results are printed",
+        ),
+    ] {
+        assert_fails(&deformseg(&args), 2, text);
+    }
+    // Nothing was written as a file named `-`, here or in the frames' folder.
+    assert!(!Path::new("-").exists() && !dir.path().join("-").exists());
+}
+
 /// Regression: `demo` made 2 frames for `--frames 0`, 102 for `--frames 50 --hold 100`, a
 /// mesh of no triangles for `--triangles 0` (failing as "<input>: the mesh has no
 /// triangles") and took `--noise nan`; each is a usage error now, before anything is made.
