@@ -338,16 +338,19 @@ pub struct SegmentArgs {
     /// Print the result as one JSON document instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Also write the JSON document to FILE (atomically; never over an input).
+    /// Also write the JSON document to FILE (atomically; never over an input). `-`: to
+    /// standard output, in place of the table.
     #[arg(long, value_name = "FILE")]
     pub output: Option<PathBuf>,
     /// Draw D_f and D_s side by side (the paper's Figure 2) with the segments, as PNG. With
     /// --method auto: the same matrices of the descriptors it segmented on, with its
-    /// segments and no ρ (the frames are read a second time for them).
+    /// segments and no ρ (the frames are read a second time for them). `-`: to standard
+    /// output, for a pipe.
     #[arg(long, value_name = "OUT.png")]
     pub heatmap: Option<PathBuf>,
     /// Write D_f and D_s (and, with --strains, the raw strains) as a NumPy .npz archive
-    /// (with --method auto, those of the descriptors it segmented on).
+    /// (with --method auto, those of the descriptors it segmented on). `-`: to standard
+    /// output, for a pipe.
     #[arg(long, value_name = "OUT.npz")]
     pub matrices: Option<PathBuf>,
     /// With --matrices: also store the raw descriptors as `strains`: M × N with strain,
@@ -357,7 +360,8 @@ pub struct SegmentArgs {
     pub strains: bool,
     /// Write a self-contained HTML report: input, parameters, timings, heatmaps, a timeline
     /// (with a glTF's clips), the segments (with --method auto, their strengths), and a 3D
-    /// viewer that plays the animation coloured by segment.
+    /// viewer that plays the animation coloured by segment. `-`: to standard output, for a
+    /// pipe.
     #[arg(long, value_name = "OUT.html")]
     pub report: Option<PathBuf>,
     /// Largest report, in megabytes: frames are subsampled and positions quantised to fit.
