@@ -251,10 +251,10 @@ def segment(
     text, *arrays = _deformseg.segment(
         array,
         _faces(faces),
+        options=_deformseg.options(**options),
         reference=frame,
         reference_mesh=mesh,
         threads=None if threads is None else _count("threads", threads, 1),
-        **options,
     )
     result = Segmentation._from(text, (arrays[0], arrays[1], arrays[2]))
     _issue(result.notices)
@@ -294,7 +294,7 @@ def _options(
     auto_without: Optional[Union[str, Sequence[str]]],
 ) -> Dict[str, Any]:
     """:func:`segment`'s options (all but the arrays, ``reference`` and ``threads``) as the
-    extension takes them, for its ``segment`` and its ``check_options``."""
+    extension's ``options`` takes them, which checks them."""
     if isinstance(theta1, str):
         if theta1 != "auto":
             raise ValueError(f"theta1 must be a number in (0, 1] or 'auto', not {theta1!r}")
@@ -344,9 +344,7 @@ def _check_options(options: Dict[str, Any]) -> None:
     given = {k: v for k, v in options.items() if k not in _READING and k not in _PER_SEQUENCE}
     chosen = {**_SEGMENT_DEFAULTS, **given}
     baselines = {name: chosen.pop(name, None) for name in _BASELINE_KEYWORDS}
-    arguments = _options(baselines=baselines, **chosen)
-    del arguments["auto_theta1"]
-    _deformseg.check_options(**arguments)
+    _deformseg.options(**_options(baselines=baselines, **chosen))
 
 
 def _count(name: str, value: Any, least: int) -> int:

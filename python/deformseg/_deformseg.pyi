@@ -10,16 +10,15 @@ __version__: str
 class FormatError(OSError):
     """A file that cannot be read as the format it claims (the message names file, line or frame)."""
 
-def segment(
-    vertices: NDArray[Any],
-    faces: NDArray[Any],
+class Options:
+    """segment()'s options, checked."""
+
+def options(
     *,
     method: str,
     theta1: float,
     auto_theta1: bool,
     theta2: float,
-    reference: int,
-    reference_mesh: Optional[str],
     strain: str,
     descriptor: Optional[str],
     sigma: Optional[float],
@@ -27,12 +26,22 @@ def segment(
     memory_budget: Optional[str],
     matrices: bool,
     strains: bool,
-    threads: Optional[int],
     features: str,
     baselines: Dict[str, float],
     auto_penalty: Optional[str] = None,
     auto_smoothing: Optional[int] = None,
     auto_without: Optional[List[str]] = None,
+) -> Options:
+    """Checks segment()'s options, as the CLI checks its flags."""
+
+def segment(
+    vertices: NDArray[Any],
+    faces: NDArray[Any],
+    *,
+    options: Options,
+    reference: int,
+    reference_mesh: Optional[str],
+    threads: Optional[int],
 ) -> Tuple[str, Optional[NDArray[Any]], Optional[NDArray[Any]], Optional[NDArray[Any]]]:
     """Segments (M, V, 3) vertices with (F, 3) int64 faces; returns the CLI's JSON and arrays."""
 
@@ -68,23 +77,3 @@ def defaults() -> Tuple[float, float, int]:
 
 def in_python_terms(message: str) -> str:
     """A library message with the command line's options it names as Python keywords."""
-
-def check_options(
-    *,
-    method: str,
-    theta1: float,
-    theta2: float,
-    strain: str,
-    descriptor: Optional[str],
-    sigma: Optional[float],
-    compute: str,
-    memory_budget: Optional[str],
-    matrices: bool,
-    strains: bool,
-    features: str,
-    baselines: Dict[str, float],
-    auto_penalty: Optional[str] = None,
-    auto_smoothing: Optional[int] = None,
-    auto_without: Optional[List[str]] = None,
-) -> None:
-    """Raises what segment() would of these options, without arrays."""

@@ -403,21 +403,31 @@ type Segmented<'py> = (
     Option<Bound<'py, PyAny>>,
 );
 
-/// What a call of [`segment`] asks, checked: everything but the arrays and the reference.
-struct Asked {
+/// [`segment`]'s options, checked once, before any array is read (as linfa's Params become
+/// ValidParams): `deformseg.segment` hands them to [`segment`], and `deformseg.segment_many`
+/// checks a batch's with them before it reads any input.
+#[pyclass(frozen)]
+struct Options {
     method: Method,
     features: FeatureKind,
     baselines: BaselineOptions,
     params: ValidParams,
     kernel: KernelParams,
+    auto_theta1: bool,
+    matrices: bool,
+    strains: bool,
 }
 
-/// The options of [`segment`], checked as it checks them before it reads an array: the
-/// method's parameters, the automatic method's settings and the baselines' options.
+/// [`segment`]'s options (all but the arrays, the reference and the threads), checked as
+/// `deformseg segment` checks its flags: the method's parameters, the automatic method's
+/// settings and the baselines' options.
+#[pyfunction]
+#[pyo3(signature = (*, method, theta1, auto_theta1, theta2, strain, descriptor, sigma, compute, memory_budget, matrices, strains, features, baselines, auto_penalty=None, auto_smoothing=None, auto_without=None))]
 #[allow(clippy::too_many_arguments)]
-fn asked(
+fn options(
     method: &str,
     theta1: f64,
+    auto_theta1: bool,
     theta2: f64,
     strain: &str,
     descriptor: Option<String>,
@@ -427,18 +437,18 @@ fn asked(
     matrices: bool,
     strains: bool,
     features: &str,
-    baselines: &HashMap<String, f64>,
+    baselines: HashMap<String, f64>,
     auto_penalty: Option<String>,
     auto_smoothing: Option<usize>,
     auto_without: Option<Vec<String>>,
-) -> PyResult<Asked> {
+) -> PyResult<Options> {
     let method = method_of(method)?;
     let features = FeatureKind::parse(features).ok_or_else(|| {
         PyValueError::new_err(format!(
             "features must be 'strains' or 'positions', not {features:?}"
         ))
     })?;
-    let baselines = baseline_options(baselines)?;
+    let baselines = baseline_options(&baselines)?;
     if let Some((option, readers)) = baselines.unused_by(method) {
         return Err(PyValueError::new_err(format!(
             "{} is read by method {readers}; method {:?} does not use it",
@@ -482,109 +492,41 @@ fn asked(
         params.keep_frame_dissimilarity = true;
     }
     let params = params.validate().map_err(to_python)?;
-    Ok(Asked {
+    Ok(Options {
         method,
         features,
         baselines,
         params,
         kernel,
-    })
-}
-
-/// Checks [`segment`]'s options without arrays, as it checks them: `deformseg.segment_many`
-/// refuses a bad option once, before it reads any input, as `deformseg segment-many` does.
-#[pyfunction]
-#[pyo3(signature = (*, method, theta1, theta2, strain, descriptor, sigma, compute, memory_budget, matrices, strains, features, baselines, auto_penalty=None, auto_smoothing=None, auto_without=None))]
-#[allow(clippy::too_many_arguments)]
-fn check_options(
-    method: &str,
-    theta1: f64,
-    theta2: f64,
-    strain: &str,
-    descriptor: Option<String>,
-    sigma: Option<f64>,
-    compute: &str,
-    memory_budget: Option<&str>,
-    matrices: bool,
-    strains: bool,
-    features: &str,
-    baselines: HashMap<String, f64>,
-    auto_penalty: Option<String>,
-    auto_smoothing: Option<usize>,
-    auto_without: Option<Vec<String>>,
-) -> PyResult<()> {
-    asked(
-        method,
-        theta1,
-        theta2,
-        strain,
-        descriptor,
-        sigma,
-        compute,
-        memory_budget,
+        auto_theta1,
         matrices,
         strains,
-        features,
-        &baselines,
-        auto_penalty,
-        auto_smoothing,
-        auto_without,
-    )
-    .map(|_| ())
+    })
 }
 
 /// Segments M frames of V vertices: `vertices` (M, V, 3) float32 or float64, C-contiguous,
 /// and `faces` (F, 3) int64. The Python wrapper `deformseg.segment` documents every option.
 #[pyfunction]
-#[pyo3(signature = (vertices, faces, *, method, theta1, auto_theta1, theta2, reference, reference_mesh, strain, descriptor, sigma, compute, memory_budget, matrices, strains, threads, features, baselines, auto_penalty=None, auto_smoothing=None, auto_without=None))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (vertices, faces, *, options, reference, reference_mesh, threads))]
 fn segment<'py>(
     py: Python<'py>,
     vertices: &Bound<'py, PyAny>,
     faces: PyReadonlyArray2<'py, i64>,
-    method: &str,
-    theta1: f64,
-    auto_theta1: bool,
-    theta2: f64,
+    options: &Bound<'py, Options>,
     reference: usize,
     reference_mesh: Option<PathBuf>,
-    strain: &str,
-    descriptor: Option<String>,
-    sigma: Option<f64>,
-    compute: &str,
-    memory_budget: Option<&str>,
-    matrices: bool,
-    strains: bool,
     threads: Option<usize>,
-    features: &str,
-    baselines: HashMap<String, f64>,
-    auto_penalty: Option<String>,
-    auto_smoothing: Option<usize>,
-    auto_without: Option<Vec<String>>,
 ) -> PyResult<Segmented<'py>> {
-    let Asked {
+    let Options {
         method,
         features,
         baselines,
         params,
         kernel,
-    } = asked(
-        method,
-        theta1,
-        theta2,
-        strain,
-        descriptor,
-        sigma,
-        compute,
-        memory_budget,
+        auto_theta1,
         matrices,
         strains,
-        features,
-        &baselines,
-        auto_penalty,
-        auto_smoothing,
-        auto_without,
-    )?;
+    } = *options.get();
     let doubles = vertices.extract::<PyReadonlyArray3<'py, f64>>().ok();
     let singles = vertices.extract::<PyReadonlyArray3<'py, f32>>().ok();
     let (shape, coordinates, double) = match (&doubles, &singles) {
@@ -813,6 +755,7 @@ fn _deformseg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(fit_theta, m)?)?;
     m.add_function(wrap_pyfunction!(defaults, m)?)?;
     m.add_function(wrap_pyfunction!(in_python_terms, m)?)?;
-    m.add_function(wrap_pyfunction!(check_options, m)?)?;
+    m.add_function(wrap_pyfunction!(options, m)?)?;
+    m.add_class::<Options>()?;
     Ok(())
 }
