@@ -419,11 +419,24 @@ def evaluate(
 ) -> Dict[str, float]:
     """Precision, recall, F1, missed, extra and Hausdorff distance of boundaries ``found``
     against ``truth`` (first frames of segments, both starting with 0), matched one to one
-    within ``tolerance`` frames, as ``deformseg evaluate`` scores them."""
+    within ``tolerance`` frames, as ``deformseg evaluate`` scores them. Each list is read
+    as a truth file's (sorted, 0 added); with ``frames``, a boundary at or past the last
+    frame is a ``ValueError``."""
     scores: Dict[str, float] = json.loads(
-        _deformseg.evaluate(list(found), list(truth), tolerance=int(tolerance), frames=frames)
+        _deformseg.evaluate(
+            _boundaries("found", found),
+            _boundaries("truth", truth),
+            tolerance=_count("tolerance", tolerance, 0),
+            frames=None if frames is None else _count("frames", frames, 1),
+        )
     )
     return scores
+
+
+def _boundaries(name: str, values: Sequence[int]) -> List[int]:
+    """``values`` as frame numbers: ints of at least 0 (the extension would say only "can't
+    convert negative int to unsigned", or take 36.0 for a frame)."""
+    return [_count(f"{name}[{index}]", value, 0) for index, value in enumerate(values)]
 
 
 def fit_theta(
@@ -437,8 +450,9 @@ def fit_theta(
 ) -> Dict[str, Any]:
     """Learns θ1 from labelled sequences, as ``deformseg fit-theta --json``: ``sequences``
     are ``(vertices, faces)`` pairs, ``truths`` their true boundaries (first frames of
-    segments, from 0). Returns ``theta1`` (one value to use), ``best`` (the interval of best
-    mean F1), ``f1`` and ``curve`` (mean F1 per θ1 interval)."""
+    segments, from 0; each read as a truth file's list, sorted, 0 added). Returns ``theta1``
+    (one value to use), ``best`` (the interval of best mean F1), ``f1`` and ``curve`` (mean
+    F1 per θ1 interval)."""
     arrays = [
         (np.require(_vertices(vertices), np.float64, ["C", "A"]), _faces(faces))
         for vertices, faces in sequences
@@ -446,11 +460,11 @@ def fit_theta(
     fitted: Dict[str, Any] = json.loads(
         _deformseg.fit_theta(
             arrays,
-            [[int(b) for b in truth] for truth in truths],
+            [_boundaries(f"truths[{index}]", truth) for index, truth in enumerate(truths)],
             theta2=float(theta2),
             descriptor=descriptor,
             strain=strain,
-            tolerance=int(tolerance),
+            tolerance=_count("tolerance", tolerance, 0),
         )
     )
     return fitted

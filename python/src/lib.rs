@@ -22,6 +22,7 @@ use deformseg::descriptor::strain::StrainMeasure;
 use deformseg::evaluation::evaluate::FeatureKind;
 use deformseg::evaluation::fit_theta::{Labelled, fit_sequences};
 use deformseg::evaluation::metrics::score;
+use deformseg::evaluation::truth::Truth;
 use deformseg::io::gltf::GltfOptions;
 use deformseg::io::input::{InputOptions, open};
 use deformseg::io::mesh_file;
@@ -334,6 +335,11 @@ fn fit_theta<'py>(
     strain: &str,
     tolerance: usize,
 ) -> PyResult<String> {
+    if sequences.is_empty() {
+        return Err(PyValueError::new_err(
+            "no sequences: give at least one (vertices, faces) pair and its truth",
+        ));
+    }
     if sequences.len() != truths.len() {
         return Err(PyValueError::new_err(format!(
             "{} sequences but {} truths: give one truth per sequence",
@@ -373,17 +379,15 @@ fn fit_theta<'py>(
                 ArrayFrames::new(topology, FlatCoordinates::Double(values), count)
             })
             .collect::<deformseg::Result<_>>()?;
-        for (index, (source, truth)) in frames.iter().zip(&truths).enumerate() {
-            if truth.first() != Some(&0) || truth.iter().any(|&b| b >= source.frame_count()) {
-                return Err(deformseg::Error::InvalidTruth {
-                    path: format!("truths[{index}]").into(),
-                    message: format!(
-                        "boundaries must start with 0 and stay below the {} frames",
-                        source.frame_count()
-                    ),
-                });
-            }
-        }
+        let truths: Vec<Vec<usize>> = truths
+            .into_iter()
+            .zip(&frames)
+            .enumerate()
+            .map(|(index, (truth, source))| {
+                let name = format!("truths[{index}]");
+                boundaries_within(truth, Some(source.frame_count()), &name)
+            })
+            .collect::<deformseg::Result<_>>()?;
         let labelled: Vec<Labelled<'_>> = frames
             .iter()
             .zip(&truths)
@@ -728,9 +732,26 @@ fn evaluate(
     tolerance: usize,
     frames: Option<usize>,
 ) -> PyResult<String> {
+    let found = boundaries_within(found, frames, "found").map_err(to_python)?;
+    let truth = boundaries_within(truth, frames, "truth").map_err(to_python)?;
     let frames = frames.unwrap_or_else(|| found.iter().chain(&truth).max().map_or(1, |m| m + 1));
     let scores = score(&found, &truth, frames, tolerance);
     serde_json::to_string(&scores).map_err(|e| PyRuntimeError::new_err(e.to_string()))
+}
+
+/// Boundaries as a truth file's list is read (sorted, once each, 0 added: `deformseg
+/// evaluate --truth` and `fit-theta` read them so), refused when one lies at or past the
+/// last of `frames` (when known); `name` says which list in the error.
+fn boundaries_within(
+    boundaries: Vec<usize>,
+    frames: Option<usize>,
+    name: &str,
+) -> deformseg::Result<Vec<usize>> {
+    let truth = Truth::from_boundaries(boundaries);
+    if let Some(frames) = frames {
+        truth.check_frames(frames, std::path::Path::new(name))?;
+    }
+    Ok(truth.boundaries)
 }
 
 /// The validated form of the defaults, for the wrapper's docstrings and checks: θ1, θ2 and

@@ -575,6 +575,28 @@ def test_the_readme_s_python_and_dask_examples_run_as_written(tmp_path: Path) ->
     assert outputs[1].startswith("[[0")
 
 
+def test_evaluate_and_fit_theta_read_boundaries_as_the_cli_reads_truth() -> None:
+    """Regression: evaluate() scored a truth past `frames` (a Rand index of nonsense), a
+    negative frame raised "can't convert negative int to unsigned", fit_theta() took no
+    sequences at all and gave F1 0, and refused a truth without 0 that the CLI reads."""
+    scores = deformseg.evaluate([36, 0], [0, 75, 35], frames=120)
+    assert scores == deformseg.evaluate([0, 36], [0, 35, 75], frames=120)
+    for call, exception, message in [
+        (lambda: deformseg.evaluate([0, 36], [0, 35, 75], frames=50), ValueError, "boundary 75 is past the last frame"),
+        (lambda: deformseg.evaluate([0, -3], [0, 35]), ValueError, r"found\[1\] must be at least 0"),
+        (lambda: deformseg.evaluate([0, 36.0], [0, 35]), TypeError, r"found\[1\] must be an int"),
+        (lambda: deformseg.evaluate([0], [0], tolerance=-1), ValueError, "tolerance must be at least 0"),
+        (lambda: deformseg.fit_theta([], []), ValueError, "no sequences"),
+    ]:
+        with pytest.raises(exception, match=message):
+            call()
+    vertices, faces, truth = bending_strip(120)
+    without_zero = [b for b in truth if b != 0][::-1]
+    assert deformseg.fit_theta([(vertices, faces)], [without_zero]) == deformseg.fit_theta([(vertices, faces)], [truth])
+    with pytest.raises(ValueError, match=r"truths\[0\]: boundary 500 is past the last frame"):
+        deformseg.fit_theta([(vertices, faces)], [[0, 500]])
+
+
 def test_fit_theta_equals_the_cli_on_the_same_frames(tmp_path: Path) -> None:
     labelled = [bending_strip(120, seed) for seed in range(3)]
     fitted = deformseg.fit_theta([(v, f) for v, f, _ in labelled], [t for _, _, t in labelled])
