@@ -342,6 +342,36 @@ fn a_point_count_that_disagrees_with_the_topology_is_rejected() {
     }
 }
 
+/// Regression: an `.npz` of float16 vertices failed as "f16.npz: byte 10: unsupported dtype
+/// <f2", a byte of the member read as the archive's and no word of what to do. The error now
+/// names the member and what deformseg reads.
+#[test]
+fn an_npz_member_s_header_error_names_the_member_and_what_is_read() {
+    let triangle = Sequence::new(
+        Topology {
+            vertex_count: 3,
+            triangles: vec![[0, 1, 2]],
+        },
+        vec![vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]],
+    )
+    .unwrap();
+    let mut cursor = std::io::Cursor::new(Vec::new());
+    npz::write(&mut cursor, &triangle, false).unwrap();
+    let mut bytes = cursor.into_inner();
+    // The vertices' dtype, float32 or float64 as written, made float16.
+    let descr = bytes.windows(3).position(|w| w == b"'<f").unwrap();
+    bytes[descr + 3] = b'2';
+    let error = npz::read(bytes.as_slice())
+        .err()
+        .expect("float16 is refused");
+    let said = error.to_string();
+    assert!(
+        said.contains(" (vertices.npy): byte 10: unsupported dtype <f2"),
+        "{said}"
+    );
+    assert!(said.contains(".astype(np.float32)"), "{said}");
+}
+
 #[test]
 fn npz_faces_out_of_range_name_the_byte() {
     // An .npz whose faces.npy refers to vertex 9 of 3.

@@ -123,7 +123,12 @@ pub fn parse_header(bytes: &dyn ByteSource, path: &Path) -> Result<NpyHeader> {
     let at = |message: String| binary_error(path, start, message);
     let descr =
         dict_value(text, "descr").ok_or_else(|| at(format!("no 'descr' in header {text:?}")))?;
-    let dtype = parse_dtype(descr).ok_or_else(|| at(format!("unsupported dtype {descr}")))?;
+    let dtype = parse_dtype(descr).ok_or_else(|| {
+        at(format!(
+            "unsupported dtype {descr}: vertices are read as float32 or float64, faces as \
+             integers (numpy: .astype(np.float32) for float16 vertices)"
+        ))
+    })?;
     let fortran_order = match dict_value(text, "fortran_order") {
         Some("True") => true,
         Some("False") => false,

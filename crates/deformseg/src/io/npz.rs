@@ -151,14 +151,33 @@ fn assemble<B: ByteSource>(
         }
         Member::Inflated(inflated) => ArchiveBytes::Inflated(inflated),
     };
-    let array = VertexArray::new(source, path)?;
+    let array = VertexArray::new(source, path).map_err(|e| in_member(e, "vertices.npy"))?;
     let vertex_count = array.topology().vertex_count;
-    let triangles = npy::read_faces(&faces, path, vertex_count)?;
+    let triangles =
+        npy::read_faces(&faces, path, vertex_count).map_err(|e| in_member(e, "faces.npy"))?;
     let topology = crate::mesh::Topology {
         vertex_count,
         triangles,
     };
     array.with_topology(topology, path)
+}
+
+/// An error at a byte of an archive member, said of the member: `f16.npz (vertices.npy):
+/// byte 10: …`, its offset within the member, whether stored or inflated. Before session 36
+/// it read `f16.npz: byte 10`, as if of the archive's own byte 10.
+fn in_member(error: Error, member: &str) -> Error {
+    match error {
+        Error::Binary {
+            path,
+            offset,
+            message,
+        } => Error::Binary {
+            path: format!("{} ({member})", path.display()).into(),
+            offset,
+            message,
+        },
+        other => other,
+    }
 }
 
 /// Writes every frame of `source` as an `.npz` with stored `vertices.npy` (float32, or
