@@ -1,8 +1,7 @@
 //! `deformseg segment`.
 
-use std::path::{Path, PathBuf};
-
 use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use deformseg::io::gltf::Clip;
@@ -93,15 +92,13 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     }
     if args.json {
         println!("{json}");
-    } else if outputs(args).any(|path| is_standard_output(path)) {
-        // Standard output holds that output alone, for a pipe; the notices stay on stderr.
-        for notice in input.notices.iter().chain(&summary.notices) {
-            eprintln!("deformseg: note: {notice}");
-        }
-    } else {
-        for notice in input.notices.iter().chain(&summary.notices) {
-            eprintln!("deformseg: note: {notice}");
-        }
+        return Ok(());
+    }
+    for notice in input.notices.iter().chain(&summary.notices) {
+        eprintln!("deformseg: note: {notice}");
+    }
+    // An output sent to standard output (`-`) holds it alone, for a pipe: no table beside it.
+    if !outputs(args).any(|path| is_standard_output(path)) {
         print!("{}", describe(&summary, &args.input.inputs));
         if let Some(timings) = timings {
             println!("{}", describe_timings(&timings));
