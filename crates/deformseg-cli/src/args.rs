@@ -604,8 +604,9 @@ pub struct EvaluateArgs {
     pub reading: ReadingArgs,
     /// The true boundaries: JSON {"boundaries": [...]} or {"segments": [{"start", "end",
     /// "label"}]}, as `deformseg demo --out` writes, a JSON array [0, 30, ...], or plain text
-    /// of frame numbers (white space or commas between them, # comments). For a glTF input
-    /// with several animations it may be left out: the animations' first frames are the
+    /// of frame numbers (white space or commas between them, # comments). Left out, a
+    /// truth.json in the input folder or beside the input file is read (as `demo --out`
+    /// leaves it), or for a glTF input with several animations their first frames are the
     /// truth.
     #[arg(long, value_name = "FILE")]
     pub truth: Option<PathBuf>,

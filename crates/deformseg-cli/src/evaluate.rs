@@ -1,5 +1,7 @@
 //! `deformseg evaluate`: every method on one labelled sequence, or the whole suite.
 
+use std::path::{Path, PathBuf};
+
 use anyhow::{Result, bail};
 use deformseg::evaluation::evaluate::{Evaluation, RunOptions, evaluate};
 use deformseg::evaluation::{study, suite};
@@ -45,14 +47,28 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
         return Ok(());
     }
     let input = open_segmentable(&args.inputs, &args.reading)?;
-    let truth = match &args.truth {
+    let beside = args
+        .truth
+        .is_none()
+        .then(|| truth_beside(&args.inputs))
+        .flatten();
+    if let Some(path) = &beside {
+        eprintln!(
+            "deformseg: note: the truth is {}, found beside the input (--truth names another)",
+            path.display()
+        );
+    }
+    let truth = match args.truth.as_ref().or(beside.as_ref()) {
         Some(path) => {
             let truth = deformseg::evaluation::truth::open(path)?;
             truth.check_frames(input.source().frame_count(), path)?;
             truth.boundaries
         }
         None if input.clips.len() > 1 => input.clips.iter().map(|c| c.first).collect(),
-        None => bail!("--truth is needed (or --suite, or a glTF input with several animations)"),
+        None => bail!(
+            "--truth is needed (or --suite, a truth.json beside the input, or a glTF input with \
+             several animations)"
+        ),
     };
     let reference = parse_reference(None, &input)?;
     let sequence = input.source();
@@ -127,4 +143,19 @@ pub fn markdown_table(results: &[Evaluation], truth: &[usize], tolerance: usize)
         );
     }
     out
+}
+
+/// The `truth.json` that `deformseg demo --out DIR` writes beside its frames: in the input
+/// folder, or in the folder of the first input file; `None` when there is none.
+fn truth_beside(inputs: &[PathBuf]) -> Option<PathBuf> {
+    let first = inputs.first()?;
+    let folder = if first.is_dir() {
+        first.as_path()
+    } else {
+        first
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."))
+    };
+    Some(folder.join("truth.json")).filter(|path| path.is_file())
 }

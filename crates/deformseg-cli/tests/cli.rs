@@ -303,6 +303,38 @@ fn memory_budget_accepts_units_and_rejects_nonsense() {
     assert_fails_with(&output, "--memory-budget");
 }
 
+/// `demo --out DIR` leaves truth.json beside its frames and says to segment DIR; `evaluate
+/// DIR` then asked for --truth. It now reads that file, with a note naming it; a --truth
+/// given wins, and without either a folder of frames is still refused.
+#[test]
+fn evaluate_reads_the_truth_json_beside_the_input() {
+    let dir = demo_folder(8);
+    let folder = dir.path().join("creature");
+    let (folder_text, truth) = (folder.to_str().unwrap(), folder.join("truth.json"));
+    let found = deformseg(&["evaluate", folder_text, "--methods", "paper", "--json"]);
+    assert!(found.status.success(), "{}", stderr(&found));
+    let named = format!("the truth is {}, found beside the input", truth.display());
+    assert!(stderr(&found).contains(&named), "{}", stderr(&found));
+    let given = deformseg(&[
+        "evaluate",
+        folder_text,
+        "--truth",
+        truth.to_str().unwrap(),
+        "--methods",
+        "paper",
+        "--json",
+    ]);
+    let scores = |output: &std::process::Output| {
+        let rows: serde_json::Value = serde_json::from_str(&stdout(output)).unwrap();
+        (rows[0]["boundaries"].clone(), rows[0]["scores"].clone())
+    };
+    assert_eq!(scores(&found), scores(&given));
+    assert!(!stderr(&given).contains("found beside the input"));
+    std::fs::remove_file(&truth).unwrap();
+    let missing = deformseg(&["evaluate", folder_text, "--methods", "paper"]);
+    assert_fails_with(&missing, "--truth is needed");
+}
+
 #[test]
 fn evaluate_scores_every_method_against_the_demo_truth() {
     let dir = demo_folder(8);
