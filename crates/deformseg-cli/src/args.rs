@@ -644,7 +644,8 @@ pub struct FitThetaArgs {
     #[command(flatten)]
     pub reading: ReadingArgs,
     /// One truth file per input, in the same order (any form `evaluate --truth` reads).
-    #[arg(long, required = true, num_args = 1.., value_name = "FILE")]
+    /// Left out, each input's truth.json beside it is read (as `demo --out` leaves it).
+    #[arg(long, num_args = 1.., value_name = "FILE")]
     pub truth: Vec<PathBuf>,
     /// A found boundary matches a true one within ±this many frames.
     #[arg(long, default_value_t = 3)]

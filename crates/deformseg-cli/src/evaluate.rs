@@ -1,10 +1,8 @@
 //! `deformseg evaluate`: every method on one labelled sequence, or the whole suite.
 
-use std::path::{Path, PathBuf};
-
 use anyhow::{Result, bail};
 use deformseg::evaluation::evaluate::{Evaluation, RunOptions, evaluate};
-use deformseg::evaluation::{study, suite};
+use deformseg::evaluation::{study, suite, truth};
 use deformseg::segmenter::baseline::Method;
 
 use crate::args::EvaluateArgs;
@@ -50,7 +48,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     let beside = args
         .truth
         .is_none()
-        .then(|| truth_beside(&args.inputs))
+        .then(|| truth::beside(&args.inputs))
         .flatten();
     if let Some(path) = &beside {
         eprintln!(
@@ -60,7 +58,7 @@ pub fn run(args: &EvaluateArgs) -> Result<()> {
     }
     let truth = match args.truth.as_ref().or(beside.as_ref()) {
         Some(path) => {
-            let truth = deformseg::evaluation::truth::open(path)?;
+            let truth = truth::open(path)?;
             truth.check_frames(input.source().frame_count(), path)?;
             truth.boundaries
         }
@@ -143,19 +141,4 @@ pub fn markdown_table(results: &[Evaluation], truth: &[usize], tolerance: usize)
         );
     }
     out
-}
-
-/// The `truth.json` that `deformseg demo --out DIR` writes beside its frames: in the input
-/// folder, or in the folder of the first input file; `None` when there is none.
-fn truth_beside(inputs: &[PathBuf]) -> Option<PathBuf> {
-    let first = inputs.first()?;
-    let folder = if first.is_dir() {
-        first.as_path()
-    } else {
-        first
-            .parent()
-            .filter(|p| !p.as_os_str().is_empty())
-            .unwrap_or(Path::new("."))
-    };
-    Some(folder.join("truth.json")).filter(|path| path.is_file())
 }

@@ -379,6 +379,35 @@ fn evaluate_scores_every_method_against_the_demo_truth() {
     assert_eq!(rows[1]["method"], "pelt");
 }
 
+/// As `evaluate`, `fit-theta` without --truth reads each input's truth.json beside it, and
+/// refuses (a usage error) an input that has none, naming it.
+#[test]
+fn fit_theta_reads_the_truth_json_beside_each_input() {
+    let dir = demo_folder(9);
+    let folder = dir.path().join("creature");
+    let folder_text = folder.to_str().unwrap();
+    let truth = folder.join("truth.json");
+    let found = deformseg(&["fit-theta", folder_text, "--json"]);
+    assert!(found.status.success(), "{}", stderr(&found));
+    assert!(stderr(&found).contains(&format!("the truths are {}", truth.display())));
+    let given = deformseg(&[
+        "fit-theta",
+        folder_text,
+        "--truth",
+        truth.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(stdout(&found), stdout(&given));
+    std::fs::remove_file(&truth).unwrap();
+    let missing = deformseg(&["fit-theta", folder_text]);
+    assert_eq!(missing.status.code(), Some(2), "{}", stderr(&missing));
+    assert!(
+        stderr(&missing).contains("no truth.json beside it"),
+        "{}",
+        stderr(&missing)
+    );
+}
+
 #[test]
 fn fit_theta_finds_an_interval_that_recovers_the_truth() {
     let dir = demo_folder(9);

@@ -68,6 +68,31 @@ impl Truth {
     }
 }
 
+/// The `truth.json` that `deformseg demo --out DIR` writes beside its frames, for the
+/// sequence of `inputs` (a folder, a sequence file, or frame files): in the folder, or in the
+/// folder of the first file; `None` when there is none. `evaluate` and `fit-theta` read it
+/// when no truth is named.
+///
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// assert_eq!(deformseg::evaluation::truth::beside(&[dir.path().to_path_buf()]), None);
+/// std::fs::write(dir.path().join("truth.json"), "[0, 30]").unwrap();
+/// let frame = dir.path().join("f1.obj");
+/// assert_eq!(deformseg::evaluation::truth::beside(&[frame]), Some(dir.path().join("truth.json")));
+/// ```
+pub fn beside(inputs: &[std::path::PathBuf]) -> Option<std::path::PathBuf> {
+    let first = inputs.first()?;
+    let folder = if first.is_dir() {
+        first.as_path()
+    } else {
+        first
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(Path::new("."))
+    };
+    Some(folder.join("truth.json")).filter(|path| path.is_file())
+}
+
 /// Reads a truth file's JSON from `reader`; errors name it `<reader>`.
 pub fn read(mut reader: impl Read) -> Result<Truth> {
     let mut text = String::new();
