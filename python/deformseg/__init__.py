@@ -139,6 +139,13 @@ def _vertices(vertices: Any) -> NDArray[Any]:
     array = np.asarray(vertices)
     if array.ndim != 3 or array.shape[-1] != 3:
         raise ValueError(f"vertices must have shape (M, V, 3), not {array.shape}")
+    if array.dtype == np.float16:
+        # As the command line refuses a float16 .npz: widening cannot undo the rounding.
+        raise ValueError(
+            "vertices are float16: its positions keep about 3 significant digits, and their "
+            "rounding alone strains a triangle by up to about 1e-2, which cannot be told from "
+            "deformation; give positions of float32 or float64 precision"
+        )
     if array.dtype not in (np.float32, np.float64):
         if not np.issubdtype(array.dtype, np.number) or np.iscomplexobj(array):
             raise ValueError(f"vertices must hold real numbers, not {array.dtype}")

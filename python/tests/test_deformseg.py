@@ -243,6 +243,7 @@ def test_an_array_of_one_frame_is_one_segment_with_a_notice_as_the_cli_gives() -
         (lambda v, f: (v, f[:, :2]), ValueError, "shape (F, 3)"),
         (lambda v, f: (v, f.astype(np.float64)), ValueError, "integer"),
         (lambda v, f: (v.astype(np.complex128), f), ValueError, "real numbers"),
+        (lambda v, f: (v.astype(np.float16), f), ValueError, "vertices are float16"),
     ],
 )
 def test_each_bad_array_raises_its_exception(change, exception, message) -> None:  # type: ignore[no-untyped-def]

@@ -343,8 +343,8 @@ fn a_point_count_that_disagrees_with_the_topology_is_rejected() {
 }
 
 /// Regression: an `.npz` of float16 vertices failed as "f16.npz: byte 10: unsupported dtype
-/// <f2", a byte of the member read as the archive's and no word of what to do. The error now
-/// names the member and what deformseg reads.
+/// <f2", a byte of the member read as the archive's and no word of why. The error now names
+/// the member, what deformseg reads, and why float16 is not among it.
 #[test]
 fn an_npz_member_s_header_error_names_the_member_and_what_is_read() {
     let triangle = Sequence::new(
@@ -369,7 +369,10 @@ fn an_npz_member_s_header_error_names_the_member_and_what_is_read() {
         said.contains(" (vertices.npy): byte 10: unsupported dtype <f2"),
         "{said}"
     );
-    assert!(said.contains(".astype(np.float32)"), "{said}");
+    assert!(
+        said.ends_with("give positions of float32 or float64 precision"),
+        "{said}"
+    );
 }
 
 #[test]

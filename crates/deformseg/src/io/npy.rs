@@ -126,7 +126,8 @@ pub fn parse_header(bytes: &dyn ByteSource, path: &Path) -> Result<NpyHeader> {
     let dtype = parse_dtype(descr).ok_or_else(|| {
         at(format!(
             "unsupported dtype {descr}: vertices are read as float32 or float64, faces as \
-             integers (numpy: .astype(np.float32) for float16 vertices)"
+             integers{}",
+            if descr.ends_with("f2") { FLOAT16 } else { "" }
         ))
     })?;
     let fortran_order = match dict_value(text, "fortran_order") {
@@ -173,6 +174,12 @@ fn dict_value<'a>(text: &'a str, key: &str) -> Option<&'a str> {
         }
     }
 }
+
+/// Why float16 vertices are refused (here and by the Python package): their rounding is
+/// deformation to the strain.
+pub const FLOAT16: &str = "; float16 positions keep about 3 significant digits, and their \
+     rounding alone strains a triangle by up to about 1e-2, which cannot be told from \
+     deformation: give positions of float32 or float64 precision";
 
 fn parse_dtype(descr: &str) -> Option<Dtype> {
     let bytes = descr.as_bytes();
