@@ -32,6 +32,9 @@ pub struct ReportInput<'a> {
     pub summary: &'a Summary,
     pub heatmap_title: String,
     pub max_bytes: usize,
+    /// The whole method's time, for a method whose stages `analysis` does not time (the
+    /// automatic one: `analysis` holds the pictures' matrices, computed after it).
+    pub method_time: Option<std::time::Duration>,
 }
 
 /// The HTML text.
@@ -79,7 +82,7 @@ pub fn render(input: &ReportInput<'_>) -> Result<String> {
         "parameters": input.summary.parameters,
         "auto": input.summary.auto,
         "strengths": input.summary.strengths,
-        "timings": timings(t, input.summary.auto.is_some()),
+        "timings": timings(t, input.method_time),
         "segments": input.summary.segments,
         "clips": input.summary.clips,
         "kept": kept,
@@ -109,7 +112,7 @@ pub fn render(input: &ReportInput<'_>) -> Result<String> {
 
 /// The stages' times in seconds, by name. For the automatic method they are those of the
 /// matrices computed for its pictures (it has no Algorithm 1).
-fn timings(t: &Timings, auto: bool) -> Vec<(String, f64)> {
+fn timings(t: &Timings, method_time: Option<std::time::Duration>) -> Vec<(String, f64)> {
     let stages = [
         ("reading and strain", t.strain),
         ("normalisation (eq. 1)", t.normalise),
@@ -117,14 +120,18 @@ fn timings(t: &Timings, auto: bool) -> Vec<(String, f64)> {
         ("D_s (eq. 3)", t.within_segment),
         ("Algorithm 1 and merge", t.segmentation),
     ];
-    let (shown, prefix) = if auto {
-        (&stages[..4], "pictures: ")
-    } else {
-        (&stages[..], "")
+    let (shown, prefix) = match method_time {
+        Some(_) => (&stages[..4], "pictures: "),
+        None => (&stages[..], ""),
     };
-    shown
-        .iter()
-        .map(|(name, time)| (format!("{prefix}{name}"), time.as_secs_f64()))
+    let whole = method_time.map(|time| ("the method, whole".to_owned(), time.as_secs_f64()));
+    whole
+        .into_iter()
+        .chain(
+            shown
+                .iter()
+                .map(|(name, time)| (format!("{prefix}{name}"), time.as_secs_f64())),
+        )
         .collect()
 }
 

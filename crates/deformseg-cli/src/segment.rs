@@ -72,7 +72,10 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     // Every error of the analysis names the input (a strain that overflows, say, names only
     // its frame and triangle).
     let segmenting = || format!("segmenting {}", input_name(&args.input.inputs));
+    let started = std::time::Instant::now();
     let segmentation = segment(sequence, &reference, &request, &bars).with_context(segmenting)?;
+    // The whole method, for those that report no stages of their own (auto, the baselines).
+    let method_time = started.elapsed();
     bars.finish();
     let (summary, analysis) = (segmentation.summary, segmentation.analysis);
     let timings = analysis.as_ref().map(|analysis| analysis.timings);
@@ -84,7 +87,8 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
             None => matrices_for_auto(sequence, &reference, &params, &summary, &bars)
                 .with_context(segmenting)?,
         };
-        write_pictures(args, sequence, &analysis, &summary, &inputs)?;
+        let whole = timings.is_none().then_some(method_time);
+        write_pictures(args, sequence, &analysis, &summary, &inputs, whole)?;
     }
     let json = summary.to_json();
     if let Some(path) = &args.output {
@@ -100,8 +104,12 @@ pub fn run(args: &SegmentArgs) -> Result<()> {
     // An output sent to standard output (`-`) holds it alone, for a pipe: no table beside it.
     if !outputs(args).any(|path| is_standard_output(path)) {
         print!("{}", describe(&summary, &args.input.inputs));
-        if let Some(timings) = timings {
-            println!("{}", describe_timings(&timings));
+        match timings {
+            Some(timings) => println!("{}", describe_timings(&timings)),
+            None => println!(
+                "time: {:.1} ms, the whole method (reading and measuring the frames included)",
+                method_time.as_secs_f64() * 1e3
+            ),
         }
     }
     Ok(())
@@ -203,6 +211,7 @@ fn write_pictures(
     analysis: &Analysis,
     summary: &Summary,
     inputs: &[&Path],
+    method_time: Option<std::time::Duration>,
 ) -> Result<()> {
     let (Some(frame), Some(within)) = (&analysis.frame_dissimilarity, &analysis.within_segment)
     else {
@@ -257,6 +266,7 @@ fn write_pictures(
             summary,
             heatmap_title: heatmap_title(&name, summary, analysis),
             max_bytes: (args.report_max_mb * 1e6) as usize,
+            method_time,
         })?;
         write_atomically(path, html.as_bytes(), inputs)?;
     }

@@ -639,6 +639,12 @@ fn report_works_in_a_real_browser() {
             !html.contains("http://") && !html.contains("https://"),
             "the report must not reach the network"
         );
+        // The automatic method's stages are not the pictures': its whole time is given.
+        assert_eq!(
+            html.contains("the method, whole"),
+            name != "paper",
+            "{name}"
+        );
         let artefacts =
             Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("report-screenshots-{name}"));
         std::fs::create_dir_all(&artefacts).unwrap();
@@ -921,13 +927,20 @@ fn automatic_method_json_carries_strengths_and_its_choices() {
         .filter(|t| found.iter().any(|f| (f - *t).abs() <= 3))
         .count();
     assert!(matched + 1 >= expected.len(), "{found:?} vs {expected:?}");
-    // The table shows the strengths.
+    // The table shows the strengths, and (since session 36; the paper's method alone had a
+    // time line) how long the method took.
     let output = deformseg(&["segment", folder.to_str().unwrap(), "--method", "auto"]);
     assert!(output.status.success(), "{}", stderr(&output));
+    let table = stdout(&output);
     assert!(
-        stdout(&output).contains("segment  first  last  frames  strength  first file"),
-        "{}",
-        stdout(&output)
+        table.contains("segment  first  last  frames  strength  first file"),
+        "{table}"
+    );
+    let time = table.lines().last().unwrap();
+    assert!(
+        time.starts_with("time: ")
+            && time.ends_with("the whole method (reading and measuring the frames included)"),
+        "{table}"
     );
 }
 
