@@ -82,11 +82,10 @@ pub fn run(args: &DemoArgs) -> Result<()> {
             OutFormat::Npz => dir.join("creature.npz").display().to_string(),
         };
         println!(
-            "\nwrote {} frames and truth.json to {}; segment them with:\n  deformseg segment {input} --theta1 {}\nor score every method against the truth with:\n  deformseg evaluate {input} --theta1 {}",
+            "\nwrote {} frames and truth.json to {}; segment them with:\n  deformseg segment {input} --theta1 {theta1}\nor score every method against the truth with:\n  deformseg evaluate {input} --theta1 {theta1}",
             analysis.frames(),
             dir.display(),
-            params.theta1(),
-            params.theta1()
+            theta1 = params.theta1()
         );
     }
     Ok(())

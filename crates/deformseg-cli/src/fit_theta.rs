@@ -1,8 +1,8 @@
 //! `deformseg fit-theta`: the θ1 that maximises the mean F1 over labelled sequences.
 
-use anyhow::{Result, bail};
 use std::path::PathBuf;
 
+use anyhow::{Result, bail};
 use deformseg::evaluation::fit_theta::{Labelled, fit_sequences};
 use deformseg::evaluation::truth;
 

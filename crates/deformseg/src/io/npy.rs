@@ -175,9 +175,9 @@ fn dict_value<'a>(text: &'a str, key: &str) -> Option<&'a str> {
     }
 }
 
-/// Why float16 vertices are refused (here and by the Python package): their rounding is
-/// deformation to the strain.
-pub const FLOAT16: &str = "; float16 positions keep about 3 significant digits, and their \
+/// Why float16 vertices are refused (the Python package refuses float16 arrays alike): the
+/// strain cannot tell their rounding from deformation.
+const FLOAT16: &str = "; float16 positions keep about 3 significant digits, and their \
      rounding alone strains a triangle by up to about 1e-2, which cannot be told from \
      deformation: give positions of float32 or float64 precision";
 

@@ -256,22 +256,13 @@ fn document_error(path: &Path, error: gltf::Error) -> Error {
 /// The notice of animations that last, yet at `fps` give one frame each (a frame rate
 /// given in the wrong unit, 1e-9 for 1e9 or 0.03 for 30): each is then read at its start.
 fn sampled_once_notice(animations: &[String], fps: f64) -> String {
+    let (which, are, their) = match animations {
+        [one] => (format!("animation {one}"), "is", "its"),
+        many => (format!("animations {}", many.join(", ")), "are", "their"),
+    };
     format!(
-        "at {fps:?} frames per second, {} sampled once, at {}: a higher frame rate samples {}",
-        match animations {
-            [one] => format!("animation {one} is"),
-            many => format!("animations {} are", many.join(", ")),
-        },
-        if animations.len() == 1 {
-            "its start"
-        } else {
-            "their starts"
-        },
-        if animations.len() == 1 {
-            "its motion"
-        } else {
-            "their motion"
-        },
+        "at {fps:?} frames per second, {which} {are} sampled once, at {their} start: a higher \
+         frame rate samples {their} motion"
     )
 }
 
