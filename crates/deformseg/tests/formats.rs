@@ -342,11 +342,8 @@ fn a_point_count_that_disagrees_with_the_topology_is_rejected() {
     }
 }
 
-/// Regression: an `.npz` of float16 vertices failed as "f16.npz: byte 10: unsupported dtype
-/// <f2", a byte of the member read as the archive's and no word of why. The error now names
-/// the member, what deformseg reads, and why float16 is not among it.
-#[test]
-fn an_npz_member_s_header_error_names_the_member_and_what_is_read() {
+/// The bytes of an `.npz` of one frame of one triangle, as `npz::write` makes it.
+fn one_triangle_npz() -> Vec<u8> {
     let triangle = Sequence::new(
         Topology {
             vertex_count: 3,
@@ -357,7 +354,15 @@ fn an_npz_member_s_header_error_names_the_member_and_what_is_read() {
     .unwrap();
     let mut cursor = std::io::Cursor::new(Vec::new());
     npz::write(&mut cursor, &triangle, false).unwrap();
-    let mut bytes = cursor.into_inner();
+    cursor.into_inner()
+}
+
+/// Regression: an `.npz` of float16 vertices failed as "f16.npz: byte 10: unsupported dtype
+/// <f2", a byte of the member read as the archive's and no word of why. The error now names
+/// the member, what deformseg reads, and why float16 is not among it.
+#[test]
+fn an_npz_member_s_header_error_names_the_member_and_what_is_read() {
+    let mut bytes = one_triangle_npz();
     // The vertices' dtype, float32 or float64 as written, made float16.
     let descr = bytes.windows(3).position(|w| w == b"'<f").unwrap();
     bytes[descr + 3] = b'2';
@@ -378,17 +383,7 @@ fn an_npz_member_s_header_error_names_the_member_and_what_is_read() {
 #[test]
 fn npz_faces_out_of_range_name_the_byte() {
     // An .npz whose faces.npy refers to vertex 9 of 3.
-    let triangle = Sequence::new(
-        Topology {
-            vertex_count: 3,
-            triangles: vec![[0, 1, 2]],
-        },
-        vec![vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]],
-    )
-    .unwrap();
-    let mut cursor = std::io::Cursor::new(Vec::new());
-    npz::write(&mut cursor, &triangle, false).unwrap();
-    let mut bytes = cursor.into_inner();
+    let mut bytes = one_triangle_npz();
     // The last face index (int32 2) is the archive's faces.npy data before the directory.
     let at = bytes
         .windows(12)
