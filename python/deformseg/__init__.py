@@ -142,7 +142,7 @@ def _vertices(vertices: Any) -> NDArray[Any]:
     if array.dtype == np.float16:
         # As the command line refuses a float16 .npz: widening cannot undo the rounding.
         raise ValueError(
-            "vertices are float16: its positions keep about 3 significant digits, and their "
+            "vertices are float16, whose positions keep about 3 significant digits: their "
             "rounding alone strains a triangle by up to about 1e-2, which cannot be told from "
             "deformation; give positions of float32 or float64 precision"
         )
