@@ -151,16 +151,10 @@ fn check_options(args: &SegmentArgs, method: Method) -> Result<()> {
 /// them, or one with --json's document) or that would write a picture, an archive or a page
 /// of megabytes to a terminal.
 fn check_standard_output(args: &SegmentArgs) -> Result<()> {
-    let named = [
-        ("--output", &args.output),
-        ("--heatmap", &args.heatmap),
-        ("--matrices", &args.matrices),
-        ("--report", &args.report),
-    ];
-    let to_standard_output: Vec<&str> = named
-        .iter()
-        .filter(|(_, path)| path.as_deref().is_some_and(is_standard_output))
-        .map(|(option, _)| *option)
+    let to_standard_output: Vec<&str> = named_outputs(args)
+        .into_iter()
+        .filter(|(_, path)| path.is_some_and(|path| is_standard_output(path)))
+        .map(|(option, _)| option)
         .collect();
     match to_standard_output.as_slice() {
         [] => Ok(()),
@@ -190,9 +184,17 @@ fn pictures_asked(args: &SegmentArgs) -> bool {
 
 /// Every file the command writes.
 fn outputs(args: &SegmentArgs) -> impl Iterator<Item = &PathBuf> {
-    [&args.output, &args.heatmap, &args.matrices, &args.report]
-        .into_iter()
-        .flatten()
+    named_outputs(args).into_iter().filter_map(|(_, path)| path)
+}
+
+/// Each output option by its flag, with its path when given.
+fn named_outputs(args: &SegmentArgs) -> [(&'static str, Option<&PathBuf>); 4] {
+    [
+        ("--output", args.output.as_ref()),
+        ("--heatmap", args.heatmap.as_ref()),
+        ("--matrices", args.matrices.as_ref()),
+        ("--report", args.report.as_ref()),
+    ]
 }
 
 /// Every file the run reads, which no output may overwrite.
