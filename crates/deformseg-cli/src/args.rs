@@ -28,14 +28,15 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Split a deforming mesh into segments: a folder of OBJ, PLY or OFF frames, a list of
+    /// Split a deforming mesh into segments: a folder of OBJ, PLY, OFF or STL frames, a list of
     /// such files, a PC2 or MDD point cache, a .npy or .npz array, or a glTF/GLB animation.
     Segment(SegmentArgs),
     /// Describe an input: format, frames, vertices, triangles, degenerate triangles, frame
     /// rate, duration, bounding box and clips.
     Info(InfoArgs),
-    /// Convert an input to an OBJ folder, PC2, MDD, PLY folder or NPZ, chosen by OUTPUT's
-    /// extension (a path without one is a folder of OBJ frames; `DIR.ply` a folder of PLY).
+    /// Convert an input to an OBJ folder, PC2, MDD, PLY, OFF or STL folder or NPZ, chosen by
+    /// OUTPUT's extension (a path without one is a folder of OBJ frames; `DIR.ply` a folder
+    /// of PLY).
     Convert(ConvertArgs),
     /// Generate a synthetic creature with known action boundaries, segment it, and compare.
     Demo(DemoArgs),
@@ -54,7 +55,7 @@ pub enum Command {
 pub struct SegmentManyArgs {
     /// Sequences: a folder of sequences (its subfolders of frames and its .pc2, .mdd, .npy,
     /// .npz, .gltf and .glb files, in natural order, other subfolders searched the same
-    /// way; a folder that holds OBJ, PLY or OFF frames itself is one sequence), one sequence
+    /// way; a folder that holds OBJ, PLY, OFF or STL frames itself is one sequence), one sequence
     /// file, or a list file (.txt or .list: one path per line, relative to the list's
     /// folder; blank lines and lines starting with # are skipped).
     #[arg(required = true, value_name = "LIST_OR_DIR")]
@@ -82,7 +83,7 @@ pub struct SegmentManyArgs {
 /// The input of a command, and how to read it.
 #[derive(Debug, clap::Args)]
 pub struct InputArgs {
-    /// A folder of OBJ, PLY or OFF frames (natural order, subfolders ignored); or the frame
+    /// A folder of OBJ, PLY, OFF or STL frames (natural order, subfolders ignored); or the frame
     /// files in time order; or one .pc2, .mdd, .npy, .npz, .gltf or .glb file. The format is
     /// recognised by its first bytes, else by its extension.
     #[arg(required = true, value_name = "INPUT")]
@@ -331,7 +332,7 @@ pub struct SegmentArgs {
     pub input: InputArgs,
     #[command(flatten)]
     pub method: MethodArgs,
-    /// The reference frame: a 0-based frame index, or a rest mesh (OBJ, PLY or OFF) with the sequence's
+    /// The reference frame: a 0-based frame index, or a rest mesh (OBJ, PLY, OFF or STL) with the sequence's
     /// connectivity. [default: 0]
     #[arg(long, value_name = "N|FILE")]
     pub reference: Option<String>,
@@ -669,7 +670,7 @@ pub struct DemoArgs {
     /// be empty if it exists).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// With --out: the frames' format: a folder of OBJ, PLY or OFF files, or one PC2 or MDD
+    /// With --out: the frames' format: a folder of OBJ, PLY, OFF or STL files, or one PC2 or MDD
     /// cache (with `topology.obj`) or NPZ archive.
     #[arg(long, value_enum, default_value_t = OutFormat::Obj)]
     pub out_format: OutFormat,
@@ -711,6 +712,7 @@ pub enum OutFormat {
     Obj,
     Ply,
     Off,
+    Stl,
     Pc2,
     Mdd,
     Npz,
@@ -723,6 +725,7 @@ impl OutFormat {
             OutFormat::Obj => "obj",
             OutFormat::Ply => "ply",
             OutFormat::Off => "off",
+            OutFormat::Stl => "stl",
             OutFormat::Pc2 => "pc2",
             OutFormat::Mdd => "mdd",
             OutFormat::Npz => "npz",

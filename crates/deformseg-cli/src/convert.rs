@@ -1,4 +1,4 @@
-//! `deformseg convert`: any input to an OBJ, PLY or OFF folder, PC2, MDD or NPZ.
+//! `deformseg convert`: any input to an OBJ, PLY, OFF or STL folder, PC2, MDD or NPZ.
 
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -32,11 +32,12 @@ impl Output {
             None | Some("obj") => Output::Folder(MeshFormat::Obj),
             Some("ply") => Output::Folder(MeshFormat::Ply),
             Some("off") => Output::Folder(MeshFormat::Off),
+            Some("stl") => Output::Folder(MeshFormat::Stl),
             Some("pc2") => Output::Pc2,
             Some("mdd") => Output::Mdd,
             Some("npz") => Output::Npz,
             Some(other) => bail!(
-                "{}: cannot write .{other}; write a folder (no extension, .obj, .ply or .off), .pc2, .mdd or .npz",
+                "{}: cannot write .{other}; write a folder (no extension, .obj, .ply, .off or .stl), .pc2, .mdd or .npz",
                 path.display()
             ),
         })

@@ -73,7 +73,9 @@ pub fn run(args: &DemoArgs) -> Result<()> {
     println!("{}", describe_timings(&analysis.timings));
     if let Some(dir) = &args.out {
         let input = match args.out_format {
-            OutFormat::Obj | OutFormat::Ply | OutFormat::Off => dir.display().to_string(),
+            OutFormat::Obj | OutFormat::Ply | OutFormat::Off | OutFormat::Stl => {
+                dir.display().to_string()
+            }
             OutFormat::Pc2 | OutFormat::Mdd => {
                 let cache = dir.join(format!("creature.{}", args.out_format.extension()));
                 let topology = dir.join("topology.obj");
@@ -185,10 +187,11 @@ fn write_creature(
             .context("topology.obj: cannot write")
     };
     match format {
-        OutFormat::Obj | OutFormat::Ply | OutFormat::Off => {
+        OutFormat::Obj | OutFormat::Ply | OutFormat::Off | OutFormat::Stl => {
             let mesh = match format {
                 OutFormat::Ply => MeshFormat::Ply,
                 OutFormat::Off => MeshFormat::Off,
+                OutFormat::Stl => MeshFormat::Stl,
                 _ => MeshFormat::Obj,
             };
             write_folder(animation, dir, "creature", mesh, true)?;

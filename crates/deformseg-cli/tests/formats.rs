@@ -67,6 +67,7 @@ fn every_convert_output_segments_to_the_same_boundaries() {
         "frames",
         "frames.ply",
         "frames.off",
+        "frames.stl",
         "again.pc2",
         "cache.mdd",
         "arrays.npz",
@@ -274,6 +275,64 @@ fn bad_inputs_fail_with_the_file_and_place() {
     let message =
         String::from_utf8_lossy(&deformseg(&["info", text(&unknown)]).stderr).into_owned();
     assert!(message.contains("notes.txt: unknown format"), "{message}");
+}
+
+/// A text STL of a unit square's two triangles, its corner (1, 1) raised by `z` (in the
+/// second triangle by `z2`, which parts the mesh unless equal).
+fn square_stl(z: f64, z2: f64) -> String {
+    let facet = |corners: [[f64; 3]; 3]| {
+        let vertices: String = corners
+            .iter()
+            .map(|[x, y, z]| format!("vertex {x} {y} {z}\n"))
+            .collect();
+        format!("facet normal 0 0 1\nouter loop\n{vertices}endloop\nendfacet\n")
+    };
+    let first = facet([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, z]]);
+    let second = facet([[0.0, 0.0, 0.0], [1.0, 1.0, z2], [0.0, 1.0, 0.0]]);
+    format!("solid square\n{first}{second}endsolid square\n")
+}
+
+#[test]
+fn an_stl_folder_is_read_joined_as_its_first_frame_and_a_frame_that_parts_it_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let frames = dir.path().join("frames");
+    std::fs::create_dir(&frames).unwrap();
+    for (i, z) in [0.0, 0.2, 0.4].into_iter().enumerate() {
+        std::fs::write(frames.join(format!("f{i}.stl")), square_stl(z, z)).unwrap();
+    }
+    let info = json(&["info", text(&frames), "--json"]);
+    assert_eq!(
+        (info["format"].as_str(), info["vertices"].as_u64()),
+        (Some("stl"), Some(4))
+    );
+    let found = json(&["segment", text(&frames), "--json"]);
+    assert_eq!(found["frames"], 3);
+    // The third frame moves one corner of the vertex the first frame joined.
+    std::fs::write(frames.join("f2.stl"), square_stl(0.4, 0.5)).unwrap();
+    let output = deformseg(&["segment", text(&frames)]);
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success());
+    assert!(
+        message.contains("f2.stl:9: triangle 1, corner 1, is at (1, 1, 0.5), but the first frame joins it into one vertex with triangle 0, corner 2, here at (1, 1, 0.4)"),
+        "{message}"
+    );
+    // An STL numbers its vertices as they first appear: it cannot give a cache's triangles.
+    let cache = dir.path().join("cache.npy");
+    let mut bytes = Vec::new();
+    deformseg::io::npy::write_header(&mut bytes, "<f8", &[1, 4, 3]).unwrap();
+    bytes.extend(std::iter::repeat_n(0.5f64.to_le_bytes(), 12).flatten());
+    std::fs::write(&cache, bytes).unwrap();
+    let output = deformseg(&[
+        "info",
+        text(&cache),
+        "--topology",
+        text(&frames.join("f0.stl")),
+    ]);
+    let message = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        message.contains("f0.stl: an STL cannot give a point cache's triangles"),
+        "{message}"
+    );
 }
 
 /// Whether util-linux `script` can run; outside CI its absence skips the test with a notice,

@@ -47,7 +47,12 @@ fn frames_of(source: &dyn FrameSource) -> Vec<Vec<[f64; 3]>> {
 /// Writes `sequence` in every format under `dir`; returns (format, inputs, options).
 fn write_all(sequence: &Sequence, dir: &Path) -> Vec<(Format, Vec<PathBuf>, InputOptions)> {
     let mut written = Vec::new();
-    for format in [MeshFormat::Obj, MeshFormat::Ply, MeshFormat::Off] {
+    for format in [
+        MeshFormat::Obj,
+        MeshFormat::Ply,
+        MeshFormat::Off,
+        MeshFormat::Stl,
+    ] {
         let folder = dir.join(format.extension());
         std::fs::create_dir(&folder).unwrap();
         write_folder(sequence, &folder, "frame", format, false).unwrap();
@@ -55,6 +60,7 @@ fn write_all(sequence: &Sequence, dir: &Path) -> Vec<(Format, Vec<PathBuf>, Inpu
             MeshFormat::Obj => Format::Obj,
             MeshFormat::Ply => Format::Ply,
             MeshFormat::Off => Format::Off,
+            MeshFormat::Stl => Format::Stl,
         };
         written.push((kind, vec![folder], InputOptions::default()));
     }
@@ -84,12 +90,37 @@ fn every_writer_reads_back_identical() {
     for (format, inputs, options) in write_all(&sequence, dir.path()) {
         let input = input::open(&inputs, &options).unwrap();
         assert_eq!(input.format, format, "{inputs:?}");
+        if format == Format::Stl {
+            // STL keeps each triangle's corners, not the vertex list: this creature's parts
+            // have vertices at one place, which STL joins, so only the corners must agree.
+            let read = input.source().topology().vertex_count;
+            assert!(read < sequence.topology().vertex_count, "{read}");
+            assert!(
+                corners_of(input.source()) == corners_of(&sequence),
+                "STL corners differ"
+            );
+            continue;
+        }
         assert_eq!(input.source().topology(), sequence.topology(), "{format:?}");
         assert!(
             frames_of(input.source()) == expected,
             "{format:?} frames differ"
         );
     }
+}
+
+/// Each frame's triangles, as their corners' positions (T triangles × 3 corners a frame).
+fn corners_of(source: &dyn FrameSource) -> Vec<Vec<[[f64; 3]; 3]>> {
+    let triangles = &source.topology().triangles;
+    frames_of(source)
+        .iter()
+        .map(|frame| {
+            triangles
+                .iter()
+                .map(|t| t.map(|v| frame[v as usize]))
+                .collect()
+        })
+        .collect()
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! Opening any input: a folder or list of mesh files (OBJ, PLY, OFF), a point cache (PC2,
+//! Opening any input: a folder or list of mesh files (OBJ, PLY, OFF, STL), a point cache (PC2,
 //! MDD), a NumPy array (NPY, NPZ) or a glTF document (glTF, GLB), recognised by its first
 //! bytes and, where a format has no signature (MDD, `.gltf` JSON, OBJ), by its extension.
 
@@ -24,6 +24,8 @@ pub enum Format {
     Ply,
     /// One OFF file per frame.
     Off,
+    /// One STL file per frame.
+    Stl,
     /// A PC2 point cache.
     Pc2,
     /// An MDD point cache.
@@ -43,6 +45,7 @@ impl Format {
             Self::Obj => "obj",
             Self::Ply => "ply",
             Self::Off => "off",
+            Self::Stl => "stl",
             Self::Pc2 => "pc2",
             Self::Mdd => "mdd",
             Self::Npy => "npy",
@@ -55,7 +58,7 @@ impl Format {
 /// What a reader needs besides the input itself.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct InputOptions {
-    /// A mesh (OBJ, PLY or OFF) giving the triangles of a point cache or `.npy`.
+    /// A mesh (OBJ, PLY, OFF or STL) giving the triangles of a point cache or `.npy`.
     pub topology: Option<PathBuf>,
     /// How to sample a glTF document's animations.
     pub gltf: GltfOptions,
@@ -109,7 +112,7 @@ impl Input {
 }
 
 /// Extensions (lower case) of the files that hold a whole sequence, as [`detect`] reads them;
-/// OBJ, PLY and OFF files hold one frame each.
+/// OBJ, PLY, OFF and STL files hold one frame each.
 const SEQUENCE_FILE_EXTENSIONS: [&str; 6] = ["pc2", "mdd", "npy", "npz", "gltf", "glb"];
 
 /// Whether `path`'s extension (in any case) is that of a file holding a whole sequence
@@ -175,14 +178,16 @@ pub fn detect(path: &Path) -> Result<Format> {
             "off" => Format::Off,
             "ply" => Format::Ply,
             "obj" => Format::Obj,
+            "stl" => Format::Stl,
             _ if crate::io::off::looks_like_off(head) => Format::Off,
+            _ if crate::io::stl::looks_like_stl(head) => Format::Stl,
             _ => {
                 let known = unread_format(&extension, head)
                     .map_or(String::new(), |advice| format!("; {advice}"));
                 return Err(Error::Unsupported {
                     path: path.to_path_buf(),
                     message: format!(
-                        "unknown format: expected a folder of .obj/.ply/.off frames, or a .pc2, .mdd, .npy, .npz, .gltf or .glb file{known}"
+                        "unknown format: expected a folder of .obj/.ply/.off/.stl frames, or a .pc2, .mdd, .npy, .npz, .gltf or .glb file{known}"
                     ),
                 });
             }
@@ -275,7 +280,7 @@ fn list_entry_problem(entry: &Path, count: usize) -> Option<String> {
     };
     Some(format!(
         "{what}, but it is one of {count} inputs, which are read as the frames of one \
-         sequence (OBJ, PLY or OFF files in time order): give it alone, or segment several \
+         sequence (OBJ, PLY, OFF or STL files in time order): give it alone, or segment several \
          sequences with `deformseg segment-many INPUT... --output FILE.jsonl`"
     ))
 }
@@ -293,7 +298,7 @@ fn companion_message(path: &Path, count: usize) -> String {
     format!(
         "a .{extension} file is not a frame, but it is one of {count} inputs, which are read as \
          the frames of one sequence (a shell's `*` matches every file): give the folder \
-         (`deformseg segment {}`), whose OBJ, PLY or OFF files alone are read, or the frames \
+         (`deformseg segment {}`), whose OBJ, PLY, OFF or STL files alone are read, or the frames \
          alone (`*.obj`)",
         folder.display()
     )
@@ -303,6 +308,7 @@ fn mesh_input(files: MeshFiles) -> Result<Input> {
     let format = match MeshFormat::from_extension(&files.files()[0]) {
         Some(MeshFormat::Ply) => Format::Ply,
         Some(MeshFormat::Off) => Format::Off,
+        Some(MeshFormat::Stl) => Format::Stl,
         _ => Format::Obj,
     };
     Ok(Input {
@@ -317,12 +323,24 @@ fn mesh_input(files: MeshFiles) -> Result<Input> {
 }
 
 /// Reads the topology mesh of a point cache or vertex array, if one was given.
+/// An STL is refused: its vertices are its corners joined in order of first appearance
+/// ([`crate::io::stl`]), an order of its own, so its triangles cannot name the cache's points.
 fn topology_of(options: &InputOptions) -> Result<Option<(Topology, PathBuf)>> {
-    options
-        .topology
-        .as_ref()
-        .map(|path| Ok((mesh_file::open(path)?.topology(), path.clone())))
-        .transpose()
+    let Some(path) = &options.topology else {
+        return Ok(None);
+    };
+    let (mesh, format) = mesh_file::open_with_format(path)?;
+    if format == MeshFormat::Stl {
+        return Err(Error::Unsupported {
+            path: path.clone(),
+            message: "an STL cannot give a point cache's triangles: it stores each triangle's \
+                      corners, not vertex numbers, so its vertices are numbered in the order \
+                      they first appear, not in the cache's; give the rest mesh as OBJ, PLY or \
+                      OFF, written with the cache"
+                .to_owned(),
+        });
+    }
+    Ok(Some((mesh.topology(), path.clone())))
 }
 
 fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
@@ -343,7 +361,7 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
             double_precision,
         };
     Ok(match format {
-        Format::Obj | Format::Ply | Format::Off => {
+        Format::Obj | Format::Ply | Format::Off | Format::Stl => {
             let mut opened = mesh_input(MeshFiles::from_files(vec![path.to_path_buf()])?)?;
             opened.format = format;
             opened

@@ -1,10 +1,11 @@
 //! One mesh file (a frame of a folder sequence, a topology or a rest mesh), in any of the
-//! single-mesh formats: OBJ, PLY or OFF, chosen by extension and, failing that, by content.
+//! single-mesh formats: OBJ, PLY, OFF or STL, chosen by extension and, failing that, by
+//! content.
 
 use std::path::Path;
 
 use crate::error::Result;
-use crate::io::{obj, off, ply};
+use crate::io::{obj, off, ply, stl};
 use crate::mesh::{Positions, Topology};
 
 /// One mesh file's geometry.
@@ -37,6 +38,8 @@ pub enum MeshFormat {
     Ply,
     /// Object File Format.
     Off,
+    /// STL, binary or text (read with its equal corners joined into vertices, [`stl`]).
+    Stl,
 }
 
 impl MeshFormat {
@@ -47,6 +50,7 @@ impl MeshFormat {
             "obj" => Some(Self::Obj),
             "ply" => Some(Self::Ply),
             "off" => Some(Self::Off),
+            "stl" => Some(Self::Stl),
             _ => None,
         }
     }
@@ -57,6 +61,7 @@ impl MeshFormat {
             Self::Obj => "obj",
             Self::Ply => "ply",
             Self::Off => "off",
+            Self::Stl => "stl",
         }
     }
 
@@ -66,53 +71,86 @@ impl MeshFormat {
             Self::Obj => obj::parse(bytes, path),
             Self::Ply => ply::parse(bytes, path),
             Self::Off => off::parse(bytes, path),
+            Self::Stl => stl::parse(bytes, path),
         }
     }
 }
 
 /// Reads a mesh file (a frame, a `--topology` or a `--reference`): PLY when its first
 /// bytes say `ply`; else the format its extension names; for an unknown extension, the one
-/// its first bytes show (`OFF`), else OBJ. A file whose first bytes are those of another
+/// its bytes show (`OFF`; STL's `solid`, or the size a binary STL's count gives), else OBJ.
+/// A file whose first bytes are those of another
 /// kind (a PC2 or MDD cache's header, glTF, NumPy, a zip) is refused by that name, instead
 /// of being parsed as OBJ text.
 pub fn open(path: &Path) -> Result<MeshFile> {
-    let (bytes, format) = read_with_format(path)?;
-    format.parse(&bytes, path)
+    open_with_format(path).map(|(mesh, _)| mesh)
 }
 
-/// The first frame of a sequence, read as [`open`] reads it, with its face lines when it is
-/// OBJ (for [`open_frame`]).
-pub fn open_first(path: &Path) -> Result<(MeshFile, Option<obj::FaceLines>)> {
+/// [`open`], with the format the file was read in.
+pub fn open_with_format(path: &Path) -> Result<(MeshFile, MeshFormat)> {
     let (bytes, format) = read_with_format(path)?;
-    if format == MeshFormat::Obj {
-        let (mesh, face_lines) = obj::parse_first(&bytes, path)?;
-        return Ok((mesh, Some(face_lines)));
+    Ok((format.parse(&bytes, path)?, format))
+}
+
+/// What of a sequence's first frame its later frames are read by ([`open_frame`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum FirstFrame {
+    /// An OBJ frame's face lines: a later frame that repeats them needs only its positions
+    /// read.
+    Obj(obj::FaceLines),
+    /// How an STL frame's corners were joined into vertices: every later frame is joined
+    /// the same way.
+    Stl(stl::Welding),
+}
+
+/// The first frame of a sequence, read as [`open`] reads it, with what its later frames are
+/// read by when it is OBJ or STL (for [`open_frame`]).
+pub fn open_first(path: &Path) -> Result<(MeshFile, Option<FirstFrame>)> {
+    let (bytes, format) = read_with_format(path)?;
+    match format {
+        MeshFormat::Obj => {
+            let (mesh, face_lines) = obj::parse_first(&bytes, path)?;
+            Ok((mesh, Some(FirstFrame::Obj(face_lines))))
+        }
+        MeshFormat::Stl => {
+            let (mesh, welding) = stl::parse_first(&bytes, path)?;
+            Ok((mesh, Some(FirstFrame::Stl(welding))))
+        }
+        _ => Ok((format.parse(&bytes, path)?, None)),
     }
-    Ok((format.parse(&bytes, path)?, None))
 }
 
 /// A later frame of a sequence, read by [`open_frame`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum Frame {
-    /// An OBJ frame whose face lines repeat the first frame's: its triangles are the first
-    /// frame's, so only the positions were read.
+    /// A frame whose triangles are the first frame's, so only its positions were read: an
+    /// OBJ frame whose face lines repeat the first frame's, or an STL frame of as many
+    /// triangles, its corners joined as the first frame's were.
     Repeating(Positions),
     /// Any other frame, read whole, for the caller to compare with the first.
     Whole(MeshFile),
 }
 
-/// Reads a later frame of a sequence whose first frame, if OBJ, gave `first_faces`. Errors
-/// are those of [`open`]. The file is read into a buffer the thread reuses
+/// Reads a later frame of a sequence whose first frame, if OBJ or STL, gave `first`. Errors
+/// are those of [`open`], and for STL a corner that this frame parts from the vertex the
+/// first frame joined it into. The file is read into a buffer the thread reuses
 /// ([`crate::io::byte_source::with_file_bytes`]), since a folder holds many such files.
-pub fn open_frame(path: &Path, first_faces: Option<&obj::FaceLines>) -> Result<Frame> {
+pub fn open_frame(path: &Path, first: Option<&FirstFrame>) -> Result<Frame> {
     crate::io::byte_source::with_file_bytes(path, |bytes| {
         let format = format_of(bytes, path)?;
-        if let (MeshFormat::Obj, Some(first_faces)) = (format, first_faces) {
-            if let Some(positions) = obj::parse_repeating(bytes, path, first_faces)? {
-                return Ok(Frame::Repeating(positions));
+        let repeating = match (format, first) {
+            (MeshFormat::Obj, Some(FirstFrame::Obj(faces))) => {
+                obj::parse_repeating(bytes, path, faces)?
             }
+            (MeshFormat::Stl, Some(FirstFrame::Stl(welding))) => {
+                stl::parse_repeating(bytes, path, welding)?
+            }
+            _ => None,
+        };
+        match repeating {
+            Some(positions) => Ok(Frame::Repeating(positions)),
+            None => format.parse(bytes, path).map(Frame::Whole),
         }
-        format.parse(bytes, path).map(Frame::Whole)
     })
 }
 
@@ -128,7 +166,7 @@ fn format_of(bytes: &[u8], path: &Path) -> Result<MeshFormat> {
     if let Some(kind) = not_a_mesh(bytes, path) {
         return Err(crate::error::Error::Unsupported {
             path: path.to_path_buf(),
-            message: format!("is {kind}, not a mesh (OBJ, PLY or OFF)"),
+            message: format!("is {kind}, not a mesh (OBJ, PLY, OFF or STL)"),
         });
     }
     Ok(if bytes.starts_with(b"ply") {
@@ -164,6 +202,8 @@ pub fn sniff(bytes: &[u8]) -> MeshFormat {
         MeshFormat::Ply
     } else if off::looks_like_off(bytes) {
         MeshFormat::Off
+    } else if stl::looks_like_stl(bytes) {
+        MeshFormat::Stl
     } else {
         MeshFormat::Obj
     }

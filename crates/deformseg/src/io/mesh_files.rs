@@ -1,4 +1,4 @@
-//! A deforming mesh stored as one mesh file (OBJ, PLY or OFF) per frame.
+//! A deforming mesh stored as one mesh file (OBJ, PLY, OFF or STL) per frame.
 //!
 //! The first file fixes the connectivity; every other frame is parsed when the pipeline asks
 //! for it (from any thread) and must have the same vertex count and triangle list.
@@ -8,9 +8,8 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::io::input::is_sequence_file;
-use crate::io::mesh_file::{self, Frame, MeshFile, MeshFormat};
+use crate::io::mesh_file::{self, FirstFrame, Frame, MeshFile, MeshFormat};
 use crate::io::natural_order::natural_cmp;
-use crate::io::obj;
 use crate::mesh::{Positions, Topology};
 use crate::sequence::FrameSource;
 
@@ -20,14 +19,15 @@ pub struct MeshFiles {
     files: Vec<PathBuf>,
     topology: Topology,
     first_positions: Positions,
-    /// The first frame's face lines when it is OBJ: later frames that repeat them are read
-    /// without parsing their faces.
-    first_faces: Option<obj::FaceLines>,
+    /// What later frames are read by: the first frame's face lines when it is OBJ (later
+    /// frames that repeat them are read without parsing their faces), its corners' joining
+    /// when it is STL.
+    first_frame: Option<FirstFrame>,
 }
 
 impl MeshFiles {
-    /// A folder (its `*.obj`, `*.ply` or `*.off` files, in natural order, subfolders
-    /// ignored) or a single file.
+    /// A folder (its `*.obj`, `*.ply`, `*.off` or `*.stl` files, in natural order,
+    /// subfolders ignored) or a single file.
     pub fn open(input: &Path) -> Result<Self> {
         if input.is_dir() {
             Self::from_files(list_folder(input)?)
@@ -42,7 +42,7 @@ impl MeshFiles {
             path: PathBuf::from("<empty list>"),
             hint: "no files given".to_owned(),
         })?;
-        let (mesh, first_faces) = mesh_file::open_first(first)?;
+        let (mesh, first_frame) = mesh_file::open_first(first)?;
         if mesh.triangles.is_empty() {
             return Err(Error::NoTriangles {
                 name: first.display().to_string(),
@@ -51,7 +51,7 @@ impl MeshFiles {
         Ok(Self {
             topology: mesh.topology(),
             first_positions: mesh.positions,
-            first_faces,
+            first_frame,
             files,
         })
     }
@@ -123,7 +123,7 @@ fn one_based(triangle: &[u32; 3]) -> [u32; 3] {
 }
 
 /// The mesh files directly inside `folder`, in natural order: those of the one single-mesh
-/// format (OBJ, PLY or OFF, extension in any case) the folder holds. A folder mixing formats
+/// format (OBJ, PLY, OFF or STL, extension in any case) the folder holds. A folder mixing formats
 /// is an error, since which files are frames would be a guess. Hidden files (names that
 /// begin with `.`) are not frames, as a shell's `*.obj` does not match them: macOS leaves
 /// `._f1.obj` beside `f1.obj` (its AppleDouble metadata) on drives and shares it copies to.
@@ -161,7 +161,7 @@ pub fn list_folder(folder: &Path) -> Result<Vec<PathBuf>> {
             return Err(Error::NoFrames {
                 path: folder.to_path_buf(),
                 hint: format!(
-                    "no *.obj, *.ply or *.off files in the folder{}",
+                    "no *.obj, *.ply, *.off or *.stl files in the folder{}",
                     elsewhere.hint()
                 ),
             });
@@ -289,7 +289,7 @@ impl FrameSource for MeshFiles {
             return Ok(Cow::Borrowed(&self.first_positions));
         }
         let path = &self.files[index];
-        let frame = mesh_file::open_frame(path, self.first_faces.as_ref())
+        let frame = mesh_file::open_frame(path, self.first_frame.as_ref())
             .map_err(|e| e.in_frame(index))?;
         match frame {
             Frame::Repeating(positions) => {
@@ -337,6 +337,7 @@ pub fn write_folder(
                 MeshFormat::Obj => crate::io::obj::write(&mut writer, &positions, topology),
                 MeshFormat::Ply => crate::io::ply::write(&mut writer, &positions, topology, double),
                 MeshFormat::Off => crate::io::off::write(&mut writer, &positions, topology),
+                MeshFormat::Stl => crate::io::stl::write(&mut writer, &positions, topology),
             }
             .and_then(|()| std::io::Write::flush(&mut writer))
             .map_err(io_error)?;
@@ -501,7 +502,7 @@ mod tests {
         assert!(
             error
                 .to_string()
-                .ends_with("(no *.obj, *.ply or *.off files in the folder)"),
+                .ends_with("(no *.obj, *.ply, *.off or *.stl files in the folder)"),
             "{error}"
         );
     }
@@ -517,7 +518,7 @@ mod tests {
         let message = MeshFiles::open(dir.path()).unwrap_err().to_string();
         assert!(
             message.ends_with(
-                "(no *.obj, *.ply or *.off files in the folder; it holds 2 sequence files \
+                "(no *.obj, *.ply, *.off or *.stl files in the folder; it holds 2 sequence files \
                  (fox.glb, robot.GLB): give one of them; it holds 4 folders (take1, take2, \
                  take3 and 1 more): give one of them)"
             ),

@@ -20,4 +20,5 @@ pub mod off;
 pub mod pc2;
 pub mod ply;
 pub mod point_cache;
+pub mod stl;
 pub mod summary;
