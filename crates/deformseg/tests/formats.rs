@@ -554,6 +554,58 @@ fn a_list_of_frames_that_holds_a_folder_or_a_sequence_file_is_refused_up_front()
     );
 }
 
+/// Regression: a simulator's frame as VTK (legacy or XML, or ParaView's collection of them)
+/// or Houdini geometry got only "unknown format"; the error now names it and how to write
+/// frames deformseg reads.
+#[test]
+fn formats_that_simulators_write_are_named_with_the_frames_to_write() {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, bytes, said, advice) in [
+        (
+            "f0001.vtk",
+            &b"# vtk DataFile Version 3.0\n"[..],
+            "VTK",
+            "meshio convert",
+        ),
+        (
+            "f0001",
+            &b"# vtk DataFile Version 5.1\n"[..],
+            "VTK",
+            "meshio convert",
+        ),
+        (
+            "f0001.vtu",
+            &b"<?xml version=\"1.0\"?>\n"[..],
+            "VTK",
+            "meshio convert",
+        ),
+        (
+            "run.pvd",
+            &b"<?xml version=\"1.0\"?>\n"[..],
+            "VTK",
+            "meshio convert",
+        ),
+        (
+            "cloth.0001.bgeo",
+            &b"BgeoV\x00"[..],
+            "Houdini geometry",
+            "ROP Geometry Output",
+        ),
+    ] {
+        let path = dir.path().join(name);
+        std::fs::write(&path, bytes).unwrap();
+        let error = input::open(&[path], &InputOptions::default())
+            .err()
+            .unwrap();
+        let message = error.to_string();
+        assert!(
+            message.contains(&format!("it looks like {said}")),
+            "{message}"
+        );
+        assert!(message.contains(advice), "{message}");
+    }
+}
+
 /// Regression: an Alembic cache, an FBX, a USD stage or a BVH (what animation tools write
 /// most) got only "unknown format"; the error now names what the file looks like and the
 /// export that gives a format deformseg reads. Told by first bytes too: an Alembic cache

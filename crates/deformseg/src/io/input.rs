@@ -195,11 +195,15 @@ pub fn detect(path: &Path) -> Result<Format> {
     })
 }
 
-/// What to say of a format that animation tools write and deformseg does not read (told by
-/// `extension`, lower case, or the file's first bytes `head`): what it is, and the export
-/// that gives a format it reads. Blender, which imports them all, writes glTF with its
-/// animation baked.
+/// What to say of a format that animation tools or simulators write and deformseg does not
+/// read (told by `extension`, lower case, or the file's first bytes `head`): what it is, and
+/// the export that gives a format it reads. Blender, which imports the animation formats,
+/// writes glTF with its animation baked; a simulation's frames are best written one file
+/// each in a format that keeps the points in order.
 fn unread_format(extension: &str, head: &[u8]) -> Option<String> {
+    if let Some(advice) = unread_simulation_format(extension, head) {
+        return Some(advice.to_owned());
+    }
     let name = match extension {
         _ if head.starts_with(b"Ogawa") => "an Alembic cache",
         "abc" => "an Alembic cache",
@@ -283,6 +287,31 @@ fn list_entry_problem(entry: &Path, count: usize) -> Option<String> {
          sequence (OBJ, PLY, OFF or STL files in time order): give it alone, or segment several \
          sequences with `deformseg segment-many INPUT... --output FILE.jsonl`"
     ))
+}
+
+/// What to say of a simulator's format (VTK, Houdini geometry), which holds one frame a file:
+/// what it is, and how to write the frames as PLY or OBJ with their points in order (which
+/// `meshio convert` and ParaView's PLY writer keep), for a folder deformseg reads.
+fn unread_simulation_format(extension: &str, head: &[u8]) -> Option<&'static str> {
+    let vtk = head.starts_with(b"# vtk DataFile")
+        || head.starts_with(b"<VTKFile")
+        || matches!(extension, "vtk" | "vtu" | "vtp" | "vtm" | "pvd");
+    let houdini = head.starts_with(b"Bgeo") || extension == "bgeo";
+    if vtk {
+        Some(
+            "it looks like VTK, which deformseg does not read: write each frame as PLY (ParaView: \
+             File › Save Data, PLY; Python: `meshio convert frame.vtu frame.ply`, which keeps \
+             the points in order) and segment the folder of frames",
+        )
+    } else if houdini {
+        Some(
+            "it looks like Houdini geometry, which deformseg does not read: write each frame \
+             as OBJ or PLY (a ROP Geometry Output to `$HIP/frames/frame$F4.obj`) and segment \
+             the folder of frames",
+        )
+    } else {
+        None
+    }
 }
 
 /// What to say of a companion file among `count` inputs: what it is, and how to give the
