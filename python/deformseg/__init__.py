@@ -156,9 +156,19 @@ def _vertices(vertices: Any) -> NDArray[Any]:
 
 
 def _faces(faces: Any) -> NDArray[Any]:
-    array = np.asarray(faces)
-    if array.ndim != 2 or array.shape[-1] != 3:
-        raise ValueError(f"faces must have shape (F, 3), not {array.shape}")
+    try:
+        array = np.asarray(faces)
+    except ValueError:
+        # NumPy refuses a list of polygons of different sizes as "inhomogeneous".
+        raise ValueError(
+            "faces must be an (F, 3) array of triangles, or (F, k) of polygons of k corners "
+            "each: polygons of different sizes must be split into triangles first"
+        ) from None
+    if array.ndim != 2 or array.shape[-1] < 3:
+        raise ValueError(
+            f"faces must have shape (F, 3), or (F, k) for polygons of k >= 3 corners, "
+            f"not {array.shape}"
+        )
     if not np.issubdtype(array.dtype, np.integer):
         raise ValueError(f"faces must hold integer vertex indices, not {array.dtype}")
     return np.require(array, dtype=np.int64, requirements=["C", "A"])
@@ -198,7 +208,8 @@ def segment(
     """Segments a deforming mesh in time, as ``deformseg segment`` does.
 
     vertices: (M, V, 3) float32 or float64 (other real dtypes are converted); faces: (F, 3)
-    integer vertex indices. Options have the CLI's names and meanings: ``method`` one of
+    integer vertex indices, or (F, k) for polygons of k corners each (quads of a cloth grid),
+    fanned from their first corner into k − 2 triangles as OBJ faces are. Options have the CLI's names and meanings: ``method`` one of
     paper, auto (no per-sequence parameter), pca, ppca, pca-both, pelt; ``auto_penalty``
     (auto only) a penalty per segment in frames or ``"slope"``; ``auto_smoothing`` (auto
     only) the passes by which its first pass smooths each frame over the mesh (0: none);

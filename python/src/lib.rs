@@ -129,28 +129,31 @@ fn without_gil<T: Send>(
     }
 }
 
-/// The topology of an (F, 3) array of vertex indices for `vertices` vertices.
+/// The topology of an (F, k) array of vertex indices for `vertices` vertices: triangles
+/// when k = 3, else polygons of k corners, fanned from their first corner as the readers of
+/// OBJ, PLY and OFF fan them ([`deformseg::mesh::fan_triangles`]).
 fn topology_of(faces: &PyReadonlyArray2<'_, i64>, vertices: usize) -> PyResult<Topology> {
     let shape = faces.shape();
-    if shape[1] != 3 {
+    if shape[1] < 3 {
         return Err(PyValueError::new_err(format!(
-            "faces must have shape (F, 3), not {shape:?}"
+            "faces must have shape (F, 3), or (F, k) for polygons of k ≥ 3 corners, not {shape:?}"
         )));
     }
     let faces = faces.as_array();
-    let mut triangles = Vec::with_capacity(shape[0]);
+    let mut triangles = Vec::with_capacity(shape[0] * (shape[1] - 2));
+    let mut corners = Vec::with_capacity(shape[1]);
     for (face, row) in faces.outer_iter().enumerate() {
-        let mut triangle = [0u32; 3];
-        for (slot, &index) in triangle.iter_mut().zip(row.iter()) {
+        corners.clear();
+        for &index in row.iter() {
             if index < 0 || index as usize >= vertices {
                 return Err(PyValueError::new_err(format!(
                     "face {face} has vertex index {index}, outside 0..{vertices}{}",
                     one_based_hint(&faces, index, vertices)
                 )));
             }
-            *slot = index as u32;
+            corners.push(index as u32);
         }
-        triangles.push(triangle);
+        triangles.extend(deformseg::mesh::fan_triangles(&corners));
     }
     if triangles.is_empty() {
         return Err(PyValueError::new_err(

@@ -62,7 +62,7 @@ def write_obj_folder(folder: Path, vertices: np.ndarray, faces: np.ndarray) -> N
     folder.mkdir()
     for index, frame in enumerate(vertices):
         lines = [f"v {x!r} {y!r} {z!r}" for x, y, z in frame.tolist()]
-        lines += [f"f {a + 1} {b + 1} {c + 1}" for a, b, c in faces.tolist()]
+        lines += ["f " + " ".join(str(i + 1) for i in face) for face in faces.tolist()]
         (folder / f"frame-{index:04d}.obj").write_text("\n".join(lines) + "\n")
 
 
@@ -119,6 +119,28 @@ def test_segment_on_arrays_equals_the_cli_on_the_same_frames_as_obj(tmp_path: Pa
             segment["first_file"] = None
         assert mine == document, options
     assert deformseg.segment(vertices, faces, theta1=0.4).boundaries == truth
+
+
+def test_quad_faces_are_fanned_into_the_triangles_an_obj_of_quads_gives(tmp_path: Path) -> None:
+    # Regression: (F, 4) faces were refused ("must have shape (F, 3)"), though the CLI reads
+    # the same quads from an OBJ, PLY or OFF.
+    vertices, _, _ = bending_strip()
+    quads = np.array([[i, i + 1, i + 22, i + 21] for i in range(20)])
+    fanned = np.array([[q[0], q[k], q[k + 1]] for q in quads.tolist() for k in (1, 2)])
+    from_quads = deformseg.segment(vertices, quads, method="auto")
+    assert from_quads.to_dict() == deformseg.segment(vertices, fanned, method="auto").to_dict()
+    write_obj_folder(tmp_path / "quads", vertices, quads)
+    printed = subprocess.run(
+        [cli(), "segment", str(tmp_path / "quads"), "--json", "--method", "auto"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    document = json.loads(printed)
+    for segment in document["segments"]:
+        segment["first_file"] = None
+    assert from_quads.to_dict() == document
+    assert len(from_quads.boundaries) > 1
 
 
 def test_the_defaults_are_the_cli_s_and_what_segment_takes_unasked(tmp_path: Path) -> None:
@@ -241,6 +263,7 @@ def test_an_array_of_one_frame_is_one_segment_with_a_notice_as_the_cli_gives() -
         (lambda v, f: (v, np.where(f == 5, 99, f)), ValueError, "outside 0..42"),
         (lambda v, f: (v, f + 1), ValueError, "outside 0..42 (the indices run from 1 to the vertex count"),
         (lambda v, f: (v, f[:, :2]), ValueError, "shape (F, 3)"),
+        (lambda v, f: (v, [[0, 1, 22], [0, 22, 21, 1]]), ValueError, "polygons of different sizes"),
         (lambda v, f: (v, f.astype(np.float64)), ValueError, "integer"),
         (lambda v, f: (v.astype(np.complex128), f), ValueError, "real numbers"),
         (lambda v, f: (v.astype(np.float16), f), ValueError, "vertices are float16"),

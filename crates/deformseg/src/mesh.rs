@@ -19,6 +19,21 @@ impl Topology {
     }
 }
 
+/// The triangles of a polygon of `corners` (vertex indices, at least 3 for any triangle),
+/// fanned from its first corner: (c₀, c_k, c_k+1) for k = 1 … n − 2. Every reader of
+/// polygons (OBJ, PLY, OFF, the Python package's (F, k) faces) triangulates so, so that one
+/// polygon gives the same triangles whichever way it comes in.
+///
+/// ```
+/// use deformseg::mesh::fan_triangles;
+/// let quad: Vec<[u32; 3]> = fan_triangles(&[4, 5, 6, 7]).collect();
+/// assert_eq!(quad, vec![[4, 5, 6], [4, 6, 7]]);
+/// assert_eq!(fan_triangles(&[1, 2]).count(), 0);
+/// ```
+pub fn fan_triangles(corners: &[u32]) -> impl Iterator<Item = [u32; 3]> + '_ {
+    (1..corners.len().saturating_sub(1)).map(move |k| [corners[0], corners[k], corners[k + 1]])
+}
+
 /// A single mesh: one frame's positions and its connectivity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mesh {

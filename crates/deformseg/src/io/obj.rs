@@ -270,10 +270,8 @@ impl Faces for Parsing<'_> {
             message,
         })?;
         let line = u32::try_from(face.line).unwrap_or(u32::MAX);
-        let polygon = &self.polygon;
-        for k in 1..polygon.len() - 1 {
-            self.triangles
-                .push([polygon[0], polygon[k], polygon[k + 1]]);
+        for triangle in crate::mesh::fan_triangles(&self.polygon) {
+            self.triangles.push(triangle);
             self.triangle_lines.push(line);
         }
         if let Some(record) = self.record.as_deref_mut() {

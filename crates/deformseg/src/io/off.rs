@@ -230,9 +230,8 @@ fn read_face(
         }
         corners.push(index as u32);
     }
-    for k in 1..n - 1 {
-        mesh.triangles
-            .push([corners[0], corners[k], corners[k + 1]]);
+    for triangle in crate::mesh::fan_triangles(&corners) {
+        mesh.triangles.push(triangle);
         mesh.triangle_lines.push(line as u32);
     }
     Ok(())

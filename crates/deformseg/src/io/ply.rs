@@ -392,9 +392,8 @@ fn read_faces(body: &mut Body, element: &Element, mesh: &mut MeshFile) -> Result
                 ),
             ));
         }
-        for k in 1..corners.len() - 1 {
-            mesh.triangles
-                .push([corners[0], corners[k], corners[k + 1]]);
+        for triangle in crate::mesh::fan_triangles(&corners) {
+            mesh.triangles.push(triangle);
             if let Location::Line(line) = start {
                 mesh.triangle_lines.push(line as u32);
             }
