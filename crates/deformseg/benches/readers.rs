@@ -28,6 +28,7 @@ fn write_formats(dir: &Path) -> Vec<(&'static str, Vec<PathBuf>, InputOptions)> 
         ("obj folder", MeshFormat::Obj, true),
         ("ply folder (binary f32)", MeshFormat::Ply, false),
         ("off folder", MeshFormat::Off, true),
+        ("stl folder (binary f32)", MeshFormat::Stl, false),
     ] {
         let folder = dir.join(format.extension());
         std::fs::create_dir(&folder).unwrap();

@@ -98,13 +98,20 @@ pub enum FirstFrame {
     /// An OBJ frame's face lines: a later frame that repeats them needs only its positions
     /// read.
     Obj(obj::FaceLines),
+    /// An OFF frame's text after its vertices: a later frame that repeats it needs only its
+    /// vertices read.
+    Off(off::FaceText),
+    /// A PLY frame's header and face bytes, when it has a vertex and then a face element: a
+    /// later frame that repeats them needs only its vertices read.
+    Ply(ply::FaceBytes),
     /// How an STL frame's corners were joined into vertices: every later frame is joined
     /// the same way.
     Stl(stl::Welding),
 }
 
 /// The first frame of a sequence, read as [`open`] reads it, with what its later frames are
-/// read by when it is OBJ or STL (for [`open_frame`]).
+/// read by when it is OBJ, OFF, PLY (of a vertex and then a face element) or STL (for
+/// [`open_frame`]).
 pub fn open_first(path: &Path) -> Result<(MeshFile, Option<FirstFrame>)> {
     let (bytes, format) = read_with_format(path)?;
     match format {
@@ -112,11 +119,18 @@ pub fn open_first(path: &Path) -> Result<(MeshFile, Option<FirstFrame>)> {
             let (mesh, face_lines) = obj::parse_first(&bytes, path)?;
             Ok((mesh, Some(FirstFrame::Obj(face_lines))))
         }
+        MeshFormat::Off => {
+            let (mesh, faces) = off::parse_first(&bytes, path)?;
+            Ok((mesh, Some(FirstFrame::Off(faces))))
+        }
+        MeshFormat::Ply => {
+            let (mesh, faces) = ply::parse_first(&bytes, path)?;
+            Ok((mesh, faces.map(FirstFrame::Ply)))
+        }
         MeshFormat::Stl => {
             let (mesh, welding) = stl::parse_first(&bytes, path)?;
             Ok((mesh, Some(FirstFrame::Stl(welding))))
         }
-        _ => Ok((format.parse(&bytes, path)?, None)),
     }
 }
 
@@ -124,14 +138,15 @@ pub fn open_first(path: &Path) -> Result<(MeshFile, Option<FirstFrame>)> {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Frame {
     /// A frame whose triangles are the first frame's, so only its positions were read: an
-    /// OBJ frame whose face lines repeat the first frame's, or an STL frame of as many
-    /// triangles, its corners joined as the first frame's were.
+    /// OBJ frame whose face lines repeat the first frame's, an OFF frame whose face text or a
+    /// PLY frame whose header and face bytes do, or an STL frame of as many triangles, its corners joined as the first
+    /// frame's were.
     Repeating(Positions),
     /// Any other frame, read whole, for the caller to compare with the first.
     Whole(MeshFile),
 }
 
-/// Reads a later frame of a sequence whose first frame, if OBJ or STL, gave `first`. Errors
+/// Reads a later frame of a sequence whose first frame, if not `None`, gave `first`. Errors
 /// are those of [`open`], and for STL a corner that this frame parts from the vertex the
 /// first frame joined it into. The file is read into a buffer the thread reuses
 /// ([`crate::io::byte_source::with_file_bytes`]), since a folder holds many such files.
@@ -141,6 +156,12 @@ pub fn open_frame(path: &Path, first: Option<&FirstFrame>) -> Result<Frame> {
         let repeating = match (format, first) {
             (MeshFormat::Obj, Some(FirstFrame::Obj(faces))) => {
                 obj::parse_repeating(bytes, path, faces)?
+            }
+            (MeshFormat::Off, Some(FirstFrame::Off(faces))) => {
+                off::parse_repeating(bytes, path, faces)?
+            }
+            (MeshFormat::Ply, Some(FirstFrame::Ply(faces))) => {
+                ply::parse_repeating(bytes, path, faces)?
             }
             (MeshFormat::Stl, Some(FirstFrame::Stl(welding))) => {
                 stl::parse_repeating(bytes, path, welding)?

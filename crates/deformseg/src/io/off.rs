@@ -13,7 +13,7 @@ use std::path::Path;
 use crate::error::{Error, Result};
 use crate::io::byte_source::collect;
 use crate::io::mesh_file::MeshFile;
-use crate::mesh::Topology;
+use crate::mesh::{Positions, Topology};
 
 /// Reads an OFF mesh from any reader.
 pub fn read(reader: impl std::io::Read) -> Result<MeshFile> {
@@ -52,10 +52,11 @@ impl<'a> Lines<'a> {
     }
 }
 
-impl<'a> Iterator for Lines<'a> {
-    type Item = (usize, Vec<&'a [u8]>);
-
-    fn next(&mut self) -> Option<Self::Item> {
+impl<'a> Lines<'a> {
+    /// The next non-empty line's words into `words` (cleared first, so that one buffer
+    /// serves every vertex and face line), and its number.
+    fn next_into(&mut self, words: &mut Vec<&'a [u8]>) -> Option<usize> {
+        words.clear();
         while !self.rest.is_empty() {
             let end = memchr::memchr(b'\n', self.rest).unwrap_or(self.rest.len());
             let raw = &self.rest[..end];
@@ -65,20 +66,71 @@ impl<'a> Iterator for Lines<'a> {
                 Some(hash) => &raw[..hash],
                 None => raw,
             };
-            let words: Vec<&[u8]> = text
-                .split(|b| b.is_ascii_whitespace())
-                .filter(|w| !w.is_empty())
-                .collect();
+            words.extend(
+                text.split(|b| b.is_ascii_whitespace())
+                    .filter(|w| !w.is_empty()),
+            );
             if !words.is_empty() {
-                return Some((self.line, words));
+                return Some(self.line);
             }
         }
         None
     }
 }
 
+impl<'a> Iterator for Lines<'a> {
+    type Item = (usize, Vec<&'a [u8]>);
+
+    fn next(&mut self) -> Option<Self::Item> {
+        let mut words = Vec::new();
+        self.next_into(&mut words).map(|line| (line, words))
+    }
+}
+
 /// Parses the OFF file `bytes`, whose name `path` is used in errors.
 pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
+    parse_first(bytes, path).map(|(mesh, _)| mesh)
+}
+
+/// The text of a first frame after its last vertex line (its faces, to the end of the
+/// file): a later frame that repeats it is read without parsing its faces
+/// ([`parse_repeating`]), as an OBJ frame whose face lines repeat the first's is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaceText {
+    faces: Vec<u8>,
+}
+
+/// [`parse`], with the text of the first frame's faces, by which later frames are read.
+pub fn parse_first(bytes: &[u8], path: &Path) -> Result<(MeshFile, FaceText)> {
+    let (mut lines, faces, mut mesh) = parse_vertices(bytes, path)?;
+    let face_text = FaceText {
+        faces: lines.rest.to_vec(),
+    };
+    let vertices = mesh.positions.len();
+    let mut words = Vec::new();
+    for face in 0..faces {
+        let line = lines.next_into(&mut words).ok_or_else(|| Error::Parse {
+            path: path.to_path_buf(),
+            line: lines.line + 1,
+            message: format!("the file ends at face {face} of {faces}"),
+        })?;
+        read_face(&words, line, face, vertices, path, &mut mesh)?;
+    }
+    Ok((mesh, face_text))
+}
+
+/// The vertex positions of a later frame whose text after its last vertex line is the first
+/// frame's `first`, read without parsing its faces (they give the first frame's triangles);
+/// `None` when it differs, for the caller to parse the frame whole. Errors in its header and
+/// vertices are those of [`parse`].
+pub fn parse_repeating(bytes: &[u8], path: &Path, first: &FaceText) -> Result<Option<Positions>> {
+    let (lines, _, mesh) = parse_vertices(bytes, path)?;
+    Ok((lines.rest == first.faces.as_slice()).then_some(mesh.positions))
+}
+
+/// The keyword, the counts and the vertices: the lines left (the faces), the face count, and
+/// the mesh with its positions.
+fn parse_vertices<'a>(bytes: &'a [u8], path: &Path) -> Result<(Lines<'a>, usize, MeshFile)> {
     let error = |line: usize, message: String| Error::Parse {
         path: path.to_path_buf(),
         line,
@@ -131,8 +183,9 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
         triangles: Vec::with_capacity(faces),
         triangle_lines: Vec::with_capacity(faces),
     };
+    let mut words = Vec::new();
     for vertex in 0..vertices {
-        let (line, words) = lines.next().ok_or_else(|| {
+        let line = lines.next_into(&mut words).ok_or_else(|| {
             error(
                 lines.line + 1,
                 format!("the file ends at vertex {vertex} of {vertices}"),
@@ -163,16 +216,7 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
         }
         mesh.positions.push(position);
     }
-    for face in 0..faces {
-        let (line, words) = lines.next().ok_or_else(|| {
-            error(
-                lines.line + 1,
-                format!("the file ends at face {face} of {faces}"),
-            )
-        })?;
-        read_face(&words, line, face, vertices, path, &mut mesh)?;
-    }
-    Ok(mesh)
+    Ok((lines, faces, mesh))
 }
 
 fn parse_integer(word: &[u8]) -> Option<i64> {
@@ -258,4 +302,33 @@ pub fn write(
         let _ = writeln!(text, "3 {a} {b} {c}");
     }
     writer.write_all(text.as_bytes())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A square whose corner (1, 1) is at height `z`, with the faces `faces`.
+    fn frame(z: f64, faces: &str) -> Vec<u8> {
+        format!("OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 {z}\n0 1 0\n{faces}").into_bytes()
+    }
+
+    #[test]
+    fn a_later_frame_that_repeats_the_first_s_faces_is_read_without_them_and_one_that_does_not_whole()
+     {
+        let path = Path::new("f.off");
+        let faces = "3 0 1 2\n3 0 2 3\n";
+        let (first, repeat) = parse_first(&frame(0.0, faces), path).unwrap();
+        let later = frame(0.75, faces);
+        // Two routes to one frame: its vertices alone, and the whole parse.
+        let positions = parse_repeating(&later, path, &repeat).unwrap().unwrap();
+        let whole = parse(&later, path).unwrap();
+        assert_eq!(
+            (&positions, &whole.triangles),
+            (&whole.positions, &first.triangles)
+        );
+        assert_eq!(positions[2], [1.0, 1.0, 0.75]);
+        let other = frame(0.75, "4 0 1 2 3\n3 0 2 3\n");
+        assert_eq!(parse_repeating(&other, path, &repeat).unwrap(), None);
+    }
 }

@@ -15,7 +15,7 @@ use std::path::Path;
 use crate::error::{Error, Result};
 use crate::io::byte_source::collect;
 use crate::io::mesh_file::MeshFile;
-use crate::mesh::Topology;
+use crate::mesh::{Positions, Topology};
 
 /// Reads a PLY mesh from any reader.
 pub fn read(reader: impl std::io::Read) -> Result<MeshFile> {
@@ -104,12 +104,6 @@ enum Property {
 }
 
 impl Property {
-    fn name(&self) -> &str {
-        match self {
-            Property::Scalar { name, .. } | Property::List { name, .. } => name,
-        }
-    }
-
     /// Fewest bytes (binary) an item of this property can take.
     fn min_bytes(&self) -> usize {
         match self {
@@ -262,20 +256,75 @@ fn parse_property(words: &[&str]) -> Option<Property> {
 
 /// Parses the PLY file `bytes`, whose name `path` is used in errors.
 pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
+    parse_first(bytes, path).map(|(mesh, _)| mesh)
+}
+
+/// A first frame's header and the bytes of its faces, when its elements are a vertex element
+/// and then a face element: a later frame that repeats both is read without parsing its
+/// faces ([`parse_repeating`]), as an OBJ frame whose face lines repeat the first's is.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FaceBytes {
+    /// The header, `ply` to `end_header` and its line end.
+    header: Vec<u8>,
+    /// Everything after the last vertex: the face element, to the end of the file.
+    faces: Vec<u8>,
+}
+
+/// [`parse`], with the first frame's face bytes when its layout lets later frames repeat them.
+pub fn parse_first(bytes: &[u8], path: &Path) -> Result<(MeshFile, Option<FaceBytes>)> {
+    let header = parse_header(bytes, path)?;
+    let (mesh, after_vertices) = parse_body(bytes, &header, path)?;
+    let faces = vertices_then_faces(&header).then(|| FaceBytes {
+        header: bytes[..header.body].to_vec(),
+        faces: bytes[after_vertices..].to_vec(),
+    });
+    Ok((mesh, faces))
+}
+
+/// The vertex positions of a later frame whose header and face bytes are the first frame's
+/// `first`, read without parsing its faces (they give the first frame's triangles); `None`
+/// when either differs, for the caller to parse the frame whole. Errors in its vertices are
+/// those of [`parse`].
+pub fn parse_repeating(bytes: &[u8], path: &Path, first: &FaceBytes) -> Result<Option<Positions>> {
+    if !bytes.starts_with(&first.header) {
+        return Ok(None);
+    }
     let header = parse_header(bytes, path)?;
     let mut body = Body::new(bytes, &header, path);
+    let vertex = &header.elements[0];
+    body.check_count(vertex)?;
+    let mut mesh = MeshFile {
+        positions: Vec::new(),
+        triangles: Vec::new(),
+        triangle_lines: Vec::new(),
+    };
+    read_vertices(&mut body, vertex, &mut mesh)?;
+    Ok((bytes[body.position..] == first.faces[..]).then_some(mesh.positions))
+}
+
+/// Whether the header's elements are `vertex` and then `face`, nothing else.
+fn vertices_then_faces(header: &Header) -> bool {
+    let names: Vec<&str> = header.elements.iter().map(|e| e.name.as_str()).collect();
+    names == ["vertex", "face"]
+}
+
+/// The mesh of the body after `header`, and the byte at which its vertices end.
+fn parse_body(bytes: &[u8], header: &Header, path: &Path) -> Result<(MeshFile, usize)> {
+    let mut body = Body::new(bytes, header, path);
     let mut mesh = MeshFile {
         positions: Vec::new(),
         triangles: Vec::new(),
         triangle_lines: Vec::new(),
     };
     let mut seen_vertices = false;
+    let mut after_vertices = header.body;
     for element in &header.elements {
         body.check_count(element)?;
         match element.name.as_str() {
             "vertex" => {
                 read_vertices(&mut body, element, &mut mesh)?;
                 seen_vertices = true;
+                after_vertices = body.position;
             }
             "face" => {
                 if !seen_vertices {
@@ -306,7 +355,7 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
             "the header declares no vertex element",
         ));
     }
-    Ok(mesh)
+    Ok((mesh, after_vertices))
 }
 
 fn read_vertices(body: &mut Body, element: &Element, mesh: &mut MeshFile) -> Result<()> {
@@ -324,16 +373,23 @@ fn read_vertices(body: &mut Body, element: &Element, mesh: &mut MeshFile) -> Res
             ));
         }
     }
+    // Which axis each property gives, worked out once rather than by name at every vertex.
+    let plan: Vec<(&Property, Option<(usize, ScalarType)>)> = element
+        .properties
+        .iter()
+        .map(|property| match property {
+            Property::Scalar { kind, name } => (property, axis_of(name).map(|a| (a, *kind))),
+            Property::List { .. } => (property, None),
+        })
+        .collect();
     mesh.positions.reserve(body.capacity_for(element));
     for vertex in 0..element.count as usize {
         let mut position = [0.0; 3];
         let start = body.location();
-        for property in &element.properties {
-            match (property, axis_of(property.name())) {
-                (Property::Scalar { kind, .. }, Some(axis)) => {
-                    position[axis] = body.number(*kind)?
-                }
-                _ => body.skip(property)?,
+        for (property, axis) in &plan {
+            match axis {
+                Some((axis, kind)) => position[*axis] = body.number(*kind)?,
+                None => body.skip(property)?,
             }
         }
         if position.iter().any(|c| !c.is_finite()) {
@@ -359,11 +415,13 @@ fn read_faces(body: &mut Body, element: &Element, mesh: &mut MeshFile) -> Result
     let vertices = mesh.positions.len();
     mesh.triangles.reserve(body.capacity_for(element));
     let mut corners = Vec::new();
+    // Which property is the index list, worked out once rather than by name at every face.
+    let indices: Vec<bool> = element.properties.iter().map(is_index_list).collect();
     for face in 0..element.count as usize {
         let start = body.location();
-        for property in &element.properties {
+        for (property, &is_indices) in element.properties.iter().zip(&indices) {
             match property {
-                Property::List { count, item, .. } if is_index_list(property) => {
+                Property::List { count, item, .. } if is_indices => {
                     corners.clear();
                     let n = body.list_length(*count, *item)?;
                     for _ in 0..n {
@@ -680,6 +738,49 @@ pub fn write(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An ascii triangle whose third vertex is at height `z`, with the faces `faces`.
+    fn frame(z: f64, faces: &str) -> Vec<u8> {
+        format!(
+            "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 {z}\n0 1 0\n{faces}"
+        )
+        .into_bytes()
+    }
+
+    #[test]
+    fn a_later_frame_that_repeats_the_first_s_faces_is_read_without_them_and_one_that_does_not_whole()
+     {
+        let path = Path::new("f.ply");
+        let faces = "3 0 1 2\n3 0 2 3\n";
+        let (first, repeat) = parse_first(&frame(0.0, faces), path).unwrap();
+        let repeat = repeat.expect("a vertex element, then a face element");
+        let later = frame(0.75, faces);
+        // Two routes to one frame: its vertices alone, and the whole parse.
+        let positions = parse_repeating(&later, path, &repeat).unwrap().unwrap();
+        let whole = parse(&later, path).unwrap();
+        assert_eq!(
+            (&positions, &whole.triangles),
+            (&whole.positions, &first.triangles)
+        );
+        assert_eq!(positions[2], [1.0, 1.0, 0.75]);
+        // Other faces, or another header, are the caller's to parse whole and compare.
+        let other = frame(0.75, "3 0 1 2\n3 0 3 2\n");
+        assert_eq!(parse_repeating(&other, path, &repeat).unwrap(), None);
+        let commented = String::from_utf8(later)
+            .unwrap()
+            .replacen("ply\n", "ply\ncomment x\n", 1);
+        assert_eq!(
+            parse_repeating(commented.as_bytes(), path, &repeat).unwrap(),
+            None
+        );
+        // A layout with another element after the faces is always parsed whole.
+        let edges = String::from_utf8(frame(0.0, faces)).unwrap().replacen(
+            "end_header",
+            "element edge 0\nproperty int a\nend_header",
+            1,
+        );
+        assert_eq!(parse_first(edges.as_bytes(), path).unwrap().1, None);
+    }
 
     #[test]
     fn element_without_properties_and_a_huge_count_reads_nothing_at_once() {
