@@ -560,49 +560,30 @@ fn a_list_of_frames_that_holds_a_folder_or_a_sequence_file_is_refused_up_front()
 #[test]
 fn formats_that_simulators_write_are_named_with_the_frames_to_write() {
     let dir = tempfile::tempdir().unwrap();
-    for (name, bytes, said, advice) in [
-        (
-            "f0001.vtk",
-            &b"# vtk DataFile Version 3.0\n"[..],
-            "VTK",
-            "meshio convert",
-        ),
-        (
-            "f0001",
-            &b"# vtk DataFile Version 5.1\n"[..],
-            "VTK",
-            "meshio convert",
-        ),
-        (
-            "f0001.vtu",
-            &b"<?xml version=\"1.0\"?>\n"[..],
-            "VTK",
-            "meshio convert",
-        ),
-        (
-            "run.pvd",
-            &b"<?xml version=\"1.0\"?>\n"[..],
-            "VTK",
-            "meshio convert",
-        ),
-        (
-            "cloth.0001.bgeo",
-            &b"BgeoV\x00"[..],
-            "Houdini geometry",
-            "ROP Geometry Output",
-        ),
+    let vtk: [(&str, &[u8]); 4] = [
+        ("f0001.vtk", b"# vtk DataFile Version 3.0\n"),
+        ("f0001", b"# vtk DataFile Version 5.1\n"),
+        ("f0001.vtu", b"<?xml version=\"1.0\"?>\n"),
+        ("run.pvd", b"<?xml version=\"1.0\"?>\n"),
+    ];
+    let houdini: [(&str, &[u8]); 1] = [("cloth.0001.bgeo", b"BgeoV\x00")];
+    for (files, said, advice) in [
+        (&vtk[..], "VTK", "meshio convert"),
+        (&houdini[..], "Houdini geometry", "ROP Geometry Output"),
     ] {
-        let path = dir.path().join(name);
-        std::fs::write(&path, bytes).unwrap();
-        let error = input::open(&[path], &InputOptions::default())
-            .err()
-            .unwrap();
-        let message = error.to_string();
-        assert!(
-            message.contains(&format!("it looks like {said}")),
-            "{message}"
-        );
-        assert!(message.contains(advice), "{message}");
+        for (name, bytes) in files {
+            let path = dir.path().join(name);
+            std::fs::write(&path, bytes).unwrap();
+            let error = input::open(&[path], &InputOptions::default())
+                .err()
+                .unwrap();
+            let message = error.to_string();
+            assert!(
+                message.contains(&format!("it looks like {said}")),
+                "{message}"
+            );
+            assert!(message.contains(advice), "{message}");
+        }
     }
 }
 

@@ -360,6 +360,90 @@ mod tests {
         dir
     }
 
+    /// Writes a square of two triangles (`triangles`), corner 2 at height `z`, as frame
+    /// `name` in `format`; returns its path.
+    fn square(
+        dir: &Path,
+        name: &str,
+        format: MeshFormat,
+        z: f64,
+        triangles: Vec<[u32; 3]>,
+    ) -> PathBuf {
+        let positions = vec![
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, z],
+            [0.0, 1.0, 0.0],
+        ];
+        let topology = Topology {
+            vertex_count: 4,
+            triangles,
+        };
+        let sequence = crate::sequence::Sequence::new(topology, vec![positions]).unwrap();
+        let folder = dir.join(name);
+        std::fs::create_dir(&folder).unwrap();
+        write_folder(&sequence, &folder, "f", format, false)
+            .unwrap()
+            .remove(0)
+    }
+
+    #[test]
+    fn a_later_frame_that_repeats_the_first_s_faces_is_read_by_its_vertices_in_every_format() {
+        let dir = tempfile::tempdir().unwrap();
+        let triangles = vec![[0, 1, 2], [0, 2, 3]];
+        for format in [
+            MeshFormat::Obj,
+            MeshFormat::Off,
+            MeshFormat::Ply,
+            MeshFormat::Stl,
+        ] {
+            let name = format.extension();
+            let first = square(
+                dir.path(),
+                &format!("{name}0"),
+                format,
+                0.0,
+                triangles.clone(),
+            );
+            let later = square(
+                dir.path(),
+                &format!("{name}1"),
+                format,
+                0.75,
+                triangles.clone(),
+            );
+            let (_, repeat) = mesh_file::open_first(&first).unwrap();
+            let repeat = repeat.expect("every format writes a layout later frames can repeat");
+            // Two routes to one frame: its vertices alone, and the whole parse.
+            match mesh_file::open_frame(&later, Some(&repeat)).unwrap() {
+                Frame::Repeating(positions) => {
+                    assert_eq!(
+                        positions,
+                        mesh_file::open(&later).unwrap().positions,
+                        "{name}"
+                    )
+                }
+                Frame::Whole(_) => panic!("{name}: the repeated faces were parsed"),
+            }
+            if format == MeshFormat::Stl {
+                continue; // STL has no faces of its own: its corners are read by the first's.
+            }
+            // Other faces are parsed whole, for the caller to compare with the first's.
+            let other = square(
+                dir.path(),
+                &format!("{name}2"),
+                format,
+                0.75,
+                vec![[0, 1, 2], [0, 3, 2]],
+            );
+            let frame = mesh_file::open_frame(&other, Some(&repeat)).unwrap();
+            assert!(
+                matches!(frame, Frame::Whole(mesh) if mesh.triangles[1] == [0, 3, 2]),
+                "{name}"
+            );
+        }
+    }
+
     /// The file names of the frames `MeshFiles` finds in `folder`, in their order.
     fn frame_names(folder: &Path) -> Vec<String> {
         MeshFiles::open(folder)

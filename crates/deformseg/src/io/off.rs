@@ -303,32 +303,3 @@ pub fn write(
     }
     writer.write_all(text.as_bytes())
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A square whose corner (1, 1) is at height `z`, with the faces `faces`.
-    fn frame(z: f64, faces: &str) -> Vec<u8> {
-        format!("OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 {z}\n0 1 0\n{faces}").into_bytes()
-    }
-
-    #[test]
-    fn a_later_frame_that_repeats_the_first_s_faces_is_read_without_them_and_one_that_does_not_whole()
-     {
-        let path = Path::new("f.off");
-        let faces = "3 0 1 2\n3 0 2 3\n";
-        let (first, repeat) = parse_first(&frame(0.0, faces), path).unwrap();
-        let later = frame(0.75, faces);
-        // Two routes to one frame: its vertices alone, and the whole parse.
-        let positions = parse_repeating(&later, path, &repeat).unwrap().unwrap();
-        let whole = parse(&later, path).unwrap();
-        assert_eq!(
-            (&positions, &whole.triangles),
-            (&whole.positions, &first.triangles)
-        );
-        assert_eq!(positions[2], [1.0, 1.0, 0.75]);
-        let other = frame(0.75, "4 0 1 2 3\n3 0 2 3\n");
-        assert_eq!(parse_repeating(&other, path, &repeat).unwrap(), None);
-    }
-}

@@ -748,24 +748,16 @@ mod tests {
     }
 
     #[test]
-    fn a_later_frame_that_repeats_the_first_s_faces_is_read_without_them_and_one_that_does_not_whole()
-     {
+    fn a_frame_is_read_by_its_vertices_only_under_the_first_frame_s_header_and_layout() {
         let path = Path::new("f.ply");
         let faces = "3 0 1 2\n3 0 2 3\n";
         let (first, repeat) = parse_first(&frame(0.0, faces), path).unwrap();
         let repeat = repeat.expect("a vertex element, then a face element");
         let later = frame(0.75, faces);
-        // Two routes to one frame: its vertices alone, and the whole parse.
+        // (`mesh_files`'s tests read a repeating frame both ways, in every format.)
         let positions = parse_repeating(&later, path, &repeat).unwrap().unwrap();
-        let whole = parse(&later, path).unwrap();
-        assert_eq!(
-            (&positions, &whole.triangles),
-            (&whole.positions, &first.triangles)
-        );
-        assert_eq!(positions[2], [1.0, 1.0, 0.75]);
-        // Other faces, or another header, are the caller's to parse whole and compare.
-        let other = frame(0.75, "3 0 1 2\n3 0 3 2\n");
-        assert_eq!(parse_repeating(&other, path, &repeat).unwrap(), None);
+        assert_eq!((positions[2], first.triangles.len()), ([1.0, 1.0, 0.75], 2));
+        // Another header is the caller's to parse whole and compare.
         let commented = String::from_utf8(later)
             .unwrap()
             .replacen("ply\n", "ply\ncomment x\n", 1);
