@@ -554,6 +554,14 @@ fn a_list_of_frames_that_holds_a_folder_or_a_sequence_file_is_refused_up_front()
     );
 }
 
+/// The error of opening `bytes` written to `name` in `dir`, which must fail.
+fn refusal(dir: &Path, name: &str, bytes: &[u8]) -> String {
+    let path = dir.join(name);
+    std::fs::write(&path, bytes).unwrap();
+    let error = input::open(&[path], &InputOptions::default()).err();
+    error.expect("the file is refused").to_string()
+}
+
 /// Regression: a simulator's frame as VTK (legacy or XML, or ParaView's collection of them)
 /// or Houdini geometry got only "unknown format"; the error now names it and how to write
 /// frames deformseg reads.
@@ -572,12 +580,7 @@ fn formats_that_simulators_write_are_named_with_the_frames_to_write() {
         (&houdini[..], "Houdini geometry", "ROP Geometry Output"),
     ] {
         for (name, bytes) in files {
-            let path = dir.path().join(name);
-            std::fs::write(&path, bytes).unwrap();
-            let error = input::open(&[path], &InputOptions::default())
-                .err()
-                .unwrap();
-            let message = error.to_string();
+            let message = refusal(dir.path(), name, bytes);
             assert!(
                 message.contains(&format!("it looks like {said}")),
                 "{message}"
@@ -605,12 +608,7 @@ fn formats_that_animation_tools_write_are_named_with_the_export_to_use() {
             "BVH, a skeleton's motion without a mesh",
         ),
     ] {
-        let path = dir.path().join(name);
-        std::fs::write(&path, bytes).unwrap();
-        let error = input::open(&[path], &InputOptions::default())
-            .err()
-            .unwrap();
-        let message = error.to_string();
+        let message = refusal(dir.path(), name, bytes);
         assert!(
             message.contains(&format!("it looks like {said}")),
             "{message}"
