@@ -58,7 +58,8 @@ impl Format {
 /// What a reader needs besides the input itself.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct InputOptions {
-    /// A mesh (OBJ, PLY, OFF or STL) giving the triangles of a point cache or `.npy`.
+    /// A mesh (OBJ, PLY or OFF; an STL is refused) giving the triangles of a point cache or
+    /// `.npy`.
     pub topology: Option<PathBuf>,
     /// How to sample a glTF document's animations.
     pub gltf: GltfOptions,

@@ -428,7 +428,17 @@ mod tests {
             if format == MeshFormat::Stl {
                 continue; // STL has no faces of its own: its corners are read by the first's.
             }
-            // Other faces are parsed whole, for the caller to compare with the first's.
+            // Other faces are parsed whole, for the caller to compare with the first's; so is
+            // an OFF frame whose face count differs, even where its face lines do not.
+            if format == MeshFormat::Off {
+                let text = std::fs::read_to_string(&later)
+                    .unwrap()
+                    .replacen("4 2 0", "4 1 0", 1);
+                let fewer = dir.path().join("fewer.off");
+                std::fs::write(&fewer, text).unwrap();
+                let frame = mesh_file::open_frame(&fewer, Some(&repeat)).unwrap();
+                assert!(matches!(frame, Frame::Whole(mesh) if mesh.triangles.len() == 1));
+            }
             let other = square(
                 dir.path(),
                 &format!("{name}2"),

@@ -97,6 +97,9 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
 /// ([`parse_repeating`]), as an OBJ frame whose face lines repeat the first's is.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FaceText {
+    /// The face count of the counts line.
+    count: usize,
+    /// The text after the last vertex line.
     faces: Vec<u8>,
 }
 
@@ -104,6 +107,7 @@ pub struct FaceText {
 pub fn parse_first(bytes: &[u8], path: &Path) -> Result<(MeshFile, FaceText)> {
     let (mut lines, faces, mut mesh) = parse_vertices(bytes, path)?;
     let face_text = FaceText {
+        count: faces,
         faces: lines.rest.to_vec(),
     };
     let vertices = mesh.positions.len();
@@ -119,13 +123,14 @@ pub fn parse_first(bytes: &[u8], path: &Path) -> Result<(MeshFile, FaceText)> {
     Ok((mesh, face_text))
 }
 
-/// The vertex positions of a later frame whose text after its last vertex line is the first
-/// frame's `first`, read without parsing its faces (they give the first frame's triangles);
-/// `None` when it differs, for the caller to parse the frame whole. Errors in its header and
-/// vertices are those of [`parse`].
+/// The vertex positions of a later frame whose face count and text after its last vertex
+/// line are the first frame's `first`, read without parsing its faces (they give the first
+/// frame's triangles); `None` when either differs, for the caller to parse the frame whole.
+/// Errors in its header and vertices are those of [`parse`].
 pub fn parse_repeating(bytes: &[u8], path: &Path, first: &FaceText) -> Result<Option<Positions>> {
-    let (lines, _, mesh) = parse_vertices(bytes, path)?;
-    Ok((lines.rest == first.faces.as_slice()).then_some(mesh.positions))
+    let (lines, faces, mesh) = parse_vertices(bytes, path)?;
+    let repeats = faces == first.count && lines.rest == first.faces.as_slice();
+    Ok(repeats.then_some(mesh.positions))
 }
 
 /// The keyword, the counts and the vertices: the lines left (the faces), the face count, and
