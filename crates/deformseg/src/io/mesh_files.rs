@@ -19,9 +19,9 @@ pub struct MeshFiles {
     files: Vec<PathBuf>,
     topology: Topology,
     first_positions: Positions,
-    /// What later frames are read by: the first frame's face lines when it is OBJ (later
-    /// frames that repeat them are read without parsing their faces), its corners' joining
-    /// when it is STL.
+    /// What later frames are read by ([`FirstFrame`]): the first frame's faces when it is
+    /// OBJ, OFF or PLY (later frames that repeat them are read without parsing them), its
+    /// corners' joining when it is STL.
     first_frame: Option<FirstFrame>,
 }
 
