@@ -19,13 +19,14 @@
 //! 50 bytes a triangle (a normal and three corners as 12 float32, and a u16 attribute). Many
 //! exporters begin the binary header with `solid`, as text files begin, so the size decides:
 //! a file of exactly 84 + 50 × count bytes is binary; otherwise one that begins with `solid`
-//! is text: `solid name`, then per triangle `facet normal nx ny nz`, `outer loop`, three
+//! and holds no NUL byte is text (one with NUL bytes is a binary file cut short): `solid name`, then per triangle `facet normal nx ny nz`, `outer loop`, three
 //! `vertex x y z`, `endloop`, `endfacet`, and `endsolid name`; several solids in one file are
 //! read one after another; keywords in any case. Normals are ignored (a triangle's corners
 //! give its orientation). Errors name the line (text) or the byte (binary).
 //!
-//! Hand-written: the format is small, and the crates that read it (`stl_io`) join corners
-//! by their own rule and order, which is not the fixed joining a sequence needs.
+//! Hand-written: the format is small, and a reader of one file (`stl_io`) joins each file's
+//! corners on its own, while a sequence needs the first frame's joining applied to every
+//! later frame, and errors that name the triangle and corner.
 
 use std::collections::HashMap;
 use std::io::Write;
