@@ -325,7 +325,7 @@ fn baseline_options(given: &HashMap<String, f64>) -> PyResult<BaselineOptions> {
 }
 
 /// Learns θ1 from labelled sequences (pairs of (M, V, 3) float64 C-contiguous vertices and
-/// (F, 3) int64 faces, with their true boundaries); the fit as JSON, as `deformseg
+/// (F, k) int64 faces, with their true boundaries); the fit as JSON, as `deformseg
 /// fit-theta --json` prints it.
 #[pyfunction]
 #[pyo3(signature = (sequences, truths, *, theta2, descriptor, strain, tolerance))]
@@ -512,7 +512,8 @@ fn options(
 }
 
 /// Segments M frames of V vertices: `vertices` (M, V, 3) float32 or float64, C-contiguous,
-/// and `faces` (F, 3) int64. The Python wrapper `deformseg.segment` documents every option.
+/// and `faces` (F, k) int64 (triangles, or polygons of k corners). The Python wrapper
+/// `deformseg.segment` documents every option.
 #[pyfunction]
 #[pyo3(signature = (vertices, faces, *, options, reference, reference_mesh, threads))]
 fn segment<'py>(

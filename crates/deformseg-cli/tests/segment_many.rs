@@ -167,15 +167,12 @@ fn resuming_with_other_settings_is_refused_and_names_them() {
         assert_eq!(line["settings"]["theta1"], "0.8", "{line}");
     }
     std::fs::remove_file(captures.join("c.npz")).unwrap();
-    let other = deformseg(&[
-        "segment-many",
-        folder,
-        "--output",
-        out,
-        "--resume",
-        "--descriptor",
-        "rotation",
-    ]);
+    let resume = |settings: &[&str]| {
+        let mut args = vec!["segment-many", folder, "--output", out, "--resume"];
+        args.extend_from_slice(settings);
+        deformseg(&args)
+    };
+    let other = resume(&["--descriptor", "rotation"]);
     assert_eq!(other.status.code(), Some(2), "{}", stderr(&other));
     let said = stderr(&other);
     assert!(
@@ -187,17 +184,7 @@ fn resuming_with_other_settings_is_refused_and_names_them() {
         "{said}"
     );
     assert!(said.contains("auto: {…} there, null now"), "{said}");
-    let smoother = deformseg(&[
-        "segment-many",
-        folder,
-        "--output",
-        out,
-        "--resume",
-        "--method",
-        "auto",
-        "--auto-smoothing",
-        "0",
-    ]);
+    let smoother = resume(&["--method", "auto", "--auto-smoothing", "0"]);
     assert_eq!(smoother.status.code(), Some(2), "{}", stderr(&smoother));
     let said = stderr(&smoother);
     assert!(
@@ -205,19 +192,7 @@ fn resuming_with_other_settings_is_refused_and_names_them() {
         "{said}"
     );
     assert_eq!(lines(&output_file), written);
-    let same = deformseg(&[
-        "segment-many",
-        folder,
-        "--output",
-        out,
-        "--resume",
-        "--method",
-        "auto",
-        "--auto-smoothing",
-        "8",
-        "--fps",
-        "30",
-    ]);
+    let same = resume(&["--method", "auto", "--auto-smoothing", "8", "--fps", "30"]);
     assert!(same.status.success(), "{}", stderr(&same));
     assert!(
         stderr(&same).contains("0 segmented, 0 failed, 2 skipped"),

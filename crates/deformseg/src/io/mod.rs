@@ -9,6 +9,7 @@ pub mod excerpt;
 pub mod gltf;
 pub mod input;
 pub mod input_info;
+pub mod location;
 pub mod mdd;
 pub mod mesh_file;
 pub mod mesh_files;

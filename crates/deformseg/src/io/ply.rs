@@ -14,6 +14,7 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::io::byte_source::collect;
+use crate::io::location::Location;
 use crate::io::mesh_file::MeshFile;
 use crate::mesh::{Positions, Topology};
 
@@ -90,7 +91,7 @@ impl ScalarType {
     }
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 enum Property {
     Scalar {
         name: String,
@@ -113,7 +114,7 @@ impl Property {
     }
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 struct Element {
     name: String,
     count: u64,
@@ -123,7 +124,7 @@ struct Element {
 }
 
 /// The parsed header.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 struct Header {
     encoding: Encoding,
     elements: Vec<Element>,
@@ -264,8 +265,10 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
 /// faces ([`parse_repeating`]), as an OBJ frame whose face lines repeat the first's is.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FaceBytes {
-    /// The header, `ply` to `end_header` and its line end.
-    header: Vec<u8>,
+    /// The header's bytes, `ply` to `end_header` and its line end.
+    header_bytes: Vec<u8>,
+    /// The header as parsed: a later frame that begins with the same bytes has it too.
+    header: Header,
     /// Everything after the last vertex: the face element, to the end of the file.
     faces: Vec<u8>,
 }
@@ -275,8 +278,9 @@ pub fn parse_first(bytes: &[u8], path: &Path) -> Result<(MeshFile, Option<FaceBy
     let header = parse_header(bytes, path)?;
     let (mesh, after_vertices) = parse_body(bytes, &header, path)?;
     let faces = vertices_then_faces(&header).then(|| FaceBytes {
-        header: bytes[..header.body].to_vec(),
+        header_bytes: bytes[..header.body].to_vec(),
         faces: bytes[after_vertices..].to_vec(),
+        header,
     });
     Ok((mesh, faces))
 }
@@ -286,12 +290,11 @@ pub fn parse_first(bytes: &[u8], path: &Path) -> Result<(MeshFile, Option<FaceBy
 /// when either differs, for the caller to parse the frame whole. Errors in its vertices are
 /// those of [`parse`].
 pub fn parse_repeating(bytes: &[u8], path: &Path, first: &FaceBytes) -> Result<Option<Positions>> {
-    if !bytes.starts_with(&first.header) {
+    if !bytes.starts_with(&first.header_bytes) {
         return Ok(None);
     }
-    let header = parse_header(bytes, path)?;
-    let mut body = Body::new(bytes, &header, path);
-    let vertex = &header.elements[0];
+    let mut body = Body::new(bytes, &first.header, path);
+    let vertex = &first.header.elements[0];
     body.check_count(vertex)?;
     let mut mesh = MeshFile {
         positions: Vec::new(),
@@ -460,22 +463,6 @@ fn read_faces(body: &mut Body, element: &Element, mesh: &mut MeshFile) -> Result
     Ok(())
 }
 
-/// Where a value is: a line of an ascii body or a byte of a binary one.
-#[derive(Debug, Clone, Copy)]
-enum Location {
-    Line(usize),
-    Byte(usize),
-}
-
-impl Location {
-    fn describe(self) -> String {
-        match self {
-            Location::Line(line) => format!("line {line}"),
-            Location::Byte(offset) => format!("byte {offset}"),
-        }
-    }
-}
-
 /// A cursor over the body, ascii or binary.
 struct Body<'a> {
     bytes: &'a [u8],
@@ -507,18 +494,7 @@ impl<'a> Body<'a> {
     }
 
     fn error_at(&self, location: Location, message: String) -> Error {
-        match location {
-            Location::Line(line) => Error::Parse {
-                path: self.path.to_path_buf(),
-                line,
-                message,
-            },
-            Location::Byte(offset) => Error::Binary {
-                path: self.path.to_path_buf(),
-                offset: offset as u64,
-                message,
-            },
-        }
+        location.error(self.path, message)
     }
 
     fn non_finite(&self, location: Location, vertex: usize) -> Error {

@@ -34,6 +34,7 @@ use std::path::Path;
 
 use crate::error::{Error, Result};
 use crate::io::byte_source::collect;
+use crate::io::location::Location;
 use crate::io::mesh_file::MeshFile;
 use crate::mesh::{Positions, Topology};
 
@@ -51,18 +52,19 @@ pub struct Welding {
     first_corner: Vec<u32>,
 }
 
-/// Where a triangle is in its file: the line of its `facet`, or the byte of its record.
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum Place {
-    Line(usize),
-    Byte(usize),
+impl Welding {
+    /// Each vertex's position: that of the first corner joined into it.
+    fn positions(&self, corners: &Corners) -> Positions {
+        let at = |&corner: &u32| corners.positions[corner as usize];
+        self.first_corner.iter().map(at).collect()
+    }
 }
 
 /// One file's corners: 3 per triangle, in file order (T triangles × 3 corners × 3
 /// coordinates, in the file's units), with each triangle's place.
 struct Corners {
     positions: Vec<[f64; 3]>,
-    places: Vec<Place>,
+    places: Vec<Location>,
 }
 
 /// Reads an STL mesh from any reader, joining its corners into vertices.
@@ -102,11 +104,7 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<MeshFile> {
 pub fn parse_first(bytes: &[u8], path: &Path) -> Result<(MeshFile, Welding)> {
     let corners = corners(bytes, path)?;
     let welding = weld(&corners.positions);
-    let positions = welding
-        .first_corner
-        .iter()
-        .map(|&corner| corners.positions[corner as usize])
-        .collect();
+    let positions = welding.positions(&corners);
     let triangles = welding
         .vertex_of_corner
         .chunks_exact(3)
@@ -116,8 +114,8 @@ pub fn parse_first(bytes: &[u8], path: &Path) -> Result<(MeshFile, Welding)> {
         .places
         .iter()
         .filter_map(|place| match place {
-            Place::Line(line) => Some(*line as u32),
-            Place::Byte(_) => None,
+            Location::Line(line) => Some(*line as u32),
+            Location::Byte(_) => None,
         })
         .collect();
     let mesh = MeshFile {
@@ -137,11 +135,7 @@ pub fn parse_repeating(bytes: &[u8], path: &Path, first: &Welding) -> Result<Opt
     if corners.positions.len() != first.vertex_of_corner.len() {
         return Ok(None);
     }
-    let positions: Positions = first
-        .first_corner
-        .iter()
-        .map(|&corner| corners.positions[corner as usize])
-        .collect();
+    let positions = first.positions(&corners);
     let parted = first
         .vertex_of_corner
         .iter()
@@ -173,28 +167,13 @@ fn parted_error(corners: &Corners, first: &Welding, corner: usize, path: &Path) 
         joined % 3,
         at(joined)
     );
-    located(corners.places[corner / 3], path, message)
-}
-
-fn located(place: Place, path: &Path, message: String) -> Error {
-    match place {
-        Place::Line(line) => Error::Parse {
-            path: path.to_path_buf(),
-            line,
-            message,
-        },
-        Place::Byte(offset) => Error::Binary {
-            path: path.to_path_buf(),
-            offset: offset as u64,
-            message,
-        },
-    }
+    corners.places[corner / 3].error(path, message)
 }
 
 /// The error for a corner with a NaN or infinite coordinate.
-fn not_finite(place: Place, triangle: usize, corner: usize, path: &Path) -> Error {
+fn not_finite(place: Location, triangle: usize, corner: usize, path: &Path) -> Error {
     let message = format!("triangle {triangle}, corner {corner}: a coordinate is not finite");
-    located(place, path, message)
+    place.error(path, message)
 }
 
 /// A corner's coordinates as bits, −0 taken for 0, so that equal coordinates are one key.
@@ -286,7 +265,7 @@ fn wrong_size(bytes: &[u8], path: &Path) -> Error {
         }
     };
     let offset = if bytes.len() < HEADER + 4 { 0 } else { HEADER };
-    located(Place::Byte(offset), path, message)
+    Location::Byte(offset).error(path, message)
 }
 
 fn binary_corners(bytes: &[u8], count: usize, path: &Path) -> Result<Corners> {
@@ -296,7 +275,7 @@ fn binary_corners(bytes: &[u8], count: usize, path: &Path) -> Result<Corners> {
     };
     for triangle in 0..count {
         let record = HEADER + 4 + RECORD * triangle;
-        corners.places.push(Place::Byte(record));
+        corners.places.push(Location::Byte(record));
         for corner in 0..3 {
             let start = record + 12 + 12 * corner;
             let mut position = [0.0; 3];
@@ -306,7 +285,7 @@ fn binary_corners(bytes: &[u8], count: usize, path: &Path) -> Result<Corners> {
                 *value = f64::from(f32::from_le_bytes(word));
             }
             if position.iter().any(|c| !c.is_finite()) {
-                return Err(not_finite(Place::Byte(start), triangle, corner, path));
+                return Err(not_finite(Location::Byte(start), triangle, corner, path));
             }
             corners.positions.push(position);
         }
@@ -369,7 +348,7 @@ fn text_corners(bytes: &[u8], path: &Path) -> Result<Corners> {
             inside_solid = false;
         } else {
             expect_word(line, word, "facet", path)?;
-            corners.places.push(Place::Line(line));
+            corners.places.push(Location::Line(line));
             facet(&mut words, &mut corners.positions, path)?;
         }
     }
@@ -388,7 +367,7 @@ fn facet(words: &mut Words, positions: &mut Vec<[f64; 3]>, path: &Path) -> Resul
         let (line, word) = next_word(words, "vertex", path)?;
         if word.eq_ignore_ascii_case(b"endloop") {
             let message = format!("a facet of {corner} corners: an STL facet has 3");
-            return Err(located(Place::Line(line), path, message));
+            return Err(Location::Line(line).error(path, message));
         }
         expect_word(line, word, "vertex", path)?;
         let mut position = [0.0; 3];
@@ -397,7 +376,7 @@ fn facet(words: &mut Words, positions: &mut Vec<[f64; 3]>, path: &Path) -> Resul
         }
         if position.iter().any(|c| !c.is_finite()) {
             return Err(not_finite(
-                Place::Line(line),
+                Location::Line(line),
                 positions.len() / 3,
                 corner,
                 path,
@@ -410,7 +389,7 @@ fn facet(words: &mut Words, positions: &mut Vec<[f64; 3]>, path: &Path) -> Resul
         let message = "a facet of more than 3 corners: an STL facet has 3 (split it into \
                        triangles)"
             .to_owned();
-        return Err(located(Place::Line(line), path, message));
+        return Err(Location::Line(line).error(path, message));
     }
     expect_word(line, word, "endloop", path)?;
     expect_next(words, "endfacet", path)
@@ -419,7 +398,7 @@ fn facet(words: &mut Words, positions: &mut Vec<[f64; 3]>, path: &Path) -> Resul
 fn next_word<'a>(words: &mut Words<'a>, wanted: &str, path: &Path) -> Result<(usize, &'a [u8])> {
     words.next().ok_or_else(|| {
         let message = format!("the file ends where `{wanted}` was expected");
-        located(Place::Line(words.line), path, message)
+        Location::Line(words.line).error(path, message)
     })
 }
 
@@ -436,14 +415,14 @@ fn expect_word(line: usize, word: &[u8], wanted: &str, path: &Path) -> Result<()
         "{} where `{wanted}` was expected",
         crate::io::excerpt::quoted(word)
     );
-    Err(located(Place::Line(line), path, message))
+    Err(Location::Line(line).error(path, message))
 }
 
 fn number(words: &mut Words, path: &Path) -> Result<f64> {
     let (line, word) = next_word(words, "a number", path)?;
     fast_float2::parse::<f64, _>(word).map_err(|_| {
         let message = format!("{} is not a number", crate::io::excerpt::quoted(word));
-        located(Place::Line(line), path, message)
+        Location::Line(line).error(path, message)
     })
 }
 
