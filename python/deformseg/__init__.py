@@ -340,7 +340,7 @@ def _options(
 
 
 # read()'s options, which segment_many passes to it for each path.
-_READING = ("topology", "fps", "animation", "gltf_buffers_anywhere")
+_READING = ("topology", "fps", "animation", "gltf_buffers_anywhere", "dataset")
 _PER_SEQUENCE = ("reference", "threads")
 
 
@@ -407,12 +407,15 @@ def read(
     fps: float = 30.0,
     animation: Optional[str] = None,
     gltf_buffers_anywhere: bool = False,
+    dataset: Optional[str] = None,
 ) -> Tuple[NDArray[Any], NDArray[Any], Dict[str, Any]]:
     """Reads any input the CLI reads: (vertices (M, V, 3) float64, faces (F, 3) int64, info).
 
     ``path`` is one file or folder, or a list of frame files in time order (as
     ``sorted(glob(...))`` gives them, or the CLI's ``deformseg segment f1.obj f2.obj``).
-    ``topology`` gives the triangles of a point cache (PC2, MDD) or .npy; ``fps`` and
+    ``topology`` gives the triangles of a point cache (PC2, MDD), .npy or HDF5 file without
+    ``faces``; ``dataset`` names an HDF5 file's vertex dataset (DFAUST's registrations hold
+    one a sequence, such as ``"50002_chicken_wings"``); ``fps`` and
     ``animation`` choose how a glTF is sampled; ``gltf_buffers_anywhere`` lets a .gltf's
     buffer name a file outside its folder (refused by default, as by the CLI's
     ``--gltf-buffers-anywhere``: a downloaded model should not make it read other files).
@@ -426,6 +429,7 @@ def read(
         fps=float(fps),
         animation=animation,
         gltf_buffers_anywhere=bool(gltf_buffers_anywhere),
+        dataset=dataset,
     )
     described: Dict[str, Any] = json.loads(info)
     _issue(described.get("notices", []))
@@ -516,8 +520,8 @@ def segment_many(
 ) -> List[Union[Segmentation, SegmentationFailure]]:
     """Segments many sequences in parallel on this machine, results in input order.
 
-    Each input is a path (read with :func:`read`; pass ``topology``, ``fps``, ``animation``
-    or ``gltf_buffers_anywhere`` among the options for that) or a ``(vertices, faces)``
+    Each input is a path (read with :func:`read`; pass ``topology``, ``fps``, ``animation``,
+    ``gltf_buffers_anywhere`` or ``dataset`` among the options for that) or a ``(vertices, faces)``
     pair. A failing input gives a :class:`SegmentationFailure` in its place. ``workers`` sequences (default:
     the machine's cores) run at once, each on a thread of its own: the library releases the
     GIL, so they run in parallel. A bad option (an unknown keyword, a value out of range) is

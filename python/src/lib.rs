@@ -24,6 +24,7 @@ use deformseg::evaluation::fit_theta::{Labelled, fit_sequences};
 use deformseg::evaluation::metrics::score;
 use deformseg::evaluation::truth::Truth;
 use deformseg::io::gltf::GltfOptions;
+use deformseg::io::hdf5::Hdf5Options;
 use deformseg::io::input::{InputOptions, open};
 use deformseg::io::mesh_file;
 use deformseg::mesh::Topology;
@@ -643,7 +644,7 @@ fn segment<'py>(
 /// Reads any input the CLI reads, one path or a list of frame files in time order:
 /// (vertices (M, V, 3) float64, faces (F, 3) int64, info JSON).
 #[pyfunction]
-#[pyo3(signature = (paths, *, topology=None, fps=30.0, animation=None, gltf_buffers_anywhere=false))]
+#[pyo3(signature = (paths, *, topology=None, fps=30.0, animation=None, gltf_buffers_anywhere=false, dataset=None))]
 fn read<'py>(
     py: Python<'py>,
     paths: Vec<PathBuf>,
@@ -651,6 +652,7 @@ fn read<'py>(
     fps: f64,
     animation: Option<String>,
     gltf_buffers_anywhere: bool,
+    dataset: Option<String>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, String)> {
     if !(fps.is_finite() && fps > 0.0) {
         return Err(PyValueError::new_err(format!(
@@ -664,6 +666,7 @@ fn read<'py>(
             animation,
             buffers_outside_folder: gltf_buffers_anywhere,
         },
+        hdf5: Hdf5Options { dataset },
     };
     let (values, faces, frames, vertices, info) = without_gil(py, None, || {
         let input = open(&paths, &options)?;

@@ -121,6 +121,61 @@ def test_segment_on_arrays_equals_the_cli_on_the_same_frames_as_obj(tmp_path: Pa
     assert deformseg.segment(vertices, faces, theta1=0.4).boundaries == truth
 
 
+def test_hdf5_files_written_by_h5py_read_and_segment_as_their_arrays(tmp_path: Path) -> None:
+    # h5py writes with libhdf5 itself, the library DFAUST's registrations were written with.
+    import h5py
+
+    vertices, faces, _ = bending_strip()
+    single = vertices.astype(np.float32)
+    path = tmp_path / "registrations_m.hdf5"
+    with h5py.File(path, "w") as f:
+        f["faces"] = faces.astype(np.int32)
+        # DFAUST's layout: vertices × 3 × frames, one dataset a sequence.
+        f["50002_bending"] = single.transpose(1, 2, 0)
+        f["50002_short"] = single[:10].transpose(1, 2, 0)
+    read_vertices, read_faces, info = deformseg.read(path, dataset="50002_bending")
+    np.testing.assert_array_equal(read_vertices, single.astype(np.float64))
+    np.testing.assert_array_equal(read_faces, faces)
+    assert info["format"] == "hdf5" and info["frames"] == 120
+    listing = subprocess.run(
+        [cli(), "info", str(path), "--json"], check=True, capture_output=True, text=True
+    ).stdout
+    datasets = json.loads(listing)["datasets"]
+    text = subprocess.run(
+        [cli(), "info", str(path)], check=True, capture_output=True, text=True
+    ).stdout
+    assert "vertex datasets: 2 (read one with --dataset NAME)" in text
+    assert "  50002_short: 42 × 3 × 10 float32" in text
+    assert [(d["name"], d["shape"]) for d in datasets] == [
+        ("50002_bending", [42, 3, 120]),
+        ("50002_short", [42, 3, 10]),
+    ]
+    printed = subprocess.run(
+        [cli(), "segment", str(path), "--dataset", "50002_bending", "--json"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    expected = deformseg.segment(read_vertices, read_faces).boundaries
+    assert json.loads(printed)["boundaries"] == expected
+    unchosen = subprocess.run([cli(), "segment", str(path)], capture_output=True, text=True)
+    assert unchosen.returncode == 1
+    assert "holds 2 vertex datasets: 50002_bending (42 × 3 × 120 float32)" in unchosen.stderr
+    assert "choose one with --dataset NAME" in unchosen.stderr
+    # NumPy's layout, chunked, shuffled and deflated, in a group: read frame by frame.
+    compressed = tmp_path / "capture.h5"
+    with h5py.File(compressed, "w") as f:
+        take = f.create_group("take1")
+        take.create_dataset(
+            "vertices", data=vertices, chunks=(16, 42, 3), compression="gzip", shuffle=True
+        )
+        take["faces"] = faces.astype(np.uint16)
+        take["timestamps"] = np.arange(120) / 30.0
+    again, again_faces, _ = deformseg.read(compressed)
+    np.testing.assert_array_equal(again, vertices)
+    np.testing.assert_array_equal(again_faces, faces)
+
+
 def test_quad_faces_are_fanned_into_the_triangles_an_obj_of_quads_gives(tmp_path: Path) -> None:
     # Regression: (F, 4) faces were refused ("must have shape (F, 3)"), though the CLI reads
     # the same quads from an OBJ, PLY or OFF.

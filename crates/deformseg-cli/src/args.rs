@@ -7,6 +7,7 @@ use deformseg::descriptor::Descriptor;
 use deformseg::descriptor::strain::StrainMeasure;
 use deformseg::evaluation::evaluate::FeatureKind;
 use deformseg::io::gltf::GltfOptions;
+use deformseg::io::hdf5::Hdf5Options;
 use deformseg::io::input::InputOptions;
 use deformseg::params::{
     DEFAULT_THETA1, DEFAULT_THETA2, MatrixPath, Params, ValidParams, default_memory_budget,
@@ -95,8 +96,9 @@ pub struct InputArgs {
 /// How to read inputs whose format needs more than the file.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ReadingArgs {
-    /// For a PC2, MDD or .npy input: a mesh (OBJ, PLY or OFF) whose triangles the frames
-    /// share; its vertex count must equal the point count.
+    /// For a PC2, MDD, .npy or HDF5 input: a mesh (OBJ, PLY or OFF) whose triangles the
+    /// frames share; its vertex count must equal the point count. (An HDF5 file's own `faces`
+    /// are used when this is not given.)
     #[arg(long, value_name = "MESH")]
     pub topology: Option<PathBuf>,
     /// For a glTF input: frames per second at which animations are sampled. [default: 30]
@@ -110,6 +112,11 @@ pub struct ReadingArgs {
     /// (an absolute path, or `..` out of it); only regular files are ever read.
     #[arg(long)]
     pub gltf_buffers_anywhere: bool,
+    /// For an HDF5 input: the vertex dataset to read (a path inside the file, such as
+    /// DFAUST's `50002_chicken_wings`). [default: the file's only vertex dataset, or the one
+    /// named `vertices`; `deformseg info FILE.h5` lists them]
+    #[arg(long, value_name = "NAME")]
+    pub dataset: Option<String>,
 }
 
 impl ReadingArgs {
@@ -121,6 +128,9 @@ impl ReadingArgs {
                 fps: self.fps.unwrap_or(30.0),
                 animation: self.animation.clone(),
                 buffers_outside_folder: self.gltf_buffers_anywhere,
+            },
+            hdf5: Hdf5Options {
+                dataset: self.dataset.clone(),
             },
         }
     }

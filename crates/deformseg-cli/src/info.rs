@@ -1,6 +1,8 @@
 //! `deformseg info`.
 
 use anyhow::Result;
+use deformseg::io::hdf5::{VertexDataset, vertex_datasets};
+use deformseg::io::input::{Format, detect};
 use deformseg::io::input_info::{InputInfo, describe};
 
 use crate::args::InfoArgs;
@@ -8,15 +10,84 @@ use crate::progress::{Bars, Observed};
 use crate::segment::open_input;
 
 pub fn run(args: &InfoArgs) -> Result<()> {
+    let datasets = hdf5_datasets(args)?;
+    if let Some(datasets) = datasets.as_ref().filter(|d| needs_choice(d, args)) {
+        print_choices(datasets, args.json)?;
+        return Ok(());
+    }
     let mut input = open_input(&args.input.inputs, &args.input.reading)?;
     input = Observed::wrap_input(input, "reading", &Bars::new(!args.json));
     let info = describe(&input)?;
+    // Several vertex datasets are listed beside the one read, so that `--dataset` can pick
+    // another (the notice of a default choice points here).
+    let others = datasets.filter(|d| d.len() > 1);
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&info)?);
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&InfoJson {
+                info: &info,
+                datasets: others.as_deref()
+            })?
+        );
     } else {
         print!("{}", text(&info));
+        if let Some(others) = &others {
+            print!("{}", listing(others));
+        }
     }
     Ok(())
+}
+
+/// `info --json`: the input's description, and an HDF5 file's vertex datasets when it has
+/// several.
+#[derive(serde::Serialize)]
+struct InfoJson<'a> {
+    #[serde(flatten)]
+    info: &'a InputInfo,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    datasets: Option<&'a [VertexDataset]>,
+}
+
+/// The vertex datasets of a single HDF5 input, or `None` for any other input.
+fn hdf5_datasets(args: &InfoArgs) -> Result<Option<Vec<VertexDataset>>> {
+    let [path] = args.input.inputs.as_slice() else {
+        return Ok(None);
+    };
+    if path.is_dir() || detect(path)? != Format::Hdf5 {
+        return Ok(None);
+    }
+    Ok(Some(vertex_datasets(path)?))
+}
+
+/// Whether reading would fail for want of `--dataset`: several vertex datasets, none named
+/// `vertices`, and none chosen (DFAUST's registrations hold one a sequence). `info` then
+/// lists them, for `--dataset`, rather than fail.
+fn needs_choice(datasets: &[VertexDataset], args: &InfoArgs) -> bool {
+    let named_vertices = datasets
+        .iter()
+        .any(|d| d.name.rsplit('/').next() == Some("vertices"));
+    args.input.reading.dataset.is_none() && datasets.len() > 1 && !named_vertices
+}
+
+fn print_choices(datasets: &[VertexDataset], json: bool) -> Result<()> {
+    if json {
+        let listing = serde_json::json!({ "format": Format::Hdf5, "datasets": datasets });
+        println!("{}", serde_json::to_string_pretty(&listing)?);
+    } else {
+        print!("format: hdf5\n{}", listing(datasets));
+    }
+    Ok(())
+}
+
+fn listing(datasets: &[VertexDataset]) -> String {
+    let mut out = format!(
+        "vertex datasets: {} (read one with --dataset NAME)\n",
+        datasets.len()
+    );
+    for dataset in datasets {
+        out += &format!("  {}: {}\n", dataset.name, dataset.describe());
+    }
+    out
 }
 
 fn text(info: &InputInfo) -> String {

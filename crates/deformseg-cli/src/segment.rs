@@ -301,7 +301,10 @@ fn heatmap_title(name: &str, summary: &Summary, analysis: &Analysis) -> String {
 /// `--topology` (which has no triangles to measure) is refused naming the file and the flag.
 pub fn open_segmentable(inputs: &[PathBuf], reading: &ReadingArgs) -> Result<Input> {
     let input = open_input(inputs, reading)?;
-    let cache = matches!(input.format, Format::Pc2 | Format::Mdd | Format::Npy);
+    let cache = matches!(
+        input.format,
+        Format::Pc2 | Format::Mdd | Format::Npy | Format::Hdf5
+    );
     if cache && input.source().topology().triangles.is_empty() {
         let file = input
             .files
@@ -323,7 +326,10 @@ pub fn open_input(inputs: &[PathBuf], reading: &ReadingArgs) -> Result<Input> {
     let mut input = deformseg::io::input::open(inputs, &reading.options())?;
     let format = input.format;
     let gltf = matches!(format, Format::Gltf);
-    let cache = matches!(format, Format::Pc2 | Format::Mdd | Format::Npy);
+    let cache = matches!(
+        format,
+        Format::Pc2 | Format::Mdd | Format::Npy | Format::Hdf5
+    );
     let ignored = [
         (reading.fps.is_some() && !gltf, "--fps"),
         (reading.animation.is_some() && !gltf, "--animation"),
@@ -332,6 +338,10 @@ pub fn open_input(inputs: &[PathBuf], reading: &ReadingArgs) -> Result<Input> {
             "--gltf-buffers-anywhere",
         ),
         (reading.topology.is_some() && !cache, "--topology"),
+        (
+            reading.dataset.is_some() && format != Format::Hdf5,
+            "--dataset",
+        ),
     ];
     for (_, flag) in ignored.iter().filter(|(given, _)| *given) {
         input.notices.push(format!(

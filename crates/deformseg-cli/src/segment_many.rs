@@ -270,6 +270,7 @@ fn settings(args: &SegmentManyArgs, request: &Request) -> serde_json::Value {
         "fps": reading.options().gltf.fps,
         "animation": reading.animation,
         "gltf_buffers_anywhere": reading.gltf_buffers_anywhere,
+        "dataset": reading.dataset,
     })
 }
 

@@ -1,12 +1,14 @@
 //! Every reader on the same animation: the time to read all of its frames through
 //! `FrameSource::frame`, one thread, from the page cache. A synthetic creature of 96 frames
-//! and 16,843 triangles (the horse's count) is written in each format; glTF is timed on
+//! and 16,843 triangles (the horse's count) is written in each format (HDF5 in both of its
+//! layouts, and DFAUST's once more with its opening, which reads it whole); glTF is timed on
 //! `Fox.glb` (478 frames of evaluation: skinning, sampling) when `../shared` is present.
 
 use std::path::{Path, PathBuf};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use deformseg::io::gltf::{self, GltfOptions};
+use deformseg::io::hdf5::Hdf5Options;
 use deformseg::io::input::{self, InputOptions};
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::mesh_files::write_folder;
@@ -48,7 +50,58 @@ fn write_formats(dir: &Path) -> Vec<(&'static str, Vec<PathBuf>, InputOptions)> 
     let archive = dir.join("c.npz");
     npz::write(std::fs::File::create(&archive).unwrap(), &animation, false).unwrap();
     out.push(("npz (stored f32)", vec![archive], InputOptions::default()));
+    for (name, file, dfaust) in [
+        ("hdf5 (frames × vertices × 3, f32)", "numpy.h5", false),
+        (
+            "hdf5 (DFAUST's vertices × 3 × frames, f32)",
+            "dfaust.h5",
+            true,
+        ),
+    ] {
+        let path = dir.join(file);
+        write_hdf5(&animation, &path, dfaust);
+        out.push((name, vec![path], InputOptions::default()));
+    }
     out
+}
+
+/// Writes `source` as an HDF5 file of float32 vertices, in DFAUST's layout or NumPy's, with
+/// its `faces`.
+fn write_hdf5(source: &dyn FrameSource, path: &Path, dfaust: bool) {
+    use hdf5_writer::{DatasetBuilder, Hdf5Builder, WriteOptions};
+    let frames: Vec<Vec<[f64; 3]>> = (0..source.frame_count())
+        .map(|i| source.frame(i).unwrap().into_owned())
+        .collect();
+    let (count, vertices) = (frames.len(), source.topology().vertex_count);
+    let (shape, values): (Vec<u64>, Vec<f32>) = if dfaust {
+        let values = (0..vertices * 3)
+            .flat_map(|element| {
+                frames
+                    .iter()
+                    .map(move |f| f[element / 3][element % 3] as f32)
+            })
+            .collect();
+        (vec![vertices as u64, 3, count as u64], values)
+    } else {
+        let values = frames
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|&c| c as f32)
+            .collect();
+        (vec![count as u64, vertices as u64, 3], values)
+    };
+    let triangles = &source.topology().triangles;
+    let faces: Vec<i32> = triangles.iter().flatten().map(|&i| i as i32).collect();
+    let plan = Hdf5Builder::new()
+        .dataset(DatasetBuilder::typed_data::<f32>("sequence", shape, &values).unwrap())
+        .dataset(
+            DatasetBuilder::typed_data::<i32>("faces", [triangles.len() as u64, 3], &faces)
+                .unwrap(),
+        )
+        .into_plan()
+        .unwrap();
+    std::fs::write(path, plan.encode(WriteOptions::default()).unwrap()).unwrap();
 }
 
 fn read_all(source: &dyn FrameSource) -> usize {
@@ -66,6 +119,11 @@ fn readers(c: &mut Criterion) {
         let input = input::open(&inputs, &options).unwrap();
         group.bench_function(name, |b| b.iter(|| read_all(input.source())));
     }
+    // DFAUST's layout is read whole when opened: that is timed too.
+    let dfaust = dir.path().join("dfaust.h5");
+    group.bench_function("hdf5 (DFAUST's layout), opened and every frame", |b| {
+        b.iter(|| read_all(&deformseg::io::hdf5::open(&dfaust, &Hdf5Options::default()).unwrap()))
+    });
     let fox = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/gltf/Fox.glb");
     if fox.is_file() {
         let sequence = gltf::open(&fox, &GltfOptions::default()).unwrap();

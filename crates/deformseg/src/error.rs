@@ -202,6 +202,20 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// An HDF5 file is unreadable or holds no vertices deformseg can read: the location
+    /// names the dataset or group at fault.
+    #[error("{path}: {location}: {message}")]
+    Hdf5 {
+        /// The file.
+        path: PathBuf,
+        /// E.g. "dataset 50002_chicken_wings", "the root group".
+        location: String,
+        /// What is wrong.
+        message: String,
+        /// The HDF5 decoder's reason, where it found the fault.
+        #[source]
+        source: Option<Box<dyn std::error::Error + Send + Sync>>,
+    },
     /// The input's format could not be recognised, or lacks something its format needs.
     #[error("{path}: {message}")]
     Unsupported {

@@ -5,6 +5,7 @@
 use std::path::Path;
 
 use deformseg::io::gltf::{self, GltfOptions};
+use deformseg::io::hdf5::{self, Hdf5Options};
 use deformseg::io::ply;
 use deformseg::sequence::FrameSource;
 
@@ -49,6 +50,22 @@ fn gltf_findings_give_errors_or_finite_frames() {
                     "{name}, frame {index}"
                 );
             }
+        }
+    }
+}
+
+/// Session 38's finding: a dataset whose chunks were never written (they read as its fill
+/// value) declared 6 × 3,604,484 × 3 float64 in a file of 8 kB, and reading its frames took
+/// minutes. Such a dataset is now refused before any of it is read.
+#[test]
+fn hdf5_datasets_larger_than_their_file_could_hold_are_refused_before_reading() {
+    for (name, bytes) in findings("hdf5") {
+        match hdf5::read(bytes.as_slice(), &Hdf5Options::default()) {
+            Err(error) => assert!(
+                error.to_string().contains("file could hold even compressed"),
+                "{name}: {error}"
+            ),
+            Ok(_) => panic!("{name}: read"),
         }
     }
 }

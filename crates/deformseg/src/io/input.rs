@@ -1,5 +1,5 @@
 //! Opening any input: a folder or list of mesh files (OBJ, PLY, OFF, STL), a point cache (PC2,
-//! MDD), a NumPy array (NPY, NPZ) or a glTF document (glTF, GLB), recognised by its first
+//! MDD), a NumPy array (NPY, NPZ), an HDF5 file or a glTF document (glTF, GLB), recognised by its first
 //! bytes and, where a format has no signature (MDD, `.gltf` JSON, OBJ), by its extension.
 
 use std::path::{Path, PathBuf};
@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::io::gltf::{self, Clip, GltfOptions};
+use crate::io::hdf5::{self, Hdf5Options};
 use crate::io::mesh_file::{self, MeshFormat};
 use crate::io::mesh_files::{MeshFiles, check_triangles, check_vertex_count};
 use crate::io::{mdd, npy, npz, pc2};
@@ -36,6 +37,8 @@ pub enum Format {
     Npz,
     /// glTF 2.0, JSON or binary.
     Gltf,
+    /// An HDF5 file of vertex datasets (DFAUST's registrations, h5py's arrays).
+    Hdf5,
 }
 
 impl Format {
@@ -51,6 +54,7 @@ impl Format {
             Self::Npy => "npy",
             Self::Npz => "npz",
             Self::Gltf => "gltf",
+            Self::Hdf5 => "hdf5",
         }
     }
 }
@@ -63,6 +67,8 @@ pub struct InputOptions {
     pub topology: Option<PathBuf>,
     /// How to sample a glTF document's animations.
     pub gltf: GltfOptions,
+    /// Which dataset of an HDF5 file to read.
+    pub hdf5: Hdf5Options,
 }
 
 /// An opened input: its frames and what its format says about them.
@@ -114,10 +120,12 @@ impl Input {
 
 /// Extensions (lower case) of the files that hold a whole sequence, as [`detect`] reads them;
 /// OBJ, PLY, OFF and STL files hold one frame each.
-const SEQUENCE_FILE_EXTENSIONS: [&str; 6] = ["pc2", "mdd", "npy", "npz", "gltf", "glb"];
+const SEQUENCE_FILE_EXTENSIONS: [&str; 9] = [
+    "pc2", "mdd", "npy", "npz", "gltf", "glb", "h5", "hdf5", "hdf",
+];
 
 /// Whether `path`'s extension (in any case) is that of a file holding a whole sequence
-/// (PC2, MDD, NPY, NPZ, glTF), not one frame.
+/// (PC2, MDD, NPY, NPZ, glTF, HDF5), not one frame.
 ///
 /// ```
 /// use deformseg::io::input::is_sequence_file;
@@ -169,6 +177,8 @@ pub fn detect(path: &Path) -> Result<Format> {
         Format::Npz
     } else if head.starts_with(b"ply") {
         Format::Ply
+    } else if head.starts_with(hdf5::MAGIC) {
+        Format::Hdf5
     } else {
         match extension.as_str() {
             "mdd" => Format::Mdd,
@@ -180,6 +190,7 @@ pub fn detect(path: &Path) -> Result<Format> {
             "ply" => Format::Ply,
             "obj" => Format::Obj,
             "stl" => Format::Stl,
+            "h5" | "hdf5" | "hdf" => Format::Hdf5,
             _ if crate::io::off::looks_like_off(head) => Format::Off,
             _ if crate::io::stl::looks_like_stl(head) => Format::Stl,
             _ => {
@@ -188,7 +199,7 @@ pub fn detect(path: &Path) -> Result<Format> {
                 return Err(Error::Unsupported {
                     path: path.to_path_buf(),
                     message: format!(
-                        "unknown format: expected a folder of .obj/.ply/.off/.stl frames, or a .pc2, .mdd, .npy, .npz, .gltf or .glb file{known}"
+                        "unknown format: expected a folder of .obj/.ply/.off/.stl frames, or a .pc2, .mdd, .npy, .npz, .h5, .gltf or .glb file{known}"
                     ),
                 });
             }
@@ -420,6 +431,17 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
             let array = npz::open(path)?;
             let (double, notices) = (array.is_double(), array.notice().into_iter().collect());
             input(Box::new(array), None, double, notices)
+        }
+        Format::Hdf5 => {
+            let mut sequence = hdf5::open(path, &options.hdf5)?;
+            if let Some((topology, topology_path)) = topology {
+                sequence = sequence.with_topology(topology, &topology_path)?;
+            }
+            let (double, notices) = (
+                sequence.is_double(),
+                sequence.notice().into_iter().collect(),
+            );
+            input(Box::new(sequence), None, double, notices)
         }
         Format::Gltf => {
             let sequence = gltf::open(path, &options.gltf)?;

@@ -7,6 +7,7 @@ pub mod byte_source;
 pub mod decimal;
 pub mod excerpt;
 pub mod gltf;
+pub mod hdf5;
 pub mod input;
 pub mod input_info;
 pub mod location;
