@@ -62,7 +62,9 @@ fn hdf5_datasets_larger_than_their_file_could_hold_are_refused_before_reading() 
     for (name, bytes) in findings("hdf5") {
         match hdf5::read(bytes.as_slice(), &Hdf5Options::default()) {
             Err(error) => assert!(
-                error.to_string().contains("file could hold even compressed"),
+                error
+                    .to_string()
+                    .contains("file could hold even compressed"),
                 "{name}: {error}"
             ),
             Ok(_) => panic!("{name}: read"),

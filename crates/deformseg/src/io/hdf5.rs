@@ -17,7 +17,7 @@
 //!
 //! An M × V × 3 dataset is read one frame at a time, so a long capture is never held in
 //! memory; a V × 3 × M one keeps each frame spread over the whole dataset, so it is read once
-//! into memory (in its own precision, float32 or float64) and each frame gathered from there.
+//! into memory (in its own precision, float32 or float64) and reordered frame by frame there.
 //! External raw-data files and external links are never followed, and a read larger than
 //! the machine's memory budget ([`crate::params::default_memory_budget`]) is refused before
 //! it is made.
@@ -115,7 +115,7 @@ impl VertexDataset {
 enum Coordinates {
     /// M × V × 3 in the file: one frame a read.
     PerFrame(Box<Dataset>),
-    /// V × 3 × M, read whole: element (v, a, m) at (v·3 + a)·M + m.
+    /// V × 3 × M, read whole and reordered to M × V × 3.
     Single(Vec<f32>),
     /// As `Single`, float64.
     Double(Vec<f64>),
@@ -597,27 +597,46 @@ fn layout_of(
     }
 }
 
-/// A V × 3 × M dataset read whole, in its own precision.
+/// A V × 3 × M dataset read whole, in its own precision, and reordered frame-major so that
+/// each frame is one run of values.
 fn read_whole(dataset: &Dataset, chosen: &VertexDataset, path: &Path) -> Result<Coordinates> {
     let location = format!("dataset {}", chosen.name);
     let error = |e| hdf5_error(path, &location, e);
-    Ok(if !chosen.is_double() {
-        Coordinates::Single(
-            dataset
-                .read_array::<f32>()
-                .map_err(error)?
-                .into_iter()
-                .collect(),
-        )
+    let (frames, vertices) = chosen.counts(Layout::VerticesAxesFrames);
+    Ok(if chosen.is_double() {
+        let values = values_of(dataset.read_array::<f64>().map_err(error)?);
+        Coordinates::Double(frame_major(&values, vertices, frames))
     } else {
-        Coordinates::Double(
-            dataset
-                .read_array::<f64>()
-                .map_err(error)?
-                .into_iter()
-                .collect(),
-        )
+        let values = values_of(dataset.read_array::<f32>().map_err(error)?);
+        Coordinates::Single(frame_major(&values, vertices, frames))
     })
+}
+
+/// An array's values in C order, without copying when it is already laid out so (the
+/// decoder's arrays are; iterating a dynamic-dimension array value by value is slow).
+fn values_of<T: Clone>(array: ndarray::ArrayD<T>) -> Vec<T> {
+    if array.is_standard_layout() {
+        if let (values, None | Some(0)) = array.into_raw_vec_and_offset() {
+            return values;
+        }
+        unreachable!("an owned array in standard layout starts at its first value");
+    }
+    array.iter().cloned().collect()
+}
+
+/// V × 3 × M values reordered to M × V × 3: element (v, a, m) moves from (v·3 + a)·M + m to
+/// (m·V + v)·3 + a. Each (v, a) column of M values is read in one run.
+fn frame_major<T: Copy + Default>(values: &[T], vertices: usize, frames: usize) -> Vec<T> {
+    let mut reordered = vec![T::default(); values.len()];
+    if frames == 0 {
+        return reordered;
+    }
+    for (element, column) in values.chunks_exact(frames).enumerate() {
+        for (frame, &value) in column.iter().enumerate() {
+            reordered[frame * vertices * 3 + element] = value;
+        }
+    }
+    reordered
 }
 
 impl Hdf5Sequence {
@@ -654,8 +673,8 @@ impl Hdf5Sequence {
 
     /// Frame `index`'s coordinates in file order (V × 3), widened to float64.
     fn coordinates(&self, index: usize) -> Result<Vec<f64>> {
-        let vertices = self.topology.vertex_count;
-        let gather = |at: &dyn Fn(usize) -> f64| (0..vertices * 3).map(at).collect();
+        let run =
+            index * self.topology.vertex_count * 3..(index + 1) * self.topology.vertex_count * 3;
         Ok(match &self.coordinates {
             Coordinates::PerFrame(dataset) => {
                 let selection = SliceInfo {
@@ -676,21 +695,14 @@ impl Hdf5Sequence {
                 let location = format!("dataset {}, frame {index}", self.dataset.name);
                 let error = |e| hdf5_error(&self.path, &location, e);
                 if self.is_double() {
-                    dataset
-                        .read_slice::<f64>(&selection)
-                        .map_err(error)?
-                        .into_iter()
-                        .collect()
+                    values_of(dataset.read_slice::<f64>(&selection).map_err(error)?)
                 } else {
-                    let values = dataset.read_slice::<f32>(&selection).map_err(error)?;
+                    let values = values_of(dataset.read_slice::<f32>(&selection).map_err(error)?);
                     values.into_iter().map(f64::from).collect()
                 }
             }
-            // Element (v, a, m) of V × 3 × M lies at (v·3 + a)·M + m.
-            Coordinates::Single(values) => {
-                gather(&|element| f64::from(values[element * self.frames + index]))
-            }
-            Coordinates::Double(values) => gather(&|element| values[element * self.frames + index]),
+            Coordinates::Single(values) => values[run].iter().map(|&c| f64::from(c)).collect(),
+            Coordinates::Double(values) => values[run].to_vec(),
         })
     }
 }
