@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 
 /// Each phrase of the library's messages that names a command-line option, and what it says
 /// in Python. Longer phrases first: a phrase is never a part of an earlier one's rewrite.
-const PHRASES: [(&str, &str); 9] = [
+const PHRASES: [(&str, &str); 11] = [
     (
         "--theta1 auto, --heatmap, --matrices and --report need the dense matrices",
         "theta1=\"auto\" and matrices=True need the dense matrices",
@@ -41,6 +41,8 @@ const PHRASES: [(&str, &str); 9] = [
         "with its rest mesh as OBJ for --topology",
         "with its rest mesh as OBJ for topology=",
     ),
+    ("choose one with --dataset NAME", "choose one with dataset=\"NAME\""),
+    ("--dataset NAME reads another", "dataset=\"NAME\" reads another"),
 ];
 
 /// `message` with each phrase that names a command-line option in the Python package's

@@ -158,6 +158,10 @@ def test_hdf5_files_written_by_h5py_read_and_segment_as_their_arrays(tmp_path: P
     ).stdout
     expected = deformseg.segment(read_vertices, read_faces).boundaries
     assert json.loads(printed)["boundaries"] == expected
+    with pytest.raises(deformseg.FormatError) as in_python:
+        deformseg.read(path)
+    assert 'choose one with dataset="NAME"' in str(in_python.value)
+    assert "--" not in str(in_python.value)
     unchosen = subprocess.run([cli(), "segment", str(path)], capture_output=True, text=True)
     assert unchosen.returncode == 1
     assert "holds 2 vertex datasets: 50002_bending (42 × 3 × 120 float32)" in unchosen.stderr
