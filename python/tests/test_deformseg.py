@@ -166,6 +166,18 @@ def test_hdf5_files_written_by_h5py_read_and_segment_as_their_arrays(tmp_path: P
     assert unchosen.returncode == 1
     assert "holds 2 vertex datasets: 50002_bending (42 × 3 × 120 float32)" in unchosen.stderr
     assert "choose one with --dataset NAME" in unchosen.stderr
+    # segment-many takes each sequence of such a file, one line a dataset.
+    lines = tmp_path / "many.jsonl"
+    subprocess.run([cli(), "segment-many", str(path), "--output", str(lines)], check=True)
+    found = {
+        line["dataset"]: line["result"]["boundaries"]
+        for line in map(json.loads, lines.read_text().splitlines())
+    }
+    short_vertices, short_faces, _ = deformseg.read(path, dataset="50002_short")
+    assert found == {
+        "50002_bending": expected,
+        "50002_short": deformseg.segment(short_vertices, short_faces).boundaries,
+    }
     # NumPy's layout, chunked, shuffled and deflated, in a group: read frame by frame.
     compressed = tmp_path / "capture.h5"
     with h5py.File(compressed, "w") as f:

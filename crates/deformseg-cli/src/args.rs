@@ -55,14 +55,15 @@ pub enum Command {
 #[derive(Debug, clap::Args)]
 pub struct SegmentManyArgs {
     /// Sequences: a folder of sequences (its subfolders of frames and its .pc2, .mdd, .npy,
-    /// .npz, .gltf and .glb files, in natural order, other subfolders searched the same
-    /// way; a folder that holds OBJ, PLY, OFF or STL frames itself is one sequence), one sequence
-    /// file, or a list file (.txt or .list: one path per line, relative to the list's
-    /// folder; blank lines and lines starting with # are skipped).
+    /// .npz, .h5, .hdf5, .gltf and .glb files, in natural order, other subfolders searched the
+    /// same way; a folder that holds OBJ, PLY, OFF or STL frames itself is one sequence), one
+    /// sequence file, or a list file (.txt or .list: one path per line, relative to the list's
+    /// folder; blank lines and lines starting with # are skipped). An HDF5 file of several
+    /// sequences and no --dataset (DFAUST's registrations) is one sequence per vertex dataset.
     #[arg(required = true, value_name = "LIST_OR_DIR")]
     pub inputs: Vec<PathBuf>,
     /// The JSON Lines file: one line per sequence, `{"input": PATH, "settings": {…},
-    /// "result": {…}}` (the document `segment --json` prints; `settings` the options that
+    /// "result": {…}}` (with `"dataset": NAME` for each sequence of an HDF5 file of several) (the document `segment --json` prints; `settings` the options that
     /// shape it, resolved where the sequence does not change them, null where it does) or
     /// `{"input": PATH, "settings": {…}, "error": MESSAGE}`.
     /// Appended to as sequences finish; an existing file is refused unless --resume.

@@ -1,7 +1,7 @@
 //! `deformseg info`.
 
 use anyhow::Result;
-use deformseg::io::hdf5::{VertexDataset, vertex_datasets};
+use deformseg::io::hdf5::{self, VertexDataset, vertex_datasets};
 use deformseg::io::input::{Format, detect};
 use deformseg::io::input_info::{InputInfo, describe};
 
@@ -59,14 +59,10 @@ fn hdf5_datasets(args: &InfoArgs) -> Result<Option<Vec<VertexDataset>>> {
     Ok(Some(vertex_datasets(path)?))
 }
 
-/// Whether reading would fail for want of `--dataset`: several vertex datasets, none named
-/// `vertices`, and none chosen (DFAUST's registrations hold one a sequence). `info` then
-/// lists them, for `--dataset`, rather than fail.
+/// Whether reading would fail for want of `--dataset` (DFAUST's registrations hold one
+/// dataset a sequence): `info` then lists them, for `--dataset`, rather than fail.
 fn needs_choice(datasets: &[VertexDataset], args: &InfoArgs) -> bool {
-    let named_vertices = datasets
-        .iter()
-        .any(|d| d.name.rsplit('/').next() == Some("vertices"));
-    args.input.reading.dataset.is_none() && datasets.len() > 1 && !named_vertices
+    args.input.reading.dataset.is_none() && hdf5::needs_choice(datasets)
 }
 
 fn print_choices(datasets: &[VertexDataset], json: bool) -> Result<()> {

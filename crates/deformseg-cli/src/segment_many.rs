@@ -14,7 +14,8 @@ use std::sync::Mutex;
 
 use anyhow::{Context, Result, bail};
 use deformseg::descriptor::strain::StrainMeasure;
-use deformseg::io::input::is_sequence_file;
+use deformseg::io::hdf5::{needs_choice, vertex_datasets};
+use deformseg::io::input::{Format, detect, is_sequence_file};
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::mesh_files::is_hidden;
 use deformseg::io::natural_order::natural_cmp;
@@ -25,7 +26,7 @@ use deformseg::segmenter::run::{Request, segment};
 use rayon::prelude::*;
 use serde_json::json;
 
-use crate::args::{SegmentManyArgs, Theta1Arg};
+use crate::args::{ReadingArgs, SegmentManyArgs, Theta1Arg};
 use crate::atomic_write::refuse_standard_output;
 use crate::segment::open_segmentable;
 use crate::usage::usage;
@@ -41,10 +42,11 @@ pub fn run(args: &SegmentManyArgs) -> Result<()> {
         &args.output,
         "segment-many appends to its output as sequences finish, and --resume reads it back",
     )?;
-    let sequences = expand(&args.inputs)?;
-    if sequences.iter().any(|s| same_file(s, &args.output)) {
+    let paths = expand(&args.inputs)?;
+    if paths.iter().any(|s| same_file(s, &args.output)) {
         bail!("--output {} is one of the inputs", args.output.display());
     }
+    let sequences = each_dataset(paths, &args.reading);
     let request = args.segmenter.request(&args.method, &params);
     let settings = settings(args, &request);
     let done = if args.resume {
@@ -59,26 +61,23 @@ pub fn run(args: &SegmentManyArgs) -> Result<()> {
     } else {
         HashSet::new()
     };
-    let to_do: Vec<&PathBuf> = sequences
+    let to_do: Vec<&Job> = sequences
         .iter()
-        .filter(|s| !done.contains(&s.display().to_string()))
+        .filter(|job| !done.contains(&job.key()))
         .collect();
     let output = Mutex::new(open_for_appending(&args.output)?);
     let outcomes: Vec<bool> = to_do
         .par_iter()
-        .map(|path| {
-            let line = match segment_one(path, args, &request) {
-                Ok(result) => json!({
-                    "input": path.display().to_string(),
-                    "settings": settings,
-                    "result": result,
-                }),
-                Err(error) => json!({
-                    "input": path.display().to_string(),
-                    "settings": settings,
-                    "error": format!("{error:#}"),
-                }),
-            };
+        .map(|job| {
+            let mut line = json!({ "input": job.path.display().to_string() });
+            if let Some(dataset) = &job.dataset {
+                line["dataset"] = json!(dataset);
+            }
+            line["settings"] = settings.clone();
+            match segment_one(job, args, &request) {
+                Ok(result) => line["result"] = result,
+                Err(error) => line["error"] = json!(format!("{error:#}")),
+            }
             let ok = line.get("result").is_some();
             let mut file = output.lock().expect("no writer panicked");
             writeln!(file, "{line}")
@@ -104,13 +103,59 @@ pub fn run(args: &SegmentManyArgs) -> Result<()> {
     Ok(())
 }
 
+/// One sequence to segment: a path, and for an HDF5 file of several sequences the dataset.
+struct Job {
+    path: PathBuf,
+    dataset: Option<String>,
+}
+
+impl Job {
+    /// What a line of the output records of it, for `--resume`.
+    fn key(&self) -> (String, Option<String>) {
+        (self.path.display().to_string(), self.dataset.clone())
+    }
+}
+
+/// Each path as a job, and an HDF5 file that holds several sequences and no `--dataset`
+/// chooses among (DFAUST's registrations: one dataset a sequence) as one job a dataset, in
+/// the file's order. A file that cannot be listed stays one job, whose line says why.
+fn each_dataset(paths: Vec<PathBuf>, reading: &ReadingArgs) -> Vec<Job> {
+    let mut jobs = Vec::new();
+    for path in paths {
+        let hdf5 = reading.dataset.is_none()
+            && path.is_file()
+            && detect(&path).is_ok_and(|format| format == Format::Hdf5);
+        let datasets = if hdf5 {
+            vertex_datasets(&path).ok().filter(|d| needs_choice(d))
+        } else {
+            None
+        };
+        match datasets {
+            Some(datasets) => jobs.extend(datasets.into_iter().map(|d| Job {
+                path: path.clone(),
+                dataset: Some(d.name),
+            })),
+            None => jobs.push(Job {
+                path,
+                dataset: None,
+            }),
+        }
+    }
+    jobs
+}
+
 /// One sequence's `segment --json` document.
 fn segment_one(
-    path: &Path,
+    job: &Job,
     args: &SegmentManyArgs,
     request: &Request<'_>,
 ) -> Result<serde_json::Value> {
-    let input = open_segmentable(&[path.to_path_buf()], &args.reading)?;
+    let path = &job.path;
+    let mut reading = args.reading.clone();
+    if job.dataset.is_some() {
+        reading.dataset = job.dataset.clone();
+    }
+    let input = open_segmentable(&[path.to_path_buf()], &reading)?;
     let params = request.params.for_precision(input.double_precision);
     let request = Request {
         params: &params,
@@ -214,10 +259,14 @@ fn listed(list: &Path) -> Result<Vec<PathBuf>> {
         .collect())
 }
 
-/// Inputs with a result line in an earlier output (lines that do not parse, as the last one
-/// of a run that was stopped mid-write, are ignored; failed inputs are tried again), and the
-/// settings of the first line that records them.
-fn finished(output: &Path) -> Result<(HashSet<String>, Option<serde_json::Value>)> {
+/// The inputs, each with its dataset (an HDF5 file of several sequences), that an earlier
+/// output has a result line for.
+type Finished = HashSet<(String, Option<String>)>;
+
+/// Inputs (and their datasets) with a result line in an earlier output (lines that do not
+/// parse, as the last one of a run that was stopped mid-write, are ignored; failed inputs are
+/// tried again), and the settings of the first line that records them.
+fn finished(output: &Path) -> Result<(Finished, Option<serde_json::Value>)> {
     let file = match File::open(output) {
         Ok(file) => file,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok((HashSet::new(), None)),
@@ -235,7 +284,8 @@ fn finished(output: &Path) -> Result<(HashSet<String>, Option<serde_json::Value>
         }
         if value.get("result").is_some() {
             if let Some(input) = value.get("input").and_then(|i| i.as_str()) {
-                done.insert(input.to_owned());
+                let dataset = value.get("dataset").and_then(|d| d.as_str());
+                done.insert((input.to_owned(), dataset.map(str::to_owned)));
             }
         }
     }

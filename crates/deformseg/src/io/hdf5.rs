@@ -378,21 +378,32 @@ fn choose(
             format!("{why}; the file {}", listing(candidates)),
         ));
     }
+    if let Some(chosen) = default_choice(candidates) {
+        return Ok(chosen.clone());
+    }
+    let message = match candidates {
+        [] => listing(candidates),
+        several => format!("{}; choose one with --dataset NAME", listing(several)),
+    };
+    Err(shape_error(path, "the file", message))
+}
+
+/// The vertex dataset read when none is named: the only one, else the one named `vertices`
+/// (in any group); `None` when there are none, or several and none so named.
+pub fn default_choice(candidates: &[VertexDataset]) -> Option<&VertexDataset> {
     match candidates {
-        [only] => Ok(only.clone()),
-        [] => Err(shape_error(path, "the file", listing(candidates))),
+        [only] => Some(only),
         several => several
             .iter()
-            .find(|c| c.name.rsplit('/').next() == Some("vertices"))
-            .cloned()
-            .ok_or_else(|| {
-                shape_error(
-                    path,
-                    "the file",
-                    format!("{}; choose one with --dataset NAME", listing(several)),
-                )
-            }),
+            .find(|c| c.name.rsplit('/').next() == Some("vertices")),
     }
+}
+
+/// Whether a file of these vertex datasets needs `--dataset`: it holds several and none is
+/// the default (DFAUST's registrations, one dataset a sequence). `deformseg info` lists them
+/// then, and `segment-many` segments each.
+pub fn needs_choice(candidates: &[VertexDataset]) -> bool {
+    candidates.len() > 1 && default_choice(candidates).is_none()
 }
 
 /// `holds 3 vertex datasets: a (6890 × 3 × 312 float32), …` — at most 10 named.
