@@ -192,6 +192,28 @@ def test_hdf5_files_written_by_h5py_read_and_segment_as_their_arrays(tmp_path: P
     np.testing.assert_array_equal(again_faces, faces)
 
 
+def test_a_deformingthings4d_anime_written_by_numpy_reads_as_its_loader_reads_it(tmp_path: Path) -> None:
+    vertices, faces, _ = bending_strip()
+    single = vertices.astype(np.float32)
+    offsets = single[1:] - single[0]
+    path = tmp_path / "bear3EP_Agression.anime"
+    with open(path, "wb") as f:  # DeformingThings4D's layout, as its loader reads it
+        np.array([len(single), single.shape[1], len(faces)], dtype=np.int32).tofile(f)
+        single[0].tofile(f)
+        faces.astype(np.int32).tofile(f)
+        offsets.tofile(f)
+    read_vertices, read_faces, info = deformseg.read(path)
+    # The loader's frames: frame 0, then frame 0 plus each offset, in float32.
+    expected = np.concatenate([single[:1], single[0] + offsets]).astype(np.float64)
+    np.testing.assert_array_equal(read_vertices, expected)
+    np.testing.assert_array_equal(read_faces, faces)
+    assert info["format"] == "anime"
+    printed = subprocess.run(
+        [cli(), "segment", str(path), "--json"], check=True, capture_output=True, text=True
+    ).stdout
+    assert json.loads(printed)["boundaries"] == deformseg.segment(read_vertices, read_faces).boundaries
+
+
 def test_quad_faces_are_fanned_into_the_triangles_an_obj_of_quads_gives(tmp_path: Path) -> None:
     # Regression: (F, 4) faces were refused ("must have shape (F, 3)"), though the CLI reads
     # the same quads from an OBJ, PLY or OFF.

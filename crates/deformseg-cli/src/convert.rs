@@ -1,4 +1,5 @@
-//! `deformseg convert`: any input to an OBJ, PLY, OFF or STL folder, PC2, MDD or NPZ.
+//! `deformseg convert`: any input to an OBJ, PLY, OFF or STL folder, PC2, MDD, NPZ or
+//! DeformingThings4D's `.anime`.
 
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -6,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::mesh_files::write_folder;
-use deformseg::io::{mdd, npz, pc2};
+use deformseg::io::{anime, mdd, npz, pc2};
 
 use crate::args::ConvertArgs;
 use crate::atomic_write::{refuse_standard_output, write_file_atomically, write_folder_atomically};
@@ -20,6 +21,7 @@ enum Output {
     Pc2,
     Mdd,
     Npz,
+    Anime,
 }
 
 impl Output {
@@ -36,8 +38,9 @@ impl Output {
             Some("pc2") => Output::Pc2,
             Some("mdd") => Output::Mdd,
             Some("npz") => Output::Npz,
+            Some("anime") => Output::Anime,
             Some(other) => bail!(
-                "{}: cannot write .{other}; write a folder (no extension, .obj, .ply, .off or .stl), .pc2, .mdd or .npz",
+                "{}: cannot write .{other}; write a folder (no extension, .obj, .ply, .off or .stl), .pc2, .mdd, .npz or .anime",
                 path.display()
             ),
         })
@@ -77,6 +80,9 @@ pub fn run(args: &ConvertArgs) -> Result<()> {
         })?,
         Output::Npz => write_file_atomically(output, &read, |file| {
             npz::write(BufWriter::new(file), source, double).map_err(|e| blame(e, output))
+        })?,
+        Output::Anime => write_file_atomically(output, &read, |file| {
+            write_streamed(file, |w| anime::write(w, source), output)
         })?,
     }
     for notice in notices {

@@ -12,7 +12,7 @@ use deformseg::io::hdf5::Hdf5Options;
 use deformseg::io::input::{self, InputOptions};
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::mesh_files::write_folder;
-use deformseg::io::{mdd, npz, pc2};
+use deformseg::io::{anime, mdd, npz, pc2};
 use deformseg::sequence::FrameSource;
 use deformseg::synth::{Animation, SynthConfig};
 
@@ -50,6 +50,13 @@ fn write_formats(dir: &Path) -> Vec<(&'static str, Vec<PathBuf>, InputOptions)> 
     let archive = dir.join("c.npz");
     npz::write(std::fs::File::create(&archive).unwrap(), &animation, false).unwrap();
     out.push(("npz (stored f32)", vec![archive], InputOptions::default()));
+    let offsets = dir.join("c.anime");
+    anime::write(std::fs::File::create(&offsets).unwrap(), &animation).unwrap();
+    out.push((
+        "anime (offsets from frame 0, f32)",
+        vec![offsets],
+        InputOptions::default(),
+    ));
     for (name, file, dfaust) in [
         ("hdf5 (frames × vertices × 3, f32)", "numpy.h5", false),
         (

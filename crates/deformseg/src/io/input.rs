@@ -1,5 +1,6 @@
 //! Opening any input: a folder or list of mesh files (OBJ, PLY, OFF, STL), a point cache (PC2,
-//! MDD), a NumPy array (NPY, NPZ), an HDF5 file or a glTF document (glTF, GLB), recognised by its first
+//! MDD), a NumPy array (NPY, NPZ), an HDF5 file, a DeformingThings4D `.anime` or a glTF document
+//! (glTF, GLB), recognised by its first
 //! bytes and, where a format has no signature (MDD, `.gltf` JSON, OBJ), by its extension.
 
 use std::path::{Path, PathBuf};
@@ -11,7 +12,7 @@ use crate::io::gltf::{self, Clip, GltfOptions};
 use crate::io::hdf5::{self, Hdf5Options};
 use crate::io::mesh_file::{self, MeshFormat};
 use crate::io::mesh_files::{MeshFiles, check_triangles, check_vertex_count};
-use crate::io::{mdd, npy, npz, pc2};
+use crate::io::{anime, mdd, npy, npz, pc2};
 use crate::mesh::{Positions, Topology};
 use crate::sequence::FrameSource;
 
@@ -39,6 +40,8 @@ pub enum Format {
     Gltf,
     /// An HDF5 file of vertex datasets (DFAUST's registrations, h5py's arrays).
     Hdf5,
+    /// A DeformingThings4D `.anime` animation.
+    Anime,
 }
 
 impl Format {
@@ -55,6 +58,7 @@ impl Format {
             Self::Npz => "npz",
             Self::Gltf => "gltf",
             Self::Hdf5 => "hdf5",
+            Self::Anime => "anime",
         }
     }
 }
@@ -120,12 +124,12 @@ impl Input {
 
 /// Extensions (lower case) of the files that hold a whole sequence, as [`detect`] reads them;
 /// OBJ, PLY, OFF and STL files hold one frame each.
-const SEQUENCE_FILE_EXTENSIONS: [&str; 9] = [
-    "pc2", "mdd", "npy", "npz", "gltf", "glb", "h5", "hdf5", "hdf",
+const SEQUENCE_FILE_EXTENSIONS: [&str; 10] = [
+    "pc2", "mdd", "npy", "npz", "gltf", "glb", "h5", "hdf5", "hdf", "anime",
 ];
 
 /// Whether `path`'s extension (in any case) is that of a file holding a whole sequence
-/// (PC2, MDD, NPY, NPZ, glTF, HDF5), not one frame.
+/// (PC2, MDD, NPY, NPZ, glTF, HDF5, `.anime`), not one frame.
 ///
 /// ```
 /// use deformseg::io::input::is_sequence_file;
@@ -191,6 +195,7 @@ pub fn detect(path: &Path) -> Result<Format> {
             "obj" => Format::Obj,
             "stl" => Format::Stl,
             "h5" | "hdf5" | "hdf" => Format::Hdf5,
+            "anime" => Format::Anime,
             _ if crate::io::off::looks_like_off(head) => Format::Off,
             _ if crate::io::stl::looks_like_stl(head) => Format::Stl,
             _ => {
@@ -199,7 +204,7 @@ pub fn detect(path: &Path) -> Result<Format> {
                 return Err(Error::Unsupported {
                     path: path.to_path_buf(),
                     message: format!(
-                        "unknown format: expected a folder of .obj/.ply/.off/.stl frames, or a .pc2, .mdd, .npy, .npz, .h5, .gltf or .glb file{known}"
+                        "unknown format: expected a folder of .obj/.ply/.off/.stl frames, or a .pc2, .mdd, .npy, .npz, .h5, .anime, .gltf or .glb file{known}"
                     ),
                 });
             }
@@ -443,6 +448,7 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
             );
             input(Box::new(sequence), None, double, notices)
         }
+        Format::Anime => input(Box::new(anime::open(path)?), None, false, Vec::new()),
         Format::Gltf => {
             let sequence = gltf::open(path, &options.gltf)?;
             let (clips, notices) = (sequence.clips().to_vec(), sequence.notices().to_vec());
