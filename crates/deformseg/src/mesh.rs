@@ -17,6 +17,14 @@ impl Topology {
     pub fn triangle_count(&self) -> usize {
         self.triangles.len()
     }
+
+    /// The triangles' vertex indices as little-endian int32, 12 bytes a triangle: how an
+    /// `.npz`'s faces and a DeformingThings4D `.anime` store them.
+    pub fn indices_as_i32_le(&self) -> Vec<u8> {
+        (self.triangles.iter().flatten())
+            .flat_map(|&i| (i as i32).to_le_bytes())
+            .collect()
+    }
 }
 
 /// The triangles of a polygon of `corners` (vertex indices, at least 3 for any triangle),

@@ -3,37 +3,13 @@
 //! a file can be wrong is named by its byte. `python/tests` writes a file with NumPy, as the
 //! dataset's own loader reads it, and compares.
 
-use std::path::Path;
-
 use deformseg::Error;
 use deformseg::io::input::{self, Format, InputOptions};
 use deformseg::io::{anime, npz};
-use deformseg::params::Params;
-use deformseg::pipeline::{Reference, analyse};
 use deformseg::sequence::{FrameSource, Sequence};
-use deformseg::synth::{self, SynthConfig};
 
-/// A small synthetic creature with float32 coordinates, and its true boundaries.
-fn creature() -> (Sequence, Vec<usize>) {
-    let config = SynthConfig {
-        seed: 4,
-        triangles: Some(400),
-        ..SynthConfig::default()
-    };
-    let synthetic = synth::creature(&config);
-    let source = &synthetic.sequence;
-    let frames = (0..source.frame_count())
-        .map(|i| {
-            let frame = source.frame(i).unwrap();
-            frame
-                .iter()
-                .map(|p| p.map(|c| f64::from(c as f32)))
-                .collect()
-        })
-        .collect();
-    let sequence = Sequence::new(source.topology().clone(), frames).unwrap();
-    (sequence, synthetic.boundaries)
-}
+mod common;
+use common::{boundaries_at_theta_0_6, float32_creature, frames_of};
 
 fn written(sequence: &Sequence) -> Vec<u8> {
     let mut bytes = Vec::new();
@@ -67,7 +43,7 @@ fn binary_error(result: deformseg::Result<impl Sized>) -> (u64, String) {
 
 #[test]
 fn frames_read_back_within_a_float32_rounding_of_those_written() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let bytes = written(&sequence);
     let (frames, vertices) = (sequence.frame_count(), sequence.topology().vertex_count);
     let triangles = sequence.topology().triangles.len();
@@ -106,34 +82,19 @@ fn frames_read_back_within_a_float32_rounding_of_those_written() {
 
 #[test]
 fn an_anime_file_segments_as_its_frames_do_from_an_npz() {
-    let (sequence, truth) = creature();
+    let (sequence, truth) = float32_creature();
     let dir = tempfile::tempdir().unwrap();
     let anime_path = dir.path().join("bear3EP_Agression.anime");
     std::fs::write(&anime_path, written(&sequence)).unwrap();
     let opened = input::open(std::slice::from_ref(&anime_path), &InputOptions::default()).unwrap();
     assert_eq!(opened.format, Format::Anime);
     // The .npz holds the very frames the .anime gives back, so the two routes must agree.
-    let frames: Vec<Vec<[f64; 3]>> = (0..opened.source().frame_count())
-        .map(|i| opened.source().frame(i).unwrap().into_owned())
-        .collect();
-    let same = Sequence::new(sequence.topology().clone(), frames).unwrap();
+    let same = Sequence::new(sequence.topology().clone(), frames_of(opened.source())).unwrap();
     let npz_path = dir.path().join("same.npz");
     npz::write(std::fs::File::create(&npz_path).unwrap(), &same, false).unwrap();
-    let params = Params {
-        theta1: 0.6,
-        ..Params::default()
-    }
-    .validate()
-    .unwrap();
-    let boundaries = |path: &Path| {
-        let input = input::open(&[path.to_path_buf()], &InputOptions::default()).unwrap();
-        analyse(input.source(), &Reference::Frame(0), &params)
-            .unwrap()
-            .boundaries()
-    };
-    let from_npz = boundaries(&npz_path);
+    let from_npz = boundaries_at_theta_0_6(&npz_path);
     assert!(from_npz.len() > 2, "{from_npz:?} vs truth {truth:?}");
-    assert_eq!(boundaries(&anime_path), from_npz);
+    assert_eq!(boundaries_at_theta_0_6(&anime_path), from_npz);
     // `open` (frames read from the file when asked) and `read` (any reader) agree.
     let from_reader = anime::read(std::fs::File::open(&anime_path).unwrap()).unwrap();
     for index in [0, 1, same.frame_count() - 1] {
@@ -146,7 +107,7 @@ fn an_anime_file_segments_as_its_frames_do_from_an_npz() {
 
 #[test]
 fn a_cut_short_or_overlong_file_is_named_by_the_byte_where_it_goes_wrong() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let bytes = written(&sequence);
     let (offset, message) = binary_error(anime::read(&bytes[..bytes.len() - 5]));
     assert_eq!(offset, 12);

@@ -12,37 +12,9 @@ use deformseg::mesh::Topology;
 use deformseg::params::Params;
 use deformseg::pipeline::{Reference, analyse};
 use deformseg::sequence::{FrameSource, Sequence};
-use deformseg::synth::{self, SynthConfig};
 
-/// A small synthetic creature with every coordinate rounded to float32, so that every
-/// format, float32 or not, holds exactly the same numbers.
-fn creature() -> (Sequence, Vec<usize>) {
-    let config = SynthConfig {
-        seed: 4,
-        triangles: Some(400),
-        ..SynthConfig::default()
-    };
-    let synthetic = synth::creature(&config);
-    let source = &synthetic.sequence;
-    let frames = (0..source.frame_count())
-        .map(|i| {
-            source
-                .frame(i)
-                .unwrap()
-                .iter()
-                .map(|p| p.map(|c| f64::from(c as f32)))
-                .collect()
-        })
-        .collect();
-    let sequence = Sequence::new(source.topology().clone(), frames).unwrap();
-    (sequence, synthetic.boundaries)
-}
-
-fn frames_of(source: &dyn FrameSource) -> Vec<Vec<[f64; 3]>> {
-    (0..source.frame_count())
-        .map(|i| source.frame(i).unwrap().into_owned())
-        .collect()
-}
+mod common;
+use common::{float32_creature, frames_of};
 
 /// Writes `sequence` in every format under `dir`; returns (format, inputs, options).
 fn write_all(sequence: &Sequence, dir: &Path) -> Vec<(Format, Vec<PathBuf>, InputOptions)> {
@@ -84,7 +56,7 @@ fn write_all(sequence: &Sequence, dir: &Path) -> Vec<(Format, Vec<PathBuf>, Inpu
 
 #[test]
 fn every_writer_reads_back_identical() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let dir = tempfile::tempdir().unwrap();
     let expected = frames_of(&sequence);
     for (format, inputs, options) in write_all(&sequence, dir.path()) {
@@ -125,7 +97,7 @@ fn corners_of(source: &dyn FrameSource) -> Vec<Vec<[[f64; 3]; 3]>> {
 
 #[test]
 fn segmenting_from_every_format_gives_the_same_boundaries() {
-    let (sequence, truth) = creature();
+    let (sequence, truth) = float32_creature();
     let params = Params {
         theta1: 0.6,
         ..Params::default()
@@ -150,7 +122,7 @@ fn segmenting_from_every_format_gives_the_same_boundaries() {
 
 #[test]
 fn point_cache_and_array_headers_carry_their_counts_and_rates() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let mut bytes = Vec::new();
     mdd::write(&mut bytes, &sequence, 25.0).unwrap();
     let cache = mdd::read(bytes.as_slice()).unwrap();
@@ -458,7 +430,7 @@ fn fortran_npy(frames: &[Vec<[f64; 3]>]) -> (Vec<u8>, usize) {
 
 #[test]
 fn a_fortran_ordered_vertex_array_reads_like_a_c_ordered_one() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let frames = frames_of(&sequence);
     let (bytes, _) = fortran_npy(&frames);
     let array = npy::read(bytes.as_slice()).unwrap();
@@ -517,7 +489,7 @@ fn a_wrong_dtype_is_named_as_numpy_names_it_at_the_header() {
 /// frame is read, with what to do instead.
 #[test]
 fn a_list_of_frames_that_holds_a_folder_or_a_sequence_file_is_refused_up_front() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let dir = tempfile::tempdir().unwrap();
     write_all(&sequence, dir.path());
     let folder = dir.path().join("obj");

@@ -10,33 +10,11 @@ use deformseg::io::hdf5::{self, Hdf5Options, Layout};
 use deformseg::io::input::{self, Format, InputOptions};
 use deformseg::io::npz;
 use deformseg::mesh::Topology;
-use deformseg::params::Params;
-use deformseg::pipeline::{Reference, analyse};
 use deformseg::sequence::{FrameSource, Sequence};
-use deformseg::synth::{self, SynthConfig};
 use hdf5_writer::{ByteOrder, DatasetBuilder, FilterDescription, Hdf5Builder, WriteOptions};
 
-/// A small synthetic creature with float32 coordinates, and its true boundaries.
-fn creature() -> (Sequence, Vec<usize>) {
-    let config = SynthConfig {
-        seed: 4,
-        triangles: Some(400),
-        ..SynthConfig::default()
-    };
-    let synthetic = synth::creature(&config);
-    let source = &synthetic.sequence;
-    let frames = (0..source.frame_count())
-        .map(|i| {
-            let frame = source.frame(i).unwrap();
-            frame
-                .iter()
-                .map(|p| p.map(|c| f64::from(c as f32)))
-                .collect()
-        })
-        .collect();
-    let sequence = Sequence::new(source.topology().clone(), frames).unwrap();
-    (sequence, synthetic.boundaries)
-}
+mod common;
+use common::{boundaries_at_theta_0_6, float32_creature, frames_of};
 
 /// `sequence`'s coordinates in `layout` order, flat.
 fn coordinates(sequence: &Sequence, layout: Layout) -> Vec<f64> {
@@ -124,12 +102,6 @@ fn open(path: &Path, dataset: Option<&str>) -> deformseg::Result<input::Input> {
     input::open(&[path.to_path_buf()], &options)
 }
 
-fn frames_of(source: &dyn FrameSource) -> Vec<Vec<[f64; 3]>> {
-    (0..source.frame_count())
-        .map(|i| source.frame(i).unwrap().into_owned())
-        .collect()
-}
-
 /// The message of an `Error::Hdf5`, with its location.
 fn hdf5_message(result: deformseg::Result<impl Sized>) -> String {
     match result {
@@ -141,7 +113,7 @@ fn hdf5_message(result: deformseg::Result<impl Sized>) -> String {
 
 #[test]
 fn dfaust_and_numpy_layouts_read_back_the_frames_written() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let dir = tempfile::tempdir().unwrap();
     for (layout, double) in [
         (Layout::VerticesAxesFrames, false),
@@ -176,7 +148,7 @@ fn dfaust_and_numpy_layouts_read_back_the_frames_written() {
 
 #[test]
 fn an_hdf5_sequence_segments_as_the_same_frames_from_an_npz() {
-    let (sequence, truth) = creature();
+    let (sequence, truth) = float32_creature();
     let dir = tempfile::tempdir().unwrap();
     let hdf5_path = dir.path().join("registrations.hdf5");
     write(
@@ -193,28 +165,15 @@ fn an_hdf5_sequence_segments_as_the_same_frames_from_an_npz() {
     );
     let npz_path = dir.path().join("same.npz");
     npz::write(std::fs::File::create(&npz_path).unwrap(), &sequence, false).unwrap();
-    let params = Params {
-        theta1: 0.6,
-        ..Params::default()
-    }
-    .validate()
-    .unwrap();
-    let reference = Reference::Frame(0);
-    let boundaries = |path: &Path| {
-        let input = input::open(&[path.to_path_buf()], &InputOptions::default()).unwrap();
-        analyse(input.source(), &reference, &params)
-            .unwrap()
-            .boundaries()
-    };
-    let from_npz = boundaries(&npz_path);
+    let from_npz = boundaries_at_theta_0_6(&npz_path);
     // A real segmentation to compare, not a trivial one.
     assert!(from_npz.len() > 2, "{from_npz:?} vs truth {truth:?}");
-    assert_eq!(boundaries(&hdf5_path), from_npz);
+    assert_eq!(boundaries_at_theta_0_6(&hdf5_path), from_npz);
 }
 
 #[test]
 fn a_chunked_deflated_big_endian_dataset_in_a_group_is_read() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("capture.h5");
     let values: Vec<f32> = coordinates(&sequence, Layout::FramesVerticesAxes)
@@ -264,7 +223,7 @@ fn a_chunked_deflated_big_endian_dataset_in_a_group_is_read() {
 
 #[test]
 fn several_sequences_are_listed_until_one_is_chosen() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("registrations_m.hdf5");
     let short =
@@ -315,7 +274,7 @@ fn several_sequences_are_listed_until_one_is_chosen() {
 
 #[test]
 fn the_dataset_named_vertices_is_taken_among_several_with_a_notice() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("sim.h5");
     let rest = Sequence::new(sequence.topology().clone(), sequence.frames()[..1].to_vec()).unwrap();
@@ -339,7 +298,7 @@ fn the_dataset_named_vertices_is_taken_among_several_with_a_notice() {
 
 #[test]
 fn a_face_past_the_last_vertex_is_named_by_row_and_column() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("bad.h5");
     let mut topology = sequence.topology().clone();
@@ -372,7 +331,7 @@ fn a_face_past_the_last_vertex_is_named_by_row_and_column() {
 
 #[test]
 fn without_faces_the_positions_take_a_topology_mesh() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("positions.h5");
     write(
@@ -442,7 +401,7 @@ fn a_dataset_of_three_by_three_is_laid_out_by_its_faces() {
 
 #[test]
 fn a_non_finite_coordinate_is_named_by_dataset_frame_and_vertex() {
-    let (sequence, _) = creature();
+    let (sequence, _) = float32_creature();
     let mut frames = sequence.frames()[..8].to_vec();
     frames[5][11][1] = f64::NAN;
     let topology = sequence.topology();

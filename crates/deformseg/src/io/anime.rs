@@ -252,13 +252,9 @@ pub fn write(mut writer: impl Write, source: &dyn FrameSource) -> Result<()> {
     let first = single(&source.frame(0)?);
     let bytes: Vec<u8> = first.iter().flat_map(|c| c.to_le_bytes()).collect();
     writer.write_all(&bytes).map_err(io)?;
-    let faces: Vec<u8> = topology
-        .triangles
-        .iter()
-        .flatten()
-        .flat_map(|&i| (i as i32).to_le_bytes())
-        .collect();
-    writer.write_all(&faces).map_err(io)?;
+    writer
+        .write_all(&topology.indices_as_i32_le())
+        .map_err(io)?;
     for index in 1..source.frame_count() {
         let frame = single(&source.frame(index)?);
         let offsets: Vec<u8> = frame

@@ -516,30 +516,18 @@ fn read_integers(dataset: &Dataset) -> hdf5_reader::error::Result<Vec<i128>> {
             .map(|v| v.clone().into())
             .collect())
     }
-    match dataset.dtype() {
-        Datatype::FixedPoint {
-            size: 1,
-            signed: true,
-            ..
-        } => all::<i8>(dataset),
-        Datatype::FixedPoint { size: 1, .. } => all::<u8>(dataset),
-        Datatype::FixedPoint {
-            size: 2,
-            signed: true,
-            ..
-        } => all::<i16>(dataset),
-        Datatype::FixedPoint { size: 2, .. } => all::<u16>(dataset),
-        Datatype::FixedPoint {
-            size: 4,
-            signed: true,
-            ..
-        } => all::<i32>(dataset),
-        Datatype::FixedPoint { size: 4, .. } => all::<u32>(dataset),
-        Datatype::FixedPoint {
-            size: 8,
-            signed: true,
-            ..
-        } => all::<i64>(dataset),
+    let (size, signed) = match dataset.dtype() {
+        Datatype::FixedPoint { size, signed, .. } => (*size, *signed),
+        _ => (8, false),
+    };
+    match (size, signed) {
+        (1, true) => all::<i8>(dataset),
+        (1, false) => all::<u8>(dataset),
+        (2, true) => all::<i16>(dataset),
+        (2, false) => all::<u16>(dataset),
+        (4, true) => all::<i32>(dataset),
+        (4, false) => all::<u32>(dataset),
+        (8, true) => all::<i64>(dataset),
         _ => all::<u64>(dataset),
     }
 }
@@ -688,21 +676,9 @@ impl Hdf5Sequence {
             index * self.topology.vertex_count * 3..(index + 1) * self.topology.vertex_count * 3;
         Ok(match &self.coordinates {
             Coordinates::PerFrame(dataset) => {
-                let selection = SliceInfo {
-                    selections: vec![
-                        SliceInfoElem::Index(index as u64),
-                        SliceInfoElem::Slice {
-                            start: 0,
-                            end: u64::MAX,
-                            step: 1,
-                        },
-                        SliceInfoElem::Slice {
-                            start: 0,
-                            end: u64::MAX,
-                            step: 1,
-                        },
-                    ],
-                };
+                // Frame `index`, all of its vertices and axes.
+                let mut selection = SliceInfo::all(3);
+                selection.selections[0] = SliceInfoElem::Index(index as u64);
                 let location = format!("dataset {}, frame {index}", self.dataset.name);
                 let error = |e| hdf5_error(&self.path, &location, e);
                 if self.is_double() {

@@ -221,13 +221,9 @@ pub fn write(writer: impl Write + Seek, source: &dyn FrameSource, double: bool) 
         .start_file("faces.npy", options)
         .map_err(zip_error)?;
     npy::write_header(&mut archive, "<i4", &[topology.triangles.len(), 3]).map_err(io)?;
-    let faces: Vec<u8> = topology
-        .triangles
-        .iter()
-        .flatten()
-        .flat_map(|&i| (i as i32).to_le_bytes())
-        .collect();
-    archive.write_all(&faces).map_err(io)?;
+    archive
+        .write_all(&topology.indices_as_i32_le())
+        .map_err(io)?;
     archive.finish().map_err(zip_error)?;
     Ok(())
 }

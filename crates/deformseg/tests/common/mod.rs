@@ -4,7 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use deformseg::mesh::{Positions, Topology};
-use deformseg::sequence::Sequence;
+use deformseg::sequence::{FrameSource, Sequence};
+use deformseg::synth::{self, SynthConfig};
 
 /// Records that `test` did not run, and why: printed here (for `--nocapture`) and written
 /// to `target/tmp/skipped-<test>.txt`, which `scripts/test` lists after the run, so that a
@@ -91,4 +92,55 @@ pub fn hinged_arms() -> (Sequence, Vec<usize>) {
         })
         .collect();
     (Sequence::new(topology, frames).unwrap(), vec![0, 40, 80])
+}
+
+/// A small synthetic creature (seed 4, 400 triangles) with every coordinate rounded to
+/// float32, so that every format, float32 or not, holds exactly the same numbers; and its
+/// true boundaries.
+pub fn float32_creature() -> (Sequence, Vec<usize>) {
+    let config = SynthConfig {
+        seed: 4,
+        triangles: Some(400),
+        ..SynthConfig::default()
+    };
+    let synthetic = synth::creature(&config);
+    let source = &synthetic.sequence;
+    let frames = (0..source.frame_count())
+        .map(|i| {
+            let frame = source.frame(i).unwrap();
+            frame
+                .iter()
+                .map(|p| p.map(|c| f64::from(c as f32)))
+                .collect()
+        })
+        .collect();
+    let sequence = Sequence::new(source.topology().clone(), frames).unwrap();
+    (sequence, synthetic.boundaries)
+}
+
+/// Every frame of `source`, in memory.
+pub fn frames_of(source: &dyn FrameSource) -> Vec<Vec<[f64; 3]>> {
+    (0..source.frame_count())
+        .map(|i| source.frame(i).unwrap().into_owned())
+        .collect()
+}
+
+/// The paper's boundaries at θ1 = 0.6, from frame 0, of the input at `path` read with the
+/// default options: what the tests of each format compare between two files.
+pub fn boundaries_at_theta_0_6(path: &Path) -> Vec<usize> {
+    let params = deformseg::params::Params {
+        theta1: 0.6,
+        ..deformseg::params::Params::default()
+    }
+    .validate()
+    .unwrap();
+    let options = deformseg::io::input::InputOptions::default();
+    let input = deformseg::io::input::open(&[path.to_path_buf()], &options).unwrap();
+    deformseg::pipeline::analyse(
+        input.source(),
+        &deformseg::pipeline::Reference::Frame(0),
+        &params,
+    )
+    .unwrap()
+    .boundaries()
 }
