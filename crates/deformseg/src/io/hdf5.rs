@@ -18,9 +18,12 @@
 //! An M × V × 3 dataset is read one frame at a time, so a long capture is never held in
 //! memory; a V × 3 × M one keeps each frame spread over the whole dataset, so it is read once
 //! into memory (in its own precision, float32 or float64) and reordered frame by frame there.
-//! External raw-data files and external links are never followed, and a read larger than
-//! the machine's memory budget ([`crate::params::default_memory_budget`]) is refused before
-//! it is made.
+//! External raw-data files and external links are never followed, only a regular file is
+//! opened (a FIFO or device would be read without end), a dataset that declares more bytes
+//! than 1,032 times its file could hold even deflated is refused before any of it is read
+//! (unwritten chunks read as a fill value: a fuzzer's 8 kB file declared 519 MB), and a read
+//! larger than the machine's memory budget ([`crate::params::default_memory_budget`]) is
+//! refused before it is made.
 //!
 //! The format is decoded by the `hdf5-reader` crate (pure Rust, no libhdf5, hardened
 //! against malformed files); this module only chooses the datasets and checks their shapes.
@@ -257,15 +260,8 @@ fn from_file(
     let elements = chosen.shape.iter().map(|&d| d as u64).product();
     let size = if chosen.is_double() { 8 } else { 4 };
     check_declared_size(path, &chosen.name, elements, size, file_size)?;
-    let notice = (options.dataset.is_none() && candidates.len() > 1).then(|| {
-        format!(
-            "{}: read the dataset {}, one of {} vertex datasets (`deformseg info` lists them; \
-             --dataset NAME reads another)",
-            path.display(),
-            chosen.name,
-            candidates.len()
-        )
-    });
+    let notice = (options.dataset.is_none() && candidates.len() > 1)
+        .then(|| default_choice_notice(path, &chosen, candidates.len()));
     let dataset = file
         .dataset(&chosen.name)
         .map_err(|e| hdf5_error(path, &format!("dataset {}", chosen.name), e))?;
@@ -273,11 +269,9 @@ fn from_file(
     let layout = layout_of(&chosen, faces.as_ref(), path)?;
     let (frames, vertices) = chosen.counts(layout);
     if vertices == 0 {
-        return Err(shape_error(
-            path,
-            &format!("dataset {}", chosen.name),
-            format!("is {}: no vertices", chosen.describe()),
-        ));
+        let location = format!("dataset {}", chosen.name);
+        let message = format!("is {}: no vertices", chosen.describe());
+        return Err(shape_error(path, &location, message));
     }
     let triangles = match faces {
         Some((faces_name, faces)) => checked_triangles(&faces, vertices, path, &faces_name)?,
@@ -299,6 +293,17 @@ fn from_file(
         dataset: chosen,
         notice,
     })
+}
+
+/// What to say of `chosen`, read by default (its name `vertices`) among `count` vertex
+/// datasets.
+fn default_choice_notice(path: &Path, chosen: &VertexDataset, count: usize) -> String {
+    format!(
+        "{}: read the dataset {}, one of {count} vertex datasets (`deformseg info` lists them; \
+         --dataset NAME reads another)",
+        path.display(),
+        chosen.name,
+    )
 }
 
 /// Walks `group` (at `prefix`), appending every vertex dataset; a group already seen (a
@@ -402,6 +407,20 @@ pub fn default_choice(candidates: &[VertexDataset]) -> Option<&VertexDataset> {
 /// Whether a file of these vertex datasets needs `--dataset`: it holds several and none is
 /// the default (DFAUST's registrations, one dataset a sequence). `deformseg info` lists them
 /// then, and `segment-many` segments each.
+///
+/// ```
+/// use deformseg::io::hdf5::{VertexDataset, default_choice, needs_choice};
+/// let sequence = |name: &str| VertexDataset {
+///     name: name.to_owned(),
+///     shape: [6890, 3, 300],
+///     dtype: "float32",
+/// };
+/// let dfaust = [sequence("50002_chicken_wings"), sequence("50002_knees")];
+/// assert!(needs_choice(&dfaust) && default_choice(&dfaust).is_none());
+/// let simulation = [sequence("rest"), sequence("take1/vertices")];
+/// assert_eq!(default_choice(&simulation).unwrap().name, "take1/vertices");
+/// assert!(!needs_choice(&simulation));
+/// ```
 pub fn needs_choice(candidates: &[VertexDataset]) -> bool {
     candidates.len() > 1 && default_choice(candidates).is_none()
 }
