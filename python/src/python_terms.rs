@@ -41,8 +41,14 @@ const PHRASES: [(&str, &str); 11] = [
         "with its rest mesh as OBJ for --topology",
         "with its rest mesh as OBJ for topology=",
     ),
-    ("choose one with --dataset NAME", "choose one with dataset=\"NAME\""),
-    ("--dataset NAME reads another", "dataset=\"NAME\" reads another"),
+    (
+        "choose one with --dataset NAME",
+        "choose one with dataset=\"NAME\"",
+    ),
+    (
+        "--dataset NAME reads another",
+        "dataset=\"NAME\" reads another",
+    ),
 ];
 
 /// `message` with each phrase that names a command-line option in the Python package's
