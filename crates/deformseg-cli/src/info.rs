@@ -53,7 +53,8 @@ fn hdf5_datasets(args: &InfoArgs) -> Result<Option<Vec<VertexDataset>>> {
     let [path] = args.input.inputs.as_slice() else {
         return Ok(None);
     };
-    if path.is_dir() || detect(path)? != Format::Hdf5 {
+    // Only a regular file is looked into: a FIFO's first bytes would wait for a writer.
+    if !path.is_file() || detect(path)? != Format::Hdf5 {
         return Ok(None);
     }
     Ok(Some(vertex_datasets(path)?))

@@ -588,3 +588,31 @@ fn formats_that_animation_tools_write_are_named_with_the_export_to_use() {
         assert!(message.contains("glTF 2.0"), "{message}");
     }
 }
+
+/// Regression (session 38): a FIFO given as the input, alone or as a frame of a list, hung
+/// while its first bytes were read to tell its format (they wait for a writer). Now it is
+/// refused, as a device is, before anything is read.
+#[cfg(unix)]
+#[test]
+fn a_fifo_or_device_given_as_the_input_is_refused_before_it_is_read() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("capture.pc2");
+    let name = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+    // SAFETY: `name` is a valid NUL-terminated path.
+    assert_eq!(unsafe { libc::mkfifo(name.as_ptr(), 0o600) }, 0);
+    let frame = dir.path().join("f1.obj");
+    std::fs::write(&frame, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n").unwrap();
+    for inputs in [
+        vec![fifo.clone()],
+        vec![frame, fifo.clone()],
+        vec![PathBuf::from("/dev/null")],
+    ] {
+        match input::open(&inputs, &InputOptions::default()) {
+            Err(Error::Unsupported { path, message }) => {
+                assert_eq!(&path, inputs.last().unwrap());
+                assert!(message.starts_with("is not a regular file"), "{message}");
+            }
+            other => panic!("{inputs:?}: expected a refusal, got {other:?}"),
+        }
+    }
+}

@@ -275,6 +275,9 @@ const COMPANION_EXTENSIONS: [&str; 11] = [
 /// fail when its turn to be read as a frame came ("Is a directory", "unknown statement
 /// newmtl").
 fn check_list_entries(entries: &[PathBuf]) -> Result<()> {
+    for entry in entries.iter().filter(|entry| !entry.is_dir()) {
+        refuse_special_file(entry)?;
+    }
     let count = entries.len();
     match entries
         .iter()
@@ -389,7 +392,28 @@ fn topology_of(options: &InputOptions) -> Result<Option<(Topology, PathBuf)>> {
     Ok(Some((mesh.topology(), path.clone())))
 }
 
+/// Refuses an input that is not a regular file (a FIFO, a socket, a device, `/dev/stdin`):
+/// every reader takes its bytes by position, and reading a FIFO's first bytes to tell its
+/// format waited for a writer without end (session 38).
+fn refuse_special_file(path: &Path) -> Result<()> {
+    let metadata = std::fs::metadata(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        action: "cannot open",
+        source,
+    })?;
+    if metadata.is_file() {
+        return Ok(());
+    }
+    Err(Error::Unsupported {
+        path: path.to_path_buf(),
+        message: "is not a regular file (a FIFO, socket or device): deformseg reads an input \
+                  by position, so write it to a file first"
+            .to_owned(),
+    })
+}
+
 fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
+    refuse_special_file(path)?;
     let format = detect(path)?;
     let mut files = vec![path.to_path_buf()];
     let topology = topology_of(options)?;
