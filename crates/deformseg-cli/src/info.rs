@@ -1,8 +1,8 @@
 //! `deformseg info`.
 
 use anyhow::Result;
-use deformseg::io::hdf5::{self, VertexDataset, vertex_datasets};
-use deformseg::io::input::{Format, detect};
+use deformseg::io::hdf5::{self, VertexDataset};
+use deformseg::io::input::{Format, hdf5_vertex_datasets};
 use deformseg::io::input_info::{InputInfo, describe};
 
 use crate::args::InfoArgs;
@@ -50,14 +50,10 @@ struct InfoJson<'a> {
 
 /// The vertex datasets of a single HDF5 input, or `None` for any other input.
 fn hdf5_datasets(args: &InfoArgs) -> Result<Option<Vec<VertexDataset>>> {
-    let [path] = args.input.inputs.as_slice() else {
-        return Ok(None);
-    };
-    // Only a regular file is looked into: a FIFO's first bytes would wait for a writer.
-    if !path.is_file() || detect(path)? != Format::Hdf5 {
-        return Ok(None);
+    match args.input.inputs.as_slice() {
+        [path] => Ok(hdf5_vertex_datasets(path)?),
+        _ => Ok(None),
     }
-    Ok(Some(vertex_datasets(path)?))
 }
 
 /// Whether reading would fail for want of `--dataset` (DFAUST's registrations hold one

@@ -14,8 +14,8 @@ use std::sync::Mutex;
 
 use anyhow::{Context, Result, bail};
 use deformseg::descriptor::strain::StrainMeasure;
-use deformseg::io::hdf5::{needs_choice, vertex_datasets};
-use deformseg::io::input::{Format, detect, is_sequence_file};
+use deformseg::io::hdf5::needs_choice;
+use deformseg::io::input::{hdf5_vertex_datasets, is_sequence_file};
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::mesh_files::is_hidden;
 use deformseg::io::natural_order::natural_cmp;
@@ -122,15 +122,11 @@ impl Job {
 fn each_dataset(paths: Vec<PathBuf>, reading: &ReadingArgs) -> Vec<Job> {
     let mut jobs = Vec::new();
     for path in paths {
-        let hdf5 = reading.dataset.is_none()
-            && path.is_file()
-            && detect(&path).is_ok_and(|format| format == Format::Hdf5);
-        let datasets = if hdf5 {
-            vertex_datasets(&path).ok().filter(|d| needs_choice(d))
-        } else {
-            None
+        let datasets = match reading.dataset {
+            None => hdf5_vertex_datasets(&path).ok().flatten(),
+            Some(_) => None,
         };
-        match datasets {
+        match datasets.filter(|d| needs_choice(d)) {
             Some(datasets) => jobs.extend(datasets.into_iter().map(|d| Job {
                 path: path.clone(),
                 dataset: Some(d.name),

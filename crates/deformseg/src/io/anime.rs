@@ -175,12 +175,11 @@ fn checked_triangles(faces: &[u8], vertices: u64, path: &Path, at: u64) -> Resul
 /// Fails at the first coordinate of `values` (frame `frame`'s, stored from byte `at`, 4
 /// bytes each) that is not finite.
 fn check_finite(
-    values: impl Iterator<Item = f64>,
+    mut values: impl Iterator<Item = f64>,
     path: &Path,
     at: u64,
     frame: usize,
 ) -> Result<()> {
-    let mut values = values;
     match values.position(|c| !c.is_finite()) {
         None => Ok(()),
         Some(index) => Err(Error::NonFiniteSample {

@@ -478,13 +478,11 @@ fn faces_beside(
     path: &Path,
     file_size: u64,
 ) -> Result<Option<(String, Vec<[i128; 3]>)>> {
-    let group = vertices.rsplit_once('/').map_or("", |(group, _)| group);
-    let mut names = vec![format!("{group}/faces")];
-    if !group.is_empty() {
-        names.push("/faces".to_owned());
-    }
+    let names = match vertices.rsplit_once('/') {
+        Some((group, _)) => vec![format!("{group}/faces"), "faces".to_owned()],
+        None => vec!["faces".to_owned()],
+    };
     for name in names {
-        let name = name.trim_start_matches('/').to_owned();
         if let Ok(dataset) = file.dataset(&name) {
             let faces = read_faces(&dataset, &name, path, file_size)?;
             return Ok(Some((name, faces)));
@@ -501,20 +499,18 @@ fn read_faces(
 ) -> Result<Vec<[i128; 3]>> {
     let location = format!("dataset {name}");
     let shape = dataset.shape();
-    let integer = matches!(dataset.dtype(), Datatype::FixedPoint { .. });
-    if !integer || shape.len() != 2 || shape[1] != 3 {
-        return Err(shape_error(
-            path,
-            &location,
-            format!(
-                "faces must be integers of shape (faces, 3); this dataset is {} of shape {shape:?}",
-                type_name(dataset.dtype())
-            ),
-        ));
-    }
     let size = match dataset.dtype() {
-        Datatype::FixedPoint { size, .. } => u64::from(*size),
-        _ => 8,
+        Datatype::FixedPoint { size, .. } if shape.len() == 2 && shape[1] == 3 => u64::from(*size),
+        other => {
+            return Err(shape_error(
+                path,
+                &location,
+                format!(
+                    "faces must be integers of shape (faces, 3); this dataset is {} of shape {shape:?}",
+                    type_name(other)
+                ),
+            ));
+        }
     };
     check_declared_size(path, name, shape[0].saturating_mul(3), size, file_size)?;
     let values = read_integers(dataset).map_err(|e| hdf5_error(path, &location, e))?;
@@ -529,11 +525,8 @@ fn read_integers(dataset: &Dataset) -> hdf5_reader::error::Result<Vec<i128>> {
     fn all<T: hdf5_reader::H5Type + Into<i128>>(
         dataset: &Dataset,
     ) -> hdf5_reader::error::Result<Vec<i128>> {
-        Ok(dataset
-            .read_array::<T>()?
-            .iter()
-            .map(|v| v.clone().into())
-            .collect())
+        let values = values_of(dataset.read_array::<T>()?);
+        Ok(values.into_iter().map(Into::into).collect())
     }
     let (size, signed) = match dataset.dtype() {
         Datatype::FixedPoint { size, signed, .. } => (*size, *signed),

@@ -392,6 +392,17 @@ fn topology_of(options: &InputOptions) -> Result<Option<(Topology, PathBuf)>> {
     Ok(Some((mesh.topology(), path.clone())))
 }
 
+/// The vertex datasets of `path` when it is a regular file in HDF5 (by its first bytes or
+/// extension, as [`detect`] tells), `None` for any other input: what `deformseg info` lists
+/// and `segment-many` segments one by one when a file holds several sequences.
+pub fn hdf5_vertex_datasets(path: &Path) -> Result<Option<Vec<hdf5::VertexDataset>>> {
+    // Only a regular file is looked into: a FIFO's first bytes would wait for a writer.
+    if !path.is_file() || detect(path)? != Format::Hdf5 {
+        return Ok(None);
+    }
+    hdf5::vertex_datasets(path).map(Some)
+}
+
 /// Refuses an input that is not a regular file (a FIFO, a socket, a device, `/dev/stdin`):
 /// every reader takes its bytes by position, and reading a FIFO's first bytes to tell its
 /// format waited for a writer without end (session 38).
