@@ -216,6 +216,17 @@ pub enum Error {
         #[source]
         source: Option<Box<dyn std::error::Error + Send + Sync>>,
     },
+    /// An Alembic archive is malformed or holds nothing deformseg can read: the location
+    /// names the object or property at fault.
+    #[error("{path}: {location}: {message}")]
+    Alembic {
+        /// The file.
+        path: PathBuf,
+        /// E.g. "/Sheet/Grid .geom/P, sample 3", "the root group".
+        location: String,
+        /// What is wrong.
+        message: String,
+    },
     /// The input's format could not be recognised, or lacks something its format needs.
     #[error("{path}: {message}")]
     Unsupported {

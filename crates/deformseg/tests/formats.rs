@@ -562,16 +562,14 @@ fn formats_that_simulators_write_are_named_with_the_frames_to_write() {
     }
 }
 
-/// Regression: an Alembic cache, an FBX, a USD stage or a BVH (what animation tools write
-/// most) got only "unknown format"; the error now names what the file looks like and the
-/// export that gives a format deformseg reads. Told by first bytes too: an Alembic cache
-/// renamed without its extension is still named.
+/// Regression: an FBX, a USD stage or a BVH (what animation tools write most, with Alembic,
+/// which is read since session 39: tests/alembic_input.rs) got only "unknown format"; the
+/// error now names what the file looks like and the export that gives a format deformseg
+/// reads.
 #[test]
 fn formats_that_animation_tools_write_are_named_with_the_export_to_use() {
     let dir = tempfile::tempdir().unwrap();
     for (name, bytes, said) in [
-        ("cache.abc", &b"Ogawa\xff\x00\x00"[..], "an Alembic cache"),
-        ("cache", &b"Ogawa\xff\x00\x00"[..], "an Alembic cache"),
         ("rig.fbx", &b"Kaydara FBX Binary  \x00"[..], "an FBX file"),
         ("stage.usda", &b"#usda 1.0\n"[..], "a USD stage"),
         (

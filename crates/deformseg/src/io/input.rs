@@ -1,7 +1,7 @@
 //! Opening any input: a folder or list of mesh files (OBJ, PLY, OFF, STL), a point cache (PC2,
-//! MDD), a NumPy array (NPY, NPZ), an HDF5 file, a DeformingThings4D `.anime` or a glTF document
-//! (glTF, GLB), recognised by its first
-//! bytes and, where a format has no signature (MDD, `.gltf` JSON, OBJ), by its extension.
+//! MDD), a NumPy array (NPY, NPZ), an HDF5 file, a DeformingThings4D `.anime`, an Alembic
+//! archive or a glTF document (glTF, GLB), recognised by its first bytes and, where a format
+//! has no signature (MDD, `.gltf` JSON, OBJ), by its extension.
 
 use std::path::{Path, PathBuf};
 
@@ -12,7 +12,7 @@ use crate::io::gltf::{self, Clip, GltfOptions};
 use crate::io::hdf5::{self, Hdf5Options};
 use crate::io::mesh_file::{self, MeshFormat};
 use crate::io::mesh_files::{MeshFiles, check_triangles, check_vertex_count};
-use crate::io::{anime, mdd, npy, npz, pc2};
+use crate::io::{alembic, anime, mdd, npy, npz, pc2};
 use crate::mesh::{Positions, Topology};
 use crate::sequence::FrameSource;
 
@@ -42,6 +42,8 @@ pub enum Format {
     Hdf5,
     /// A DeformingThings4D `.anime` animation.
     Anime,
+    /// An Alembic archive (Ogawa) of polygon meshes.
+    Alembic,
 }
 
 impl Format {
@@ -59,6 +61,7 @@ impl Format {
             Self::Gltf => "gltf",
             Self::Hdf5 => "hdf5",
             Self::Anime => "anime",
+            Self::Alembic => "alembic",
         }
     }
 }
@@ -124,12 +127,12 @@ impl Input {
 
 /// Extensions (lower case) of the files that hold a whole sequence, as [`detect`] reads them;
 /// OBJ, PLY, OFF and STL files hold one frame each.
-const SEQUENCE_FILE_EXTENSIONS: [&str; 10] = [
-    "pc2", "mdd", "npy", "npz", "gltf", "glb", "h5", "hdf5", "hdf", "anime",
+const SEQUENCE_FILE_EXTENSIONS: [&str; 11] = [
+    "pc2", "mdd", "npy", "npz", "gltf", "glb", "h5", "hdf5", "hdf", "anime", "abc",
 ];
 
 /// Whether `path`'s extension (in any case) is that of a file holding a whole sequence
-/// (PC2, MDD, NPY, NPZ, glTF, HDF5, `.anime`), not one frame.
+/// (PC2, MDD, NPY, NPZ, glTF, HDF5, `.anime`, Alembic), not one frame.
 ///
 /// ```
 /// use deformseg::io::input::is_sequence_file;
@@ -181,6 +184,16 @@ pub fn detect(path: &Path) -> Result<Format> {
         Format::Npz
     } else if head.starts_with(b"ply") {
         Format::Ply
+    } else if head.starts_with(alembic::MAGIC) {
+        Format::Alembic
+    } else if head.starts_with(hdf5::MAGIC) && extension == "abc" {
+        return Err(Error::Unsupported {
+            path: path.to_path_buf(),
+            message: "an Alembic archive in its HDF5 layout, which Alembic wrote before 1.5 \
+                      (2013) and deformseg does not read: export it again as Ogawa, the \
+                      default of every tool since"
+                .to_owned(),
+        });
     } else if head.starts_with(hdf5::MAGIC) {
         Format::Hdf5
     } else {
@@ -196,6 +209,7 @@ pub fn detect(path: &Path) -> Result<Format> {
             "stl" => Format::Stl,
             "h5" | "hdf5" | "hdf" => Format::Hdf5,
             "anime" => Format::Anime,
+            "abc" => Format::Alembic,
             _ if crate::io::off::looks_like_off(head) => Format::Off,
             _ if crate::io::stl::looks_like_stl(head) => Format::Stl,
             _ => {
@@ -204,7 +218,7 @@ pub fn detect(path: &Path) -> Result<Format> {
                 return Err(Error::Unsupported {
                     path: path.to_path_buf(),
                     message: format!(
-                        "unknown format: expected a folder of .obj/.ply/.off/.stl frames, or a .pc2, .mdd, .npy, .npz, .h5, .anime, .gltf or .glb file{known}"
+                        "unknown format: expected a folder of .obj/.ply/.off/.stl frames, or a .pc2, .mdd, .npy, .npz, .h5, .anime, .abc, .gltf or .glb file{known}"
                     ),
                 });
             }
@@ -222,8 +236,6 @@ fn unread_format(extension: &str, head: &[u8]) -> Option<String> {
         return Some(advice.to_owned());
     }
     let name = match extension {
-        _ if head.starts_with(b"Ogawa") => "an Alembic cache",
-        "abc" => "an Alembic cache",
         _ if head.starts_with(b"Kaydara FBX") => "an FBX file",
         "fbx" => "an FBX file",
         _ if head.starts_with(b"PXR-USDC") || head.starts_with(b"#usda") => "a USD stage",
@@ -484,6 +496,11 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
             input(Box::new(sequence), None, double, notices)
         }
         Format::Anime => input(Box::new(anime::open(path)?), None, false, Vec::new()),
+        Format::Alembic => {
+            let cache = alembic::open(path)?;
+            let (rate, notices) = (cache.frame_rate(), cache.notices().to_vec());
+            input(Box::new(cache), rate, false, notices)
+        }
         Format::Gltf => {
             let sequence = gltf::open(path, &options.gltf)?;
             let (clips, notices) = (sequence.clips().to_vec(), sequence.notices().to_vec());

@@ -3,6 +3,7 @@
 //! Each format has its own module with `read(impl Read)` doing the work and `open(path)`
 //! wrapping it; [`input::open`] picks the reader for any input by extension or content.
 
+pub mod alembic;
 pub mod anime;
 pub mod byte_source;
 pub mod decimal;

@@ -1,0 +1,253 @@
+//! Alembic (`.abc`), the cache format of film and game pipelines: Blender, Maya, Houdini,
+//! Cinema 4D and Marvelous Designer write their baked animation and simulations as Alembic.
+//!
+//! Only Ogawa archives are read (what Alembic has written since 1.5, in 2013); the older
+//! HDF5 layout is refused by name. The layers, one module each: [`ogawa`], the container;
+//! [`archive`], Alembic's objects, properties and samples on it; [`scene`], the polygon
+//! meshes and the transforms above them; [`transform`], the transforms' matrices.
+//!
+//! Every polygon mesh (and subdivision surface, by its cage) is read and joined with the
+//! others in the archive's order, in world space: each point times its object's transforms
+//! up the hierarchy, at the same sample. A frame is a time sample. Every animated property
+//! (points or transforms) must have the same samples at the same times; a mesh or transform
+//! with one sample holds still. Frame k is one positioned read per mesh, so an archive of any
+//! length is never held in memory. Coordinates are as stored (Alembic is Y-up; Blender's
+//! exporter turns its Z-up scene so), float32 widened or float64.
+//!
+//! Hand-written: the crate of that name is a placeholder and the Alembic library is C++
+//! with Imath and HDF5 behind it; Ogawa is a small format, documented by its authors, and
+//! the layer above it is read here as Alembic 1.8 writes it.
+
+pub mod archive;
+pub mod ogawa;
+pub mod scene;
+pub mod transform;
+
+use std::borrow::Cow;
+use std::path::{Path, PathBuf};
+
+use crate::error::{Error, Result};
+use crate::io::byte_source::{ByteSource, FileBytes, collect};
+use crate::mesh::Topology;
+use crate::sequence::FrameSource;
+use archive::{Archive, Property, TimeSampling};
+use ogawa::Container;
+use scene::Scene;
+use transform::Matrix;
+
+pub use ogawa::MAGIC;
+
+/// An Alembic archive's meshes: a [`FrameSource`] reading each frame's points when asked.
+pub struct Cache<B> {
+    archive: Archive<B>,
+    scene: Scene,
+    path: PathBuf,
+    frames: usize,
+    frame_rate: Option<f64>,
+    topology: Topology,
+    notices: Vec<String>,
+    /// Each mesh's world matrix, where no transform above it moves (read once, not a frame).
+    fixed_matrices: Vec<Option<Matrix>>,
+}
+
+impl<B> std::fmt::Debug for Cache<B> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Cache")
+            .field("path", &self.path)
+            .field("frames", &self.frames)
+            .field("vertices", &self.topology.vertex_count)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Reads an Alembic archive from any reader (collected into memory).
+pub fn read(reader: impl std::io::Read) -> Result<Cache<Vec<u8>>> {
+    let path = Path::new("<alembic>");
+    parse(collect(reader, path)?, path)
+}
+
+/// Opens an Alembic archive; frames are read from the file when asked for.
+pub fn open(path: &Path) -> Result<Cache<FileBytes>> {
+    parse(FileBytes::open(path)?, path)
+}
+
+/// Reads the objects, faces and sampling of the archive in `bytes` (the file `path`).
+pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
+    let archive = Archive::new(Container::open(bytes, path)?)?;
+    let scene = scene::read_scene(&archive)?;
+    if scene.meshes.is_empty() {
+        return Err(scene::no_mesh_error(path, &scene));
+    }
+    let (frames, sampling) = sampling(&archive, &scene)?;
+    let topology = Topology {
+        vertex_count: scene.meshes.iter().map(|mesh| mesh.vertices).sum(),
+        triangles: scene.triangles.clone(),
+    };
+    let mut notices = Vec::new();
+    if scene.meshes.len() > 1 {
+        let names: Vec<&str> = scene.meshes.iter().map(|m| m.path.as_str()).collect();
+        notices.push(format!(
+            "{} meshes joined, in the archive's order: {}",
+            names.len(),
+            names.join(", ")
+        ));
+    }
+    if scene.degenerate_polygons > 0 {
+        notices.push(format!(
+            "{} polygons of fewer than three corners have no triangle and were left out",
+            scene.degenerate_polygons
+        ));
+    }
+    let fixed_matrices = (0..scene.meshes.len())
+        .map(|mesh| {
+            let still = !scene.moves(mesh);
+            still
+                .then(|| scene.world_matrix(&archive, mesh, 0))
+                .transpose()
+        })
+        .collect::<Result<_>>()?;
+    Ok(Cache {
+        fixed_matrices,
+        frame_rate: sampling.and_then(|s| s.rate()),
+        archive,
+        scene,
+        path: path.to_path_buf(),
+        frames,
+        topology,
+        notices,
+    })
+}
+
+/// Every property a frame reads: the meshes' points and their transforms' numbers and flags.
+fn frame_properties(scene: &Scene) -> impl Iterator<Item = &Property> {
+    let points = scene.meshes.iter().map(|mesh| &mesh.points);
+    let transforms = scene
+        .transforms
+        .iter()
+        .flat_map(|t| t.values.iter().chain(t.inherits.iter()));
+    points.chain(transforms)
+}
+
+/// The frame count and the animated properties' time sampling: every animated property must
+/// have the same number of samples at the same times.
+fn sampling<B: ByteSource>(
+    archive: &Archive<B>,
+    scene: &Scene,
+) -> Result<(usize, Option<TimeSampling>)> {
+    let mut animated = frame_properties(scene).filter(|p| p.header.is_animated());
+    let Some(first) = animated.next() else {
+        // Nothing moves: as many frames as the longest property says it has.
+        let frames = frame_properties(scene).map(|p| p.header.samples).max();
+        return Ok((frames.unwrap_or(1).max(1) as usize, None));
+    };
+    let times = |p: &Property| archive.time_samplings[p.header.time_sampling as usize].clone();
+    let reference = times(first);
+    for other in animated {
+        if other.header.samples != first.header.samples || times(other) != reference {
+            return Err(Error::Alembic {
+                path: archive.container.path().to_path_buf(),
+                location: other.location.clone(),
+                message: format!(
+                    "has {} samples{}, but {} has {}{}: deformseg reads archives whose \
+                     animated meshes and transforms are sampled at the same times (export \
+                     them together, at one frame rate)",
+                    other.header.samples,
+                    describe_rate(&times(other)),
+                    first.location,
+                    first.header.samples,
+                    describe_rate(&reference)
+                ),
+            });
+        }
+    }
+    Ok((first.header.samples.max(1) as usize, Some(reference)))
+}
+
+fn describe_rate(sampling: &TimeSampling) -> String {
+    sampling
+        .rate()
+        .map_or_else(String::new, |rate| format!(" at {rate} per second"))
+}
+
+impl<B: ByteSource> Cache<B> {
+    /// Samples per second, where the archive samples uniformly.
+    pub fn frame_rate(&self) -> Option<f64> {
+        self.frame_rate
+    }
+
+    /// Things the user should know about how the archive was read.
+    pub fn notices(&self) -> &[String] {
+        &self.notices
+    }
+
+    /// Mesh `mesh`'s points at sample `index`, in world space, appended to `positions`.
+    fn append_points(&self, mesh: usize, index: u32, positions: &mut Vec<[f64; 3]>) -> Result<()> {
+        let entry = &self.scene.meshes[mesh];
+        let points = &entry.points;
+        let (offset, length) = self.archive.sample_span(points, index)?;
+        let width = points.header.pod_bytes().expect("a float type") as usize;
+        if length != (entry.vertices * 3 * width) as u64 {
+            return Err(self.archive.container.error(
+                &format!("{}, sample {index}", points.location),
+                format!(
+                    "holds {} points; sample 0 holds {}: deformseg needs one vertex count for \
+                     every frame",
+                    length / (3 * width as u64),
+                    entry.vertices
+                ),
+            ));
+        }
+        let bytes = self.archive.container.read(offset, length)?;
+        let matrix = match self.fixed_matrices[mesh] {
+            Some(matrix) => matrix,
+            None => self.scene.world_matrix(&self.archive, mesh, index)?,
+        };
+        let identity = matrix == transform::IDENTITY;
+        let first = positions.len();
+        for (vertex, point) in bytes.chunks_exact(3 * width).enumerate() {
+            let coordinate = |i: usize| {
+                let b = &point[i * width..(i + 1) * width];
+                if width == 4 {
+                    f64::from(f32::from_le_bytes(b.try_into().expect("4 bytes")))
+                } else {
+                    f64::from_le_bytes(b.try_into().expect("8 bytes"))
+                }
+            };
+            let point = [coordinate(0), coordinate(1), coordinate(2)];
+            let position = if identity {
+                point
+            } else {
+                transform::apply(point, &matrix)
+            };
+            if position.iter().any(|c| !c.is_finite()) {
+                return Err(Error::NonFiniteSample {
+                    path: self.path.clone(),
+                    offset: offset + (vertex * 3 * width) as u64,
+                    frame: index as usize,
+                    vertex: first + vertex,
+                });
+            }
+            positions.push(position);
+        }
+        Ok(())
+    }
+}
+
+impl<B: ByteSource> FrameSource for Cache<B> {
+    fn frame_count(&self) -> usize {
+        self.frames
+    }
+
+    fn topology(&self) -> &Topology {
+        &self.topology
+    }
+
+    fn frame(&self, index: usize) -> Result<Cow<'_, [[f64; 3]]>> {
+        let mut positions = Vec::with_capacity(self.topology.vertex_count);
+        let sample = u32::try_from(index).expect("fewer than 2³² samples");
+        for mesh in 0..self.scene.meshes.len() {
+            self.append_points(mesh, sample, &mut positions)?;
+        }
+        Ok(Cow::Owned(positions))
+    }
+}

@@ -1,0 +1,481 @@
+//! The objects of an archive that deformseg reads: polygon meshes (`AbcGeom_PolyMesh_v1`,
+//! and subdivision surfaces, `AbcGeom_SubD_v1`, by their cage) and the transforms
+//! (`AbcGeom_Xform_v3`) above them. Cameras, curves, points and the rest are passed over.
+//!
+//! Objects are visited depth-first in the order the archive stores them, and the meshes are
+//! joined in that order. A mesh's faces are read once: Alembic stores each polygon's corners
+//! clockwise (Blender, Maya and Houdini reverse them as they write and read), so they are
+//! reversed back to counter-clockwise, then fanned into triangles from the first corner.
+
+use std::collections::HashSet;
+
+use crate::error::{Error, Result};
+use crate::io::alembic::archive::{Archive, Compound, Kind, Property};
+use crate::io::alembic::ogawa::Child;
+use crate::io::alembic::transform::{self, Matrix, Operation};
+use crate::io::byte_source::ByteSource;
+
+/// Float32 and float64, the value types a mesh's points may have.
+const FLOAT32: u8 = 10;
+const FLOAT64: u8 = 11;
+
+/// A polygon mesh of the archive.
+#[derive(Debug)]
+pub struct Mesh {
+    /// Its object's path.
+    pub path: String,
+    /// Its points (`P`): V × 3 float32 or float64 a sample, in its object's space.
+    pub points: Property,
+    /// V.
+    pub vertices: usize,
+    /// The nearest transform above it, an index into [`Scene::transforms`].
+    pub transform: Option<usize>,
+}
+
+/// A transform of the archive.
+#[derive(Debug)]
+pub struct Transform {
+    /// Its operations, constant over time.
+    pub operations: Vec<Operation>,
+    /// Their numbers (`.vals`, float64), a sample each; none is the identity.
+    pub values: Option<Property>,
+    /// Whether it composes with its parent (`.inherits`); none is always.
+    pub inherits: Option<Property>,
+    /// The nearest transform above it.
+    pub parent: Option<usize>,
+}
+
+/// The meshes and transforms of an archive, and the joined meshes' triangles.
+#[derive(Debug, Default)]
+pub struct Scene {
+    /// The meshes, in the archive's order.
+    pub meshes: Vec<Mesh>,
+    /// The transforms above them.
+    pub transforms: Vec<Transform>,
+    /// Every mesh's triangles, numbered in the joined vertices.
+    pub triangles: Vec<[u32; 3]>,
+    /// Polygons of fewer than three corners, which have no triangle.
+    pub degenerate_polygons: usize,
+    /// Every object's path and schema, for a message when no mesh is found.
+    pub objects: Vec<(String, String)>,
+}
+
+/// One object to visit: where it is, its path and schema, and the transform above it.
+struct Visit {
+    child: Child,
+    path: String,
+    schema: String,
+    transform: Option<usize>,
+}
+
+/// Reads the meshes and transforms of `archive`.
+pub fn read_scene<B: ByteSource>(archive: &Archive<B>) -> Result<Scene> {
+    let mut scene = Scene::default();
+    let top = archive.top()?;
+    let mut pending: Vec<Visit> = children_to_visit(&top.children, None);
+    // An object group met twice is a cycle or a shared subtree, which writers never make:
+    // refusing it keeps a hostile file from looping or multiplying its objects.
+    let mut seen = HashSet::new();
+    while let Some(visit) = pending.pop() {
+        let offset = match visit.child {
+            Child::Group(offset) | Child::Data(offset) => offset,
+        };
+        if offset != 0 && !seen.insert(offset) {
+            return Err(archive.container.error(
+                &visit.path,
+                "is stored where another object is (a cycle in the hierarchy): the archive \
+                 is corrupt"
+                    .into(),
+            ));
+        }
+        let object = archive.object(visit.child, visit.path, visit.schema)?;
+        scene
+            .objects
+            .push((object.path.clone(), object.schema.clone()));
+        let mut transform = visit.transform;
+        match object.schema.as_str() {
+            "AbcGeom_Xform_v3" => {
+                let properties = archive.compound(object.properties, &object.path)?;
+                scene.transforms.push(read_transform(
+                    archive,
+                    &properties,
+                    &object.path,
+                    transform,
+                )?);
+                transform = Some(scene.transforms.len() - 1);
+            }
+            "AbcGeom_PolyMesh_v1" | "AbcGeom_SubD_v1" => {
+                let properties = archive.compound(object.properties, &object.path)?;
+                add_mesh(archive, &mut scene, &properties, &object.path, transform)?;
+            }
+            _ => {}
+        }
+        pending.extend(children_to_visit(&object.children, transform));
+    }
+    Ok(scene)
+}
+
+/// `children` as visits, last first, so that popping visits them in stored order.
+fn children_to_visit(children: &[(String, String, Child)], transform: Option<usize>) -> Vec<Visit> {
+    children
+        .iter()
+        .rev()
+        .map(|(path, schema, child)| Visit {
+            child: *child,
+            path: path.clone(),
+            schema: schema.clone(),
+            transform,
+        })
+        .collect()
+}
+
+/// The compound `name` inside `properties` (the object's schema's own, `.geom` or `.xform`).
+fn schema_compound<B: ByteSource>(
+    archive: &Archive<B>,
+    properties: &Compound,
+    name: &str,
+    path: &str,
+) -> Result<Compound> {
+    match properties.get(name) {
+        Some((header, child)) if header.kind == Kind::Compound => {
+            archive.compound(child, &format!("{path} {name}"))
+        }
+        _ => Err(archive.container.error(
+            path,
+            format!("has no `{name}` compound, which its schema needs"),
+        )),
+    }
+}
+
+/// The property `name` of `compound`, with its samples listed, if it is there.
+fn optional_property<B: ByteSource>(
+    archive: &Archive<B>,
+    compound: &Compound,
+    name: &str,
+    location: &str,
+) -> Result<Option<Property>> {
+    match compound.get(name) {
+        Some((header, child)) if header.kind != Kind::Compound => archive
+            .property(header, child, format!("{location}/{name}"))
+            .map(Some),
+        _ => Ok(None),
+    }
+}
+
+fn read_transform<B: ByteSource>(
+    archive: &Archive<B>,
+    properties: &Compound,
+    path: &str,
+    parent: Option<usize>,
+) -> Result<Transform> {
+    let compound = schema_compound(archive, properties, ".xform", path)?;
+    let location = format!("{path} .xform");
+    let operations = match optional_property(archive, &compound, ".ops", &location)? {
+        None => Vec::new(),
+        Some(ops) => {
+            if ops.header.is_animated() {
+                return Err(archive.container.error(
+                    &ops.location,
+                    "its operations change over time; deformseg reads transforms whose \
+                     operations stay the same"
+                        .into(),
+                ));
+            }
+            let codes = archive.sample(&ops, 0)?;
+            codes
+                .iter()
+                .map(|&code| {
+                    Operation::from_code(code).ok_or_else(|| {
+                        archive
+                            .container
+                            .error(&ops.location, format!("unknown operation code {code:#04x}"))
+                    })
+                })
+                .collect::<Result<Vec<_>>>()?
+        }
+    };
+    let values = optional_property(archive, &compound, ".vals", &location)?;
+    if let Some(values) = &values {
+        let expected: usize = operations.iter().map(|op| op.value_count()).sum();
+        if values.header.pod != FLOAT64 {
+            return Err(archive.container.error(
+                &values.location,
+                format!(
+                    "holds numbers of type {}; transforms are float64",
+                    values.header.pod
+                ),
+            ));
+        }
+        let (_, length) = archive.sample_span(values, 0)?;
+        if length != expected as u64 * 8 {
+            return Err(archive.container.error(
+                &values.location,
+                format!(
+                    "holds {} numbers, but its {} operations take {expected}",
+                    length / 8,
+                    operations.len()
+                ),
+            ));
+        }
+    }
+    Ok(Transform {
+        operations,
+        values,
+        inherits: optional_property(archive, &compound, ".inherits", &location)?,
+        parent,
+    })
+}
+
+/// Reads the mesh of `properties` and appends it, with its triangles, to `scene`.
+fn add_mesh<B: ByteSource>(
+    archive: &Archive<B>,
+    scene: &mut Scene,
+    properties: &Compound,
+    path: &str,
+    transform: Option<usize>,
+) -> Result<()> {
+    let geometry = schema_compound(archive, properties, ".geom", path)?;
+    let location = format!("{path} .geom");
+    let required = |name: &str| -> Result<Property> {
+        optional_property(archive, &geometry, name, &location)?.ok_or_else(|| {
+            archive
+                .container
+                .error(path, format!("its mesh has no `{name}` property"))
+        })
+    };
+    let points = required("P")?;
+    let vertices = point_count(archive, &points)?;
+    let counts = constant_integers(archive, &required(".faceCounts")?)?;
+    let indices = required(".faceIndices")?;
+    let corners = constant_integers(archive, &indices)?;
+    let first = scene.meshes.iter().map(|mesh| mesh.vertices).sum::<usize>();
+    let fan = Fan {
+        counts: &counts,
+        corners: &corners,
+        vertices,
+        first,
+    };
+    scene.degenerate_polygons += fan
+        .triangulate(&mut scene.triangles)
+        .map_err(|message| archive.container.error(&indices.location, message))?;
+    scene.meshes.push(Mesh {
+        path: path.to_owned(),
+        points,
+        vertices,
+        transform,
+    });
+    Ok(())
+}
+
+/// The number of points of `points`' first sample, checked to be float32 or float64 × 3.
+fn point_count<B: ByteSource>(archive: &Archive<B>, points: &Property) -> Result<usize> {
+    let header = &points.header;
+    if !matches!(header.pod, FLOAT32 | FLOAT64) || header.extent != 3 || header.kind != Kind::Array
+    {
+        return Err(archive.container.error(
+            &points.location,
+            format!(
+                "holds {} values of type {} and extent {}; points are arrays of 3 float32 or \
+                 float64",
+                if header.kind == Kind::Array {
+                    "array"
+                } else {
+                    "scalar"
+                },
+                header.pod,
+                header.extent
+            ),
+        ));
+    }
+    let (_, length) = archive.sample_span(points, 0)?;
+    let point_bytes = 3 * header.pod_bytes().expect("a float type");
+    if length % point_bytes != 0 {
+        return Err(archive.container.error(
+            &format!("{}, sample 0", points.location),
+            format!("holds {length} bytes, not a whole number of points"),
+        ));
+    }
+    Ok((length / point_bytes) as usize)
+}
+
+/// The int32 values of `property`, which must be the same in every sample: the faces of a
+/// mesh whose connectivity does not change.
+fn constant_integers<B: ByteSource>(archive: &Archive<B>, property: &Property) -> Result<Vec<i32>> {
+    if !matches!(property.header.pod, 5 | 6) || property.header.kind != Kind::Array {
+        return Err(archive.container.error(
+            &property.location,
+            format!(
+                "holds values of type {}; faces are arrays of int32",
+                property.header.pod
+            ),
+        ));
+    }
+    let first = archive.sample(property, 0)?;
+    for sample in 1..property.header.samples {
+        let stored = property.header.stored_index(sample);
+        if stored != property.header.stored_index(sample - 1)
+            && archive.sample(property, sample)? != first
+        {
+            return Err(archive.container.error(
+                &property.location,
+                format!(
+                    "changes at sample {sample}: deformseg needs one connectivity for every \
+                     frame (a remeshing or fluid simulation changes it)"
+                ),
+            ));
+        }
+    }
+    Ok(first
+        .chunks_exact(4)
+        .map(|b| i32::from_le_bytes(b.try_into().expect("4 bytes")))
+        .collect())
+}
+
+/// A mesh's polygons, to be fanned into triangles.
+struct Fan<'a> {
+    /// Corners a polygon.
+    counts: &'a [i32],
+    /// Every polygon's corners, clockwise, one after another.
+    corners: &'a [i32],
+    /// The mesh's vertex count.
+    vertices: usize,
+    /// Its first vertex's number among the joined meshes.
+    first: usize,
+}
+
+impl Fan<'_> {
+    /// Appends the triangles to `triangles`; the number of polygons with fewer than three
+    /// corners, or what is wrong.
+    fn triangulate(&self, triangles: &mut Vec<[u32; 3]>) -> std::result::Result<usize, String> {
+        let mut start = 0usize;
+        let mut degenerate = 0;
+        for (polygon, &count) in self.counts.iter().enumerate() {
+            let count = usize::try_from(count)
+                .map_err(|_| format!("polygon {polygon} has {count} corners"))?;
+            let Some(corners) = self.corners.get(start..start + count) else {
+                return Err(format!(
+                    "holds {} corners, but the face counts need more at polygon {polygon}",
+                    self.corners.len()
+                ));
+            };
+            let mut numbers = Vec::with_capacity(count);
+            for (offset, &corner) in corners.iter().enumerate().rev() {
+                match usize::try_from(corner) {
+                    Ok(vertex) if vertex < self.vertices => {
+                        numbers.push((self.first + vertex) as u32);
+                    }
+                    _ => {
+                        return Err(format!(
+                            "entry {}: polygon {polygon} refers to vertex {corner}, but the mesh \
+                             has {} vertices",
+                            start + offset,
+                            self.vertices
+                        ));
+                    }
+                }
+            }
+            if count < 3 {
+                degenerate += 1;
+            }
+            for i in 1..count.saturating_sub(1) {
+                triangles.push([numbers[0], numbers[i], numbers[i + 1]]);
+            }
+            start += count;
+        }
+        if start != self.corners.len() {
+            return Err(format!(
+                "holds {} corners, but the face counts add up to {start}",
+                self.corners.len()
+            ));
+        }
+        Ok(degenerate)
+    }
+}
+
+impl Scene {
+    /// Whether any transform above mesh `mesh` changes over time.
+    pub fn moves(&self, mesh: usize) -> bool {
+        let mut next = self.meshes[mesh].transform;
+        while let Some(at) = next {
+            let node = &self.transforms[at];
+            let animated =
+                |p: &Option<Property>| p.as_ref().is_some_and(|p| p.header.is_animated());
+            if animated(&node.values) || animated(&node.inherits) {
+                return true;
+            }
+            next = node.parent;
+        }
+        false
+    }
+
+    /// The matrix that takes mesh `mesh`'s points to world space at sample `index`.
+    pub fn world_matrix<B: ByteSource>(
+        &self,
+        archive: &Archive<B>,
+        mesh: usize,
+        index: u32,
+    ) -> Result<Matrix> {
+        let mut matrix = transform::IDENTITY;
+        let mut next = self.meshes[mesh].transform;
+        while let Some(at) = next {
+            let node = &self.transforms[at];
+            if let Some(values) = &node.values {
+                let numbers: Vec<f64> = archive
+                    .sample(values, index)?
+                    .chunks_exact(8)
+                    .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")))
+                    .collect();
+                let expected: usize = node.operations.iter().map(|op| op.value_count()).sum();
+                if numbers.len() != expected {
+                    return Err(archive.container.error(
+                        &format!("{}, sample {index}", values.location),
+                        format!("holds {} numbers; sample 0 holds {expected}", numbers.len()),
+                    ));
+                }
+                let local = transform::local_matrix(&node.operations, &numbers);
+                matrix = transform::multiply(&matrix, &local);
+            }
+            let inherits = match &node.inherits {
+                Some(flag) => archive.sample(flag, index)?.first().is_none_or(|&b| b != 0),
+                None => true,
+            };
+            next = if inherits { node.parent } else { None };
+        }
+        Ok(matrix)
+    }
+}
+
+/// An error for a scene with no mesh: what its objects are.
+pub fn no_mesh_error(path: &std::path::Path, scene: &Scene) -> Error {
+    let listed: Vec<String> = scene
+        .objects
+        .iter()
+        .take(10)
+        .map(|(path, schema)| {
+            let schema = if schema.is_empty() {
+                "no schema"
+            } else {
+                schema
+            };
+            format!("{path} ({schema})")
+        })
+        .collect();
+    let more = scene.objects.len().saturating_sub(listed.len());
+    Error::Alembic {
+        path: path.to_path_buf(),
+        location: "the archive".to_owned(),
+        message: format!(
+            "holds no polygon mesh (AbcGeom_PolyMesh_v1 or AbcGeom_SubD_v1); its objects: {}{}",
+            if listed.is_empty() {
+                "none".to_owned()
+            } else {
+                listed.join(", ")
+            },
+            if more > 0 {
+                format!(" and {more} more")
+            } else {
+                String::new()
+            }
+        ),
+    }
+}

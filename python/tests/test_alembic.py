@@ -1,0 +1,127 @@
+"""Alembic as Blender writes it (issue 10's "at home where its users work"): a skinned,
+shape-keyed column under a moving parent, exported by Blender (the `bpy` module, headless),
+reads through `deformseg.read` as Blender evaluates every frame, and the CLI segments the
+file as the package segments the arrays read from it."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import deformseg
+
+bpy = pytest.importorskip("bpy", reason="bpy (Blender as a Python module, PyPI) is not installed")
+
+pytestmark = pytest.mark.filterwarnings("ignore::deformseg.Notice")
+
+ROOT = Path(__file__).resolve().parents[2]
+FRAMES = range(1, 61)
+
+
+def cli() -> str:
+    binary = os.environ.get("DEFORMSEG_CLI", str(ROOT / "target" / "release" / "deformseg"))
+    if not Path(binary).exists():
+        pytest.skip(f"the deformseg binary is not built at {binary}")
+    return binary
+
+
+def skinned_column():
+    """A column of quads on a two-bone armature: still, then bending at its middle joint
+    (frames 20–40), then swelling by a shape key (40–60), while its parent empty rises."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.context.preferences.edit.keyframe_new_interpolation_type = "LINEAR"
+    scene = bpy.context.scene
+    scene.render.fps = 30
+    scene.frame_start, scene.frame_end = FRAMES[0], FRAMES[-1]
+    bpy.ops.mesh.primitive_cylinder_add(vertices=8, depth=2.0, location=(0, 0, 1))
+    column = bpy.context.active_object
+    bpy.ops.object.transform_apply(location=True)
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.loopcut_slide(MESH_OT_loopcut={"number_cuts": 5, "edge_index": 2})
+    bpy.ops.object.mode_set(mode="OBJECT")
+    armature_data = bpy.data.armatures.new("Rig")
+    rig = bpy.data.objects.new("Rig", armature_data)
+    scene.collection.objects.link(rig)
+    bpy.context.view_layer.objects.active = rig
+    bpy.ops.object.mode_set(mode="EDIT")
+    lower = armature_data.edit_bones.new("lower")
+    lower.head, lower.tail = (0, 0, 0), (0, 0, 1)
+    upper = armature_data.edit_bones.new("upper")
+    upper.head, upper.tail, upper.parent = (0, 0, 1), (0, 0, 2), lower
+    bpy.ops.object.mode_set(mode="OBJECT")
+    for name in ("lower", "upper"):
+        group = column.vertex_groups.new(name=name)
+        for vertex in column.data.vertices:
+            weight = min(max(vertex.co.z - 0.5, 0.0), 1.0)
+            group.add([vertex.index], weight if name == "upper" else 1.0 - weight, "REPLACE")
+    modifier = column.modifiers.new("Armature", "ARMATURE")
+    modifier.object = rig
+    bone = rig.pose.bones["upper"]
+    bone.rotation_mode = "XYZ"
+    for frame, angle in ((20, 0.0), (40, 1.0)):
+        bone.rotation_euler = (angle, 0.0, 0.0)
+        bone.keyframe_insert("rotation_euler", frame=frame)
+    column.shape_key_add(name="Basis")
+    swell = column.shape_key_add(name="Swell")
+    for point in swell.data:
+        point.co.x *= 1.5
+        point.co.y *= 1.5
+    for frame, value in ((40, 0.0), (60, 1.0)):
+        swell.value = value
+        swell.keyframe_insert("value", frame=frame)
+    carrier = bpy.data.objects.new("Carrier", None)
+    scene.collection.objects.link(carrier)
+    column.parent = carrier
+    rig.parent = carrier
+    for frame, height in ((1, 0.0), (60, 3.0)):
+        carrier.location = (0.5, -1.0, height)
+        carrier.keyframe_insert("location", frame=frame)
+    return column
+
+
+def evaluated(column) -> tuple[np.ndarray, np.ndarray]:
+    """Every frame's world positions, in Alembic's Y-up, and the polygons fanned from their
+    first corner (counter-clockwise, as Blender stores them)."""
+    frames = []
+    for frame in FRAMES:
+        bpy.context.scene.frame_set(frame)
+        graph = bpy.context.evaluated_depsgraph_get()
+        evaluated_column = column.evaluated_get(graph)
+        mesh = evaluated_column.to_mesh()
+        world = evaluated_column.matrix_world
+        frames.append([(p.x, p.z, -p.y) for p in (world @ v.co for v in mesh.vertices)])
+        evaluated_column.to_mesh_clear()
+    faces = [
+        (polygon.vertices[0], polygon.vertices[k], polygon.vertices[k + 1])
+        for polygon in column.data.polygons
+        for k in range(1, len(polygon.vertices) - 1)
+    ]
+    return np.array(frames), np.array(faces)
+
+
+def test_a_skinned_column_blender_exports_as_alembic_reads_as_blender_evaluates_it(tmp_path: Path) -> None:
+    column = skinned_column()
+    path = tmp_path / "column.abc"
+    bpy.ops.wm.alembic_export(
+        filepath=str(path), start=FRAMES[0], end=FRAMES[-1], uvs=False, normals=False
+    )
+    expected_vertices, expected_faces = evaluated(column)
+    vertices, faces, info = deformseg.read(path)
+    assert info["format"] == "alembic"
+    assert info["frame_rate"] == pytest.approx(30.0)
+    np.testing.assert_array_equal(faces, expected_faces)
+    np.testing.assert_allclose(vertices, expected_vertices, atol=1e-5)
+    # The column bends and swells: its frames are not one rigid motion of the first.
+    assert np.abs(vertices[59] - vertices[0] - (vertices[59] - vertices[0]).mean(axis=0)).max() > 0.5
+    printed = subprocess.run(
+        [cli(), "segment", str(path), "--json", "--method", "auto"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    assert json.loads(printed)["boundaries"] == deformseg.segment(vertices, faces, method="auto").boundaries
