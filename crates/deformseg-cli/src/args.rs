@@ -31,7 +31,7 @@ pub struct Cli {
 pub enum Command {
     /// Split a deforming mesh into segments: a folder of OBJ, PLY, OFF or STL frames, a list of
     /// such files, a PC2 or MDD point cache, a .npy or .npz array, an HDF5 file (DFAUST's
-    /// registrations), a DeformingThings4D .anime, or a glTF/GLB animation.
+    /// registrations), a DeformingThings4D .anime, an Alembic .abc, or a glTF/GLB animation.
     Segment(SegmentArgs),
     /// Describe an input: format, frames, vertices, triangles, degenerate triangles, frame
     /// rate, duration, bounding box and clips.
@@ -57,7 +57,7 @@ pub enum Command {
 #[derive(Debug, clap::Args)]
 pub struct SegmentManyArgs {
     /// Sequences: a folder of sequences (its subfolders of frames and its .pc2, .mdd, .npy,
-    /// .npz, .h5, .hdf5, .anime, .gltf and .glb files, in natural order, other subfolders searched the
+    /// .npz, .h5, .hdf5, .anime, .abc, .gltf and .glb files, in natural order, other subfolders searched the
     /// same way; a folder that holds OBJ, PLY, OFF or STL frames itself is one sequence), one
     /// sequence file, or a list file (.txt or .list: one path per line, relative to the list's
     /// folder; blank lines and lines starting with # are skipped). An HDF5 file of several
