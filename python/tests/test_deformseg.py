@@ -214,6 +214,40 @@ def test_a_deformingthings4d_anime_written_by_numpy_reads_as_its_loader_reads_it
     assert json.loads(printed)["boundaries"] == deformseg.segment(read_vertices, read_faces).boundaries
 
 
+def test_npz_archives_saved_by_research_code_read_as_their_arrays(tmp_path: Path) -> None:
+    # Other names than vertices/faces, unnamed arrays, and vertices alone with --topology.
+    vertices, faces, _ = bending_strip()
+    np.savez(tmp_path / "named.npz", betas=np.zeros(10), verts=vertices, f=faces)
+    np.savez_compressed(tmp_path / "unnamed.npz", vertices.astype(np.float32), faces)
+    np.savez(tmp_path / "alone.npz", verts=vertices)
+    write_obj_folder(tmp_path / "rest", vertices[:1], faces)
+    rest = tmp_path / "rest" / "frame-0000.obj"
+    expected = deformseg.segment(vertices, faces, method="auto").boundaries
+    for name, options, members in [
+        ("named.npz", {}, "verts.npy, the faces from f.npy"),
+        ("unnamed.npz", {}, "arr_0.npy, the faces from arr_1.npy"),
+        ("alone.npz", {"topology": rest}, "verts.npy, no face array"),
+    ]:
+        with pytest.warns(deformseg.Notice, match=f"the vertices were read from {members}"):
+            read_vertices, read_faces, info = deformseg.read(tmp_path / name, **options)
+        np.testing.assert_allclose(read_vertices, vertices, rtol=1e-6)
+        np.testing.assert_array_equal(read_faces, faces)
+        assert info["format"] == "npz"
+        flags = ["--topology", str(rest)] if options else []
+        printed = subprocess.run(
+            [cli(), "segment", str(tmp_path / name), "--json", "--method", "auto", *flags],
+            check=True,
+            capture_output=True,
+            text=True,
+        ).stdout
+        assert json.loads(printed)["boundaries"] == expected
+    refused = subprocess.run(
+        [cli(), "segment", str(tmp_path / "alone.npz")], capture_output=True, text=True
+    )
+    assert refused.returncode == 1
+    assert "alone.npz: this npz file holds positions only: give --topology MESH" in refused.stderr
+
+
 def test_quad_faces_are_fanned_into_the_triangles_an_obj_of_quads_gives(tmp_path: Path) -> None:
     # Regression: (F, 4) faces were refused ("must have shape (F, 3)"), though the CLI reads
     # the same quads from an OBJ, PLY or OFF.

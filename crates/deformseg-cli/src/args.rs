@@ -99,9 +99,9 @@ pub struct InputArgs {
 /// How to read inputs whose format needs more than the file.
 #[derive(Debug, Clone, clap::Args)]
 pub struct ReadingArgs {
-    /// For a PC2, MDD, .npy or HDF5 input: a mesh (OBJ, PLY or OFF) whose triangles the
-    /// frames share; its vertex count must equal the point count. (An HDF5 file's own `faces`
-    /// are used when this is not given.)
+    /// For a PC2, MDD, .npy, .npz or HDF5 input: a mesh (OBJ, PLY or OFF) whose triangles the
+    /// frames share; its vertex count must equal the point count. (An .npz or HDF5 file's own
+    /// faces are used when this is not given.)
     #[arg(long, value_name = "MESH")]
     pub topology: Option<PathBuf>,
     /// For a glTF input: frames per second at which animations are sampled. [default: 30]

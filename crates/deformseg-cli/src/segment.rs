@@ -301,17 +301,13 @@ fn heatmap_title(name: &str, summary: &Summary, analysis: &Analysis) -> String {
 /// `--topology` (which has no triangles to measure) is refused naming the file and the flag.
 pub fn open_segmentable(inputs: &[PathBuf], reading: &ReadingArgs) -> Result<Input> {
     let input = open_input(inputs, reading)?;
-    let cache = matches!(
-        input.format,
-        Format::Pc2 | Format::Mdd | Format::Npy | Format::Hdf5
-    );
-    if cache && input.source().topology().triangles.is_empty() {
+    if input.format.takes_topology() && input.source().topology().triangles.is_empty() {
         let file = input
             .files
             .first()
             .map_or_else(String::new, |f| f.display().to_string());
         bail!(
-            "{file}: a {} file holds positions only: give --topology MESH (an OBJ, PLY or OFF \
+            "{file}: this {} file holds positions only: give --topology MESH (an OBJ, PLY or OFF \
              with its {} vertices) for the triangles",
             input.format.name(),
             input.source().topology().vertex_count
@@ -326,10 +322,7 @@ pub fn open_input(inputs: &[PathBuf], reading: &ReadingArgs) -> Result<Input> {
     let mut input = deformseg::io::input::open(inputs, &reading.options())?;
     let format = input.format;
     let gltf = matches!(format, Format::Gltf);
-    let cache = matches!(
-        format,
-        Format::Pc2 | Format::Mdd | Format::Npy | Format::Hdf5
-    );
+    let cache = format.takes_topology();
     let ignored = [
         (reading.fps.is_some() && !gltf, "--fps"),
         (reading.animation.is_some() && !gltf, "--animation"),

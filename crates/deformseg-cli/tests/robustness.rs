@@ -454,7 +454,7 @@ fn a_point_cache_without_topology_names_its_file_and_the_flag() {
     assert_fails(
         &output,
         1,
-        "creature.pc2: a pc2 file holds positions only: give --topology",
+        "creature.pc2: this pc2 file holds positions only: give --topology",
     );
     assert!(!stderr(&output).contains("<input>"), "{}", stderr(&output));
 }

@@ -434,7 +434,10 @@ fn a_fortran_ordered_vertex_array_reads_like_a_c_ordered_one() {
     let frames = frames_of(&sequence);
     let (bytes, _) = fortran_npy(&frames);
     let array = npy::read(bytes.as_slice()).unwrap();
-    let notice = array.notice().expect("a notice that it was held in memory");
+    let notices = array.notices();
+    let notice = notices
+        .first()
+        .expect("a notice that it was held in memory");
     assert!(notice.contains("Fortran-ordered"), "{notice}");
     assert_eq!(frames_of(&array), frames);
     // The C-ordered twin, as every writer makes it, streams and has nothing to say.
@@ -442,7 +445,7 @@ fn a_fortran_ordered_vertex_array_reads_like_a_c_ordered_one() {
     let path = dir.path().join("c.npz");
     npz::write(std::fs::File::create(&path).unwrap(), &sequence, false).unwrap();
     let c_ordered = npz::open(&path).unwrap();
-    assert!(c_ordered.notice().is_none());
+    assert!(c_ordered.notices().is_empty());
     assert_eq!(frames_of(&c_ordered), frames);
 }
 

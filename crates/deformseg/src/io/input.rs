@@ -34,7 +34,7 @@ pub enum Format {
     Mdd,
     /// A `.npy` vertex array.
     Npy,
-    /// A `.npz` of vertices and faces.
+    /// A `.npz` of vertices and (or a `--topology`) faces.
     Npz,
     /// glTF 2.0, JSON or binary.
     Gltf,
@@ -47,6 +47,16 @@ pub enum Format {
 }
 
 impl Format {
+    /// Whether the format's triangles can come from `--topology` (a topology mesh given as
+    /// [`InputOptions::topology`]): the point caches and arrays, which may hold positions
+    /// only. A given mesh replaces the faces an `.npz` or HDF5 file holds.
+    pub fn takes_topology(self) -> bool {
+        matches!(
+            self,
+            Self::Pc2 | Self::Mdd | Self::Npy | Self::Npz | Self::Hdf5
+        )
+    }
+
     /// The lower-case name used in output.
     pub fn name(self) -> &'static str {
         match self {
@@ -476,12 +486,15 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
             if let Some((topology, topology_path)) = topology {
                 array = array.with_topology(topology, &topology_path)?;
             }
-            let (double, notices) = (array.is_double(), array.notice().into_iter().collect());
+            let (double, notices) = (array.is_double(), array.notices());
             input(Box::new(array), None, double, notices)
         }
         Format::Npz => {
-            let array = npz::open(path)?;
-            let (double, notices) = (array.is_double(), array.notice().into_iter().collect());
+            let mut array = npz::open(path)?;
+            if let Some((topology, topology_path)) = topology {
+                array = array.with_topology(topology, &topology_path)?;
+            }
+            let (double, notices) = (array.is_double(), array.notices());
             input(Box::new(array), None, double, notices)
         }
         Format::Hdf5 => {

@@ -249,6 +249,8 @@ pub struct VertexArray<B> {
     /// A Fortran-ordered array's data, reordered to C order (M × V × 3 elements, in the
     /// file's dtype); `None` for a C-ordered array, read from `bytes` frame by frame.
     reordered: Option<Vec<u8>>,
+    /// What the reader that made this array said of it (an `.npz`'s member names).
+    notes: Vec<String>,
 }
 
 impl<B: ByteSource> VertexArray<B> {
@@ -289,11 +291,27 @@ impl<B: ByteSource> VertexArray<B> {
             header,
             topology,
             reordered,
+            notes: Vec::new(),
         })
     }
 
-    /// What the reader did that a user should know: a Fortran-ordered array held in memory.
-    pub fn notice(&self) -> Option<String> {
+    /// The array with `note` among its [`notices`](Self::notices).
+    pub fn with_note(mut self, note: String) -> Self {
+        self.notes.push(note);
+        self
+    }
+
+    /// What the reader did that a user should know: a Fortran-ordered array held in memory,
+    /// and the notes of the reader that made the array.
+    pub fn notices(&self) -> Vec<String> {
+        self.notes
+            .iter()
+            .cloned()
+            .chain(self.fortran_notice())
+            .collect()
+    }
+
+    fn fortran_notice(&self) -> Option<String> {
         self.reordered.as_ref().map(|data| {
             let size = match data.len() {
                 bytes if bytes < 1_000_000 => format!("{bytes} bytes"),

@@ -1,5 +1,13 @@
 //! NumPy `.npz` archives holding a deforming mesh: `vertices` (M × V × 3, float32 or
-//! float64) and `faces` (F × 3, any integer type).
+//! float64) and `faces` (F × 3, any integer type, 0-based).
+//!
+//! Research code saves them under other names too, so the vertices are the first of
+//! [`VERTEX_NAMES`] the archive holds (`vertices`, `verts`, …) and the faces the first of
+//! [`FACE_NAMES`] (`faces`, `f`, …); an archive with none of the vertex names is read as
+//! `np.savez(path, vertices, faces)` saves unnamed arrays, `arr_0` and `arr_1`. Other names
+//! than `vertices` and `faces` are said in a notice. Without faces the array has positions
+//! only, as a `.npy` has, and its triangles come from a topology mesh (`--topology`), which
+//! also replaces faces the archive holds.
 //!
 //! A stored (uncompressed, `np.savez`) `vertices.npy` is read one frame at a time from its
 //! place in the archive. A deflated one (`np.savez_compressed`) cannot be read at an offset,
@@ -45,12 +53,19 @@ impl<B: ByteSource> ByteSource for ArchiveBytes<B> {
     }
 }
 
+/// The names a vertex array is saved under, in the order they are looked for: deformseg's
+/// own, then what research code writes (`np.savez(path, verts=…)`).
+pub const VERTEX_NAMES: [&str; 6] = ["vertices", "verts", "vertex", "v", "points", "positions"];
+
+/// The names a face array is saved under, in the order they are looked for.
+pub const FACE_NAMES: [&str; 5] = ["faces", "f", "triangles", "tris", "face"];
+
 /// Reads an `.npz` from any reader (collected into memory).
 pub fn read(reader: impl Read) -> Result<VertexArray<ArchiveBytes<Vec<u8>>>> {
     let path = Path::new("<npz>");
     let bytes = collect(reader, path)?;
-    let (vertices, faces) = members(std::io::Cursor::new(&bytes), path)?;
-    assemble(bytes, vertices, faces, path)
+    let found = members(std::io::Cursor::new(&bytes), path)?;
+    assemble(bytes, found, path)
 }
 
 /// Opens an `.npz` file; a stored vertex array is read from the file frame by frame.
@@ -60,14 +75,20 @@ pub fn open(path: &Path) -> Result<VertexArray<ArchiveBytes<FileBytes>>> {
         action: "cannot open",
         source,
     })?;
-    let (vertices, faces) = members(std::io::BufReader::new(file), path)?;
-    assemble(FileBytes::open(path)?, vertices, faces, path)
+    let found = members(std::io::BufReader::new(file), path)?;
+    assemble(FileBytes::open(path)?, found, path)
 }
 
 /// What was found of one member: its data's place, or its inflated bytes.
 enum Member {
     Stored { start: u64, size: u64 },
     Inflated(Vec<u8>),
+}
+
+/// The archive's vertex member and, when it has one, its faces, each with its entry name.
+struct Found {
+    vertices: (Member, String),
+    faces: Option<(Vec<u8>, String)>,
 }
 
 fn archive_error(path: &Path, error: zip::result::ZipError) -> Error {
@@ -77,33 +98,68 @@ fn archive_error(path: &Path, error: zip::result::ZipError) -> Error {
     }
 }
 
-fn members(reader: impl Read + Seek, path: &Path) -> Result<(Member, Vec<u8>)> {
+/// Finds the vertex and face arrays: the first of [`VERTEX_NAMES`] and of [`FACE_NAMES`]
+/// the archive holds, or `arr_0` and `arr_1` (`np.savez(path, vertices, faces)`, whose
+/// arrays are saved by position) when it holds none of the vertex names.
+fn members(reader: impl Read + Seek, path: &Path) -> Result<Found> {
     let mut archive = zip::ZipArchive::new(reader).map_err(|e| archive_error(path, e))?;
-    let vertices = member(&mut archive, path, "vertices", false)?;
-    let Member::Inflated(faces) = member(&mut archive, path, "faces", true)? else {
-        unreachable!("faces are always read into memory")
+    let named = |archive: &zip::ZipArchive<_>, names: &[&str]| {
+        names.iter().find_map(|name| entry_name(archive, name))
     };
-    Ok((vertices, faces))
+    let (vertices, faces) = match named(&archive, &VERTEX_NAMES) {
+        Some(vertices) => (vertices, named(&archive, &FACE_NAMES)),
+        None => match entry_name(&archive, "arr_0") {
+            Some(vertices) => (vertices, entry_name(&archive, "arr_1")),
+            None => return Err(no_vertices_error(&archive, path)),
+        },
+    };
+    let vertex_member = member(&mut archive, path, &vertices, false)?;
+    let faces = match faces {
+        Some(name) => match member(&mut archive, path, &name, true)? {
+            Member::Inflated(bytes) => Some((bytes, name)),
+            Member::Stored { .. } => unreachable!("faces are always read into memory"),
+        },
+        None => None,
+    };
+    Ok(Found {
+        vertices: (vertex_member, vertices),
+        faces,
+    })
+}
+
+/// The entry holding array `name`: `name.npy`, as NumPy writes it, or `name`.
+fn entry_name(archive: &zip::ZipArchive<impl Read + Seek>, name: &str) -> Option<String> {
+    [format!("{name}.npy"), name.to_owned()]
+        .into_iter()
+        .find(|n| archive.index_for_name(n).is_some())
+}
+
+fn no_vertices_error(archive: &zip::ZipArchive<impl Read + Seek>, path: &Path) -> Error {
+    Error::Unsupported {
+        path: path.to_path_buf(),
+        message: format!(
+            "the archive has no vertex array (it holds {:?}); deformseg reads the first of \
+             {} (frames × vertices × 3), or arr_0 as np.savez names an unnamed array",
+            archive.file_names().take(8).collect::<Vec<_>>(),
+            quoted(&VERTEX_NAMES)
+        ),
+    }
+}
+
+/// `'a', 'b', 'c'`.
+fn quoted(names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|name| format!("'{name}'")).collect();
+    quoted.join(", ")
 }
 
 fn member(
     archive: &mut zip::ZipArchive<impl Read + Seek>,
     path: &Path,
-    name: &str,
+    entry_name: &str,
     into_memory: bool,
 ) -> Result<Member> {
-    let entry_name = [format!("{name}.npy"), name.to_owned()]
-        .into_iter()
-        .find(|n| archive.index_for_name(n).is_some())
-        .ok_or_else(|| Error::Unsupported {
-            path: path.to_path_buf(),
-            message: format!(
-                "the archive has no array '{name}' (it holds {:?}); a deforming mesh .npz needs 'vertices' and 'faces'",
-                archive.file_names().take(8).collect::<Vec<_>>()
-            ),
-        })?;
     let mut file = archive
-        .by_name(&entry_name)
+        .by_name(entry_name)
         .map_err(|e| archive_error(path, e))?;
     let size = file.size();
     if file.compression() == CompressionMethod::Stored && !into_memory {
@@ -141,25 +197,50 @@ fn member(
 
 fn assemble<B: ByteSource>(
     bytes: B,
-    vertices: Member,
-    faces: Vec<u8>,
+    found: Found,
     path: &Path,
 ) -> Result<VertexArray<ArchiveBytes<B>>> {
+    let (vertices, vertex_name) = found.vertices;
     let source = match vertices {
         Member::Stored { start, size } => {
             ArchiveBytes::Stored(Window::new(bytes, start, size, path)?)
         }
         Member::Inflated(inflated) => ArchiveBytes::Inflated(inflated),
     };
-    let array = VertexArray::new(source, path).map_err(|e| in_member(e, "vertices.npy"))?;
+    let mut array = VertexArray::new(source, path).map_err(|e| in_member(e, &vertex_name))?;
+    let names = [
+        vertex_name.as_str(),
+        found.faces.as_ref().map_or("", |f| f.1.as_str()),
+    ];
+    if names != ["vertices.npy", "faces.npy"] && names != ["vertices.npy", ""] {
+        array = array.with_note(names_note(path, &names));
+    }
+    let Some((faces, face_name)) = found.faces else {
+        // No faces: like a `.npy`, the array needs a topology mesh (`--topology`).
+        return Ok(array);
+    };
     let vertex_count = array.topology().vertex_count;
     let triangles =
-        npy::read_faces(&faces, path, vertex_count).map_err(|e| in_member(e, "faces.npy"))?;
+        npy::read_faces(&faces, path, vertex_count).map_err(|e| in_member(e, &face_name))?;
     let topology = crate::mesh::Topology {
         vertex_count,
         triangles,
     };
     array.with_topology(topology, path)
+}
+
+/// Says which members were read when they are not `vertices` and `faces`, so that a user
+/// whose archive holds several arrays knows which ones were taken.
+fn names_note(path: &Path, names: &[&str; 2]) -> String {
+    let faces = match names[1] {
+        "" => "no face array (give --topology MESH for the triangles)".to_owned(),
+        name => format!("the faces from {name}"),
+    };
+    format!(
+        "{}: the vertices were read from {}, {faces}",
+        path.display(),
+        names[0]
+    )
 }
 
 /// An error at a byte of an archive member, said of the member: `f16.npz (vertices.npy):
