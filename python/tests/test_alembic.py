@@ -125,3 +125,33 @@ def test_a_skinned_column_blender_exports_as_alembic_reads_as_blender_evaluates_
         text=True,
     ).stdout
     assert json.loads(printed)["boundaries"] == deformseg.segment(vertices, faces, method="auto").boundaries
+
+
+@pytest.mark.parametrize("options", [{}, {"flatten": True}], ids=["defaults", "flattened"])
+def test_blender_s_export_options_and_other_objects_read_as_the_same_mesh(tmp_path: Path, options) -> None:  # type: ignore[no-untyped-def]
+    # Blender's defaults write UVs and normals; a camera, a light, a curve and an empty are
+    # other schemas, left out; flatten drops the hierarchy (each object's own transform
+    # carries its world placement).
+    column = skinned_column()
+    bpy.ops.object.camera_add(location=(0, -5, 2))
+    bpy.ops.object.light_add(type="POINT", location=(1, 1, 3))
+    bpy.ops.curve.primitive_bezier_curve_add(location=(0, 3, 0))
+    bpy.ops.object.empty_add(location=(2, 2, 2))
+    path = tmp_path / "column.abc"
+    bpy.ops.wm.alembic_export(filepath=str(path), start=FRAMES[0], end=FRAMES[-1], **options)
+    expected_vertices, expected_faces = evaluated(column)
+    vertices, faces, info = deformseg.read(path)
+    np.testing.assert_allclose(vertices, expected_vertices, atol=1e-5)
+    np.testing.assert_array_equal(faces, expected_faces)
+    assert info["format"] == "alembic"
+
+
+def test_blender_s_triangulate_option_is_refused_with_what_to_do(tmp_path: Path) -> None:
+    # Blender triangulates each frame's shape anew (its "beauty" diagonals), so the bending
+    # column's triangles change at the frame its quads bend: the error says why and what to do.
+    skinned_column()
+    path = tmp_path / "column.abc"
+    bpy.ops.wm.alembic_export(filepath=str(path), start=FRAMES[0], end=FRAMES[-1], triangulate=True)
+    with pytest.raises(deformseg.FormatError, match=r"\.faceIndices: changes at sample \d+") as raised:
+        deformseg.read(path)
+    assert "(Blender's Triangulate option): export without triangulating" in str(raised.value)

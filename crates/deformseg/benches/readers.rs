@@ -3,6 +3,8 @@
 //! and 16,843 triangles (the horse's count) is written in each format (HDF5 in both of its
 //! layouts, and DFAUST's once more with its opening, which reads it whole); glTF is timed on
 //! `Fox.glb` (478 frames of evaluation: skinning, sampling) when `../shared` is present.
+//! Alembic, which deformseg does not write, is timed on the archive Blender exported for the
+//! tests (32 frames of three meshes under moving transforms), beside the same frames as `.npz`.
 
 use std::path::{Path, PathBuf};
 
@@ -139,6 +141,25 @@ fn readers(c: &mut Criterion) {
             b.iter(|| read_all(&sequence))
         });
     }
+    group.finish();
+    alembic_fixture(c);
+}
+
+/// Blender's Alembic export of `tests/alembic_input.rs` and its evaluation as `.npz`: the
+/// archive's cost a frame beyond reading the points (its transforms, three reads a mesh).
+fn alembic_fixture(c: &mut Criterion) {
+    let stem =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/alembic/sheet-arm-ground");
+    let mut group = c.benchmark_group("read every frame of Blender's Alembic fixture");
+    group.throughput(Throughput::Elements(32));
+    for extension in ["abc", "npz"] {
+        let inputs = [stem.with_extension(extension)];
+        let input = input::open(&inputs, &InputOptions::default()).unwrap();
+        group.bench_function(extension, |b| b.iter(|| read_all(input.source())));
+    }
+    group.bench_function("abc, opened and every frame", |b| {
+        b.iter(|| read_all(&deformseg::io::alembic::open(&stem.with_extension("abc")).unwrap()))
+    });
     group.finish();
 }
 

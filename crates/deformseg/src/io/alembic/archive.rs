@@ -324,6 +324,37 @@ impl<B: ByteSource> Archive<B> {
         let (offset, length) = self.sample_span(property, index)?;
         self.container.read(offset, length)
     }
+
+    /// The values of sample `index` of `property`, which should take `length` bytes: read
+    /// with their count and digest in one go when they do, else as [`sample`](Self::sample)
+    /// reads them (whose errors then apply), for the caller to refuse their length.
+    pub fn sample_of_length(&self, property: &Property, index: u32, length: u64) -> Result<Values> {
+        let stored = property.header.stored_index(index) as usize;
+        let counted = length.saturating_add(SAMPLE_DIGEST_BYTES);
+        if let Some(bytes) = self
+            .container
+            .counted_data(property.values[stored], counted)
+        {
+            let start = 8 + SAMPLE_DIGEST_BYTES as usize;
+            return Ok(Values { bytes, start });
+        }
+        let bytes = self.sample(property, index)?;
+        Ok(Values { bytes, start: 0 })
+    }
+}
+
+/// A sample's values: the bytes after `start` of what was read.
+pub struct Values {
+    bytes: Vec<u8>,
+    start: usize,
+}
+
+impl std::ops::Deref for Values {
+    type Target = [u8];
+
+    fn deref(&self) -> &[u8] {
+        &self.bytes[self.start..]
+    }
 }
 
 /// The `schema` entry of `metadata` (`key=value` pairs separated by `;`).

@@ -10,8 +10,9 @@
 //! others in the archive's order, in world space: each point times its object's transforms
 //! up the hierarchy, at the same sample. A frame is a time sample. Every animated property
 //! (points or transforms) must have the same samples at the same times; a mesh or transform
-//! with one sample holds still. Frame k is one positioned read per mesh, so an archive of any
-//! length is never held in memory. Coordinates are as stored (Alembic is Y-up; Blender's
+//! with one sample holds still. Frame k is one positioned read per animated mesh and per
+//! animated transform above one (points and flags that never change are read once, when
+//! the archive is opened), so an archive of any length is never held in memory. Coordinates are as stored (Alembic is Y-up; Blender's
 //! exporter turns its Z-up scene so), float32 widened or float64.
 //!
 //! Hand-written: the crate of that name is a placeholder and the Alembic library is C++
@@ -48,6 +49,9 @@ pub struct Cache<B> {
     notices: Vec<String>,
     /// Each mesh's world matrix, where no transform above it moves (read once, not a frame).
     fixed_matrices: Vec<Option<Matrix>>,
+    /// Each mesh's points in its own space, where they hold one value for every sample (a
+    /// rigid piece that only its transform moves): read once, at most a frame's points.
+    constant_points: Vec<Option<Vec<[f64; 3]>>>,
 }
 
 impl<B> std::fmt::Debug for Cache<B> {
@@ -85,12 +89,7 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
     };
     let mut notices = Vec::new();
     if scene.meshes.len() > 1 {
-        let names: Vec<&str> = scene.meshes.iter().map(|m| m.path.as_str()).collect();
-        notices.push(format!(
-            "{} meshes joined, in the archive's order: {}",
-            names.len(),
-            names.join(", ")
-        ));
+        notices.push(joined_notice(&scene));
     }
     if scene.degenerate_polygons > 0 {
         notices.push(format!(
@@ -106,8 +105,17 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
                 .transpose()
         })
         .collect::<Result<_>>()?;
+    let constant_points = (0..scene.meshes.len())
+        .map(|mesh| {
+            let still = !scene.meshes[mesh].points.header.is_animated();
+            still
+                .then(|| local_points(&archive, &scene, mesh, 0))
+                .transpose()
+        })
+        .collect::<Result<_>>()?;
     Ok(Cache {
         fixed_matrices,
+        constant_points,
         frame_rate: sampling.and_then(|s| s.rate()),
         archive,
         scene,
@@ -116,6 +124,68 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
         topology,
         notices,
     })
+}
+
+/// Names at most this many meshes in the notice that says they were joined.
+const NAMED_MESHES: usize = 10;
+
+/// "3 meshes joined, in the archive's order: /A, /B, /C", naming the first
+/// [`NAMED_MESHES`] (a fractured simulation joins hundreds).
+fn joined_notice(scene: &Scene) -> String {
+    let count = scene.meshes.len();
+    let names: Vec<&str> = scene
+        .meshes
+        .iter()
+        .take(NAMED_MESHES)
+        .map(|m| m.path.as_str())
+        .collect();
+    let more = match count.saturating_sub(NAMED_MESHES) {
+        0 => String::new(),
+        rest => format!(" and {rest} more"),
+    };
+    format!(
+        "{count} meshes joined, in the archive's order: {}{more}",
+        names.join(", ")
+    )
+}
+
+/// Mesh `mesh`'s points at sample `index`, in its own space (float32 widened).
+fn local_points<B: ByteSource>(
+    archive: &Archive<B>,
+    scene: &Scene,
+    mesh: usize,
+    index: u32,
+) -> Result<Vec<[f64; 3]>> {
+    let entry = &scene.meshes[mesh];
+    let points = &entry.points;
+    let width = points.header.pod_bytes().expect("a float type") as usize;
+    let expected = (entry.vertices * 3 * width) as u64;
+    let bytes = archive.sample_of_length(points, index, expected)?;
+    if bytes.len() as u64 != expected {
+        return Err(archive.container.error(
+            &format!("{}, sample {index}", points.location),
+            format!(
+                "holds {} points; sample 0 holds {}: deformseg needs one vertex count for \
+                 every frame",
+                bytes.len() / (3 * width),
+                entry.vertices
+            ),
+        ));
+    }
+    let coordinate = |b: &[u8]| {
+        if width == 4 {
+            f64::from(f32::from_le_bytes(b.try_into().expect("4 bytes")))
+        } else {
+            f64::from_le_bytes(b.try_into().expect("8 bytes"))
+        }
+    };
+    Ok(bytes
+        .chunks_exact(3 * width)
+        .map(|point| {
+            let mut axes = point.chunks_exact(width).map(coordinate);
+            [0; 3].map(|_| axes.next().expect("three coordinates"))
+        })
+        .collect())
 }
 
 /// Every property a frame reads: the meshes' points and their transforms' numbers and flags.
@@ -182,54 +252,48 @@ impl<B: ByteSource> Cache<B> {
 
     /// Mesh `mesh`'s points at sample `index`, in world space, appended to `positions`.
     fn append_points(&self, mesh: usize, index: u32, positions: &mut Vec<[f64; 3]>) -> Result<()> {
-        let entry = &self.scene.meshes[mesh];
-        let points = &entry.points;
-        let (offset, length) = self.archive.sample_span(points, index)?;
-        let width = points.header.pod_bytes().expect("a float type") as usize;
-        if length != (entry.vertices * 3 * width) as u64 {
-            return Err(self.archive.container.error(
-                &format!("{}, sample {index}", points.location),
-                format!(
-                    "holds {} points; sample 0 holds {}: deformseg needs one vertex count for \
-                     every frame",
-                    length / (3 * width as u64),
-                    entry.vertices
-                ),
-            ));
-        }
-        let bytes = self.archive.container.read(offset, length)?;
+        let read;
+        let local = match &self.constant_points[mesh] {
+            Some(points) => points,
+            None => {
+                read = local_points(&self.archive, &self.scene, mesh, index)?;
+                &read
+            }
+        };
         let matrix = match self.fixed_matrices[mesh] {
             Some(matrix) => matrix,
             None => self.scene.world_matrix(&self.archive, mesh, index)?,
         };
-        let identity = matrix == transform::IDENTITY;
         let first = positions.len();
-        for (vertex, point) in bytes.chunks_exact(3 * width).enumerate() {
-            let coordinate = |i: usize| {
-                let b = &point[i * width..(i + 1) * width];
-                if width == 4 {
-                    f64::from(f32::from_le_bytes(b.try_into().expect("4 bytes")))
-                } else {
-                    f64::from_le_bytes(b.try_into().expect("8 bytes"))
-                }
-            };
-            let point = [coordinate(0), coordinate(1), coordinate(2)];
-            let position = if identity {
-                point
-            } else {
-                transform::apply(point, &matrix)
-            };
-            if position.iter().any(|c| !c.is_finite()) {
-                return Err(Error::NonFiniteSample {
-                    path: self.path.clone(),
-                    offset: offset + (vertex * 3 * width) as u64,
-                    frame: index as usize,
-                    vertex: first + vertex,
-                });
-            }
-            positions.push(position);
+        if matrix == transform::IDENTITY {
+            positions.extend_from_slice(local);
+        } else {
+            positions.extend(local.iter().map(|&point| transform::apply(point, &matrix)));
         }
-        Ok(())
+        let Some(bad) = positions[first..]
+            .iter()
+            .position(|p| p.iter().any(|c| !c.is_finite()))
+        else {
+            return Ok(());
+        };
+        Err(self.non_finite(mesh, index, bad, first + bad))
+    }
+
+    /// The error for a point of `mesh` that is not finite in world space: its byte in the
+    /// file (of the sample's values), frame and vertex.
+    fn non_finite(&self, mesh: usize, index: u32, point: usize, vertex: usize) -> Error {
+        let points = &self.scene.meshes[mesh].points;
+        let width = points.header.pod_bytes().expect("a float type");
+        let start = self
+            .archive
+            .sample_span(points, index)
+            .map_or(0, |(offset, _)| offset);
+        Error::NonFiniteSample {
+            path: self.path.clone(),
+            offset: start + point as u64 * 3 * width,
+            frame: index as usize,
+            vertex,
+        }
     }
 }
 

@@ -144,6 +144,24 @@ impl<B: ByteSource> Container<B> {
         self.read(offset, length)
     }
 
+    /// The byte string `child` with its 8-byte count before it, read at once, when it holds
+    /// exactly `length` bytes; `None` when it is anything else, for the caller's checked
+    /// path ([`data_span`](Self::data_span)) to say what. A frame's samples are read so: one
+    /// read each instead of two, and no words for an error that does not happen.
+    pub fn counted_data(&self, child: Child, length: u64) -> Option<Vec<u8>> {
+        let Child::Data(offset) = child else {
+            return None;
+        };
+        let total = length.checked_add(8)?;
+        if offset < HEADER_BYTES || offset.checked_add(total)? > self.bytes.len() {
+            return None;
+        }
+        let mut buffer = vec![0; usize::try_from(total).ok()?];
+        self.bytes.read_at(offset, &mut buffer).ok()?;
+        let count = u64::from_le_bytes(buffer[..8].try_into().expect("8 bytes"));
+        (count == length).then_some(buffer)
+    }
+
     /// `length` bytes at `offset`, already checked to lie in the file.
     pub fn read(&self, offset: u64, length: u64) -> Result<Vec<u8>> {
         read_bytes(&self.bytes, &self.path, offset, length as usize)

@@ -41,6 +41,9 @@ pub struct Transform {
     pub values: Option<Property>,
     /// Whether it composes with its parent (`.inherits`); none is always.
     pub inherits: Option<Property>,
+    /// `.inherits` read once, when it holds one value for every sample (as it nearly always
+    /// does): a frame then reads only the transform's numbers.
+    pub constant_inherits: Option<bool>,
     /// The nearest transform above it.
     pub parent: Option<usize>,
 }
@@ -218,10 +221,16 @@ fn read_transform<B: ByteSource>(
             ));
         }
     }
+    let inherits = optional_property(archive, &compound, ".inherits", &location)?;
+    let constant_inherits = match &inherits {
+        Some(flag) if !flag.header.is_animated() => Some(inherits_at(archive, flag, 0)?),
+        _ => None,
+    };
     Ok(Transform {
         operations,
         values,
-        inherits: optional_property(archive, &compound, ".inherits", &location)?,
+        inherits,
+        constant_inherits,
         parent,
     })
 }
@@ -313,17 +322,29 @@ fn constant_integers<B: ByteSource>(archive: &Archive<B>, property: &Property) -
     let first = archive.sample(property, 0)?;
     for sample in 1..property.header.samples {
         let stored = property.header.stored_index(sample);
-        if stored != property.header.stored_index(sample - 1)
-            && archive.sample(property, sample)? != first
-        {
-            return Err(archive.container.error(
-                &property.location,
-                format!(
-                    "changes at sample {sample}: deformseg needs one connectivity for every \
-                     frame (a remeshing or fluid simulation changes it)"
-                ),
-            ));
+        if stored == property.header.stored_index(sample - 1) {
+            continue;
         }
+        let values = archive.sample(property, sample)?;
+        if values == first {
+            continue;
+        }
+        // As many corners, renumbered: what an exporter's triangulation gives when it picks
+        // each quad's diagonal by the frame's shape (found with Blender's Triangulate).
+        let why = if property.header.name == ".faceIndices" && values.len() == first.len() {
+            "; its corners stay as many, as when an exporter triangulates the polygons anew \
+             each frame (Blender's Triangulate option): export without triangulating, and \
+             deformseg fans each polygon the same way every frame"
+        } else {
+            " (a remeshing or fluid simulation changes it)"
+        };
+        return Err(archive.container.error(
+            &property.location,
+            format!(
+                "changes at sample {sample}: deformseg needs one connectivity for every \
+                 frame{why}"
+            ),
+        ));
     }
     Ok(first
         .chunks_exact(4)
@@ -420,12 +441,12 @@ impl Scene {
         while let Some(at) = next {
             let node = &self.transforms[at];
             if let Some(values) = &node.values {
+                let expected: usize = node.operations.iter().map(|op| op.value_count()).sum();
                 let numbers: Vec<f64> = archive
-                    .sample(values, index)?
+                    .sample_of_length(values, index, expected as u64 * 8)?
                     .chunks_exact(8)
                     .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")))
                     .collect();
-                let expected: usize = node.operations.iter().map(|op| op.value_count()).sum();
                 if numbers.len() != expected {
                     return Err(archive.container.error(
                         &format!("{}, sample {index}", values.location),
@@ -435,14 +456,24 @@ impl Scene {
                 let local = transform::local_matrix(&node.operations, &numbers);
                 matrix = transform::multiply(&matrix, &local);
             }
-            let inherits = match &node.inherits {
-                Some(flag) => archive.sample(flag, index)?.first().is_none_or(|&b| b != 0),
-                None => true,
+            let inherits = match (node.constant_inherits, &node.inherits) {
+                (Some(constant), _) => constant,
+                (None, Some(flag)) => inherits_at(archive, flag, index)?,
+                (None, None) => true,
             };
             next = if inherits { node.parent } else { None };
         }
         Ok(matrix)
     }
+}
+
+/// Whether a transform composes with its parent at sample `index` of its `.inherits`
+/// (a bool a sample; an empty sample is the default, true).
+fn inherits_at<B: ByteSource>(archive: &Archive<B>, flag: &Property, index: u32) -> Result<bool> {
+    Ok(archive
+        .sample(flag, index)?
+        .first()
+        .is_none_or(|&byte| byte != 0))
 }
 
 /// An error for a scene with no mesh: what its objects are.
