@@ -12,8 +12,9 @@
 //! (points or transforms) must have the same samples at the same times; a mesh or transform
 //! with one sample holds still. Frame k is one positioned read per animated mesh and per
 //! animated transform above one (points and flags that never change are read once, when
-//! the archive is opened), so an archive of any length is never held in memory. Coordinates are as stored (Alembic is Y-up; Blender's
-//! exporter turns its Z-up scene so), float32 widened or float64.
+//! the archive is opened), so an archive of any length is never held in memory.
+//! Coordinates are as stored (Alembic is Y-up; Blender's exporter turns its Z-up scene so),
+//! float32 widened or float64.
 //!
 //! Hand-written: the crate of that name is a placeholder and the Alembic library is C++
 //! with Imath and HDF5 behind it; Ogawa is a small format, documented by its authors, and
