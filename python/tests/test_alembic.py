@@ -155,3 +155,20 @@ def test_blender_s_triangulate_option_is_refused_with_what_to_do(tmp_path: Path)
     with pytest.raises(deformseg.FormatError, match=r"\.faceIndices: changes at sample \d+") as raised:
         deformseg.read(path)
     assert "(Blender's Triangulate option): export without triangulating" in str(raised.value)
+
+
+def test_sub_frame_samples_for_motion_blur_read_one_sample_a_frame(tmp_path: Path) -> None:
+    # Blender's Transform and Geometry Samples write several samples a frame; a shutter
+    # opening a quarter frame early puts the frame's own sample second in each cycle.
+    column = skinned_column()
+    path = tmp_path / "blurred.abc"
+    bpy.ops.wm.alembic_export(
+        filepath=str(path), start=FRAMES[0], end=FRAMES[-1], uvs=False, normals=False,
+        xsamples=2, gsamples=2, sh_open=-0.25, sh_close=0.25,
+    )
+    expected_vertices, _ = evaluated(column)
+    with pytest.warns(deformseg.Notice, match="holds 2 samples a frame"):
+        vertices, _, info = deformseg.read(path)
+    assert info["frames"] == len(FRAMES)
+    assert info["frame_rate"] == pytest.approx(30.0)
+    np.testing.assert_allclose(vertices, expected_vertices, atol=1e-5)

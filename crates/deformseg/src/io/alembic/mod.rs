@@ -53,6 +53,9 @@ pub struct Cache<B> {
     /// Each mesh's points in its own space, where they hold one value for every sample (a
     /// rigid piece that only its transform moves): read once, at most a frame's points.
     constant_points: Vec<Option<Vec<[f64; 3]>>>,
+    /// Frame k is sample `k · stride + phase`: 1 and 0, unless the archive holds sub-frames.
+    stride: usize,
+    phase: usize,
 }
 
 impl<B> std::fmt::Debug for Cache<B> {
@@ -83,7 +86,25 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
     if scene.meshes.is_empty() {
         return Err(scene::no_mesh_error(path, &scene));
     }
-    let (frames, sampling) = sampling(&archive, &scene)?;
+    let (samples, sampling) = sampling(&archive, &scene)?;
+    let sub_frames = sampling
+        .as_ref()
+        .and_then(|s| Some((s.frame_of_cycle()?, s.times.len())));
+    // Sub-frames: a frame is the sample of each cycle that falls on it.
+    let (frames, stride, phase) = match sub_frames {
+        Some(((phase, _), stride)) => (
+            samples.saturating_sub(phase).div_ceil(stride),
+            stride,
+            phase,
+        ),
+        None => (samples, 1, 0),
+    };
+    if frames == 0 {
+        return Err(archive.container.error(
+            "the time samplings",
+            format!("hold {samples} samples, none of them on a frame"),
+        ));
+    }
     let topology = Topology {
         vertex_count: scene.meshes.iter().map(|mesh| mesh.vertices).sum(),
         triangles: scene.triangles.clone(),
@@ -91,6 +112,24 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
     let mut notices = Vec::new();
     if scene.meshes.len() > 1 {
         notices.push(joined_notice(&scene));
+    }
+    if let (Some(sampling), Some(((_, _), per_cycle))) = (&sampling, sub_frames) {
+        let offsets: Vec<String> = sampling
+            .times
+            .iter()
+            .map(|t| {
+                let cycles = t / sampling.per_cycle;
+                let offset = cycles - cycles.round();
+                // Printed as 0, not -0.000, when it falls on the frame.
+                format!("{:.3}", if offset.abs() < 1e-6 { 0.0 } else { offset })
+            })
+            .collect();
+        notices.push(format!(
+            "the archive holds {per_cycle} samples a frame (sub-frames, as an exporter writes \
+             for motion blur, at {} of a frame): each frame is read at its own time, one \
+             sample in {per_cycle}",
+            offsets.join(", ")
+        ));
     }
     if scene.degenerate_polygons > 0 {
         notices.push(format!(
@@ -117,7 +156,9 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
     Ok(Cache {
         fixed_matrices,
         constant_points,
-        frame_rate: sampling.and_then(|s| s.rate()),
+        frame_rate: sampling.and_then(|s| s.rate().or(s.frame_of_cycle().map(|(_, rate)| rate))),
+        stride,
+        phase,
         archive,
         scene,
         path: path.to_path_buf(),
@@ -309,7 +350,8 @@ impl<B: ByteSource> FrameSource for Cache<B> {
 
     fn frame(&self, index: usize) -> Result<Cow<'_, [[f64; 3]]>> {
         let mut positions = Vec::with_capacity(self.topology.vertex_count);
-        let sample = u32::try_from(index).expect("fewer than 2³² samples");
+        let sample = index * self.stride + self.phase;
+        let sample = u32::try_from(sample).expect("fewer than 2³² samples");
         for mesh in 0..self.scene.meshes.len() {
             self.append_points(mesh, sample, &mut positions)?;
         }
