@@ -208,12 +208,9 @@ fn assemble<B: ByteSource>(
         Member::Inflated(inflated) => ArchiveBytes::Inflated(inflated),
     };
     let mut array = VertexArray::new(source, path).map_err(|e| in_member(e, &vertex_name))?;
-    let names = [
-        vertex_name.as_str(),
-        found.faces.as_ref().map_or("", |f| f.1.as_str()),
-    ];
-    if names != ["vertices.npy", "faces.npy"] && names != ["vertices.npy", ""] {
-        array = array.with_note(names_note(path, &names));
+    let faces_entry = found.faces.as_ref().map(|(_, name)| name.as_str());
+    if let Some(note) = names_note(path, &vertex_name, faces_entry) {
+        array = array.with_note(note);
     }
     let Some((faces, face_name)) = found.faces else {
         // No faces: like a `.npy`, the array needs a topology mesh (`--topology`).
@@ -229,18 +226,21 @@ fn assemble<B: ByteSource>(
     array.with_topology(topology, path)
 }
 
-/// Says which members were read when they are not `vertices` and `faces`, so that a user
-/// whose archive holds several arrays knows which ones were taken.
-fn names_note(path: &Path, names: &[&str; 2]) -> String {
-    let faces = match names[1] {
-        "" => "no face array (give --topology MESH for the triangles)".to_owned(),
-        name => format!("the faces from {name}"),
+/// Says which members were read when they are not deformseg's own `vertices` and `faces`,
+/// so that a user whose archive holds several arrays knows which ones were taken.
+fn names_note(path: &Path, vertices: &str, faces: Option<&str>) -> Option<String> {
+    let own = |entry: &str, name: &str| entry.strip_suffix(".npy").unwrap_or(entry) == name;
+    if own(vertices, "vertices") && faces.is_none_or(|entry| own(entry, "faces")) {
+        return None;
+    }
+    let faces = match faces {
+        None => "no face array (give --topology MESH for the triangles)".to_owned(),
+        Some(entry) => format!("the faces from {entry}"),
     };
-    format!(
-        "{}: the vertices were read from {}, {faces}",
-        path.display(),
-        names[0]
-    )
+    Some(format!(
+        "{}: the vertices were read from {vertices}, {faces}",
+        path.display()
+    ))
 }
 
 /// An error at a byte of an archive member, said of the member: `f16.npz (vertices.npy):

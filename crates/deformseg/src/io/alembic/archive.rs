@@ -39,30 +39,36 @@ pub struct TimeSampling {
 impl TimeSampling {
     /// Samples per second, for uniform sampling.
     pub fn rate(&self) -> Option<f64> {
-        (self.times.len() == 1 && self.is_cyclic()).then(|| 1.0 / self.per_cycle)
+        (self.times.len() == 1).then(|| self.frame_rate())?
     }
 
-    /// Whether the times repeat every `per_cycle` seconds (acyclic sampling stores DBL_MAX /
-    /// 32 as its cycle).
-    fn is_cyclic(&self) -> bool {
-        self.per_cycle > 0.0 && self.per_cycle < 1e6
+    /// Frames per second, one frame a cycle, for cyclic sampling of at least one time a
+    /// cycle (acyclic sampling stores DBL_MAX / 32 as its cycle).
+    pub fn frame_rate(&self) -> Option<f64> {
+        let cyclic = self.per_cycle > 0.0 && self.per_cycle < 1e6;
+        (cyclic && !self.times.is_empty()).then(|| 1.0 / self.per_cycle)
+    }
+
+    /// Where each of a cycle's times falls, in frames from the nearest frame (−0.5 to 0.5;
+    /// 0 on the frame).
+    pub fn offsets_in_frame(&self) -> impl Iterator<Item = f64> + '_ {
+        self.times.iter().map(|time| {
+            let cycles = time / self.per_cycle;
+            cycles - cycles.round()
+        })
     }
 
     /// For cyclic sampling of several times a cycle (an exporter's sub-frames, for motion
     /// blur: Blender's Transform and Geometry Samples): which of a cycle's samples falls on
-    /// the frame, the one nearest a whole multiple of the cycle, and the frame rate, one
-    /// frame a cycle. `None` for one sample a cycle, or acyclic sampling.
-    pub fn frame_of_cycle(&self) -> Option<(usize, f64)> {
-        if self.times.len() < 2 || !self.is_cyclic() {
+    /// the frame, the one nearest a whole multiple of the cycle. `None` for one sample a
+    /// cycle, or acyclic sampling.
+    pub fn frame_phase(&self) -> Option<usize> {
+        if self.times.len() < 2 {
             return None;
         }
-        let off_frame = |time: &f64| {
-            let cycles = time / self.per_cycle;
-            (cycles - cycles.round()).abs()
-        };
-        let phase = (0..self.times.len())
-            .min_by(|&a, &b| off_frame(&self.times[a]).total_cmp(&off_frame(&self.times[b])))?;
-        Some((phase, 1.0 / self.per_cycle))
+        self.frame_rate()?;
+        let offsets: Vec<f64> = self.offsets_in_frame().map(f64::abs).collect();
+        (0..offsets.len()).min_by(|&a, &b| offsets[a].total_cmp(&offsets[b]))
     }
 }
 
@@ -566,20 +572,22 @@ mod tests {
         let frame = 1.0 / 24.0;
         // Blender's shutter 0 to 0.5 in two samples: frame 1 at 1/24 s, then a quarter on.
         let after = sampling(frame, &[frame, 1.25 * frame]);
-        assert_eq!(after.frame_of_cycle(), Some((0, 24.0)));
+        assert_eq!(after.frame_phase(), Some(0));
+        assert_eq!(after.frame_rate(), Some(24.0));
         assert_eq!(after.rate(), None);
         // A shutter that opens before the frame: its second sample is the frame's.
         let before = sampling(frame, &[0.75 * frame, frame]);
-        assert_eq!(before.frame_of_cycle(), Some((1, 24.0)));
+        assert_eq!(before.frame_phase(), Some(1));
     }
 
     #[test]
     fn one_time_a_cycle_and_acyclic_sampling_have_no_sub_frames() {
         let uniform = sampling(1.0 / 30.0, &[1.0 / 30.0]);
-        assert_eq!(uniform.frame_of_cycle(), None);
+        assert_eq!(uniform.frame_phase(), None);
         assert_eq!(uniform.rate(), Some(30.0));
         let acyclic = sampling(f64::MAX / 32.0, &[0.0, 0.1, 0.35]);
-        assert_eq!(acyclic.frame_of_cycle(), None);
+        assert_eq!(acyclic.frame_phase(), None);
         assert_eq!(acyclic.rate(), None);
+        assert_eq!(acyclic.frame_rate(), None);
     }
 }

@@ -53,9 +53,44 @@ pub struct Cache<B> {
     /// Each mesh's points in its own space, where they hold one value for every sample (a
     /// rigid piece that only its transform moves): read once, at most a frame's points.
     constant_points: Vec<Option<Vec<[f64; 3]>>>,
-    /// Frame k is sample `k · stride + phase`: 1 and 0, unless the archive holds sub-frames.
+    /// Which samples are frames.
+    frame_samples: FrameSamples,
+}
+
+/// Which samples are frames: frame k is sample `k · stride + phase`. Every sample (1 and
+/// 0), unless the archive holds sub-frames for motion blur: then `stride` samples a frame,
+/// the one on the frame `phase` of them in.
+#[derive(Debug, Clone, Copy)]
+struct FrameSamples {
     stride: usize,
     phase: usize,
+}
+
+impl FrameSamples {
+    const EVERY: Self = Self {
+        stride: 1,
+        phase: 0,
+    };
+
+    fn of(sampling: &TimeSampling) -> Self {
+        match sampling.frame_phase() {
+            Some(phase) => Self {
+                stride: sampling.times.len(),
+                phase,
+            },
+            None => Self::EVERY,
+        }
+    }
+
+    /// The frames among `samples` samples.
+    fn frames(self, samples: usize) -> usize {
+        samples.saturating_sub(self.phase).div_ceil(self.stride)
+    }
+
+    /// The sample that is frame `frame`.
+    fn sample(self, frame: usize) -> usize {
+        frame * self.stride + self.phase
+    }
 }
 
 impl<B> std::fmt::Debug for Cache<B> {
@@ -82,23 +117,15 @@ pub fn open(path: &Path) -> Result<Cache<FileBytes>> {
 /// Reads the objects, faces and sampling of the archive in `bytes` (the file `path`).
 pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
     let archive = Archive::new(Container::open(bytes, path)?)?;
-    let scene = scene::read_scene(&archive)?;
+    let mut scene = scene::read_scene(&archive)?;
     if scene.meshes.is_empty() {
         return Err(scene::no_mesh_error(path, &scene));
     }
     let (samples, sampling) = sampling(&archive, &scene)?;
-    let sub_frames = sampling
+    let frame_samples = sampling
         .as_ref()
-        .and_then(|s| Some((s.frame_of_cycle()?, s.times.len())));
-    // Sub-frames: a frame is the sample of each cycle that falls on it.
-    let (frames, stride, phase) = match sub_frames {
-        Some(((phase, _), stride)) => (
-            samples.saturating_sub(phase).div_ceil(stride),
-            stride,
-            phase,
-        ),
-        None => (samples, 1, 0),
-    };
+        .map_or(FrameSamples::EVERY, FrameSamples::of);
+    let frames = frame_samples.frames(samples);
     if frames == 0 {
         return Err(archive.container.error(
             "the time samplings",
@@ -107,29 +134,17 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
     }
     let topology = Topology {
         vertex_count: scene.meshes.iter().map(|mesh| mesh.vertices).sum(),
-        triangles: scene.triangles.clone(),
+        // The scene needs its triangles no more: they are moved, not copied.
+        triangles: std::mem::take(&mut scene.triangles),
     };
     let mut notices = Vec::new();
     if scene.meshes.len() > 1 {
         notices.push(joined_notice(&scene));
     }
-    if let (Some(sampling), Some(((_, _), per_cycle))) = (&sampling, sub_frames) {
-        let offsets: Vec<String> = sampling
-            .times
-            .iter()
-            .map(|t| {
-                let cycles = t / sampling.per_cycle;
-                let offset = cycles - cycles.round();
-                // Printed as 0, not -0.000, when it falls on the frame.
-                format!("{:.3}", if offset.abs() < 1e-6 { 0.0 } else { offset })
-            })
-            .collect();
-        notices.push(format!(
-            "the archive holds {per_cycle} samples a frame (sub-frames, as an exporter writes \
-             for motion blur, at {} of a frame): each frame is read at its own time, one \
-             sample in {per_cycle}",
-            offsets.join(", ")
-        ));
+    if frame_samples.stride > 1
+        && let Some(sampling) = &sampling
+    {
+        notices.push(sub_frames_notice(sampling));
     }
     if scene.degenerate_polygons > 0 {
         notices.push(format!(
@@ -156,9 +171,8 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
     Ok(Cache {
         fixed_matrices,
         constant_points,
-        frame_rate: sampling.and_then(|s| s.rate().or(s.frame_of_cycle().map(|(_, rate)| rate))),
-        stride,
-        phase,
+        frame_rate: sampling.and_then(|s| s.frame_rate()),
+        frame_samples,
         archive,
         scene,
         path: path.to_path_buf(),
@@ -168,26 +182,14 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
     })
 }
 
-/// Names at most this many meshes in the notice that says they were joined.
-const NAMED_MESHES: usize = 10;
-
-/// "3 meshes joined, in the archive's order: /A, /B, /C", naming the first
-/// [`NAMED_MESHES`] (a fractured simulation joins hundreds).
+/// "3 meshes joined, in the archive's order: /A, /B, /C", naming at most ten (a fractured
+/// simulation joins hundreds).
 fn joined_notice(scene: &Scene) -> String {
-    let count = scene.meshes.len();
-    let names: Vec<&str> = scene
-        .meshes
-        .iter()
-        .take(NAMED_MESHES)
-        .map(|m| m.path.as_str())
-        .collect();
-    let more = match count.saturating_sub(NAMED_MESHES) {
-        0 => String::new(),
-        rest => format!(" and {rest} more"),
-    };
+    let paths = scene.meshes.iter().map(|mesh| mesh.path.clone());
     format!(
-        "{count} meshes joined, in the archive's order: {}{more}",
-        names.join(", ")
+        "{} meshes joined, in the archive's order: {}",
+        scene.meshes.len(),
+        scene::first_ten(paths)
     )
 }
 
@@ -275,6 +277,22 @@ fn sampling<B: ByteSource>(
     Ok((first.header.samples.max(1) as usize, Some(reference)))
 }
 
+/// "the archive holds 2 samples a frame (…, at 0.000, 0.250 of a frame): …".
+fn sub_frames_notice(sampling: &TimeSampling) -> String {
+    let offsets: Vec<String> = sampling
+        .offsets_in_frame()
+        // Printed as 0, not -0.000, when it falls on the frame.
+        .map(|offset| format!("{:.3}", if offset.abs() < 1e-6 { 0.0 } else { offset }))
+        .collect();
+    let per_frame = sampling.times.len();
+    format!(
+        "the archive holds {per_frame} samples a frame (sub-frames, as an exporter writes for \
+         motion blur, at {} of a frame): each frame is read at its own time, one sample in \
+         {per_frame}",
+        offsets.join(", ")
+    )
+}
+
 fn describe_rate(sampling: &TimeSampling) -> String {
     sampling
         .rate()
@@ -350,8 +368,8 @@ impl<B: ByteSource> FrameSource for Cache<B> {
 
     fn frame(&self, index: usize) -> Result<Cow<'_, [[f64; 3]]>> {
         let mut positions = Vec::with_capacity(self.topology.vertex_count);
-        let sample = index * self.stride + self.phase;
-        let sample = u32::try_from(sample).expect("fewer than 2³² samples");
+        let sample =
+            u32::try_from(self.frame_samples.sample(index)).expect("fewer than 2³² samples");
         for mesh in 0..self.scene.meshes.len() {
             self.append_points(mesh, sample, &mut positions)?;
         }

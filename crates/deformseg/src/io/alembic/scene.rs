@@ -48,6 +48,13 @@ pub struct Transform {
     pub parent: Option<usize>,
 }
 
+impl Transform {
+    /// The numbers its operations take a sample (the length of a `.vals` sample).
+    pub fn value_count(&self) -> usize {
+        self.operations.iter().map(|op| op.value_count()).sum()
+    }
+}
+
 /// The meshes and transforms of an archive, and the joined meshes' triangles.
 #[derive(Debug, Default)]
 pub struct Scene {
@@ -198,41 +205,52 @@ fn read_transform<B: ByteSource>(
         }
     };
     let values = optional_property(archive, &compound, ".vals", &location)?;
-    if let Some(values) = &values {
-        let expected: usize = operations.iter().map(|op| op.value_count()).sum();
-        if values.header.pod != FLOAT64 {
-            return Err(archive.container.error(
-                &values.location,
-                format!(
-                    "holds numbers of type {}; transforms are float64",
-                    values.header.pod
-                ),
-            ));
-        }
-        let (_, length) = archive.sample_span(values, 0)?;
-        if length != expected as u64 * 8 {
-            return Err(archive.container.error(
-                &values.location,
-                format!(
-                    "holds {} numbers, but its {} operations take {expected}",
-                    length / 8,
-                    operations.len()
-                ),
-            ));
-        }
-    }
     let inherits = optional_property(archive, &compound, ".inherits", &location)?;
     let constant_inherits = match &inherits {
         Some(flag) if !flag.header.is_animated() => Some(inherits_at(archive, flag, 0)?),
         _ => None,
     };
-    Ok(Transform {
+    let transform = Transform {
         operations,
         values,
         inherits,
         constant_inherits,
         parent,
-    })
+    };
+    if let Some(values) = &transform.values {
+        check_values(archive, values, &transform)?;
+    }
+    Ok(transform)
+}
+
+/// Refuses a transform's `.vals` that are not float64 or not as many as its operations take.
+fn check_values<B: ByteSource>(
+    archive: &Archive<B>,
+    values: &Property,
+    transform: &Transform,
+) -> Result<()> {
+    if values.header.pod != FLOAT64 {
+        return Err(archive.container.error(
+            &values.location,
+            format!(
+                "holds numbers of type {}; transforms are float64",
+                values.header.pod
+            ),
+        ));
+    }
+    let expected = transform.value_count();
+    let (_, length) = archive.sample_span(values, 0)?;
+    if length != expected as u64 * 8 {
+        return Err(archive.container.error(
+            &values.location,
+            format!(
+                "holds {} numbers, but its {} operations take {expected}",
+                length / 8,
+                transform.operations.len()
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Reads the mesh of `properties` and appends it, with its triangles, to `scene`.
@@ -441,7 +459,7 @@ impl Scene {
         while let Some(at) = next {
             let node = &self.transforms[at];
             if let Some(values) = &node.values {
-                let expected: usize = node.operations.iter().map(|op| op.value_count()).sum();
+                let expected = node.value_count();
                 let numbers: Vec<f64> = archive
                     .sample_of_length(values, index, expected as u64 * 8)?
                     .chunks_exact(8)
@@ -476,37 +494,35 @@ fn inherits_at<B: ByteSource>(archive: &Archive<B>, flag: &Property, index: u32)
         .is_none_or(|&byte| byte != 0))
 }
 
+/// `items` joined by commas, the first ten of them, then "and N more" for the rest; "none"
+/// when there are none.
+pub fn first_ten(items: impl ExactSizeIterator<Item = String>) -> String {
+    const SHOWN: usize = 10;
+    let more = items.len().saturating_sub(SHOWN);
+    let shown: Vec<String> = items.take(SHOWN).collect();
+    match (shown.is_empty(), more) {
+        (true, _) => "none".to_owned(),
+        (false, 0) => shown.join(", "),
+        (false, more) => format!("{} and {more} more", shown.join(", ")),
+    }
+}
+
 /// An error for a scene with no mesh: what its objects are.
 pub fn no_mesh_error(path: &std::path::Path, scene: &Scene) -> Error {
-    let listed: Vec<String> = scene
-        .objects
-        .iter()
-        .take(10)
-        .map(|(path, schema)| {
-            let schema = if schema.is_empty() {
-                "no schema"
-            } else {
-                schema
-            };
-            format!("{path} ({schema})")
-        })
-        .collect();
-    let more = scene.objects.len().saturating_sub(listed.len());
+    let objects = scene.objects.iter().map(|(path, schema)| {
+        let schema = if schema.is_empty() {
+            "no schema"
+        } else {
+            schema
+        };
+        format!("{path} ({schema})")
+    });
     Error::Alembic {
         path: path.to_path_buf(),
         location: "the archive".to_owned(),
         message: format!(
-            "holds no polygon mesh (AbcGeom_PolyMesh_v1 or AbcGeom_SubD_v1); its objects: {}{}",
-            if listed.is_empty() {
-                "none".to_owned()
-            } else {
-                listed.join(", ")
-            },
-            if more > 0 {
-                format!(" and {more} more")
-            } else {
-                String::new()
-            }
+            "holds no polygon mesh (AbcGeom_PolyMesh_v1 or AbcGeom_SubD_v1); its objects: {}",
+            first_ten(objects)
         ),
     }
 }
