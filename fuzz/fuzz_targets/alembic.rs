@@ -5,7 +5,7 @@ use libfuzzer_sys::fuzz_target;
 mod common;
 
 fuzz_target!(|data: &[u8]| {
-    if let Ok(source) = deformseg::io::alembic::read(data) {
+    if let Ok(source) = deformseg::io::alembic::read(data, &Default::default()) {
         common::read_frames(&source);
     }
 });

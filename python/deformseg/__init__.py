@@ -340,7 +340,7 @@ def _options(
 
 
 # read()'s options, which segment_many passes to it for each path.
-_READING = ("topology", "fps", "animation", "gltf_buffers_anywhere", "dataset")
+_READING = ("topology", "fps", "animation", "gltf_buffers_anywhere", "dataset", "objects")
 _PER_SEQUENCE = ("reference", "threads")
 
 
@@ -400,6 +400,15 @@ def _step_names(steps: Union[str, Sequence[str]]) -> List[str]:
     return [str(name) for name in steps]
 
 
+def _object_names(objects: Optional[Union[str, Sequence[str]]]) -> List[str]:
+    """``objects`` as a list of names: one name or path alone, or a sequence of them."""
+    if objects is None:
+        return []
+    if isinstance(objects, str):
+        return [objects]
+    return [str(name) for name in objects]
+
+
 def read(
     path: Union[str, "os.PathLike[str]", Sequence[Union[str, "os.PathLike[str]"]]],
     *,
@@ -408,6 +417,7 @@ def read(
     animation: Optional[str] = None,
     gltf_buffers_anywhere: bool = False,
     dataset: Optional[str] = None,
+    objects: Optional[Union[str, Sequence[str]]] = None,
 ) -> Tuple[NDArray[Any], NDArray[Any], Dict[str, Any]]:
     """Reads any input the CLI reads: (vertices (M, V, 3) float64, faces (F, 3) int64, info).
 
@@ -419,8 +429,13 @@ def read(
     ``animation`` choose how a glTF is sampled; ``gltf_buffers_anywhere`` lets a .gltf's
     buffer name a file outside its folder (refused by default, as by the CLI's
     ``--gltf-buffers-anywhere``: a downloaded model should not make it read other files).
+    ``objects`` reads only an Alembic archive's meshes at or under these objects, hidden or
+    not: each a path from the top (``"/Sheet"``) or an object's name (``"Grid"``), as the
+    CLI's ``--object``; by default every mesh but those hidden at every sample.
     ``info`` says the format, frame rate, clips (a glTF's animations, with their first and
-    last frames) and notices (each also issued as a :class:`Notice` warning).
+    last frames), meshes (an Alembic archive's, each with its ``name``, ``first_vertex``,
+    ``vertices``, ``first_triangle`` and ``triangles`` among the joined ones) and notices
+    (each also issued as a :class:`Notice` warning).
     """
     paths = [path] if isinstance(path, (str, os.PathLike)) else list(path)
     vertices, faces, info = _deformseg.read(
@@ -430,6 +445,7 @@ def read(
         animation=animation,
         gltf_buffers_anywhere=bool(gltf_buffers_anywhere),
         dataset=dataset,
+        objects=_object_names(objects),
     )
     described: Dict[str, Any] = json.loads(info)
     _issue(described.get("notices", []))
@@ -521,7 +537,7 @@ def segment_many(
     """Segments many sequences in parallel on this machine, results in input order.
 
     Each input is a path (read with :func:`read`; pass ``topology``, ``fps``, ``animation``,
-    ``gltf_buffers_anywhere`` or ``dataset`` among the options for that) or a ``(vertices, faces)``
+    ``gltf_buffers_anywhere``, ``dataset`` or ``objects`` among the options for that) or a ``(vertices, faces)``
     pair. A failing input gives a :class:`SegmentationFailure` in its place. ``workers`` sequences (default:
     the machine's cores) run at once, each on a thread of its own: the library releases the
     GIL, so they run in parallel. A bad option (an unknown keyword, a value out of range) is

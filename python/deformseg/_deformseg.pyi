@@ -53,6 +53,7 @@ def read(
     animation: Optional[str] = None,
     gltf_buffers_anywhere: bool = False,
     dataset: Optional[str] = None,
+    objects: list[str] = ...,
 ) -> Tuple[NDArray[Any], NDArray[Any], str]:
     """Reads any input the CLI reads (one path, or frame files in time order): vertices,
     faces and the input's description as JSON."""

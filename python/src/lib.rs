@@ -23,6 +23,7 @@ use deformseg::evaluation::evaluate::FeatureKind;
 use deformseg::evaluation::fit_theta::{Labelled, fit_sequences};
 use deformseg::evaluation::metrics::score;
 use deformseg::evaluation::truth::Truth;
+use deformseg::io::alembic::AlembicOptions;
 use deformseg::io::gltf::GltfOptions;
 use deformseg::io::hdf5::Hdf5Options;
 use deformseg::io::input::{InputOptions, open};
@@ -644,7 +645,9 @@ fn segment<'py>(
 /// Reads any input the CLI reads, one path or a list of frame files in time order:
 /// (vertices (M, V, 3) float64, faces (F, 3) int64, info JSON).
 #[pyfunction]
-#[pyo3(signature = (paths, *, topology=None, fps=30.0, animation=None, gltf_buffers_anywhere=false, dataset=None))]
+#[pyo3(signature = (paths, *, topology=None, fps=30.0, animation=None, gltf_buffers_anywhere=false, dataset=None, objects=Vec::new()))]
+// One parameter per keyword of `deformseg.read`, as `options` takes `segment`'s.
+#[allow(clippy::too_many_arguments)]
 fn read<'py>(
     py: Python<'py>,
     paths: Vec<PathBuf>,
@@ -653,6 +656,7 @@ fn read<'py>(
     animation: Option<String>,
     gltf_buffers_anywhere: bool,
     dataset: Option<String>,
+    objects: Vec<String>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, String)> {
     if !(fps.is_finite() && fps > 0.0) {
         return Err(PyValueError::new_err(format!(
@@ -667,6 +671,7 @@ fn read<'py>(
             buffers_outside_folder: gltf_buffers_anywhere,
         },
         hdf5: Hdf5Options { dataset },
+        alembic: AlembicOptions { objects },
     };
     let (values, faces, frames, vertices, info) = without_gil(py, None, || {
         let input = open(&paths, &options)?;
@@ -724,6 +729,7 @@ fn serde_json_info(input: &deformseg::io::input::Input, frames: usize, vertices:
         "frame_rate": input.frame_rate,
         "double_precision": input.double_precision,
         "clips": input.clips,
+        "meshes": input.meshes,
         "notices": input.notices.iter().map(|n| in_python_terms(n)).collect::<Vec<_>>(),
     })
     .to_string()

@@ -13,7 +13,7 @@ use pyo3::prelude::*;
 
 /// Each phrase of the library's messages that names a command-line option, and what it says
 /// in Python. Longer phrases first: a phrase is never a part of an earlier one's rewrite.
-const PHRASES: [(&str, &str); 11] = [
+const PHRASES: [(&str, &str); 15] = [
     (
         "--theta1 auto, --heatmap, --matrices and --report need the dense matrices",
         "theta1=\"auto\" and matrices=True need the dense matrices",
@@ -49,6 +49,16 @@ const PHRASES: [(&str, &str); 11] = [
         "--dataset NAME reads another",
         "dataset=\"NAME\" reads another",
     ),
+    (
+        "--object NAME reads a mesh hidden or not",
+        "objects=[\"NAME\"] reads a mesh hidden or not",
+    ),
+    (
+        "name the others with --object NAME",
+        "name the others in objects=[...]",
+    ),
+    ("as --object NAME names them", "as objects= names them"),
+    ("(given as --object NAME)", "(given in objects=)"),
 ];
 
 /// `message` with each phrase that names a command-line option in the Python package's

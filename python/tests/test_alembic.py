@@ -172,3 +172,64 @@ def test_sub_frame_samples_for_motion_blur_read_one_sample_a_frame(tmp_path: Pat
     assert info["frames"] == len(FRAMES)
     assert info["frame_rate"] == pytest.approx(30.0)
     np.testing.assert_allclose(vertices, expected_vertices, atol=1e-5)
+
+
+def blinking_prop():
+    """A cube beside the column that stretches over the frames and is hidden at render time
+    from frame 30 (keyed visibility, which Blender writes as the object's `visible`)."""
+    bpy.ops.mesh.primitive_cube_add(size=0.5, location=(3.0, 0.0, 0.5))
+    prop = bpy.context.active_object
+    prop.name = "Prop"
+    for frame, scale, hidden in ((1, 1.0, False), (29, 1.5, False), (30, 1.5, True), (60, 2.0, True)):
+        prop.scale = (scale, 1.0, 1.0)
+        prop.keyframe_insert("scale", frame=frame)
+        prop.hide_render = hidden
+        prop.keyframe_insert("hide_render", frame=frame)
+    return prop
+
+
+def test_objects_reads_the_column_alone_as_its_rows_of_the_joined_scene(tmp_path: Path) -> None:
+    column = skinned_column()
+    blinking_prop()
+    path = tmp_path / "scene.abc"
+    bpy.ops.wm.alembic_export(
+        filepath=str(path), start=FRAMES[0], end=FRAMES[-1], uvs=False, normals=False
+    )
+    expected_vertices, expected_faces = evaluated(column)
+    # The prop is hidden from frame 30 on: read at every frame all the same, with a notice in
+    # the package's terms.
+    with pytest.warns(deformseg.Notice, match="hidden at some samples only") as notices:
+        joined, joined_faces, info = deformseg.read(path)
+    hidden = [str(n.message) for n in notices if "hidden at some samples" in str(n.message)]
+    assert "objects=[...]" in hidden[0] and "--object" not in hidden[0], hidden[0]
+    names = [mesh["name"] for mesh in info["meshes"]]
+    assert len(names) == 2 and any(name.endswith("/Prop") or "/Prop/" in name for name in names)
+    (place,) = [mesh for mesh in info["meshes"] if "Cylinder" in mesh["name"]]
+    rows = slice(place["first_vertex"], place["first_vertex"] + place["vertices"])
+    np.testing.assert_allclose(joined[:, rows], expected_vertices, atol=1e-5)
+    # Read alone, by its object's name: the same rows, its own faces, and no notice of the prop.
+    vertices, faces, alone = deformseg.read(path, objects="Cylinder")
+    assert [mesh["name"] for mesh in alone["meshes"]] == [place["name"]]
+    np.testing.assert_array_equal(vertices, joined[:, rows])
+    np.testing.assert_array_equal(faces, expected_faces)
+    assert not any("hidden" in notice for notice in alone["notices"])
+    printed = subprocess.run(
+        [cli(), "segment", str(path), "--object", "Cylinder", "--json", "--method", "auto"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    assert json.loads(printed)["boundaries"] == deformseg.segment(vertices, faces, method="auto").boundaries
+    described = json.loads(
+        subprocess.run([cli(), "info", str(path), "--json"], check=True, capture_output=True, text=True).stdout
+    )
+    assert described["meshes"] == info["meshes"]
+
+
+def test_an_object_that_selects_no_mesh_is_refused_in_the_package_s_terms(tmp_path: Path) -> None:
+    skinned_column()
+    path = tmp_path / "column.abc"
+    bpy.ops.wm.alembic_export(filepath=str(path), start=FRAMES[0], end=FRAMES[-1])
+    with pytest.raises(deformseg.FormatError, match=r"no mesh at or under an object `Cylindre`") as raised:
+        deformseg.read(path, objects=["Cylindre"])
+    assert "(given in objects=)" in str(raised.value) and "Cylinder" in str(raised.value)

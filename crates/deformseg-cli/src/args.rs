@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 use deformseg::descriptor::Descriptor;
 use deformseg::descriptor::strain::StrainMeasure;
 use deformseg::evaluation::evaluate::FeatureKind;
+use deformseg::io::alembic::AlembicOptions;
 use deformseg::io::gltf::GltfOptions;
 use deformseg::io::hdf5::Hdf5Options;
 use deformseg::io::input::InputOptions;
@@ -120,6 +121,12 @@ pub struct ReadingArgs {
     /// named `vertices`; `deformseg info FILE.h5` lists them]
     #[arg(long, value_name = "NAME")]
     pub dataset: Option<String>,
+    /// For an Alembic input: read only the meshes at or under this object, hidden or not: a
+    /// path from the top (`/Sheet`, whole names: not `/Sheets`) or an object's name (`Grid`,
+    /// anywhere along a path). Repeat it for several. [default: every mesh but those hidden
+    /// at every sample; `deformseg info FILE.abc` lists them]
+    #[arg(long, value_name = "PATH|NAME")]
+    pub object: Vec<String>,
 }
 
 impl ReadingArgs {
@@ -134,6 +141,9 @@ impl ReadingArgs {
             },
             hdf5: Hdf5Options {
                 dataset: self.dataset.clone(),
+            },
+            alembic: AlembicOptions {
+                objects: self.object.clone(),
             },
         }
     }

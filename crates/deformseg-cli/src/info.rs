@@ -4,6 +4,7 @@ use anyhow::Result;
 use deformseg::io::hdf5::{self, VertexDataset};
 use deformseg::io::input::{Format, hdf5_vertex_datasets};
 use deformseg::io::input_info::{InputInfo, describe};
+use deformseg::mesh::JoinedMesh;
 
 use crate::args::InfoArgs;
 use crate::progress::{Bars, Observed};
@@ -111,8 +112,36 @@ fn text(info: &InputInfo) -> String {
             out += &format!("  {}: frames {}..={}\n", clip.name, clip.first, clip.last);
         }
     }
+    out += &meshes_text(&info.meshes);
     for notice in &info.notices {
         out += &format!("note: {notice}\n");
+    }
+    out
+}
+
+/// The joined meshes, one a line: the first 20 (a fractured simulation joins hundreds; the
+/// JSON lists every one).
+fn meshes_text(meshes: &[JoinedMesh]) -> String {
+    const SHOWN: usize = 20;
+    if meshes.is_empty() {
+        return String::new();
+    }
+    let mut out = format!("meshes: {}\n", meshes.len());
+    for mesh in meshes.iter().take(SHOWN) {
+        out += &format!(
+            "  {}: vertices {}..{}, triangles {}..{}\n",
+            mesh.name,
+            mesh.first_vertex,
+            mesh.first_vertex + mesh.vertices,
+            mesh.first_triangle,
+            mesh.first_triangle + mesh.triangles
+        );
+    }
+    if meshes.len() > SHOWN {
+        out += &format!(
+            "  and {} more (--json lists every one)\n",
+            meshes.len() - SHOWN
+        );
     }
     out
 }

@@ -335,6 +335,10 @@ pub fn open_input(inputs: &[PathBuf], reading: &ReadingArgs) -> Result<Input> {
             reading.dataset.is_some() && format != Format::Hdf5,
             "--dataset",
         ),
+        (
+            !reading.object.is_empty() && format != Format::Alembic,
+            "--object",
+        ),
     ];
     for (_, flag) in ignored.iter().filter(|(given, _)| *given) {
         input.notices.push(format!(

@@ -471,3 +471,70 @@ fn a_terminal_shows_bars_for_evaluate_and_fit_theta() {
     let seen = on_a_terminal("xterm-256color", &quiet).unwrap();
     assert!(!seen.contains("evaluating"), "{seen}");
 }
+
+#[test]
+fn info_lists_an_alembic_archive_s_meshes_and_object_picks_them() {
+    let archive = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../deformseg/tests/data/alembic/sheet-arm-ground.abc");
+    let every = json(&["info", text(&archive), "--json"]);
+    let names: Vec<&str> = every["meshes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|mesh| mesh["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        names,
+        ["/C_Ground/Cube_001", "/A_Sheet/Grid", "/A_Sheet/B_Arm/Cube"]
+    );
+    assert_eq!(every["meshes"][2]["first_vertex"], 44);
+    assert_eq!(every["meshes"][2]["first_triangle"], 62);
+    // Two objects by name, repeated flags: the sheet and the arm, in the archive's order.
+    let listed = run_ok(&[
+        "info",
+        text(&archive),
+        "--object",
+        "B_Arm",
+        "--object",
+        "Grid",
+    ]);
+    assert!(
+        listed.contains(
+            "meshes: 2\n  /A_Sheet/Grid: vertices 0..36, triangles 0..50\n  \
+             /A_Sheet/B_Arm/Cube: vertices 36..44, triangles 50..62\n"
+        ),
+        "{listed}"
+    );
+    let segmented = json(&["segment", text(&archive), "--object", "/A_Sheet", "--json"]);
+    assert_eq!(segmented["frames"], 32);
+    assert_eq!(segmented["triangles"], 62);
+    // A misspelt object is refused with the meshes there are; other formats list none.
+    let output = deformseg(&["segment", text(&archive), "--object", "/A_Sheets"]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!output.status.success());
+    assert!(
+        stderr.contains("`/A_Sheets`") && stderr.contains("/A_Sheet/Grid"),
+        "{stderr}"
+    );
+    let dir = creature_cache();
+    let cache = dir.path().join("c/creature.pc2");
+    assert_eq!(
+        json(&["info", text(&cache), "--json"])["meshes"],
+        serde_json::json!([])
+    );
+    let topology = dir.path().join("c/topology.obj");
+    let ignored = deformseg(&[
+        "segment",
+        text(&cache),
+        "--topology",
+        text(&topology),
+        "--object",
+        "Grid",
+    ]);
+    let stderr = String::from_utf8_lossy(&ignored.stderr);
+    assert!(ignored.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("--object is ignored: a pc2 input does not use it"),
+        "{stderr}"
+    );
+}

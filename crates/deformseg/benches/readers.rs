@@ -158,7 +158,12 @@ fn alembic_fixture(c: &mut Criterion) {
         group.bench_function(extension, |b| b.iter(|| read_all(input.source())));
     }
     group.bench_function("abc, opened and every frame", |b| {
-        b.iter(|| read_all(&deformseg::io::alembic::open(&stem.with_extension("abc")).unwrap()))
+        b.iter(|| {
+            read_all(
+                &deformseg::io::alembic::open(&stem.with_extension("abc"), &Default::default())
+                    .unwrap(),
+            )
+        })
     });
     group.finish();
 }

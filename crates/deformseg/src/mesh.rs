@@ -50,3 +50,20 @@ pub struct Mesh {
     /// The triangles over those vertices.
     pub topology: Topology,
 }
+
+/// One of the meshes that an input joins into one (an Alembic archive's polygon meshes): its
+/// name in the file and where its vertices and triangles lie among the joined ones, so that a
+/// script can tell which object a vertex or a triangle (of `--strains`, say) belongs to.
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize)]
+pub struct JoinedMesh {
+    /// Its name in the file: an Alembic object's path (`/Sheet/Grid`).
+    pub name: String,
+    /// Its first vertex among the joined vertices (0-based).
+    pub first_vertex: usize,
+    /// How many vertices it has.
+    pub vertices: usize,
+    /// Its first triangle among the joined triangles (0-based).
+    pub first_triangle: usize,
+    /// How many triangles it has.
+    pub triangles: usize,
+}

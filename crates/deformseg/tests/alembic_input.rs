@@ -12,8 +12,9 @@
 use std::path::{Path, PathBuf};
 
 use deformseg::Error;
+use deformseg::io::alembic::{self, AlembicOptions};
 use deformseg::io::input::{self, Format, InputOptions};
-use deformseg::io::{alembic, npz};
+use deformseg::io::npz;
 use deformseg::sequence::FrameSource;
 
 mod common;
@@ -35,7 +36,7 @@ fn u64_at(bytes: &[u8], at: usize) -> u64 {
 
 #[test]
 fn an_archive_blender_wrote_reads_as_blender_evaluates_the_scene() {
-    let archive = alembic::open(&fixture("abc")).unwrap();
+    let archive = alembic::open(&fixture("abc"), &AlembicOptions::default()).unwrap();
     let blender = npz::open(&fixture("npz")).unwrap();
     assert_eq!(archive.frame_count(), 32);
     assert_eq!(archive.frame_rate(), Some(24.0));
@@ -59,8 +60,8 @@ fn an_archive_blender_wrote_reads_as_blender_evaluates_the_scene() {
 
 #[test]
 fn reading_from_memory_and_opening_the_file_give_the_same_frames() {
-    let read = alembic::read(fixture_bytes().as_slice()).unwrap();
-    let opened = alembic::open(&fixture("abc")).unwrap();
+    let read = alembic::read(fixture_bytes().as_slice(), &AlembicOptions::default()).unwrap();
+    let opened = alembic::open(&fixture("abc"), &AlembicOptions::default()).unwrap();
     assert_eq!(read.topology(), opened.topology());
     assert_eq!(frames_of(&read), frames_of(&opened));
     assert_eq!(read.notices(), opened.notices());
@@ -89,7 +90,7 @@ fn an_alembic_input_is_recognised_by_its_signature_and_says_which_meshes_it_join
 fn every_truncation_of_an_archive_is_an_error_naming_the_file() {
     let bytes = fixture_bytes();
     for length in (0..bytes.len()).step_by(97) {
-        let error = alembic::read(&bytes[..length])
+        let error = alembic::read(&bytes[..length], &AlembicOptions::default())
             .map(|cache| frames_of_checked(&cache))
             .and_then(|frames| frames)
             .expect_err("a truncated archive");
@@ -111,7 +112,7 @@ fn a_corrupted_byte_anywhere_is_an_error_or_a_reading_never_a_panic() {
         for value in [0x00, 0xff, bytes[at] ^ 0x40] {
             let mut corrupt = bytes.clone();
             corrupt[at] = value;
-            if let Ok(cache) = alembic::read(corrupt.as_slice()) {
+            if let Ok(cache) = alembic::read(corrupt.as_slice(), &AlembicOptions::default()) {
                 let _ = frames_of_checked(&cache);
             }
         }
@@ -122,7 +123,7 @@ fn a_corrupted_byte_anywhere_is_an_error_or_a_reading_never_a_panic() {
 fn an_archive_its_writer_never_closed_is_refused_as_unfinished() {
     let mut bytes = fixture_bytes();
     bytes[5] = 0;
-    match alembic::read(bytes.as_slice()) {
+    match alembic::read(bytes.as_slice(), &AlembicOptions::default()) {
         Err(Error::Binary {
             offset, message, ..
         }) => {
@@ -143,7 +144,7 @@ fn an_object_stored_inside_itself_is_refused_as_a_cycle_not_followed_forever() {
     let child = u64_at(&bytes, first_child) as usize;
     let grandchild_slot = child + 8 + 8;
     bytes[grandchild_slot..grandchild_slot + 8].copy_from_slice(&(child as u64).to_le_bytes());
-    let error = alembic::read(bytes.as_slice()).expect_err("a cycle");
+    let error = alembic::read(bytes.as_slice(), &AlembicOptions::default()).expect_err("a cycle");
     assert!(error.to_string().contains("cycle"), "{error}");
 }
 
@@ -170,7 +171,7 @@ fn an_archive_without_a_mesh_lists_its_objects() {
         bytes[at + found..at + found + needle.len()].copy_from_slice(b"AbcGeom_Curve___v1_");
         at += found + needle.len();
     }
-    match alembic::read(bytes.as_slice()) {
+    match alembic::read(bytes.as_slice(), &AlembicOptions::default()) {
         Err(Error::Alembic { message, .. }) => {
             assert!(message.contains("holds no polygon mesh"), "{message}");
             assert!(message.contains("/A_Sheet (AbcGeom_Xform_v3)"), "{message}");

@@ -8,12 +8,13 @@ use std::path::{Path, PathBuf};
 use serde::Serialize;
 
 use crate::error::{Error, Result};
+use crate::io::alembic::{self, AlembicOptions};
 use crate::io::gltf::{self, Clip, GltfOptions};
 use crate::io::hdf5::{self, Hdf5Options};
 use crate::io::mesh_file::{self, MeshFormat};
 use crate::io::mesh_files::{MeshFiles, check_triangles, check_vertex_count};
-use crate::io::{alembic, anime, mdd, npy, npz, pc2};
-use crate::mesh::{Positions, Topology};
+use crate::io::{anime, mdd, npy, npz, pc2};
+use crate::mesh::{JoinedMesh, Positions, Topology};
 use crate::sequence::FrameSource;
 
 /// The formats an input can be in.
@@ -86,6 +87,8 @@ pub struct InputOptions {
     pub gltf: GltfOptions,
     /// Which dataset of an HDF5 file to read.
     pub hdf5: Hdf5Options,
+    /// Which meshes of an Alembic archive to read.
+    pub alembic: AlembicOptions,
 }
 
 /// An opened input: its frames and what its format says about them.
@@ -100,6 +103,10 @@ pub struct Input {
     pub frame_rate: Option<f64>,
     /// Known boundaries: a glTF document's animations.
     pub clips: Vec<Clip>,
+    /// The meshes joined into the frames, for a format that holds several (an Alembic
+    /// archive's, even when one is read): which vertices and triangles each gave. Empty for
+    /// the formats of one mesh.
+    pub meshes: Vec<JoinedMesh>,
     /// Things the user should know about how the input was read.
     pub notices: Vec<String>,
     /// Whether coordinates carry float64 precision (writers then keep it).
@@ -388,6 +395,7 @@ fn mesh_input(files: MeshFiles) -> Result<Input> {
         format,
         frame_rate: None,
         clips: Vec::new(),
+        meshes: Vec::new(),
         notices: Vec::new(),
         double_precision: format != Format::Ply,
     })
@@ -460,6 +468,7 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
             files: files.clone(),
             frame_rate,
             clips: Vec::new(),
+            meshes: Vec::new(),
             notices,
             double_precision,
         };
@@ -510,9 +519,12 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
         }
         Format::Anime => input(Box::new(anime::open(path)?), None, false, Vec::new()),
         Format::Alembic => {
-            let cache = alembic::open(path)?;
+            let cache = alembic::open(path, &options.alembic)?;
             let (rate, notices) = (cache.frame_rate(), cache.notices().to_vec());
-            input(Box::new(cache), rate, false, notices)
+            let meshes = cache.meshes();
+            let mut opened = input(Box::new(cache), rate, false, notices);
+            opened.meshes = meshes;
+            opened
         }
         Format::Gltf => {
             let sequence = gltf::open(path, &options.gltf)?;

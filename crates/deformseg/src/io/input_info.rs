@@ -8,6 +8,7 @@ use crate::descriptor::strain::ReferenceShape;
 use crate::error::Result;
 use crate::io::gltf::Clip;
 use crate::io::input::{Format, Input};
+use crate::mesh::JoinedMesh;
 
 /// A description of an input.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -30,6 +31,9 @@ pub struct InputInfo {
     pub bounding_box: [[f64; 3]; 2],
     /// Known clips (a glTF document's animations).
     pub clips: Vec<Clip>,
+    /// The meshes joined, for a format that holds several (an Alembic archive's); empty for
+    /// the formats of one mesh.
+    pub meshes: Vec<JoinedMesh>,
     /// How the input was read, where the user should know.
     pub notices: Vec<String>,
 }
@@ -74,6 +78,7 @@ pub fn describe(input: &Input) -> Result<InputInfo> {
             .map(|rate| frames.saturating_sub(1) as f64 / rate),
         bounding_box,
         clips: input.clips.clone(),
+        meshes: input.meshes.clone(),
         notices: input.notices.clone(),
     })
 }

@@ -189,6 +189,9 @@ pub struct Archive<B> {
     pub container: Container<B>,
     /// The time samplings properties refer to; 0 is one sample a second from time 0.
     pub time_samplings: Vec<TimeSampling>,
+    /// For each time sampling, the most samples any property written on it holds, as the
+    /// writer recorded it: the archive's length, which a mesh that holds still does not tell.
+    pub most_samples: Vec<u32>,
     /// The metadata headers refer to by index; 0 is empty.
     metadata: Vec<String>,
 }
@@ -207,13 +210,15 @@ impl<B: ByteSource> Archive<B> {
                 ),
             ));
         }
-        let time_samplings = parse_time_samplings(&container.data(root[4], "the time samplings")?)
-            .ok_or_else(|| container.error("the time samplings", "are truncated".into()))?;
+        let (time_samplings, most_samples) =
+            parse_time_samplings(&container.data(root[4], "the time samplings")?)
+                .ok_or_else(|| container.error("the time samplings", "are truncated".into()))?;
         let metadata = parse_indexed_metadata(&container.data(root[5], "the indexed metadata")?)
             .ok_or_else(|| container.error("the indexed metadata", "is truncated".into()))?;
         Ok(Self {
             container,
             time_samplings,
+            most_samples,
             metadata,
         })
     }
@@ -330,16 +335,38 @@ impl<B: ByteSource> Archive<B> {
     /// length in bytes.
     pub fn sample_span(&self, property: &Property, index: u32) -> Result<(u64, u64)> {
         let stored = property.header.stored_index(index) as usize;
-        let location = format!("{}, sample {index}", property.location);
+        self.stored_span(
+            property,
+            stored,
+            &format!("{}, sample {index}", property.location),
+        )
+    }
+
+    /// The values of `property`'s stored sample `stored` (below its header's
+    /// [`stored`](PropertyHeader::stored) count), as bytes: what a property's distinct values
+    /// are read by, each once.
+    pub fn stored_sample(&self, property: &Property, stored: usize) -> Result<Vec<u8>> {
+        let location = format!("{}, stored sample {stored}", property.location);
+        let (offset, length) = self.stored_span(property, stored, &location)?;
+        self.container.read(offset, length)
+    }
+
+    /// Where stored sample `stored` of `property` has its values (after the digest).
+    fn stored_span(
+        &self,
+        property: &Property,
+        stored: usize,
+        location: &str,
+    ) -> Result<(u64, u64)> {
         let (offset, length) = self
             .container
-            .data_span(property.values[stored], &location)?;
+            .data_span(property.values[stored], location)?;
         if length == 0 {
             return Ok((0, 0));
         }
         if length < SAMPLE_DIGEST_BYTES {
             return Err(self.container.error(
-                &location,
+                location,
                 format!("holds {length} bytes, fewer than its 16-byte digest"),
             ));
         }
@@ -432,13 +459,14 @@ impl<'a> Cursor<'a> {
     }
 }
 
-/// The archive's time samplings: for each, the largest sample count (u32, unused here), the
-/// cycle (f64), the times a cycle (u32) and those times (f64 each). Index 0 is implicit.
-fn parse_time_samplings(bytes: &[u8]) -> Option<Vec<TimeSampling>> {
+/// The archive's time samplings and, for each, the largest sample count: the count (u32),
+/// the cycle (f64), the times a cycle (u32) and those times (f64 each). Index 0 is implicit.
+fn parse_time_samplings(bytes: &[u8]) -> Option<(Vec<TimeSampling>, Vec<u32>)> {
     let mut cursor = Cursor { bytes };
     let mut samplings = Vec::new();
+    let mut most_samples = Vec::new();
     while !cursor.bytes.is_empty() {
-        cursor.u32()?;
+        most_samples.push(cursor.u32()?);
         let per_cycle = cursor.f64()?;
         let count = cursor.u32()? as usize;
         if count > cursor.bytes.len() / 8 {
@@ -452,8 +480,9 @@ fn parse_time_samplings(bytes: &[u8]) -> Option<Vec<TimeSampling>> {
             per_cycle: 1.0,
             times: vec![0.0],
         });
+        most_samples.push(1);
     }
-    Some(samplings)
+    Some((samplings, most_samples))
 }
 
 /// The metadata that headers refer to by index: a length (u8) and the text, each; index 0

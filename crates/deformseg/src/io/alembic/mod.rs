@@ -8,7 +8,10 @@
 //!
 //! Every polygon mesh (and subdivision surface, by its cage) is read and joined with the
 //! others in the archive's order, in world space: each point times its object's transforms
-//! up the hierarchy, at the same sample. A frame is a time sample. Every animated property
+//! up the hierarchy, at the same sample. [`AlembicOptions::objects`] (`--object`) reads only
+//! the meshes at or under the objects it names, and without it a mesh hidden at every sample
+//! is left out ([`scene`] says how visibility is read); [`Cache::meshes`] says which vertices
+//! and triangles came from which mesh. A frame is a time sample. Every animated property
 //! (points or transforms) must have the same samples at the same times; a mesh or transform
 //! with one sample holds still. Frame k is one positioned read per animated mesh and per
 //! animated transform above one (points and flags that never change are read once, when
@@ -30,7 +33,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::io::byte_source::{ByteSource, FileBytes, collect};
-use crate::mesh::Topology;
+use crate::mesh::{JoinedMesh, Topology};
 use crate::sequence::FrameSource;
 use archive::{Archive, Property, TimeSampling};
 use ogawa::Container;
@@ -103,21 +106,30 @@ impl<B> std::fmt::Debug for Cache<B> {
     }
 }
 
+/// Which of an archive's meshes to read.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct AlembicOptions {
+    /// Read only the meshes at or under these objects, hidden or not: each a path from the
+    /// top (`/Sheet`) or an object's name (`Grid`), as [`scene::selects`] matches them. Empty:
+    /// every mesh that is shown at some sample.
+    pub objects: Vec<String>,
+}
+
 /// Reads an Alembic archive from any reader (collected into memory).
-pub fn read(reader: impl std::io::Read) -> Result<Cache<Vec<u8>>> {
+pub fn read(reader: impl std::io::Read, options: &AlembicOptions) -> Result<Cache<Vec<u8>>> {
     let path = Path::new("<alembic>");
-    parse(collect(reader, path)?, path)
+    parse(collect(reader, path)?, path, options)
 }
 
 /// Opens an Alembic archive; frames are read from the file when asked for.
-pub fn open(path: &Path) -> Result<Cache<FileBytes>> {
-    parse(FileBytes::open(path)?, path)
+pub fn open(path: &Path, options: &AlembicOptions) -> Result<Cache<FileBytes>> {
+    parse(FileBytes::open(path)?, path, options)
 }
 
 /// Reads the objects, faces and sampling of the archive in `bytes` (the file `path`).
-pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
+pub fn parse<B: ByteSource>(bytes: B, path: &Path, options: &AlembicOptions) -> Result<Cache<B>> {
     let archive = Archive::new(Container::open(bytes, path)?)?;
-    let mut scene = scene::read_scene(&archive)?;
+    let mut scene = scene::read_scene(&archive, &options.objects)?;
     if scene.meshes.is_empty() {
         return Err(scene::no_mesh_error(path, &scene));
     }
@@ -141,6 +153,7 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path) -> Result<Cache<B>> {
     if scene.meshes.len() > 1 {
         notices.push(joined_notice(&scene));
     }
+    notices.extend(visibility_notices(&scene));
     if frame_samples.stride > 1
         && let Some(sampling) = &sampling
     {
@@ -193,6 +206,42 @@ fn joined_notice(scene: &Scene) -> String {
     )
 }
 
+/// What the user should know of the meshes left out as hidden, and of those read though
+/// hidden at some or every sample.
+fn visibility_notices(scene: &Scene) -> Vec<String> {
+    let listed = |paths: &[String]| scene::first_ten(paths.iter().cloned());
+    let count = |paths: &[String]| match paths.len() {
+        1 => "1 mesh".to_owned(),
+        n => format!("{n} meshes"),
+    };
+    let mut notices = Vec::new();
+    if !scene.hidden.is_empty() {
+        notices.push(format!(
+            "{} hidden at every sample left out: {}; --object NAME reads a mesh hidden or \
+             not",
+            count(&scene.hidden),
+            listed(&scene.hidden)
+        ));
+    }
+    if !scene.sometimes_hidden.is_empty() {
+        notices.push(format!(
+            "{} hidden at some samples only (animated visibility) read at every frame, since \
+             the connectivity must not change: {}; to leave such a mesh out, name the others \
+             with --object NAME",
+            count(&scene.sometimes_hidden),
+            listed(&scene.sometimes_hidden)
+        ));
+    }
+    if !scene.hidden_selected.is_empty() {
+        notices.push(format!(
+            "{} hidden at every sample read, as --object NAME names them: {}",
+            count(&scene.hidden_selected),
+            listed(&scene.hidden_selected)
+        ));
+    }
+    notices
+}
+
 /// Mesh `mesh`'s points at sample `index`, in its own space (float32 widened).
 fn local_points<B: ByteSource>(
     archive: &Archive<B>,
@@ -232,12 +281,15 @@ fn local_points<B: ByteSource>(
         .collect())
 }
 
-/// Every property a frame reads: the meshes' points and their transforms' numbers and flags.
+/// Every property a frame reads: the meshes' points and the numbers and flags of the
+/// transforms above them (not those of a camera or of meshes left out, whose sampling may
+/// differ without harm).
 fn frame_properties(scene: &Scene) -> impl Iterator<Item = &Property> {
     let points = scene.meshes.iter().map(|mesh| &mesh.points);
     let transforms = scene
-        .transforms
-        .iter()
+        .transforms_above_meshes()
+        .into_iter()
+        .map(|index| &scene.transforms[index])
         .flat_map(|t| t.values.iter().chain(t.inherits.iter()));
     points.chain(transforms)
 }
@@ -250,9 +302,7 @@ fn sampling<B: ByteSource>(
 ) -> Result<(usize, Option<TimeSampling>)> {
     let mut animated = frame_properties(scene).filter(|p| p.header.is_animated());
     let Some(first) = animated.next() else {
-        // Nothing moves: as many frames as the longest property says it has.
-        let frames = frame_properties(scene).map(|p| p.header.samples).max();
-        return Ok((frames.unwrap_or(1).max(1) as usize, None));
+        return Ok(still_sampling(archive, scene));
     };
     let times = |p: &Property| archive.time_samplings[p.header.time_sampling as usize].clone();
     let reference = times(first);
@@ -275,6 +325,29 @@ fn sampling<B: ByteSource>(
         }
     }
     Ok((first.header.samples.max(1) as usize, Some(reference)))
+}
+
+/// The frames of meshes that hold still (a prop, or every mesh of an archive where nothing
+/// moves): as many as the archive is long, by the time sampling of the most samples the
+/// writer recorded (what the meshes that move, read or not, are sampled by), or as its
+/// longest property, when no sampling holds more; the frames are alike.
+fn still_sampling<B: ByteSource>(
+    archive: &Archive<B>,
+    scene: &Scene,
+) -> (usize, Option<TimeSampling>) {
+    let longest = frame_properties(scene).map(|p| p.header.samples).max();
+    let longest = longest.unwrap_or(1).max(1);
+    // Index 0 is the implicit sampling, which no writer records a count for.
+    let recorded = (1..archive.time_samplings.len())
+        .filter_map(|index| Some((index, *archive.most_samples.get(index)?)))
+        .max_by_key(|&(index, samples)| (samples, std::cmp::Reverse(index)));
+    match recorded {
+        Some((index, samples)) if samples > longest => (
+            samples as usize,
+            Some(archive.time_samplings[index].clone()),
+        ),
+        _ => (longest as usize, None),
+    }
 }
 
 /// "the archive holds 2 samples a frame (…, at 0.000, 0.250 of a frame): …".
@@ -308,6 +381,28 @@ impl<B: ByteSource> Cache<B> {
     /// Things the user should know about how the archive was read.
     pub fn notices(&self) -> &[String] {
         &self.notices
+    }
+
+    /// The meshes read, in the order they are joined, with their vertices' and triangles'
+    /// places among the joined ones.
+    pub fn meshes(&self) -> Vec<JoinedMesh> {
+        let (mut first_vertex, mut first_triangle) = (0, 0);
+        self.scene
+            .meshes
+            .iter()
+            .map(|mesh| {
+                let joined = JoinedMesh {
+                    name: mesh.path.clone(),
+                    first_vertex,
+                    vertices: mesh.vertices,
+                    first_triangle,
+                    triangles: mesh.triangles,
+                };
+                first_vertex += mesh.vertices;
+                first_triangle += mesh.triangles;
+                joined
+            })
+            .collect()
     }
 
     /// Mesh `mesh`'s points at sample `index`, in world space, appended to `positions`.

@@ -3,7 +3,11 @@
 //! (`AbcGeom_Xform_v3`) above them. Cameras, curves, points and the rest are passed over.
 //!
 //! Objects are visited depth-first in the order the archive stores them, and the meshes are
-//! joined in that order. A mesh's faces are read once: Alembic stores each polygon's corners
+//! joined in that order. Which meshes are read: those `--object` selects ([`selects`]), hidden
+//! or not, when it is given; otherwise every mesh but those hidden at every sample (an
+//! object's `visible` property, int8: 0 hidden, 1 visible, −1 as its parent; a mesh is hidden
+//! where it or an object above it is, as renderers take it). Maya and Houdini write hidden
+//! objects so; Blender leaves them out of the archive and writes `visible` on the transforms. A mesh's faces are read once: Alembic stores each polygon's corners
 //! clockwise (Blender, Maya and Houdini reverse them as they write and read), so they are
 //! reversed back to counter-clockwise, then fanned into triangles from the first corner.
 
@@ -28,6 +32,8 @@ pub struct Mesh {
     pub points: Property,
     /// V.
     pub vertices: usize,
+    /// Its triangles (its polygons fanned).
+    pub triangles: usize,
     /// The nearest transform above it, an index into [`Scene::transforms`].
     pub transform: Option<usize>,
 }
@@ -68,21 +74,70 @@ pub struct Scene {
     pub degenerate_polygons: usize,
     /// Every object's path and schema, for a message when no mesh is found.
     pub objects: Vec<(String, String)>,
+    /// The meshes left out because they are hidden at every sample (no `--object` given).
+    pub hidden: Vec<String>,
+    /// The meshes read that are hidden at some samples only: read at every frame, since the
+    /// connectivity must not change.
+    pub sometimes_hidden: Vec<String>,
+    /// The meshes `--object` selected that are hidden at every sample, read all the same.
+    pub hidden_selected: Vec<String>,
 }
 
-/// One object to visit: where it is, its path and schema, and the transform above it.
+/// Whether an object is shown: by its own `visible` property, or by that and the objects'
+/// above it, the more hidden of them (a mesh under a hidden group is hidden).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Default)]
+enum Shown {
+    /// At every sample (or not said).
+    #[default]
+    Always,
+    /// At some samples only.
+    Sometimes,
+    /// At no sample.
+    Never,
+}
+
+/// One object to visit: where it is, its path and schema, the transform above it and
+/// whether the objects above it are shown.
 struct Visit {
     child: Child,
     path: String,
     schema: String,
     transform: Option<usize>,
+    shown: Shown,
 }
 
-/// Reads the meshes and transforms of `archive`.
-pub fn read_scene<B: ByteSource>(archive: &Archive<B>) -> Result<Scene> {
+/// Whether `selector` (an `--object` value) selects the object at `path`, and so every object
+/// under it: a selector that begins with `/` is a path from the top, matched whole names at
+/// a time (`/Sheet` selects `/Sheet/Grid`, not `/Sheets/Grid`; `/` selects everything); any
+/// other is an object's name, matched against each name along the path (`Grid` selects
+/// `/Sheet/Grid` and anything under an object of that name).
+///
+/// ```
+/// use deformseg::io::alembic::scene::selects;
+/// assert!(selects("/Sheet", "/Sheet/Grid"));
+/// assert!(!selects("/Sheet", "/Sheets/Grid"));
+/// assert!(selects("Grid", "/Sheet/Grid"));
+/// assert!(selects("Sheet", "/Sheet/Grid"));
+/// assert!(!selects("Gri", "/Sheet/Grid"));
+/// assert!(selects("/", "/Sheet/Grid"));
+/// ```
+pub fn selects(selector: &str, path: &str) -> bool {
+    match selector.strip_prefix('/') {
+        Some(_) => {
+            let selector = selector.trim_end_matches('/');
+            path.strip_prefix(selector)
+                .is_some_and(|rest| rest.is_empty() || rest.starts_with('/'))
+        }
+        None => path.split('/').any(|name| name == selector),
+    }
+}
+
+/// Reads the meshes that `selectors` select (every mesh not hidden throughout, when there
+/// are none) and the transforms of `archive`.
+pub fn read_scene<B: ByteSource>(archive: &Archive<B>, selectors: &[String]) -> Result<Scene> {
     let mut scene = Scene::default();
     let top = archive.top()?;
-    let mut pending: Vec<Visit> = children_to_visit(&top.children, None);
+    let mut pending: Vec<Visit> = children_to_visit(&top.children, None, Shown::Always);
     // An object group met twice is a cycle or a shared subtree, which writers never make:
     // refusing it keeps a hostile file from looping or multiplying its objects.
     let mut seen = HashSet::new();
@@ -103,9 +158,11 @@ pub fn read_scene<B: ByteSource>(archive: &Archive<B>) -> Result<Scene> {
             .objects
             .push((object.path.clone(), object.schema.clone()));
         let mut transform = visit.transform;
+        let mut shown = visit.shown;
         match object.schema.as_str() {
             "AbcGeom_Xform_v3" => {
                 let properties = archive.compound(object.properties, &object.path)?;
+                shown = shown.max(own_visibility(archive, &properties, &object.path)?);
                 scene.transforms.push(read_transform(
                     archive,
                     &properties,
@@ -116,17 +173,36 @@ pub fn read_scene<B: ByteSource>(archive: &Archive<B>) -> Result<Scene> {
             }
             "AbcGeom_PolyMesh_v1" | "AbcGeom_SubD_v1" => {
                 let properties = archive.compound(object.properties, &object.path)?;
-                add_mesh(archive, &mut scene, &properties, &object.path, transform)?;
+                shown = shown.max(own_visibility(archive, &properties, &object.path)?);
+                let selected = match selectors {
+                    [] => shown != Shown::Never,
+                    _ => selectors.iter().any(|s| selects(s, &object.path)),
+                };
+                if selected {
+                    add_mesh(archive, &mut scene, &properties, &object.path, transform)?;
+                    match shown {
+                        Shown::Always => {}
+                        Shown::Sometimes => scene.sometimes_hidden.push(object.path.clone()),
+                        Shown::Never => scene.hidden_selected.push(object.path.clone()),
+                    }
+                } else if selectors.is_empty() {
+                    scene.hidden.push(object.path.clone());
+                }
             }
             _ => {}
         }
-        pending.extend(children_to_visit(&object.children, transform));
+        pending.extend(children_to_visit(&object.children, transform, shown));
     }
+    check_selectors(archive, &scene, selectors)?;
     Ok(scene)
 }
 
 /// `children` as visits, last first, so that popping visits them in stored order.
-fn children_to_visit(children: &[(String, String, Child)], transform: Option<usize>) -> Vec<Visit> {
+fn children_to_visit(
+    children: &[(String, String, Child)],
+    transform: Option<usize>,
+    shown: Shown,
+) -> Vec<Visit> {
     children
         .iter()
         .rev()
@@ -135,8 +211,78 @@ fn children_to_visit(children: &[(String, String, Child)], transform: Option<usi
             path: path.clone(),
             schema: schema.clone(),
             transform,
+            shown,
         })
         .collect()
+}
+
+/// Whether the object of `properties` is shown by its own `visible` property (a scalar
+/// int8 a sample; −1 defers to its parent). Each of its distinct samples is read once. A
+/// `visible` of another type is no visibility Alembic writes, and is passed over.
+fn own_visibility<B: ByteSource>(
+    archive: &Archive<B>,
+    properties: &Compound,
+    path: &str,
+) -> Result<Shown> {
+    const INT8: u8 = 2;
+    let Some((header, child)) = properties.get("visible") else {
+        return Ok(Shown::Always);
+    };
+    if header.kind != Kind::Scalar || header.pod != INT8 || header.extent != 1 {
+        return Ok(Shown::Always);
+    }
+    let property = archive.property(header, child, format!("{path}/visible"))?;
+    let stored = property.header.stored() as usize;
+    let mut hidden = 0;
+    for sample in 0..stored {
+        if archive.stored_sample(&property, sample)?.first() == Some(&0) {
+            hidden += 1;
+        }
+    }
+    Ok(match hidden {
+        0 => Shown::Always,
+        _ if hidden == stored => Shown::Never,
+        _ => Shown::Sometimes,
+    })
+}
+
+/// The paths of every mesh in the archive, read or not.
+fn mesh_paths(scene: &Scene) -> Vec<String> {
+    scene
+        .objects
+        .iter()
+        .filter(|(_, schema)| is_mesh_schema(schema))
+        .map(|(path, _)| path.clone())
+        .collect()
+}
+
+fn is_mesh_schema(schema: &str) -> bool {
+    matches!(schema, "AbcGeom_PolyMesh_v1" | "AbcGeom_SubD_v1")
+}
+
+/// Refuses a selector that selects no mesh (a misspelt name would otherwise read nothing
+/// of what was meant, or fail as an archive with no mesh), naming the archive's meshes.
+fn check_selectors<B: ByteSource>(
+    archive: &Archive<B>,
+    scene: &Scene,
+    selectors: &[String],
+) -> Result<()> {
+    let Some(unmatched) = selectors.iter().find(|selector| {
+        !scene
+            .objects
+            .iter()
+            .any(|(path, schema)| is_mesh_schema(schema) && selects(selector, path))
+    }) else {
+        return Ok(());
+    };
+    Err(archive.container.error(
+        "the archive",
+        format!(
+            "has no mesh at or under an object `{unmatched}` (given as --object NAME); its \
+             meshes: {}",
+            first_ten(mesh_paths(scene).into_iter())
+        ),
+    ))
 }
 
 /// The compound `name` inside `properties` (the object's schema's own, `.geom` or `.xform`).
@@ -282,6 +428,7 @@ fn add_mesh<B: ByteSource>(
         vertices,
         first,
     };
+    let before = scene.triangles.len();
     scene.degenerate_polygons += fan
         .triangulate(&mut scene.triangles)
         .map_err(|message| archive.container.error(&indices.location, message))?;
@@ -289,6 +436,7 @@ fn add_mesh<B: ByteSource>(
         path: path.to_owned(),
         points,
         vertices,
+        triangles: scene.triangles.len() - before,
         transform,
     });
     Ok(())
@@ -432,6 +580,20 @@ impl Fan<'_> {
 }
 
 impl Scene {
+    /// The transforms above at least one mesh, each once, in index order.
+    pub fn transforms_above_meshes(&self) -> Vec<usize> {
+        let mut above = vec![false; self.transforms.len()];
+        for mesh in &self.meshes {
+            let mut next = mesh.transform;
+            // A transform already marked has its own ancestors marked too.
+            while let Some(at) = next.filter(|&at| !above[at]) {
+                above[at] = true;
+                next = self.transforms[at].parent;
+            }
+        }
+        (0..above.len()).filter(|&at| above[at]).collect()
+    }
+
     /// Whether any transform above mesh `mesh` changes over time.
     pub fn moves(&self, mesh: usize) -> bool {
         let mut next = self.meshes[mesh].transform;
@@ -507,8 +669,20 @@ pub fn first_ten(items: impl ExactSizeIterator<Item = String>) -> String {
     }
 }
 
-/// An error for a scene with no mesh: what its objects are.
+/// An error for a scene with no mesh: what its objects are, or that its meshes are all
+/// hidden.
 pub fn no_mesh_error(path: &std::path::Path, scene: &Scene) -> Error {
+    if !scene.hidden.is_empty() {
+        return Error::Alembic {
+            path: path.to_path_buf(),
+            location: "the archive".to_owned(),
+            message: format!(
+                "holds no mesh that is shown: every one is hidden at every sample ({}); \
+                 --object NAME reads a mesh hidden or not",
+                first_ten(scene.hidden.iter().cloned())
+            ),
+        };
+    }
     let objects = scene.objects.iter().map(|(path, schema)| {
         let schema = if schema.is_empty() {
             "no schema"
