@@ -669,6 +669,7 @@ fn read<'py>(
             fps,
             animation,
             buffers_outside_folder: gltf_buffers_anywhere,
+            objects: objects.clone(),
         },
         hdf5: Hdf5Options { dataset },
         alembic: AlembicOptions { objects },

@@ -552,6 +552,20 @@ def test_shared_robot_reads_and_segments_with_the_rotation_descriptor() -> None:
     assert len(result.boundaries) >= 2
 
 
+def test_objects_reads_the_robot_s_head_as_its_rows_of_the_whole_robot() -> None:
+    robot = SHARED / "gltf" / "RobotExpressive.glb"
+    if not robot.exists():
+        pytest.skip(f"{robot} is absent (../shared is not beside the project)")
+    whole, _, info = deformseg.read(robot, animation="Dance")
+    heads = [mesh for mesh in info["meshes"] if "/Head/" in mesh["name"]]
+    assert len(heads) == 3 and len(info["meshes"]) == 19
+    head, faces, alone = deformseg.read(robot, animation="Dance", objects="Head")
+    assert [mesh["name"] for mesh in alone["meshes"]] == [mesh["name"] for mesh in heads]
+    rows = np.concatenate([np.arange(m["first_vertex"], m["first_vertex"] + m["vertices"]) for m in heads])
+    np.testing.assert_array_equal(head, whole[:, rows])
+    assert faces.shape == (sum(m["triangles"] for m in heads), 3)
+
+
 def test_the_robot_of_rigid_parts_is_segmented_on_the_rotation_unless_strain_is_named() -> None:
     robot = SHARED / "gltf" / "RobotExpressive.glb"
     if not robot.exists():

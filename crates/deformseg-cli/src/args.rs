@@ -121,10 +121,11 @@ pub struct ReadingArgs {
     /// named `vertices`; `deformseg info FILE.h5` lists them]
     #[arg(long, value_name = "NAME")]
     pub dataset: Option<String>,
-    /// For an Alembic input: read only the meshes at or under this object, hidden or not: a
-    /// path from the top (`/Sheet`, whole names: not `/Sheets`) or an object's name (`Grid`,
-    /// anywhere along a path). Repeat it for several. [default: every mesh but those hidden
-    /// at every sample; `deformseg info FILE.abc` lists them]
+    /// For an Alembic or glTF input: read only the meshes at or under this object (an
+    /// Alembic object, hidden or not, or a glTF node): a path from the top (`/Sheet`, whole
+    /// names: not `/Sheets`) or an object's name (`Grid`, anywhere along a path). Repeat it
+    /// for several. [default: every mesh, but an Alembic mesh hidden at every sample;
+    /// `deformseg info FILE` lists them]
     #[arg(long, value_name = "PATH|NAME")]
     pub object: Vec<String>,
 }
@@ -138,6 +139,7 @@ impl ReadingArgs {
                 fps: self.fps.unwrap_or(30.0),
                 animation: self.animation.clone(),
                 buffers_outside_folder: self.gltf_buffers_anywhere,
+                objects: self.object.clone(),
             },
             hdf5: Hdf5Options {
                 dataset: self.dataset.clone(),

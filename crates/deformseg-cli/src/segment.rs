@@ -336,7 +336,7 @@ pub fn open_input(inputs: &[PathBuf], reading: &ReadingArgs) -> Result<Input> {
             "--dataset",
         ),
         (
-            !reading.object.is_empty() && format != Format::Alembic,
+            !reading.object.is_empty() && !matches!(format, Format::Alembic | Format::Gltf),
             "--object",
         ),
     ];

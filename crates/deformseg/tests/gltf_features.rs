@@ -829,3 +829,102 @@ fn required_appearance_extensions_do_not_stop_reading() {
     let sequence = at_two_fps(&quantised_triangles(required));
     assert_eq!(sequence.frame_count(), 3);
 }
+
+/// A rig moving along x over 1 s with three mesh nodes: `/Rig/Body` (a mesh of two triangle
+/// primitives), `/Rig/Prop` (one) and an unnamed root node (one).
+fn rig_with_props() -> Vec<u8> {
+    let mut b = Builder::default();
+    let positions = b.floats(&TRIANGLE, "VEC3", 3);
+    let times = b.floats(&[0.0, 1.0], "SCALAR", 1);
+    let output = b.floats(&[0.0, 0.0, 0.0, 4.0, 0.0, 0.0], "VEC3", 3);
+    let triangle = json!({"attributes": {"POSITION": positions}});
+    b.glb(json!({
+        "scene": 0,
+        "scenes": [{"nodes": [0, 3]}],
+        "nodes": [
+            {"name": "Rig", "children": [1, 2]},
+            {"name": "Body", "mesh": 0},
+            {"name": "Prop", "mesh": 1, "translation": [0.0, 0.0, 3.0]},
+            {"mesh": 1, "translation": [0.0, 9.0, 0.0]}
+        ],
+        "meshes": [{"primitives": [triangle, triangle]}, {"primitives": [triangle]}],
+        "animations": [{
+            "samplers": [{"input": times, "output": output}],
+            "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]
+        }]
+    }))
+}
+
+fn selecting(objects: &[&str]) -> GltfOptions {
+    GltfOptions {
+        fps: 2.0,
+        objects: objects.iter().map(|s| s.to_string()).collect(),
+        ..GltfOptions::default()
+    }
+}
+
+#[test]
+fn object_reads_the_nodes_it_names_as_their_rows_of_the_whole_scene() {
+    let bytes = rig_with_props();
+    let whole = gltf::read(bytes.as_slice(), &selecting(&[])).unwrap();
+    let meshes = whole.scene().meshes();
+    let names: Vec<&str> = meshes.iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "/Rig/Body primitive 0",
+            "/Rig/Body primitive 1",
+            "/Rig/Prop",
+            "/node 3"
+        ]
+    );
+    assert_eq!(
+        meshes
+            .iter()
+            .map(|m| (m.first_vertex, m.vertices, m.first_triangle, m.triangles))
+            .collect::<Vec<_>>(),
+        [(0, 3, 0, 1), (3, 3, 1, 1), (6, 3, 2, 1), (9, 3, 3, 1)]
+    );
+    // Each selection: the rows and triangles of the whole scene it names.
+    for (objects, rows) in [
+        (&["Body"][..], 0..6),
+        (&["/Rig"][..], 0..9),
+        (&["node 3", "Prop"][..], 6..12),
+    ] {
+        let part = gltf::read(bytes.as_slice(), &selecting(objects)).unwrap();
+        assert_eq!(part.frame_count(), 3, "{objects:?}");
+        for frame in 0..3 {
+            let (ours, theirs) = (part.frame(frame).unwrap(), whole.frame(frame).unwrap());
+            assert_eq!(ours[..], theirs[rows.clone()], "{objects:?} frame {frame}");
+        }
+        let first = rows.start as u32;
+        let expected: Vec<[u32; 3]> = whole.topology().triangles[rows.start / 3..rows.end / 3]
+            .iter()
+            .map(|t| t.map(|v| v - first))
+            .collect();
+        assert_eq!(part.topology().triangles, expected, "{objects:?}");
+    }
+    // The rig's motion reaches the body read alone.
+    let body = gltf::read(bytes.as_slice(), &selecting(&["Body"])).unwrap();
+    assert_close(
+        &body.frame(2).unwrap()[..3],
+        &[[4.0, 0.0, 0.0], [5.0, 0.0, 0.0], [4.0, 1.0, 0.0]],
+    );
+}
+
+#[test]
+fn an_object_naming_no_mesh_node_is_refused_with_the_meshes_there_are() {
+    let bytes = rig_with_props();
+    for object in ["Rigs", "/Ri", "Bod"] {
+        match gltf::read(bytes.as_slice(), &selecting(&["Body", object])) {
+            Err(Error::Gltf { message, .. }) => {
+                assert!(message.contains(&format!("`{object}`")), "{message}");
+                assert!(
+                    message.contains("/Rig/Prop") && message.contains("/node 3"),
+                    "{message}"
+                );
+            }
+            other => panic!("expected {object} refused, got {:?}", other.map(|_| ())),
+        }
+    }
+}

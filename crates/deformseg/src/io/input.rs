@@ -104,8 +104,8 @@ pub struct Input {
     /// Known boundaries: a glTF document's animations.
     pub clips: Vec<Clip>,
     /// The meshes joined into the frames, for a format that holds several (an Alembic
-    /// archive's, even when one is read): which vertices and triangles each gave. Empty for
-    /// the formats of one mesh.
+    /// archive's meshes, a glTF scene's primitives; even when one is read): which vertices
+    /// and triangles each gave. Empty for the formats of one mesh.
     pub meshes: Vec<JoinedMesh>,
     /// Things the user should know about how the input was read.
     pub notices: Vec<String>,
@@ -529,8 +529,10 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
         Format::Gltf => {
             let sequence = gltf::open(path, &options.gltf)?;
             let (clips, notices) = (sequence.clips().to_vec(), sequence.notices().to_vec());
+            let meshes = sequence.scene().meshes();
             let mut opened = input(Box::new(sequence), Some(options.gltf.fps), false, notices);
             opened.clips = clips;
+            opened.meshes = meshes;
             opened
         }
     })

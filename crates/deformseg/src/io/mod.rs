@@ -20,6 +20,7 @@ pub mod natural_order;
 pub mod npy;
 pub mod npz;
 pub mod obj;
+pub mod object_path;
 pub mod off;
 pub mod pc2;
 pub mod ply;

@@ -33,6 +33,7 @@ use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
 use crate::io::byte_source::{ByteSource, FileBytes, collect};
+use crate::io::object_path::first_ten;
 use crate::mesh::{JoinedMesh, Topology};
 use crate::sequence::FrameSource;
 use archive::{Archive, Property, TimeSampling};
@@ -110,7 +111,8 @@ impl<B> std::fmt::Debug for Cache<B> {
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct AlembicOptions {
     /// Read only the meshes at or under these objects, hidden or not: each a path from the
-    /// top (`/Sheet`) or an object's name (`Grid`), as [`scene::selects`] matches them. Empty:
+    /// top (`/Sheet`) or an object's name (`Grid`), as [`crate::io::object_path::selects`]
+    /// matches them. Empty:
     /// every mesh that is shown at some sample.
     pub objects: Vec<String>,
 }
@@ -202,14 +204,14 @@ fn joined_notice(scene: &Scene) -> String {
     format!(
         "{} meshes joined, in the archive's order: {}",
         scene.meshes.len(),
-        scene::first_ten(paths)
+        first_ten(paths)
     )
 }
 
 /// What the user should know of the meshes left out as hidden, and of those read though
 /// hidden at some or every sample.
 fn visibility_notices(scene: &Scene) -> Vec<String> {
-    let listed = |paths: &[String]| scene::first_ten(paths.iter().cloned());
+    let listed = |paths: &[String]| first_ten(paths.iter().cloned());
     let count = |paths: &[String]| match paths.len() {
         1 => "1 mesh".to_owned(),
         n => format!("{n} meshes"),

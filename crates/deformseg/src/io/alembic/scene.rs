@@ -3,7 +3,8 @@
 //! (`AbcGeom_Xform_v3`) above them. Cameras, curves, points and the rest are passed over.
 //!
 //! Objects are visited depth-first in the order the archive stores them, and the meshes are
-//! joined in that order. Which meshes are read: those `--object` selects ([`selects`]), hidden
+//! joined in that order. Which meshes are read: those `--object` selects
+//! ([`selects`](crate::io::object_path::selects)), hidden
 //! or not, when it is given; otherwise every mesh but those hidden at every sample (an
 //! object's `visible` property, int8: 0 hidden, 1 visible, −1 as its parent; a mesh is hidden
 //! where it or an object above it is, as renderers take it). Maya and Houdini write hidden
@@ -18,6 +19,7 @@ use crate::io::alembic::archive::{Archive, Compound, Kind, Property};
 use crate::io::alembic::ogawa::Child;
 use crate::io::alembic::transform::{self, Matrix, Operation};
 use crate::io::byte_source::ByteSource;
+use crate::io::object_path::{first_ten, selects};
 
 /// Float32 and float64, the value types a mesh's points may have.
 const FLOAT32: u8 = 10;
@@ -104,32 +106,6 @@ struct Visit {
     schema: String,
     transform: Option<usize>,
     shown: Shown,
-}
-
-/// Whether `selector` (an `--object` value) selects the object at `path`, and so every object
-/// under it: a selector that begins with `/` is a path from the top, matched whole names at
-/// a time (`/Sheet` selects `/Sheet/Grid`, not `/Sheets/Grid`; `/` selects everything); any
-/// other is an object's name, matched against each name along the path (`Grid` selects
-/// `/Sheet/Grid` and anything under an object of that name).
-///
-/// ```
-/// use deformseg::io::alembic::scene::selects;
-/// assert!(selects("/Sheet", "/Sheet/Grid"));
-/// assert!(!selects("/Sheet", "/Sheets/Grid"));
-/// assert!(selects("Grid", "/Sheet/Grid"));
-/// assert!(selects("Sheet", "/Sheet/Grid"));
-/// assert!(!selects("Gri", "/Sheet/Grid"));
-/// assert!(selects("/", "/Sheet/Grid"));
-/// ```
-pub fn selects(selector: &str, path: &str) -> bool {
-    match selector.strip_prefix('/') {
-        Some(_) => {
-            let selector = selector.trim_end_matches('/');
-            path.strip_prefix(selector)
-                .is_some_and(|rest| rest.is_empty() || rest.starts_with('/'))
-        }
-        None => path.split('/').any(|name| name == selector),
-    }
 }
 
 /// Reads the meshes that `selectors` select (every mesh not hidden throughout, when there
@@ -654,19 +630,6 @@ fn inherits_at<B: ByteSource>(archive: &Archive<B>, flag: &Property, index: u32)
         .sample(flag, index)?
         .first()
         .is_none_or(|&byte| byte != 0))
-}
-
-/// `items` joined by commas, the first ten of them, then "and N more" for the rest; "none"
-/// when there are none.
-pub fn first_ten(items: impl ExactSizeIterator<Item = String>) -> String {
-    const SHOWN: usize = 10;
-    let more = items.len().saturating_sub(SHOWN);
-    let shown: Vec<String> = items.take(SHOWN).collect();
-    match (shown.is_empty(), more) {
-        (true, _) => "none".to_owned(),
-        (false, 0) => shown.join(", "),
-        (false, more) => format!("{} and {more} more", shown.join(", ")),
-    }
 }
 
 /// An error for a scene with no mesh: what its objects are, or that its meshes are all

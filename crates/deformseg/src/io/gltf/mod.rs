@@ -44,6 +44,10 @@ pub struct GltfOptions {
     /// absolute path, or `..` out of it). Off by default: a downloaded model should not make
     /// deformseg read `/dev/zero` or `../../etc/…`.
     pub buffers_outside_folder: bool,
+    /// Read only the mesh instances at or under these nodes: each a path of node names from
+    /// the root (`/Armature/Body`) or a node's name, as
+    /// [`selects`](crate::io::object_path::selects) matches them. Empty: every one.
+    pub objects: Vec<String>,
 }
 
 impl Default for GltfOptions {
@@ -52,6 +56,7 @@ impl Default for GltfOptions {
             fps: 30.0,
             animation: None,
             buffers_outside_folder: false,
+            objects: Vec::new(),
         }
     }
 }
@@ -176,7 +181,7 @@ fn load(
         path,
         options.buffers_outside_folder,
     )?;
-    let scene = Scene::new(&document, &buffers, path, geometry)?;
+    let scene = Scene::new(&document, &buffers, path, geometry, &options.objects)?;
     GltfSequence::plan(scene, options, path)
 }
 

@@ -12,7 +12,8 @@ use super::accessor::{Accessors, Components};
 use super::extensions::Geometry;
 use super::sample::{Interpolation, Keys};
 use crate::error::{Error, Result};
-use crate::mesh::Topology;
+use crate::io::object_path::{first_ten, selects};
+use crate::mesh::{JoinedMesh, Topology};
 
 /// A node's local transform.
 #[derive(Debug, Clone, Copy)]
@@ -42,6 +43,10 @@ struct Part {
     influences: Vec<Vec<(u32, f64)>>,
     /// How many of its vertices had joint weights not summing to one, and were normalised.
     renormalised: usize,
+    /// Its node's path, with the primitive's number when the mesh has several.
+    name: String,
+    /// How many triangles it gave.
+    triangles: usize,
 }
 
 #[derive(Debug, Clone)]
@@ -95,13 +100,15 @@ fn located(path: &Path, location: String, message: impl Into<String>) -> Error {
 }
 
 impl Scene {
-    /// Reads every node, primitive, skin and animation of `document`'s default scene.
+    /// Reads every node, primitive, skin and animation of `document`'s default scene; of its
+    /// mesh instances, only those at or under the nodes `objects` selects, when it names any.
     /// `geometry` says what the required extensions change.
     pub fn new(
         document: &gltf::Document,
         buffers: &[Vec<u8>],
         path: &Path,
         geometry: Geometry,
+        objects: &[String],
     ) -> Result<Self> {
         let accessors = Accessors {
             buffers,
@@ -124,17 +131,26 @@ impl Scene {
             .map(|skin| read_skin(&skin, &accessors))
             .collect::<Result<Vec<_>>>()?;
         let in_scene = scene_nodes(document);
+        let paths = node_paths(document, &order);
+        check_selectors(document, &in_scene, &paths, objects, path)?;
+        let selected =
+            |node: usize| objects.is_empty() || objects.iter().any(|o| selects(o, &paths[node]));
         let mut parts = Vec::new();
         let mut triangles = Vec::new();
-        for node in document.nodes().filter(|n| in_scene[n.index()]) {
+        for node in document
+            .nodes()
+            .filter(|n| in_scene[n.index()] && selected(n.index()))
+        {
             let Some(mesh) = node.mesh() else { continue };
+            let several = mesh.primitives().len() > 1;
             for primitive in mesh.primitives() {
                 let location = format!("mesh {} primitive {}", mesh.index(), primitive.index());
                 let offset = parts
                     .iter()
                     .map(|p: &Part| p.positions.len())
                     .sum::<usize>();
-                let Some(part) = read_part(
+                let before = triangles.len();
+                let Some(mut part) = read_part(
                     &node,
                     &primitive,
                     &accessors,
@@ -144,6 +160,11 @@ impl Scene {
                 )?
                 else {
                     continue;
+                };
+                part.triangles = triangles.len() - before;
+                part.name = match several {
+                    true => format!("{} primitive {}", paths[node.index()], primitive.index()),
+                    false => paths[node.index()].clone(),
                 };
                 if let Some(skin) = part.skin {
                     check_influences(&part, &skins[skin], path, &location)?;
@@ -174,6 +195,28 @@ impl Scene {
     /// The joined triangles of every primitive.
     pub fn topology(&self) -> &Topology {
         &self.topology
+    }
+
+    /// The primitives read, in the order they are joined, each named by its node's path
+    /// (with the primitive's number when its mesh has several), with its vertices' and
+    /// triangles' places among the joined ones.
+    pub fn meshes(&self) -> Vec<JoinedMesh> {
+        let (mut first_vertex, mut first_triangle) = (0, 0);
+        self.parts
+            .iter()
+            .map(|part| {
+                let joined = JoinedMesh {
+                    name: part.name.clone(),
+                    first_vertex,
+                    vertices: part.positions.len(),
+                    first_triangle,
+                    triangles: part.triangles,
+                };
+                first_vertex += joined.vertices;
+                first_triangle += joined.triangles;
+                joined
+            })
+            .collect()
     }
 
     /// Number of animations.
@@ -394,6 +437,56 @@ fn hierarchy(document: &gltf::Document, path: &Path) -> Result<Vec<(usize, Optio
     Ok(order)
 }
 
+/// Every node's path: its ancestors' names and its own from the root, each after a `/`
+/// (`/Armature/Body`); a node without a name is `node N`, its index. `order` is the
+/// hierarchy, parents first.
+fn node_paths(document: &gltf::Document, order: &[(usize, Option<usize>)]) -> Vec<String> {
+    let names: Vec<String> = document
+        .nodes()
+        .map(|node| {
+            node.name()
+                .map_or_else(|| format!("node {}", node.index()), str::to_owned)
+        })
+        .collect();
+    let mut paths = vec![String::new(); names.len()];
+    for &(node, parent) in order {
+        let above = parent.map_or("", |p| paths[p].as_str()).to_owned();
+        paths[node] = format!("{above}/{}", names[node]);
+    }
+    paths
+}
+
+/// Refuses an `--object` that selects no node with a mesh in the scene, naming those there
+/// are (a misspelt name would otherwise read nothing of what was meant).
+fn check_selectors(
+    document: &gltf::Document,
+    in_scene: &[bool],
+    paths: &[String],
+    objects: &[String],
+    path: &Path,
+) -> Result<()> {
+    let meshes: Vec<&String> = document
+        .nodes()
+        .filter(|node| in_scene[node.index()] && node.mesh().is_some())
+        .map(|node| &paths[node.index()])
+        .collect();
+    let Some(unmatched) = objects
+        .iter()
+        .find(|object| !meshes.iter().any(|mesh| selects(object, mesh)))
+    else {
+        return Ok(());
+    };
+    Err(located(
+        path,
+        "the scene".to_owned(),
+        format!(
+            "has no mesh at or under a node `{unmatched}` (given as --object NAME); its \
+             meshes: {}",
+            first_ten(meshes.into_iter().cloned())
+        ),
+    ))
+}
+
 /// Which nodes the default scene (or the first, or else every root) reaches.
 fn scene_nodes(document: &gltf::Document) -> Vec<bool> {
     let mut reached = vec![false; document.nodes().len()];
@@ -522,6 +615,8 @@ fn read_part(
         targets,
         influences,
         renormalised,
+        name: String::new(),
+        triangles: 0,
     }))
 }
 
