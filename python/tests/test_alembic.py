@@ -146,15 +146,30 @@ def test_blender_s_export_options_and_other_objects_read_as_the_same_mesh(tmp_pa
     assert info["format"] == "alembic"
 
 
-def test_blender_s_triangulate_option_is_refused_with_what_to_do(tmp_path: Path) -> None:
+def test_blender_s_triangulate_option_reads_with_the_first_frame_s_triangles(tmp_path: Path) -> None:
     # Blender triangulates each frame's shape anew (its "beauty" diagonals), so the bending
-    # column's triangles change at the frame its quads bend: the error says why and what to do.
-    skinned_column()
+    # column's triangles change at the frame its quads bend; they cut the same polygons, so
+    # the first frame's triangles serve every frame, with a notice (before session 41 the
+    # archive was refused).
+    column = skinned_column()
     path = tmp_path / "column.abc"
     bpy.ops.wm.alembic_export(filepath=str(path), start=FRAMES[0], end=FRAMES[-1], triangulate=True)
-    with pytest.raises(deformseg.FormatError, match=r"\.faceIndices: changes at sample \d+") as raised:
-        deformseg.read(path)
-    assert "(Blender's Triangulate option): export without triangulating" in str(raised.value)
+    expected_vertices, _ = evaluated(column)
+    with pytest.warns(deformseg.Notice, match="triangulated anew at later samples, over the same polygons"):
+        vertices, faces, _ = deformseg.read(path)
+    np.testing.assert_allclose(vertices, expected_vertices, atol=1e-5)
+    # Every triangle lies in one of the column's polygons, and each polygon of k corners
+    # gives k − 2 of them: the polygons tiled, by other diagonals than the fan's.
+    polygons = [frozenset(polygon.vertices) for polygon in column.data.polygons]
+    assert len(faces) == sum(len(polygon) - 2 for polygon in polygons)
+    assert all(any(set(triangle) <= polygon for polygon in polygons) for triangle in faces.tolist())
+    printed = subprocess.run(
+        [cli(), "segment", str(path), "--json", "--method", "auto"],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    assert json.loads(printed)["boundaries"] == deformseg.segment(vertices, faces, method="auto").boundaries
 
 
 def test_sub_frame_samples_for_motion_blur_read_one_sample_a_frame(tmp_path: Path) -> None:

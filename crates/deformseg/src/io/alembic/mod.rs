@@ -25,6 +25,7 @@
 
 pub mod archive;
 pub mod ogawa;
+pub mod retriangulation;
 pub mod scene;
 pub mod transform;
 
@@ -156,6 +157,7 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path, options: &AlembicOptions) -> 
         notices.push(joined_notice(&scene));
     }
     notices.extend(visibility_notices(&scene));
+    notices.extend(retriangulated_notice(&scene));
     if frame_samples.stride > 1
         && let Some(sampling) = &sampling
     {
@@ -212,10 +214,7 @@ fn joined_notice(scene: &Scene) -> String {
 /// hidden at some or every sample.
 fn visibility_notices(scene: &Scene) -> Vec<String> {
     let listed = |paths: &[String]| first_ten(paths.iter().cloned());
-    let count = |paths: &[String]| match paths.len() {
-        1 => "1 mesh".to_owned(),
-        n => format!("{n} meshes"),
-    };
+    let count = |paths: &[String]| meshes_counted(paths.len());
     let mut notices = Vec::new();
     if !scene.hidden.is_empty() {
         notices.push(format!(
@@ -242,6 +241,29 @@ fn visibility_notices(scene: &Scene) -> Vec<String> {
         ));
     }
     notices
+}
+
+/// "1 mesh", "3 meshes".
+fn meshes_counted(count: usize) -> String {
+    match count {
+        1 => "1 mesh".to_owned(),
+        n => format!("{n} meshes"),
+    }
+}
+
+/// The notice of the meshes an exporter triangulated anew at later samples, if any.
+fn retriangulated_notice(scene: &Scene) -> Option<String> {
+    let meshes = &scene.retriangulated;
+    if meshes.is_empty() {
+        return None;
+    }
+    Some(format!(
+        "{} triangulated anew at later samples, over the same polygons (an exporter that \
+         picks each quad's diagonal by the frame's shape, as Blender's Triangulate option \
+         does): read with sample 0's triangles at every frame: {}",
+        meshes_counted(meshes.len()),
+        first_ten(meshes.iter().cloned())
+    ))
 }
 
 /// Mesh `mesh`'s points at sample `index`, in its own space (float32 widened).

@@ -17,6 +17,7 @@ use std::collections::HashSet;
 use crate::error::{Error, Result};
 use crate::io::alembic::archive::{Archive, Compound, Kind, Property};
 use crate::io::alembic::ogawa::Child;
+use crate::io::alembic::retriangulation;
 use crate::io::alembic::transform::{self, Matrix, Operation};
 use crate::io::byte_source::ByteSource;
 use crate::io::object_path::{first_ten, selects};
@@ -83,6 +84,9 @@ pub struct Scene {
     pub sometimes_hidden: Vec<String>,
     /// The meshes `--object` selected that are hidden at every sample, read all the same.
     pub hidden_selected: Vec<String>,
+    /// The meshes whose triangles an exporter cut anew at later samples, over the same
+    /// polygons ([`retriangulation`]): read with sample 0's.
+    pub retriangulated: Vec<String>,
 }
 
 /// Whether an object is shown: by its own `visible` property, or by that and the objects'
@@ -396,7 +400,10 @@ fn add_mesh<B: ByteSource>(
     let vertices = point_count(archive, &points)?;
     let counts = constant_integers(archive, &required(".faceCounts")?)?;
     let indices = required(".faceIndices")?;
-    let corners = constant_integers(archive, &indices)?;
+    let (corners, retriangulated) = face_corners(archive, &indices, &counts, vertices)?;
+    if retriangulated {
+        scene.retriangulated.push(path.to_owned());
+    }
     let first = scene.meshes.iter().map(|mesh| mesh.vertices).sum::<usize>();
     let fan = Fan {
         counts: &counts,
@@ -449,9 +456,57 @@ fn point_count<B: ByteSource>(archive: &Archive<B>, points: &Property) -> Result
     Ok((length / point_bytes) as usize)
 }
 
-/// The int32 values of `property`, which must be the same in every sample: the faces of a
-/// mesh whose connectivity does not change.
+/// The int32 values of `property`, which must be the same in every sample: the face counts
+/// of a mesh whose connectivity does not change.
 fn constant_integers<B: ByteSource>(archive: &Archive<B>, property: &Property) -> Result<Vec<i32>> {
+    let first = first_integers(archive, property)?;
+    for_each_change(archive, property, &first, |sample, _| {
+        Err(change_error(archive, property, sample))
+    })?;
+    Ok(integers(&first))
+}
+
+/// The polygons' corners of a mesh with face counts `counts` and `vertices` vertices: sample
+/// 0's, and whether a later sample cuts the same polygons into other triangles (an exporter
+/// that triangulates each frame anew, as Blender's Triangulate option does: each quad's
+/// diagonal picked by the frame's shape). Any other change is refused.
+fn face_corners<B: ByteSource>(
+    archive: &Archive<B>,
+    indices: &Property,
+    counts: &[i32],
+    vertices: usize,
+) -> Result<(Vec<i32>, bool)> {
+    let first = first_integers(archive, indices)?;
+    let corners = integers(&first);
+    let fanned = |corners: &[i32]| {
+        let mut triangles = Vec::new();
+        let fan = Fan {
+            counts,
+            corners,
+            vertices,
+            first: 0,
+        };
+        fan.triangulate(&mut triangles).ok().map(|_| triangles)
+    };
+    let mut first_triangles = None;
+    let mut retriangulated = false;
+    for_each_change(archive, indices, &first, |sample, values| {
+        let reference = first_triangles.get_or_insert_with(|| fanned(&corners));
+        let same = match (reference, fanned(&integers(values))) {
+            (Some(reference), Some(other)) => retriangulation::same_polygons(reference, &other),
+            _ => false,
+        };
+        if !same {
+            return Err(change_error(archive, indices, sample));
+        }
+        retriangulated = true;
+        Ok(())
+    })?;
+    Ok((corners, retriangulated))
+}
+
+/// Sample 0 of `property`, checked to be int32 values.
+fn first_integers<B: ByteSource>(archive: &Archive<B>, property: &Property) -> Result<Vec<u8>> {
     if !matches!(property.header.pod, 5 | 6) || property.header.kind != Kind::Array {
         return Err(archive.container.error(
             &property.location,
@@ -461,37 +516,46 @@ fn constant_integers<B: ByteSource>(archive: &Archive<B>, property: &Property) -
             ),
         ));
     }
-    let first = archive.sample(property, 0)?;
+    archive.sample(property, 0)
+}
+
+fn integers(bytes: &[u8]) -> Vec<i32> {
+    bytes
+        .chunks_exact(4)
+        .map(|b| i32::from_le_bytes(b.try_into().expect("4 bytes")))
+        .collect()
+}
+
+/// Calls `changed` with each sample of `property` whose values differ from `first`, read one
+/// at a time (each stored sample once).
+fn for_each_change<B: ByteSource>(
+    archive: &Archive<B>,
+    property: &Property,
+    first: &[u8],
+    mut changed: impl FnMut(u32, &[u8]) -> Result<()>,
+) -> Result<()> {
     for sample in 1..property.header.samples {
         let stored = property.header.stored_index(sample);
         if stored == property.header.stored_index(sample - 1) {
             continue;
         }
         let values = archive.sample(property, sample)?;
-        if values == first {
-            continue;
+        if values != first {
+            changed(sample, &values)?;
         }
-        // As many corners, renumbered: what an exporter's triangulation gives when it picks
-        // each quad's diagonal by the frame's shape (found with Blender's Triangulate).
-        let why = if property.header.name == ".faceIndices" && values.len() == first.len() {
-            "; its corners stay as many, as when an exporter triangulates the polygons anew \
-             each frame (Blender's Triangulate option): export without triangulating, and \
-             deformseg fans each polygon the same way every frame"
-        } else {
-            " (a remeshing or fluid simulation changes it)"
-        };
-        return Err(archive.container.error(
-            &property.location,
-            format!(
-                "changes at sample {sample}: deformseg needs one connectivity for every \
-                 frame{why}"
-            ),
-        ));
     }
-    Ok(first
-        .chunks_exact(4)
-        .map(|b| i32::from_le_bytes(b.try_into().expect("4 bytes")))
-        .collect())
+    Ok(())
+}
+
+/// The error for a mesh's faces that change at `sample`.
+fn change_error<B: ByteSource>(archive: &Archive<B>, property: &Property, sample: u32) -> Error {
+    archive.container.error(
+        &property.location,
+        format!(
+            "changes at sample {sample}: deformseg needs one connectivity for every frame (a \
+             remeshing or fluid simulation changes it)"
+        ),
+    )
 }
 
 /// A mesh's polygons, to be fanned into triangles.
