@@ -232,6 +232,8 @@ fn the_input_lists_the_meshes_read_and_no_other_format_lists_any() {
     let opened = input::open(&[fixture()], &options).unwrap();
     assert_eq!(names(&opened.meshes), [SHEET, ARM]);
     assert_eq!(opened.source.topology().vertex_count, 44);
+    // Blender writes float32 points: strains are floored at float32 rounding.
+    assert!(!opened.double_precision);
     let npz = fixture().with_extension("npz");
     let other = input::open(&[npz], &InputOptions::default()).unwrap();
     assert!(other.meshes.is_empty());

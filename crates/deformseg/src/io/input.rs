@@ -521,8 +521,8 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
         Format::Alembic => {
             let cache = alembic::open(path, &options.alembic)?;
             let (rate, notices) = (cache.frame_rate(), cache.notices().to_vec());
-            let meshes = cache.meshes();
-            let mut opened = input(Box::new(cache), rate, false, notices);
+            let (meshes, double) = (cache.meshes(), cache.is_double());
+            let mut opened = input(Box::new(cache), rate, double, notices);
             opened.meshes = meshes;
             opened
         }

@@ -407,6 +407,15 @@ impl<B: ByteSource> Cache<B> {
         &self.notices
     }
 
+    /// Whether every mesh read stores its points as float64 (then strains are exact to
+    /// float64 rounding; Blender writes float32).
+    pub fn is_double(&self) -> bool {
+        self.scene
+            .meshes
+            .iter()
+            .all(|mesh| mesh.points.header.pod_bytes() == Some(8))
+    }
+
     /// The meshes read, in the order they are joined, with their vertices' and triangles'
     /// places among the joined ones.
     pub fn meshes(&self) -> Vec<JoinedMesh> {
