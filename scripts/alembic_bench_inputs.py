@@ -1,10 +1,14 @@
-"""Writes the two Alembic archives BENCHMARKS.md times `deformseg segment` on, with Blender as
+"""Writes the Alembic archives BENCHMARKS.md times `deformseg segment` on, with Blender as
 a Python module (`pip install bpy==5.0.1`):
 
     python scripts/alembic_bench_inputs.py OUT_DIR
 
 - `OUT_DIR/sphere.abc`: one icosphere of 10,242 vertices (20,480 triangles) whose two shape
   keys ramp over 96 frames at 24 fps (a stretch, then a bulge): one large animated mesh.
+- `OUT_DIR/sheet.abc` and `OUT_DIR/sheet-triangulated.abc`: a grid of 100 × 100 quads
+  (10,201 vertices) that two shape keys bend over 96 frames, exported as quads and with
+  Blender's Triangulate option, which cuts each quad anew as it bends: what checking each
+  frame's new triangles (`io/alembic/retriangulation.rs`) costs when the archive is opened.
 - `OUT_DIR/pieces.abc`: 400 cubes of 8 vertices, each keyed to rise and turn over 96 frames,
   as a fractured rigid-body simulation exports: many small meshes, their points constant,
   their transforms animated.
@@ -27,9 +31,9 @@ def empty_scene():
     bpy.context.preferences.edit.keyframe_new_interpolation_type = "LINEAR"
 
 
-def export(path):
+def export(path, triangulate=False):
     bpy.ops.wm.alembic_export(
-        filepath=str(path), start=1, end=96, uvs=False, normals=False, triangulate=False
+        filepath=str(path), start=1, end=96, uvs=False, normals=False, triangulate=triangulate
     )
 
 
@@ -52,6 +56,26 @@ def sphere(path):
     export(path)
 
 
+def sheet(path, triangulated_path):
+    empty_scene()
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=100, y_subdivisions=100, size=2)
+    grid = bpy.context.active_object
+    grid.shape_key_add(name="Basis")
+    bend = grid.shape_key_add(name="Bend")
+    for point in bend.data:
+        point.co.z += 0.5 * point.co.x * point.co.x
+    twist = grid.shape_key_add(name="Twist")
+    for point in twist.data:
+        point.co.z += 0.5 * point.co.x * point.co.y
+    for key, (start, end) in ((bend, (1, 48)), (twist, (49, 96))):
+        key.value = 0.0
+        key.keyframe_insert("value", frame=start)
+        key.value = 1.0
+        key.keyframe_insert("value", frame=end)
+    export(path)
+    export(triangulated_path, triangulate=True)
+
+
 def pieces(path):
     empty_scene()
     for i in range(400):
@@ -70,4 +94,5 @@ if __name__ == "__main__":
     out = Path(sys.argv[-1])
     out.mkdir(parents=True, exist_ok=True)
     sphere(out / "sphere.abc")
+    sheet(out / "sheet.abc", out / "sheet-triangulated.abc")
     pieces(out / "pieces.abc")
