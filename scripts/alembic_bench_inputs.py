@@ -37,6 +37,15 @@ def export(path, triangulate=False):
     )
 
 
+def ramp(first, second):
+    """Keys shape key `first` from 0 to 1 over frames 1–48, then `second` over 49–96."""
+    for key, (start, end) in ((first, (1, 48)), (second, (49, 96))):
+        key.value = 0.0
+        key.keyframe_insert("value", frame=start)
+        key.value = 1.0
+        key.keyframe_insert("value", frame=end)
+
+
 def sphere(path):
     empty_scene()
     bpy.ops.mesh.primitive_ico_sphere_add(subdivisions=6, radius=1.0)
@@ -48,11 +57,7 @@ def sphere(path):
     bulge = ball.shape_key_add(name="Bulge")
     for point in bulge.data:
         point.co.x *= 1.0 + 0.5 * max(point.co.z, 0.0)
-    for key, (start, end) in ((stretch, (1, 48)), (bulge, (49, 96))):
-        key.value = 0.0
-        key.keyframe_insert("value", frame=start)
-        key.value = 1.0
-        key.keyframe_insert("value", frame=end)
+    ramp(stretch, bulge)
     export(path)
 
 
@@ -67,11 +72,7 @@ def sheet(path, triangulated_path):
     twist = grid.shape_key_add(name="Twist")
     for point in twist.data:
         point.co.z += 0.5 * point.co.x * point.co.y
-    for key, (start, end) in ((bend, (1, 48)), (twist, (49, 96))):
-        key.value = 0.0
-        key.keyframe_insert("value", frame=start)
-        key.value = 1.0
-        key.keyframe_insert("value", frame=end)
+    ramp(bend, twist)
     export(path)
     export(triangulated_path, triangulate=True)
 

@@ -30,6 +30,18 @@ def cli() -> str:
     return binary
 
 
+def cli_boundaries(path: Path, *flags: str) -> list[int]:
+    """The boundaries `deformseg segment PATH --json --method auto FLAGS` prints."""
+    printed = subprocess.run(
+        [cli(), "segment", str(path), "--json", "--method", "auto", *flags],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    boundaries: list[int] = json.loads(printed)["boundaries"]
+    return boundaries
+
+
 def skinned_column():
     """A column of quads on a two-bone armature: still, then bending at its middle joint
     (frames 20–40), then swelling by a shape key (40–60), while its parent empty rises."""
@@ -118,13 +130,7 @@ def test_a_skinned_column_blender_exports_as_alembic_reads_as_blender_evaluates_
     np.testing.assert_allclose(vertices, expected_vertices, atol=1e-5)
     # The column bends and swells: its frames are not one rigid motion of the first.
     assert np.abs(vertices[59] - vertices[0] - (vertices[59] - vertices[0]).mean(axis=0)).max() > 0.5
-    printed = subprocess.run(
-        [cli(), "segment", str(path), "--json", "--method", "auto"],
-        check=True,
-        capture_output=True,
-        text=True,
-    ).stdout
-    assert json.loads(printed)["boundaries"] == deformseg.segment(vertices, faces, method="auto").boundaries
+    assert cli_boundaries(path) == deformseg.segment(vertices, faces, method="auto").boundaries
 
 
 @pytest.mark.parametrize("options", [{}, {"flatten": True}], ids=["defaults", "flattened"])
@@ -163,13 +169,7 @@ def test_blender_s_triangulate_option_reads_with_the_first_frame_s_triangles(tmp
     polygons = [frozenset(polygon.vertices) for polygon in column.data.polygons]
     assert len(faces) == sum(len(polygon) - 2 for polygon in polygons)
     assert all(any(set(triangle) <= polygon for polygon in polygons) for triangle in faces.tolist())
-    printed = subprocess.run(
-        [cli(), "segment", str(path), "--json", "--method", "auto"],
-        check=True,
-        capture_output=True,
-        text=True,
-    ).stdout
-    assert json.loads(printed)["boundaries"] == deformseg.segment(vertices, faces, method="auto").boundaries
+    assert cli_boundaries(path) == deformseg.segment(vertices, faces, method="auto").boundaries
 
 
 def test_sub_frame_samples_for_motion_blur_read_one_sample_a_frame(tmp_path: Path) -> None:
@@ -228,13 +228,7 @@ def test_objects_reads_the_column_alone_as_its_rows_of_the_joined_scene(tmp_path
     np.testing.assert_array_equal(vertices, joined[:, rows])
     np.testing.assert_array_equal(faces, expected_faces)
     assert not any("hidden" in notice for notice in alone["notices"])
-    printed = subprocess.run(
-        [cli(), "segment", str(path), "--object", "Cylinder", "--json", "--method", "auto"],
-        check=True,
-        capture_output=True,
-        text=True,
-    ).stdout
-    assert json.loads(printed)["boundaries"] == deformseg.segment(vertices, faces, method="auto").boundaries
+    assert cli_boundaries(path, "--object", "Cylinder") == deformseg.segment(vertices, faces, method="auto").boundaries
     described = json.loads(
         subprocess.run([cli(), "info", str(path), "--json"], check=True, capture_output=True, text=True).stdout
     )

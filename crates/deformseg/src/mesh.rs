@@ -67,3 +67,32 @@ pub struct JoinedMesh {
     /// How many triangles it has.
     pub triangles: usize,
 }
+
+impl JoinedMesh {
+    /// The meshes `parts` describes (each its name, vertex count and triangle count), joined
+    /// one after another in that order.
+    ///
+    /// ```
+    /// use deformseg::mesh::JoinedMesh;
+    /// let joined = JoinedMesh::one_after_another([("/A".to_owned(), 8, 12), ("/B".to_owned(), 4, 2)]);
+    /// assert_eq!((joined[1].first_vertex, joined[1].first_triangle), (8, 12));
+    /// ```
+    pub fn one_after_another(parts: impl IntoIterator<Item = (String, usize, usize)>) -> Vec<Self> {
+        let (mut first_vertex, mut first_triangle) = (0, 0);
+        parts
+            .into_iter()
+            .map(|(name, vertices, triangles)| {
+                let joined = JoinedMesh {
+                    name,
+                    first_vertex,
+                    vertices,
+                    first_triangle,
+                    triangles,
+                };
+                first_vertex += vertices;
+                first_triangle += triangles;
+                joined
+            })
+            .collect()
+    }
+}

@@ -419,23 +419,10 @@ impl<B: ByteSource> Cache<B> {
     /// The meshes read, in the order they are joined, with their vertices' and triangles'
     /// places among the joined ones.
     pub fn meshes(&self) -> Vec<JoinedMesh> {
-        let (mut first_vertex, mut first_triangle) = (0, 0);
-        self.scene
-            .meshes
-            .iter()
-            .map(|mesh| {
-                let joined = JoinedMesh {
-                    name: mesh.path.clone(),
-                    first_vertex,
-                    vertices: mesh.vertices,
-                    first_triangle,
-                    triangles: mesh.triangles,
-                };
-                first_vertex += mesh.vertices;
-                first_triangle += mesh.triangles;
-                joined
-            })
-            .collect()
+        JoinedMesh::one_after_another(
+            (self.scene.meshes.iter())
+                .map(|mesh| (mesh.path.clone(), mesh.vertices, mesh.triangles)),
+        )
     }
 
     /// Mesh `mesh`'s points at sample `index`, in world space, appended to `positions`.

@@ -201,22 +201,10 @@ impl Scene {
     /// (with the primitive's number when its mesh has several), with its vertices' and
     /// triangles' places among the joined ones.
     pub fn meshes(&self) -> Vec<JoinedMesh> {
-        let (mut first_vertex, mut first_triangle) = (0, 0);
-        self.parts
-            .iter()
-            .map(|part| {
-                let joined = JoinedMesh {
-                    name: part.name.clone(),
-                    first_vertex,
-                    vertices: part.positions.len(),
-                    first_triangle,
-                    triangles: part.triangles,
-                };
-                first_vertex += joined.vertices;
-                first_triangle += joined.triangles;
-                joined
-            })
-            .collect()
+        JoinedMesh::one_after_another(
+            (self.parts.iter())
+                .map(|part| (part.name.clone(), part.positions.len(), part.triangles)),
+        )
     }
 
     /// Number of animations.
