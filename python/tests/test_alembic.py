@@ -242,3 +242,59 @@ def test_an_object_that_selects_no_mesh_is_refused_in_the_package_s_terms(tmp_pa
     with pytest.raises(deformseg.FormatError, match=r"no mesh at or under an object `Cylindre`") as raised:
         deformseg.read(path, objects=["Cylindre"])
     assert "(given in objects=)" in str(raised.value) and "Cylinder" in str(raised.value)
+
+
+def test_instances_read_as_their_sources_under_their_own_transforms(tmp_path: Path) -> None:
+    # Blender's default export writes a collection instance's mesh once and each instance
+    # as a reference to it (Alembic's instancing); before session 41 the instances were
+    # passed over without a word. Each mesh read must be where Blender's flattened export,
+    # which writes every copy, puts the mesh of the same name.
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 10
+    rocks = bpy.data.collections.new("Rocks")
+    scene.collection.children.link(rocks)
+    bpy.ops.mesh.primitive_cube_add(size=1.0)
+    rock = bpy.context.active_object
+    rock.name = "Rock"
+    for collection in rock.users_collection:
+        collection.objects.unlink(rock)
+    rocks.objects.link(rock)
+    for i in range(3):
+        copy = bpy.data.objects.new(f"Copy{i}", None)
+        copy.instance_type = "COLLECTION"
+        copy.instance_collection = rocks
+        scene.collection.objects.link(copy)
+        for frame, height in ((1, 0.0), (10, 1.0 + i)):
+            copy.location = (3.0 * (i + 1), 0.0, height)
+            copy.rotation_euler = (0.0, 0.0, 0.3 * i * height)
+            copy.keyframe_insert("location", frame=frame)
+            copy.keyframe_insert("rotation_euler", frame=frame)
+    instanced, flattened = tmp_path / "instanced.abc", tmp_path / "flattened.abc"
+    # Which copies Blender 5.0.1 manages to write as instances varies from one export to the
+    # next ("unable to export /Copy0/… as instance", when it meets a copy before its source),
+    # sometimes none: exported again until the archive's bytes hold an instance.
+    for _ in range(20):
+        bpy.ops.wm.alembic_export(filepath=str(instanced), start=1, end=10)
+        if b".instanceSource" in instanced.read_bytes():
+            break
+    else:
+        pytest.fail("Blender wrote no instance in 20 exports")
+    bpy.ops.wm.alembic_export(filepath=str(flattened), start=1, end=10, use_instancing=False)
+    vertices, _, info = deformseg.read(instanced)
+    expected, _, expected_info = deformseg.read(flattened)
+    places = {mesh["name"]: mesh for mesh in expected_info["meshes"]}
+    # The copies Blender did not write as instances are not in the archive at all: the
+    # source and the instances it did write are read, and the notice counts those.
+    names = [mesh["name"] for mesh in info["meshes"]]
+    copies = [name for name in names if name.startswith("/Copy")]
+    assert "/Rock/Cube" in names and copies, names
+    counted = f"{len(copies)} instanced object{'s' if len(copies) > 1 else ''} (Alembic instancing) read as"
+    assert any(counted in notice for notice in info["notices"]), info["notices"]
+    for mesh in info["meshes"]:
+        theirs = places[mesh["name"]]
+        ours = vertices[:, mesh["first_vertex"] : mesh["first_vertex"] + mesh["vertices"]]
+        rows = expected[:, theirs["first_vertex"] : theirs["first_vertex"] + theirs["vertices"]]
+        np.testing.assert_allclose(ours, rows, atol=1e-6, err_msg=mesh["name"])
+    # The copies move: their meshes are not all at rest.
+    assert np.abs(vertices[-1] - vertices[0]).max() > 0.5

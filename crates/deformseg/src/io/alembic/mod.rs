@@ -7,7 +7,7 @@
 //! meshes and the transforms above them; [`transform`], the transforms' matrices.
 //!
 //! Every polygon mesh (and subdivision surface, by its cage) is read and joined with the
-//! others in the archive's order, in world space: each point times its object's transforms
+//! others in the archive's order (an instance as its source, in its place), in world space: each point times its object's transforms
 //! up the hierarchy, at the same sample. [`AlembicOptions::objects`] (`--object`) reads only
 //! the meshes at or under the objects it names, and without it a mesh hidden at every sample
 //! is left out ([`scene`] says how visibility is read); [`Cache::meshes`] says which vertices
@@ -158,6 +158,7 @@ pub fn parse<B: ByteSource>(bytes: B, path: &Path, options: &AlembicOptions) -> 
     }
     notices.extend(visibility_notices(&scene));
     notices.extend(retriangulated_notice(&scene));
+    notices.extend(instances_notice(&scene));
     if frame_samples.stride > 1
         && let Some(sampling) = &sampling
     {
@@ -241,6 +242,31 @@ fn visibility_notices(scene: &Scene) -> Vec<String> {
         ));
     }
     notices
+}
+
+/// What the user should know of the instances read, if the archive has any: how many
+/// were read as their sources, and which were not followed.
+fn instances_notice(scene: &Scene) -> Option<String> {
+    if scene.instances == 0 {
+        return None;
+    }
+    let (objects, sources) = match scene.instances {
+        1 => ("object", "its source"),
+        _ => ("objects", "their sources"),
+    };
+    let mut notice = format!(
+        "{} instanced {objects} (Alembic instancing) read as {sources}, each under its own \
+         transforms",
+        scene.instances
+    );
+    if !scene.nested_instances.is_empty() {
+        notice += &format!(
+            "; {} inside an instance's source not followed again: {}",
+            scene.nested_instances.len(),
+            first_ten(scene.nested_instances.iter().cloned())
+        );
+    }
+    Some(notice)
 }
 
 /// "1 mesh", "3 meshes".

@@ -15,7 +15,7 @@
 use std::collections::HashSet;
 
 use crate::error::{Error, Result};
-use crate::io::alembic::archive::{Archive, Compound, Kind, Property};
+use crate::io::alembic::archive::{Archive, Compound, Kind, Object, Property};
 use crate::io::alembic::ogawa::Child;
 use crate::io::alembic::retriangulation;
 use crate::io::alembic::transform::{self, Matrix, Operation};
@@ -87,6 +87,10 @@ pub struct Scene {
     /// The meshes whose triangles an exporter cut anew at later samples, over the same
     /// polygons ([`retriangulation`]): read with sample 0's.
     pub retriangulated: Vec<String>,
+    /// How many instances were read in place of their sources.
+    pub instances: usize,
+    /// Instances met inside an instance's source, not followed.
+    pub nested_instances: Vec<String>,
 }
 
 /// Whether an object is shown: by its own `visible` property, or by that and the objects'
@@ -102,30 +106,44 @@ enum Shown {
     Never,
 }
 
-/// One object to visit: where it is, its path and schema, the transform above it and
-/// whether the objects above it are shown.
+/// One object to visit: where it is, its path and schema, the transform above it, whether
+/// the objects above it are shown, and which instance's source it is read for (0: none).
 struct Visit {
     child: Child,
     path: String,
     schema: String,
     transform: Option<usize>,
     shown: Shown,
+    instance: usize,
 }
+
+/// The most objects an archive may make, instances' sources counted each time: a bound on
+/// what a hostile file of instances of large subtrees can make deformseg visit.
+const MOST_OBJECTS: usize = 10_000_000;
 
 /// Reads the meshes that `selectors` select (every mesh not hidden throughout, when there
 /// are none) and the transforms of `archive`.
 pub fn read_scene<B: ByteSource>(archive: &Archive<B>, selectors: &[String]) -> Result<Scene> {
     let mut scene = Scene::default();
     let top = archive.top()?;
-    let mut pending: Vec<Visit> = children_to_visit(&top.children, None, Shown::Always);
-    // An object group met twice is a cycle or a shared subtree, which writers never make:
-    // refusing it keeps a hostile file from looping or multiplying its objects.
+    let mut pending: Vec<Visit> = children_to_visit(&top.children, None, Shown::Always, 0);
+    // An object group met twice, but for an instance's source, is a cycle or a shared
+    // subtree, which writers never make: refusing it keeps a hostile file from looping or
+    // multiplying its objects. Each instance's source is its own round.
     let mut seen = HashSet::new();
+    let (mut instances, mut visited) = (0, 0);
     while let Some(visit) = pending.pop() {
+        visited += 1;
+        if visited > MOST_OBJECTS {
+            return Err(archive.container.error(
+                "the archive",
+                format!("makes more than {MOST_OBJECTS} objects, its instances counted"),
+            ));
+        }
         let offset = match visit.child {
             Child::Group(offset) | Child::Data(offset) => offset,
         };
-        if offset != 0 && !seen.insert(offset) {
+        if offset != 0 && !seen.insert((visit.instance, offset)) {
             return Err(archive.container.error(
                 &visit.path,
                 "is stored where another object is (a cycle in the hierarchy): the archive \
@@ -134,6 +152,25 @@ pub fn read_scene<B: ByteSource>(archive: &Archive<B>, selectors: &[String]) -> 
             ));
         }
         let object = archive.object(visit.child, visit.path, visit.schema)?;
+        if let Some(source) = instance_source(archive, &object)? {
+            if visit.instance != 0 {
+                // Alembic forbids instancing an instance; its source's own instances (a
+                // source that holds its instance) are not followed again.
+                scene.nested_instances.push(object.path);
+                continue;
+            }
+            let (child, schema) = find_object(archive, &top, &source, &object.path)?;
+            instances += 1;
+            scene.instances += 1;
+            pending.push(Visit {
+                child,
+                path: object.path,
+                schema,
+                instance: instances,
+                ..visit
+            });
+            continue;
+        }
         scene
             .objects
             .push((object.path.clone(), object.schema.clone()));
@@ -171,7 +208,12 @@ pub fn read_scene<B: ByteSource>(archive: &Archive<B>, selectors: &[String]) -> 
             }
             _ => {}
         }
-        pending.extend(children_to_visit(&object.children, transform, shown));
+        pending.extend(children_to_visit(
+            &object.children,
+            transform,
+            shown,
+            visit.instance,
+        ));
     }
     check_selectors(archive, &scene, selectors)?;
     Ok(scene)
@@ -182,6 +224,7 @@ fn children_to_visit(
     children: &[(String, String, Child)],
     transform: Option<usize>,
     shown: Shown,
+    instance: usize,
 ) -> Vec<Visit> {
     children
         .iter()
@@ -192,8 +235,62 @@ fn children_to_visit(
             schema: schema.clone(),
             transform,
             shown,
+            instance,
         })
         .collect()
+}
+
+/// The source path of `object` when it is an instance (Alembic's instancing: an object
+/// with no schema whose `.instanceSource` string names the object it stands for, which is
+/// read in its place, under the instance's parents and with the instance's path).
+fn instance_source<B: ByteSource>(archive: &Archive<B>, object: &Object) -> Result<Option<String>> {
+    const STRING: u8 = 12;
+    if !object.schema.is_empty() {
+        return Ok(None);
+    }
+    let properties = archive.compound(object.properties, &object.path)?;
+    let Some((header, child)) = properties.get(".instanceSource") else {
+        return Ok(None);
+    };
+    if header.kind != Kind::Scalar || header.pod != STRING {
+        return Ok(None);
+    }
+    let property = archive.property(header, child, format!("{}/.instanceSource", object.path))?;
+    let bytes = archive.sample(&property, 0)?;
+    let text = String::from_utf8_lossy(&bytes);
+    Ok(Some(text.trim_end_matches('\0').to_owned()))
+}
+
+/// The object at `path` (from the top, `/Rock/RockMesh`), where it is stored and its schema;
+/// an error at `instance` when the archive has none there.
+fn find_object<B: ByteSource>(
+    archive: &Archive<B>,
+    top: &Object,
+    path: &str,
+    instance: &str,
+) -> Result<(Child, String)> {
+    let missing = || {
+        archive.container.error(
+            instance,
+            format!("is an instance of `{path}`, which the archive does not hold"),
+        )
+    };
+    let mut names = path.split('/').filter(|name| !name.is_empty()).peekable();
+    let mut object = top.clone();
+    while let Some(name) = names.next() {
+        let wanted = format!("{}/{name}", object.path);
+        let (child_path, schema, child) = object
+            .children
+            .iter()
+            .find(|(child_path, ..)| *child_path == wanted)
+            .cloned()
+            .ok_or_else(missing)?;
+        if names.peek().is_none() {
+            return Ok((child, schema));
+        }
+        object = archive.object(child, child_path, schema)?;
+    }
+    Err(missing())
 }
 
 /// Whether the object of `properties` is shown by its own `visible` property (a scalar
