@@ -309,18 +309,19 @@ fn own_visibility<B: ByteSource>(
         return Ok(Shown::Always);
     }
     let property = archive.property(header, child, format!("{path}/visible"))?;
-    let stored = property.header.stored() as usize;
-    let mut hidden = 0;
-    for sample in 0..stored {
-        if archive.stored_sample(&property, sample)?.first() == Some(&0) {
-            hidden += 1;
+    let (mut hidden, mut not_hidden) = (false, false);
+    for sample in 0..property.header.stored() as usize {
+        match archive.stored_sample(&property, sample)?.first() {
+            Some(&0) => hidden = true,
+            _ => not_hidden = true,
+        }
+        // Both seen: shown at some samples only, whatever the rest say (a keyed visibility
+        // of a long capture is not read to its end).
+        if hidden && not_hidden {
+            return Ok(Shown::Sometimes);
         }
     }
-    Ok(match hidden {
-        0 => Shown::Always,
-        _ if hidden == stored => Shown::Never,
-        _ => Shown::Sometimes,
-    })
+    Ok(if hidden { Shown::Never } else { Shown::Always })
 }
 
 /// The paths of every mesh in the archive, read or not.
