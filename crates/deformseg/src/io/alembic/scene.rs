@@ -295,8 +295,8 @@ fn find_object<B: ByteSource>(
 
 /// Whether the object of `properties` is shown by its own `visible` property (a scalar
 /// int8 a sample; −1 defers to its parent). Its distinct samples are read in turn, until it
-/// is seen both hidden and not. A
-/// `visible` of another type is no visibility Alembic writes, and is passed over.
+/// is seen both hidden and not. A `visible` of another type is no visibility Alembic
+/// writes, and is passed over.
 fn own_visibility<B: ByteSource>(
     archive: &Archive<B>,
     properties: &Compound,
