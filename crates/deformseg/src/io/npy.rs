@@ -8,7 +8,7 @@
 //!
 //! A Fortran-ordered vertex array (what `np.save` writes for a transposed or
 //! `np.asfortranarray` array) scatters each frame over the whole file, so it is read into memory once
-//! and reordered there, with a notice ([`VertexArray::notice`]); a C-ordered one is read
+//! and reordered there, with a notice ([`VertexArray::notices`]); a C-ordered one is read
 //! frame by frame. Fortran-ordered face arrays are read as they are.
 
 use std::borrow::Cow;

@@ -31,6 +31,27 @@ pub fn selects(selector: &str, path: &str) -> bool {
     }
 }
 
+/// Whether any of `selectors` selects the object at `path`, as [`selects`] matches them.
+pub fn any_selects(selectors: &[String], path: &str) -> bool {
+    selectors.iter().any(|selector| selects(selector, path))
+}
+
+/// The first of `selectors` that selects none of `paths` (the meshes a file holds): a
+/// misspelt name, which would otherwise read nothing of what was meant.
+///
+/// ```
+/// use deformseg::io::object_path::first_unmatched;
+/// let meshes = ["/Sheet/Grid".to_owned()];
+/// let given = ["Grid".to_owned(), "Gird".to_owned()];
+/// assert_eq!(first_unmatched(&given, &meshes), Some("Gird"));
+/// ```
+pub fn first_unmatched<'a>(selectors: &'a [String], paths: &[String]) -> Option<&'a str> {
+    selectors
+        .iter()
+        .find(|selector| !paths.iter().any(|path| selects(selector, path)))
+        .map(String::as_str)
+}
+
 /// `items` joined by commas, the first ten of them, then "and N more" for the rest; "none"
 /// when there are none.
 pub fn first_ten(items: impl ExactSizeIterator<Item = String>) -> String {

@@ -7,8 +7,8 @@
 //! meshes and the transforms above them; [`transform`], the transforms' matrices.
 //!
 //! Every polygon mesh (and subdivision surface, by its cage) is read and joined with the
-//! others in the archive's order (an instance as its source, in its place), in world space: each point times its object's transforms
-//! up the hierarchy, at the same sample. [`AlembicOptions::objects`] (`--object`) reads only
+//! others in the archive's order (an instance as its source, in its place), in world space:
+//! each point times its object's transforms up the hierarchy, at the same sample. [`AlembicOptions::objects`] (`--object`) reads only
 //! the meshes at or under the objects it names, and without it a mesh hidden at every sample
 //! is left out ([`scene`] says how visibility is read); [`Cache::meshes`] says which vertices
 //! and triangles came from which mesh. A frame is a time sample. Every animated property
@@ -113,8 +113,7 @@ impl<B> std::fmt::Debug for Cache<B> {
 pub struct AlembicOptions {
     /// Read only the meshes at or under these objects, hidden or not: each a path from the
     /// top (`/Sheet`) or an object's name (`Grid`), as [`crate::io::object_path::selects`]
-    /// matches them. Empty:
-    /// every mesh that is shown at some sample.
+    /// matches them. Empty: every mesh that is shown at some sample.
     pub objects: Vec<String>,
 }
 

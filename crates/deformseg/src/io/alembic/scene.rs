@@ -4,11 +4,13 @@
 //!
 //! Objects are visited depth-first in the order the archive stores them, and the meshes are
 //! joined in that order. Which meshes are read: those `--object` selects
-//! ([`selects`](crate::io::object_path::selects)), hidden
-//! or not, when it is given; otherwise every mesh but those hidden at every sample (an
-//! object's `visible` property, int8: 0 hidden, 1 visible, −1 as its parent; a mesh is hidden
-//! where it or an object above it is, as renderers take it). Maya and Houdini write hidden
-//! objects so; Blender leaves them out of the archive and writes `visible` on the transforms. A mesh's faces are read once: Alembic stores each polygon's corners
+//! ([`selects`](crate::io::object_path::selects)), hidden or not, when it is given; otherwise
+//! every mesh but those hidden at every sample (an object's `visible` property, int8: 0
+//! hidden, 1 visible, −1 as its parent; a mesh is hidden where it or an object above it is,
+//! as renderers take it). Maya and Houdini write hidden objects so; Blender leaves them out
+//! of the archive and writes `visible` on the transforms. An instance (`.instanceSource`)
+//! is read as its source, in its place. A mesh's faces are read once: Alembic stores each
+//! polygon's corners
 //! clockwise (Blender, Maya and Houdini reverse them as they write and read), so they are
 //! reversed back to counter-clockwise, then fanned into triangles from the first corner.
 
@@ -20,7 +22,7 @@ use crate::io::alembic::ogawa::Child;
 use crate::io::alembic::retriangulation;
 use crate::io::alembic::transform::{self, Matrix, Operation};
 use crate::io::byte_source::ByteSource;
-use crate::io::object_path::{first_ten, selects};
+use crate::io::object_path::{any_selects, first_ten, first_unmatched};
 
 /// Float32 and float64, the value types a mesh's points may have.
 const FLOAT32: u8 = 10;
@@ -131,7 +133,7 @@ pub fn read_scene<B: ByteSource>(archive: &Archive<B>, selectors: &[String]) -> 
     // subtree, which writers never make: refusing it keeps a hostile file from looping or
     // multiplying its objects. Each instance's source is its own round.
     let mut seen = HashSet::new();
-    let (mut instances, mut visited) = (0, 0);
+    let mut visited = 0;
     while let Some(visit) = pending.pop() {
         visited += 1;
         if visited > MOST_OBJECTS {
@@ -160,13 +162,13 @@ pub fn read_scene<B: ByteSource>(archive: &Archive<B>, selectors: &[String]) -> 
                 continue;
             }
             let (child, schema) = find_object(archive, &top, &source, &object.path)?;
-            instances += 1;
+            // Each instance's source is a round of its own, numbered from 1.
             scene.instances += 1;
             pending.push(Visit {
                 child,
                 path: object.path,
                 schema,
-                instance: instances,
+                instance: scene.instances,
                 ..visit
             });
             continue;
@@ -188,12 +190,12 @@ pub fn read_scene<B: ByteSource>(archive: &Archive<B>, selectors: &[String]) -> 
                 )?);
                 transform = Some(scene.transforms.len() - 1);
             }
-            "AbcGeom_PolyMesh_v1" | "AbcGeom_SubD_v1" => {
+            schema if is_mesh_schema(schema) => {
                 let properties = archive.compound(object.properties, &object.path)?;
                 shown = shown.max(own_visibility(archive, &properties, &object.path)?);
                 let selected = match selectors {
                     [] => shown != Shown::Never,
-                    _ => selectors.iter().any(|s| selects(s, &object.path)),
+                    _ => any_selects(selectors, &object.path),
                 };
                 if selected {
                     add_mesh(archive, &mut scene, &properties, &object.path, transform)?;
@@ -339,19 +341,15 @@ fn is_mesh_schema(schema: &str) -> bool {
     matches!(schema, "AbcGeom_PolyMesh_v1" | "AbcGeom_SubD_v1")
 }
 
-/// Refuses a selector that selects no mesh (a misspelt name would otherwise read nothing
-/// of what was meant, or fail as an archive with no mesh), naming the archive's meshes.
+/// Refuses a selector that selects no mesh ([`first_unmatched`]), naming the archive's
+/// meshes.
 fn check_selectors<B: ByteSource>(
     archive: &Archive<B>,
     scene: &Scene,
     selectors: &[String],
 ) -> Result<()> {
-    let Some(unmatched) = selectors.iter().find(|selector| {
-        !scene
-            .objects
-            .iter()
-            .any(|(path, schema)| is_mesh_schema(schema) && selects(selector, path))
-    }) else {
+    let meshes = mesh_paths(scene);
+    let Some(unmatched) = first_unmatched(selectors, &meshes) else {
         return Ok(());
     };
     Err(archive.container.error(
@@ -359,7 +357,7 @@ fn check_selectors<B: ByteSource>(
         format!(
             "has no mesh at or under an object `{unmatched}` (given as --object NAME); its \
              meshes: {}",
-            first_ten(mesh_paths(scene).into_iter())
+            first_ten(meshes.into_iter())
         ),
     ))
 }

@@ -12,7 +12,7 @@ use super::accessor::{Accessors, Components};
 use super::extensions::Geometry;
 use super::sample::{Interpolation, Keys};
 use crate::error::{Error, Result};
-use crate::io::object_path::{first_ten, selects};
+use crate::io::object_path::{any_selects, first_ten, first_unmatched};
 use crate::mesh::{JoinedMesh, Topology};
 
 /// A node's local transform.
@@ -133,8 +133,7 @@ impl Scene {
         let in_scene = scene_nodes(document);
         let paths = node_paths(document, &order);
         check_selectors(document, &in_scene, &paths, objects, path)?;
-        let selected =
-            |node: usize| objects.is_empty() || objects.iter().any(|o| selects(o, &paths[node]));
+        let selected = |node: usize| objects.is_empty() || any_selects(objects, &paths[node]);
         let mut parts = Vec::new();
         let mut triangles = Vec::new();
         for node in document
@@ -444,8 +443,8 @@ fn node_paths(document: &gltf::Document, order: &[(usize, Option<usize>)]) -> Ve
     paths
 }
 
-/// Refuses an `--object` that selects no node with a mesh in the scene, naming those there
-/// are (a misspelt name would otherwise read nothing of what was meant).
+/// Refuses an `--object` that selects no node with a mesh in the scene
+/// ([`first_unmatched`]), naming those there are.
 fn check_selectors(
     document: &gltf::Document,
     in_scene: &[bool],
@@ -453,15 +452,12 @@ fn check_selectors(
     objects: &[String],
     path: &Path,
 ) -> Result<()> {
-    let meshes: Vec<&String> = document
+    let meshes: Vec<String> = document
         .nodes()
         .filter(|node| in_scene[node.index()] && node.mesh().is_some())
-        .map(|node| &paths[node.index()])
+        .map(|node| paths[node.index()].clone())
         .collect();
-    let Some(unmatched) = objects
-        .iter()
-        .find(|object| !meshes.iter().any(|mesh| selects(object, mesh)))
-    else {
+    let Some(unmatched) = first_unmatched(objects, &meshes) else {
         return Ok(());
     };
     Err(located(
@@ -470,7 +466,7 @@ fn check_selectors(
         format!(
             "has no mesh at or under a node `{unmatched}` (given as --object NAME); its \
              meshes: {}",
-            first_ten(meshes.into_iter().cloned())
+            first_ten(meshes.into_iter())
         ),
     ))
 }
