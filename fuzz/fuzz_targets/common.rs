@@ -15,5 +15,12 @@ pub fn read_frames(source: &dyn FrameSource) {
         }
     }
     let vertices = source.topology().vertex_count;
-    assert!(source.topology().triangles.iter().flatten().all(|&i| (i as usize) < vertices));
+    assert!(
+        source
+            .topology()
+            .triangles
+            .iter()
+            .flatten()
+            .all(|&i| (i as usize) < vertices)
+    );
 }

@@ -429,12 +429,12 @@ def read(
     ``animation`` choose how a glTF is sampled; ``gltf_buffers_anywhere`` lets a .gltf's
     buffer name a file outside its folder (refused by default, as by the CLI's
     ``--gltf-buffers-anywhere``: a downloaded model should not make it read other files).
-    ``objects`` reads only an Alembic archive's meshes (hidden or not) or a glTF scene's mesh
-    nodes at or under these objects: each a path from the top (``"/Sheet"``) or an object's
-    name (``"Grid"``), as the CLI's ``--object``; by default every mesh but an Alembic mesh
-    hidden at every sample.
+    ``objects`` reads only an Alembic archive's or a USD stage's meshes (hidden or not) or a
+    glTF scene's mesh nodes at or under these objects: each a path from the top
+    (``"/Sheet"``) or an object's name (``"Grid"``), as the CLI's ``--object``; by default
+    every mesh but an Alembic or USD mesh hidden at every frame and a USD guide or proxy.
     ``info`` says the format, frame rate, clips (a glTF's animations, with their first and
-    last frames), meshes (an Alembic archive's or a glTF's, each with its ``name``, ``first_vertex``,
+    last frames), meshes (an Alembic archive's, a USD stage's or a glTF's, each with its ``name``, ``first_vertex``,
     ``vertices``, ``first_triangle`` and ``triangles`` among the joined ones) and notices
     (each also issued as a :class:`Notice` warning).
     """

@@ -28,6 +28,7 @@ use deformseg::io::gltf::GltfOptions;
 use deformseg::io::hdf5::Hdf5Options;
 use deformseg::io::input::{InputOptions, open};
 use deformseg::io::mesh_file;
+use deformseg::io::usd::UsdOptions;
 use deformseg::mesh::Topology;
 use deformseg::params::{MatrixPath, Params, ValidParams, default_memory_budget};
 use deformseg::pipeline::{Reference, check_dense_memory};
@@ -672,7 +673,10 @@ fn read<'py>(
             objects: objects.clone(),
         },
         hdf5: Hdf5Options { dataset },
-        alembic: AlembicOptions { objects },
+        alembic: AlembicOptions {
+            objects: objects.clone(),
+        },
+        usd: UsdOptions { objects },
     };
     let (values, faces, frames, vertices, info) = without_gil(py, None, || {
         let input = open(&paths, &options)?;

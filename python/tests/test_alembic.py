@@ -17,10 +17,11 @@ import deformseg
 
 bpy = pytest.importorskip("bpy", reason="bpy (Blender as a Python module, PyPI) is not installed")
 
+from blender_scenes import FRAMES, blinking_prop, skinned_column  # noqa: E402 (needs bpy)
+
 pytestmark = pytest.mark.filterwarnings("ignore::deformseg.Notice")
 
 ROOT = Path(__file__).resolve().parents[2]
-FRAMES = range(1, 61)
 
 
 def cli() -> str:
@@ -40,60 +41,6 @@ def cli_boundaries(path: Path, *flags: str) -> list[int]:
     ).stdout
     boundaries: list[int] = json.loads(printed)["boundaries"]
     return boundaries
-
-
-def skinned_column():
-    """A column of quads on a two-bone armature: still, then bending at its middle joint
-    (frames 20–40), then swelling by a shape key (40–60), while its parent empty rises."""
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    bpy.context.preferences.edit.keyframe_new_interpolation_type = "LINEAR"
-    scene = bpy.context.scene
-    scene.render.fps = 30
-    scene.frame_start, scene.frame_end = FRAMES[0], FRAMES[-1]
-    bpy.ops.mesh.primitive_cylinder_add(vertices=8, depth=2.0, location=(0, 0, 1))
-    column = bpy.context.active_object
-    bpy.ops.object.transform_apply(location=True)
-    bpy.ops.object.mode_set(mode="EDIT")
-    bpy.ops.mesh.loopcut_slide(MESH_OT_loopcut={"number_cuts": 5, "edge_index": 2})
-    bpy.ops.object.mode_set(mode="OBJECT")
-    armature_data = bpy.data.armatures.new("Rig")
-    rig = bpy.data.objects.new("Rig", armature_data)
-    scene.collection.objects.link(rig)
-    bpy.context.view_layer.objects.active = rig
-    bpy.ops.object.mode_set(mode="EDIT")
-    lower = armature_data.edit_bones.new("lower")
-    lower.head, lower.tail = (0, 0, 0), (0, 0, 1)
-    upper = armature_data.edit_bones.new("upper")
-    upper.head, upper.tail, upper.parent = (0, 0, 1), (0, 0, 2), lower
-    bpy.ops.object.mode_set(mode="OBJECT")
-    for name in ("lower", "upper"):
-        group = column.vertex_groups.new(name=name)
-        for vertex in column.data.vertices:
-            weight = min(max(vertex.co.z - 0.5, 0.0), 1.0)
-            group.add([vertex.index], weight if name == "upper" else 1.0 - weight, "REPLACE")
-    modifier = column.modifiers.new("Armature", "ARMATURE")
-    modifier.object = rig
-    bone = rig.pose.bones["upper"]
-    bone.rotation_mode = "XYZ"
-    for frame, angle in ((20, 0.0), (40, 1.0)):
-        bone.rotation_euler = (angle, 0.0, 0.0)
-        bone.keyframe_insert("rotation_euler", frame=frame)
-    column.shape_key_add(name="Basis")
-    swell = column.shape_key_add(name="Swell")
-    for point in swell.data:
-        point.co.x *= 1.5
-        point.co.y *= 1.5
-    for frame, value in ((40, 0.0), (60, 1.0)):
-        swell.value = value
-        swell.keyframe_insert("value", frame=frame)
-    carrier = bpy.data.objects.new("Carrier", None)
-    scene.collection.objects.link(carrier)
-    column.parent = carrier
-    rig.parent = carrier
-    for frame, height in ((1, 0.0), (60, 3.0)):
-        carrier.location = (0.5, -1.0, height)
-        carrier.keyframe_insert("location", frame=frame)
-    return column
 
 
 def evaluated(column) -> tuple[np.ndarray, np.ndarray]:
@@ -187,20 +134,6 @@ def test_sub_frame_samples_for_motion_blur_read_one_sample_a_frame(tmp_path: Pat
     assert info["frames"] == len(FRAMES)
     assert info["frame_rate"] == pytest.approx(30.0)
     np.testing.assert_allclose(vertices, expected_vertices, atol=1e-5)
-
-
-def blinking_prop():
-    """A cube beside the column that stretches over the frames and is hidden at render time
-    from frame 30 (keyed visibility, which Blender writes as the object's `visible`)."""
-    bpy.ops.mesh.primitive_cube_add(size=0.5, location=(3.0, 0.0, 0.5))
-    prop = bpy.context.active_object
-    prop.name = "Prop"
-    for frame, scale, hidden in ((1, 1.0, False), (29, 1.5, False), (30, 1.5, True), (60, 2.0, True)):
-        prop.scale = (scale, 1.0, 1.0)
-        prop.keyframe_insert("scale", frame=frame)
-        prop.hide_render = hidden
-        prop.keyframe_insert("hide_render", frame=frame)
-    return prop
 
 
 def test_objects_reads_the_column_alone_as_its_rows_of_the_joined_scene(tmp_path: Path) -> None:

@@ -10,6 +10,7 @@ use deformseg::io::alembic::AlembicOptions;
 use deformseg::io::gltf::GltfOptions;
 use deformseg::io::hdf5::Hdf5Options;
 use deformseg::io::input::InputOptions;
+use deformseg::io::usd::UsdOptions;
 use deformseg::params::{
     DEFAULT_THETA1, DEFAULT_THETA2, MatrixPath, Params, ValidParams, default_memory_budget,
 };
@@ -32,7 +33,8 @@ pub struct Cli {
 pub enum Command {
     /// Split a deforming mesh into segments: a folder of OBJ, PLY, OFF or STL frames, a list of
     /// such files, a PC2 or MDD point cache, a .npy or .npz array, an HDF5 file (DFAUST's
-    /// registrations), a DeformingThings4D .anime, an Alembic .abc, or a glTF/GLB animation.
+    /// registrations), a DeformingThings4D .anime, an Alembic .abc, a USD stage, or a glTF/GLB
+    /// animation.
     Segment(SegmentArgs),
     /// Describe an input: format, frames, vertices, triangles, degenerate triangles, frame
     /// rate, duration, bounding box and clips.
@@ -121,11 +123,11 @@ pub struct ReadingArgs {
     /// named `vertices`; `deformseg info FILE.h5` lists them]
     #[arg(long, value_name = "NAME")]
     pub dataset: Option<String>,
-    /// For an Alembic or glTF input: read only the meshes at or under this object (an
-    /// Alembic object, hidden or not, or a glTF node): a path from the top (`/Sheet`, whole
-    /// names: not `/Sheets`) or an object's name (`Grid`, anywhere along a path). Repeat it
-    /// for several. [default: every mesh, but an Alembic mesh hidden at every sample;
-    /// `deformseg info FILE` lists them]
+    /// For an Alembic, USD or glTF input: read only the meshes at or under this object (an
+    /// Alembic object or a USD prim, hidden or not, or a glTF node): a path from the top
+    /// (`/Sheet`, whole names: not `/Sheets`) or an object's name (`Grid`, anywhere along a
+    /// path). Repeat it for several. [default: every mesh, but an Alembic or USD mesh hidden
+    /// at every frame and a USD guide or proxy; `deformseg info FILE` lists them]
     #[arg(long, value_name = "PATH|NAME")]
     pub object: Vec<String>,
 }
@@ -145,6 +147,9 @@ impl ReadingArgs {
                 dataset: self.dataset.clone(),
             },
             alembic: AlembicOptions {
+                objects: self.object.clone(),
+            },
+            usd: UsdOptions {
                 objects: self.object.clone(),
             },
         }

@@ -336,7 +336,8 @@ pub fn open_input(inputs: &[PathBuf], reading: &ReadingArgs) -> Result<Input> {
             "--dataset",
         ),
         (
-            !reading.object.is_empty() && !matches!(format, Format::Alembic | Format::Gltf),
+            !reading.object.is_empty()
+                && !matches!(format, Format::Alembic | Format::Usd | Format::Gltf),
             "--object",
         ),
     ];

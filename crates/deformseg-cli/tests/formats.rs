@@ -538,3 +538,27 @@ fn info_lists_an_alembic_archive_s_meshes_and_object_picks_them() {
         "{stderr}"
     );
 }
+
+#[test]
+fn info_describes_a_usd_stage_blender_wrote_and_object_picks_its_meshes() {
+    let stage =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../deformseg/tests/data/usd/arm-ball.usdc");
+    let described = run_ok(&["info", text(&stage)]);
+    for line in [
+        "format: usd\n",
+        "frames: 10\n",
+        "vertices: 46\n",
+        "frame rate: 24 fps\n",
+        "  /root/Ball/Sphere: vertices 0..34, triangles 0..64\n",
+        "  /root/Armature/Arm/Cylinder: vertices 34..46, triangles 64..84\n",
+    ] {
+        assert!(described.contains(line), "{line:?} in {described}");
+    }
+    let segmented = json(&["segment", text(&stage), "--object", "Arm", "--json"]);
+    assert_eq!(segmented["frames"], 10);
+    assert_eq!(segmented["triangles"], 20);
+    // A USD stage is a whole sequence: given among frame files, it is refused as one.
+    let output = deformseg(&["segment", text(&stage), text(&stage)]);
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(stderr.contains("holds a whole sequence"), "{stderr}");
+}

@@ -227,6 +227,17 @@ pub enum Error {
         /// What is wrong.
         message: String,
     },
+    /// A USD stage is malformed or holds nothing deformseg can read: the location names the
+    /// prim or attribute at fault.
+    #[error("{path}: {location}: {message}")]
+    Usd {
+        /// The file.
+        path: PathBuf,
+        /// E.g. "/root/Ball/Sphere.points, time 12", "the stage".
+        location: String,
+        /// What is wrong.
+        message: String,
+    },
     /// The input's format could not be recognised, or lacks something its format needs.
     #[error("{path}: {message}")]
     Unsupported {

@@ -565,16 +565,15 @@ fn formats_that_simulators_write_are_named_with_the_frames_to_write() {
     }
 }
 
-/// Regression: an FBX, a USD stage or a BVH (what animation tools write most, with Alembic,
-/// which is read since session 39: tests/alembic_input.rs) got only "unknown format"; the
-/// error now names what the file looks like and the export that gives a format deformseg
-/// reads.
+/// Regression: an FBX or a BVH (what animation tools write most, with Alembic and USD, read
+/// since sessions 39 and 42: tests/alembic_input.rs, tests/usd_input.rs) got only "unknown
+/// format"; the error now names what the file looks like and the export that gives a format
+/// deformseg reads.
 #[test]
 fn formats_that_animation_tools_write_are_named_with_the_export_to_use() {
     let dir = tempfile::tempdir().unwrap();
     for (name, bytes, said) in [
         ("rig.fbx", &b"Kaydara FBX Binary  \x00"[..], "an FBX file"),
-        ("stage.usda", &b"#usda 1.0\n"[..], "a USD stage"),
         (
             "walk.bvh",
             &b"HIERARCHY\nROOT Hips\n"[..],

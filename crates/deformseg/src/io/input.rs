@@ -1,6 +1,6 @@
 //! Opening any input: a folder or list of mesh files (OBJ, PLY, OFF, STL), a point cache (PC2,
 //! MDD), a NumPy array (NPY, NPZ), an HDF5 file, a DeformingThings4D `.anime`, an Alembic
-//! archive or a glTF document (glTF, GLB), recognised by its first bytes and, where a format
+//! archive, a USD stage or a glTF document (glTF, GLB), recognised by its first bytes and, where a format
 //! has no signature (MDD, `.gltf` JSON, OBJ), by its extension.
 
 use std::path::{Path, PathBuf};
@@ -13,6 +13,7 @@ use crate::io::gltf::{self, Clip, GltfOptions};
 use crate::io::hdf5::{self, Hdf5Options};
 use crate::io::mesh_file::{self, MeshFormat};
 use crate::io::mesh_files::{MeshFiles, check_triangles, check_vertex_count};
+use crate::io::usd::{self, UsdOptions};
 use crate::io::{anime, mdd, npy, npz, pc2};
 use crate::mesh::{JoinedMesh, Positions, Topology};
 use crate::sequence::FrameSource;
@@ -45,6 +46,8 @@ pub enum Format {
     Anime,
     /// An Alembic archive (Ogawa) of polygon meshes.
     Alembic,
+    /// A USD stage (`.usd`, `.usda`, `.usdc`, `.usdz`) of polygon meshes.
+    Usd,
 }
 
 impl Format {
@@ -73,6 +76,7 @@ impl Format {
             Self::Hdf5 => "hdf5",
             Self::Anime => "anime",
             Self::Alembic => "alembic",
+            Self::Usd => "usd",
         }
     }
 }
@@ -89,6 +93,8 @@ pub struct InputOptions {
     pub hdf5: Hdf5Options,
     /// Which meshes of an Alembic archive to read.
     pub alembic: AlembicOptions,
+    /// Which meshes of a USD stage to read.
+    pub usd: UsdOptions,
 }
 
 /// An opened input: its frames and what its format says about them.
@@ -144,12 +150,13 @@ impl Input {
 
 /// Extensions (lower case) of the files that hold a whole sequence, as [`detect`] reads them;
 /// OBJ, PLY, OFF and STL files hold one frame each.
-const SEQUENCE_FILE_EXTENSIONS: [&str; 11] = [
-    "pc2", "mdd", "npy", "npz", "gltf", "glb", "h5", "hdf5", "hdf", "anime", "abc",
+const SEQUENCE_FILE_EXTENSIONS: [&str; 15] = [
+    "pc2", "mdd", "npy", "npz", "gltf", "glb", "h5", "hdf5", "hdf", "anime", "abc", "usd", "usda",
+    "usdc", "usdz",
 ];
 
 /// Whether `path`'s extension (in any case) is that of a file holding a whole sequence
-/// (PC2, MDD, NPY, NPZ, glTF, HDF5, `.anime`, Alembic), not one frame.
+/// (PC2, MDD, NPY, NPZ, glTF, HDF5, `.anime`, Alembic, USD), not one frame.
 ///
 /// ```
 /// use deformseg::io::input::is_sequence_file;
@@ -197,7 +204,13 @@ pub fn detect(path: &Path) -> Result<Format> {
         Format::Gltf
     } else if head.starts_with(npy::MAGIC) {
         Format::Npy
-    } else if head.starts_with(b"PK\x03\x04") || head.starts_with(b"PK\x05\x06") {
+    } else if head.starts_with(b"PXR-USDC")
+        || head.starts_with(b"#usda")
+        || (is_zip(head) && extension == "usdz")
+    {
+        // A .usdz is a zip, as an .npz is: its extension tells them apart.
+        Format::Usd
+    } else if is_zip(head) {
         Format::Npz
     } else if head.starts_with(b"ply") {
         Format::Ply
@@ -227,6 +240,7 @@ pub fn detect(path: &Path) -> Result<Format> {
             "h5" | "hdf5" | "hdf" => Format::Hdf5,
             "anime" => Format::Anime,
             "abc" => Format::Alembic,
+            "usd" | "usda" | "usdc" | "usdz" => Format::Usd,
             _ if crate::io::off::looks_like_off(head) => Format::Off,
             _ if crate::io::stl::looks_like_stl(head) => Format::Stl,
             _ => {
@@ -235,12 +249,17 @@ pub fn detect(path: &Path) -> Result<Format> {
                 return Err(Error::Unsupported {
                     path: path.to_path_buf(),
                     message: format!(
-                        "unknown format: expected a folder of .obj/.ply/.off/.stl frames, or a .pc2, .mdd, .npy, .npz, .h5, .anime, .abc, .gltf or .glb file{known}"
+                        "unknown format: expected a folder of .obj/.ply/.off/.stl frames, or a .pc2, .mdd, .npy, .npz, .h5, .anime, .abc, .usd, .gltf or .glb file{known}"
                     ),
                 });
             }
         }
     })
+}
+
+/// Whether `head` begins a zip archive (an `.npz`, a `.usdz`), or an empty one.
+fn is_zip(head: &[u8]) -> bool {
+    head.starts_with(b"PK\x03\x04") || head.starts_with(b"PK\x05\x06")
 }
 
 /// What to say of a format that animation tools or simulators write and deformseg does not
@@ -255,8 +274,6 @@ fn unread_format(extension: &str, head: &[u8]) -> Option<String> {
     let name = match extension {
         _ if head.starts_with(b"Kaydara FBX") => "an FBX file",
         "fbx" => "an FBX file",
-        _ if head.starts_with(b"PXR-USDC") || head.starts_with(b"#usda") => "a USD stage",
-        "usd" | "usda" | "usdc" | "usdz" => "a USD stage",
         "bvh" => {
             return Some(
                 "it looks like BVH, a skeleton's motion without a mesh: skin a mesh to it \
@@ -524,6 +541,18 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
             let (meshes, double) = (cache.meshes(), cache.is_double());
             let mut opened = input(Box::new(cache), rate, double, notices);
             opened.meshes = meshes;
+            opened
+        }
+        Format::Usd => {
+            let sequence = usd::open(path, &options.usd)?;
+            let (rate, notices) = (sequence.frame_rate(), sequence.notices().to_vec());
+            let (meshes, double) = (sequence.meshes(), sequence.is_double());
+            let layers = sequence.layers().to_vec();
+            let mut opened = input(Box::new(sequence), Some(rate), double, notices);
+            opened.meshes = meshes;
+            for layer in layers.into_iter().skip(1) {
+                opened.files.push(layer);
+            }
             opened
         }
         Format::Gltf => {

@@ -27,3 +27,4 @@ pub mod ply;
 pub mod point_cache;
 pub mod stl;
 pub mod summary;
+pub mod usd;
