@@ -74,3 +74,29 @@ def blinking_prop():
         prop.hide_render = hidden
         prop.keyframe_insert("hide_render", frame=frame)
     return prop
+
+
+def rock_copies() -> None:
+    """A new scene of frames 1–10: a cube ("Rock") in a collection, and three empties
+    instancing that collection, each rising and turning in its own way."""
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    scene.frame_start, scene.frame_end = 1, 10
+    rocks = bpy.data.collections.new("Rocks")
+    scene.collection.children.link(rocks)
+    bpy.ops.mesh.primitive_cube_add(size=1.0)
+    rock = bpy.context.active_object
+    rock.name = "Rock"
+    for collection in rock.users_collection:
+        collection.objects.unlink(rock)
+    rocks.objects.link(rock)
+    for i in range(3):
+        copy = bpy.data.objects.new(f"Copy{i}", None)
+        copy.instance_type = "COLLECTION"
+        copy.instance_collection = rocks
+        scene.collection.objects.link(copy)
+        for frame, height in ((1, 0.0), (10, 1.0 + i)):
+            copy.location = (3.0 * (i + 1), 0.0, height)
+            copy.rotation_euler = (0.0, 0.0, 0.3 * i * height)
+            copy.keyframe_insert("location", frame=frame)
+            copy.keyframe_insert("rotation_euler", frame=frame)

@@ -6,7 +6,6 @@ file as the package segments the arrays read from it."""
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 from pathlib import Path
 
@@ -17,31 +16,10 @@ import deformseg
 
 bpy = pytest.importorskip("bpy", reason="bpy (Blender as a Python module, PyPI) is not installed")
 
-from blender_scenes import FRAMES, blinking_prop, skinned_column  # noqa: E402 (needs bpy)
+from blender_scenes import FRAMES, blinking_prop, rock_copies, skinned_column  # noqa: E402 (needs bpy)
+from command_line import cli, cli_boundaries  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore::deformseg.Notice")
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def cli() -> str:
-    binary = os.environ.get("DEFORMSEG_CLI", str(ROOT / "target" / "release" / "deformseg"))
-    if not Path(binary).exists():
-        pytest.skip(f"the deformseg binary is not built at {binary}")
-    return binary
-
-
-def cli_boundaries(path: Path, *flags: str) -> list[int]:
-    """The boundaries `deformseg segment PATH --json --method auto FLAGS` prints."""
-    printed = subprocess.run(
-        [cli(), "segment", str(path), "--json", "--method", "auto", *flags],
-        check=True,
-        capture_output=True,
-        text=True,
-    ).stdout
-    boundaries: list[int] = json.loads(printed)["boundaries"]
-    return boundaries
-
 
 def evaluated(column) -> tuple[np.ndarray, np.ndarray]:
     """Every frame's world positions, in Alembic's Y-up, and the polygons fanned from their
@@ -182,27 +160,7 @@ def test_instances_read_as_their_sources_under_their_own_transforms(tmp_path: Pa
     # as a reference to it (Alembic's instancing); before session 41 the instances were
     # passed over without a word. Each mesh read must be where Blender's flattened export,
     # which writes every copy, puts the mesh of the same name.
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    scene = bpy.context.scene
-    scene.frame_start, scene.frame_end = 1, 10
-    rocks = bpy.data.collections.new("Rocks")
-    scene.collection.children.link(rocks)
-    bpy.ops.mesh.primitive_cube_add(size=1.0)
-    rock = bpy.context.active_object
-    rock.name = "Rock"
-    for collection in rock.users_collection:
-        collection.objects.unlink(rock)
-    rocks.objects.link(rock)
-    for i in range(3):
-        copy = bpy.data.objects.new(f"Copy{i}", None)
-        copy.instance_type = "COLLECTION"
-        copy.instance_collection = rocks
-        scene.collection.objects.link(copy)
-        for frame, height in ((1, 0.0), (10, 1.0 + i)):
-            copy.location = (3.0 * (i + 1), 0.0, height)
-            copy.rotation_euler = (0.0, 0.0, 0.3 * i * height)
-            copy.keyframe_insert("location", frame=frame)
-            copy.keyframe_insert("rotation_euler", frame=frame)
+    rock_copies()
     instanced, flattened = tmp_path / "instanced.abc", tmp_path / "flattened.abc"
     # Which copies Blender 5.0.1 manages to write as instances varies from one export to the
     # next ("unable to export /Copy0/… as instance", when it meets a copy before its source),

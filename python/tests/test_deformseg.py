@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 
 import deformseg
+from command_line import cli
 
 # The library's notices on these tests' own inputs (a strip that bends without turning has
 # "no turning parts") are expected; the tests of notices catch them with pytest.warns, which
@@ -27,13 +28,6 @@ pytestmark = pytest.mark.filterwarnings("ignore::deformseg.Notice")
 
 ROOT = Path(__file__).resolve().parents[2]
 SHARED = ROOT.parent / "shared" / "data"
-
-
-def cli() -> str:
-    binary = os.environ.get("DEFORMSEG_CLI", str(ROOT / "target" / "release" / "deformseg"))
-    if not Path(binary).exists():
-        pytest.skip(f"the deformseg binary is not built at {binary}")
-    return binary
 
 
 def bending_strip(frames: int = 120, seed: int = 0) -> tuple[np.ndarray, np.ndarray, list[int]]:

@@ -8,7 +8,6 @@ reads alike through both of Blender's routes."""
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 from pathlib import Path
 
@@ -19,19 +18,13 @@ import deformseg
 
 bpy = pytest.importorskip("bpy", reason="bpy (Blender as a Python module, PyPI) is not installed")
 
-from blender_scenes import FRAMES, blinking_prop, skinned_column  # noqa: E402 (needs bpy)
+from blender_scenes import FRAMES, blinking_prop, rock_copies, skinned_column  # noqa: E402 (needs bpy)
+from command_line import cli, cli_boundaries  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore::deformseg.Notice")
 
 ROOT = Path(__file__).resolve().parents[2]
 SHARED = ROOT.parent / "shared" / "data"
-
-
-def cli() -> str:
-    binary = os.environ.get("DEFORMSEG_CLI", str(ROOT / "target" / "release" / "deformseg"))
-    if not Path(binary).exists():
-        pytest.skip(f"the deformseg binary is not built at {binary}")
-    return binary
 
 
 def export(path: Path, **options: object) -> None:
@@ -89,13 +82,7 @@ def test_the_cli_segments_a_stage_as_the_package_segments_its_arrays(tmp_path: P
     path = tmp_path / "column.usdc"
     export(path)
     vertices, faces, _ = deformseg.read(path)
-    printed = subprocess.run(
-        [cli(), "segment", str(path), "--json", "--method", "auto"],
-        check=True,
-        capture_output=True,
-        text=True,
-    ).stdout
-    assert json.loads(printed)["boundaries"] == deformseg.segment(vertices, faces, method="auto").boundaries
+    assert cli_boundaries(path) == deformseg.segment(vertices, faces, method="auto").boundaries
 
 
 def test_objects_reads_the_column_alone_as_its_rows_of_the_joined_stage(tmp_path: Path) -> None:
@@ -126,26 +113,7 @@ def test_instances_read_as_their_prototypes_under_their_own_transforms(tmp_path:
     # Blender writes a collection instance as an instanceable reference to its collection's
     # meshes (USD's scene-graph instancing); each must be read where Blender's export without
     # instancing, which writes every copy, puts it.
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    scene = bpy.context.scene
-    scene.frame_start, scene.frame_end = 1, 10
-    rocks = bpy.data.collections.new("Rocks")
-    scene.collection.children.link(rocks)
-    bpy.ops.mesh.primitive_cube_add(size=1.0, location=(0.0, 0.0, 5.0))
-    rock = bpy.context.active_object
-    for collection in rock.users_collection:
-        collection.objects.unlink(rock)
-    rocks.objects.link(rock)
-    for i in range(3):
-        copy = bpy.data.objects.new(f"Copy{i}", None)
-        copy.instance_type = "COLLECTION"
-        copy.instance_collection = rocks
-        scene.collection.objects.link(copy)
-        for frame, height in ((1, 0.0), (10, 1.0 + i)):
-            copy.location = (3.0 * (i + 1), 0.0, height)
-            copy.rotation_euler = (0.0, 0.0, 0.3 * i * height)
-            copy.keyframe_insert("location", frame=frame)
-            copy.keyframe_insert("rotation_euler", frame=frame)
+    rock_copies()
     instanced, flattened = tmp_path / "instanced.usda", tmp_path / "flattened.usda"
     export(instanced, use_instancing=True)
     export(flattened, use_instancing=False)
