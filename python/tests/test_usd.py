@@ -162,3 +162,28 @@ def test_robotexpressive_through_blender_reads_alike_skinned_or_baked(tmp_path: 
         # Blender's armature deformation (float32) against UsdSkel's skinning here (float64).
         assert np.abs(rows - expected).max() < 1e-4 * size, name
     assert np.abs(baked[-1] - baked[0]).max() > 0.01 * size
+
+
+def test_a_stage_convert_writes_opens_in_blender_as_the_same_animation(tmp_path: Path) -> None:
+    # `deformseg convert` to .usda gives a stage Blender imports as an animated mesh (a Mesh
+    # Sequence Cache on its time-sampled points): frame k at time code k, in metres, Y up
+    # (which Blender turns to its Z up: (x, y, z) to (x, −z, y)).
+    skinned_column()
+    source = tmp_path / "column.usdc"
+    export(source)
+    vertices, faces, _ = deformseg.read(source)
+    converted = tmp_path / "converted.usda"
+    subprocess.run([cli(), "convert", str(source), str(converted)], check=True, capture_output=True)
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    bpy.ops.wm.usd_import(filepath=str(converted))
+    (imported,) = [ob for ob in bpy.context.scene.objects if ob.type == "MESH"]
+    for frame in (0, 30, 59):
+        bpy.context.scene.frame_set(frame)
+        graph = bpy.context.evaluated_depsgraph_get()
+        evaluated_ob = imported.evaluated_get(graph)
+        mesh = evaluated_ob.to_mesh()
+        points = np.array([tuple(evaluated_ob.matrix_world @ v.co) for v in mesh.vertices])
+        evaluated_ob.to_mesh_clear()
+        x, y, z = vertices[frame].T
+        np.testing.assert_allclose(points, np.stack([x, -z, y], axis=1), atol=1e-5, err_msg=f"frame {frame}")
+    assert len(imported.data.polygons) == len(faces)

@@ -39,8 +39,8 @@ pub enum Command {
     /// Describe an input: format, frames, vertices, triangles, degenerate triangles, frame
     /// rate, duration, bounding box and clips.
     Info(InfoArgs),
-    /// Convert an input to an OBJ folder, PC2, MDD, PLY, OFF or STL folder, NPZ or
-    /// DeformingThings4D's .anime, chosen by
+    /// Convert an input to an OBJ folder, PC2, MDD, PLY, OFF or STL folder, NPZ,
+    /// DeformingThings4D's .anime or a USD stage (.usda), chosen by
     /// OUTPUT's extension (a path without one is a folder of OBJ frames; `DIR.ply` a folder
     /// of PLY).
     Convert(ConvertArgs),
@@ -60,7 +60,7 @@ pub enum Command {
 #[derive(Debug, clap::Args)]
 pub struct SegmentManyArgs {
     /// Sequences: a folder of sequences (its subfolders of frames and its .pc2, .mdd, .npy,
-    /// .npz, .h5, .hdf5, .anime, .abc, .gltf and .glb files, in natural order, other subfolders searched the
+    /// .npz, .h5, .hdf5, .anime, .abc, .usd*, .gltf and .glb files, in natural order, other subfolders searched the
     /// same way; a folder that holds OBJ, PLY, OFF or STL frames itself is one sequence), one
     /// sequence file, or a list file (.txt or .list: one path per line, relative to the list's
     /// folder; blank lines and lines starting with # are skipped). An HDF5 file of several
@@ -168,8 +168,9 @@ pub struct InfoArgs {
 #[derive(Debug, clap::Args)]
 pub struct ConvertArgs {
     /// Any input `segment` takes, then the output: `DIR` or `DIR.obj` (a folder of OBJ
-    /// frames), `DIR.ply` (a folder of binary PLY frames), `FILE.pc2`, `FILE.mdd` or
-    /// `FILE.npz`. The output is written atomically and never over an input.
+    /// frames), `DIR.ply` (a folder of binary PLY frames), `FILE.pc2`, `FILE.mdd`,
+    /// `FILE.npz`, `FILE.anime` or `FILE.usda` (a USD stage, which Blender and Houdini
+    /// import). The output is written atomically and never over an input.
     #[arg(required = true, value_name = "INPUT... OUTPUT")]
     pub paths: Vec<PathBuf>,
     #[command(flatten)]

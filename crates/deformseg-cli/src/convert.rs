@@ -1,5 +1,5 @@
-//! `deformseg convert`: any input to an OBJ, PLY, OFF or STL folder, PC2, MDD, NPZ or
-//! DeformingThings4D's `.anime`.
+//! `deformseg convert`: any input to an OBJ, PLY, OFF or STL folder, PC2, MDD, NPZ,
+//! DeformingThings4D's `.anime` or a USD stage (`.usda`).
 
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, bail};
 use deformseg::io::mesh_file::MeshFormat;
 use deformseg::io::mesh_files::write_folder;
+use deformseg::io::usd::writer as usd_writer;
 use deformseg::io::{anime, mdd, npz, pc2};
 
 use crate::args::ConvertArgs;
@@ -22,6 +23,7 @@ enum Output {
     Mdd,
     Npz,
     Anime,
+    Usda,
 }
 
 impl Output {
@@ -39,8 +41,14 @@ impl Output {
             Some("mdd") => Output::Mdd,
             Some("npz") => Output::Npz,
             Some("anime") => Output::Anime,
+            Some("usda") => Output::Usda,
+            Some("usd" | "usdc" | "usdz") => bail!(
+                "{}: cannot write binary USD (the writer at hand emits a crate version Blender 5.0 \
+                 reads as an empty stage); write .usda, USD's text, which every USD tool reads",
+                path.display()
+            ),
             Some(other) => bail!(
-                "{}: cannot write .{other}; write a folder (no extension, .obj, .ply, .off or .stl), .pc2, .mdd, .npz or .anime",
+                "{}: cannot write .{other}; write a folder (no extension, .obj, .ply, .off or .stl), .pc2, .mdd, .npz, .anime or .usda",
                 path.display()
             ),
         })
@@ -83,6 +91,13 @@ pub fn run(args: &ConvertArgs) -> Result<()> {
         })?,
         Output::Anime => write_file_atomically(output, &read, |file| {
             write_streamed(file, |w| anime::write(w, source), output)
+        })?,
+        Output::Usda => write_file_atomically(output, &read, |file| {
+            let mut buffered = BufWriter::new(file);
+            usd_writer::write(&mut buffered, source, frame_rate).map_err(|e| blame(e, output))?;
+            buffered
+                .flush()
+                .with_context(|| format!("cannot write {}", output.display()))
         })?,
     }
     for notice in notices {

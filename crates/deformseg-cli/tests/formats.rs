@@ -71,6 +71,7 @@ fn every_convert_output_segments_to_the_same_boundaries() {
         "again.pc2",
         "cache.mdd",
         "arrays.npz",
+        "stage.usda",
     ] {
         let target = dir.path().join(output);
         let converted = deformseg(&[
@@ -99,6 +100,17 @@ fn every_convert_output_segments_to_the_same_boundaries() {
         };
         assert_eq!(boundaries, expected, "{output}");
     }
+    // Binary USD is refused by name, before anything is read.
+    let refused = deformseg(&[
+        "convert",
+        text(&cache),
+        text(&dir.path().join("stage.usdc")),
+    ]);
+    let said = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        !refused.status.success() && said.contains("write .usda"),
+        "{said}"
+    );
     // PC2 → PC2 is bit-exact.
     assert_eq!(
         std::fs::read(&cache).unwrap(),

@@ -502,3 +502,16 @@ fn a_time_range_too_long_for_memory_is_refused_before_its_frames_are_listed() {
         other => panic!("expected a refusal, got {other:?}"),
     }
 }
+
+#[test]
+fn a_sequence_written_as_a_stage_reads_back_as_it_was() {
+    let (creature, _) = float32_creature();
+    let directory = tempfile::tempdir().unwrap();
+    let path = directory.path().join("creature.usda");
+    usd::writer::write(std::fs::File::create(&path).unwrap(), &creature, 60.0).unwrap();
+    let stage = usd::open(&path, &UsdOptions::default()).unwrap();
+    assert_eq!(stage.frame_rate(), 60.0);
+    assert_eq!(stage.topology(), creature.topology());
+    assert_eq!(frames_of(&stage), frames_of(&creature));
+    assert_eq!(names(&stage), ["/Sequence/Mesh"]);
+}

@@ -36,6 +36,7 @@ pub mod failure;
 pub mod scene;
 pub mod skinning;
 pub mod transform;
+pub mod writer;
 
 use std::borrow::Cow;
 use std::cell::RefCell;
