@@ -515,3 +515,25 @@ fn a_sequence_written_as_a_stage_reads_back_as_it_was() {
     assert_eq!(frames_of(&stage), frames_of(&creature));
     assert_eq!(names(&stage), ["/Sequence/Mesh"]);
 }
+
+/// Regression (found by fuzzing, session 42): a skeleton's path cut by a stray `}` reached
+/// openusd as `/R } …` and looking a Skeleton up at it recursed without end, aborting on a
+/// stack overflow. A target that is no prim path is now refused first.
+#[test]
+fn a_skeleton_target_that_is_no_prim_path_is_refused_not_looked_up() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/usd/skeleton-path-with-braces.usda");
+    match usd::open(&path, &UsdOptions::default()) {
+        Err(Error::Usd {
+            location, message, ..
+        }) => {
+            assert_eq!(location, "/Rig/Triangle");
+            assert!(
+                message.starts_with("skel:skeleton names \"/R }")
+                    && message.contains("not a prim's path"),
+                "{message}"
+            );
+        }
+        other => panic!("expected a USD error, got {other:?}"),
+    }
+}

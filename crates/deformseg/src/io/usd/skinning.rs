@@ -60,6 +60,7 @@ impl Skinning {
         let Some(skeleton_path) = binding.inherited_skeleton()? else {
             return Ok(None);
         };
+        check_target(&skeleton_path, "skel:skeleton", mesh)?;
         let Some(skeleton) = Skeleton::get(stage, skeleton_path.clone())? else {
             return Err(fault(
                 mesh.as_str(),
@@ -73,7 +74,10 @@ impl Skinning {
         let joints = resolver.joint_order().to_vec();
         let skinning = SkinningResolver::from_binding(&binding, &joints)?;
         let animation = match animation_source(stage, &skeleton_path, &binding)? {
-            Some(path) => SkelAnimQuery::new(stage, path)?,
+            Some(path) => {
+                check_target(&path, "skel:animationSource", mesh)?;
+                SkelAnimQuery::new(stage, path)?
+            }
             None => None,
         };
         let animation_joints = match &animation {
@@ -202,6 +206,29 @@ impl Skinning {
     }
 }
 
+/// Refuses a relationship target that is no prim path (found by fuzzing: openusd 0.6 takes
+/// `</R } …>`, spaces and braces and all, and looking a prim up at it recursed without end,
+/// aborting the process on a stack overflow).
+fn check_target(target: &sdf::Path, relationship: &str, mesh: &sdf::Path) -> Reading<()> {
+    match not_a_prim_path(target, relationship) {
+        None => Ok(()),
+        Some(message) => Err(fault(mesh.as_str(), message)),
+    }
+}
+
+/// What to say of `target` (of `relationship`) when it is not an absolute path of prim
+/// names.
+fn not_a_prim_path(target: &sdf::Path, relationship: &str) -> Option<String> {
+    let names = target.as_str().strip_prefix('/').unwrap_or("");
+    if !names.is_empty() && names.split('/').all(sdf::Path::is_valid_identifier) {
+        return None;
+    }
+    Some(format!(
+        "{relationship} names {}, which is not a prim's path",
+        crate::io::excerpt::quoted(target.as_str().as_bytes())
+    ))
+}
+
 /// The animation that poses the skeleton at `skeleton`: its own `skel:animationSource`
 /// (inherited from above it), where UsdSkel binds one and Blender writes it, else the mesh's.
 fn animation_source(
@@ -316,6 +343,9 @@ fn shapes(
     let order = animation.map_or(&[][..], SkelAnimQuery::blend_shape_order);
     let mut out = Vec::with_capacity(names.len());
     for (name, target) in names.iter().zip(&targets) {
+        if let Some(message) = not_a_prim_path(target, "skel:blendShapeTargets") {
+            return Err(Problem::Message(message));
+        }
         let Some(shape) = BlendShape::get(stage, target.clone())? else {
             return Err(Problem::Message(format!(
                 "names the blend shape {}, which is no BlendShape prim",
