@@ -537,3 +537,48 @@ fn a_skeleton_target_that_is_no_prim_path_is_refused_not_looked_up() {
         other => panic!("expected a USD error, got {other:?}"),
     }
 }
+
+/// Regression (found by fuzzing, session 42): a skeleton whose `bindTransforms` did not
+/// number its joints reached an assertion in openusd's skinning (a panic, caught and told
+/// as "the USD reader failed"); it is now refused naming the skeleton.
+#[test]
+fn a_skeleton_without_a_bind_transform_for_each_joint_is_refused_naming_it() {
+    let start = SKINNED
+        .find("        uniform matrix4d[] bindTransforms")
+        .unwrap();
+    let end = start + SKINNED[start..].find('\n').unwrap() + 1;
+    let unbound = format!("{}{}", &SKINNED[..start], &SKINNED[end..]);
+    let directory = tempfile::tempdir().unwrap();
+    let path = write(directory.path(), "rig.usda", &unbound);
+    match usd::open(&path, &UsdOptions::default()) {
+        Err(Error::Usd {
+            location, message, ..
+        }) => {
+            assert_eq!(location, "/Rig/Skel");
+            assert!(
+                message.contains("2 joints but 0 bindTransforms"),
+                "{message}"
+            );
+        }
+        other => panic!("expected a USD error, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_skeleton_listing_a_joint_before_its_parent_is_refused() {
+    let reordered = SKINNED.replace(
+        r#"uniform token[] joints = ["Root", "Root/Tip"]"#,
+        r#"uniform token[] joints = ["Root/Tip", "Root"]"#,
+    );
+    let directory = tempfile::tempdir().unwrap();
+    let path = write(directory.path(), "rig.usda", &reordered);
+    match usd::open(&path, &UsdOptions::default()) {
+        Err(Error::Usd {
+            location, message, ..
+        }) => {
+            assert_eq!(location, "/Rig/Skel");
+            assert!(message.contains("joint 0: parent index 1"), "{message}");
+        }
+        other => panic!("expected a USD error, got {other:?}"),
+    }
+}

@@ -72,6 +72,21 @@ impl Skinning {
         };
         let resolver = SkeletonResolver::from_skeleton(&skeleton)?;
         let joints = resolver.joint_order().to_vec();
+        if let Err(error) = resolver.topology().validate() {
+            // Posing a child before its parent would compose it with the identity.
+            return Err(fault(skeleton_path.as_str(), format!("joints: {error}")));
+        }
+        let binds = resolver.joint_world_bind_transforms().len();
+        if binds != joints.len() {
+            // openusd's skinning asserts the two agree (found by fuzzing).
+            return Err(fault(
+                skeleton_path.as_str(),
+                format!(
+                    "has {} joints but {binds} bindTransforms: UsdSkel needs one a joint",
+                    joints.len()
+                ),
+            ));
+        }
         let skinning = SkinningResolver::from_binding(&binding, &joints)?;
         let animation = match animation_source(stage, &skeleton_path, &binding)? {
             Some(path) => {
