@@ -582,3 +582,24 @@ fn a_skeleton_listing_a_joint_before_its_parent_is_refused() {
         other => panic!("expected a USD error, got {other:?}"),
     }
 }
+
+/// Regression (found by fuzzing, session 42): a prim named `W[( (1, 0, …` parsed, then
+/// openusd 0.6's traversal recursed on it without end, a stack overflow. Such a name is now
+/// refused before the stage is traversed.
+#[test]
+fn a_prim_name_that_is_no_identifier_is_refused_before_traversal() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/usd/prim-name-not-an-identifier.usda");
+    match usd::open(&path, &UsdOptions::default()) {
+        Err(Error::Usd {
+            location, message, ..
+        }) => {
+            assert_eq!(location, "the stage");
+            assert!(
+                message.contains("names a prim \"W[(") && message.contains("no identifier"),
+                "{message}"
+            );
+        }
+        other => panic!("expected a USD error, got {other:?}"),
+    }
+}

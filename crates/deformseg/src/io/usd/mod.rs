@@ -195,6 +195,7 @@ fn read(path: &Path, options: &UsdOptions) -> Reading<UsdSequence> {
     };
     let name = path.to_string_lossy();
     let stage = Stage::builder().resolver(resolver).open(&name)?;
+    check_prim_names(&stage)?;
     // A reference or payload that could not be read leaves its prims empty, which is worth
     // saying whatever else goes wrong.
     let unread = || {
@@ -247,6 +248,37 @@ fn read(path: &Path, options: &UsdOptions) -> Reading<UsdSequence> {
         layers,
         notices,
     })
+}
+
+/// Refuses a layer that names a prim with what is no identifier (`def Xform "W[( (1, 0"`):
+/// openusd 0.6 parses such a name, then recurses without end composing it, aborting the
+/// process on a stack overflow (found by fuzzing). Every layer the stage has loaded is
+/// checked, before anything is composed.
+fn check_prim_names(stage: &Stage) -> Reading<()> {
+    for identifier in stage.layer_identifiers() {
+        let Some(layer) = stage.layer(&identifier) else {
+            continue;
+        };
+        for spec in layer.data().spec_paths() {
+            let prim = spec.prim_path();
+            let names = prim.as_str().trim_start_matches('/');
+            // A variant's specs sit under `Name{set=choice}`: the name is before the brace.
+            let bad = (names.split('/').filter(|n| !n.is_empty()))
+                .map(|n| n.split('{').next().unwrap_or(n))
+                .find(|n| !n.is_empty() && !openusd::sdf::Path::is_valid_identifier(n));
+            if let Some(bad) = bad {
+                return Err(fault(
+                    "the stage",
+                    format!(
+                        "layer {identifier} names a prim {}, which is no identifier (letters, \
+                         digits and _, not starting with a digit)",
+                        crate::io::excerpt::quoted(bad.as_bytes())
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Whether `a` and `b` name one file.
