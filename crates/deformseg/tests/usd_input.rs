@@ -603,3 +603,18 @@ fn a_prim_name_that_is_no_identifier_is_refused_before_traversal() {
         other => panic!("expected a USD error, got {other:?}"),
     }
 }
+
+/// Regression (found by fuzzing, session 42): a prim named "" has its parent's path, and
+/// openusd 0.6's traversal visited that parent again without end (a hang). The layer's
+/// lists of children are checked too.
+#[test]
+fn a_prim_with_an_empty_name_is_refused_not_traversed_without_end() {
+    let text = format!(
+        "#usda 1.0\ndef Xform \"\"\n{{\n{}}}\n",
+        triangle("Sheet", "")
+    );
+    let directory = tempfile::tempdir().unwrap();
+    let path = write(directory.path(), "empty.usda", &text);
+    let error = usd::open(&path, &UsdOptions::default()).expect_err("an empty name");
+    assert!(error.to_string().contains("names a prim \"\""), "{error}");
+}

@@ -259,13 +259,25 @@ fn check_prim_names(stage: &Stage) -> Reading<()> {
         let Some(layer) = stage.layer(&identifier) else {
             continue;
         };
-        for spec in layer.data().spec_paths() {
+        let data = layer.data();
+        for spec in data.spec_paths() {
             let prim = spec.prim_path();
             let names = prim.as_str().trim_start_matches('/');
             // A variant's specs sit under `Name{set=choice}`: the name is before the brace.
-            let bad = (names.split('/').filter(|n| !n.is_empty()))
-                .map(|n| n.split('{').next().unwrap_or(n))
-                .find(|n| !n.is_empty() && !openusd::sdf::Path::is_valid_identifier(n));
+            let mut named: Vec<String> = (names.split('/').filter(|n| !n.is_empty()))
+                .map(|n| n.split('{').next().unwrap_or(n).to_owned())
+                .filter(|n| !n.is_empty())
+                .collect();
+            // A child named "" has its parent's path, so only the list of children shows it
+            // (and openusd's traversal then visits the parent again without end).
+            if let Ok(Some(children)) = data.try_field(&spec, "primChildren") {
+                if let openusd::sdf::Value::TokenVec(children) = children.as_ref() {
+                    named.extend(children.iter().map(|c| c.as_str().to_owned()));
+                }
+            }
+            let bad = named
+                .iter()
+                .find(|n| !openusd::sdf::Path::is_valid_identifier(n));
             if let Some(bad) = bad {
                 return Err(fault(
                     "the stage",
