@@ -618,3 +618,19 @@ fn a_prim_with_an_empty_name_is_refused_not_traversed_without_end() {
     let error = usd::open(&path, &UsdOptions::default()).expect_err("an empty name");
     assert!(error.to_string().contains("names a prim \"\""), "{error}");
 }
+
+/// Regression (found by fuzzing, session 42): an `xformOpOrder` entry cut by a stray `}`
+/// made openusd 0.6 look an attribute up at it and loop without end (a hang). Each entry is
+/// now checked to name a transform operation first.
+#[test]
+fn a_transform_order_naming_no_operation_is_refused_not_looked_up() {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/usd/transform-order-cut.usda");
+    let error = usd::open(&path, &UsdOptions::default()).expect_err("a cut order");
+    let error = error.to_string();
+    assert!(
+        error.contains("/Rig/Triangle: xformOpOrder holds \"xformOp}")
+            && error.contains("names no transform operation"),
+        "{error}"
+    );
+}

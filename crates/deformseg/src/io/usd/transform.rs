@@ -33,6 +33,7 @@ pub fn local_to_world(stage: &Stage, path: &sdf::Path, time: f64) -> anyhow::Res
             break;
         }
         let prim = AnyXformable(stage.prim(at.clone()));
+        operations(&prim)?;
         // Row vectors: the nearer prim's matrix applies first, so it stands on the left.
         matrix = matrix * prim.local_to_parent_transform(TimeCode::new(time))?;
         if prim.resets_xform_stack()? {
@@ -53,7 +54,7 @@ pub fn sample_times(stage: &Stage, path: &sdf::Path) -> anyhow::Result<Vec<f64>>
             break;
         }
         let prim = AnyXformable(stage.prim(at.clone()));
-        for operation in prim.xform_op_order()?.unwrap_or_default() {
+        for operation in operations(&prim)? {
             let name = operation.trim_start_matches("!invert!");
             if name.starts_with("xformOp:") {
                 times.extend(prim.prim().attribute(name).time_sample_times()?);
@@ -62,6 +63,26 @@ pub fn sample_times(stage: &Stage, path: &sdf::Path) -> anyhow::Result<Vec<f64>>
         current = at.parent();
     }
     Ok(times)
+}
+
+/// The prim's `xformOpOrder`, each entry checked to name an attribute (`xformOp:…`, a
+/// namespaced identifier, perhaps after `!invert!`) or be `!resetXformStack!`: openusd 0.6
+/// looked an attribute up at an entry cut by a stray `}` and looped without end (found by
+/// fuzzing).
+fn operations(prim: &AnyXformable) -> anyhow::Result<Vec<String>> {
+    let order = prim.xform_op_order()?.unwrap_or_default();
+    for operation in &order {
+        let name = operation.trim_start_matches("!invert!");
+        let named = name.starts_with("xformOp:") && sdf::Path::is_valid_namespace_identifier(name);
+        if !named && operation != "!resetXformStack!" {
+            anyhow::bail!(
+                "{}: xformOpOrder holds {}, which names no transform operation",
+                prim.prim().path().as_str(),
+                crate::io::excerpt::quoted(operation.as_bytes())
+            );
+        }
+    }
+    Ok(order)
 }
 
 /// `point` (f64) times `matrix`, as a row vector with a 1 appended.
