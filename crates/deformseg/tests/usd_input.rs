@@ -63,6 +63,16 @@ fn selecting(objects: &[&str]) -> UsdOptions {
     }
 }
 
+/// The location and message of the USD error that opening `path` with `options` gives.
+fn usd_fault(path: &Path, options: &UsdOptions) -> (String, String) {
+    match usd::open(path, options) {
+        Err(Error::Usd {
+            location, message, ..
+        }) => (location, message),
+        other => panic!("{}: expected a USD error, got {other:?}", path.display()),
+    }
+}
+
 fn names(sequence: &usd::UsdSequence) -> Vec<String> {
     sequence
         .meshes()
@@ -174,15 +184,11 @@ fn object_reads_a_guide_or_a_hidden_mesh_and_a_misspelt_one_is_refused() {
     let sequence = usd::open(&path, &selecting(&["Guide", "/World/Hidden"])).unwrap();
     assert_eq!(names(&sequence), ["/World/Guide", "/World/Hidden"]);
     assert_eq!(sequence.topology().vertex_count, 6);
-    match usd::open(&path, &selecting(&["Quad", "Qaud"])) {
-        Err(Error::Usd { message, .. }) => {
-            assert!(
-                message.contains("`Qaud`") && message.contains("/World/Quad"),
-                "{message}"
-            );
-        }
-        other => panic!("expected a USD error, got {other:?}"),
-    }
+    let (_, message) = usd_fault(&path, &selecting(&["Quad", "Qaud"]));
+    assert!(
+        message.contains("`Qaud`") && message.contains("/World/Quad"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -201,18 +207,12 @@ def Mesh "Remeshed"
 "#;
     let directory = tempfile::tempdir().unwrap();
     let path = write(directory.path(), "remeshed.usda", text);
-    match usd::open(&path, &UsdOptions::default()) {
-        Err(Error::Usd {
-            location, message, ..
-        }) => {
-            assert_eq!(location, "/Remeshed");
-            assert!(
-                message.contains("faceVertexIndices changes at time 1"),
-                "{message}"
-            );
-        }
-        other => panic!("expected a USD error, got {other:?}"),
-    }
+    let (location, message) = usd_fault(&path, &UsdOptions::default());
+    assert_eq!(location, "/Remeshed");
+    assert!(
+        message.contains("faceVertexIndices changes at time 1"),
+        "{message}"
+    );
 }
 
 /// A triangle skinned to a two-joint skeleton: points 0 and 1 follow the root, point 2 the
@@ -314,18 +314,12 @@ fn a_joint_index_past_the_skeleton_is_an_error_naming_the_point() {
     );
     let directory = tempfile::tempdir().unwrap();
     let path = write(directory.path(), "rig.usda", &broken);
-    match usd::open(&path, &UsdOptions::default()) {
-        Err(Error::Usd {
-            location, message, ..
-        }) => {
-            assert_eq!(location, "/Rig/Triangle");
-            assert!(
-                message.contains("point 2") && message.contains("joint index 7"),
-                "{message}"
-            );
-        }
-        other => panic!("expected a USD error, got {other:?}"),
-    }
+    let (location, message) = usd_fault(&path, &UsdOptions::default());
+    assert_eq!(location, "/Rig/Triangle");
+    assert!(
+        message.contains("point 2") && message.contains("joint index 7"),
+        "{message}"
+    );
 }
 
 /// `sequence`'s frames as a stage: one mesh whose points are sampled at each frame.
@@ -523,19 +517,12 @@ fn a_sequence_written_as_a_stage_reads_back_as_it_was() {
 fn a_skeleton_target_that_is_no_prim_path_is_refused_not_looked_up() {
     let path =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/usd/skeleton-path-with-braces.usda");
-    match usd::open(&path, &UsdOptions::default()) {
-        Err(Error::Usd {
-            location, message, ..
-        }) => {
-            assert_eq!(location, "/Rig/Triangle");
-            assert!(
-                message.starts_with("skel:skeleton names \"/R }")
-                    && message.contains("not a prim's path"),
-                "{message}"
-            );
-        }
-        other => panic!("expected a USD error, got {other:?}"),
-    }
+    let (location, message) = usd_fault(&path, &UsdOptions::default());
+    assert_eq!(location, "/Rig/Triangle");
+    assert!(
+        message.starts_with("skel:skeleton names \"/R }") && message.contains("not a prim's path"),
+        "{message}"
+    );
 }
 
 /// Regression (found by fuzzing, session 42): a skeleton whose `bindTransforms` did not
@@ -550,18 +537,12 @@ fn a_skeleton_without_a_bind_transform_for_each_joint_is_refused_naming_it() {
     let unbound = format!("{}{}", &SKINNED[..start], &SKINNED[end..]);
     let directory = tempfile::tempdir().unwrap();
     let path = write(directory.path(), "rig.usda", &unbound);
-    match usd::open(&path, &UsdOptions::default()) {
-        Err(Error::Usd {
-            location, message, ..
-        }) => {
-            assert_eq!(location, "/Rig/Skel");
-            assert!(
-                message.contains("2 joints but 0 bindTransforms"),
-                "{message}"
-            );
-        }
-        other => panic!("expected a USD error, got {other:?}"),
-    }
+    let (location, message) = usd_fault(&path, &UsdOptions::default());
+    assert_eq!(location, "/Rig/Skel");
+    assert!(
+        message.contains("2 joints but 0 bindTransforms"),
+        "{message}"
+    );
 }
 
 #[test]
@@ -572,15 +553,9 @@ fn a_skeleton_listing_a_joint_before_its_parent_is_refused() {
     );
     let directory = tempfile::tempdir().unwrap();
     let path = write(directory.path(), "rig.usda", &reordered);
-    match usd::open(&path, &UsdOptions::default()) {
-        Err(Error::Usd {
-            location, message, ..
-        }) => {
-            assert_eq!(location, "/Rig/Skel");
-            assert!(message.contains("joint 0: parent index 1"), "{message}");
-        }
-        other => panic!("expected a USD error, got {other:?}"),
-    }
+    let (location, message) = usd_fault(&path, &UsdOptions::default());
+    assert_eq!(location, "/Rig/Skel");
+    assert!(message.contains("joint 0: parent index 1"), "{message}");
 }
 
 /// Regression (found by fuzzing, session 42): a prim named `W[( (1, 0, …` parsed, then
@@ -590,18 +565,12 @@ fn a_skeleton_listing_a_joint_before_its_parent_is_refused() {
 fn a_prim_name_that_is_no_identifier_is_refused_before_traversal() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/data/usd/prim-name-not-an-identifier.usda");
-    match usd::open(&path, &UsdOptions::default()) {
-        Err(Error::Usd {
-            location, message, ..
-        }) => {
-            assert_eq!(location, "the stage");
-            assert!(
-                message.contains("names a prim \"W[(") && message.contains("no identifier"),
-                "{message}"
-            );
-        }
-        other => panic!("expected a USD error, got {other:?}"),
-    }
+    let (location, message) = usd_fault(&path, &UsdOptions::default());
+    assert_eq!(location, "the stage");
+    assert!(
+        message.contains("names a prim \"W[(") && message.contains("no identifier"),
+        "{message}"
+    );
 }
 
 /// Regression (found by fuzzing, session 42): a prim named "" has its parent's path, and
