@@ -7,6 +7,7 @@ import json
 import os
 import subprocess
 from pathlib import Path
+from typing import Any, Dict
 
 import pytest
 
@@ -30,3 +31,10 @@ def cli_boundaries(path: Path, *flags: str) -> list[int]:
     ).stdout
     boundaries: list[int] = json.loads(printed)["boundaries"]
     return boundaries
+
+
+def cli_info(path: Path) -> Dict[str, Any]:
+    """What `deformseg info PATH --json` prints."""
+    printed = subprocess.run([cli(), "info", str(path), "--json"], check=True, capture_output=True, text=True).stdout
+    described: Dict[str, Any] = json.loads(printed)
+    return described

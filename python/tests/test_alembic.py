@@ -5,8 +5,6 @@ file as the package segments the arrays read from it."""
 
 from __future__ import annotations
 
-import json
-import subprocess
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +15,8 @@ import deformseg
 bpy = pytest.importorskip("bpy", reason="bpy (Blender as a Python module, PyPI) is not installed")
 
 from blender_scenes import FRAMES, blinking_prop, rock_copies, skinned_column  # noqa: E402 (needs bpy)
-from command_line import cli, cli_boundaries  # noqa: E402
+from command_line import cli_boundaries, cli_info  # noqa: E402
+from joined_meshes import read_alone  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore::deformseg.Notice")
 
@@ -130,20 +129,11 @@ def test_objects_reads_the_column_alone_as_its_rows_of_the_joined_scene(tmp_path
     assert "objects=[...]" in hidden[0] and "--object" not in hidden[0], hidden[0]
     names = [mesh["name"] for mesh in info["meshes"]]
     assert len(names) == 2 and any(name.endswith("/Prop") or "/Prop/" in name for name in names)
-    (place,) = [mesh for mesh in info["meshes"] if "Cylinder" in mesh["name"]]
-    rows = slice(place["first_vertex"], place["first_vertex"] + place["vertices"])
-    np.testing.assert_allclose(joined[:, rows], expected_vertices, atol=1e-5)
     # Read alone, by its object's name: the same rows, its own faces, and no notice of the prop.
-    vertices, faces, alone = deformseg.read(path, objects="Cylinder")
-    assert [mesh["name"] for mesh in alone["meshes"]] == [place["name"]]
-    np.testing.assert_array_equal(vertices, joined[:, rows])
-    np.testing.assert_array_equal(faces, expected_faces)
+    vertices, faces, alone = read_alone(path, "Cylinder", joined, info, expected_vertices, expected_faces)
     assert not any("hidden" in notice for notice in alone["notices"])
     assert cli_boundaries(path, "--object", "Cylinder") == deformseg.segment(vertices, faces, method="auto").boundaries
-    described = json.loads(
-        subprocess.run([cli(), "info", str(path), "--json"], check=True, capture_output=True, text=True).stdout
-    )
-    assert described["meshes"] == info["meshes"]
+    assert cli_info(path)["meshes"] == info["meshes"]
 
 
 def test_an_object_that_selects_no_mesh_is_refused_in_the_package_s_terms(tmp_path: Path) -> None:

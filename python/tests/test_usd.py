@@ -7,7 +7,6 @@ reads alike through both of Blender's routes."""
 
 from __future__ import annotations
 
-import json
 import subprocess
 from pathlib import Path
 
@@ -19,7 +18,8 @@ import deformseg
 bpy = pytest.importorskip("bpy", reason="bpy (Blender as a Python module, PyPI) is not installed")
 
 from blender_scenes import FRAMES, blinking_prop, rock_copies, skinned_column  # noqa: E402 (needs bpy)
-from command_line import cli, cli_boundaries  # noqa: E402
+from command_line import cli, cli_boundaries, cli_info  # noqa: E402
+from joined_meshes import read_alone  # noqa: E402
 
 pytestmark = pytest.mark.filterwarnings("ignore::deformseg.Notice")
 
@@ -94,17 +94,8 @@ def test_objects_reads_the_column_alone_as_its_rows_of_the_joined_stage(tmp_path
     joined, _, info = deformseg.read(path)
     names = [mesh["name"] for mesh in info["meshes"]]
     assert len(names) == 2 and any("/Prop" in name for name in names), names
-    (place,) = [mesh for mesh in info["meshes"] if "Cylinder" in mesh["name"]]
-    rows = slice(place["first_vertex"], place["first_vertex"] + place["vertices"])
-    np.testing.assert_allclose(joined[:, rows], expected_vertices, atol=1e-5)
-    vertices, faces, alone = deformseg.read(path, objects="Cylinder")
-    assert [mesh["name"] for mesh in alone["meshes"]] == [place["name"]]
-    np.testing.assert_array_equal(vertices, joined[:, rows])
-    np.testing.assert_array_equal(faces, expected_faces)
-    described = json.loads(
-        subprocess.run([cli(), "info", str(path), "--json"], check=True, capture_output=True, text=True).stdout
-    )
-    assert described["meshes"] == info["meshes"]
+    read_alone(path, "Cylinder", joined, info, expected_vertices, expected_faces)
+    assert cli_info(path)["meshes"] == info["meshes"]
     with pytest.raises(deformseg.FormatError, match=r"no mesh at or under a prim `Cylindre`"):
         deformseg.read(path, objects=["Cylindre"])
 

@@ -1,7 +1,7 @@
 //! Opening any input: a folder or list of mesh files (OBJ, PLY, OFF, STL), a point cache (PC2,
 //! MDD), a NumPy array (NPY, NPZ), an HDF5 file, a DeformingThings4D `.anime`, an Alembic
-//! archive, a USD stage or a glTF document (glTF, GLB), recognised by its first bytes and, where a format
-//! has no signature (MDD, `.gltf` JSON, OBJ), by its extension.
+//! archive, a USD stage or a glTF document (glTF, GLB), recognised by its first bytes and,
+//! where a format has no signature (MDD, `.gltf` JSON, OBJ), by its extension.
 
 use std::path::{Path, PathBuf};
 
@@ -258,7 +258,7 @@ pub fn detect(path: &Path) -> Result<Format> {
 }
 
 /// Whether `head` begins a zip archive (an `.npz`, a `.usdz`), or an empty one.
-fn is_zip(head: &[u8]) -> bool {
+pub(crate) fn is_zip(head: &[u8]) -> bool {
     head.starts_with(b"PK\x03\x04") || head.starts_with(b"PK\x05\x06")
 }
 
@@ -550,9 +550,8 @@ fn open_file(path: &Path, options: &InputOptions) -> Result<Input> {
             let layers = sequence.layers().to_vec();
             let mut opened = input(Box::new(sequence), Some(rate), double, notices);
             opened.meshes = meshes;
-            for layer in layers.into_iter().skip(1) {
-                opened.files.push(layer);
-            }
+            // The stage's own file is already the first.
+            opened.files.extend(layers.into_iter().skip(1));
             opened
         }
         Format::Gltf => {

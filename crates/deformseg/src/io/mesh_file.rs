@@ -208,7 +208,7 @@ fn not_a_mesh(bytes: &[u8], path: &Path) -> Option<&'static str> {
         Some("a binary glTF (GLB)")
     } else if bytes.starts_with(crate::io::npy::MAGIC) {
         Some("a NumPy array")
-    } else if bytes.starts_with(b"PK\x03\x04") || bytes.starts_with(b"PK\x05\x06") {
+    } else if crate::io::input::is_zip(bytes) {
         Some("a zip archive (an .npz?)")
     } else if mdd {
         Some("an MDD point cache")

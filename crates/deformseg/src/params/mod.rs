@@ -101,6 +101,32 @@ pub fn default_memory_budget() -> u64 {
     machine_memory().map_or(4 << 30, |bytes| bytes / 4)
 }
 
+/// Refuses work of `bytes` bytes over `budget` bytes: `what` names it, `hint` says what
+/// would fit. What [`ValidParams::check_memory`] does with the user's budget, for the
+/// readers and writers that have no parameters (with [`default_memory_budget`]).
+///
+/// ```
+/// use deformseg::params::check_within;
+/// assert!(check_within(100, "a test", 100, "less").is_ok());
+/// assert!(check_within(100, "a test", 101, "less").is_err());
+/// ```
+pub fn check_within(
+    budget: u64,
+    what: impl Into<String>,
+    bytes: u128,
+    hint: &'static str,
+) -> Result<()> {
+    if bytes <= u128::from(budget) {
+        return Ok(());
+    }
+    Err(Error::OverMemoryBudget {
+        what: what.into(),
+        needed: u64::try_from(bytes).unwrap_or(u64::MAX),
+        budget,
+        hint,
+    })
+}
+
 /// The machine's memory in bytes (MemTotal of /proc/meminfo), where it is known.
 pub fn machine_memory() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/meminfo").ok()?;
@@ -277,15 +303,7 @@ impl ValidParams {
             .0
             .memory_budget
             .min(machine_memory().unwrap_or(u64::MAX));
-        if bytes <= u128::from(budget) {
-            return Ok(());
-        }
-        Err(Error::OverMemoryBudget {
-            what: what.into(),
-            needed: u64::try_from(bytes).unwrap_or(u64::MAX),
-            budget,
-            hint,
-        })
+        check_within(budget, what, bytes, hint)
     }
 
     /// Bytes of the dense matrices of M frames on the paper's path, each stored as its upper

@@ -137,18 +137,13 @@ impl FrameSource for UsdSequence {
     fn frame(&self, index: usize) -> Result<Cow<'_, [[f64; 3]]>> {
         let width = self.topology.vertex_count * 3;
         let range = index * width..(index + 1) * width;
-        let triples = |values: &mut dyn Iterator<Item = f64>| {
-            let mut out = Vec::with_capacity(self.topology.vertex_count);
-            while let (Some(x), Some(y), Some(z)) = (values.next(), values.next(), values.next()) {
-                out.push([x, y, z]);
-            }
-            out
-        };
         let frame = match &self.coordinates {
-            Coordinates::Single(values) => {
-                triples(&mut values[range].iter().map(|&v| f64::from(v)))
-            }
-            Coordinates::Double(values) => triples(&mut values[range].iter().copied()),
+            Coordinates::Single(values) => (values[range].chunks_exact(3))
+                .map(|p| [p[0], p[1], p[2]].map(f64::from))
+                .collect(),
+            Coordinates::Double(values) => (values[range].chunks_exact(3))
+                .map(|p| [p[0], p[1], p[2]])
+                .collect(),
         };
         Ok(Cow::Owned(frame))
     }
@@ -218,7 +213,6 @@ fn read(path: &Path, options: &UsdOptions) -> Reading<UsdSequence> {
     };
     let Found {
         meshes,
-        all: _,
         mut notices,
     } = scene::find_meshes(&stage, &options.objects).map_err(noting_unread)?;
     let times = frame_times(&stage, &meshes, path)?;
@@ -383,21 +377,16 @@ fn check_memory(meshes: &[StageMesh], frames: usize, path: &Path) -> Result<()> 
     } else {
         4
     };
-    let needed = (frames as u128) * (vertices as u128) * 3 * width;
-    let budget = crate::params::default_memory_budget();
-    if needed <= u128::from(budget) {
-        return Ok(());
-    }
-    Err(Error::OverMemoryBudget {
-        what: format!(
+    crate::params::check_within(
+        crate::params::default_memory_budget(),
+        format!(
             "{}: {frames} frames × {vertices} vertices of a USD stage, which is read whole",
             path.display()
         ),
-        needed: u64::try_from(needed).unwrap_or(u64::MAX),
-        budget,
-        hint: "export the animation as Alembic (.abc) or a point cache (.pc2 with its rest \
-               mesh as OBJ for --topology), which deformseg reads a frame at a time",
-    })
+        (frames as u128) * (vertices as u128) * 3 * width,
+        "export the animation as Alembic (.abc) or a point cache (.pc2 with its rest \
+         mesh as OBJ for --topology), which deformseg reads a frame at a time",
+    )
 }
 
 /// Every frame's world-space points, mesh after mesh.
@@ -413,11 +402,10 @@ fn coordinates(stage: &Stage, meshes: &[StageMesh], times: &[f64]) -> Reading<Co
     for &time in times {
         for mesh in meshes {
             let points = world_points(stage, mesh, time)?;
-            let push =
-                |values: &mut dyn FnMut(f64)| points.iter().flatten().for_each(|&c| values(c));
+            let coordinates_of = points.iter().flatten();
             match &mut coordinates {
-                Coordinates::Single(values) => push(&mut |c| values.push(c as f32)),
-                Coordinates::Double(values) => push(&mut |c| values.push(c)),
+                Coordinates::Single(values) => values.extend(coordinates_of.map(|&c| c as f32)),
+                Coordinates::Double(values) => values.extend(coordinates_of),
             }
         }
     }

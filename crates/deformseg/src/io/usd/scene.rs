@@ -5,7 +5,7 @@
 use openusd::gf::{Matrix4d, Vec3d, Vec3f};
 use openusd::schemas::geom::{Imageable, Mesh, PointBased, Purpose};
 use openusd::sdf::{self, Value};
-use openusd::usd::{PrimPredicate, SchemaBase, Stage, TimeCode};
+use openusd::usd::{Attribute, PrimPredicate, SchemaBase, Stage, TimeCode};
 
 use super::failure::{Reading, fault};
 use super::skinning::Skinning;
@@ -36,8 +36,6 @@ pub struct StageMesh {
 pub struct Found {
     /// The meshes to read, in the stage's order.
     pub meshes: Vec<StageMesh>,
-    /// Every Mesh prim's path, read or not (for messages).
-    pub all: Vec<String>,
     /// Things to tell the user.
     pub notices: Vec<String>,
 }
@@ -117,7 +115,6 @@ pub fn find_meshes(stage: &Stage, objects: &[String]) -> Reading<Found> {
     }
     Ok(Found {
         meshes: found,
-        all,
         notices,
     })
 }
@@ -324,14 +321,7 @@ pub fn hidden_frames(stage: &Stage, path: &sdf::Path, times: &[f64]) -> Reading<
     let Some(&first) = times.first() else {
         return Ok(0);
     };
-    let mut keyed = false;
-    let mut current = Some(path.clone());
-    while let Some(at) = current.filter(|at| *at != sdf::Path::abs_root()) {
-        let visibility = stage.attribute(at.append_property("visibility")?);
-        keyed |= !visibility.time_sample_times()?.is_empty();
-        current = at.parent();
-    }
-    if !keyed {
+    if visibility_times(stage, path)?.is_empty() {
         return Ok(if hidden_at(stage, path, first)? {
             times.len()
         } else {
@@ -347,20 +337,30 @@ pub fn hidden_frames(stage: &Stage, path: &sdf::Path, times: &[f64]) -> Reading<
 
 /// Whether the prim at `path` or any of its ancestors is `invisible` at `time`.
 fn hidden_at(stage: &Stage, path: &sdf::Path, time: f64) -> anyhow::Result<bool> {
-    let mut current = Some(path.clone());
-    while let Some(at) = current {
-        if at == sdf::Path::abs_root() {
-            break;
-        }
-        let visibility = stage
-            .attribute(at.append_property("visibility")?)
-            .get_at::<Value>(TimeCode::new(time))?;
-        if is_token(visibility.as_ref(), "invisible") {
+    for visibility in visibilities(stage, path)? {
+        let value = visibility.get_at::<Value>(TimeCode::new(time))?;
+        if is_token(value.as_ref(), "invisible") {
             return Ok(true);
         }
-        current = at.parent();
     }
     Ok(false)
+}
+
+/// The `visibility` attributes of the prim at `path` and of every prim above it.
+fn visibilities(stage: &Stage, path: &sdf::Path) -> anyhow::Result<Vec<Attribute>> {
+    (path.ancestors_below_root())
+        .map(|at| Ok(stage.attribute(at.append_property("visibility")?)))
+        .collect()
+}
+
+/// The times at which the visibility of the prim at `path`, or of a prim above it, is
+/// sampled.
+fn visibility_times(stage: &Stage, path: &sdf::Path) -> anyhow::Result<Vec<f64>> {
+    let mut times = Vec::new();
+    for visibility in visibilities(stage, path)? {
+        times.extend(visibility.time_sample_times()?);
+    }
+    Ok(times)
 }
 
 /// The times at which the mesh's points or anything that moves it is sampled.
@@ -374,15 +374,7 @@ pub fn sample_times(stage: &Stage, mesh: &StageMesh) -> anyhow::Result<Vec<f64>>
             times
         }
     };
-    let mut current = Some(mesh.path.clone());
-    while let Some(at) = current {
-        if at == sdf::Path::abs_root() {
-            break;
-        }
-        let visibility = stage.attribute(at.append_property("visibility")?);
-        times.extend(visibility.time_sample_times()?);
-        current = at.parent();
-    }
+    times.extend(visibility_times(stage, &mesh.path)?);
     Ok(times)
 }
 

@@ -21,7 +21,7 @@ use openusd::schemas::skel::{
     SkinningMethod, SkinningResolver,
 };
 use openusd::sdf;
-use openusd::usd::{Stage, TimeCode};
+use openusd::usd::{SchemaBase, Stage, TimeCode};
 
 use super::failure::{Reading, fault};
 use super::transform::{apply, local_to_world};
@@ -102,10 +102,8 @@ impl Skinning {
             }
             None => vec![None; joints.len()],
         };
-        let influences = influences(&binding, &skinning, &joints, vertices)
-            .map_err(|problem| problem.at(mesh))?;
-        let shapes = shapes(stage, &binding, animation.as_ref(), vertices)
-            .map_err(|problem| problem.at(mesh))?;
+        let influences = influences(&binding, &skinning, &joints, vertices)?;
+        let shapes = shapes(stage, &binding, animation.as_ref(), vertices)?;
         let still_world = if super::transform::sample_times(stage, &skeleton_path)?.is_empty() {
             Some(local_to_world(stage, &skeleton_path, 0.0)?)
         } else {
@@ -262,28 +260,6 @@ fn animation_source(
 /// One vertex's (joint, weight) influences, joints in the skeleton's order.
 type Influences = Vec<(usize, f64)>;
 
-/// What is wrong with a skinned mesh: openusd's error, or a message for its prim.
-enum Problem {
-    Reader(anyhow::Error),
-    Message(String),
-}
-
-impl From<anyhow::Error> for Problem {
-    fn from(error: anyhow::Error) -> Self {
-        Self::Reader(error)
-    }
-}
-
-impl Problem {
-    /// The failure of the mesh at `mesh`.
-    fn at(self, mesh: &sdf::Path) -> super::failure::Failure {
-        match self {
-            Self::Reader(error) => error.into(),
-            Self::Message(message) => fault(mesh.as_str(), message),
-        }
-    }
-}
-
 /// Each vertex's (joint, weight) influences in the skeleton's joint order, checked: as
 /// many as the vertices need, every joint index within the mesh's joints.
 fn influences(
@@ -291,7 +267,8 @@ fn influences(
     skinning: &SkinningResolver,
     joints: &[String],
     vertices: usize,
-) -> Result<Vec<Influences>, Problem> {
+) -> Reading<Vec<Influences>> {
+    let at = binding.path().as_str();
     let indices = binding.joint_indices()?;
     let weights = binding.joint_weights()?;
     let per_vertex = skinning.num_influences_per_component().max(1);
@@ -302,12 +279,15 @@ fn influences(
         vertices * per_vertex
     };
     if indices.len() != needed || weights.len() != needed {
-        return Err(Problem::Message(format!(
-            "has {} joint indices and {} joint weights, but its {vertices} points with {per_vertex} \
+        return Err(fault(
+            at,
+            format!(
+                "has {} joint indices and {} joint weights, but its {vertices} points with {per_vertex} \
              influences each need {needed} of both",
-            indices.len(),
-            weights.len()
-        )));
+                indices.len(),
+                weights.len()
+            ),
+        ));
     }
     // The mesh's joint numbers name `skel:joints` when it is authored, else the skeleton's.
     let subset = binding.joint_subset()?;
@@ -329,11 +309,14 @@ fn influences(
             let index = indices[slot];
             let Some(&Some(joint)) = usize::try_from(index).ok().and_then(|i| mesh_joints.get(i))
             else {
-                return Err(Problem::Message(format!(
-                    "point {vertex}: joint index {index} (entry {slot} of \
+                return Err(fault(
+                    at,
+                    format!(
+                        "point {vertex}: joint index {index} (entry {slot} of \
                      primvars:skel:jointIndices) names no joint of its skeleton's {}",
-                    mesh_joints.len()
-                )));
+                        mesh_joints.len()
+                    ),
+                ));
             };
             influences.push((joint, weight));
         }
@@ -349,7 +332,8 @@ fn shapes(
     binding: &SkelBindingAPI,
     animation: Option<&SkelAnimQuery>,
     vertices: usize,
-) -> Result<Vec<Shape>, Problem> {
+) -> Reading<Vec<Shape>> {
+    let at = binding.path().as_str();
     let names = binding.blend_shapes()?;
     if names.is_empty() {
         return Ok(Vec::new());
@@ -359,13 +343,16 @@ fn shapes(
     let mut out = Vec::with_capacity(names.len());
     for (name, target) in names.iter().zip(&targets) {
         if let Some(message) = not_a_prim_path(target, "skel:blendShapeTargets") {
-            return Err(Problem::Message(message));
+            return Err(fault(at, message));
         }
         let Some(shape) = BlendShape::get(stage, target.clone())? else {
-            return Err(Problem::Message(format!(
-                "names the blend shape {}, which is no BlendShape prim",
-                target.as_str()
-            )));
+            return Err(fault(
+                at,
+                format!(
+                    "names the blend shape {}, which is no BlendShape prim",
+                    target.as_str()
+                ),
+            ));
         };
         let offsets = shape.offsets()?;
         let indices = shape.point_indices()?;
@@ -375,12 +362,15 @@ fn shapes(
             indices.iter().map(|&i| usize::try_from(i).ok()).collect()
         };
         if points.len() != offsets.len() {
-            return Err(Problem::Message(format!(
-                "blend shape {}: {} offsets for {} point indices",
-                target.as_str(),
-                offsets.len(),
-                points.len()
-            )));
+            return Err(fault(
+                at,
+                format!(
+                    "blend shape {}: {} offsets for {} point indices",
+                    target.as_str(),
+                    offsets.len(),
+                    points.len()
+                ),
+            ));
         }
         let mut pairs = Vec::with_capacity(offsets.len());
         for (slot, (point, offset)) in points.iter().zip(&offsets).enumerate() {
@@ -394,11 +384,14 @@ fn shapes(
                     ],
                 )),
                 _ => {
-                    return Err(Problem::Message(format!(
-                        "blend shape {}: offset {slot} is for a point the mesh's {vertices} \
+                    return Err(fault(
+                        at,
+                        format!(
+                            "blend shape {}: offset {slot} is for a point the mesh's {vertices} \
                          points do not have",
-                        target.as_str()
-                    )));
+                            target.as_str()
+                        ),
+                    ));
                 }
             }
         }

@@ -27,19 +27,14 @@ impl Xformable for AnyXformable {}
 /// `!resetXformStack!` (which ignores everything above it).
 pub fn local_to_world(stage: &Stage, path: &sdf::Path, time: f64) -> anyhow::Result<Matrix4d> {
     let mut matrix = Matrix4d::IDENTITY;
-    let mut current = Some(path.clone());
-    while let Some(at) = current {
-        if at == sdf::Path::abs_root() {
-            break;
-        }
-        let prim = AnyXformable(stage.prim(at.clone()));
+    for at in path.ancestors_below_root() {
+        let prim = AnyXformable(stage.prim(at));
         operations(&prim)?;
         // Row vectors: the nearer prim's matrix applies first, so it stands on the left.
         matrix = matrix * prim.local_to_parent_transform(TimeCode::new(time))?;
         if prim.resets_xform_stack()? {
             break;
         }
-        current = at.parent();
     }
     Ok(matrix)
 }
@@ -48,19 +43,14 @@ pub fn local_to_world(stage: &Stage, path: &sdf::Path, time: f64) -> anyhow::Res
 /// what makes it move, for a stage that authors no time range.
 pub fn sample_times(stage: &Stage, path: &sdf::Path) -> anyhow::Result<Vec<f64>> {
     let mut times = Vec::new();
-    let mut current = Some(path.clone());
-    while let Some(at) = current {
-        if at == sdf::Path::abs_root() {
-            break;
-        }
-        let prim = AnyXformable(stage.prim(at.clone()));
+    for at in path.ancestors_below_root() {
+        let prim = AnyXformable(stage.prim(at));
         for operation in operations(&prim)? {
             let name = operation.trim_start_matches("!invert!");
             if name.starts_with("xformOp:") {
                 times.extend(prim.prim().attribute(name).time_sample_times()?);
             }
         }
-        current = at.parent();
     }
     Ok(times)
 }

@@ -37,17 +37,12 @@ pub fn write(mut out: impl Write, source: &dyn FrameSource, frame_rate: f64) -> 
 /// Refuses a sequence whose frames, held as float32 to be written, would pass the budget.
 fn check_memory(source: &dyn FrameSource) -> Result<()> {
     let (frames, vertices) = (source.frame_count(), source.topology().vertex_count);
-    let needed = (frames as u128) * (vertices as u128) * 12;
-    let budget = crate::params::default_memory_budget();
-    if needed <= u128::from(budget) {
-        return Ok(());
-    }
-    Err(Error::OverMemoryBudget {
-        what: format!("a USD stage of {frames} frames × {vertices} vertices, built whole"),
-        needed: u64::try_from(needed).unwrap_or(u64::MAX),
-        budget,
-        hint: "convert to .pc2, .mdd or .npz, which are written a frame at a time",
-    })
+    crate::params::check_within(
+        crate::params::default_memory_budget(),
+        format!("a USD stage of {frames} frames × {vertices} vertices, built whole"),
+        (frames as u128) * (vertices as u128) * 12,
+        "convert to .pc2, .mdd or .npz, which are written a frame at a time",
+    )
 }
 
 /// The layer: the root's metadata, the Xform, the Mesh and its three attributes.
